@@ -1,0 +1,98 @@
+cmake_minimum_required(VERSION 3.16)
+project(TetViz VERSION 0.1.0 LANGUAGES C CXX)
+# VTK::mpi needs the C language enabled.
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(GNUInstallDirs)
+include(CTest)
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(TetVizModule)
+
+# Python modules misbehave with static VTK-style modules: always shared.
+set(BUILD_SHARED_LIBS ON CACHE BOOL "Build shared libraries" FORCE)
+option(TETVIZ_WRAP_PYTHON "Build the tetviz Python package" ON)
+option(TETVIZ_BUILD_BENCH "Build the benchmarks in bench/" ON)
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/lib")
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/lib")
+
+# ---------------------------------------------------------------- dependencies
+find_package(Threads REQUIRED)
+find_package(CGAL REQUIRED)
+find_package(TBB REQUIRED)
+find_package(TetGen REQUIRED)          # cmake/FindTetGen.cmake (Debian ships no config)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CLP REQUIRED IMPORTED_TARGET clp)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+
+# Where the real datasets live (tests skip cleanly when absent).
+set(TETVIZ_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
+  "Folder with the real datasets (overridden at run time by $TETVIZ_DATA)")
+
+# ---------------------------------------------------------------- kernel (no VTK)
+add_subdirectory(Kernel)
+
+option(TETVIZ_KERNEL_ONLY "Build only the VTK-free kernel and its tests" OFF)
+if(TETVIZ_KERNEL_ONLY)
+  return()
+endif()
+
+# ---------------------------------------------------------------- VTK modules
+find_package(VTK 9.1 REQUIRED COMPONENTS
+  CommonCore CommonDataModel CommonExecutionModel CommonSystem CommonMisc
+  FiltersCore FiltersGeneral FiltersGeometry FiltersExtraction FiltersSources FiltersModeling
+  IOLegacy IOXML IOImage IOParallel IOGeometry ImagingCore
+  RenderingCore RenderingOpenGL2 RenderingVolume RenderingVolumeOpenGL2
+  InteractionStyle TestingRendering
+  )
+if(TETVIZ_WRAP_PYTHON)
+  find_package(VTK COMPONENTS Python WrappingPythonCore)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development)
+endif()
+
+vtk_module_find_modules(tetviz_module_files "${CMAKE_CURRENT_SOURCE_DIR}/Filters" "${CMAKE_CURRENT_SOURCE_DIR}/Rendering")
+vtk_module_scan(
+  MODULE_FILES      ${tetviz_module_files}
+  REQUEST_MODULES   ${tetviz_module_files}
+  PROVIDES_MODULES  tetviz_modules
+  ENABLE_TESTS      OFF)
+vtk_module_build(
+  MODULES             ${tetviz_modules}
+  INSTALL_EXPORT      TetViz
+  ARCHIVE_DESTINATION "${CMAKE_INSTALL_LIBDIR}"
+  HEADERS_DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/tetviz"
+  CMAKE_DESTINATION   "${CMAKE_INSTALL_LIBDIR}/cmake/tetviz"
+  VERSION             "${PROJECT_VERSION}")
+
+if(TETVIZ_WRAP_PYTHON)
+  vtk_module_wrap_python(
+    MODULES         ${tetviz_modules}
+    TARGET          TetViz::Python
+    PYTHON_PACKAGE  "tetviz"
+    MODULE_DESTINATION "python"
+    LIBRARY_DESTINATION "${CMAKE_INSTALL_LIBDIR}"
+    BUILD_STATIC    OFF
+    INSTALL_HEADERS OFF)
+  add_subdirectory(Wrapping/Python)
+endif()
+
+add_subdirectory(Apps/tetviz)
+add_subdirectory(Data)
+if(BUILD_TESTING)
+  add_subdirectory(Testing)
+  add_subdirectory(Examples)
+endif()
+if(TETVIZ_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

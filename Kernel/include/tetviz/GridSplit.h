@@ -1,0 +1,40 @@
+// TetViz kernel: conforming tetrahedralization of a structured (regular or
+// curvilinear) grid of hexahedra.
+//
+// Six tets per hexahedron: the Kuhn (Freudenthal) split, every tet sharing the
+// main diagonal v0-v6; every face diagonal is translation invariant, so
+// neighbouring cells agree. Five tets per hexahedron: a central tet and four
+// corner tets, the two mirror templates alternating in a checkerboard on
+// (i+j+k) parity, so the face diagonals of neighbours agree.
+// Points are numbered i + ni*(j + nj*k) (VTK's structured order); cells are
+// emitted in VTK's cell order, 5 or 6 consecutive tets per cell.
+#pragma once
+
+#include "tetviz/MeshView.h"
+
+#include <array>
+#include <vector>
+
+namespace tetviz
+{
+
+enum class HexSplit
+{
+  Five = 5,
+  Six = 6
+};
+
+/// Tetrahedra (4 ids each) of the grid with point dimensions dims (each >= 2
+/// for a 3D grid; a dimension of 1 gives no cells). Tets are positive for a
+/// right-handed grid (x along i, y along j, z along k). `cellMask`, when not
+/// empty, says which hexahedra (VTK cell order) to split (others are skipped,
+/// e.g. blanked cells); `sourceCell` receives the hexahedron of each tet.
+std::vector<Id> splitStructuredGrid(const std::array<Id, 3>& dims, HexSplit split,
+  const std::vector<unsigned char>& cellMask = {}, std::vector<Id>* sourceCell = nullptr,
+  const Monitor& m = silentMonitor());
+
+/// Splits one hexahedron given by its 8 point ids in VTK_HEXAHEDRON order.
+/// `parity` chooses the 5-tet template (0 or 1). Appends to `out`.
+void splitHexahedron(const Id hex[8], HexSplit split, int parity, std::vector<Id>& out);
+
+} // namespace tetviz
