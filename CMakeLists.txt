@@ -54,17 +54,19 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
   FiltersCore FiltersGeneral FiltersGeometry FiltersExtraction FiltersSources FiltersModeling
   IOLegacy IOXML IOImage IOParallel IOGeometry ImagingCore
   RenderingCore RenderingOpenGL2 RenderingVolume RenderingVolumeOpenGL2
-  InteractionStyle TestingRendering
+  InteractionStyle TestingRendering CommonComputationalGeometry FiltersHybrid ImagingHybrid
   )
+# Every VTK module TetViz's tests, examples and tools may link.
+set(TETVIZ_VTK_LIBRARIES ${VTK_LIBRARIES})
 if(TETVIZ_WRAP_PYTHON)
-  find_package(VTK COMPONENTS Python WrappingPythonCore)
   find_package(Python3 REQUIRED COMPONENTS Interpreter Development)
+  find_package(VTK REQUIRED COMPONENTS Python WrappingPythonCore)
 endif()
 
 vtk_module_find_modules(tetviz_module_files "${CMAKE_CURRENT_SOURCE_DIR}/Filters" "${CMAKE_CURRENT_SOURCE_DIR}/Rendering")
 vtk_module_scan(
   MODULE_FILES      ${tetviz_module_files}
-  REQUEST_MODULES   ${tetviz_module_files}
+  WANT_BY_DEFAULT   ON
   PROVIDES_MODULES  tetviz_modules
   ENABLE_TESTS      OFF)
 vtk_module_build(
@@ -76,11 +78,14 @@ vtk_module_build(
   VERSION             "${PROJECT_VERSION}")
 
 if(TETVIZ_WRAP_PYTHON)
+  # The package lands in <build>/python/tetviz; PYTHONPATH=<build>/python.
+  set(TETVIZ_PYTHON_DESTINATION "python")
   vtk_module_wrap_python(
     MODULES         ${tetviz_modules}
     TARGET          TetViz::Python
+    WRAPPED_MODULES tetviz_wrapped_modules
     PYTHON_PACKAGE  "tetviz"
-    MODULE_DESTINATION "python"
+    MODULE_DESTINATION "${TETVIZ_PYTHON_DESTINATION}"
     LIBRARY_DESTINATION "${CMAKE_INSTALL_LIBDIR}"
     BUILD_STATIC    OFF
     INSTALL_HEADERS OFF)

@@ -6,14 +6,15 @@
 include(GoogleTest)
 
 file(GLOB tetviz_vtk_test_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/Cxx/*.cxx")
+list(APPEND tetviz_vtk_test_sources "${CMAKE_CURRENT_SOURCE_DIR}/Cxx/tvTestData.h")
 add_executable(tetviz_vtk_tests ${tetviz_vtk_test_sources})
-target_link_libraries(tetviz_vtk_tests PRIVATE ${tetviz_modules} TetViz::Kernel GTest::gtest_main ${VTK_LIBRARIES})
+target_link_libraries(tetviz_vtk_tests PRIVATE ${tetviz_modules} TetViz::Kernel GTest::gtest_main ${TETVIZ_VTK_LIBRARIES})
 target_include_directories(tetviz_vtk_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/Cxx")
 target_compile_definitions(tetviz_vtk_tests PRIVATE
   TETVIZ_DEFAULT_DATA_DIR="${TETVIZ_DATA_DIR}"
   TETVIZ_EMBEDDED_DATA_DIR="${CMAKE_SOURCE_DIR}/Data"
   TETVIZ_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/Testing/Temporary")
-vtk_module_autoinit(TARGETS tetviz_vtk_tests MODULES ${tetviz_modules} ${VTK_LIBRARIES})
+vtk_module_autoinit(TARGETS tetviz_vtk_tests MODULES ${tetviz_modules} ${TETVIZ_VTK_LIBRARIES})
 gtest_discover_tests(tetviz_vtk_tests TEST_PREFIX "vtk." DISCOVERY_TIMEOUT 120
   PROPERTIES ENVIRONMENT "TETVIZ_TEST_OUTPUT=${CMAKE_BINARY_DIR}/Testing/Temporary")
 

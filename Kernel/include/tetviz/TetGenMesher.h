@@ -34,8 +34,16 @@ struct TetGenResult
   std::string switches;
 };
 
+/// Meshes the volume enclosed by the surface with TetGen, switches
+/// "p179.999999zJQ" + q<ratio> + a<volume> + extraSwitches (result.switches).
+/// The output tets are all positive (checked with the exact predicate); the
+/// surface points come first, unchanged, then TetGen's Steiner points.
 /// Throws tetviz::Error with a clear message for an empty, open (an edge not
-/// shared by exactly two triangles), or self-intersecting surface.
+/// shared by exactly two triangles), non-manifold, self-intersecting surface,
+/// duplicate point positions, NaN coordinates, bad ids, or any TetGen error
+/// code (TetGen's errors are thrown, never a crash: see TetGenTerminate.cpp).
+/// TetGen runs one call at a time (its predicates use global state); it has
+/// no progress or abort hook, so the monitor is polled before and after.
 TetGenResult tetgenMesh(const SurfaceView& surface, const TetGenOptions& options = {},
   const Monitor& m = silentMonitor());
 

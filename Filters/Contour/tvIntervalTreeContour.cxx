@@ -1,0 +1,352 @@
+#include "tvIntervalTreeContour.h"
+
+#include "tvKernelBridgeInternal.h"
+#include "tvTetrahedralize.h"
+
+#include "tetviz/Adjacency.h"
+#include "tetviz/Gradient.h"
+#include "tetviz/IntervalTree.h"
+#include "tetviz/MarchingTetrahedra.h"
+
+#include <vtkCellArray.h>
+#include <vtkCellData.h>
+#include <vtkDataArray.h>
+#include <vtkDataSet.h>
+#include <vtkFloatArray.h>
+#include <vtkIdTypeArray.h>
+#include <vtkInformation.h>
+#include <vtkInformationVector.h>
+#include <vtkIntArray.h>
+#include <vtkObjectFactory.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkSMPTools.h>
+#include <vtkSmartPointer.h>
+#include <vtkUnstructuredGrid.h>
+
+#include <chrono>
+#include <cmath>
+
+vtkStandardNewMacro(tvIntervalTreeContour);
+
+struct tvIntervalTreeContour::Cache
+{
+  // key
+  vtkDataSet* Input = nullptr;
+  vtkMTimeType InputMTime = 0;
+  vtkDataArray* InputScalars = nullptr;
+  vtkMTimeType ScalarsMTime = 0;
+  int TetsPerHex = 0;
+  // the tetrahedral complex and its kernel view
+  vtkSmartPointer<vtkUnstructuredGrid> Tets;
+  vtkDataArray* Scalars = nullptr;
+  tvKernelBridge::MeshBridge Bridge;
+  // search structures, built on demand
+  tetviz::EdgeTable Edges;
+  bool HaveEdges = false;
+  tetviz::FaceAdjacency Adjacency;
+  bool HaveAdjacency = false;
+  std::vector<double> Gradients;
+  bool HaveGradients = false;
+  tetviz::IntervalTree Tree;
+  bool HaveTree = false;
+};
+
+tvIntervalTreeContour::tvIntervalTreeContour()
+  : ContourValues(vtkContourValues::New())
+{
+  this->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, vtkDataSetAttributes::SCALARS);
+}
+
+tvIntervalTreeContour::~tvIntervalTreeContour()
+{
+  this->ContourValues->Delete();
+}
+
+void tvIntervalTreeContour::ReleaseCache()
+{
+  this->Cached.reset();
+}
+
+vtkMTimeType tvIntervalTreeContour::GetMTime()
+{
+  return std::max(this->Superclass::GetMTime(), this->ContourValues->GetMTime());
+}
+
+void tvIntervalTreeContour::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  this->ContourValues->PrintSelf(os, indent.GetNextIndent());
+  os << indent << "ComputeNormals: " << this->ComputeNormals << "\n";
+  os << indent << "InterpolateAttributes: " << this->InterpolateAttributes << "\n";
+  os << indent << "UseIntervalTree: " << this->UseIntervalTree << "\n";
+  os << indent << "UseAdjacency: " << this->UseAdjacency << "\n";
+  os << indent << "TetsPerHex: " << this->TetsPerHex << "\n";
+}
+
+int tvIntervalTreeContour::FillInputPortInformation(int, vtkInformation* info)
+{
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkDataSet");
+  return 1;
+}
+
+namespace
+{
+bool allTets(vtkUnstructuredGrid* ug)
+{
+  if (!ug || ug->GetNumberOfCells() == 0)
+    return ug != nullptr;
+  vtkUnsignedCharArray* types = ug->GetCellTypesArray();
+  const unsigned char* t = types->GetPointer(0);
+  for (vtkIdType c = 0; c < ug->GetNumberOfCells(); ++c)
+    if (t[c] != VTK_TETRA)
+      return false;
+  return true;
+}
+
+double seconds(std::chrono::steady_clock::time_point a)
+{
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
+}
+} // namespace
+
+int tvIntervalTreeContour::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkDataSet* input = vtkDataSet::GetData(inputVector[0]);
+  vtkPolyData* output = vtkPolyData::GetData(outputVector);
+  if (!input)
+  {
+    vtkErrorMacro("no input");
+    return 0;
+  }
+  vtkDataArray* inScalars = this->GetInputArrayToProcess(0, inputVector);
+  if (!inScalars)
+  {
+    vtkErrorMacro("the input has no point scalars to contour (set the active scalars or SetInputArrayToProcess)");
+    return 0;
+  }
+  const int numValues = static_cast<int>(this->ContourValues->GetNumberOfContours());
+  if (input->GetNumberOfCells() == 0 || numValues == 0)
+  {
+    return 1;
+  }
+
+  const auto tBuild = std::chrono::steady_clock::now();
+  // ---------------------------------------------------------------- cache
+  Cache* c = this->Cached.get();
+  const bool hit = c && c->Input == input && c->InputMTime == input->GetMTime() && c->InputScalars == inScalars &&
+    c->ScalarsMTime == inScalars->GetMTime() && c->TetsPerHex == this->TetsPerHex;
+  if (!hit)
+  {
+    this->Cached.reset(new Cache);
+    c = this->Cached.get();
+    c->Input = input;
+    c->InputMTime = input->GetMTime();
+    c->InputScalars = inScalars;
+    c->ScalarsMTime = inScalars->GetMTime();
+    c->TetsPerHex = this->TetsPerHex;
+    vtkUnstructuredGrid* ug = vtkUnstructuredGrid::SafeDownCast(input);
+    if (ug && allTets(ug))
+    {
+      c->Tets = ug;
+      c->Scalars = inScalars;
+    }
+    else
+    {
+      vtkWarningMacro("the input (" << input->GetClassName()
+                                    << ") is not a grid of tetrahedra: tetrahedralizing it with tvTetrahedralize ("
+                                    << this->TetsPerHex << " per hexahedron)");
+      vtkNew<tvTetrahedralize> tet;
+      tet->SetInputData(input);
+      tet->SetTetsPerHex(this->TetsPerHex);
+      tet->Update();
+      c->Tets = tet->GetOutput();
+      if (!c->Tets || c->Tets->GetNumberOfCells() == 0)
+      {
+        vtkErrorMacro("tetrahedralization of the input failed");
+        this->Cached.reset();
+        return 0;
+      }
+      vtkPointData* pd = c->Tets->GetPointData();
+      c->Scalars = inScalars->GetName() ? pd->GetArray(inScalars->GetName()) : pd->GetScalars();
+      if (!c->Scalars)
+      {
+        vtkErrorMacro("the scalars were lost in tetrahedralization");
+        this->Cached.reset();
+        return 0;
+      }
+    }
+    try
+    {
+      tvKernelBridge::makeMeshView(c->Tets, c->Scalars, 0, c->Bridge);
+    }
+    catch (const tetviz::Error& e)
+    {
+      vtkErrorMacro(<< e.what());
+      this->Cached.reset();
+      return 0;
+    }
+    ++this->NumberOfTreeBuilds;
+  }
+
+  const tetviz::Monitor monitor = tvKernelBridge::makeMonitor(this);
+  const tetviz::MeshView& mesh = c->Bridge.view;
+  std::vector<double> values(static_cast<size_t>(numValues));
+  for (int i = 0; i < numValues; ++i)
+    values[i] = this->ContourValues->GetValue(i);
+
+  tetviz::Isosurface iso;
+  const auto status = tvKernelBridge::runKernel(this, "isosurface", [&]() {
+    if (!c->HaveEdges)
+    {
+      c->Edges = tetviz::buildEdgeTable(mesh.tets, mesh.numberOfPoints(), monitor);
+      c->HaveEdges = true;
+    }
+    if (this->UseAdjacency && !c->HaveAdjacency)
+    {
+      c->Adjacency = tetviz::buildFaceAdjacency(mesh.tets, mesh.numberOfPoints(), monitor);
+      c->HaveAdjacency = true;
+    }
+    if (this->ComputeNormals && !c->HaveGradients)
+    {
+      c->Gradients = tetviz::vertexGradients(mesh, {}, monitor);
+      c->HaveGradients = true;
+    }
+    if (this->UseIntervalTree && !c->HaveTree)
+    {
+      c->Tree.build(mesh, monitor);
+      c->HaveTree = true;
+      if (c->Tree.stats().skippedIntervals > 0)
+      {
+        vtkWarningMacro(<< c->Tree.stats().skippedIntervals << " cells have a NaN scalar and are skipped");
+      }
+    }
+    this->LastBuildSeconds = seconds(tBuild);
+    if (c->HaveTree)
+    {
+      this->TreeNodes = c->Tree.numberOfNodes();
+      this->TreeDepth = c->Tree.depth();
+      this->TreeMemory = c->Tree.memoryBytes();
+    }
+
+    const auto tExtract = std::chrono::steady_clock::now();
+    tetviz::MarchingTetrahedra mt(mesh, c->Edges, this->UseAdjacency ? &c->Adjacency : nullptr);
+    mt.setGradients(this->ComputeNormals ? &c->Gradients : nullptr);
+    tetviz::MarchingTetrahedraOptions o = mt.options();
+    o.computeSources = this->InterpolateAttributes;
+    mt.setOptions(o);
+    iso = this->UseIntervalTree ? mt.extract(values, c->Tree, monitor) : mt.extract(values, monitor);
+    this->LastExtractSeconds = seconds(tExtract);
+  });
+  if (status == tvKernelBridge::KernelStatus::Failed)
+  {
+    return 0;
+  }
+  if (status == tvKernelBridge::KernelStatus::Aborted)
+  {
+    return 1;
+  }
+  this->LastActiveCells = iso.stats.cellsProcessed;
+  if (iso.stats.skippedNaN > 0 && !this->UseIntervalTree)
+  {
+    vtkWarningMacro(<< iso.stats.skippedNaN << " cells have a NaN scalar and are skipped");
+  }
+
+  // ---------------------------------------------------------------- output
+  const vtkIdType np = iso.numberOfPoints();
+  const vtkIdType nt = iso.numberOfTriangles();
+  vtkNew<vtkPoints> points;
+  const int ptype = c->Tets->GetPoints() ? c->Tets->GetPoints()->GetDataType() : VTK_DOUBLE;
+  points->SetDataType(ptype == VTK_FLOAT ? VTK_FLOAT : VTK_DOUBLE);
+  points->SetNumberOfPoints(np);
+  if (ptype == VTK_FLOAT)
+  {
+    float* dst = static_cast<float*>(points->GetVoidPointer(0));
+    vtkSMPTools::For(0, 3 * np, [&](vtkIdType b, vtkIdType e) {
+      for (vtkIdType i = b; i < e; ++i)
+        dst[i] = static_cast<float>(iso.points[i]);
+    });
+  }
+  else
+  {
+    std::copy(iso.points.begin(), iso.points.end(), static_cast<double*>(points->GetVoidPointer(0)));
+  }
+  output->SetPoints(points);
+
+  vtkNew<vtkIdTypeArray> offsets;
+  offsets->SetNumberOfValues(nt + 1);
+  vtkNew<vtkIdTypeArray> conn;
+  conn->SetNumberOfValues(3 * nt);
+  {
+    vtkIdType* off = offsets->GetPointer(0);
+    vtkIdType* cn = conn->GetPointer(0);
+    vtkSMPTools::For(0, nt + 1, [&](vtkIdType b, vtkIdType e) {
+      for (vtkIdType i = b; i < e; ++i)
+        off[i] = 3 * i;
+    });
+    std::copy(iso.triangles.begin(), iso.triangles.end(), cn);
+  }
+  vtkNew<vtkCellArray> polys;
+  polys->SetData(offsets, conn);
+  output->SetPolys(polys);
+
+  vtkNew<vtkIdTypeArray> source;
+  source->SetName("tvSourceCell");
+  source->SetNumberOfValues(nt);
+  for (vtkIdType t = 0; t < nt; ++t)
+    source->SetValue(t, c->Bridge.cellOfTet(iso.triangleTet[t]));
+  output->GetCellData()->AddArray(source);
+  vtkNew<vtkIntArray> which;
+  which->SetName("tvContourIndex");
+  which->SetNumberOfValues(nt);
+  std::copy(iso.triangleValue.begin(), iso.triangleValue.end(), which->GetPointer(0));
+  output->GetCellData()->AddArray(which);
+
+  if (this->InterpolateAttributes && !iso.sources.empty())
+  {
+    vtkPointData* inPD = c->Tets->GetPointData();
+    vtkPointData* outPD = output->GetPointData();
+    for (int a = 0; a < inPD->GetNumberOfArrays(); ++a)
+    {
+      vtkDataArray* in = inPD->GetArray(a);
+      if (!in)
+        continue;
+      vtkSmartPointer<vtkDataArray> out;
+      out.TakeReference(in->NewInstance());
+      out->SetName(in->GetName());
+      out->SetNumberOfComponents(in->GetNumberOfComponents());
+      out->SetNumberOfTuples(np);
+      const int nc = in->GetNumberOfComponents();
+      vtkSMPTools::For(0, np, [&](vtkIdType b, vtkIdType e) {
+        for (vtkIdType v = b; v < e; ++v)
+        {
+          const tetviz::IsoVertexSource& s = iso.sources[v];
+          for (int k = 0; k < nc; ++k)
+          {
+            const double x = in->GetComponent(s.a, k), y = in->GetComponent(s.b, k);
+            out->SetComponent(v, k, x + s.t * (y - x));
+          }
+        }
+      });
+      outPD->AddArray(out);
+      if (in == inPD->GetScalars())
+        outPD->SetActiveScalars(out->GetName());
+    }
+  }
+  if (this->ComputeNormals && !iso.normals.empty())
+  {
+    vtkNew<vtkFloatArray> normals;
+    normals->SetName("Normals");
+    normals->SetNumberOfComponents(3);
+    normals->SetNumberOfTuples(np);
+    float* n = normals->GetPointer(0);
+    vtkSMPTools::For(0, 3 * np, [&](vtkIdType b, vtkIdType e) {
+      for (vtkIdType i = b; i < e; ++i)
+        n[i] = static_cast<float>(iso.normals[i]);
+    });
+    output->GetPointData()->SetNormals(normals);
+  }
+  return 1;
+}

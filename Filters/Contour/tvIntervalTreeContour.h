@@ -1,0 +1,148 @@
+/**
+ * @class   tvIntervalTreeContour
+ * @brief   Isosurfaces of a tetrahedral complex: interval-tree search + marching tetrahedra.
+ *
+ * Thesis chapter 2.2. For each contour value, the active tetrahedra come from
+ * an interval tree (O(log h + k), tetviz::IntervalTree), and each is cut by
+ * marching tetrahedra with the three-value vertex classification
+ * (tetviz::MarchingTetrahedra: the 81 cases in the six classes of the
+ * thesis's Figure 2.3): no zero-area triangles, a facet lying on a mesh face
+ * produced once (the thesis's class-5 rule plus the face-adjacency rule for
+ * the boundary and the non-manifold case of Figure 2.4), consistent
+ * orientation (normals along the field gradient), isosurface vertices shared
+ * through global edge ids.
+ *
+ * Output (vtkPolyData): triangles; point normals "Normals" interpolated from
+ * the solid-angle-weighted vertex gradients (thesis 2.2.2) when ComputeNormals
+ * is on; every input point array interpolated when InterpolateAttributes is
+ * on; cell arrays "tvSourceCell" (the tetrahedron each triangle came from,
+ * thesis 2.2.3 needs it to draw transparent isosurfaces in depth order) and
+ * "tvContourIndex" (which contour value). Output points have the input
+ * points' precision.
+ *
+ * The tree, the edge table, the face adjacency and the gradients are built
+ * once per mesh and scalar field and kept between executions: changing only
+ * the contour values re-runs the extraction alone (GetNumberOfTreeBuilds()
+ * tells).
+ *
+ * Input: a vtkUnstructuredGrid of tetrahedra. Any other vtkDataSet (image
+ * data, structured or mixed-cell grids) is tetrahedralized first with
+ * tvTetrahedralize (6 tetrahedra per hexahedron) and a warning says so.
+ * Missing scalars are an error; cells with a NaN scalar are skipped with a
+ * warning giving their number.
+ */
+#ifndef tvIntervalTreeContour_h
+#define tvIntervalTreeContour_h
+
+#include "tvFiltersContourModule.h"
+#include <vtkContourValues.h>
+#include <vtkPolyDataAlgorithm.h>
+
+#include <memory>
+
+class TVFILTERSCONTOUR_EXPORT tvIntervalTreeContour : public vtkPolyDataAlgorithm
+{
+public:
+  static tvIntervalTreeContour* New();
+  vtkTypeMacro(tvIntervalTreeContour, vtkPolyDataAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  ///@{
+  /// Contour values (as vtkContourFilter).
+  void SetValue(int i, double value) { this->ContourValues->SetValue(i, value); }
+  double GetValue(int i) { return this->ContourValues->GetValue(i); }
+  double* GetValues() { return this->ContourValues->GetValues(); }
+  void SetNumberOfContours(int number) { this->ContourValues->SetNumberOfContours(number); }
+  vtkIdType GetNumberOfContours() { return this->ContourValues->GetNumberOfContours(); }
+  void GenerateValues(int numContours, double range[2]) { this->ContourValues->GenerateValues(numContours, range); }
+  void GenerateValues(int numContours, double rangeStart, double rangeEnd)
+  {
+    this->ContourValues->GenerateValues(numContours, rangeStart, rangeEnd);
+  }
+  ///@}
+
+  ///@{
+  /// Point normals from the solid-angle-weighted vertex gradients. Default on.
+  vtkSetMacro(ComputeNormals, bool);
+  vtkGetMacro(ComputeNormals, bool);
+  vtkBooleanMacro(ComputeNormals, bool);
+  ///@}
+
+  ///@{
+  /// Interpolate every input point array onto the isosurface. Default on.
+  vtkSetMacro(InterpolateAttributes, bool);
+  vtkGetMacro(InterpolateAttributes, bool);
+  vtkBooleanMacro(InterpolateAttributes, bool);
+  ///@}
+
+  ///@{
+  /// Active cells from the interval tree (on, default) or a scan of every
+  /// cell (off, for comparison; same output).
+  vtkSetMacro(UseIntervalTree, bool);
+  vtkGetMacro(UseIntervalTree, bool);
+  vtkBooleanMacro(UseIntervalTree, bool);
+  ///@}
+
+  ///@{
+  /// Decide facets lying on mesh faces with the face adjacency (on, default;
+  /// exactly once everywhere) or with the thesis's class-5 rule alone (off;
+  /// duplicates or misses facets on the boundary and at Figure 2.4's
+  /// non-manifold extremum).
+  vtkSetMacro(UseAdjacency, bool);
+  vtkGetMacro(UseAdjacency, bool);
+  vtkBooleanMacro(UseAdjacency, bool);
+  ///@}
+
+  /// Tets per hexahedron when the input must be tetrahedralized (5 or 6; default 6).
+  vtkSetClampMacro(TetsPerHex, int, 5, 6);
+  vtkGetMacro(TetsPerHex, int);
+
+  ///@{
+  /// Figures of the last execution: how many times the search structures
+  /// were (re)built, seconds spent in the last build, in the last active-cell
+  /// query + extraction, and the number of active cells found.
+  int GetNumberOfTreeBuilds() const { return this->NumberOfTreeBuilds; }
+  double GetLastBuildSeconds() const { return this->LastBuildSeconds; }
+  double GetLastExtractSeconds() const { return this->LastExtractSeconds; }
+  vtkIdType GetLastNumberOfActiveCells() const { return this->LastActiveCells; }
+  vtkIdType GetNumberOfTreeNodes() const { return this->TreeNodes; }
+  int GetTreeDepth() const { return this->TreeDepth; }
+  size_t GetTreeMemorySize() const { return this->TreeMemory; }
+  ///@}
+
+  /// Frees the cached search structures.
+  void ReleaseCache();
+
+  vtkMTimeType GetMTime() override;
+
+protected:
+  tvIntervalTreeContour();
+  ~tvIntervalTreeContour() override;
+
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int FillInputPortInformation(int port, vtkInformation* info) override;
+
+  vtkContourValues* ContourValues;
+  bool ComputeNormals = true;
+  bool InterpolateAttributes = true;
+  bool UseIntervalTree = true;
+  bool UseAdjacency = true;
+  int TetsPerHex = 6;
+
+  int NumberOfTreeBuilds = 0;
+  double LastBuildSeconds = 0.0;
+  double LastExtractSeconds = 0.0;
+  vtkIdType LastActiveCells = 0;
+  vtkIdType TreeNodes = 0;
+  int TreeDepth = 0;
+  size_t TreeMemory = 0;
+
+  struct Cache;
+  std::unique_ptr<Cache> Cached;
+
+private:
+  tvIntervalTreeContour(const tvIntervalTreeContour&) = delete;
+  void operator=(const tvIntervalTreeContour&) = delete;
+};
+
+#endif

@@ -1,0 +1,108 @@
+// TetViz kernel: piecewise-linear transfer functions for direct volume
+// rendering (thesis section 2.3.1), the counterpart of VTK's
+// vtkColorTransferFunction (RGB) + vtkPiecewiseFunction (scalar opacity).
+//
+// A TransferFunction maps a scalar s to a colour C(s) = (r,g,b) and an
+// opacity a(s). Both are piecewise linear with their own, independent node
+// sets; evaluation is in double precision. Outside the nodes' range the end
+// values are kept (clamping, VTK's default) or, with clamping off, colour and
+// opacity are zero (VTK's behaviour with ClampingOff).
+//
+// Optical model (the one of VTK's unstructured-grid volume integrators, e.g.
+// vtkUnstructuredGridLinearRayIntegrator): the opacity value is an
+// attenuation (extinction) coefficient per ScalarOpacityUnitDistance,
+//     tau(s) = a(s) / unitDistance,
+// and the medium glows with intensity C(s) tau(s) (thesis 2.3.1, "absorbing
+// and emitting medium" with g = C tau). Along a ray, with T(t) = exp(-int_0^t
+// tau), the colour is int C tau T dt and the opacity is 1 - T(end). Because
+// tau is linear in a, tau stays piecewise linear in s, so along a segment of a
+// tetrahedron (where s is linear) C and tau are piecewise linear with
+// breakpoints at the union of both node sets: compile() builds that union.
+#pragma once
+
+#include "tetviz/Core.h"
+
+#include <array>
+#include <vector>
+
+namespace tetviz
+{
+
+class TransferFunction
+{
+public:
+  struct ColorNode
+  {
+    double x;
+    double r, g, b;
+  };
+  struct OpacityNode
+  {
+    double x;
+    double a;
+  };
+
+  /// Adds a colour node; a node at the same x replaces the previous one (as
+  /// vtkColorTransferFunction::AddRGBPoint does).
+  void addColor(double x, double r, double g, double b);
+  /// Adds an opacity node (a >= 0; values above 1 are allowed: they are
+  /// attenuations); a node at the same x replaces the previous one.
+  void addOpacity(double x, double a);
+  void clear();
+  /// Clamping on (default): outside the node range the end values are kept.
+  /// Off: outside the range of a function its value is 0.
+  void setClamping(bool on);
+  bool clamping() const { return this->Clamp; }
+
+  const std::vector<ColorNode>& colorNodes() const { return this->Colors; }
+  const std::vector<OpacityNode>& opacityNodes() const { return this->Opacities; }
+
+  /// Direct evaluation from the node lists (binary search); needs no compile().
+  std::array<double, 3> color(double s) const;
+  double opacity(double s) const;
+
+  // ---------------------------------------------------------- merged table
+  /// Builds the merged breakpoint table. Throws tetviz::Error when a function
+  /// has no node or a node is not finite / has a negative opacity or colour.
+  /// Called automatically by the renderers; call again after changes.
+  void compile();
+  bool compiled() const { return this->Compiled; }
+
+  /// Sorted union of both node sets' abscissae (distinct values).
+  const std::vector<double>& breakpoints() const { return this->X; }
+  /// Number of pieces: breakpoints().size() + 1. Piece p covers
+  /// [x_{p-1}, x_p) with x_{-1} = -inf and x_m = +inf; pieces 0 and m are the
+  /// outside ones (constant).
+  int numberOfPieces() const { return static_cast<int>(this->X.size()) + 1; }
+  /// The piece containing s (s exactly on a breakpoint belongs to the piece
+  /// on its right).
+  int pieceOf(double s) const;
+  /// Colour and opacity of piece p's linear function at s (s need not lie in
+  /// the piece: the piece's affine function is extended, so both ends of a
+  /// sub-segment are evaluated with the same function).
+  void evalPiece(int p, double s, double rgb[3], double& opacity) const;
+  /// Evaluation through the merged table (same values as color()/opacity()).
+  void eval(double s, double rgb[3], double& opacity) const { this->evalPiece(this->pieceOf(s), s, rgb, opacity); }
+
+  /// Largest opacity value of the function (0 when empty).
+  double maxOpacity() const;
+  /// Smallest and largest abscissa of all nodes (requires compile()).
+  double firstBreakpoint() const { return this->X.front(); }
+  double lastBreakpoint() const { return this->X.back(); }
+
+private:
+  std::vector<ColorNode> Colors;     // sorted by x, distinct x
+  std::vector<OpacityNode> Opacities; // sorted by x, distinct x
+  bool Clamp = true;
+
+  bool Compiled = false;
+  std::vector<double> X; // merged breakpoints
+  // Per piece p (0..m): r,g,b,a of the piece's affine function at its left
+  // and right ends (8 values). Outside pieces are constant; with clamping
+  // off a function is 0 beyond its own range, so values may jump at a
+  // breakpoint, never inside a piece.
+  std::vector<double> PieceVal;
+  std::vector<double> PieceX0, PieceInvW; // left end and 1/width of inside pieces
+};
+
+} // namespace tetviz

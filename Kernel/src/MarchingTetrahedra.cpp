@@ -1,0 +1,724 @@
+// TetViz kernel: Marching Tetrahedra with three-value classification
+// (thesis section 2.2, Figures 2.3 and 2.4).
+#include "tetviz/MarchingTetrahedra.h"
+
+#include "tetviz/Geometry.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <string>
+#include <type_traits>
+#include <utility>
+
+namespace tetviz
+{
+namespace
+{
+
+// Polygon corner codes: 0..5 = point on local edge k, 6..9 = grey vertex code-6.
+constexpr std::uint8_t kGrey = 6;
+
+struct CaseEntry
+{
+  std::uint8_t cls = 0;
+  std::uint8_t size = 0; // 0, 3 or 4 polygon corners
+  std::uint8_t poly[4] = { 0, 0, 0, 0 };
+  std::int8_t faceVertex = -1; // class 5: the non-grey vertex (the face is opposite it)
+};
+
+int localEdge(int i, int j)
+{
+  for (int k = 0; k < 6; ++k)
+  {
+    if ((kTetEdge[k][0] == i && kTetEdge[k][1] == j) || (kTetEdge[k][0] == j && kTetEdge[k][1] == i))
+    {
+      return k;
+    }
+  }
+  return -1;
+}
+
+// The 81 cases for a positive tet, oriented on a reference tet: the
+// orientation of a facet relative to the tet's vertices is combinatorial
+// (invariant under any orientation-preserving affine map and any values with
+// the same signs), so one reference computation per case fixes it.
+struct CaseTable
+{
+  CaseEntry entries[81];
+
+  CaseTable()
+  {
+    const Vec3 P[4] = { { 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } }; // positive
+    for (int c = 0; c < 81; ++c)
+    {
+      int cl[4];
+      int black[4], grey[4], white[4];
+      int nb = 0, ng = 0, nw = 0;
+      for (int i = 0, p = 1; i < 4; ++i, p *= 3)
+      {
+        cl[i] = (c / p) % 3;
+        if (cl[i] == 0)
+          black[nb++] = i;
+        else if (cl[i] == 1)
+          grey[ng++] = i;
+        else
+          white[nw++] = i;
+      }
+      CaseEntry& e = this->entries[c];
+      auto edge = [](int i, int j) { return static_cast<std::uint8_t>(localEdge(i, j)); };
+      auto g = [](int i) { return static_cast<std::uint8_t>(kGrey + i); };
+      if (ng == 0 && (nb == 1 || nw == 1))
+      {
+        // class 1: the lone vertex and its three edges
+        const int lone = nb == 1 ? black[0] : white[0];
+        e.cls = 1;
+        e.size = 3;
+        int k = 0;
+        for (int i = 0; i < 4; ++i)
+        {
+          if (i != lone)
+          {
+            e.poly[k++] = edge(lone, i);
+          }
+        }
+      }
+      else if (ng == 0 && nb == 2)
+      {
+        // class 2: quad B1A1, B1A2, B2A2, B2A1 (consecutive corners share a face)
+        e.cls = 2;
+        e.size = 4;
+        e.poly[0] = edge(black[0], white[0]);
+        e.poly[1] = edge(black[0], white[1]);
+        e.poly[2] = edge(black[1], white[1]);
+        e.poly[3] = edge(black[1], white[0]);
+      }
+      else if (ng == 1 && nb > 0 && nw > 0)
+      {
+        // class 3: grey vertex + the two edges of the lone vertex to the pair
+        e.cls = 3;
+        e.size = 3;
+        const bool loneBlack = nb == 1;
+        const int lone = loneBlack ? black[0] : white[0];
+        const int* pair = loneBlack ? white : black;
+        e.poly[0] = g(grey[0]);
+        e.poly[1] = edge(lone, pair[0]);
+        e.poly[2] = edge(lone, pair[1]);
+      }
+      else if (ng == 2 && nb == 1 && nw == 1)
+      {
+        // class 4: grey edge + the black-white edge
+        e.cls = 4;
+        e.size = 3;
+        e.poly[0] = g(grey[0]);
+        e.poly[1] = g(grey[1]);
+        e.poly[2] = edge(black[0], white[0]);
+      }
+      else if (ng == 3)
+      {
+        // class 5: the face opposite the non-grey vertex
+        e.cls = 5;
+        e.size = 3;
+        e.poly[0] = g(grey[0]);
+        e.poly[1] = g(grey[1]);
+        e.poly[2] = g(grey[2]);
+        e.faceVertex = static_cast<std::int8_t>(nb == 1 ? black[0] : white[0]);
+      }
+      else
+      {
+        e.cls = 0; // empty, touching vertex/edge, or all grey
+        e.size = 0;
+        continue;
+      }
+      // Orientation: the normal must point to the white side.
+      auto pos = [&](std::uint8_t code) -> Vec3 {
+        if (code >= kGrey)
+        {
+          return P[code - kGrey];
+        }
+        return scale(add(P[kTetEdge[code][0]], P[kTetEdge[code][1]]), 0.5);
+      };
+      const Vec3 p0 = pos(e.poly[0]);
+      const Vec3 n = cross(sub(pos(e.poly[1]), p0), sub(pos(e.poly[2]), p0));
+      int ref = -1;
+      for (int i = 0; i < 4 && ref < 0; ++i)
+      {
+        if (cl[i] != 1)
+        {
+          ref = i;
+        }
+      }
+      const double side = dot(n, sub(P[ref], p0)) * (cl[ref] == 2 ? 1.0 : -1.0);
+      if (side < 0)
+      {
+        if (e.size == 3)
+        {
+          std::swap(e.poly[1], e.poly[2]);
+        }
+        else
+        {
+          std::swap(e.poly[1], e.poly[3]);
+        }
+      }
+    }
+  }
+};
+
+const CaseTable& caseTable()
+{
+  static const CaseTable table;
+  return table;
+}
+
+inline int classify(double f, double q)
+{
+  return f < q ? 0 : (f > q ? 2 : 1);
+}
+
+inline std::uint64_t edgeKey(Id e)
+{
+  return static_cast<std::uint64_t>(e) << 1;
+}
+inline std::uint64_t pointKey(Id p)
+{
+  return (static_cast<std::uint64_t>(p) << 1) | 1u;
+}
+
+struct ChunkOut
+{
+  std::vector<std::uint64_t> keys; // 3 per triangle
+  std::vector<Id> tets;            // 1 per triangle
+  MarchingTetrahedraStats stats;
+  bool badCell = false;
+};
+
+void addStats(MarchingTetrahedraStats& s, const MarchingTetrahedraStats& t)
+{
+  s.cellsProcessed += t.cellsProcessed;
+  for (int i = 0; i < 6; ++i)
+  {
+    s.cellsPerClass[i] += t.cellsPerClass[i];
+  }
+  s.skippedNaN += t.skippedNaN;
+  s.droppedDegenerate += t.droppedDegenerate;
+  s.faceThesisRule += t.faceThesisRule;
+  s.faceBoundary += t.faceBoundary;
+  s.facePlateau += t.facePlateau;
+  s.faceExtremumEmitted += t.faceExtremumEmitted;
+  s.faceExtremumSkipped += t.faceExtremumSkipped;
+  s.faceNonManifold += t.faceNonManifold;
+  s.faceEmitted += t.faceEmitted;
+}
+
+inline bool isNaN(double f)
+{
+  return f != f;
+}
+
+} // namespace
+
+// ---------------------------------------------------------------- case table API
+namespace mt
+{
+int caseIndex(const double f[4], double q)
+{
+  int c = 0;
+  for (int i = 0, p = 1; i < 4; ++i, p *= 3)
+  {
+    if (isNaN(f[i]))
+    {
+      return -1;
+    }
+    c += classify(f[i], q) * p;
+  }
+  return c;
+}
+
+int caseClass(int c)
+{
+  if (c < 0 || c >= 81)
+  {
+    throw Error("mt::caseClass: case index out of range");
+  }
+  return caseTable().entries[c].cls;
+}
+
+int caseTriangleCount(int c)
+{
+  if (c < 0 || c >= 81)
+  {
+    throw Error("mt::caseTriangleCount: case index out of range");
+  }
+  const CaseEntry& e = caseTable().entries[c];
+  return e.size == 4 ? 2 : (e.size == 3 ? 1 : 0);
+}
+} // namespace mt
+
+// ---------------------------------------------------------------- extractor
+MarchingTetrahedra::MarchingTetrahedra(const MeshView& mesh, const EdgeTable& edges, const FaceAdjacency* adjacency)
+  : Mesh(mesh)
+  , Edges(edges)
+  , Adjacency(adjacency)
+{
+  const Id nt = mesh.numberOfTets();
+  if (!mesh.hasScalars())
+  {
+    throw Error("MarchingTetrahedra: the mesh has no scalars");
+  }
+  if (mesh.scalars.size() < mesh.numberOfPoints())
+  {
+    throw Error("MarchingTetrahedra: fewer scalars than points");
+  }
+  if (static_cast<Id>(edges.tetEdges.size()) != 6 * nt)
+  {
+    throw Error("MarchingTetrahedra: the edge table does not match the mesh");
+  }
+  if (adjacency && static_cast<Id>(adjacency->neighbors.size()) != 4 * nt)
+  {
+    throw Error("MarchingTetrahedra: the face adjacency does not match the mesh");
+  }
+}
+
+void MarchingTetrahedra::begin(Isosurface& out, std::size_t values) const
+{
+  out = Isosurface();
+  out.triangleOffsets.reserve(values + 1);
+  out.vertexOffsets.reserve(values + 1);
+  out.triangleOffsets.push_back(0);
+  out.vertexOffsets.push_back(0);
+  if (this->Gradients && static_cast<Id>(this->Gradients->size()) != 3 * this->Mesh.numberOfPoints())
+  {
+    throw Error("MarchingTetrahedra: gradients must have 3 values per point");
+  }
+}
+
+Isosurface MarchingTetrahedra::extract(const std::vector<double>& isovalues, const Monitor& m) const
+{
+  Timer timer;
+  Isosurface out;
+  this->begin(out, isovalues.size());
+  for (std::size_t j = 0; j < isovalues.size(); ++j)
+  {
+    this->extractOne(isovalues[j], static_cast<std::int32_t>(j), isovalues.size(), nullptr, this->Mesh.numberOfTets(), out, m);
+  }
+  m.report(1.0, "marching tetrahedra");
+  out.stats.seconds = timer.seconds();
+  return out;
+}
+
+Isosurface MarchingTetrahedra::extract(
+  const std::vector<double>& isovalues, const IntervalTree& tree, const Monitor& m) const
+{
+  Timer timer;
+  Isosurface out;
+  this->begin(out, isovalues.size());
+  std::vector<Id> cells;
+  for (std::size_t j = 0; j < isovalues.size(); ++j)
+  {
+    tree.query(isovalues[j], cells);
+    if (this->Options.sortActiveCells)
+    {
+      tbb::parallel_sort(cells.begin(), cells.end());
+    }
+    this->extractOne(isovalues[j], static_cast<std::int32_t>(j), isovalues.size(), cells.data(), static_cast<Id>(cells.size()), out, m);
+  }
+  m.report(1.0, "marching tetrahedra");
+  out.stats.seconds = timer.seconds();
+  return out;
+}
+
+Isosurface MarchingTetrahedra::extract(
+  const std::vector<double>& isovalues, const std::vector<std::vector<Id>>& cells, const Monitor& m) const
+{
+  Timer timer;
+  if (!(cells.size() == 1 || cells.size() == isovalues.size()))
+  {
+    throw Error("MarchingTetrahedra: need one cell list, or one per isovalue");
+  }
+  Isosurface out;
+  this->begin(out, isovalues.size());
+  std::vector<Id> sorted;
+  for (std::size_t j = 0; j < isovalues.size(); ++j)
+  {
+    const std::vector<Id>& list = cells.size() == 1 ? cells[0] : cells[j];
+    const Id* data = list.data();
+    if (this->Options.sortActiveCells && !std::is_sorted(list.begin(), list.end()))
+    {
+      sorted = list;
+      tbb::parallel_sort(sorted.begin(), sorted.end());
+      data = sorted.data();
+    }
+    this->extractOne(isovalues[j], static_cast<std::int32_t>(j), isovalues.size(), data, static_cast<Id>(list.size()), out, m);
+  }
+  m.report(1.0, "marching tetrahedra");
+  out.stats.seconds = timer.seconds();
+  return out;
+}
+
+void MarchingTetrahedra::extractOne(double q, std::int32_t j, std::size_t nValues, const Id* cells, Id count,
+  Isosurface& out, const Monitor& m) const
+{
+  if (isNaN(q))
+  {
+    throw Error("MarchingTetrahedra: the isovalue is NaN");
+  }
+  const double f0 = static_cast<double>(j) / static_cast<double>(std::max<std::size_t>(nValues, 1));
+  const double fspan = 1.0 / static_cast<double>(std::max<std::size_t>(nValues, 1));
+  const CaseTable& table = caseTable();
+  const MeshView& mesh = this->Mesh;
+  const Id nt = mesh.numberOfTets();
+  const Id np = mesh.numberOfPoints();
+  const Id* conn = mesh.tets.data;
+  const EdgeTable& edges = this->Edges;
+  const FaceAdjacency* adj = this->Options.useAdjacency ? this->Adjacency : nullptr;
+  const bool shortest = this->Options.shortestDiagonal;
+  const Id grain = std::max<Id>(1, this->Options.grainSize);
+  const Id nChunks = (count + grain - 1) / grain;
+  std::vector<ChunkOut> chunks(static_cast<std::size_t>(nChunks));
+
+  mesh.scalars.visit([&](auto* s, int stride, int comp) {
+    auto value = [&](Id p) { return static_cast<double>(s[p * stride + comp]); };
+    auto edgePoint = [&](Id e) -> Vec3 {
+      const Id a = edges.endpoints[2 * e];
+      const Id b = edges.endpoints[2 * e + 1];
+      const double fa = value(a);
+      const double t = (q - fa) / (value(b) - fa);
+      const Vec3 pa = mesh.points[a];
+      const Vec3 pb = mesh.points[b];
+      return { pa[0] + t * (pb[0] - pa[0]), pa[1] + t * (pb[1] - pa[1]), pa[2] + t * (pb[2] - pa[2]) };
+    };
+
+    // ---- pass 1: classification and triangles as corner keys, per chunk
+    auto processChunk = [&](Id c) {
+      ChunkOut& co = chunks[c];
+      const Id i0 = c * grain;
+      const Id i1 = std::min(count, i0 + grain);
+      for (Id i = i0; i < i1; ++i)
+      {
+        const Id t = cells ? cells[i] : i;
+        if (t < 0 || t >= nt)
+        {
+          co.badCell = true;
+          continue;
+        }
+        const Id* v = conn + 4 * t;
+        if (v[0] < 0 || v[1] < 0 || v[2] < 0 || v[3] < 0 || v[0] >= np || v[1] >= np || v[2] >= np || v[3] >= np)
+        {
+          co.badCell = true;
+          continue;
+        }
+        double f[4];
+        bool nan = false;
+        int code = 0;
+        for (int k = 0, p3 = 1; k < 4; ++k, p3 *= 3)
+        {
+          f[k] = value(v[k]);
+          nan = nan || isNaN(f[k]);
+          code += classify(f[k], q) * p3;
+        }
+        ++co.stats.cellsProcessed;
+        if (nan)
+        {
+          ++co.stats.skippedNaN;
+          continue;
+        }
+        const CaseEntry& e = table.entries[code];
+        ++co.stats.cellsPerClass[e.cls];
+        if (e.size == 0)
+        {
+          continue;
+        }
+        if (e.cls == 5)
+        {
+          const int x = e.faceVertex;
+          const bool white = f[x] > q;
+          bool emit = white;
+          if (!adj)
+          {
+            ++co.stats.faceThesisRule;
+          }
+          else
+          {
+            const Id n = adj->neighbor(t, x);
+            if (n == FaceAdjacency::kBoundary)
+            {
+              emit = true;
+              ++co.stats.faceBoundary;
+            }
+            else if (n < 0 || n >= nt)
+            {
+              ++co.stats.faceNonManifold; // kNonManifold: thesis rule
+            }
+            else
+            {
+              // the fourth vertex of the neighbour
+              const Id* w = conn + 4 * n;
+              int other = -1; // class of the neighbour's fourth vertex, -1 unknown
+              for (int k = 0; k < 4; ++k)
+              {
+                if (w[k] != v[(x + 1) & 3] && w[k] != v[(x + 2) & 3] && w[k] != v[(x + 3) & 3])
+                {
+                  if (w[k] >= 0 && w[k] < np)
+                  {
+                    const double fw = value(w[k]);
+                    other = isNaN(fw) ? 3 : classify(fw, q);
+                  }
+                  break;
+                }
+              }
+              const int mine = white ? 2 : 0;
+              if (other == 1 || other == 3)
+              {
+                emit = true; // all-grey (or skipped NaN) neighbour: only this tet can
+                ++co.stats.facePlateau;
+              }
+              else if (other == mine)
+              {
+                emit = t < n; // Figure 2.4: local extremum, emit once
+                ++(emit ? co.stats.faceExtremumEmitted : co.stats.faceExtremumSkipped);
+              }
+              else
+              {
+                ++co.stats.faceThesisRule; // opposite sides (or unknown): thesis rule
+              }
+            }
+          }
+          if (!emit)
+          {
+            continue;
+          }
+          ++co.stats.faceEmitted;
+        }
+        // orientation of the tet: the table is for positive tets
+        const std::array<Vec3, 4> P = mesh.corners(t);
+        const bool flip = orientationExact(P[0], P[1], P[2], P[3]) < 0;
+        std::uint64_t k[4];
+        for (int c2 = 0; c2 < e.size; ++c2)
+        {
+          const std::uint8_t pc = e.poly[c2];
+          k[c2] = pc >= kGrey ? pointKey(v[pc - kGrey]) : edgeKey(edges.edgeId(t, pc));
+        }
+        auto emitTri = [&](std::uint64_t a, std::uint64_t b, std::uint64_t cc) {
+          if (a == b || b == cc || a == cc)
+          {
+            ++co.stats.droppedDegenerate;
+            return;
+          }
+          co.keys.push_back(a);
+          if (flip)
+          {
+            co.keys.push_back(cc);
+            co.keys.push_back(b);
+          }
+          else
+          {
+            co.keys.push_back(b);
+            co.keys.push_back(cc);
+          }
+          co.tets.push_back(t);
+        };
+        if (e.size == 3)
+        {
+          emitTri(k[0], k[1], k[2]);
+        }
+        else
+        {
+          bool diag02 = true;
+          if (shortest)
+          {
+            Vec3 p[4];
+            for (int c2 = 0; c2 < 4; ++c2)
+            {
+              p[c2] = edgePoint(edges.edgeId(t, e.poly[c2]));
+            }
+            const Vec3 d02 = sub(p[2], p[0]);
+            const Vec3 d13 = sub(p[3], p[1]);
+            diag02 = dot(d02, d02) <= dot(d13, d13);
+          }
+          if (diag02)
+          {
+            emitTri(k[0], k[1], k[2]);
+            emitTri(k[0], k[2], k[3]);
+          }
+          else
+          {
+            emitTri(k[1], k[2], k[3]);
+            emitTri(k[1], k[3], k[0]);
+          }
+        }
+      }
+    };
+
+    constexpr Id kChunksPerBlock = 64;
+    for (Id b0 = 0; b0 < nChunks; b0 += kChunksPerBlock)
+    {
+      m.checkAbort();
+      m.report(f0 + fspan * 0.8 * static_cast<double>(b0) / static_cast<double>(nChunks), "marching tetrahedra");
+      const Id b1 = std::min(nChunks, b0 + kChunksPerBlock);
+      tbb::parallel_for(tbb::blocked_range<Id>(b0, b1, 1), [&](const tbb::blocked_range<Id>& r) {
+        for (Id c = r.begin(); c < r.end(); ++c)
+        {
+          processChunk(c);
+        }
+      });
+    }
+
+    // ---- merge: triangle corner keys in chunk order
+    m.checkAbort();
+    std::vector<Id> triStart(static_cast<std::size_t>(nChunks + 1), 0);
+    for (Id c = 0; c < nChunks; ++c)
+    {
+      if (chunks[c].badCell)
+      {
+        throw Error("MarchingTetrahedra: a cell id or a point id is out of range");
+      }
+      addStats(out.stats, chunks[c].stats);
+      triStart[c + 1] = triStart[c] + static_cast<Id>(chunks[c].tets.size());
+    }
+    const Id nTri = triStart[nChunks];
+    std::vector<std::uint64_t> corner(static_cast<std::size_t>(3 * nTri));
+    const Id triBase = out.numberOfTriangles();
+    out.triangleTet.resize(static_cast<std::size_t>(triBase + nTri));
+    out.triangleValue.resize(static_cast<std::size_t>(triBase + nTri), j);
+    tbb::parallel_for(tbb::blocked_range<Id>(0, nChunks, 1), [&](const tbb::blocked_range<Id>& r) {
+      for (Id c = r.begin(); c < r.end(); ++c)
+      {
+        std::copy(chunks[c].keys.begin(), chunks[c].keys.end(), corner.begin() + 3 * triStart[c]);
+        std::copy(chunks[c].tets.begin(), chunks[c].tets.end(), out.triangleTet.begin() + triBase + triStart[c]);
+        std::vector<std::uint64_t>().swap(chunks[c].keys);
+        std::vector<Id>().swap(chunks[c].tets);
+      }
+    });
+
+    // ---- shared vertices: distinct keys in ascending order. One parallel
+    //      sort of (key, corner) pairs, then a scan numbers the vertices and
+    //      writes each corner's vertex id (no hashing, no binary search).
+    m.report(f0 + fspan * 0.85, "marching tetrahedra: vertices");
+    std::vector<std::pair<std::uint64_t, Id>> byKey(corner.size());
+    tbb::parallel_for(tbb::blocked_range<Id>(0, 3 * nTri, 8192), [&](const tbb::blocked_range<Id>& r) {
+      for (Id i = r.begin(); i < r.end(); ++i)
+      {
+        byKey[i] = std::make_pair(corner[i], i);
+      }
+    });
+    std::vector<std::uint64_t>().swap(corner);
+    tbb::parallel_sort(byKey.begin(), byKey.end(),
+      [](const std::pair<std::uint64_t, Id>& x, const std::pair<std::uint64_t, Id>& y) { return x.first < y.first; });
+    const Id vBase = out.numberOfPoints();
+    out.triangles.resize(static_cast<std::size_t>(3 * (triBase + nTri)));
+    std::vector<std::uint64_t> vkeys;
+    for (const auto& kc : byKey)
+    {
+      if (vkeys.empty() || vkeys.back() != kc.first)
+      {
+        vkeys.push_back(kc.first);
+      }
+      out.triangles[3 * triBase + kc.second] = vBase + static_cast<Id>(vkeys.size()) - 1;
+    }
+    std::vector<std::pair<std::uint64_t, Id>>().swap(byKey);
+    const Id nV = static_cast<Id>(vkeys.size());
+
+    // ---- vertex positions, sources, normals
+    m.checkAbort();
+    m.report(f0 + fspan * 0.95, "marching tetrahedra: vertices");
+    out.points.resize(static_cast<std::size_t>(3 * (vBase + nV)));
+    out.vertexValue.resize(static_cast<std::size_t>(vBase + nV), j);
+    const bool sources = this->Options.computeSources;
+    if (sources)
+    {
+      out.sources.resize(static_cast<std::size_t>(vBase + nV));
+    }
+    const std::vector<double>* grad = this->Gradients;
+    if (grad)
+    {
+      out.normals.resize(static_cast<std::size_t>(3 * (vBase + nV)));
+    }
+    tbb::parallel_for(tbb::blocked_range<Id>(0, nV, 4096), [&](const tbb::blocked_range<Id>& r) {
+      for (Id i = r.begin(); i < r.end(); ++i)
+      {
+        const std::uint64_t key = vkeys[i];
+        const Id id = static_cast<Id>(key >> 1);
+        Id a, b;
+        double t;
+        if (key & 1u)
+        {
+          a = b = id;
+          t = 0.0;
+        }
+        else
+        {
+          a = edges.endpoints[2 * id];
+          b = edges.endpoints[2 * id + 1];
+          const double fa = value(a);
+          t = (q - fa) / (value(b) - fa);
+        }
+        const Vec3 pa = mesh.points[a];
+        const Vec3 pb = mesh.points[b];
+        double* x = out.points.data() + 3 * (vBase + i);
+        for (int c = 0; c < 3; ++c)
+        {
+          x[c] = a == b ? pa[c] : pa[c] + t * (pb[c] - pa[c]);
+        }
+        if (sources)
+        {
+          out.sources[vBase + i] = IsoVertexSource{ a, b, t };
+        }
+        if (grad)
+        {
+          const double* ga = grad->data() + 3 * a;
+          const double* gb = grad->data() + 3 * b;
+          double nrm[3];
+          for (int c = 0; c < 3; ++c)
+          {
+            nrm[c] = (1.0 - t) * ga[c] + t * gb[c];
+          }
+          const double len = std::sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
+          double* o = out.normals.data() + 3 * (vBase + i);
+          for (int c = 0; c < 3; ++c)
+          {
+            o[c] = len > 0 ? nrm[c] / len : 0.0;
+          }
+        }
+      }
+    });
+
+    // ---- geometric degeneracy: distinct vertex ids can still sit at one
+    //      position (duplicated mesh points, zero-volume tets); such
+    //      triangles have exactly zero area and are dropped (counted).
+    Id kept = triBase;
+    for (Id t = triBase; t < triBase + nTri; ++t)
+    {
+      const Id* v = out.triangles.data() + 3 * t;
+      const double* p0 = out.points.data() + 3 * v[0];
+      const double* p1 = out.points.data() + 3 * v[1];
+      const double* p2 = out.points.data() + 3 * v[2];
+      const double u[3] = { p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2] };
+      const double w[3] = { p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2] };
+      const double n[3] = { u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0] };
+      if (n[0] == 0.0 && n[1] == 0.0 && n[2] == 0.0)
+      {
+        ++out.stats.droppedZeroArea;
+        continue;
+      }
+      if (kept != t)
+      {
+        std::copy(v, v + 3, out.triangles.data() + 3 * kept);
+        out.triangleTet[kept] = out.triangleTet[t];
+        out.triangleValue[kept] = out.triangleValue[t];
+      }
+      ++kept;
+    }
+    out.triangles.resize(static_cast<std::size_t>(3 * kept));
+    out.triangleTet.resize(static_cast<std::size_t>(kept));
+    out.triangleValue.resize(static_cast<std::size_t>(kept));
+  });
+
+  out.triangleOffsets.push_back(out.numberOfTriangles());
+  out.vertexOffsets.push_back(out.numberOfPoints());
+}
+
+} // namespace tetviz

@@ -1,0 +1,1270 @@
+// Lifting a tetrahedral complex (thesis 3.3.4): Delaunay fast path, LP by
+// constraint generation with Clp, lazy boundary constraints for non-convex
+// meshes, exact certificate. See PowerLifting.h for the method.
+//
+// Notation: coordinates are scaled to x' = (x - o) / s in [-1,1]^3 for the LP;
+// heights there are h' = |x'|^2 + d (d: the LP's correction of the
+// paraboloid), and the power weights in the mesh's own coordinates are
+// w = -s^2 d (the paraboloid of the original coordinates differs from
+// s^2 |x'|^2 by an affine function, which changes no plane comparison).
+//
+// A face row, for internal face f of s with opposite vertex e of t: with
+// lambda the barycentric coordinates of e in s,
+//     g = h_e - sum_k lambda_k h_k      (height of lifted e above plane of s)
+// and the row is g / (dist(e, plane f) * L_f) >= margin, i.e. the jump of the
+// lifted gradient across f divided by the face's RMS edge length L_f. The
+// row is the same (up to a positive factor) seen from t.
+#include "tetviz/PowerLifting.h"
+
+#include "tetviz/Adjacency.h"
+#include "tetviz/Geometry.h"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Regular_triangulation_3.h>
+#include <CGAL/Regular_triangulation_cell_base_3.h>
+#include <CGAL/Regular_triangulation_vertex_base_3.h>
+#include <CGAL/Triangulation_data_structure_3.h>
+#include <CGAL/Triangulation_vertex_base_with_info_3.h>
+
+#include <ClpSimplex.hpp>
+#include <CoinHelperFunctions.hpp>
+
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <map>
+#include <tuple>
+#include <cstdlib>
+#include <limits>
+#include <numeric>
+#include <sstream>
+#include <unordered_set>
+
+namespace tetviz
+{
+
+const char* projectivityName(Projectivity p)
+{
+  switch (p)
+  {
+    case Projectivity::Projective:
+      return "projective";
+    case Projectivity::NotProjective:
+      return "not projective";
+    default:
+      return "unknown";
+  }
+}
+
+namespace
+{
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using WPoint = K::Weighted_point_3;
+using Point3 = K::Point_3;
+
+// ------------------------------------------------------------------ preparation
+
+/// Everything derived from the mesh once: scaling, merged positions,
+/// degenerate tets, adjacency of the non-degenerate tets, face rows.
+struct Prepared
+{
+  Vec3 origin{ 0, 0, 0 };
+  double scale = 1.0;
+  Id nPoints = 0;
+  Id nTets = 0;
+  std::vector<double> xs;        // scaled coordinates, 3 per point
+  std::vector<Id> rep;           // point -> representative point (same position)
+  std::vector<int> var;          // point -> variable (per representative), -1 unused
+  std::vector<Id> varPoint;      // variable -> representative point
+  std::vector<unsigned char> degenerate; // per tet
+  std::vector<int> orient;       // per tet: exact orientation sign
+  std::vector<Id> nbr;           // 4 per tet: neighbour tet (original ids) in the merged non-degenerate mesh, -1 boundary, -2 ignored
+  std::vector<unsigned char> boundaryTet; // per tet: non-degenerate with a face not shared with a non-degenerate tet
+  Id nonManifold = 0;
+  Id merged = 0;
+
+  struct Row
+  {
+    int v[5];      // variables: the vertex (e / u) first, then the 4 of the tet
+    double c[5];
+  };
+  std::vector<Row> faceRows;
+  std::vector<std::pair<Id, int>> faceOf; // row -> (tet s, local face f); e is the opposite vertex in nbr tet
+
+  Vec3 x(Id p) const { return { xs[3 * p], xs[3 * p + 1], xs[3 * p + 2] }; }
+  int numberOfVariables() const { return static_cast<int>(varPoint.size()); }
+};
+
+inline Vec3 pointOf(const MeshView& mesh, Id p) { return mesh.points[p]; }
+
+/// Barycentric coordinates of q in the tet (a,b,c,d) (double); false when degenerate in double.
+bool barycentric(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, const Vec3& q, double lambda[4])
+{
+  const Vec3 e1 = sub(b, a), e2 = sub(c, a), e3 = sub(d, a), r = sub(q, a);
+  const Vec3 c23 = cross(e2, e3);
+  const double det = dot(e1, c23);
+  if (det == 0.0 || !std::isfinite(det))
+  {
+    return false;
+  }
+  const double l1 = dot(r, c23) / det;
+  const double l2 = dot(e1, cross(r, e3)) / det;
+  const double l3 = dot(e1, cross(e2, r)) / det;
+  lambda[0] = 1.0 - l1 - l2 - l3;
+  lambda[1] = l1;
+  lambda[2] = l2;
+  lambda[3] = l3;
+  return true;
+}
+
+/// A constraint row "lifted q above the plane of lifted tet (v0..v3)", divided by `norm`.
+bool makeRow(const Prepared& P, const int vars[4], const Id pts[4], int qVar, Id qPt, double norm, Prepared::Row& row)
+{
+  double lambda[4];
+  if (!barycentric(P.x(pts[0]), P.x(pts[1]), P.x(pts[2]), P.x(pts[3]), P.x(qPt), lambda))
+  {
+    return false;
+  }
+  row.v[0] = qVar;
+  row.c[0] = 1.0 / norm;
+  for (int k = 0; k < 4; ++k)
+  {
+    row.v[k + 1] = vars[k];
+    row.c[k + 1] = -lambda[k] / norm;
+  }
+  return true;
+}
+
+void checkInput(const MeshView& mesh)
+{
+  mesh.checkIndices();
+  if (mesh.points.count > 0 && mesh.points.type != ValueType::Float32 && mesh.points.type != ValueType::Float64)
+  {
+    throw Error("lifting: point coordinates must be float or double");
+  }
+  for (Id i = 0; i < mesh.points.count; ++i)
+  {
+    const Vec3 p = mesh.points[i];
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+    {
+      throw Error("lifting: point " + std::to_string(i) + " has a non-finite coordinate");
+    }
+  }
+}
+
+void prepare(const MeshView& mesh, Prepared& P, bool buildRows, const Monitor& m)
+{
+  const Id np = mesh.numberOfPoints();
+  const Id nt = mesh.numberOfTets();
+  P.nPoints = np;
+  P.nTets = nt;
+
+  // Scaling to [-1,1].
+  Vec3 lo{ std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
+    std::numeric_limits<double>::max() };
+  Vec3 hi{ -lo[0], -lo[1], -lo[2] };
+  for (Id i = 0; i < np; ++i)
+  {
+    const Vec3 p = mesh.points[i];
+    for (int c = 0; c < 3; ++c)
+    {
+      lo[c] = std::min(lo[c], p[c]);
+      hi[c] = std::max(hi[c], p[c]);
+    }
+  }
+  double half = 0.0;
+  for (int c = 0; c < 3; ++c)
+  {
+    P.origin[c] = np ? 0.5 * (lo[c] + hi[c]) : 0.0;
+    half = std::max(half, np ? 0.5 * (hi[c] - lo[c]) : 0.0);
+  }
+  P.scale = half > 0 ? half : 1.0;
+  P.xs.resize(static_cast<size_t>(3 * np));
+  tbb::parallel_for(tbb::blocked_range<Id>(0, np), [&](const tbb::blocked_range<Id>& r) {
+    for (Id i = r.begin(); i != r.end(); ++i)
+    {
+      const Vec3 p = mesh.points[i];
+      for (int c = 0; c < 3; ++c)
+        P.xs[3 * i + c] = (p[c] - P.origin[c]) / P.scale;
+    }
+  });
+  m.checkAbort();
+
+  // Merge identical positions.
+  {
+    std::vector<Id> order(static_cast<size_t>(np));
+    std::iota(order.begin(), order.end(), Id(0));
+    std::sort(order.begin(), order.end(), [&](Id a, Id b) {
+      const Vec3 pa = mesh.points[a], pb = mesh.points[b];
+      if (pa != pb)
+        return pa < pb;
+      return a < b;
+    });
+    P.rep.resize(static_cast<size_t>(np));
+    P.merged = 0;
+    for (size_t k = 0; k < order.size(); ++k)
+    {
+      if (k > 0 && mesh.points[order[k]] == mesh.points[order[k - 1]])
+      {
+        P.rep[order[k]] = P.rep[order[k - 1]];
+        ++P.merged;
+      }
+      else
+      {
+        P.rep[order[k]] = order[k];
+      }
+    }
+  }
+  m.checkAbort();
+
+  // Exact orientation of every tet (merged positions are identical anyway).
+  P.orient.resize(static_cast<size_t>(nt));
+  P.degenerate.assign(static_cast<size_t>(nt), 0);
+  tbb::parallel_for(tbb::blocked_range<Id>(0, nt), [&](const tbb::blocked_range<Id>& r) {
+    for (Id t = r.begin(); t != r.end(); ++t)
+    {
+      const Id* v = mesh.tets[t];
+      const int o = orientationExact(mesh.points[v[0]], mesh.points[v[1]], mesh.points[v[2]], mesh.points[v[3]]);
+      P.orient[t] = o;
+      P.degenerate[t] = o == 0 ? 1 : 0;
+    }
+  });
+  m.checkAbort();
+
+  // Variables: one per representative used by a non-degenerate tet.
+  P.var.assign(static_cast<size_t>(np), -1);
+  P.varPoint.clear();
+  std::vector<Id> good;
+  good.reserve(static_cast<size_t>(nt));
+  for (Id t = 0; t < nt; ++t)
+  {
+    if (P.degenerate[t])
+      continue;
+    good.push_back(t);
+    const Id* v = mesh.tets[t];
+    for (int k = 0; k < 4; ++k)
+    {
+      const Id r = P.rep[v[k]];
+      if (P.var[r] < 0)
+      {
+        P.var[r] = static_cast<int>(P.varPoint.size());
+        P.varPoint.push_back(r);
+      }
+    }
+  }
+  for (Id i = 0; i < np; ++i)
+  {
+    P.var[i] = P.var[P.rep[i]];
+  }
+
+  // Adjacency of the non-degenerate tets on representative ids.
+  std::vector<Id> compact(4 * good.size());
+  for (size_t g = 0; g < good.size(); ++g)
+  {
+    const Id* v = mesh.tets[good[g]];
+    for (int k = 0; k < 4; ++k)
+      compact[4 * g + k] = P.rep[v[k]];
+  }
+  const FaceAdjacency adj = buildFaceAdjacency(TetsView(compact.data(), static_cast<Id>(good.size())), np, m);
+  P.nbr.assign(static_cast<size_t>(4 * nt), -2);
+  P.boundaryTet.assign(static_cast<size_t>(nt), 0);
+  P.nonManifold = static_cast<Id>(adj.nonManifoldFaces.size());
+  for (size_t g = 0; g < good.size(); ++g)
+  {
+    const Id t = good[g];
+    for (int f = 0; f < 4; ++f)
+    {
+      const Id n = adj.neighbors[4 * g + f];
+      if (n >= 0)
+      {
+        P.nbr[4 * t + f] = good[n];
+      }
+      else
+      {
+        P.nbr[4 * t + f] = n == FaceAdjacency::kBoundary ? -1 : -2;
+        P.boundaryTet[t] = 1;
+      }
+    }
+  }
+  m.checkAbort();
+
+  if (!buildRows)
+    return;
+
+  // Face rows, one per internal face (s < t).
+  P.faceRows.clear();
+  P.faceOf.clear();
+  std::vector<std::vector<Prepared::Row>> rowsPer(good.size() ? 1 : 0);
+  // Count first, then fill in parallel.
+  std::vector<Id> start(good.size() + 1, 0);
+  for (size_t g = 0; g < good.size(); ++g)
+  {
+    const Id t = good[g];
+    Id c = 0;
+    for (int f = 0; f < 4; ++f)
+      c += P.nbr[4 * t + f] > t ? 1 : 0;
+    start[g + 1] = start[g] + c;
+  }
+  P.faceRows.resize(static_cast<size_t>(start.back()));
+  P.faceOf.resize(static_cast<size_t>(start.back()));
+  std::atomic<Id> badRows{ 0 };
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, good.size()), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t g = r.begin(); g != r.end(); ++g)
+    {
+      const Id s = good[g];
+      Id slot = start[g];
+      const Id* sv = mesh.tets[s];
+      Id pts[4];
+      int vars[4];
+      for (int k = 0; k < 4; ++k)
+      {
+        pts[k] = P.rep[sv[k]];
+        vars[k] = P.var[sv[k]];
+      }
+      for (int f = 0; f < 4; ++f)
+      {
+        const Id t = P.nbr[4 * s + f];
+        if (t <= s)
+          continue;
+        // Opposite vertex of t: not among the face's representatives.
+        const Id* tv = mesh.tets[t];
+        Id e = -1;
+        for (int k = 0; k < 4; ++k)
+        {
+          const Id rk = P.rep[tv[k]];
+          bool onFace = false;
+          for (int j = 0; j < 3; ++j)
+            onFace = onFace || rk == pts[kTetFace[f][j]];
+          if (!onFace)
+            e = rk;
+        }
+        const Vec3 a = P.x(pts[kTetFace[f][0]]), b = P.x(pts[kTetFace[f][1]]), c = P.x(pts[kTetFace[f][2]]);
+        const Vec3 n = cross(sub(b, a), sub(c, a));
+        const double area2 = norm(n);
+        const double dist = area2 > 0 ? std::fabs(dot(sub(P.x(e), a), n)) / area2 : 0.0;
+        const double L = std::sqrt((dot(sub(b, a), sub(b, a)) + dot(sub(c, b), sub(c, b)) + dot(sub(a, c), sub(a, c))) / 3.0);
+        Prepared::Row& row = P.faceRows[slot];
+        P.faceOf[slot] = { s, f };
+        if (!(dist > 0 && L > 0) || !makeRow(P, vars, pts, P.var[e], e, dist * L, row))
+        {
+          // Degenerate in double although exactly not: keep an unnormalised row.
+          ++badRows;
+          if (!makeRow(P, vars, pts, P.var[e], e, 1.0, row))
+          {
+            row.v[0] = P.var[e];
+            row.c[0] = 0;
+            for (int k = 0; k < 4; ++k)
+            {
+              row.v[k + 1] = vars[k];
+              row.c[k + 1] = 0;
+            }
+          }
+        }
+        ++slot;
+      }
+    }
+  });
+  (void)badRows;
+}
+
+// ------------------------------------------------------------------ convexity
+
+/// Exact: the boundary of the non-degenerate tets (merged positions) is one
+/// connected edge-manifold surface, convex (or flat) at every edge.
+bool boundaryIsConvex(const MeshView& mesh, const Prepared& P, Id* boundaryFaceCount = nullptr)
+{
+  struct BFace
+  {
+    Id v[3]; // outward orientation (representative ids)
+    Id apex; // the tet's fourth vertex
+  };
+  std::vector<BFace> faces;
+  for (Id t = 0; t < P.nTets; ++t)
+  {
+    if (P.degenerate[t])
+      continue;
+    for (int f = 0; f < 4; ++f)
+    {
+      if (P.nbr[4 * t + f] >= 0)
+        continue;
+      if (P.nbr[4 * t + f] == -2)
+      {
+        if (boundaryFaceCount)
+          *boundaryFaceCount = -1;
+        return false;
+      }
+      const Id* v = mesh.tets[t];
+      BFace b;
+      for (int k = 0; k < 3; ++k)
+        b.v[k] = P.rep[v[kTetFace[f][k]]];
+      if (P.orient[t] < 0)
+        std::swap(b.v[1], b.v[2]);
+      b.apex = P.rep[v[f]];
+      faces.push_back(b);
+    }
+  }
+  if (boundaryFaceCount)
+    *boundaryFaceCount = static_cast<Id>(faces.size());
+  if (faces.empty())
+    return false;
+  // Directed edges (a,b) of each face; the twin (b,a) must exist exactly once.
+  struct HalfEdge
+  {
+    Id a, b;
+    Id face;
+    Id other; // third vertex
+  };
+  std::vector<HalfEdge> he;
+  he.reserve(3 * faces.size());
+  for (Id i = 0; i < static_cast<Id>(faces.size()); ++i)
+    for (int k = 0; k < 3; ++k)
+      he.push_back({ faces[i].v[k], faces[i].v[(k + 1) % 3], i, faces[i].v[(k + 2) % 3] });
+  std::vector<Id> idx(he.size());
+  std::iota(idx.begin(), idx.end(), Id(0));
+  auto key = [&](Id i) { return std::make_pair(std::min(he[i].a, he[i].b), std::max(he[i].a, he[i].b)); };
+  std::sort(idx.begin(), idx.end(), [&](Id x, Id y) { return key(x) < key(y); });
+  std::vector<Id> parent(faces.size());
+  std::iota(parent.begin(), parent.end(), Id(0));
+  auto find = [&](Id x) {
+    while (parent[x] != x)
+    {
+      parent[x] = parent[parent[x]];
+      x = parent[x];
+    }
+    return x;
+  };
+  for (size_t k = 0; k < idx.size();)
+  {
+    size_t e = k;
+    while (e < idx.size() && key(idx[e]) == key(idx[k]))
+      ++e;
+    if (e - k != 2)
+      return false; // not edge-manifold
+    const HalfEdge& h1 = he[idx[k]];
+    const HalfEdge& h2 = he[idx[k + 1]];
+    if (h1.a != h2.b || h1.b != h2.a)
+      return false; // inconsistent orientation
+    const BFace& f1 = faces[h1.face];
+    const Vec3 a = mesh.points[f1.v[0]], b = mesh.points[f1.v[1]], c = mesh.points[f1.v[2]];
+    const int inner = orientationExact(a, b, c, mesh.points[f1.apex]);
+    const int o = orientationExact(a, b, c, mesh.points[h2.other]);
+    if (o != 0 && o != inner)
+      return false; // reflex edge
+    parent[find(h1.face)] = find(h2.face);
+    k = e;
+  }
+  const Id root = find(0);
+  for (Id i = 1; i < static_cast<Id>(faces.size()); ++i)
+    if (find(i) != root)
+      return false; // several boundary components (cavities)
+  return true;
+}
+
+// ------------------------------------------------------------------ rows and heights
+
+inline double rowValue(const Prepared::Row& r, const std::vector<double>& h)
+{
+  return r.c[0] * h[r.v[0]] + r.c[1] * h[r.v[1]] + r.c[2] * h[r.v[2]] + r.c[3] * h[r.v[3]] + r.c[4] * h[r.v[4]];
+}
+
+/// Rows (indices) whose value is below `threshold` and that are not flagged in `inLP`.
+std::vector<Id> violatedRows(const std::vector<Prepared::Row>& rows, const std::vector<double>& h, double threshold,
+  const std::vector<unsigned char>* inLP)
+{
+  const Id n = static_cast<Id>(rows.size());
+  std::vector<unsigned char> flag(static_cast<size_t>(n), 0);
+  tbb::parallel_for(tbb::blocked_range<Id>(0, n, 4096), [&](const tbb::blocked_range<Id>& r) {
+    for (Id i = r.begin(); i != r.end(); ++i)
+    {
+      if (inLP && (*inLP)[i])
+        continue;
+      flag[i] = rowValue(rows[i], h) < threshold ? 1 : 0;
+    }
+  });
+  std::vector<Id> out;
+  for (Id i = 0; i < n; ++i)
+    if (flag[i])
+      out.push_back(i);
+  return out;
+}
+
+/// The plane z = a.x + b through the lifted vertices of a tet (scaled coordinates).
+bool liftedPlane(const Vec3 p[4], const double h[4], double a[3], double& b)
+{
+  const Vec3 e1 = sub(p[1], p[0]), e2 = sub(p[2], p[0]), e3 = sub(p[3], p[0]);
+  const Vec3 c23 = cross(e2, e3), c31 = cross(e3, e1), c12 = cross(e1, e2);
+  const double det = dot(e1, c23);
+  if (det == 0.0 || !std::isfinite(det))
+    return false;
+  const double d1 = h[1] - h[0], d2 = h[2] - h[0], d3 = h[3] - h[0];
+  for (int k = 0; k < 3; ++k)
+    a[k] = (d1 * c23[k] + d2 * c31[k] + d3 * c12[k]) / det;
+  b = h[0] - (a[0] * p[0][0] + a[1] * p[0][1] + a[2] * p[0][2]);
+  return true;
+}
+
+/// Spheres from scaled heights h' per point (via P.var or per point).
+std::vector<double> spheresFromHeights(const MeshView& mesh, const Prepared& P, const std::vector<double>& hPoint)
+{
+  const Id nt = mesh.numberOfTets();
+  std::vector<double> sph(static_cast<size_t>(4 * nt), 0.0);
+  std::vector<unsigned char> ok(static_cast<size_t>(nt), 0);
+  const double s = P.scale;
+  tbb::parallel_for(tbb::blocked_range<Id>(0, nt), [&](const tbb::blocked_range<Id>& r) {
+    for (Id t = r.begin(); t != r.end(); ++t)
+    {
+      if (P.degenerate[t])
+        continue;
+      const Id* v = mesh.tets[t];
+      Vec3 p[4];
+      double h[4];
+      for (int k = 0; k < 4; ++k)
+      {
+        p[k] = P.x(v[k]);
+        h[k] = hPoint[v[k]];
+      }
+      double a[3], b;
+      if (!liftedPlane(p, h, a, b))
+        continue;
+      // centre a/2, squared radius b + |a|^2/4 (scaled), then to mesh coordinates.
+      const double r2 = b + 0.25 * (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+      for (int c = 0; c < 3; ++c)
+        sph[4 * t + c] = P.origin[c] + s * 0.5 * a[c];
+      sph[4 * t + 3] = s * s * r2;
+      ok[t] = 1;
+    }
+  });
+  // Degenerate tets (and the rare double-degenerate one): the sphere of a
+  // neighbour across the largest face, searched in the original adjacency.
+  bool missing = false;
+  for (Id t = 0; t < nt && !missing; ++t)
+    missing = !ok[t];
+  if (missing)
+  {
+    const FaceAdjacency adj = buildFaceAdjacency(mesh.tets, mesh.numberOfPoints());
+    // Several passes so that chains of degenerate tets inherit too.
+    for (int pass = 0; pass < 8 && missing; ++pass)
+    {
+      missing = false;
+      for (Id t = 0; t < nt; ++t)
+      {
+        if (ok[t])
+          continue;
+        const Id* v = mesh.tets[t];
+        double best = -1;
+        Id bestN = -1;
+        for (int f = 0; f < 4; ++f)
+        {
+          const Id n = adj.neighbor(t, f);
+          if (n < 0 || !ok[n])
+            continue;
+          const Vec3 a = mesh.points[v[kTetFace[f][0]]], b = mesh.points[v[kTetFace[f][1]]],
+                     c = mesh.points[v[kTetFace[f][2]]];
+          const double area = norm(cross(sub(b, a), sub(c, a)));
+          if (area > best)
+          {
+            best = area;
+            bestN = n;
+          }
+        }
+        if (bestN >= 0)
+        {
+          for (int c = 0; c < 4; ++c)
+            sph[4 * t + c] = sph[4 * bestN + c];
+          ok[t] = 2;
+        }
+        else
+        {
+          missing = true;
+        }
+      }
+    }
+    // Isolated degenerate tets: the circumsphere-free fallback, centre at the centroid.
+    for (Id t = 0; t < nt; ++t)
+    {
+      if (ok[t])
+        continue;
+      const Id* v = mesh.tets[t];
+      for (int c = 0; c < 3; ++c)
+      {
+        sph[4 * t + c] = 0.25 * (mesh.points[v[0]][c] + mesh.points[v[1]][c] + mesh.points[v[2]][c] + mesh.points[v[3]][c]);
+      }
+      sph[4 * t + 3] = 0.0;
+    }
+  }
+  return sph;
+}
+
+// ------------------------------------------------------------------ exact checks
+
+inline WPoint wpoint(const MeshView& mesh, Id p, double w)
+{
+  const Vec3 x = mesh.points[p];
+  return WPoint(Point3(x[0], x[1], x[2]), w);
+}
+
+/// Exact: is lifted q strictly above the plane of lifted tet (p0..p3)?
+/// (the tet is reordered positively first). orient = exact orientation of p0..p3.
+bool liftedAbove(const MeshView& mesh, const Id p[4], int orient, Id q, const std::vector<double>& wPoint)
+{
+  WPoint a = wpoint(mesh, p[0], wPoint[p[0]]), b = wpoint(mesh, p[1], wPoint[p[1]]),
+         c = wpoint(mesh, p[2], wPoint[p[2]]), d = wpoint(mesh, p[3], wPoint[p[3]]);
+  if (orient < 0)
+    std::swap(c, d);
+  const WPoint e = wpoint(mesh, q, wPoint[q]);
+  return CGAL::power_side_of_oriented_power_sphere(a, b, c, d, e) == CGAL::ON_NEGATIVE_SIDE;
+}
+
+Id certifyFaceRows(const MeshView& mesh, const Prepared& P, const std::vector<double>& wPoint)
+{
+  const Id n = static_cast<Id>(P.faceOf.size());
+  return tbb::parallel_reduce(
+    tbb::blocked_range<Id>(0, n, 2048), Id(0),
+    [&](const tbb::blocked_range<Id>& r, Id acc) {
+      for (Id i = r.begin(); i != r.end(); ++i)
+      {
+        const Id s = P.faceOf[i].first;
+        const Id t = P.nbr[4 * s + P.faceOf[i].second];
+        const Id* sv = mesh.tets[s];
+        const Id pts[4] = { P.rep[sv[0]], P.rep[sv[1]], P.rep[sv[2]], P.rep[sv[3]] };
+        const Prepared::Row& row = P.faceRows[i];
+        const Id e = P.varPoint[row.v[0]];
+        (void)t;
+        if (!liftedAbove(mesh, pts, P.orient[s], e, wPoint))
+          ++acc;
+      }
+      return acc;
+    },
+    std::plus<Id>());
+}
+
+// ------------------------------------------------------------------ regular triangulation (non-convex)
+
+using Vb0 = CGAL::Regular_triangulation_vertex_base_3<K>;
+using Vb = CGAL::Triangulation_vertex_base_with_info_3<int, K, Vb0>;
+using Cb = CGAL::Regular_triangulation_cell_base_3<K>;
+using RTds = CGAL::Triangulation_data_structure_3<Vb, Cb>;
+using RT = CGAL::Regular_triangulation_3<K, RTds>;
+
+struct BoundaryRow
+{
+  Id tet;
+  int var; // the vertex below the tet's plane
+};
+
+/// Builds the regular triangulation of the weighted points (scaled
+/// coordinates, weight -d) and, for every boundary tet that is not one of its
+/// cells, finds the lowest vertex relative to the tet's lifted plane.
+/// Returns the boundary tets that are not regular cells; appends new rows.
+Id boundaryCheck(const MeshView& mesh, const Prepared& P, const std::vector<double>& hVar,
+  const std::vector<double>& dVar, double threshold, std::vector<BoundaryRow>& newRows, const Monitor& m)
+{
+  const int nv = P.numberOfVariables();
+  std::vector<std::pair<WPoint, int>> wp;
+  wp.reserve(static_cast<size_t>(nv));
+  for (int j = 0; j < nv; ++j)
+  {
+    const Vec3 x = P.x(P.varPoint[j]);
+    wp.emplace_back(WPoint(Point3(x[0], x[1], x[2]), -dVar[j]), j);
+  }
+  RT rt;
+  rt.insert(wp.begin(), wp.end());
+  m.checkAbort();
+  std::vector<RT::Vertex_handle> handle(static_cast<size_t>(nv));
+  for (auto v = rt.finite_vertices_begin(); v != rt.finite_vertices_end(); ++v)
+    handle[v->info()] = v;
+
+  Id notRegular = 0;
+  std::vector<RT::Vertex_handle> adjv;
+  for (Id t = 0; t < P.nTets; ++t)
+  {
+    if (!P.boundaryTet[t])
+      continue;
+    const Id* v = mesh.tets[t];
+    int vars[4];
+    RT::Vertex_handle vh[4];
+    bool allPresent = true;
+    for (int k = 0; k < 4; ++k)
+    {
+      vars[k] = P.var[v[k]];
+      vh[k] = handle[vars[k]];
+      allPresent = allPresent && vh[k] != RT::Vertex_handle();
+    }
+    RT::Cell_handle ch;
+    int i0, i1, i2, i3;
+    if (allPresent && rt.is_cell(vh[0], vh[1], vh[2], vh[3], ch, i0, i1, i2, i3))
+      continue;
+    ++notRegular;
+    // f(u) = h_u - plane_t(x_u); descend on the regular triangulation.
+    Vec3 p[4];
+    double h[4];
+    for (int k = 0; k < 4; ++k)
+    {
+      p[k] = P.x(P.varPoint[vars[k]]);
+      h[k] = hVar[vars[k]];
+    }
+    double a[3], b;
+    if (!liftedPlane(p, h, a, b))
+      continue;
+    auto f = [&](int j) {
+      const Vec3 x = P.x(P.varPoint[j]);
+      return hVar[j] - (a[0] * x[0] + a[1] * x[1] + a[2] * x[2] + b);
+    };
+    RT::Vertex_handle cur;
+    for (int k = 0; k < 4 && cur == RT::Vertex_handle(); ++k)
+      if (vh[k] != RT::Vertex_handle())
+        cur = vh[k];
+    if (cur == RT::Vertex_handle())
+    {
+      const Vec3 c = { 0.25 * (p[0][0] + p[1][0] + p[2][0] + p[3][0]), 0.25 * (p[0][1] + p[1][1] + p[2][1] + p[3][1]),
+        0.25 * (p[0][2] + p[1][2] + p[2][2] + p[3][2]) };
+      RT::Cell_handle loc = rt.locate(WPoint(Point3(c[0], c[1], c[2]), 0.0));
+      for (int k = 0; k < 4; ++k)
+        if (!rt.is_infinite(loc->vertex(k)))
+        {
+          cur = loc->vertex(k);
+          break;
+        }
+    }
+    if (cur == RT::Vertex_handle())
+      continue;
+    double fc = f(cur->info());
+    for (int guard = 0; guard < 100000; ++guard)
+    {
+      adjv.clear();
+      rt.finite_adjacent_vertices(cur, std::back_inserter(adjv));
+      RT::Vertex_handle best = cur;
+      double fb = fc;
+      for (const auto& u : adjv)
+      {
+        const double fu = f(u->info());
+        if (fu < fb)
+        {
+          fb = fu;
+          best = u;
+        }
+      }
+      if (best == cur)
+        break;
+      cur = best;
+      fc = fb;
+    }
+    const int u = cur->info();
+    if (fc < threshold && u != vars[0] && u != vars[1] && u != vars[2] && u != vars[3])
+      newRows.push_back({ t, u });
+  }
+  return notRegular;
+}
+
+// ------------------------------------------------------------------ LP
+
+struct LP
+{
+  ClpSimplex model;
+  int nv = 0;
+  Id faceRowsIn = 0;
+  Id boundaryRowsIn = 0;
+  Id iterations = 0;
+
+  explicit LP(int numberOfVariables, int logLevel)
+    : nv(numberOfVariables)
+  {
+    model.setLogLevel(logLevel);
+    // Columns u_j (correction up) and v_j (down), cost 1 each, >= 0.
+    std::vector<double> lo(static_cast<size_t>(2 * nv), 0.0), up(static_cast<size_t>(2 * nv), COIN_DBL_MAX),
+      obj(static_cast<size_t>(2 * nv), 1.0);
+    std::vector<CoinBigIndex> starts(static_cast<size_t>(2 * nv + 1), 0);
+    model.loadProblem(2 * nv, 0, starts.data(), nullptr, nullptr, lo.data(), up.data(), obj.data(), nullptr, nullptr);
+    model.setOptimizationDirection(1.0);
+  }
+
+  /// Adds rows sum c_k (u - v)_k >= rhs.
+  void addRows(const std::vector<Prepared::Row>& rows, const std::vector<double>& rhs)
+  {
+    const int n = static_cast<int>(rows.size());
+    if (n == 0)
+      return;
+    std::vector<CoinBigIndex> starts(static_cast<size_t>(n + 1));
+    std::vector<int> cols;
+    std::vector<double> el;
+    cols.reserve(static_cast<size_t>(10 * n));
+    el.reserve(static_cast<size_t>(10 * n));
+    std::vector<double> lo(static_cast<size_t>(n)), up(static_cast<size_t>(n), COIN_DBL_MAX);
+    for (int i = 0; i < n; ++i)
+    {
+      starts[i] = static_cast<CoinBigIndex>(cols.size());
+      // Merge repeated variables (a vertex may appear twice in a boundary row? never in face rows).
+      int vs[5];
+      double cs[5];
+      int k = 0;
+      for (int j = 0; j < 5; ++j)
+      {
+        int found = -1;
+        for (int q = 0; q < k; ++q)
+          if (vs[q] == rows[i].v[j])
+            found = q;
+        if (found >= 0)
+          cs[found] += rows[i].c[j];
+        else
+        {
+          vs[k] = rows[i].v[j];
+          cs[k] = rows[i].c[j];
+          ++k;
+        }
+      }
+      for (int q = 0; q < k; ++q)
+      {
+        if (cs[q] == 0.0)
+          continue;
+        cols.push_back(vs[q]);
+        el.push_back(cs[q]);
+        cols.push_back(vs[q] + nv);
+        el.push_back(-cs[q]);
+      }
+      lo[i] = rhs[i];
+    }
+    starts[n] = static_cast<CoinBigIndex>(cols.size());
+    model.addRows(n, lo.data(), up.data(), starts.data(), cols.data(), el.data());
+  }
+
+  /// 0 optimal, 1 infeasible, other: Clp's status (stopped).
+  int solve(double secondsLeft)
+  {
+    if (secondsLeft > 0)
+      model.setMaximumSeconds(secondsLeft);
+    static const char* alg = std::getenv("TETVIZ_LP_ALG");
+    const std::string a = alg ? alg : "dual";
+    if (a == "primal")
+      model.primal();
+    else if (a == "initial")
+      model.initialSolve();
+    else if (a == "barrier")
+      model.barrier(true);
+    else if (a == "dualnp")
+    {
+      model.setPerturbation(100);
+      model.dual();
+    }
+    else
+      model.dual();
+    iterations += model.numberIterations();
+    int status = model.status();
+    if (status == 0 && model.numberPrimalInfeasibilities() > 0)
+    {
+      // Clean up with primal from the current basis.
+      model.primal(1);
+      iterations += model.numberIterations();
+      status = model.status();
+    }
+    return status;
+  }
+
+  void correction(std::vector<double>& d) const
+  {
+    const double* x = model.getColSolution();
+    d.resize(static_cast<size_t>(nv));
+    for (int j = 0; j < nv; ++j)
+      d[j] = x[j] - x[j + nv];
+  }
+};
+
+} // namespace
+
+// ------------------------------------------------------------------ public
+
+std::vector<double> powerSpheres(const MeshView& mesh, const std::vector<double>& weights, const Monitor& m)
+{
+  checkInput(mesh);
+  if (static_cast<Id>(weights.size()) != mesh.numberOfPoints())
+  {
+    throw Error("power spheres: " + std::to_string(weights.size()) + " weights for " +
+      std::to_string(mesh.numberOfPoints()) + " points");
+  }
+  Prepared P;
+  prepare(mesh, P, false, m);
+  // Scaled heights h' = |x'|^2 - w / s^2 (w = |x|^2 - h in mesh coordinates,
+  // up to the affine difference between the two paraboloids).
+  std::vector<double> h(static_cast<size_t>(P.nPoints));
+  const double s2 = P.scale * P.scale;
+  for (Id i = 0; i < P.nPoints; ++i)
+  {
+    const Vec3 x = P.x(i);
+    h[i] = dot(x, x) - weights[i] / s2;
+  }
+  return spheresFromHeights(mesh, P, h);
+}
+
+Id countLiftingFailures(const MeshView& mesh, const std::vector<double>& weights, Id* faces, const Monitor& m)
+{
+  checkInput(mesh);
+  if (static_cast<Id>(weights.size()) != mesh.numberOfPoints())
+  {
+    throw Error("lifting check: " + std::to_string(weights.size()) + " weights for " +
+      std::to_string(mesh.numberOfPoints()) + " points");
+  }
+  Prepared P;
+  prepare(mesh, P, true, m);
+  // Weights of merged points: those of their representative.
+  std::vector<double> w(weights);
+  for (Id i = 0; i < P.nPoints; ++i)
+    w[i] = weights[P.rep[i]];
+  if (faces)
+    *faces = static_cast<Id>(P.faceRows.size());
+  return certifyFaceRows(mesh, P, w);
+}
+
+LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, const Monitor& m)
+{
+  Timer total;
+  checkInput(mesh);
+  LiftingResult R;
+  LiftingStats& S = R.stats;
+  S.points = mesh.numberOfPoints();
+  S.tets = mesh.numberOfTets();
+  if (S.tets == 0)
+  {
+    R.projectivity = Projectivity::Projective;
+    R.global = Projectivity::Projective;
+    R.certified = true;
+    R.delaunay = true;
+    R.weights.assign(static_cast<size_t>(S.points), 0.0);
+    R.message = "empty mesh";
+    return R;
+  }
+
+  Prepared P;
+  {
+    Timer t;
+    m.report(0.0, "lifting: setup");
+    prepare(mesh, P, true, m);
+    S.secondsSetup = t.seconds();
+  }
+  R.degenerate = P.degenerate;
+  S.mergedPoints = P.merged;
+  S.degenerateTets = std::count(P.degenerate.begin(), P.degenerate.end(), 1);
+  S.internalFaces = static_cast<Id>(P.faceRows.size());
+  S.boundaryTets = std::count(P.boundaryTet.begin(), P.boundaryTet.end(), 1);
+  S.nonManifoldFaces = P.nonManifold;
+  const int nv = P.numberOfVariables();
+  S.lpColumns = 2 * nv;
+  m.checkAbort();
+
+  // Delaunay test of every internal face (exact), on representative positions.
+  std::vector<signed char> side(P.faceRows.size(), 0);
+  {
+    Timer t;
+    m.report(0.05, "lifting: Delaunay test");
+    const Id n = static_cast<Id>(P.faceRows.size());
+    tbb::parallel_for(tbb::blocked_range<Id>(0, n, 2048), [&](const tbb::blocked_range<Id>& r) {
+      for (Id i = r.begin(); i != r.end(); ++i)
+      {
+        const Id s = P.faceOf[i].first;
+        const Id* sv = mesh.tets[s];
+        Vec3 a = mesh.points[P.rep[sv[0]]], b = mesh.points[P.rep[sv[1]]], c = mesh.points[P.rep[sv[2]]],
+             d = mesh.points[P.rep[sv[3]]];
+        if (P.orient[s] < 0)
+          std::swap(c, d);
+        const Vec3 e = mesh.points[P.varPoint[P.faceRows[i].v[0]]];
+        side[i] = static_cast<signed char>(sideOfSphereExact(a, b, c, d, e));
+      }
+    });
+    for (signed char sd : side)
+    {
+      if (sd >= 0)
+        ++S.paraboloidViolations;
+      if (sd == 0)
+        ++S.delaunayTies;
+    }
+    S.secondsDelaunayTest = t.seconds();
+    if (std::getenv("TETVIZ_LIFT_TYPES"))
+    {
+      std::map<std::tuple<int, int, int, int, bool>, std::array<Id, 3>> hist;
+      for (size_t i = 0; i < side.size(); ++i)
+      {
+        const Id s = P.faceOf[i].first;
+        const Id t2 = P.nbr[4 * s + P.faceOf[i].second];
+        auto& hh = hist[std::make_tuple(int(s % 6), P.faceOf[i].second, int(t2 % 6), 0, s / 6 == t2 / 6)];
+        hh[side[i] + 1]++;
+      }
+      for (auto& kv : hist)
+        fprintf(stderr, "s%%6=%d f=%d t%%6=%d samehex=%d : outside %lld tie %lld inside %lld\n", std::get<0>(kv.first), std::get<1>(kv.first), std::get<2>(kv.first), (int)std::get<4>(kv.first), (long long)kv.second[0], (long long)kv.second[1], (long long)kv.second[2]);
+    }
+  }
+  std::vector<double> hVar(static_cast<size_t>(nv)), h0(static_cast<size_t>(nv)), dVar(static_cast<size_t>(nv), 0.0);
+  for (int j = 0; j < nv; ++j)
+  {
+    const Vec3 x = P.x(P.varPoint[j]);
+    h0[j] = dot(x, x);
+  }
+  hVar = h0;
+
+  auto finish = [&](const std::vector<double>& d) {
+    R.weights.assign(static_cast<size_t>(S.points), 0.0);
+    std::vector<double> hPoint(static_cast<size_t>(S.points), 0.0);
+    const double s2 = P.scale * P.scale;
+    for (Id i = 0; i < S.points; ++i)
+    {
+      const Vec3 x = P.x(i);
+      const int j = P.var[i];
+      const double dj = j >= 0 ? d[j] : 0.0;
+      R.weights[i] = dj != 0.0 ? -s2 * dj : 0.0;
+      hPoint[i] = dot(x, x) + dj;
+    }
+    S.correctedPoints = 0;
+    for (int j = 0; j < nv; ++j)
+      S.correctedPoints += d[j] != 0.0 ? 1 : 0;
+    R.spheres = spheresFromHeights(mesh, P, hPoint);
+  };
+
+  // ---- convexity of the domain: every boundary edge convex (or flat) and
+  // the boundary one connected surface. Then local convexity is global.
+  {
+    Timer t;
+    S.convex = boundaryIsConvex(mesh, P, &S.boundaryFaces);
+    S.secondsSetup += t.seconds();
+  }
+  const bool convexCheckNeeded = opt.nonConvex && !S.convex;
+
+  // ---- fast path
+  bool fastPath = false;
+  if (opt.delaunayFastPath && S.paraboloidViolations == 0)
+  {
+    R.delaunay = true;
+    fastPath = true;
+    if (convexCheckNeeded)
+    {
+      Timer t;
+      std::vector<BoundaryRow> rows;
+      S.boundaryTetsNotRegular = boundaryCheck(mesh, P, hVar, dVar, 0.0, rows, m);
+      S.boundaryRounds = 1;
+      S.secondsBoundary = t.seconds();
+      fastPath = S.boundaryTetsNotRegular == 0;
+    }
+  }
+  if (fastPath)
+  {
+    R.projectivity = Projectivity::Projective;
+    R.global = S.convex || convexCheckNeeded ? Projectivity::Projective : Projectivity::Unknown;
+    finish(dVar);
+    S.certifiedRows = S.internalFaces;
+    R.certified = true; // the exact Delaunay test is the certificate
+    S.secondsTotal = total.seconds();
+    R.message = "Delaunay: every internal face passes the strict local Delaunay test; paraboloid lifting, no LP";
+    if (!S.convex)
+      R.message += convexCheckNeeded ? "; non-convex, every boundary tet is a Delaunay cell" : "; non-convex (not checked)";
+    return R;
+  }
+
+  // ---- LP by constraint generation
+  const double eps = opt.margin > 0 ? opt.margin : 1e-3;
+  const double accept = 0.5 * eps; // rows at or above this are accepted between rounds
+  LP lp(nv, opt.lpLogLevel);
+  std::vector<unsigned char> inLP(P.faceRows.size(), 0);
+  std::unordered_set<std::uint64_t> boundaryIn;
+  std::vector<Prepared::Row> lpBoundaryRows;
+  std::vector<Id> lpBoundaryTet;
+
+  auto addFaceRows = [&](const std::vector<Id>& ids) {
+    std::vector<Prepared::Row> rows;
+    std::vector<double> rhs;
+    rows.reserve(ids.size());
+    rhs.reserve(ids.size());
+    for (Id i : ids)
+    {
+      inLP[i] = 1;
+      rows.push_back(P.faceRows[i]);
+      rhs.push_back(eps - rowValue(P.faceRows[i], h0));
+    }
+    lp.addRows(rows, rhs);
+    S.lpRows += static_cast<Id>(ids.size());
+  };
+
+  Timer tcheck;
+  std::vector<Id> todo = violatedRows(P.faceRows, h0, eps, nullptr);
+  S.secondsCheck += tcheck.seconds();
+  addFaceRows(todo);
+
+  Projectivity local = Projectivity::Unknown, global = Projectivity::Unknown;
+  std::vector<double> dLocal;    // last correction satisfying every face row
+  bool boundaryPhase = false;
+  bool haveLocal = false;
+  std::ostringstream why;
+  for (;;)
+  {
+    m.checkAbort();
+    if (S.rounds >= opt.maxRounds)
+    {
+      why << "stopped after " << S.rounds << " LP rounds";
+      break;
+    }
+    double left = 0;
+    if (opt.timeLimit > 0)
+    {
+      left = opt.timeLimit - total.seconds();
+      if (left <= 0)
+      {
+        why << "time limit reached";
+        break;
+      }
+    }
+    m.report(std::min(0.9, 0.1 + 0.02 * S.rounds), "lifting: LP");
+    Timer tlp;
+    const int status = lp.solve(left);
+    S.secondsLP += tlp.seconds();
+    ++S.rounds;
+    if (opt.lpLogLevel > 0)
+    {
+      m.info("lifting round " + std::to_string(S.rounds) + ": rows " + std::to_string(S.lpRows) + " + " +
+        std::to_string(S.lpBoundaryRows) + ", status " + std::to_string(status) + ", " +
+        std::to_string(tlp.seconds()) + " s");
+    }
+    if (status == 1)
+    {
+      if (!boundaryPhase)
+      {
+        local = Projectivity::NotProjective;
+        global = Projectivity::NotProjective;
+        why << "LP infeasible on " << S.lpRows << " of " << S.internalFaces << " face rows: not projective";
+      }
+      else
+      {
+        global = Projectivity::NotProjective;
+        why << "boundary constraints infeasible: locally projective, but not a subcomplex of a regular triangulation";
+      }
+      break;
+    }
+    if (status != 0)
+    {
+      why << "LP stopped (Clp status " << status << ")";
+      break;
+    }
+    lp.correction(dVar);
+    for (int j = 0; j < nv; ++j)
+      hVar[j] = h0[j] + dVar[j];
+    tcheck.reset();
+    todo = violatedRows(P.faceRows, hVar, accept, &inLP);
+    S.secondsCheck += tcheck.seconds();
+    if (!todo.empty())
+    {
+      addFaceRows(todo);
+      continue;
+    }
+    local = Projectivity::Projective;
+    dLocal = dVar;
+    haveLocal = true;
+    if (!convexCheckNeeded)
+    {
+      global = S.convex ? Projectivity::Projective : Projectivity::Unknown;
+      break;
+    }
+    // Boundary constraints.
+    boundaryPhase = true;
+    Timer tb;
+    std::vector<BoundaryRow> found;
+    S.boundaryTetsNotRegular = boundaryCheck(mesh, P, hVar, dVar, accept, found, m);
+    ++S.boundaryRounds;
+    std::vector<Prepared::Row> rows;
+    std::vector<double> rhs;
+    for (const BoundaryRow& br : found)
+    {
+      const std::uint64_t key = static_cast<std::uint64_t>(br.tet) * 0x100000000ULL + static_cast<std::uint64_t>(br.var);
+      if (!boundaryIn.insert(key).second)
+        continue;
+      const Id* v = mesh.tets[br.tet];
+      const Id pts[4] = { P.rep[v[0]], P.rep[v[1]], P.rep[v[2]], P.rep[v[3]] };
+      const int vars[4] = { P.var[v[0]], P.var[v[1]], P.var[v[2]], P.var[v[3]] };
+      const Vec3 a = P.x(pts[0]), b = P.x(pts[1]), c = P.x(pts[2]), d = P.x(pts[3]);
+      const double L2 = (dot(sub(b, a), sub(b, a)) + dot(sub(c, a), sub(c, a)) + dot(sub(d, a), sub(d, a)) +
+                          dot(sub(c, b), sub(c, b)) + dot(sub(d, b), sub(d, b)) + dot(sub(d, c), sub(d, c))) /
+        6.0;
+      Prepared::Row row;
+      if (!makeRow(P, vars, pts, br.var, P.varPoint[br.var], L2 > 0 ? L2 : 1.0, row))
+        continue;
+      rows.push_back(row);
+      rhs.push_back(eps - rowValue(row, h0));
+      lpBoundaryRows.push_back(row);
+      lpBoundaryTet.push_back(br.tet);
+    }
+    S.secondsBoundary += tb.seconds();
+    if (rows.empty())
+    {
+      if (S.boundaryTetsNotRegular == 0)
+        global = Projectivity::Projective;
+      else
+        why << S.boundaryTetsNotRegular << " boundary tets are not regular cells but no violating vertex was found";
+      break;
+    }
+    lp.addRows(rows, rhs);
+    S.lpBoundaryRows += static_cast<Id>(rows.size());
+  }
+  S.lpIterations = lp.iterations;
+  R.projectivity = local;
+  R.global = global;
+
+  // The lifting returned: the final one when everything held, else the last
+  // one satisfying every face row, else (stopped early) the best effort.
+  if (global == Projectivity::Projective || !haveLocal)
+  {
+    if (local != Projectivity::NotProjective && S.rounds > 0)
+      finish(dVar);
+  }
+  else
+  {
+    dVar = dLocal;
+    finish(dLocal);
+  }
+
+  // ---- exact certificate
+  if (opt.certify && !R.weights.empty())
+  {
+    Timer t;
+    m.report(0.95, "lifting: certificate");
+    std::vector<double> w(R.weights);
+    S.certificateFailures = certifyFaceRows(mesh, P, w);
+    S.certifiedRows = S.internalFaces;
+    if (global == Projectivity::Projective && convexCheckNeeded)
+    {
+      for (size_t i = 0; i < lpBoundaryRows.size(); ++i)
+      {
+        const Id* v = mesh.tets[lpBoundaryTet[i]];
+        const Id pts[4] = { P.rep[v[0]], P.rep[v[1]], P.rep[v[2]], P.rep[v[3]] };
+        ++S.certifiedRows;
+        if (!liftedAbove(mesh, pts, P.orient[lpBoundaryTet[i]], P.varPoint[lpBoundaryRows[i].v[0]], w))
+          ++S.certificateFailures;
+      }
+    }
+    R.certified = S.certificateFailures == 0 && local == Projectivity::Projective;
+    S.secondsCertify = t.seconds();
+  }
+  S.secondsTotal = total.seconds();
+
+  std::ostringstream msg;
+  if (local == Projectivity::Projective)
+  {
+    msg << "LP: lifting found (" << S.rounds << " rounds, " << S.lpRows << " of " << S.internalFaces
+        << " face rows";
+    if (S.lpBoundaryRows)
+      msg << ", " << S.lpBoundaryRows << " boundary rows";
+    msg << ")";
+    if (opt.certify)
+      msg << (R.certified ? ", certified exactly" : ", exact check failed on " + std::to_string(S.certificateFailures) + " rows");
+    if (convexCheckNeeded)
+      msg << "; non-convex: " << projectivityName(global);
+    if (!why.str().empty())
+      msg << " (" << why.str() << ")";
+  }
+  else
+  {
+    msg << why.str();
+  }
+  R.message = msg.str();
+  m.report(1.0, "lifting");
+  return R;
+}
+
+} // namespace tetviz

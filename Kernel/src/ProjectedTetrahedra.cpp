@@ -1,0 +1,853 @@
+#include "tetviz/ProjectedTetrahedra.h"
+
+#include "tetviz/EmissionAbsorption.h"
+#include "tetviz/Geometry.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/combinable.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+namespace tetviz
+{
+
+// ------------------------------------------------------------------ classification
+
+ProjectionClass classifyProjection(const int fs[4], const double px[4], const double py[4], int sil[4], int& count)
+{
+  int nf = 0, nb = 0, nz = 0;
+  for (int f = 0; f < 4; ++f)
+  {
+    nf += fs[f] > 0;
+    nb += fs[f] < 0;
+    nz += fs[f] == 0;
+  }
+  count = 0;
+  if (nz == 0 && (nf == 1 || nb == 1) && nf + nb == 4)
+  {
+    // The face whose sign is unique covers the whole projection; the
+    // opposite vertex projects inside it (the "thick" vertex).
+    const int unique = nf == 1 ? 1 : -1;
+    int F = 0;
+    while (fs[F] != unique)
+    {
+      ++F;
+    }
+    for (int k = 0; k < 3; ++k)
+    {
+      sil[k] = kTetFace[F][k];
+    }
+    count = 3;
+    return ProjectionClass::Class1;
+  }
+  if (nz == 0 && nf == 2 && nb == 2)
+  {
+    // The two front faces share the edge {back face ids}; the two back faces
+    // share the edge {front face ids}. These edges cross: the silhouette
+    // alternates between them.
+    int fr[2], bk[2], a = 0, b = 0;
+    for (int f = 0; f < 4; ++f)
+    {
+      if (fs[f] > 0)
+        fr[a++] = f;
+      else
+        bk[b++] = f;
+    }
+    sil[0] = bk[0];
+    sil[1] = fr[0];
+    sil[2] = bk[1];
+    sil[3] = fr[1];
+    count = 4;
+    return ProjectionClass::Class2;
+  }
+  if (nz == 1 && nf >= 1 && nb >= 1)
+  {
+    // Face z is seen edge-on: its three vertices are collinear on screen;
+    // the silhouette is the apex z and the two extreme ones.
+    int z = 0;
+    while (fs[z] != 0)
+    {
+      ++z;
+    }
+    const int* v = kTetFace[z];
+    double best = -1.0;
+    int e0 = v[0], e1 = v[1];
+    for (int k = 0; k < 3; ++k)
+    {
+      const int p = v[k], q = v[(k + 1) % 3];
+      const double d = (px[p] - px[q]) * (px[p] - px[q]) + (py[p] - py[q]) * (py[p] - py[q]);
+      if (d > best)
+      {
+        best = d;
+        e0 = p;
+        e1 = q;
+      }
+    }
+    sil[0] = z;
+    sil[1] = e0;
+    sil[2] = e1;
+    count = 3;
+    return ProjectionClass::Class3;
+  }
+  if (nz == 2 && nf == 1 && nb == 1)
+  {
+    // The edge shared by the two edge-on faces is seen end-on: its two
+    // vertices (the other two) project to one point.
+    int z[2], o[2], a = 0, b = 0;
+    for (int f = 0; f < 4; ++f)
+    {
+      if (fs[f] == 0)
+        z[a++] = f;
+      else
+        o[b++] = f;
+    }
+    sil[0] = z[0];
+    sil[1] = o[0];
+    sil[2] = z[1];
+    count = 3;
+    return ProjectionClass::Class4;
+  }
+  return ProjectionClass::Degenerate;
+}
+
+namespace
+{
+struct Pt2
+{
+  double x, y;
+};
+
+inline double cross2(const Pt2& o, const Pt2& a, const Pt2& b)
+{
+  return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+}
+
+/// Convex hull (Andrew's monotone chain), counter-clockwise; out holds 2n.
+int convexHull(Pt2* p, int n, Pt2* out)
+{
+  std::sort(p, p + n, [](const Pt2& a, const Pt2& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+  if (n < 3)
+  {
+    std::copy(p, p + n, out);
+    return n;
+  }
+  int k = 0;
+  for (int i = 0; i < n; ++i)
+  {
+    while (k >= 2 && cross2(out[k - 2], out[k - 1], p[i]) <= 0.0)
+      --k;
+    out[k++] = p[i];
+  }
+  for (int i = n - 2, t = k + 1; i >= 0; --i)
+  {
+    while (k >= t && cross2(out[k - 2], out[k - 1], p[i]) <= 0.0)
+      --k;
+    out[k++] = p[i];
+  }
+  return k - 1;
+}
+
+/// x extent of a convex polygon on the horizontal line at y.
+inline bool rowSpan(const Pt2* poly, int n, double y, double& x0, double& x1)
+{
+  x0 = HUGE_VAL;
+  x1 = -HUGE_VAL;
+  for (int k = 0; k < n; ++k)
+  {
+    const Pt2& p = poly[k];
+    const Pt2& q = poly[(k + 1) % n];
+    if ((p.y - y) * (q.y - y) > 0.0)
+    {
+      continue;
+    }
+    if (p.y == q.y)
+    {
+      if (p.y == y)
+      {
+        x0 = std::min(x0, std::min(p.x, q.x));
+        x1 = std::max(x1, std::max(p.x, q.x));
+      }
+      continue;
+    }
+    const double x = p.x + (y - p.y) * (q.x - p.x) / (q.y - p.y);
+    x0 = std::min(x0, x);
+    x1 = std::max(x1, x);
+  }
+  return x0 <= x1;
+}
+
+inline int clampIndex(double v, int lo, int hi)
+{
+  if (!(v > lo))
+    return lo;
+  if (!(v < hi))
+    return hi;
+  return static_cast<int>(v);
+}
+
+/// The screen footprint of one tetrahedron (eye-space corners E).
+struct Footprint
+{
+  Pt2 poly[16];
+  int count = 0;
+  bool clipped = false;
+  ProjectionClass cls = ProjectionClass::Degenerate;
+  int x0 = 0, x1 = -1, y0 = 0, y1 = -1; // covered pixel index ranges (inclusive), clipped to the image
+};
+
+constexpr double kSpanEps = 1e-9; // pixels: conservative coverage (extra pixels are rejected exactly)
+
+bool computeFootprint(const Vec3 E[4], int sign, const PixelRays& rays, double farDepth, Footprint& fp)
+{
+  double zmin = E[0][2], zmax = E[0][2];
+  for (int k = 1; k < 4; ++k)
+  {
+    zmin = std::min(zmin, E[k][2]);
+    zmax = std::max(zmax, E[k][2]);
+  }
+  const double zn = rays.nearDepth();
+  if (!(zmax > zn) || !(zmin < farDepth))
+  {
+    return false;
+  }
+  fp.clipped = !rays.parallel() && zmin < zn;
+  if (!fp.clipped)
+  {
+    int fs[4];
+    for (int f = 0; f < 4; ++f)
+    {
+      const Vec3& a = E[kTetFace[f][0]];
+      const Vec3& b = E[kTetFace[f][1]];
+      const Vec3& c = E[kTetFace[f][2]];
+      Vec3 n = cross(sub(b, a), sub(c, a));
+      if (sign < 0)
+      {
+        n = scale(n, -1.0);
+      }
+      double v, tol;
+      if (rays.parallel())
+      {
+        v = -n[2];
+        tol = 1e-12 * norm(n);
+      }
+      else
+      {
+        v = -dot(n, a); // n . (eye - a), eye at the origin
+        tol = 1e-12 * norm(n) * norm(a);
+      }
+      fs[f] = v > tol ? 1 : (v < -tol ? -1 : 0);
+    }
+    double px[4], py[4];
+    for (int k = 0; k < 4; ++k)
+    {
+      rays.eyeToPixel(E[k], px[k], py[k]);
+    }
+    int sil[4], count = 0;
+    fp.cls = classifyProjection(fs, px, py, sil, count);
+    if (fp.cls == ProjectionClass::Class1 || fp.cls == ProjectionClass::Class2)
+    {
+      fp.count = count;
+      for (int k = 0; k < count; ++k)
+      {
+        fp.poly[k] = Pt2{ px[sil[k]], py[sil[k]] };
+      }
+    }
+    else
+    {
+      Pt2 pts[4];
+      for (int k = 0; k < 4; ++k)
+      {
+        pts[k] = Pt2{ px[k], py[k] };
+      }
+      fp.count = convexHull(pts, 4, fp.poly);
+    }
+  }
+  else
+  {
+    // Clip by the near plane: the corners in front of it and the crossings
+    // of the edges that cross it.
+    Pt2 pts[8];
+    int n = 0;
+    for (int k = 0; k < 4; ++k)
+    {
+      if (E[k][2] >= zn)
+      {
+        rays.eyeToPixel(E[k], pts[n].x, pts[n].y);
+        ++n;
+      }
+    }
+    for (const auto& e : kTetEdge)
+    {
+      const Vec3& a = E[e[0]];
+      const Vec3& b = E[e[1]];
+      if ((a[2] < zn) != (b[2] < zn))
+      {
+        const double w = (zn - a[2]) / (b[2] - a[2]);
+        const Vec3 p{ a[0] + w * (b[0] - a[0]), a[1] + w * (b[1] - a[1]), zn };
+        rays.eyeToPixel(p, pts[n].x, pts[n].y);
+        ++n;
+      }
+    }
+    fp.count = convexHull(pts, n, fp.poly);
+    fp.cls = ProjectionClass::Degenerate;
+  }
+  if (fp.count < 1)
+  {
+    return false;
+  }
+  double xmin = HUGE_VAL, xmax = -HUGE_VAL, ymin = HUGE_VAL, ymax = -HUGE_VAL;
+  for (int k = 0; k < fp.count; ++k)
+  {
+    xmin = std::min(xmin, fp.poly[k].x);
+    xmax = std::max(xmax, fp.poly[k].x);
+    ymin = std::min(ymin, fp.poly[k].y);
+    ymax = std::max(ymax, fp.poly[k].y);
+  }
+  if (!std::isfinite(xmin) || !std::isfinite(xmax) || !std::isfinite(ymin) || !std::isfinite(ymax))
+  {
+    return false;
+  }
+  // Pixel i is covered when its centre i + 0.5 lies in [xmin, xmax].
+  const int W = rays.width(), H = rays.height();
+  fp.x0 = clampIndex(std::ceil(xmin - 0.5 - kSpanEps), 0, W);
+  fp.x1 = clampIndex(std::floor(xmax - 0.5 + kSpanEps), -1, W - 1);
+  fp.y0 = clampIndex(std::ceil(ymin - 0.5 - kSpanEps), 0, H);
+  fp.y1 = clampIndex(std::floor(ymax - 0.5 + kSpanEps), -1, H - 1);
+  return fp.x0 <= fp.x1 && fp.y0 <= fp.y1;
+}
+
+/// One segment waiting in a pixel's k-buffer.
+struct Pending
+{
+  double t0, t1;
+  double rgb[3];
+  double T;
+};
+
+struct TileCounters
+{
+  Id fragments = 0, pieces = 0, repairs = 0, violations = 0, violationPixels = 0, terminated = 0;
+};
+
+struct TileState
+{
+  std::vector<double> rgb, T, Tall, last;
+  std::vector<std::int32_t> count;
+  std::vector<std::uint8_t> npend, violated;
+  std::vector<Pending> pend;
+  void reset(int pixels, int k)
+  {
+    rgb.assign(3 * static_cast<std::size_t>(pixels), 0.0);
+    T.assign(pixels, 1.0);
+    Tall.assign(pixels, 1.0);
+    last.assign(pixels, -HUGE_VAL);
+    count.assign(pixels, 0);
+    npend.assign(pixels, 0);
+    violated.assign(pixels, 0);
+    pend.resize(static_cast<std::size_t>(pixels) * std::max(k, 1));
+  }
+};
+
+inline void flushOne(TileState& st, int p, const Pending& e, TileCounters& c)
+{
+  const double last = st.last[p];
+  if (e.t0 < last - 1e-9 * std::fabs(last))
+  {
+    ++c.violations;
+    if (!st.violated[p])
+    {
+      st.violated[p] = 1;
+      ++c.violationPixels;
+    }
+  }
+  const double t = st.T[p];
+  st.rgb[3 * p + 0] += t * e.rgb[0];
+  st.rgb[3 * p + 1] += t * e.rgb[1];
+  st.rgb[3 * p + 2] += t * e.rgb[2];
+  st.T[p] = t * e.T;
+  st.last[p] = std::max(last, e.t1);
+}
+
+inline void submit(TileState& st, int p, const Pending& e, int K, TileCounters& c)
+{
+  if (K <= 0)
+  {
+    flushOne(st, p, e, c);
+    return;
+  }
+  Pending* arr = st.pend.data() + static_cast<std::size_t>(p) * K;
+  int m = st.npend[p];
+  if (m == K)
+  {
+    if (e.t0 <= arr[0].t0)
+    {
+      if (e.t0 < arr[m - 1].t0)
+      {
+        ++c.repairs;
+      }
+      flushOne(st, p, e, c);
+      return;
+    }
+    flushOne(st, p, arr[0], c);
+    for (int k = 1; k < m; ++k)
+    {
+      arr[k - 1] = arr[k];
+    }
+    --m;
+  }
+  int pos = m;
+  while (pos > 0 && arr[pos - 1].t0 > e.t0)
+  {
+    arr[pos] = arr[pos - 1];
+    --pos;
+  }
+  if (pos < m)
+  {
+    ++c.repairs;
+  }
+  arr[pos] = e;
+  st.npend[p] = static_cast<std::uint8_t>(m + 1);
+}
+} // namespace
+
+// ------------------------------------------------------------------ renderer
+
+void ProjectedTetrahedraRenderer::setMesh(const MeshView& mesh, const Monitor& monitor)
+{
+  mesh.checkIndices();
+  if (!mesh.hasScalars())
+  {
+    throw Error("volume rendering needs point scalars");
+  }
+  this->Mesh = mesh;
+  const Id n = mesh.numberOfTets();
+  this->Orientation.assign(static_cast<std::size_t>(n), 0);
+  monitor.report(0.0, "projected tetrahedra: orientation");
+  tbb::parallel_for(tbb::blocked_range<Id>(0, n, 4096), [&](const tbb::blocked_range<Id>& r) {
+    for (Id t = r.begin(); t != r.end(); ++t)
+    {
+      const auto c = mesh.corners(t);
+      this->Orientation[t] = static_cast<signed char>(orientationExact(c[0], c[1], c[2], c[3]));
+    }
+  });
+  this->Degenerate = static_cast<Id>(std::count(this->Orientation.begin(), this->Orientation.end(), 0));
+  monitor.report(1.0, "projected tetrahedra: orientation");
+}
+
+void ProjectedTetrahedraRenderer::setModelMatrix(const double* m)
+{
+  if (!m)
+  {
+    this->HaveModel = false;
+    return;
+  }
+  bool identity = true;
+  for (int k = 0; k < 16; ++k)
+  {
+    this->Model[k] = m[k];
+    identity = identity && m[k] == ((k % 5 == 0) ? 1.0 : 0.0);
+  }
+  if (m[12] != 0.0 || m[13] != 0.0 || m[14] != 0.0 || m[15] != 1.0)
+  {
+    throw Error("the model matrix must be affine (last row 0 0 0 1)");
+  }
+  this->HaveModel = !identity;
+}
+
+VolumeImage ProjectedTetrahedraRenderer::render(
+  const VolumeRenderSettings& s, const Id* order, Id n, const Monitor& monitor)
+{
+  Timer timer;
+  this->Stats = ProjectedTetrahedraStats();
+  const PixelRays rays(s.camera, s.width, s.height);
+  TransferFunction tf = s.transferFunction;
+  tf.compile();
+  if (!(s.unitDistance > 0.0) || !std::isfinite(s.unitDistance))
+  {
+    throw Error("the scalar opacity unit distance must be positive");
+  }
+  const double invUnit = 1.0 / s.unitDistance;
+  const Id numTets = this->Mesh.numberOfTets();
+  if (n > 0 && !order)
+  {
+    throw Error("projected tetrahedra: no visibility order given");
+  }
+  if (n > numTets)
+  {
+    throw Error("projected tetrahedra: the visibility order has more entries (" + std::to_string(n) +
+      ") than the mesh has tetrahedra (" + std::to_string(numTets) + ")");
+  }
+  if (n > std::numeric_limits<std::int32_t>::max())
+  {
+    throw Error("projected tetrahedra: too many tetrahedra");
+  }
+  {
+    std::vector<bool> seen(static_cast<std::size_t>(numTets), false);
+    for (Id k = 0; k < n; ++k)
+    {
+      const Id t = order[k];
+      if (t < 0 || t >= numTets)
+      {
+        throw Error("projected tetrahedra: the visibility order lists tet " + std::to_string(t) +
+          ", out of range [0, " + std::to_string(numTets) + ")");
+      }
+      if (seen[t])
+      {
+        throw Error("projected tetrahedra: the visibility order lists tet " + std::to_string(t) + " twice");
+      }
+      seen[t] = true;
+    }
+  }
+  const int W = s.width, H = s.height;
+  VolumeImage img;
+  img.resize(W, H);
+  this->Violations.assign(img.pixels(), 0);
+  this->Stats.tetsInOrder = n;
+
+  // 1. Eye coordinates of all points.
+  const Id np = this->Mesh.numberOfPoints();
+  std::vector<Vec3> eye(static_cast<std::size_t>(np));
+  monitor.report(0.0, "projected tetrahedra: transform");
+  tbb::parallel_for(tbb::blocked_range<Id>(0, np, 8192), [&](const tbb::blocked_range<Id>& r) {
+    for (Id i = r.begin(); i != r.end(); ++i)
+    {
+      Vec3 p = this->Mesh.points[i];
+      if (this->HaveModel)
+      {
+        const double* M = this->Model;
+        p = { M[0] * p[0] + M[1] * p[1] + M[2] * p[2] + M[3], M[4] * p[0] + M[5] * p[1] + M[6] * p[2] + M[7],
+          M[8] * p[0] + M[9] * p[1] + M[10] * p[2] + M[11] };
+      }
+      eye[i] = rays.toEye(p);
+    }
+  });
+  // The orientation in eye space: the model matrix may mirror.
+  int mirror = 1;
+  if (this->HaveModel)
+  {
+    const double* M = this->Model;
+    const double det = M[0] * (M[5] * M[10] - M[6] * M[9]) - M[1] * (M[4] * M[10] - M[6] * M[8]) +
+      M[2] * (M[4] * M[9] - M[5] * M[8]);
+    if (det == 0.0)
+    {
+      throw Error("the model matrix is singular");
+    }
+    mirror = det > 0.0 ? 1 : -1;
+  }
+  // Eye space (right, up, forward) is left-handed relative to world space.
+  const int handed = -mirror;
+
+  // 2. Footprints (bounding pixel ranges) of every tet in the order.
+  monitor.checkAbort();
+  monitor.report(0.05, "projected tetrahedra: project");
+  const double farDepth = rays.farDepth();
+  struct Box
+  {
+    std::int32_t x0, x1, y0, y1;
+  };
+  std::vector<Box> boxes(static_cast<std::size_t>(n));
+  std::vector<std::uint8_t> info(static_cast<std::size_t>(n)); // 0..4 class, 8 clipped, 16 culled, 32 degenerate
+  tbb::parallel_for(tbb::blocked_range<Id>(0, n, 2048), [&](const tbb::blocked_range<Id>& r) {
+    for (Id k = r.begin(); k != r.end(); ++k)
+    {
+      const Id t = order[k];
+      const int o = this->Orientation[t];
+      if (o == 0)
+      {
+        info[k] = 32;
+        continue;
+      }
+      const Id* v = this->Mesh.tets[t];
+      const Vec3 E[4] = { eye[v[0]], eye[v[1]], eye[v[2]], eye[v[3]] };
+      Footprint fp;
+      if (!computeFootprint(E, o * handed, rays, farDepth, fp))
+      {
+        info[k] = 16 | (fp.clipped ? 8 : 0);
+        continue;
+      }
+      boxes[k] = Box{ fp.x0, fp.x1, fp.y0, fp.y1 };
+      info[k] = static_cast<std::uint8_t>(fp.clipped ? 8 : static_cast<int>(fp.cls));
+    }
+  });
+
+  // 3. Binning into tiles, front to back (the order is back to front).
+  const int ts = std::max(4, this->Options.tileSize);
+  const int tilesX = (W + ts - 1) / ts, tilesY = (H + ts - 1) / ts;
+  const int numTiles = tilesX * tilesY;
+  std::vector<std::int64_t> offsets(static_cast<std::size_t>(numTiles) + 1, 0);
+  for (Id k = 0; k < n; ++k)
+  {
+    const std::uint8_t f = info[k];
+    if (f & 32)
+    {
+      ++this->Stats.tetsDegenerate;
+      continue;
+    }
+    if (f & 8)
+    {
+      ++this->Stats.tetsNearClipped;
+    }
+    if (f & 16)
+    {
+      ++this->Stats.tetsCulled;
+      continue;
+    }
+    if (!(f & 8))
+    {
+      ++this->Stats.classCounts[f & 7];
+    }
+    ++this->Stats.tetsDrawn;
+    const Box& b = boxes[k];
+    for (int ty = b.y0 / ts; ty <= b.y1 / ts; ++ty)
+    {
+      for (int tx = b.x0 / ts; tx <= b.x1 / ts; ++tx)
+      {
+        ++offsets[static_cast<std::size_t>(ty) * tilesX + tx + 1];
+      }
+    }
+  }
+  for (int k = 0; k < numTiles; ++k)
+  {
+    offsets[k + 1] += offsets[k];
+  }
+  std::vector<std::int32_t> lists(static_cast<std::size_t>(offsets[numTiles]));
+  {
+    std::vector<std::int64_t> fill(offsets.begin(), offsets.end() - 1);
+    for (Id k = n - 1; k >= 0; --k)
+    {
+      if (info[k] & (16 | 32))
+      {
+        continue;
+      }
+      const Box& b = boxes[k];
+      for (int ty = b.y0 / ts; ty <= b.y1 / ts; ++ty)
+      {
+        for (int tx = b.x0 / ts; tx <= b.x1 / ts; ++tx)
+        {
+          lists[fill[static_cast<std::size_t>(ty) * tilesX + tx]++] = static_cast<std::int32_t>(k);
+        }
+      }
+    }
+  }
+
+  // 4. Tiles in parallel.
+  const int K = std::min(std::max(this->Options.orderRepair, 0), 64);
+  const double termT = this->Options.terminationTransmittance;
+  const double zNear = rays.nearDepth();
+  tbb::combinable<TileState> states;
+  tbb::combinable<TileCounters> counters;
+  const int batch = std::max(1, numTiles / 20);
+  for (int b0 = 0; b0 < numTiles; b0 += batch)
+  {
+    monitor.checkAbort();
+    monitor.report(0.1 + 0.9 * b0 / numTiles, "projected tetrahedra: composite");
+    const int b1 = std::min(numTiles, b0 + batch);
+    tbb::parallel_for(tbb::blocked_range<int>(b0, b1, 1), [&](const tbb::blocked_range<int>& r) {
+      TileState& st = states.local();
+      TileCounters& cnt = counters.local();
+      for (int tile = r.begin(); tile != r.end(); ++tile)
+      {
+        const int tx = tile % tilesX, ty = tile / tilesX;
+        const int X0 = tx * ts, Y0 = ty * ts;
+        const int X1 = std::min(W, X0 + ts) - 1, Y1 = std::min(H, Y0 + ts) - 1;
+        const int tw = X1 - X0 + 1, th = Y1 - Y0 + 1;
+        st.reset(tw * th, K);
+        for (std::int64_t e = offsets[tile]; e < offsets[tile + 1]; ++e)
+        {
+          const Id k = lists[e];
+          const Id t = order[k];
+          const int o = this->Orientation[t] * handed;
+          const Id* v = this->Mesh.tets[t];
+          const Vec3 E[4] = { eye[v[0]], eye[v[1]], eye[v[2]], eye[v[3]] };
+          Footprint fp;
+          if (!computeFootprint(E, o, rays, farDepth, fp))
+          {
+            continue;
+          }
+          // Face planes (outward normals) and barycentric scales.
+          double nx[4], ny[4], nz[4], h[4], invH[4], sv[4];
+          for (int f = 0; f < 4; ++f)
+          {
+            const Vec3& a = E[kTetFace[f][0]];
+            const Vec3& b = E[kTetFace[f][1]];
+            const Vec3& c = E[kTetFace[f][2]];
+            Vec3 nn = cross(sub(b, a), sub(c, a));
+            if (o < 0)
+            {
+              nn = scale(nn, -1.0);
+            }
+            nx[f] = nn[0];
+            ny[f] = nn[1];
+            nz[f] = nn[2];
+            h[f] = dot(nn, a);
+            const double Hf = h[f] - dot(nn, E[f]);
+            invH[f] = Hf > 0.0 ? 1.0 / Hf : 0.0;
+            sv[f] = this->Mesh.scalars[v[f]];
+          }
+          double smin = std::min(std::min(sv[0], sv[1]), std::min(sv[2], sv[3]));
+          double smax = std::max(std::max(sv[0], sv[1]), std::max(sv[2], sv[3]));
+          const int ya = std::max(fp.y0, Y0), yb = std::min(fp.y1, Y1);
+          const int xa = std::max(fp.x0, X0), xb = std::min(fp.x1, X1);
+          for (int j = ya; j <= yb; ++j)
+          {
+            double sx0, sx1;
+            if (!rowSpan(fp.poly, fp.count, j + 0.5, sx0, sx1))
+            {
+              continue;
+            }
+            const int i0 = std::max(xa, clampIndex(std::ceil(sx0 - 0.5 - kSpanEps), 0, W));
+            const int i1 = std::min(xb, clampIndex(std::floor(sx1 - 0.5 + kSpanEps), -1, W - 1));
+            const double Y = rays.planeY(j + 0.5);
+            for (int i = i0; i <= i1; ++i)
+            {
+              const int p = (j - Y0) * tw + (i - X0);
+              if (st.Tall[p] < termT)
+              {
+                ++cnt.terminated;
+                continue;
+              }
+              const std::size_t pix = static_cast<std::size_t>(j) * W + i;
+              double tFar = farDepth;
+              if (s.opaqueDepth)
+              {
+                tFar = std::min(tFar, static_cast<double>(s.opaqueDepth[pix]));
+              }
+              const double X = rays.planeX(i + 0.5);
+              double tin = zNear, tout = tFar;
+              double num[4], den[4];
+              bool miss = false;
+              for (int f = 0; f < 4; ++f)
+              {
+                if (rays.parallel())
+                {
+                  den[f] = nz[f];
+                  num[f] = h[f] - nx[f] * X - ny[f] * Y;
+                }
+                else
+                {
+                  den[f] = nx[f] * X + ny[f] * Y + nz[f];
+                  num[f] = h[f];
+                }
+                if (den[f] > 0.0)
+                {
+                  tout = std::min(tout, num[f] / den[f]);
+                }
+                else if (den[f] < 0.0)
+                {
+                  tin = std::max(tin, num[f] / den[f]);
+                }
+                else if (num[f] < 0.0)
+                {
+                  miss = true;
+                }
+              }
+              if (miss || !(tout > tin))
+              {
+                continue;
+              }
+              auto scalarAt = [&](double tt) {
+                double l[4], sum = 0.0;
+                for (int f = 0; f < 4; ++f)
+                {
+                  l[f] = std::max((num[f] - tt * den[f]) * invH[f], 0.0);
+                  sum += l[f];
+                }
+                if (!(sum > 0.0))
+                {
+                  return 0.25 * (sv[0] + sv[1] + sv[2] + sv[3]);
+                }
+                const double sc = (l[0] * sv[0] + l[1] * sv[1] + l[2] * sv[2] + l[3] * sv[3]) / sum;
+                return std::min(std::max(sc, smin), smax);
+              };
+              const double s0 = scalarAt(tin);
+              const double s1 = scalarAt(tout);
+              const double dl = rays.parallel() ? 1.0 : std::sqrt(X * X + Y * Y + 1.0);
+              const SegmentColor c = integrateSegment(tf, s0, s1, (tout - tin) * dl, invUnit);
+              Pending pe;
+              pe.t0 = tin;
+              pe.t1 = tout;
+              pe.rgb[0] = c.rgb[0];
+              pe.rgb[1] = c.rgb[1];
+              pe.rgb[2] = c.rgb[2];
+              pe.T = c.transmittance;
+              st.Tall[p] *= c.transmittance;
+              ++st.count[p];
+              ++cnt.fragments;
+              cnt.pieces += c.pieces;
+              submit(st, p, pe, K, cnt);
+            }
+          }
+        }
+        // Flush the k-buffers and write the tile.
+        for (int j = Y0; j <= Y1; ++j)
+        {
+          for (int i = X0; i <= X1; ++i)
+          {
+            const int p = (j - Y0) * tw + (i - X0);
+            if (K > 0)
+            {
+              const Pending* arr = st.pend.data() + static_cast<std::size_t>(p) * K;
+              for (int m = 0; m < st.npend[p]; ++m)
+              {
+                flushOne(st, p, arr[m], cnt);
+              }
+            }
+            const std::size_t pix = static_cast<std::size_t>(j) * W + i;
+            float* out = img.rgba.data() + 4 * pix;
+            out[0] = static_cast<float>(st.rgb[3 * p + 0]);
+            out[1] = static_cast<float>(st.rgb[3 * p + 1]);
+            out[2] = static_cast<float>(st.rgb[3 * p + 2]);
+            out[3] = static_cast<float>(1.0 - st.T[p]);
+            img.segments[pix] = st.count[p];
+            this->Violations[pix] = st.violated[p];
+          }
+        }
+      }
+    });
+  }
+  counters.combine_each([&](const TileCounters& c) {
+    this->Stats.fragments += c.fragments;
+    this->Stats.pieces += c.pieces;
+    this->Stats.orderRepairs += c.repairs;
+    this->Stats.orderViolations += c.violations;
+    this->Stats.pixelsWithViolations += c.violationPixels;
+    this->Stats.terminatedFragments += c.terminated;
+  });
+  monitor.report(1.0, "projected tetrahedra: composite");
+  this->Stats.seconds = timer.seconds();
+  return img;
+}
+
+std::vector<Id> centroidDepthOrder(const MeshView& mesh, const Camera& camera)
+{
+  camera.validate();
+  const Vec3 o = camera.position;
+  Vec3 f = sub(camera.focalPoint, camera.position);
+  f = scale(f, 1.0 / norm(f));
+  const Id n = mesh.numberOfTets();
+  std::vector<std::pair<double, Id>> keys(static_cast<std::size_t>(n));
+  tbb::parallel_for(tbb::blocked_range<Id>(0, n, 8192), [&](const tbb::blocked_range<Id>& r) {
+    for (Id t = r.begin(); t != r.end(); ++t)
+    {
+      const auto c = mesh.corners(t);
+      const Vec3 m{ 0.25 * (c[0][0] + c[1][0] + c[2][0] + c[3][0]), 0.25 * (c[0][1] + c[1][1] + c[2][1] + c[3][1]),
+        0.25 * (c[0][2] + c[1][2] + c[2][2] + c[3][2]) };
+      // Back to front: largest depth first.
+      keys[t] = { -dot(sub(m, o), f), t };
+    }
+  });
+  tbb::parallel_sort(keys.begin(), keys.end());
+  std::vector<Id> order(static_cast<std::size_t>(n));
+  for (Id k = 0; k < n; ++k)
+  {
+    order[k] = keys[k].second;
+  }
+  return order;
+}
+
+} // namespace tetviz

@@ -1,0 +1,250 @@
+#include "tetviz/ReferenceRenderer.h"
+
+#include "tetviz/EmissionAbsorption.h"
+#include "tetviz/Geometry.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/combinable.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+
+namespace tetviz
+{
+namespace
+{
+struct RaySegment
+{
+  double t0, t1; // depths along the view direction
+  double s0, s1; // scalars at both ends
+  Id tet;
+};
+
+struct LocalStats
+{
+  Id segments = 0;
+  int maxSegments = 0;
+  long long evaluations = 0;
+};
+
+/// Exact (to rounding) interval of the ray o + t d inside tet `t`, and the
+/// scalar at both ends; false when the ray misses the interior.
+bool intersectTet(const MeshView& mesh, Id t, int sign, const Vec3& o, const Vec3& d, RaySegment& seg)
+{
+  const Id* v = mesh.tets[t];
+  const std::array<Vec3, 4> P = { mesh.points[v[0]], mesh.points[v[1]], mesh.points[v[2]], mesh.points[v[3]] };
+  // lambda_i(o + t d) ~ alpha_i + t beta_i (unnormalized barycentric
+  // coordinate: six times the volume of the tet with corner i replaced by
+  // the point, made positive inside).
+  double alpha[4], beta[4];
+  double lo = -HUGE_VAL, hi = HUGE_VAL;
+  for (int i = 0; i < 4; ++i)
+  {
+    const Vec3& a = P[kTetFace[i][0]];
+    const Vec3& b = P[kTetFace[i][1]];
+    const Vec3& c = P[kTetFace[i][2]];
+    Vec3 inward = cross(sub(b, a), sub(c, a)); // outward for a positive tet
+    if (sign > 0)
+    {
+      inward = scale(inward, -1.0);
+    }
+    alpha[i] = dot(inward, sub(o, a));
+    beta[i] = dot(inward, d);
+    if (beta[i] > 0.0)
+    {
+      lo = std::max(lo, -alpha[i] / beta[i]);
+    }
+    else if (beta[i] < 0.0)
+    {
+      hi = std::min(hi, -alpha[i] / beta[i]);
+    }
+    else if (alpha[i] < 0.0)
+    {
+      return false; // parallel to the face, outside it
+    }
+  }
+  if (!(hi > lo))
+  {
+    return false;
+  }
+  auto scalarAt = [&](double tt) {
+    double l[4], sum = 0.0;
+    for (int i = 0; i < 4; ++i)
+    {
+      l[i] = std::max(alpha[i] + tt * beta[i], 0.0);
+      sum += l[i];
+    }
+    double s = 0.0;
+    if (sum > 0.0)
+    {
+      for (int i = 0; i < 4; ++i)
+      {
+        s += mesh.scalars[v[i]] * (l[i] / sum);
+      }
+    }
+    else
+    {
+      for (int i = 0; i < 4; ++i)
+      {
+        s += 0.25 * mesh.scalars[v[i]];
+      }
+    }
+    return s;
+  };
+  seg.t0 = lo;
+  seg.t1 = hi;
+  seg.s0 = scalarAt(lo);
+  seg.s1 = scalarAt(hi);
+  seg.tet = t;
+  return true;
+}
+} // namespace
+
+void ReferenceRenderer::setMesh(const MeshView& mesh, const Monitor& monitor)
+{
+  mesh.checkIndices();
+  if (!mesh.hasScalars())
+  {
+    throw Error("volume rendering needs point scalars");
+  }
+  this->Mesh = mesh;
+  const Id n = mesh.numberOfTets();
+  this->Orientation.assign(static_cast<std::size_t>(n), 0);
+  std::vector<Aabb> boxes(static_cast<std::size_t>(n));
+  monitor.report(0.0, "reference renderer: BVH");
+  tbb::parallel_for(tbb::blocked_range<Id>(0, n, 4096), [&](const tbb::blocked_range<Id>& r) {
+    for (Id t = r.begin(); t != r.end(); ++t)
+    {
+      const auto c = mesh.corners(t);
+      const int o = orientationExact(c[0], c[1], c[2], c[3]);
+      this->Orientation[t] = static_cast<signed char>(o);
+      if (o != 0)
+      {
+        for (const auto& p : c)
+        {
+          boxes[t].extend(p);
+        }
+      }
+    }
+  });
+  this->Degenerate = static_cast<Id>(std::count(this->Orientation.begin(), this->Orientation.end(), 0));
+  this->Tree.build(boxes);
+  monitor.report(1.0, "reference renderer: BVH");
+}
+
+VolumeImage ReferenceRenderer::render(const VolumeRenderSettings& s, const Monitor& monitor)
+{
+  Timer timer;
+  const PixelRays rays(s.camera, s.width, s.height);
+  const TransferFunction& tf = s.transferFunction;
+  if (tf.colorNodes().empty() || tf.opacityNodes().empty())
+  {
+    throw Error("transfer function: both the colour and the opacity function need a node");
+  }
+  if (!(s.unitDistance > 0.0) || !std::isfinite(s.unitDistance))
+  {
+    throw Error("the scalar opacity unit distance must be positive");
+  }
+  const double invUnit = 1.0 / s.unitDistance;
+  VolumeImage img;
+  img.resize(s.width, s.height);
+
+  tbb::combinable<LocalStats> stats;
+  tbb::combinable<std::vector<RaySegment>> buffers;
+  const int block = 8;
+  for (int j0 = 0; j0 < s.height; j0 += block)
+  {
+    monitor.checkAbort();
+    monitor.report(static_cast<double>(j0) / s.height, "reference renderer");
+    const int j1 = std::min(s.height, j0 + block);
+    tbb::parallel_for(tbb::blocked_range<int>(j0, j1, 1), [&](const tbb::blocked_range<int>& r) {
+      LocalStats& st = stats.local();
+      std::vector<RaySegment>& segs = buffers.local();
+      for (int j = r.begin(); j != r.end(); ++j)
+      {
+        for (int i = 0; i < s.width; ++i)
+        {
+          const std::size_t pix = static_cast<std::size_t>(j) * s.width + i;
+          Vec3 o, d;
+          rays.ray(i + 0.5, j + 0.5, o, d);
+          const double tNear = rays.nearDepth();
+          double tFar = rays.farDepth();
+          if (s.opaqueDepth)
+          {
+            tFar = std::min(tFar, static_cast<double>(s.opaqueDepth[pix]));
+          }
+          segs.clear();
+          if (tFar > tNear)
+          {
+            this->Tree.intersectRay(o, d, tNear, tFar, [&](Id t) {
+              RaySegment seg;
+              if (intersectTet(this->Mesh, t, this->Orientation[t], o, d, seg))
+              {
+                // Clip to [tNear, tFar], re-interpolating the scalar linearly.
+                const double a = std::max(seg.t0, tNear), b = std::min(seg.t1, tFar);
+                if (b > a)
+                {
+                  const double w = seg.t1 - seg.t0;
+                  const double sa = seg.s0 + (seg.s1 - seg.s0) * ((a - seg.t0) / w);
+                  const double sb = seg.s0 + (seg.s1 - seg.s0) * ((b - seg.t0) / w);
+                  seg.t0 = a;
+                  seg.t1 = b;
+                  seg.s0 = sa;
+                  seg.s1 = sb;
+                  segs.push_back(seg);
+                }
+              }
+            });
+          }
+          std::sort(segs.begin(), segs.end(), [](const RaySegment& x, const RaySegment& y) {
+            if (x.t0 != y.t0)
+              return x.t0 < y.t0;
+            if (x.t1 != y.t1)
+              return x.t1 < y.t1;
+            return x.tet < y.tet;
+          });
+          const double dl = norm(d);
+          double total = 0.0;
+          for (const auto& g : segs)
+          {
+            total += g.t1 - g.t0;
+          }
+          double rgb[3] = { 0, 0, 0 }, T = 1.0;
+          for (const auto& g : segs)
+          {
+            const double len = (g.t1 - g.t0) * dl;
+            const double tol = this->Tolerance * ((g.t1 - g.t0) / total);
+            const SegmentColor c = integrateSegmentAdaptive(tf, g.s0, g.s1, len, invUnit, tol, &st.evaluations);
+            for (int k = 0; k < 3; ++k)
+            {
+              rgb[k] += T * c.rgb[k];
+            }
+            T *= c.transmittance;
+          }
+          float* out = img.rgba.data() + 4 * pix;
+          out[0] = static_cast<float>(rgb[0]);
+          out[1] = static_cast<float>(rgb[1]);
+          out[2] = static_cast<float>(rgb[2]);
+          out[3] = static_cast<float>(1.0 - T);
+          img.segments[pix] = static_cast<std::int32_t>(segs.size());
+          st.segments += static_cast<Id>(segs.size());
+          st.maxSegments = std::max(st.maxSegments, static_cast<int>(segs.size()));
+        }
+      }
+    });
+  }
+  monitor.report(1.0, "reference renderer");
+  this->Stats = ReferenceRenderStats();
+  this->Stats.rays = static_cast<Id>(s.width) * s.height;
+  stats.combine_each([&](const LocalStats& l) {
+    this->Stats.segments += l.segments;
+    this->Stats.maxSegmentsPerPixel = std::max(this->Stats.maxSegmentsPerPixel, l.maxSegments);
+    this->Stats.evaluations += l.evaluations;
+  });
+  this->Stats.seconds = timer.seconds();
+  return img;
+}
+
+} // namespace tetviz

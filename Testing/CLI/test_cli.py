@@ -1,0 +1,146 @@
+#!/usr/bin/env python3
+"""End-to-end tests of the `tetviz` command line.
+
+Usage: test_cli.py TETVIZ_EXE CASE
+Each CASE is one ctest. Exit 0 pass, 1 fail, 77 skipped (real data absent
+outside CI). The expected counts are properties of the datasets (grid sizes,
+5 or 6 tetrahedra per hexahedron), not outputs copied from a run.
+"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+SKIP = 77
+EXE = sys.argv[1]
+CASE = sys.argv[2]
+SRC = os.path.dirname(os.path.abspath(__file__))
+
+
+def data_dir():
+    env = os.environ.get("TETVIZ_DATA")
+    if env and os.path.isdir(env):
+        return env
+    d = os.environ.get("TETVIZ_DEFAULT_DATA_DIR", "")
+    return d if os.path.isdir(d) else None
+
+
+def need(name):
+    d = data_dir()
+    p = os.path.join(d, name) if d else None
+    if p and os.path.exists(p):
+        return p
+    if os.environ.get("CI") == "true":
+        print(f"FAIL: real dataset {name} missing in CI")
+        sys.exit(1)
+    print(f"SKIPPED: real dataset {name} not found (set TETVIZ_DATA or place it in ../shared/data)")
+    sys.exit(SKIP)
+
+
+def run(*args):
+    p = subprocess.run([EXE, *args], capture_output=True, text=True, timeout=600)
+    return p.returncode, p.stdout, p.stderr
+
+
+def info(path, *extra):
+    code, out, err = run("--json", "info", path, *extra)
+    if code != 0:
+        print(f"FAIL: tetviz info {path} exited {code}: {err.strip()}")
+        sys.exit(1)
+    return json.loads(out)
+
+
+def check(cond, msg):
+    if not cond:
+        print("FAIL:", msg)
+        sys.exit(1)
+
+
+def grid_case(name, dims, scalar_range=None, extra=()):
+    j = info(need(name), *extra)
+    hexes = (dims[0] - 1) * (dims[1] - 1) * (dims[2] - 1)
+    check(j["points"] == dims[0] * dims[1] * dims[2], f"points {j['points']}")
+    check(j["tets"] == 6 * hexes, f"tets {j['tets']} != 6*{hexes}")
+    # boundary of a box of hexahedra: 2 triangles per boundary quad
+    quads = 2 * ((dims[0] - 1) * (dims[1] - 1) + (dims[1] - 1) * (dims[2] - 1) + (dims[0] - 1) * (dims[2] - 1))
+    check(j["boundary_faces"] == 2 * quads, f"boundary faces {j['boundary_faces']} != {2 * quads}")
+    check(4 * j["tets"] == 2 * j["internal_faces"] + j["boundary_faces"], "face count identity")
+    check(j["validation"]["inverted_tets"] == 0, "inverted tets")
+    if scalar_range:
+        act = [a for a in j["point_arrays"] if a["active"]]
+        check(act and act[0]["range"] == list(scalar_range), f"scalar range {act}")
+    return j
+
+
+def main():
+    if CASE == "bucky":
+        grid_case("Bucky.raw", (32, 32, 32), (1.0, 248.0))
+    elif CASE == "ironprot":
+        grid_case("ironProt.vtk", (68, 68, 68))
+    elif CASE == "neghip":
+        grid_case("neghip.slc", (66, 66, 66))
+    elif CASE == "hydrogen":
+        grid_case("hydrogen.vti", (64, 64, 64))
+    elif CASE == "tetramesh":
+        j = info(need("tetraMesh.vtk"))
+        check(j["points"] == 55 and j["tets"] == 160, f"{j['points']} points {j['tets']} tets")
+        check(j["input_cells"] == 160, "tets pass through unchanged")
+    elif CASE == "bluntfin":
+        f = need("bluntfinxyz.bin")
+        j6 = info(f)
+        j5 = info(f, "--tets-per-hex", "5")
+        check(j6["points"] == 40960, f"points {j6['points']}")
+        check(j6["tets"] == 224874, f"6-split tets {j6['tets']}")
+        check(j5["tets"] == 187395, f"5-split tets {j5['tets']}")
+        check(j6["validation"]["duplicate_points"] == 39, f"duplicates {j6['validation']['duplicate_points']}")
+        act = [a for a in j6["point_arrays"] if a["active"]]
+        check(act and abs(act[0]["range"][0] - 0.1926) < 1e-3 and abs(act[0]["range"][1] - 4.9775) < 1e-3,
+              f"density range {act}")
+    elif CASE == "post":
+        f = need("postxyz.bin")
+        j6 = info(f, "--function", "153")
+        j5 = info(f, "--function", "153", "--tets-per-hex", "5")
+        check(j6["tets"] == 616050, f"6-split tets {j6['tets']}")
+        check(j5["tets"] == 513375, f"5-split tets {j5['tets']}")
+        check(j6["validation"]["duplicate_points"] >= 38 * 38 - 1, "Post's seam plane of duplicated points")
+    elif CASE == "convert":
+        src = os.path.join(os.environ["TETVIZ_EMBEDDED_DATA_DIR"], "c60.vti")
+        with tempfile.TemporaryDirectory() as d:
+            out = os.path.join(d, "c60.vtu")
+            code, _, err = run("--quiet", "convert", src, out, "--tets-per-hex", "5")
+            check(code == 0, f"convert exited {code}: {err}")
+            j = info(out)
+            check(j["tets"] == 5 * 31 ** 3, f"tets {j['tets']}")
+            check(j["input_type"] == "vtkUnstructuredGrid", j["input_type"])
+            check(j["validation"]["clean"], "a split grid is a clean complex")
+    elif CASE == "missing":
+        code, out, err = run("info", "/nonexistent/file.vti")
+        check(code == 3, f"exit code {code}")
+        check(err.startswith("tetviz: error:") and "no such file" in err and err.count("\n") == 1, repr(err))
+    elif CASE == "corrupt":
+        with tempfile.TemporaryDirectory() as d:
+            for name, data in (("bad.vtk", b"# vtk DataFile Version 3.0\ngarbage\nBINARY\nDATASET NOPE\n\x00\xff" * 20),
+                               ("bad.vti", b"<?xml version='1.0'?><VTKFile type='ImageData'><Image"),
+                               ("bad.raw", b"\x01\x02\x03")):
+                p = os.path.join(d, name)
+                with open(p, "wb") as f:
+                    f.write(data)
+                code, out, err = run("info", p)
+                check(code in (2, 4), f"{name}: exit code {code}, stderr {err!r}")
+                lines = [l for l in err.splitlines() if l.startswith("tetviz: error:")]
+                check(len(lines) == 1, f"{name}: one error line expected, got {err!r}")
+    elif CASE == "badargs":
+        code, _, err = run("info")
+        check(code == 2, f"missing argument: exit {code}")
+        code, _, err = run("info", "x.vti", "--tets-per-hex", "7")
+        check(code == 2, f"bad --tets-per-hex: exit {code}")
+        code, _, _ = run("--help")
+        check(code == 0, "--help exits 0")
+    else:
+        print("unknown case", CASE)
+        sys.exit(1)
+    print("PASS", CASE)
+
+
+main()

@@ -1,0 +1,1162 @@
+// tvTetrahedralize end to end, and the kernel bridge (tvKernelBridgeInternal.h).
+//
+// Structured inputs: tet counts of the real grids (Blunt Fin, Post: README),
+// conformity (every face shared by at most 2 tets, internal faces by exactly
+// 2, boundary triangles = 2 per boundary quad of the hexahedral grid), each
+// hexahedron exactly tiled by its tets (their boundary is the 6 quads of the
+// hex, each split by one diagonal, and their signed volume equals the volume
+// of that polyhedron computed from the hex corners alone), point data passed
+// through unchanged (same array objects, same points), cell data copied from
+// the source hex, positive tets and exact gradients of a linear field on an
+// image, left-handed grids flipped, blanking honoured.
+// Unstructured inputs: hand-built hex + wedge + pyramid + tets sharing faces
+// and a permuted-id hexahedral block split conformingly, tets untouched,
+// lower-dimensional cells dropped with a warning. Point clouds: Delaunay
+// (locally Delaunay, hull volume against vtkDelaunay3D).
+#include "tvTestData.h"
+
+#include "tvDatasetReader.h"
+#include "tvTetrahedralize.h"
+
+#include "../../Filters/Core/tvKernelBridgeInternal.h"
+
+#include "tetviz/Delaunay.h"
+#include "tetviz/Geometry.h"
+#include "tetviz/Validation.h"
+
+#include <vtkCallbackCommand.h>
+#include <vtkCellArray.h>
+#include <vtkCellData.h>
+#include <vtkCommand.h>
+#include <vtkDelaunay3D.h>
+#include <vtkDoubleArray.h>
+#include <vtkExecutive.h>
+#include <vtkFieldData.h>
+#include <vtkFloatArray.h>
+#include <vtkIdList.h>
+#include <vtkIdTypeArray.h>
+#include <vtkImageData.h>
+#include <vtkIntArray.h>
+#include <vtkMatrix3x3.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkRectilinearGrid.h>
+#include <vtkSmartPointer.h>
+#include <vtkStringArray.h>
+#include <vtkStructuredGrid.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkUnstructuredGrid.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <iostream>
+#include <map>
+#include <numeric>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace
+{
+using tetviz::Id;
+using Tri = std::array<Id, 3>;
+
+class Messages : public vtkCommand
+{
+public:
+  static Messages* New() { return new Messages; }
+  void Execute(vtkObject*, unsigned long event, void* callData) override
+  {
+    const std::string text = callData ? static_cast<const char*>(callData) : "";
+    (event == vtkCommand::ErrorEvent ? this->Errors : this->Warnings).push_back(text);
+  }
+  void observe(vtkAlgorithm* alg)
+  {
+    alg->AddObserver(vtkCommand::ErrorEvent, this);
+    alg->AddObserver(vtkCommand::WarningEvent, this);
+    alg->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, this);
+  }
+  std::vector<std::string> Errors, Warnings;
+};
+
+struct Run
+{
+  vtkSmartPointer<tvTetrahedralize> filter;
+  vtkSmartPointer<Messages> messages;
+  vtkUnstructuredGrid* output = nullptr;
+};
+
+Run tetrahedralize(vtkDataSet* input, int tetsPerHex = 6)
+{
+  Run r;
+  r.filter = vtkSmartPointer<tvTetrahedralize>::New();
+  r.messages = vtkSmartPointer<Messages>::New();
+  r.messages->observe(r.filter);
+  r.filter->SetTetsPerHex(tetsPerHex);
+  r.filter->SetInputData(input);
+  r.filter->Update();
+  r.output = r.filter->GetOutput();
+  return r;
+}
+
+std::vector<std::array<Id, 4>> tetsOf(vtkUnstructuredGrid* ug)
+{
+  std::vector<std::array<Id, 4>> tets(static_cast<std::size_t>(ug->GetNumberOfCells()));
+  for (vtkIdType c = 0; c < ug->GetNumberOfCells(); ++c)
+  {
+    EXPECT_EQ(ug->GetCellType(c), VTK_TETRA);
+    vtkIdType n;
+    const vtkIdType* p;
+    ug->GetCellPoints(c, n, p);
+    EXPECT_EQ(n, 4);
+    for (int k = 0; k < 4; ++k)
+      tets[c][k] = p[k];
+  }
+  return tets;
+}
+
+tetviz::Vec3 point(vtkPoints* pts, Id i)
+{
+  double x[3];
+  pts->GetPoint(i, x);
+  return { x[0], x[1], x[2] };
+}
+
+double signedVolume(vtkPoints* pts, const std::array<Id, 4>& t)
+{
+  return tetviz::signedVolume(point(pts, t[0]), point(pts, t[1]), point(pts, t[2]), point(pts, t[3]));
+}
+
+struct FaceStats
+{
+  Id boundary = 0;
+  Id internal = 0;
+  Id overShared = 0; // faces of more than 2 tets
+  Id degenerate = 0; // tets with a repeated id
+};
+
+FaceStats faceStats(const std::vector<std::array<Id, 4>>& tets)
+{
+  std::vector<Tri> faces;
+  faces.reserve(tets.size() * 4);
+  FaceStats s;
+  for (const auto& t : tets)
+  {
+    std::array<Id, 4> u = t;
+    std::sort(u.begin(), u.end());
+    if (std::adjacent_find(u.begin(), u.end()) != u.end())
+      ++s.degenerate;
+    for (int f = 0; f < 4; ++f)
+    {
+      Tri tri;
+      int k = 0;
+      for (int v = 0; v < 4; ++v)
+        if (v != f)
+          tri[k++] = u[v];
+      faces.push_back(tri);
+    }
+  }
+  std::sort(faces.begin(), faces.end());
+  for (std::size_t i = 0; i < faces.size();)
+  {
+    std::size_t j = i;
+    while (j < faces.size() && faces[j] == faces[i])
+      ++j;
+    const std::size_t m = j - i;
+    if (m == 1)
+      ++s.boundary;
+    else if (m == 2)
+      ++s.internal;
+    else
+      ++s.overShared;
+    i = j;
+  }
+  return s;
+}
+
+vtkIdTypeArray* sourceCells(vtkUnstructuredGrid* ug)
+{
+  return vtkIdTypeArray::SafeDownCast(ug->GetCellData()->GetArray(tvTetrahedralize::SourceCellArrayName()));
+}
+
+int fieldInt(vtkDataSet* ds, const char* name)
+{
+  auto* a = vtkDataArray::SafeDownCast(ds->GetFieldData()->GetAbstractArray(name));
+  return a ? static_cast<int>(a->GetComponent(0, 0)) : -999;
+}
+
+std::string method(vtkDataSet* ds)
+{
+  auto* a = vtkStringArray::SafeDownCast(ds->GetFieldData()->GetAbstractArray(tvTetrahedralize::MethodArrayName()));
+  return a && a->GetNumberOfValues() ? a->GetValue(0) : std::string();
+}
+
+/// Every hexahedron of `grid` (VTK_HEXAHEDRON corner order from the structured
+/// grid) is exactly tiled by the tets whose tvSourceCell is that hex: the
+/// tets' boundary faces are 12 triangles splitting the hex's 6 quads by one
+/// diagonal each, and their signed volume equals (+ or - for a flipped grid)
+/// the volume of the polyhedron of those 12 triangles computed from the hex
+/// corners (divergence theorem), within 1e-9 relative.
+struct Tiling
+{
+  Id hexes = 0;       // hexes with tets
+  Id badBoundary = 0; // hexes whose tets' boundary is not 2 triangles per quad
+  Id badVolume = 0;
+  double tetVolume = 0.0;    // sum of signed tet volumes
+  double tetAbsVolume = 0.0; // sum of |tet volume|
+  double hexVolume = 0.0;    // sum of polyhedral hex volumes (sign: hex orientation)
+  double hexAbsVolume = 0.0;
+};
+
+Tiling checkHexTiling(vtkDataSet* grid, vtkUnstructuredGrid* out, bool flipped)
+{
+  static const int quads[6][4] = { { 0, 4, 7, 3 }, { 1, 2, 6, 5 }, { 0, 1, 5, 4 }, { 3, 7, 6, 2 }, { 0, 3, 2, 1 },
+    { 4, 5, 6, 7 } };
+  Tiling r;
+  vtkPoints* pts = out->GetPoints();
+  const auto tets = tetsOf(out);
+  vtkIdTypeArray* src = sourceCells(out);
+  const vtkIdType nHex = grid->GetNumberOfCells();
+  std::vector<std::vector<Id>> byHex(static_cast<std::size_t>(nHex));
+  for (Id t = 0; t < static_cast<Id>(tets.size()); ++t)
+    byHex[src->GetValue(t)].push_back(t);
+  double bounds[6];
+  out->GetBounds(bounds);
+  const double L = std::sqrt((bounds[1] - bounds[0]) * (bounds[1] - bounds[0]) +
+    (bounds[3] - bounds[2]) * (bounds[3] - bounds[2]) + (bounds[5] - bounds[4]) * (bounds[5] - bounds[4]));
+  vtkNew<vtkIdList> hex;
+  for (vtkIdType c = 0; c < nHex; ++c)
+  {
+    if (byHex[c].empty())
+      continue;
+    ++r.hexes;
+    grid->GetCellPoints(c, hex);
+    std::map<Tri, int> count;
+    double tv = 0.0, tabs = 0.0;
+    for (Id t : byHex[c])
+    {
+      const double v = signedVolume(pts, tets[t]);
+      tv += v;
+      tabs += std::abs(v);
+      for (int f = 0; f < 4; ++f)
+      {
+        Tri tri;
+        int k = 0;
+        for (int q = 0; q < 4; ++q)
+          if (q != f)
+            tri[k++] = tets[t][q];
+        std::sort(tri.begin(), tri.end());
+        ++count[tri];
+      }
+    }
+    int boundary = 0;
+    for (const auto& kv : count)
+      boundary += kv.second == 1;
+    bool ok = boundary == 12;
+    double hv = 0.0;
+    for (const auto& q : quads)
+    {
+      const Id a = hex->GetId(q[0]), b = hex->GetId(q[1]), cc = hex->GetId(q[2]), d = hex->GetId(q[3]);
+      auto has = [&](Id x, Id y, Id z) {
+        Tri tri = { x, y, z };
+        std::sort(tri.begin(), tri.end());
+        auto it = count.find(tri);
+        return it != count.end() && it->second == 1;
+      };
+      // Outward triangles (cyclic order of the quad), volume of the cone from the origin.
+      auto cone = [&](Id x, Id y, Id z) {
+        return tetviz::dot(point(pts, x), tetviz::cross(point(pts, y), point(pts, z))) / 6.0;
+      };
+      if (has(a, b, cc) && has(a, cc, d))
+        hv += cone(a, b, cc) + cone(a, cc, d);
+      else if (has(a, b, d) && has(b, cc, d))
+        hv += cone(a, b, d) + cone(b, cc, d);
+      else
+        ok = false;
+    }
+    // (VTK's hex faces are listed with outward normals for a positive hex.)
+    if (!ok)
+    {
+      ++r.badBoundary;
+      continue;
+    }
+    const double expected = flipped ? -hv : hv;
+    if (std::abs(tv - expected) > 1e-9 * std::max(tabs, std::abs(hv)) + 1e-13 * L * L * L)
+      ++r.badVolume;
+    r.tetVolume += tv;
+    r.tetAbsVolume += tabs;
+    r.hexVolume += hv;
+    r.hexAbsVolume += std::abs(hv);
+  }
+  return r;
+}
+
+/// Sum of the volumes of the trilinear hexahedra of a structured grid:
+/// integral of det J over each cell by the 2x2x2 Gauss rule (exact: det J is
+/// of degree <= 2 in each parametric variable).
+double trilinearVolume(vtkStructuredGrid* sg)
+{
+  static const int corner[8][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 }, { 0, 0, 1 }, { 1, 0, 1 },
+    { 1, 1, 1 }, { 0, 1, 1 } };
+  const double g[2] = { 0.5 - 0.5 / std::sqrt(3.0), 0.5 + 0.5 / std::sqrt(3.0) };
+  vtkNew<vtkIdList> hex;
+  double total = 0.0;
+  for (vtkIdType c = 0; c < sg->GetNumberOfCells(); ++c)
+  {
+    sg->GetCellPoints(c, hex);
+    double x[8][3];
+    for (int v = 0; v < 8; ++v)
+      sg->GetPoint(hex->GetId(v), x[v]);
+    for (double r : g)
+      for (double s : g)
+        for (double t : g)
+        {
+          double J[3][3] = { { 0, 0, 0 }, { 0, 0, 0 }, { 0, 0, 0 } }; // J[a][d] = dx_a / du_d
+          for (int v = 0; v < 8; ++v)
+          {
+            const double u[3] = { r, s, t };
+            double w[3], dw[3];
+            for (int d = 0; d < 3; ++d)
+            {
+              w[d] = corner[v][d] ? u[d] : 1.0 - u[d];
+              dw[d] = corner[v][d] ? 1.0 : -1.0;
+            }
+            const double dN[3] = { dw[0] * w[1] * w[2], w[0] * dw[1] * w[2], w[0] * w[1] * dw[2] };
+            for (int a = 0; a < 3; ++a)
+              for (int d = 0; d < 3; ++d)
+                J[a][d] += x[v][a] * dN[d];
+          }
+          const double det = J[0][0] * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) -
+            J[0][1] * (J[1][0] * J[2][2] - J[1][2] * J[2][0]) + J[0][2] * (J[1][0] * J[2][1] - J[1][1] * J[2][0]);
+          total += det / 8.0;
+        }
+  }
+  return total;
+}
+
+vtkSmartPointer<vtkStructuredGrid> readPlot3D(const std::string& xyz, int function = 100)
+{
+  vtkNew<tvDatasetReader> reader;
+  reader->SetFileName(xyz.c_str());
+  reader->SetScalarFunctionNumber(function);
+  reader->Update();
+  auto sg = vtkSmartPointer<vtkStructuredGrid>::New();
+  if (auto* out = vtkStructuredGrid::SafeDownCast(reader->GetOutput()))
+    sg->ShallowCopy(out);
+  return sg;
+}
+
+/// The whole structured-grid contract on one grid and one split.
+void checkStructuredSplit(vtkStructuredGrid* sg, int tetsPerHex, Id expectedTets)
+{
+  SCOPED_TRACE(std::to_string(tetsPerHex) + " tets per hex");
+  tetviz::Timer timer;
+  auto r = tetrahedralize(sg, tetsPerHex);
+  const double ms = timer.milliseconds();
+  ASSERT_TRUE(r.messages->Errors.empty());
+  vtkUnstructuredGrid* out = r.output;
+  ASSERT_EQ(out->GetNumberOfCells(), expectedTets);
+  EXPECT_EQ(method(out), "structured-split");
+  std::cout << "  tvTetrahedralize " << tetsPerHex << "-split of " << sg->GetNumberOfCells() << " hexahedra: " << ms
+            << " ms\n";
+
+  // Same points (the vtkPoints object itself), same point data arrays.
+  EXPECT_EQ(out->GetPoints(), sg->GetPoints());
+  ASSERT_EQ(out->GetPointData()->GetNumberOfArrays(), sg->GetPointData()->GetNumberOfArrays());
+  for (int i = 0; i < sg->GetPointData()->GetNumberOfArrays(); ++i)
+    EXPECT_EQ(out->GetPointData()->GetAbstractArray(sg->GetPointData()->GetArrayName(i)),
+      sg->GetPointData()->GetAbstractArray(i));
+  EXPECT_EQ(out->GetPointData()->GetScalars(), sg->GetPointData()->GetScalars());
+
+  // Conformity.
+  const auto tets = tetsOf(out);
+  const FaceStats fs = faceStats(tets);
+  int d[3];
+  sg->GetDimensions(d);
+  const Id ci = d[0] - 1, cj = d[1] - 1, ck = d[2] - 1;
+  EXPECT_EQ(fs.overShared, 0);
+  EXPECT_EQ(fs.degenerate, 0);
+  EXPECT_EQ(fs.boundary, 2 * 2 * (ci * cj + cj * ck + ci * ck));
+  EXPECT_EQ(4 * expectedTets, fs.boundary + 2 * fs.internal);
+
+  // Each hex tiled exactly; totals.
+  const int flipped = fieldInt(out, tvTetrahedralize::OrientationFlippedArrayName());
+  ASSERT_TRUE(flipped == 0 || flipped == 1);
+  const Tiling t = checkHexTiling(sg, out, flipped == 1);
+  EXPECT_EQ(t.hexes, ci * cj * ck);
+  EXPECT_EQ(t.badBoundary, 0);
+  EXPECT_EQ(t.badVolume, 0);
+  EXPECT_GT(t.tetVolume, 0.0);
+  EXPECT_NEAR(t.tetVolume, std::abs(t.hexVolume), 1e-9 * t.tetAbsVolume);
+  EXPECT_NEAR(t.tetAbsVolume, t.hexAbsVolume, 1e-9 * t.hexAbsVolume + (t.tetAbsVolume - t.tetVolume));
+
+  // Against the trilinear hexahedra's volumes (no decomposition): equal up to
+  // the non-planarity of the faces, which is at rounding level on the grids
+  // tested here (measured 1e-12 on Blunt Fin, 7e-14 on Post).
+  const double trilinear = trilinearVolume(sg);
+  std::cout << "  " << tetsPerHex << "-split: " << expectedTets << " tets, flipped " << flipped
+            << ", sum vol " << t.tetVolume << ", sum |vol| " << t.tetAbsVolume << ", trilinear hex volume "
+            << trilinear << " (rel diff " << std::abs(t.tetVolume - std::abs(trilinear)) / std::abs(trilinear)
+            << ")\n";
+  EXPECT_NEAR(t.tetVolume, std::abs(trilinear), 1e-9 * std::abs(trilinear));
+
+  // Cell data: the source hex of each tet, 5 or 6 tets per hex.
+  vtkIdTypeArray* src = sourceCells(out);
+  ASSERT_NE(src, nullptr);
+  std::vector<int> per(static_cast<std::size_t>(ci * cj * ck), 0);
+  for (vtkIdType i = 0; i < src->GetNumberOfValues(); ++i)
+    ++per[src->GetValue(i)];
+  EXPECT_TRUE(std::all_of(per.begin(), per.end(), [&](int n) { return n == tetsPerHex; }));
+  if (vtkDataArray* ghost = out->GetCellData()->GetArray(vtkDataSetAttributes::GhostArrayName()))
+  {
+    EXPECT_EQ(ghost->GetNumberOfTuples(), expectedTets);
+  }
+}
+
+vtkSmartPointer<vtkImageData> linearImage(double sx = 0.5, double sy = 1.0, double sz = 2.0)
+{
+  auto img = vtkSmartPointer<vtkImageData>::New();
+  img->SetExtent(1, 4, -1, 1, 0, 4); // 4x3x5 points, offset extent
+  img->SetOrigin(0.25, -1.0, 3.0);
+  img->SetSpacing(sx, sy, sz);
+  vtkNew<vtkDoubleArray> f;
+  f->SetName("f");
+  f->SetNumberOfTuples(img->GetNumberOfPoints());
+  for (vtkIdType i = 0; i < img->GetNumberOfPoints(); ++i)
+  {
+    double x[3];
+    img->GetPoint(i, x);
+    f->SetValue(i, 1.0 + 2.0 * x[0] - 3.0 * x[1] + 0.5 * x[2]);
+  }
+  img->GetPointData()->SetScalars(f);
+  vtkNew<vtkIntArray> cellIndex;
+  cellIndex->SetName("cellIndex");
+  cellIndex->SetNumberOfTuples(img->GetNumberOfCells());
+  for (vtkIdType c = 0; c < img->GetNumberOfCells(); ++c)
+    cellIndex->SetValue(c, static_cast<int>(10 * c + 3));
+  img->GetCellData()->AddArray(cellIndex);
+  return img;
+}
+
+void checkLinearImage(vtkImageData* img, int tetsPerHex, int expectFlipped)
+{
+  SCOPED_TRACE(std::to_string(tetsPerHex) + " tets per hex");
+  auto r = tetrahedralize(img, tetsPerHex);
+  ASSERT_TRUE(r.messages->Errors.empty());
+  vtkUnstructuredGrid* out = r.output;
+  ASSERT_EQ(out->GetNumberOfCells(), img->GetNumberOfCells() * tetsPerHex);
+  EXPECT_EQ(fieldInt(out, tvTetrahedralize::OrientationFlippedArrayName()), expectFlipped);
+  ASSERT_EQ(out->GetNumberOfPoints(), img->GetNumberOfPoints());
+  EXPECT_EQ(out->GetPoints()->GetDataType(), VTK_DOUBLE);
+  for (vtkIdType i = 0; i < img->GetNumberOfPoints(); ++i)
+  {
+    double a[3], b[3];
+    img->GetPoint(i, a);
+    out->GetPoint(i, b);
+    for (int k = 0; k < 3; ++k)
+      ASSERT_NEAR(a[k], b[k], 1e-12) << i;
+  }
+  EXPECT_EQ(out->GetPointData()->GetScalars(), img->GetPointData()->GetScalars());
+  auto* f = out->GetPointData()->GetScalars();
+  vtkPoints* pts = out->GetPoints();
+  const auto tets = tetsOf(out);
+  double volume = 0.0;
+  for (const auto& t : tets)
+  {
+    std::array<tetviz::Vec3, 4> p = { point(pts, t[0]), point(pts, t[1]), point(pts, t[2]), point(pts, t[3]) };
+    ASSERT_EQ(tetviz::orientationExact(p[0], p[1], p[2], p[3]), 1);
+    std::array<double, 4> v;
+    for (int k = 0; k < 4; ++k)
+      v[k] = f->GetComponent(t[k], 0);
+    tetviz::Vec3 g;
+    ASSERT_TRUE(tetviz::tetGradient(p, v, g));
+    EXPECT_NEAR(g[0], 2.0, 1e-9);
+    EXPECT_NEAR(g[1], -3.0, 1e-9);
+    EXPECT_NEAR(g[2], 0.5, 1e-9);
+    volume += signedVolume(pts, t);
+  }
+  const double* s = img->GetSpacing();
+  EXPECT_NEAR(volume, std::abs(s[0] * s[1] * s[2]) * img->GetNumberOfCells(), 1e-12);
+  const FaceStats fs = faceStats(tets);
+  EXPECT_EQ(fs.overShared, 0);
+  EXPECT_EQ(fs.boundary, 2 * 2 * (3 * 2 + 2 * 4 + 3 * 4));
+  // Cell data copied from the source voxel.
+  auto* ci = vtkIntArray::SafeDownCast(out->GetCellData()->GetArray("cellIndex"));
+  ASSERT_NE(ci, nullptr);
+  vtkIdTypeArray* src = sourceCells(out);
+  ASSERT_NE(src, nullptr);
+  for (vtkIdType t = 0; t < out->GetNumberOfCells(); ++t)
+    ASSERT_EQ(ci->GetValue(t), 10 * src->GetValue(t) + 3);
+}
+} // namespace
+
+// ------------------------------------------------------------------ structured, synthetic
+
+TEST(Tetrahedralize, ImageWithLinearFieldAllPositiveExactGradient)
+{
+  auto img = linearImage();
+  checkLinearImage(img, 5, 0);
+  checkLinearImage(img, 6, 0);
+}
+
+TEST(Tetrahedralize, LeftHandedImageIsFlipped)
+{
+  auto img = linearImage(-0.5, 1.0, 2.0);
+  checkLinearImage(img, 5, 1);
+  checkLinearImage(img, 6, 1);
+}
+
+TEST(Tetrahedralize, ImageDirectionMatrix)
+{
+  auto img = linearImage();
+  vtkNew<vtkMatrix3x3> rot; // a rotation about z, then the points are still right-handed
+  const double c = std::cos(0.3), s = std::sin(0.3);
+  const double m[9] = { c, -s, 0, s, c, 0, 0, 0, 1 };
+  rot->DeepCopy(m);
+  img->SetDirectionMatrix(rot);
+  auto r = tetrahedralize(img, 6);
+  ASSERT_EQ(r.output->GetNumberOfPoints(), img->GetNumberOfPoints());
+  int ext[6];
+  img->GetExtent(ext);
+  for (vtkIdType i = 0; i < img->GetNumberOfPoints(); ++i)
+  {
+    const int ni = ext[1] - ext[0] + 1, nj = ext[3] - ext[2] + 1;
+    const int ijk[3] = { ext[0] + static_cast<int>(i % ni), ext[2] + static_cast<int>((i / ni) % nj),
+      ext[4] + static_cast<int>(i / (ni * nj)) };
+    double a[3], b[3];
+    img->TransformIndexToPhysicalPoint(ijk, a);
+    r.output->GetPoint(i, b);
+    for (int k = 0; k < 3; ++k)
+      ASSERT_NEAR(a[k], b[k], 1e-12);
+  }
+  EXPECT_EQ(fieldInt(r.output, tvTetrahedralize::OrientationFlippedArrayName()), 0);
+}
+
+TEST(Tetrahedralize, RectilinearGridKeepsFloatPrecision)
+{
+  vtkNew<vtkRectilinearGrid> rg;
+  rg->SetDimensions(3, 4, 2);
+  vtkNew<vtkFloatArray> x, y, z;
+  for (float v : { 0.0f, 0.5f, 2.0f })
+    x->InsertNextValue(v);
+  for (float v : { -1.0f, 0.0f, 1.0f, 3.0f })
+    y->InsertNextValue(v);
+  for (float v : { 0.0f, 0.25f })
+    z->InsertNextValue(v);
+  rg->SetXCoordinates(x);
+  rg->SetYCoordinates(y);
+  rg->SetZCoordinates(z);
+  auto r = tetrahedralize(rg, 5);
+  ASSERT_EQ(r.output->GetNumberOfCells(), 2 * 3 * 1 * 5);
+  EXPECT_EQ(r.output->GetPoints()->GetDataType(), VTK_FLOAT);
+  for (vtkIdType i = 0; i < rg->GetNumberOfPoints(); ++i)
+  {
+    double a[3], b[3];
+    rg->GetPoint(i, a);
+    r.output->GetPoint(i, b);
+    EXPECT_EQ(a[0], b[0]);
+    EXPECT_EQ(a[1], b[1]);
+    EXPECT_EQ(a[2], b[2]);
+  }
+  double vol = 0.0;
+  for (const auto& t : tetsOf(r.output))
+    vol += signedVolume(r.output->GetPoints(), t);
+  EXPECT_NEAR(vol, 2.0 * 4.0 * 0.25, 1e-12);
+}
+
+TEST(Tetrahedralize, AffineStructuredGridTiledExactly)
+{
+  // A skewed (affine) 5x4x3 grid: planar faces, exact volumes; left-handed
+  // variant by reversing i.
+  for (int mirror = 0; mirror < 2; ++mirror)
+  {
+    SCOPED_TRACE(mirror ? "left-handed" : "right-handed");
+    vtkNew<vtkStructuredGrid> sg;
+    sg->SetDimensions(5, 4, 3);
+    vtkNew<vtkPoints> pts;
+    pts->SetDataTypeToDouble();
+    for (int k = 0; k < 3; ++k)
+      for (int j = 0; j < 4; ++j)
+        for (int i = 0; i < 5; ++i)
+        {
+          const double u = mirror ? 4 - i : i;
+          pts->InsertNextPoint(1.0 * u + 0.3 * j + 0.1 * k, 0.2 * u + 0.9 * j, -0.2 * j + 1.3 * k);
+        }
+    sg->SetPoints(pts);
+    vtkNew<vtkDoubleArray> f;
+    f->SetName("x");
+    for (vtkIdType i = 0; i < sg->GetNumberOfPoints(); ++i)
+      f->InsertNextValue(sg->GetPoint(i)[0]);
+    sg->GetPointData()->SetScalars(f);
+    const double det = 1.0 * 0.9 * 1.3 - 0.3 * 0.2 * 1.3 + 0.1 * (0.2 * -0.2 - 0.0); // |A|, A = [[1,.3,.1],[.2,.9,0],[0,-.2,1.3]]
+    for (int n : { 5, 6 })
+    {
+      checkStructuredSplit(sg, n, 4 * 3 * 2 * n);
+      auto r = tetrahedralize(sg, n);
+      EXPECT_EQ(fieldInt(r.output, tvTetrahedralize::OrientationFlippedArrayName()), mirror);
+      double vol = 0.0;
+      for (const auto& t : tetsOf(r.output))
+      {
+        const double v = signedVolume(r.output->GetPoints(), t);
+        EXPECT_GT(v, 0.0);
+        vol += v;
+      }
+      EXPECT_NEAR(vol, 24.0 * std::abs(det), 1e-12);
+    }
+  }
+}
+
+TEST(Tetrahedralize, BlankedCellsAreSkipped)
+{
+  vtkNew<vtkStructuredGrid> sg;
+  sg->SetDimensions(5, 5, 5);
+  vtkNew<vtkPoints> pts;
+  for (int k = 0; k < 5; ++k)
+    for (int j = 0; j < 5; ++j)
+      for (int i = 0; i < 5; ++i)
+        pts->InsertNextPoint(i, j, k);
+  sg->SetPoints(pts);
+  sg->BlankPoint(2 + 5 * 2 + 25 * 2); // the centre: its 8 cells
+  sg->BlankCell(0);                   // a corner cell
+  Id visible = 0;
+  for (vtkIdType c = 0; c < sg->GetNumberOfCells(); ++c)
+    visible += sg->IsCellVisible(c) ? 1 : 0;
+  ASSERT_EQ(visible, 64 - 9);
+  for (int n : { 5, 6 })
+  {
+    auto r = tetrahedralize(sg, n);
+    EXPECT_EQ(r.output->GetNumberOfCells(), visible * n);
+    vtkIdTypeArray* src = sourceCells(r.output);
+    for (vtkIdType t = 0; t < src->GetNumberOfValues(); ++t)
+      ASSERT_TRUE(sg->IsCellVisible(src->GetValue(t)));
+    const FaceStats fs = faceStats(tetsOf(r.output));
+    EXPECT_EQ(fs.overShared, 0);
+    // Boundary: outer 96 quads minus the corner cell's 3 plus its 3 inner
+    // faces, plus the 24 quads around the hole: 120 quads.
+    EXPECT_EQ(fs.boundary, 2 * 120);
+  }
+}
+
+TEST(Tetrahedralize, FlatStructuredInputGivesNoTetsAndAWarning)
+{
+  vtkNew<vtkImageData> img;
+  img->SetDimensions(4, 4, 1);
+  auto r = tetrahedralize(img);
+  EXPECT_TRUE(r.messages->Errors.empty());
+  EXPECT_EQ(r.messages->Warnings.size(), 1u);
+  EXPECT_EQ(r.output->GetNumberOfCells(), 0);
+  EXPECT_EQ(r.output->GetNumberOfPoints(), 16);
+}
+
+TEST(Tetrahedralize, InvalidTetsPerHexRejected)
+{
+  vtkNew<tvTetrahedralize> f;
+  vtkNew<Messages> m;
+  f->AddObserver(vtkCommand::ErrorEvent, m);
+  f->SetTetsPerHex(4);
+  EXPECT_EQ(f->GetTetsPerHex(), 6);
+  EXPECT_EQ(m->Errors.size(), 1u);
+  f->SetTetsPerHexToFive();
+  EXPECT_EQ(f->GetTetsPerHex(), 5);
+}
+
+TEST(Tetrahedralize, AbortLeavesAnEmptyOutput)
+{
+  auto img = linearImage();
+  vtkNew<tvTetrahedralize> f;
+  vtkNew<Messages> m;
+  m->observe(f);
+  f->SetInputData(img);
+  vtkNew<vtkCallbackCommand> abort;
+  abort->SetCallback([](vtkObject* caller, unsigned long, void*, void*) {
+    static_cast<vtkAlgorithm*>(caller)->SetAbortExecute(1);
+  });
+  f->AddObserver(vtkCommand::ProgressEvent, abort);
+  f->Update();
+  EXPECT_TRUE(m->Errors.empty());
+  EXPECT_EQ(f->GetOutput()->GetNumberOfCells(), 0);
+}
+
+// ------------------------------------------------------------------ structured, real data
+
+TEST(Tetrahedralize, BluntFinCountsConformityVolume)
+{
+  std::string f = TV_REQUIRE_DATA("bluntfinxyz.bin");
+  auto sg = readPlot3D(f);
+  ASSERT_EQ(sg->GetNumberOfCells(), 37479);
+  checkStructuredSplit(sg, 5, 187395);
+  checkStructuredSplit(sg, 6, 224874);
+}
+
+TEST(Tetrahedralize, PostCountsConformityVolume)
+{
+  std::string f = TV_REQUIRE_DATA("postxyz.bin");
+  auto sg = readPlot3D(f, 153);
+  ASSERT_EQ(sg->GetNumberOfCells(), 102675);
+  ASSERT_NE(sg->GetPointData()->GetArray("IBlank"), nullptr); // AutoDetectFormat saw the IBlank
+  checkStructuredSplit(sg, 5, 513375);
+  checkStructuredSplit(sg, 6, 616050);
+}
+
+TEST(Tetrahedralize, BluntFinKernelValidation)
+{
+  std::string f = TV_REQUIRE_DATA("bluntfinxyz.bin");
+  auto sg = readPlot3D(f);
+  auto r = tetrahedralize(sg, 6);
+  tvKernelBridge::MeshBridge b;
+  tvKernelBridge::makeMeshView(r.output, r.output->GetPointData()->GetScalars(), 0, b);
+  EXPECT_TRUE(b.zeroCopyPoints);
+  EXPECT_TRUE(b.zeroCopyTets);
+  EXPECT_TRUE(b.zeroCopyScalars);
+  const tetviz::ValidationReport rep = tetviz::validate(b.view);
+  std::cout << rep.summary() << "\n";
+  EXPECT_TRUE(rep.badIndexTets.empty());
+  EXPECT_TRUE(rep.repeatedVertexTets.empty());
+  EXPECT_TRUE(rep.nonManifoldFaces.empty());
+  EXPECT_TRUE(rep.unusedPoints.empty());
+  EXPECT_EQ(rep.boundaryFaces, 2 * 2 * (39 * 31 + 31 * 31 + 39 * 31));
+  EXPECT_GT(rep.totalVolume, 0.0);
+}
+
+// ------------------------------------------------------------------ unstructured
+
+namespace
+{
+/// hex [0,1]^3 (0..7), pyramid on its top (apex 8), wedge on its x=1 face
+/// (9, 10), a tet on the wedge's y=0 triangle (11), a tet on a pyramid
+/// triangle (12); plus a triangle and a vertex (dropped).
+vtkSmartPointer<vtkUnstructuredGrid> mixedGrid(bool withLowerDim)
+{
+  auto ug = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  vtkNew<vtkPoints> pts;
+  const double p[13][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 }, { 0, 0, 1 }, { 1, 0, 1 }, { 1, 1, 1 },
+    { 0, 1, 1 }, { 0.5, 0.5, 1.5 }, { 2, 0, 0.5 }, { 2, 1, 0.5 }, { 1.3, -0.7, 0.5 }, { 0.5, -0.5, 1.3 } };
+  for (const auto& x : p)
+    pts->InsertNextPoint(x);
+  ug->SetPoints(pts);
+  ug->Allocate(8);
+  const vtkIdType hex[8] = { 0, 1, 2, 3, 4, 5, 6, 7 };
+  const vtkIdType pyr[5] = { 4, 5, 6, 7, 8 };
+  // wedge: triangle (1,5,9) at y=0 and (2,6,10) at y=1
+  const vtkIdType wedge[6] = { 1, 5, 9, 2, 6, 10 };
+  const vtkIdType tet1[4] = { 1, 9, 5, 11 };
+  const vtkIdType tet2[4] = { 4, 8, 5, 12 };
+  ug->InsertNextCell(VTK_HEXAHEDRON, 8, hex);
+  if (withLowerDim)
+  {
+    const vtkIdType tri[3] = { 0, 1, 11 };
+    ug->InsertNextCell(VTK_TRIANGLE, 3, tri);
+  }
+  ug->InsertNextCell(VTK_PYRAMID, 5, pyr);
+  ug->InsertNextCell(VTK_WEDGE, 6, wedge);
+  ug->InsertNextCell(VTK_TETRA, 4, tet1);
+  if (withLowerDim)
+  {
+    const vtkIdType v[1] = { 12 };
+    ug->InsertNextCell(VTK_VERTEX, 1, v);
+  }
+  ug->InsertNextCell(VTK_TETRA, 4, tet2);
+  vtkNew<vtkDoubleArray> f;
+  f->SetName("f");
+  for (vtkIdType i = 0; i < ug->GetNumberOfPoints(); ++i)
+    f->InsertNextValue(3.0 * i + 0.5);
+  ug->GetPointData()->SetScalars(f);
+  vtkNew<vtkIntArray> c;
+  c->SetName("cellIndex");
+  for (vtkIdType i = 0; i < ug->GetNumberOfCells(); ++i)
+    c->InsertNextValue(static_cast<int>(100 + i));
+  ug->GetCellData()->AddArray(c);
+  return ug;
+}
+} // namespace
+
+TEST(Tetrahedralize, MixedCellsSplitConformingly)
+{
+  for (bool lower : { false, true })
+  {
+    SCOPED_TRACE(lower ? "with a triangle and a vertex" : "3D cells only");
+    auto ug = mixedGrid(lower);
+    auto r = tetrahedralize(ug);
+    ASSERT_TRUE(r.messages->Errors.empty());
+    EXPECT_EQ(r.messages->Warnings.size(), lower ? 1u : 0u);
+    vtkUnstructuredGrid* out = r.output;
+    EXPECT_EQ(method(out), "cell-split");
+    EXPECT_EQ(out->GetPoints(), ug->GetPoints());
+    EXPECT_EQ(out->GetPointData()->GetScalars(), ug->GetPointData()->GetScalars());
+    const auto tets = tetsOf(out);
+    const FaceStats fs = faceStats(tets);
+    EXPECT_EQ(fs.overShared, 0);
+    EXPECT_EQ(fs.degenerate, 0);
+    // hex 4 free quads (8), pyramid 3 free triangles, wedge 1 triangle + 2
+    // quads (5), the two tets 3 each.
+    EXPECT_EQ(fs.boundary, 8 + 3 + 5 + 3 + 3);
+    EXPECT_EQ(4 * static_cast<Id>(tets.size()), fs.boundary + 2 * fs.internal);
+    // Volume: hex 1 + pyramid 1/6 + wedge 1/2 + the two tets.
+    vtkPoints* pts = out->GetPoints();
+    const double t1 = std::abs(tetviz::signedVolume(point(pts, 1), point(pts, 9), point(pts, 5), point(pts, 11)));
+    const double t2 = std::abs(tetviz::signedVolume(point(pts, 4), point(pts, 8), point(pts, 5), point(pts, 12)));
+    double vol = 0.0;
+    vtkIdTypeArray* src = sourceCells(out);
+    auto* ci = vtkIntArray::SafeDownCast(out->GetCellData()->GetArray("cellIndex"));
+    ASSERT_NE(ci, nullptr);
+    for (std::size_t t = 0; t < tets.size(); ++t)
+    {
+      const double v = signedVolume(pts, tets[t]);
+      const vtkIdType s = src->GetValue(static_cast<vtkIdType>(t));
+      const int type = ug->GetCellType(s);
+      EXPECT_EQ(ci->GetValue(static_cast<vtkIdType>(t)), 100 + s);
+      if (type == VTK_TETRA)
+      {
+        // untouched: same ids in the same order
+        vtkIdType n;
+        const vtkIdType* p;
+        ug->GetCellPoints(s, n, p);
+        for (int k = 0; k < 4; ++k)
+          EXPECT_EQ(tets[t][k], p[k]);
+      }
+      else
+      {
+        EXPECT_GT(v, 0.0) << "split tets are positive";
+      }
+      vol += std::abs(v);
+    }
+    EXPECT_NEAR(vol, 1.0 + 1.0 / 6.0 + 0.5 + t1 + t2, 1e-12);
+    // Source order kept.
+    for (vtkIdType t = 1; t < src->GetNumberOfValues(); ++t)
+      EXPECT_LE(src->GetValue(t - 1), src->GetValue(t));
+  }
+}
+
+TEST(Tetrahedralize, PermutedHexBlockConforming)
+{
+  // 3x3x3 affine hexahedra as VTK_HEXAHEDRON cells whose point ids are a
+  // random permutation (fixed seed): the ordered triangulator's diagonals
+  // depend on the ids only, so the split must still be conforming.
+  const int n = 4; // points per side
+  std::vector<vtkIdType> perm(n * n * n);
+  std::iota(perm.begin(), perm.end(), 0);
+  std::mt19937 gen(12345);
+  std::shuffle(perm.begin(), perm.end(), gen);
+  auto ug = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  vtkNew<vtkPoints> pts;
+  pts->SetDataTypeToDouble();
+  pts->SetNumberOfPoints(n * n * n);
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i)
+        pts->SetPoint(perm[i + n * (j + n * k)], i + 0.25 * j, j + 0.1 * k, k - 0.2 * i);
+  ug->SetPoints(pts);
+  auto id = [&](int i, int j, int k) { return perm[i + n * (j + n * k)]; };
+  for (int k = 0; k + 1 < n; ++k)
+    for (int j = 0; j + 1 < n; ++j)
+      for (int i = 0; i + 1 < n; ++i)
+      {
+        const vtkIdType h[8] = { id(i, j, k), id(i + 1, j, k), id(i + 1, j + 1, k), id(i, j + 1, k),
+          id(i, j, k + 1), id(i + 1, j, k + 1), id(i + 1, j + 1, k + 1), id(i, j + 1, k + 1) };
+        ug->InsertNextCell(VTK_HEXAHEDRON, 8, h);
+      }
+  auto r = tetrahedralize(ug);
+  ASSERT_TRUE(r.messages->Errors.empty());
+  const auto tets = tetsOf(r.output);
+  const FaceStats fs = faceStats(tets);
+  EXPECT_EQ(fs.overShared, 0);
+  EXPECT_EQ(fs.degenerate, 0);
+  EXPECT_EQ(fs.boundary, 2 * 6 * 9);
+  double vol = 0.0;
+  for (const auto& t : tets)
+  {
+    const double v = signedVolume(r.output->GetPoints(), t);
+    EXPECT_GT(v, 0.0);
+    vol += v;
+  }
+  // det [[1,.25,0],[0,1,.1],[-.2,0,1]] = 1 - 0.25 * (0 + 0.02) = 0.995
+  EXPECT_NEAR(vol, 27.0 * 0.995, 1e-12);
+  std::cout << "  permuted hex block: " << tets.size() << " tets for 27 hexahedra\n";
+}
+
+TEST(Tetrahedralize, AllTetGridPassesThroughWithoutCopy)
+{
+  std::string f = TV_REQUIRE_DATA("tetraMesh.vtk");
+  vtkNew<tvDatasetReader> reader;
+  reader->SetFileName(f.c_str());
+  reader->Update();
+  auto* ug = vtkUnstructuredGrid::SafeDownCast(reader->GetOutput());
+  ASSERT_NE(ug, nullptr);
+  auto r = tetrahedralize(ug);
+  EXPECT_EQ(method(r.output), "pass-through");
+  EXPECT_EQ(r.output->GetNumberOfCells(), 160);
+  EXPECT_EQ(r.output->GetPoints(), ug->GetPoints());
+  EXPECT_EQ(r.output->GetCells(), ug->GetCells()); // the same connectivity object
+  EXPECT_EQ(r.output->GetPointData()->GetScalars(), ug->GetPointData()->GetScalars());
+  vtkIdTypeArray* src = sourceCells(r.output);
+  ASSERT_NE(src, nullptr);
+  for (vtkIdType t = 0; t < 160; ++t)
+    EXPECT_EQ(src->GetValue(t), t);
+  EXPECT_EQ(ug->GetCellData()->GetArray(tvTetrahedralize::SourceCellArrayName()), nullptr)
+    << "the input is not modified";
+}
+
+// ------------------------------------------------------------------ point clouds
+
+TEST(Tetrahedralize, PointCloudDelaunay)
+{
+  std::mt19937 gen(2024);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  vtkNew<vtkPolyData> cloud;
+  vtkNew<vtkPoints> pts;
+  pts->SetDataTypeToDouble();
+  for (int i = 0; i < 300; ++i)
+    pts->InsertNextPoint(u(gen), u(gen), 0.5 * u(gen));
+  cloud->SetPoints(pts);
+  vtkNew<vtkDoubleArray> f;
+  f->SetName("f");
+  for (int i = 0; i < 300; ++i)
+    f->InsertNextValue(i);
+  cloud->GetPointData()->SetScalars(f);
+
+  auto r = tetrahedralize(cloud);
+  ASSERT_TRUE(r.messages->Errors.empty());
+  vtkUnstructuredGrid* out = r.output;
+  EXPECT_EQ(method(out), "delaunay");
+  EXPECT_EQ(out->GetPoints(), cloud->GetPoints());
+  EXPECT_EQ(out->GetPointData()->GetScalars(), cloud->GetPointData()->GetScalars());
+  EXPECT_EQ(fieldInt(out, tvTetrahedralize::DuplicatePointsArrayName()), 0);
+  ASSERT_GT(out->GetNumberOfCells(), 0);
+  const auto tets = tetsOf(out);
+  double vol = 0.0;
+  for (const auto& t : tets)
+  {
+    const double v = signedVolume(out->GetPoints(), t);
+    EXPECT_GT(v, 0.0);
+    vol += v;
+  }
+  EXPECT_EQ(faceStats(tets).overShared, 0);
+  tvKernelBridge::MeshBridge b;
+  tvKernelBridge::makeMeshView(out, nullptr, 0, b);
+  EXPECT_EQ(tetviz::countLocalDelaunayViolations(b.view), 0);
+  vtkIdTypeArray* src = sourceCells(out);
+  ASSERT_NE(src, nullptr);
+  EXPECT_EQ(src->GetValue(0), -1);
+
+  // The union of the tets is the convex hull: every boundary face (oriented
+  // outward from its tet) has every point on its inner side or on it (exact).
+  std::map<Tri, std::pair<int, std::array<Id, 3>>> faces; // sorted -> (count, outward order)
+  for (const auto& t : tets)
+    for (const auto& lf : tetviz::kTetFace)
+    {
+      std::array<Id, 3> o = { t[lf[0]], t[lf[1]], t[lf[2]] };
+      Tri key = o;
+      std::sort(key.begin(), key.end());
+      auto& e = faces[key];
+      ++e.first;
+      e.second = o;
+    }
+  Id hullFaces = 0, outside = 0;
+  for (const auto& kv : faces)
+  {
+    if (kv.second.first != 1)
+      continue;
+    ++hullFaces;
+    const auto& o = kv.second.second;
+    for (vtkIdType p = 0; p < out->GetNumberOfPoints(); ++p)
+    {
+      // (a,b,c) has the outward right-hand normal: a point beyond the face
+      // gives orientation(a,b,c,p) > 0.
+      if (tetviz::orientationExact(point(pts, o[0]), point(pts, o[1]), point(pts, o[2]), point(pts, p)) > 0)
+        ++outside;
+    }
+  }
+  EXPECT_GT(hullFaces, 0);
+  EXPECT_EQ(outside, 0) << "points beyond a boundary face: the union is not convex";
+
+  // VTK's Delaunay covers at most the hull.
+  vtkNew<vtkDelaunay3D> vtkDel;
+  vtkDel->SetInputData(cloud);
+  vtkDel->Update();
+  double vtkVol = 0.0;
+  for (const auto& t : tetsOf(vtkDel->GetOutput()))
+    vtkVol += std::abs(signedVolume(vtkDel->GetOutput()->GetPoints(), t));
+  std::cout << "  Delaunay: " << tets.size() << " tets, hull volume " << vol << " (vtkDelaunay3D: "
+            << vtkDel->GetOutput()->GetNumberOfCells() << " tets, " << vtkVol << ")\n";
+  EXPECT_LE(vtkVol, vol * (1 + 1e-12));
+}
+
+TEST(Tetrahedralize, VerticesOnlyGridIsAPointCloud)
+{
+  vtkNew<vtkUnstructuredGrid> ug;
+  vtkNew<vtkPoints> pts;
+  const double p[6][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 }, { 1, 1, 1 }, { 1, 0, 0 } };
+  for (const auto& x : p)
+    pts->InsertNextPoint(x);
+  ug->SetPoints(pts);
+  for (vtkIdType i = 0; i < 6; ++i)
+    ug->InsertNextCell(VTK_VERTEX, 1, &i);
+  auto r = tetrahedralize(ug);
+  ASSERT_TRUE(r.messages->Errors.empty());
+  EXPECT_EQ(method(r.output), "delaunay");
+  EXPECT_EQ(fieldInt(r.output, tvTetrahedralize::DuplicatePointsArrayName()), 1);
+  double vol = 0.0;
+  for (const auto& t : tetsOf(r.output))
+    vol += signedVolume(r.output->GetPoints(), t);
+  // hull of the unit corner tet plus (1,1,1): 1/6 + the tet (1,0,0),(0,1,0),(0,0,1),(1,1,1) = 1/6 + 1/3
+  EXPECT_NEAR(vol, 0.5, 1e-12);
+}
+
+TEST(Tetrahedralize, TooFewPointsIsAnError)
+{
+  vtkNew<vtkPolyData> cloud;
+  vtkNew<vtkPoints> pts;
+  pts->InsertNextPoint(0, 0, 0);
+  pts->InsertNextPoint(1, 0, 0);
+  pts->InsertNextPoint(0, 1, 0);
+  cloud->SetPoints(pts);
+  auto r = tetrahedralize(cloud);
+  EXPECT_FALSE(r.messages->Errors.empty());
+  EXPECT_EQ(r.output->GetNumberOfCells(), 0);
+}
+
+TEST(Tetrahedralize, EmptyInputGivesEmptyOutput)
+{
+  vtkNew<vtkUnstructuredGrid> ug;
+  auto r = tetrahedralize(ug);
+  EXPECT_TRUE(r.messages->Errors.empty());
+  EXPECT_EQ(r.output->GetNumberOfCells(), 0);
+}
+
+// ------------------------------------------------------------------ the kernel bridge
+
+TEST(KernelBridge, ZeroCopyViewsOfATetGrid)
+{
+  tetviz::TetMesh mesh;
+  mesh.addPoint(0, 0, 0);
+  mesh.addPoint(1, 0, 0);
+  mesh.addPoint(0, 1, 0);
+  mesh.addPoint(0, 0, 1);
+  mesh.addPoint(1, 1, 1);
+  mesh.addTet(0, 1, 2, 3);
+  mesh.addTet(1, 2, 3, 4);
+  mesh.scalars = { 0.5, 1.5, 2.5, 3.5, 4.5 };
+  auto ug = tvKernelBridge::toUnstructuredGrid(mesh, "s");
+  ASSERT_EQ(ug->GetNumberOfCells(), 2);
+  EXPECT_EQ(ug->GetCellType(1), VTK_TETRA);
+  EXPECT_STREQ(ug->GetPointData()->GetScalars()->GetName(), "s");
+
+  tvKernelBridge::MeshBridge b;
+  tvKernelBridge::makeMeshView(ug, ug->GetPointData()->GetScalars(), 0, b);
+  EXPECT_TRUE(b.zeroCopyPoints);
+  EXPECT_TRUE(b.zeroCopyTets);
+  EXPECT_TRUE(b.zeroCopyScalars);
+  EXPECT_TRUE(b.allTets());
+  EXPECT_EQ(static_cast<const void*>(b.view.tets.data),
+    static_cast<const void*>(ug->GetCells()->GetConnectivityArray64()->GetPointer(0)));
+  EXPECT_EQ(b.view.points.data, ug->GetPoints()->GetVoidPointer(0));
+  ASSERT_EQ(b.view.numberOfTets(), 2);
+  for (int k = 0; k < 8; ++k)
+    EXPECT_EQ(b.view.tets.data[k], mesh.tets[k]);
+  for (int i = 0; i < 5; ++i)
+  {
+    EXPECT_EQ(b.view.scalars[i], mesh.scalars[i]);
+    EXPECT_EQ(b.view.point(i), (std::array<double, 3>{ mesh.points[3 * i], mesh.points[3 * i + 1], mesh.points[3 * i + 2] }));
+  }
+  // Moving the bridge keeps the view valid.
+  tvKernelBridge::MeshBridge moved = std::move(b);
+  EXPECT_EQ(moved.view.tets[1][3], 4);
+
+  // 32-bit storage: copied, same values.
+  ug->GetCells()->ConvertTo32BitStorage();
+  tvKernelBridge::MeshBridge c;
+  tvKernelBridge::makeMeshView(ug, nullptr, 0, c);
+  EXPECT_FALSE(c.zeroCopyTets);
+  EXPECT_FALSE(c.view.hasScalars());
+  ASSERT_EQ(c.view.numberOfTets(), 2);
+  for (int k = 0; k < 8; ++k)
+    EXPECT_EQ(c.view.tets.data[k], mesh.tets[k]);
+}
+
+TEST(KernelBridge, ScalarsOfAnyTypeComponentAndMagnitude)
+{
+  vtkNew<vtkIntArray> ints;
+  ints->SetNumberOfComponents(3);
+  ints->SetNumberOfTuples(4);
+  for (int i = 0; i < 4; ++i)
+    for (int c = 0; c < 3; ++c)
+      ints->SetTypedComponent(i, c, 10 * i + c);
+  tetviz::ScalarView v;
+  std::vector<double> buffer;
+  EXPECT_TRUE(tvKernelBridge::viewScalars(ints, 2, v, buffer));
+  EXPECT_EQ(v.type, tetviz::ValueType::Int32);
+  EXPECT_EQ(v.stride, 3);
+  for (int i = 0; i < 4; ++i)
+    EXPECT_EQ(v[i], 10 * i + 2);
+  EXPECT_FALSE(tvKernelBridge::viewScalars(ints, -1, v, buffer)); // magnitude: converted
+  for (int i = 0; i < 4; ++i)
+  {
+    const double a = 10 * i, b = a + 1, c = a + 2;
+    EXPECT_DOUBLE_EQ(v[i], std::sqrt(a * a + b * b + c * c));
+  }
+  EXPECT_THROW(tvKernelBridge::viewScalars(ints, 3, v, buffer), tetviz::Error);
+
+  vtkNew<vtkUnsignedCharArray> bytes;
+  bytes->InsertNextValue(200);
+  bytes->InsertNextValue(7);
+  EXPECT_TRUE(tvKernelBridge::viewScalars(bytes, 0, v, buffer));
+  EXPECT_EQ(v.type, tetviz::ValueType::UInt8);
+  EXPECT_EQ(v[0], 200.0);
+
+  vtkNew<vtkIdTypeArray> ids;
+  ids->InsertNextValue(-5);
+  EXPECT_TRUE(tvKernelBridge::viewScalars(ids, 0, v, buffer));
+  EXPECT_EQ(v.type, tetviz::ValueType::Int64);
+  EXPECT_EQ(v[0], -5.0);
+}
+
+TEST(KernelBridge, NonTetCellsAreReportedAndSkipped)
+{
+  auto ug = mixedGrid(true);
+  tvKernelBridge::MeshBridge b;
+  tvKernelBridge::makeMeshView(ug, ug->GetPointData()->GetScalars(), 0, b);
+  EXPECT_FALSE(b.zeroCopyTets);
+  EXPECT_TRUE(b.zeroCopyPoints); // float points
+  ASSERT_EQ(b.view.numberOfTets(), 2);
+  // cells: hex 0, triangle 1, pyramid 2, wedge 3, tet 4, vertex 5, tet 6
+  EXPECT_EQ(b.nonTetCells, (std::vector<vtkIdType>{ 0, 1, 2, 3, 5 }));
+  EXPECT_EQ(b.cellOfTet(0), 4);
+  EXPECT_EQ(b.cellOfTet(1), 6);
+  EXPECT_EQ(b.view.tets[1][1], 8);
+  const std::string d = tvKernelBridge::describeNonTetCells(ug, b.nonTetCells);
+  EXPECT_NE(d.find("5 cell(s)"), std::string::npos) << d;
+
+  // Scalars with the wrong number of tuples.
+  vtkNew<vtkDoubleArray> wrong;
+  wrong->SetNumberOfTuples(3);
+  EXPECT_THROW(tvKernelBridge::makeMeshView(ug, wrong, 0, b), tetviz::Error);
+}
+
+TEST(KernelBridge, CopyTuplesGathersAnyArray)
+{
+  vtkNew<vtkDoubleArray> d;
+  d->SetName("d");
+  d->SetNumberOfComponents(2);
+  for (int i = 0; i < 5; ++i)
+    d->InsertNextTuple2(i, -i);
+  vtkNew<vtkStringArray> s;
+  s->SetName("s");
+  for (const char* x : { "a", "b", "c", "d", "e" })
+    s->InsertNextValue(x);
+  const Id ids[4] = { 4, 0, 0, 2 };
+  vtkSmartPointer<vtkAbstractArray> dHeld = tvKernelBridge::copyTuples(d, ids, 4);
+  auto* dd = vtkDoubleArray::SafeDownCast(dHeld);
+  ASSERT_NE(dd, nullptr);
+  EXPECT_STREQ(dd->GetName(), "d");
+  EXPECT_EQ(dd->GetNumberOfTuples(), 4);
+  EXPECT_EQ(dd->GetComponent(0, 1), -4.0);
+  EXPECT_EQ(dd->GetComponent(3, 0), 2.0);
+  vtkSmartPointer<vtkAbstractArray> sHeld = tvKernelBridge::copyTuples(s, ids, 4);
+  auto* ss = vtkStringArray::SafeDownCast(sHeld);
+  ASSERT_NE(ss, nullptr);
+  EXPECT_EQ(ss->GetValue(0), "e");
+  EXPECT_EQ(ss->GetValue(3), "c");
+}

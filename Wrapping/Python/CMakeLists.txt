@@ -1,0 +1,20 @@
+# The pure-Python part of the `tetviz` package: __init__.py gathers the
+# wrapped VTK modules (tvFiltersCore, tvIO, ...) into one namespace, next to
+# the compiled extension modules in <build>/python/tetviz.
+set(_tv_python_modules)
+foreach(_m IN LISTS tetviz_wrapped_modules)
+  get_property(_lib TARGET "${_m}" PROPERTY "INTERFACE_vtk_module_library_name")
+  if(NOT _lib)
+    string(REPLACE "TetViz::" "tv" _lib "${_m}")
+  endif()
+  list(APPEND _tv_python_modules "${_lib}")
+endforeach()
+string(REPLACE ";" "\", \"" TETVIZ_PYTHON_MODULE_LIST "${_tv_python_modules}")
+set(_out "${CMAKE_BINARY_DIR}/${TETVIZ_PYTHON_DESTINATION}/tetviz")
+configure_file(tetviz/__init__.py.in "${_out}/__init__.py" @ONLY)
+configure_file(tetviz/_config.py.in "${_out}/_config.py" @ONLY)
+file(GLOB _py RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}/tetviz" CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/tetviz/*.py")
+foreach(_f IN LISTS _py)
+  configure_file("tetviz/${_f}" "${_out}/${_f}" COPYONLY)
+endforeach()
+install(DIRECTORY "${_out}/" DESTINATION "${TETVIZ_PYTHON_DESTINATION}/tetviz" FILES_MATCHING PATTERN "*.py")

@@ -1,0 +1,37 @@
+# tetviz_bench: TetViz next to its VTK peers, measured in the same run.
+# Cases live in cases/*.cxx (globbed) and register themselves; see README.md.
+file(GLOB tetviz_bench_cases CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cases/*.cxx")
+add_executable(tetviz_bench main.cxx Bench.cxx Bench.h Datasets.cxx ${tetviz_bench_cases})
+target_include_directories(tetviz_bench PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+
+set(tetviz_bench_vtk
+  VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::CommonSystem
+  VTK::FiltersCore VTK::FiltersGeneral VTK::IOXML VTK::IOParallel)
+# TetViz modules present in this build (cases use __has_include for classes
+# that may not exist yet).
+set(tetviz_bench_modules)
+foreach(_m IN ITEMS TetViz::FiltersCore TetViz::IO)
+  if(TARGET ${_m})
+    list(APPEND tetviz_bench_modules ${_m})
+  endif()
+endforeach()
+target_link_libraries(tetviz_bench PRIVATE
+  ${tetviz_bench_modules} TetViz::Kernel ${tetviz_bench_vtk}
+  TBB::tbb CLI11::CLI11 nlohmann_json::nlohmann_json)
+get_filename_component(tetviz_bench_embedded "${CMAKE_CURRENT_SOURCE_DIR}/../Data" ABSOLUTE)
+target_compile_definitions(tetviz_bench PRIVATE
+  TETVIZ_DEFAULT_DATA_DIR="${TETVIZ_DATA_DIR}"
+  TETVIZ_EMBEDDED_DATA_DIR="${tetviz_bench_embedded}")
+target_compile_options(tetviz_bench PRIVATE -Wall -Wextra)
+vtk_module_autoinit(TARGETS tetviz_bench MODULES ${tetviz_bench_modules} ${tetviz_bench_vtk})
+
+if(BUILD_TESTING)
+  # Smoke test: the runner works end to end on the embedded data (no timing
+  # is asserted; only the exit code, the table header and the JSON file).
+  add_test(NAME bench.smoke
+    COMMAND "${CMAKE_COMMAND}"
+      "-DBENCH=$<TARGET_FILE:tetviz_bench>"
+      "-DOUT=${CMAKE_BINARY_DIR}/Testing/Temporary/bench-smoke"
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/smoke_test.cmake")
+  set_tests_properties(bench.smoke PROPERTIES LABELS "bench" TIMEOUT 300)
+endif()

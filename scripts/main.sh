@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# The main job: install what is needed, build, then run the TetViz pipeline on
+# the embedded default dataset (Data/c60.vti) and write every output into one
+# folder ($1, default <repo>/out). Each stage adds its outputs here.
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+OUT="${1:-$ROOT/out}"
+BUILD="${TETVIZ_BUILD:-$ROOT/build}"
+bash "$ROOT/scripts/install-deps.sh"
+bash "$ROOT/scripts/build.sh"
+mkdir -p "$OUT"
+TETVIZ="$BUILD/bin/tetviz"
+DATA="$ROOT/Data/c60.vti"
+POINTS="$ROOT/Data/scattered.vtp"
+
+echo "== stage 1: mesh statistics and the tetrahedral mesh"
+"$TETVIZ" --quiet info "$DATA" | tee "$OUT/c60-info.txt"
+"$TETVIZ" --json info "$DATA" > "$OUT/c60-info.json"
+"$TETVIZ" --quiet convert "$DATA" "$OUT/c60-tets.vtu" --tets-per-hex 6
+"$TETVIZ" --json info "$POINTS" > "$OUT/scattered-info.json"
+"$TETVIZ" --quiet convert "$POINTS" "$OUT/scattered-delaunay.vtu"
+
+echo "main job done: outputs in $OUT"
+ls -l "$OUT"
