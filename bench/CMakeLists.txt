@@ -35,3 +35,21 @@ if(BUILD_TESTING)
       -P "${CMAKE_CURRENT_SOURCE_DIR}/smoke_test.cmake")
   set_tests_properties(bench.smoke PROPERTIES LABELS "bench" TIMEOUT 300)
 endif()
+
+# Isosurface extraction in the style of the thesis's Table 2.2 (issue 3): a
+# dedicated runner, as its table (per isovalue, several VTK configurations,
+# a sweep with median ratios) does not fit the one-peer rows above.
+if(TARGET TetViz::FiltersContour)
+  add_executable(tetviz_bench_contour contour/ContourBench.cxx)
+  target_link_libraries(tetviz_bench_contour PRIVATE TetViz::FiltersContour TetViz::FiltersCore TetViz::IO
+    VTK::FiltersCore VTK::IOXML VTK::CommonExecutionModel CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_compile_definitions(tetviz_bench_contour PRIVATE
+    TETVIZ_DEFAULT_DATA_DIR="${TETVIZ_DATA_DIR}"
+    TETVIZ_EMBEDDED_DATA_DIR="${tetviz_bench_embedded}")
+  vtk_module_autoinit(TARGETS tetviz_bench_contour MODULES TetViz::FiltersContour TetViz::IO VTK::FiltersCore VTK::IOXML)
+  if(BUILD_TESTING)
+    add_test(NAME bench.contour.smoke COMMAND tetviz_bench_contour --data c60 --repeat 1 --sweep 3)
+    set_tests_properties(bench.contour.smoke PROPERTIES LABELS "bench" TIMEOUT 300
+      PASS_REGULAR_EXPRESSION "sweep of 3 isovalues: median ratio")
+  endif()
+endif()

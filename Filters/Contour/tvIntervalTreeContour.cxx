@@ -51,6 +51,9 @@ struct tvIntervalTreeContour::Cache
   bool HaveGradients = false;
   tetviz::IntervalTree Tree;
   bool HaveTree = false;
+  // the extractor keeps its vertex-numbering scratch between executions
+  std::unique_ptr<tetviz::MarchingTetrahedra> Extractor;
+  bool ExtractorAdjacency = false;
 };
 
 tvIntervalTreeContour::tvIntervalTreeContour()
@@ -83,6 +86,7 @@ void tvIntervalTreeContour::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "UseIntervalTree: " << this->UseIntervalTree << "\n";
   os << indent << "UseAdjacency: " << this->UseAdjacency << "\n";
   os << indent << "TetsPerHex: " << this->TetsPerHex << "\n";
+  os << indent << "ShortestDiagonal: " << this->ShortestDiagonal << "\n";
 }
 
 int tvIntervalTreeContour::FillInputPortInformation(int, vtkInformation* info)
@@ -232,10 +236,17 @@ int tvIntervalTreeContour::RequestData(
     }
 
     const auto tExtract = std::chrono::steady_clock::now();
-    tetviz::MarchingTetrahedra mt(mesh, c->Edges, this->UseAdjacency ? &c->Adjacency : nullptr);
+    if (!c->Extractor || c->ExtractorAdjacency != this->UseAdjacency)
+    {
+      c->Extractor.reset(
+        new tetviz::MarchingTetrahedra(mesh, c->Edges, this->UseAdjacency ? &c->Adjacency : nullptr));
+      c->ExtractorAdjacency = this->UseAdjacency;
+    }
+    tetviz::MarchingTetrahedra& mt = *c->Extractor;
     mt.setGradients(this->ComputeNormals ? &c->Gradients : nullptr);
     tetviz::MarchingTetrahedraOptions o = mt.options();
     o.computeSources = this->InterpolateAttributes;
+    o.shortestDiagonal = this->ShortestDiagonal;
     mt.setOptions(o);
     iso = this->UseIntervalTree ? mt.extract(values, c->Tree, monitor) : mt.extract(values, monitor);
     this->LastExtractSeconds = seconds(tExtract);

@@ -93,6 +93,15 @@ public:
   vtkBooleanMacro(UseAdjacency, bool);
   ///@}
 
+  ///@{
+  /// Split each quadrilateral cross-section along its shorter diagonal (on;
+  /// better-shaped triangles, about 15% slower) or always along the same
+  /// diagonal of the case table (off, default; as VTK does).
+  vtkSetMacro(ShortestDiagonal, bool);
+  vtkGetMacro(ShortestDiagonal, bool);
+  vtkBooleanMacro(ShortestDiagonal, bool);
+  ///@}
+
   /// Tets per hexahedron when the input must be tetrahedralized (5 or 6; default 6).
   vtkSetClampMacro(TetsPerHex, int, 5, 6);
   vtkGetMacro(TetsPerHex, int);
@@ -128,6 +137,7 @@ protected:
   bool UseIntervalTree = true;
   bool UseAdjacency = true;
   int TetsPerHex = 6;
+  bool ShortestDiagonal = false;
 
   int NumberOfTreeBuilds = 0;
   double LastBuildSeconds = 0.0;

@@ -219,6 +219,32 @@ inline bool isNaN(double f)
   return f != f;
 }
 
+/// Sign of det[p1-p0, p2-p0, p3-p0] < 0, exactly: the floating-point
+/// determinant decides when it clears Shewchuk's orient3d error bound
+/// (o3derrboundA; the differences are formed against p3 as in his
+/// orient3dfast), otherwise CGAL's exact predicate does.
+inline bool negativeOrientation(const std::array<Vec3, 4>& P)
+{
+  const double adx = P[0][0] - P[3][0], bdx = P[1][0] - P[3][0], cdx = P[2][0] - P[3][0];
+  const double ady = P[0][1] - P[3][1], bdy = P[1][1] - P[3][1], cdy = P[2][1] - P[3][1];
+  const double adz = P[0][2] - P[3][2], bdz = P[1][2] - P[3][2], cdz = P[2][2] - P[3][2];
+  const double bdxcdy = bdx * cdy, cdxbdy = cdx * bdy;
+  const double cdxady = cdx * ady, adxcdy = adx * cdy;
+  const double adxbdy = adx * bdy, bdxady = bdx * ady;
+  // Shewchuk's orient3d(a,b,c,d) is positive when d lies below the plane of
+  // a,b,c seen counter-clockwise from above: it equals -det[b-a, c-a, d-a].
+  const double det = adz * (bdxcdy - cdxbdy) + bdz * (cdxady - adxcdy) + cdz * (adxbdy - bdxady);
+  const double permanent = (std::fabs(bdxcdy) + std::fabs(cdxbdy)) * std::fabs(adz) +
+    (std::fabs(cdxady) + std::fabs(adxcdy)) * std::fabs(bdz) + (std::fabs(adxbdy) + std::fabs(bdxady)) * std::fabs(cdz);
+  constexpr double eps = 1.1102230246251565e-16; // 2^-53
+  const double errbound = (7.0 + 56.0 * eps) * eps * permanent;
+  if (det > errbound)
+    return true; // orient3d > 0  <=>  det[b-a, c-a, d-a] < 0
+  if (-det > errbound)
+    return false;
+  return orientationExact(P[0], P[1], P[2], P[3]) < 0;
+}
+
 } // namespace
 
 // ---------------------------------------------------------------- case table API
@@ -495,7 +521,7 @@ void MarchingTetrahedra::extractOne(double q, std::int32_t j, std::size_t nValue
         }
         // orientation of the tet: the table is for positive tets
         const std::array<Vec3, 4> P = mesh.corners(t);
-        const bool flip = orientationExact(P[0], P[1], P[2], P[3]) < 0;
+        const bool flip = negativeOrientation(P);
         std::uint64_t k[4];
         for (int c2 = 0; c2 < e.size; ++c2)
         {
@@ -594,32 +620,43 @@ void MarchingTetrahedra::extractOne(double q, std::int32_t j, std::size_t nValue
       }
     });
 
-    // ---- shared vertices: distinct keys in ascending order. One parallel
-    //      sort of (key, corner) pairs, then a scan numbers the vertices and
-    //      writes each corner's vertex id (no hashing, no binary search).
+    // ---- shared vertices: each corner key (global edge id, or point id for
+    //      a grey vertex) gets its vertex the first time it is met, in
+    //      triangle order, through the slot table: O(1) per corner, no
+    //      sorting, no hashing; deterministic.
     m.report(f0 + fspan * 0.85, "marching tetrahedra: vertices");
-    std::vector<std::pair<std::uint64_t, Id>> byKey(corner.size());
-    tbb::parallel_for(tbb::blocked_range<Id>(0, 3 * nTri, 8192), [&](const tbb::blocked_range<Id>& r) {
-      for (Id i = r.begin(); i < r.end(); ++i)
-      {
-        byKey[i] = std::make_pair(corner[i], i);
-      }
-    });
-    std::vector<std::uint64_t>().swap(corner);
-    tbb::parallel_sort(byKey.begin(), byKey.end(),
-      [](const std::pair<std::uint64_t, Id>& x, const std::pair<std::uint64_t, Id>& y) { return x.first < y.first; });
     const Id vBase = out.numberOfPoints();
     out.triangles.resize(static_cast<std::size_t>(3 * (triBase + nTri)));
     std::vector<std::uint64_t> vkeys;
-    for (const auto& kc : byKey)
+    vkeys.reserve(static_cast<std::size_t>(nTri / 2 + 16));
     {
-      if (vkeys.empty() || vkeys.back() != kc.first)
+      std::lock_guard<std::mutex> lock(this->SlotMutex);
+      const Id nEdges = edges.numberOfEdges();
+      if (static_cast<Id>(this->Slot.size()) != nEdges + np)
       {
-        vkeys.push_back(kc.first);
+        this->Slot.assign(static_cast<std::size_t>(nEdges + np), -1);
       }
-      out.triangles[3 * triBase + kc.second] = vBase + static_cast<Id>(vkeys.size()) - 1;
+      Id* slot = this->Slot.data();
+      Id* tri = out.triangles.data() + 3 * triBase;
+      for (Id i = 0; i < 3 * nTri; ++i)
+      {
+        const std::uint64_t key = corner[i];
+        const Id idx = (key & 1u) ? nEdges + static_cast<Id>(key >> 1) : static_cast<Id>(key >> 1);
+        Id vtx = slot[idx];
+        if (vtx < 0)
+        {
+          vtx = static_cast<Id>(vkeys.size());
+          slot[idx] = vtx;
+          vkeys.push_back(key);
+        }
+        tri[i] = vBase + vtx;
+      }
+      for (const std::uint64_t key : vkeys)
+      {
+        slot[(key & 1u) ? nEdges + static_cast<Id>(key >> 1) : static_cast<Id>(key >> 1)] = -1;
+      }
     }
-    std::vector<std::pair<std::uint64_t, Id>>().swap(byKey);
+    std::vector<std::uint64_t>().swap(corner);
     const Id nV = static_cast<Id>(vkeys.size());
 
     // ---- vertex positions, sources, normals

@@ -114,6 +114,28 @@ def main():
             check(j["tets"] == 5 * 31 ** 3, f"tets {j['tets']}")
             check(j["input_type"] == "vtkUnstructuredGrid", j["input_type"])
             check(j["validation"]["clean"], "a split grid is a clean complex")
+    elif CASE == "contour":
+        src = os.path.join(os.environ["TETVIZ_EMBEDDED_DATA_DIR"], "c60.vti")
+        with tempfile.TemporaryDirectory() as d:
+            out = os.path.join(d, "iso.vtp")
+            code, o, err = run("--json", "contour", src, "--value", "0.3", "--value", "0.6", "-o", out)
+            check(code == 0, f"contour exited {code}: {err}")
+            j = json.loads(o)
+            check(len(j["values"]) == 2 and all(v["triangles"] > 0 for v in j["values"]), str(j["values"]))
+            check(sum(v["triangles"] for v in j["values"]) == j["triangles"], "per-value counts add up")
+            check(os.path.getsize(out) > 0, "surface written")
+            # the 0.6 surface lies inside the 0.3 one: fewer triangles
+            check(j["values"][1]["triangles"] < j["values"][0]["triangles"], "nested surfaces")
+            code, _, err = run("contour", src, "-o", out)
+            check(code == 2, f"contour without --value: exit {code}")
+    elif CASE == "contour-bluntfin":
+        f = need("bluntfinxyz.bin")
+        code, o, err = run("--json", "contour", f, "--value", "0.5371", "--value", "4.8722")
+        check(code == 0, f"exit {code}: {err}")
+        j = json.loads(o)
+        check(j["tets"] == 224874, str(j["tets"]))
+        check(j["tree"]["nodes"] > 0 and j["tree"]["depth"] > 0, str(j["tree"]))
+        check(all(v["triangles"] > 0 for v in j["values"]), str(j["values"]))
     elif CASE == "missing":
         code, out, err = run("info", "/nonexistent/file.vti")
         check(code == 3, f"exit code {code}")

@@ -84,6 +84,7 @@
 
 #include <array>
 #include <cstdint>
+#include <mutex>
 #include <vector>
 
 namespace tetviz
@@ -205,6 +206,13 @@ private:
   const FaceAdjacency* Adjacency;
   const std::vector<double>* Gradients = nullptr;
   MarchingTetrahedraOptions Options;
+  // Vertex numbering scratch: one slot per edge and per point (-1 = free),
+  // allocated on first use and returned to all -1 after every extraction, so
+  // shared vertices are found in O(1) without sorting or hashing. Guarded by
+  // SlotMutex: concurrent extract() calls on one object are safe (they
+  // serialize on the numbering step).
+  mutable std::vector<Id> Slot;
+  mutable std::mutex SlotMutex;
 };
 
 } // namespace tetviz

@@ -1,0 +1,382 @@
+// tetviz_bench_contour: isosurface extraction, TetViz next to VTK, in the
+// style of the thesis's Tables 2.1 and 2.2, measured in one run on the same
+// tetrahedral meshes.
+//
+// Columns per isovalue: triangles out; tvIntervalTreeContour (interval-tree
+// query + marching tetrahedra, shared vertices); vtkContour3DLinearGrid with a
+// full scan (its fastest path: threaded, unmerged points), with vtkSpanSpace,
+// and with tvIntervalTree plugged in through SetScalarTree. Every time is the
+// median of --repeat runs of the filter's Update() after the contour value
+// changed (output assembly included for both). Search structures are built
+// before the timed runs and reported separately: build time, memory, time to
+// the first isosurface including the build, and the number of isovalues after
+// which each tree has paid for itself against the full scan.
+// vtkSimpleScalarTree is left out: in VTK 9.1 it returns no cell batches, so
+// vtkContour3DLinearGrid gives no output with it.
+#include "tvDatasetReader.h"
+#include "tvIntervalTree.h"
+#include "tvIntervalTreeContour.h"
+#include "tvTetrahedralize.h"
+
+#include <vtkContour3DLinearGrid.h>
+#include <vtkDataArray.h>
+#include <vtkFloatArray.h>
+#include <vtkImageData.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkSMPTools.h>
+#include <vtkSmartPointer.h>
+#include <vtkSpanSpace.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkVersion.h>
+#include <vtkXMLImageDataReader.h>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <numeric>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <malloc.h>
+#include <set>
+#include <sys/stat.h>
+
+using json = nlohmann::ordered_json;
+
+namespace
+{
+double now()
+{
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+size_t heapBytes()
+{
+  struct mallinfo2 mi = mallinfo2();
+  return mi.uordblks + mi.hblkhd;
+}
+
+bool exists(const std::string& p)
+{
+  struct stat s;
+  return ::stat(p.c_str(), &s) == 0;
+}
+
+std::string dataDir()
+{
+  if (const char* e = std::getenv("TETVIZ_DATA"))
+    if (exists(e))
+      return e;
+  return exists(TETVIZ_DEFAULT_DATA_DIR) ? TETVIZ_DEFAULT_DATA_DIR : "";
+}
+
+struct Dataset
+{
+  std::string name;
+  vtkSmartPointer<vtkUnstructuredGrid> tets;
+  std::vector<double> tableValues; // the thesis's isovalues where it gives them
+};
+
+/// Tetrahedralize and give both sides float scalars (VTK's contouring takes
+/// int, unsigned int, float or double only: BuckyBall's bytes are widened).
+vtkSmartPointer<vtkUnstructuredGrid> prepare(vtkDataSet* ds, int perHex)
+{
+  vtkNew<tvTetrahedralize> t;
+  t->SetInputData(ds);
+  t->SetTetsPerHex(perHex);
+  t->Update();
+  auto g = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  g->ShallowCopy(t->GetOutput());
+  vtkDataArray* s = g->GetPointData()->GetScalars();
+  if (s->GetDataType() != VTK_FLOAT && s->GetDataType() != VTK_DOUBLE)
+  {
+    vtkNew<vtkFloatArray> f;
+    f->SetName("scalars");
+    f->SetNumberOfTuples(s->GetNumberOfTuples());
+    for (vtkIdType i = 0; i < s->GetNumberOfTuples(); ++i)
+      f->SetValue(i, static_cast<float>(s->GetComponent(i, 0)));
+    g->GetPointData()->Initialize();
+    g->GetPointData()->SetScalars(f);
+  }
+  else
+  {
+    vtkSmartPointer<vtkDataArray> keep = s;
+    g->GetPointData()->Initialize();
+    g->GetPointData()->SetScalars(keep);
+  }
+  return g;
+}
+
+vtkSmartPointer<vtkDataSet> read(const std::string& file, int function = -1)
+{
+  vtkNew<tvDatasetReader> r;
+  r->SetFileName(file.c_str());
+  if (function >= 0)
+    r->SetScalarFunctionNumber(function);
+  r->Update();
+  vtkDataSet* ds = vtkDataSet::SafeDownCast(r->GetOutputDataObject(0));
+  if (!ds || ds->GetNumberOfPoints() == 0)
+    return nullptr;
+  vtkSmartPointer<vtkDataSet> out;
+  out.TakeReference(ds->NewInstance());
+  out->ShallowCopy(ds);
+  return out;
+}
+
+double median(std::vector<double> v)
+{
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n == 0 ? 0.0 : (n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]));
+}
+
+/// Times Update() after changing the value, median of `repeat` runs.
+template <class Filter>
+double timeUpdate(Filter* f, double q, int repeat)
+{
+  std::vector<double> t;
+  for (int r = 0; r < repeat; ++r)
+  {
+    f->SetValue(0, q);
+    f->Modified();
+    const double t0 = now();
+    f->Update();
+    t.push_back(1e3 * (now() - t0));
+  }
+  return median(t);
+}
+
+vtkIdType triangles(vtkDataObject* d) { return vtkPolyData::SafeDownCast(d)->GetNumberOfPolys(); }
+
+struct Row
+{
+  double q;
+  vtkIdType ours = 0, vtkTris = 0;
+  double tOurs, tScan, tSpan, tVtkTree;
+};
+
+struct Peers
+{
+  vtkNew<tvIntervalTreeContour> ours;
+  vtkNew<vtkContour3DLinearGrid> scan;
+  vtkNew<vtkContour3DLinearGrid> span;
+  vtkNew<vtkContour3DLinearGrid> withTree;
+  vtkNew<vtkSpanSpace> spanTree;
+  vtkNew<tvIntervalTree> tvTree;
+};
+
+Row measure(Peers& p, double q, int repeat)
+{
+  Row r;
+  r.q = q;
+  r.tOurs = timeUpdate(p.ours.GetPointer(), q, repeat);
+  r.ours = triangles(p.ours->GetOutput());
+  r.tScan = timeUpdate(p.scan.GetPointer(), q, repeat);
+  r.vtkTris = triangles(p.scan->GetOutput());
+  r.tSpan = timeUpdate(p.span.GetPointer(), q, repeat);
+  r.tVtkTree = timeUpdate(p.withTree.GetPointer(), q, repeat);
+  return r;
+}
+} // namespace
+
+int main(int argc, char** argv)
+{
+  CLI::App app{ "tetviz_bench_contour: isosurface extraction, TetViz next to VTK (thesis Table 2.2 style)" };
+  int repeat = 5;
+  int sweep = 100;
+  std::string jsonFile;
+  std::vector<std::string> only;
+  app.add_option("--repeat", repeat, "timed runs per isovalue (median)");
+  app.add_option("--sweep", sweep, "isovalues in the sweep (0: none)");
+  app.add_option("--json", jsonFile, "write every figure as JSON");
+  app.add_option("--data", only, "datasets: c60 bluntfin5 bluntfin post bucky (default: all found)");
+  CLI11_PARSE(app, argc, argv);
+
+  std::vector<Dataset> sets;
+  auto want = [&](const std::string& n) { return only.empty() || std::count(only.begin(), only.end(), n); };
+  const std::string dir = dataDir();
+  if (want("c60"))
+  {
+    vtkNew<vtkXMLImageDataReader> r;
+    r->SetFileName(TETVIZ_EMBEDDED_DATA_DIR "/c60.vti");
+    r->Update();
+    sets.push_back({ "c60 (embedded) 6-tet", prepare(r->GetOutput(), 6), {} });
+  }
+  if (dir.empty())
+    std::cout << "real datasets not found (set TETVIZ_DATA): only the embedded data\n";
+  else
+  {
+    const std::vector<double> table22 = { 4.8722, 0.3409, 4.2741, 3.2071, 2.1305, 0.5371 };
+    if (auto bf = read(dir + "/bluntfinxyz.bin"))
+    {
+      if (want("bluntfin5"))
+        sets.push_back({ "Blunt Fin 5-tet", prepare(bf, 5), table22 });
+      if (want("bluntfin"))
+        sets.push_back({ "Blunt Fin 6-tet", prepare(bf, 6), table22 });
+    }
+    if (want("post"))
+      if (auto post = read(dir + "/postxyz.bin", 153))
+        sets.push_back({ "Post 6-tet (velocity magnitude)", prepare(post, 6), {} });
+    if (want("bucky"))
+      if (auto b = read(dir + "/Bucky.raw"))
+        sets.push_back({ "BuckyBall 6-tet", prepare(b, 6), {} });
+  }
+
+  json all;
+  all["vtk_version"] = vtkVersion::GetVTKVersion();
+  all["smp_backend"] = vtkSMPTools::GetBackend();
+  all["threads"] = vtkSMPTools::GetEstimatedNumberOfThreads();
+  double load[3] = { 0, 0, 0 };
+  if (getloadavg(load, 3) < 0)
+    load[0] = -1;
+  all["load_average"] = load[0];
+  std::printf("VTK %s, SMP %s, %d threads, load average %.2f\n", vtkVersion::GetVTKVersion(),
+    vtkSMPTools::GetBackend(), vtkSMPTools::GetEstimatedNumberOfThreads(), load[0]);
+  std::printf("times: median of %d Update() calls after a value change, ms; ratios TetViz / VTK\n\n", repeat);
+
+  int status = 0;
+  for (Dataset& d : sets)
+  {
+    vtkUnstructuredGrid* g = d.tets;
+    double range[2];
+    g->GetPointData()->GetScalars()->GetRange(range, 0);
+    json dj;
+    dj["dataset"] = d.name;
+    dj["tets"] = g->GetNumberOfCells();
+    dj["points"] = g->GetNumberOfPoints();
+
+    Peers p;
+    // --- structures and time to the first isosurface (build included)
+    const double q0 = 0.5 * (range[0] + range[1]);
+    p.ours->SetInputData(g);
+    p.ours->ComputeNormalsOff();
+    p.ours->InterpolateAttributesOff();
+    p.ours->SetValue(0, q0);
+    double t0 = now();
+    p.ours->Update();
+    const double firstOurs = 1e3 * (now() - t0);
+    p.scan->SetInputData(g);
+    p.scan->SetValue(0, q0);
+    t0 = now();
+    p.scan->Update();
+    const double firstScan = 1e3 * (now() - t0);
+    p.span->SetInputData(g);
+    p.span->UseScalarTreeOn();
+    p.span->SetScalarTree(p.spanTree);
+    p.span->SetValue(0, q0);
+    t0 = now();
+    p.span->Update();
+    const double firstSpan = 1e3 * (now() - t0);
+    p.withTree->SetInputData(g);
+    p.withTree->UseScalarTreeOn();
+    p.withTree->SetScalarTree(p.tvTree);
+    p.withTree->SetValue(0, q0);
+    t0 = now();
+    p.withTree->Update();
+    const double firstVtkTree = 1e3 * (now() - t0);
+
+    // tree build alone: time and heap growth, each on a fresh tree
+    size_t h0 = heapBytes();
+    vtkNew<tvIntervalTree> it;
+    it->SetDataSet(g);
+    t0 = now();
+    it->BuildTree();
+    const double itBuild = 1e3 * (now() - t0);
+    const double itMiB = (heapBytes() - h0) / 1048576.0;
+    h0 = heapBytes();
+    vtkNew<vtkSpanSpace> ss;
+    ss->SetDataSet(g);
+    ss->SetScalars(g->GetPointData()->GetScalars());
+    t0 = now();
+    ss->BuildTree();
+    const double ssBuild = 1e3 * (now() - t0);
+    const double ssMiB = (heapBytes() - h0) / 1048576.0;
+
+    std::printf("== %s: %lld tets, %lld points, scalar range [%g, %g]\n", d.name.c_str(),
+      static_cast<long long>(g->GetNumberOfCells()), static_cast<long long>(g->GetNumberOfPoints()), range[0],
+      range[1]);
+    std::printf("interval tree: h = %lld nodes, depth %d, m = %lld intervals, build %.1f ms, %.1f MiB\n",
+      static_cast<long long>(it->GetNumberOfNodes()), it->GetDepth(),
+      static_cast<long long>(it->GetNumberOfIntervals()), itBuild, itMiB);
+    std::printf("vtkSpanSpace: build %.1f ms, %.1f MiB\n", ssBuild, ssMiB);
+    std::printf("first isosurface incl. build: tvIntervalTreeContour %.1f ms (tree, edge table, face adjacency), "
+                "VTK scan %.1f ms, VTK+SpanSpace %.1f ms, VTK+tvIntervalTree %.1f ms\n",
+      firstOurs, firstScan, firstSpan, firstVtkTree);
+    dj["interval_tree"] = { { "nodes", it->GetNumberOfNodes() }, { "depth", it->GetDepth() },
+      { "intervals", it->GetNumberOfIntervals() }, { "build_ms", itBuild }, { "heap_mib", itMiB } };
+    dj["span_space"] = { { "build_ms", ssBuild }, { "heap_mib", ssMiB } };
+    dj["first_isosurface_ms"] = { { "tetviz", firstOurs }, { "vtk_scan", firstScan }, { "vtk_spanspace", firstSpan },
+      { "vtk_tvintervaltree", firstVtkTree } };
+
+    // --- table (thesis values where given, else quantile-spread values)
+    std::vector<double> qs = d.tableValues;
+    if (qs.empty())
+      for (double f : { 0.98, 0.9, 0.75, 0.5, 0.3, 0.1 })
+        qs.push_back(range[0] + f * (range[1] - range[0]));
+    std::printf("\n%10s %9s %9s | %9s %9s %9s %9s | %7s %7s\n", "isovalue", "tris", "VTK tris", "TetViz", "VTK scan",
+      "VTK+Span", "VTK+tvIT", "/scan", "/Span");
+    json rows = json::array();
+    for (double q : qs)
+    {
+      const Row r = measure(p, q, repeat);
+      std::printf("%10.4f %9lld %9lld | %9.2f %9.2f %9.2f %9.2f | %7.2f %7.2f\n", q, static_cast<long long>(r.ours),
+        static_cast<long long>(r.vtkTris), r.tOurs, r.tScan, r.tSpan, r.tVtkTree, r.tOurs / r.tScan,
+        r.tOurs / r.tSpan);
+      rows.push_back({ { "isovalue", q }, { "triangles", r.ours }, { "vtk_triangles", r.vtkTris },
+        { "tetviz_ms", r.tOurs }, { "vtk_scan_ms", r.tScan }, { "vtk_spanspace_ms", r.tSpan },
+        { "vtk_tvintervaltree_ms", r.tVtkTree } });
+    }
+    dj["table"] = rows;
+
+    // --- sweep
+    if (sweep > 0)
+    {
+      std::vector<double> rSpan, rScan, gainScan, gainSpan;
+      double worst = 0.0, worstQ = 0.0;
+      json sw = json::array();
+      for (int i = 1; i <= sweep; ++i)
+      {
+        const double q = range[0] + (range[1] - range[0]) * i / (sweep + 1.0);
+        const Row r = measure(p, q, std::max(1, repeat / 2));
+        rSpan.push_back(r.tOurs / r.tSpan);
+        rScan.push_back(r.tOurs / r.tScan);
+        gainScan.push_back(r.tScan - r.tOurs);
+        gainSpan.push_back(r.tScan - r.tSpan);
+        if (r.tOurs / r.tSpan > worst)
+        {
+          worst = r.tOurs / r.tSpan;
+          worstQ = q;
+        }
+        sw.push_back({ { "isovalue", q }, { "triangles", r.ours }, { "tetviz_ms", r.tOurs }, { "vtk_scan_ms", r.tScan },
+          { "vtk_spanspace_ms", r.tSpan } });
+      }
+      const double mSpan = median(rSpan), mScan = median(rScan);
+      const double avgGainOurs = std::accumulate(gainScan.begin(), gainScan.end(), 0.0) / gainScan.size();
+      const double avgGainSpan = std::accumulate(gainSpan.begin(), gainSpan.end(), 0.0) / gainSpan.size();
+      std::printf("\nsweep of %d isovalues: median ratio TetViz / VTK+SpanSpace %.3f (%.2fx faster), "
+                  "TetViz / VTK scan %.3f; worst TetViz / VTK+SpanSpace %.3f at %g\n",
+        sweep, mSpan, 1.0 / mSpan, mScan, worst, worstQ);
+      std::printf("break-even against the VTK scan: interval tree after %.1f isovalues (build %.1f ms, saves %.2f ms "
+                  "each), vtkSpanSpace after %.1f (build %.1f ms, saves %.2f ms each)\n\n",
+        avgGainOurs > 0 ? itBuild / avgGainOurs : INFINITY, itBuild, avgGainOurs,
+        avgGainSpan > 0 ? ssBuild / avgGainSpan : INFINITY, ssBuild, avgGainSpan);
+      dj["sweep"] = { { "isovalues", sweep }, { "median_ratio_vs_spanspace", mSpan }, { "median_ratio_vs_scan", mScan },
+        { "worst_ratio_vs_spanspace", worst }, { "worst_isovalue", worstQ },
+        { "breakeven_isovalues_interval_tree", avgGainOurs > 0 ? itBuild / avgGainOurs : -1 },
+        { "breakeven_isovalues_spanspace", avgGainSpan > 0 ? ssBuild / avgGainSpan : -1 }, { "samples", sw } };
+    }
+    all["datasets"].push_back(dj);
+  }
+  if (!jsonFile.empty())
+  {
+    std::ofstream(jsonFile) << all.dump(2) << "\n";
+    std::printf("wrote %s\n", jsonFile.c_str());
+  }
+  return status;
+}
