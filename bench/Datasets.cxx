@@ -3,9 +3,16 @@
 // reduced to its geometry and ONE point scalar field (active scalars), so the
 // measured filters of both sides copy the same attributes.
 //
-// TODO(reader): read the PLOT3D files through TetViz's tvDatasetReader once it
-// lands (Filters/IO); vtkMultiBlockPLOT3DReader is used directly until then.
+// The PLOT3D files are read with TetViz's tvDatasetReader (Filters/IO), or
+// with vtkMultiBlockPLOT3DReader directly in a build without it.
 #include "Bench.h"
+
+#if __has_include("tvDatasetReader.h")
+#include "tvDatasetReader.h"
+#define TVBENCH_HAVE_READER 1
+#else
+#define TVBENCH_HAVE_READER 0
+#endif
 
 #include <vtkDataArray.h>
 #include <vtkImageData.h>
@@ -61,6 +68,14 @@ vtkSmartPointer<vtkStructuredGrid> stripped(vtkStructuredGrid* g, vtkDataArray* 
 vtkSmartPointer<vtkDataSet> loadPlot3D(const char* xyz, const char* q, int function, const char* arrayName)
 {
   const std::string dir = realDataDir();
+#if TVBENCH_HAVE_READER
+  vtkNew<tvDatasetReader> reader;
+  reader->SetFileName((dir + "/" + xyz).c_str());
+  reader->SetQFileName((dir + "/" + q).c_str());
+  reader->SetScalarFunctionNumber(function);
+  reader->Update();
+  auto* grid = vtkStructuredGrid::SafeDownCast(reader->GetOutputDataObject(0));
+#else
   vtkNew<vtkMultiBlockPLOT3DReader> reader;
   reader->SetXYZFileName((dir + "/" + xyz).c_str());
   reader->SetQFileName((dir + "/" + q).c_str());
@@ -69,6 +84,7 @@ vtkSmartPointer<vtkDataSet> loadPlot3D(const char* xyz, const char* q, int funct
   reader->Update();
   vtkMultiBlockDataSet* mb = reader->GetOutput();
   auto* grid = mb && mb->GetNumberOfBlocks() > 0 ? vtkStructuredGrid::SafeDownCast(mb->GetBlock(0)) : nullptr;
+#endif
   if (!grid || grid->GetNumberOfPoints() == 0)
     throw std::runtime_error(std::string("cannot read ") + xyz);
   return stripped(grid, requireScalars(grid, arrayName, xyz));

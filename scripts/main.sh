@@ -20,5 +20,12 @@ echo "== stage 1: mesh statistics and the tetrahedral mesh"
 "$TETVIZ" --json info "$POINTS" > "$OUT/scattered-info.json"
 "$TETVIZ" --quiet convert "$POINTS" "$OUT/scattered-delaunay.vtu"
 
+echo "== stage 2: isosurfaces (interval tree + marching tetrahedra)"
+"$TETVIZ" --quiet contour "$DATA" --value 0.15 --value 0.35 --value 0.6 -o "$OUT/c60-isosurfaces.vtp" \
+  | tee "$OUT/c60-contour.txt"
+"$TETVIZ" --json contour "$DATA" --value 0.15 --value 0.35 --value 0.6 > "$OUT/c60-contour.json"
+PYTHONPATH="$BUILD/python" bash "$ROOT/scripts/xvfb.sh" /usr/bin/python3 "$ROOT/Examples/Python/isosurfaces.py" \
+  "$DATA" "$OUT/c60-isosurfaces.png"
+
 echo "main job done: outputs in $OUT"
 ls -l "$OUT"

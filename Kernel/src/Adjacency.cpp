@@ -1,5 +1,8 @@
 #include "tetviz/Adjacency.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cstdint>
 #include <utility>
@@ -200,7 +203,9 @@ EdgeTable buildEdgeTable(const TetsView& tets, Id numberOfPoints, const Monitor&
   const Id nt = tets.count;
   e.tetEdges.assign(static_cast<size_t>(6 * nt), -1);
   // Bucket every tet edge by its smaller endpoint (counting sort), then
-  // deduplicate each bucket: linear time, ids ordered by (min, max).
+  // number the distinct ones bucket by bucket with a marker array: linear
+  // time, no comparison sort, no hashing. Ids are grouped by the smaller
+  // endpoint, in first-use order inside a group.
   std::vector<Id> offsets(static_cast<size_t>(numberOfPoints + 1), 0);
   for (Id t = 0; t < nt; ++t)
   {
@@ -214,6 +219,8 @@ EdgeTable buildEdgeTable(const TetsView& tets, Id numberOfPoints, const Monitor&
   {
     offsets[i + 1] += offsets[i];
   }
+  m.checkAbort();
+  m.report(0.2, "edge table");
   std::vector<std::pair<Id, Id>> entries(static_cast<size_t>(offsets[numberOfPoints])); // (max, ref)
   {
     std::vector<Id> fill(offsets.begin(), offsets.end() - 1);
@@ -227,28 +234,32 @@ EdgeTable buildEdgeTable(const TetsView& tets, Id numberOfPoints, const Monitor&
       }
     }
   }
-  e.endpoints.reserve(static_cast<size_t>(3 * numberOfPoints + 16) * 2);
-  ProgressTicker ticker(m, "edge table", numberOfPoints);
+  m.checkAbort();
+  m.report(0.5, "edge table");
+  // One pass over the buckets in vertex order: lastUse[b] == a marks that
+  // edge (a,b) already has the id idOf[b] (O(1) per edge use, no search).
+  std::vector<Id> lastUse(static_cast<size_t>(numberOfPoints), -1);
+  std::vector<Id> idOf(static_cast<size_t>(numberOfPoints), -1);
+  e.endpoints.reserve(static_cast<size_t>(2 * (offsets[numberOfPoints] / 5 + 16)));
+  ProgressTicker ticker(m, "edge table", numberOfPoints, 0, 0.5, 1.0);
   Id next = 0;
   for (Id a = 0; a < numberOfPoints; ++a)
   {
     ticker.tick(a);
-    auto first = entries.begin() + offsets[a], last = entries.begin() + offsets[a + 1];
-    std::sort(first, last);
-    Id prevB = -1;
-    for (auto it = first; it != last; ++it)
+    for (Id i = offsets[a]; i < offsets[a + 1]; ++i)
     {
-      if (it->first != prevB)
+      const Id b = entries[i].first;
+      if (lastUse[b] != a)
       {
-        prevB = it->first;
+        lastUse[b] = a;
+        idOf[b] = next++;
         e.endpoints.push_back(a);
-        e.endpoints.push_back(prevB);
-        ++next;
+        e.endpoints.push_back(b);
       }
-      e.tetEdges[it->second] = next - 1;
+      e.tetEdges[entries[i].second] = idOf[b];
     }
   }
-  ticker.done();
+  m.report(1.0, "edge table");
   return e;
 }
 

@@ -53,7 +53,9 @@ struct VertexStars
 VertexStars buildVertexStars(const TetsView& tets, Id numberOfPoints, const Monitor& m = silentMonitor());
 
 /// Global edges. edge e joins points endpoints[2e] < endpoints[2e+1];
-/// tetEdges[6t+k] is the id of local edge kTetEdge[k] of tet t.
+/// tetEdges[6t+k] is the id of local edge kTetEdge[k] of tet t. Ids are
+/// grouped by the smaller endpoint (ascending), in first-use order within a
+/// group; built in linear time.
 struct EdgeTable
 {
   std::vector<Id> endpoints;

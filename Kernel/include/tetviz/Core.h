@@ -126,16 +126,20 @@ private:
 };
 
 /// Calls progress/abort at most every `stride` items, from the calling thread.
+/// Progress goes from `from` to `to` (a stage that is part of a longer job).
 class ProgressTicker
 {
 public:
-  ProgressTicker(const Monitor& monitor, const char* stage, Id total, Id stride = 0)
+  ProgressTicker(const Monitor& monitor, const char* stage, Id total, Id stride = 0, double from = 0.0,
+    double to = 1.0)
     : M(monitor)
     , Stage(stage)
     , Total(total > 0 ? total : 1)
     , Stride(stride > 0 ? stride : (total / 100 > 1024 ? total / 100 : 1024))
+    , From(from)
+    , To(to)
   {
-    this->M.report(0.0, this->Stage);
+    this->M.report(this->From, this->Stage);
   }
   /// i = items done; cheap when not on a stride boundary.
   void tick(Id i)
@@ -143,16 +147,19 @@ public:
     if (i % this->Stride == 0)
     {
       this->M.checkAbort();
-      this->M.report(static_cast<double>(i) / static_cast<double>(this->Total), this->Stage);
+      this->M.report(
+        this->From + (this->To - this->From) * static_cast<double>(i) / static_cast<double>(this->Total), this->Stage);
     }
   }
-  void done() { this->M.report(1.0, this->Stage); }
+  void done() { this->M.report(this->To, this->Stage); }
 
 private:
   const Monitor& M;
   const char* Stage;
   Id Total;
   Id Stride;
+  double From;
+  double To;
 };
 
 } // namespace tetviz
