@@ -64,9 +64,8 @@ std::array<int, 256> cellTypeDimensions(vtkDataSet* ds)
 }
 
 /// Total signed volume, summed in fixed blocks so the result is deterministic.
-double totalSignedVolume(const tetviz::PointsView& pts, const std::vector<Id>& tets)
+double totalSignedVolume(const tetviz::PointsView& pts, const Id* tets, Id n)
 {
-  const Id n = static_cast<Id>(tets.size() / 4);
   const Id block = 4096;
   const Id nBlocks = (n + block - 1) / block;
   std::vector<double> partial(static_cast<std::size_t>(nBlocks), 0.0);
@@ -86,16 +85,24 @@ double totalSignedVolume(const tetviz::PointsView& pts, const std::vector<Id>& t
   return std::accumulate(partial.begin(), partial.end(), 0.0);
 }
 
-void flipAll(std::vector<Id>& tets)
+double totalSignedVolume(const tetviz::PointsView& pts, const std::vector<Id>& tets)
 {
-  const Id n = static_cast<Id>(tets.size() / 4);
-  Id* t = tets.data();
+  return totalSignedVolume(pts, tets.data(), static_cast<Id>(tets.size() / 4));
+}
+
+void flipAll(Id* t, Id n)
+{
   vtkSMPTools::For(0, n, [t](vtkIdType b, vtkIdType e) {
     for (vtkIdType i = b; i < e; ++i)
     {
       std::swap(t[4 * i + 1], t[4 * i + 2]);
     }
   });
+}
+
+void flipAll(std::vector<Id>& tets)
+{
+  flipAll(tets.data(), static_cast<Id>(tets.size() / 4));
 }
 
 void setFieldData(vtkDataSet* input, vtkUnstructuredGrid* output, const char* method, int flipped,
@@ -327,11 +334,20 @@ int tvTetrahedralize::StructuredExecute(vtkDataSet* input, vtkUnstructuredGrid* 
     }
   }
 
-  std::vector<Id> tets, source;
+  // The kernel writes straight into the output's connectivity and
+  // tvSourceCell arrays: nothing is copied afterwards.
   const auto split = this->TetsPerHex == 5 ? tetviz::HexSplit::Five : tetviz::HexSplit::Six;
+  const vtkIdType nTets = tetviz::numberOfStructuredTets(dims, split, mask);
+  auto conn = vtkSmartPointer<vtkCellArray::ArrayType64>::New();
+  conn->SetNumberOfValues(4 * nTets);
+  auto sourceArray = vtkSmartPointer<vtkIdTypeArray>::New();
+  sourceArray->SetName(SourceCellArrayName());
+  sourceArray->SetNumberOfValues(nTets);
+  Id* tets = reinterpret_cast<Id*>(conn->GetPointer(0));
+  Id* source = reinterpret_cast<Id*>(sourceArray->GetPointer(0));
   const tetviz::Monitor monitor = bridge::makeMonitor(this, 0.0, 0.7);
   auto status = bridge::runKernel(this, "tetrahedralization of the structured grid",
-    [&]() { tets = tetviz::splitStructuredGrid(dims, split, mask, &source, monitor); });
+    [&]() { tetviz::splitStructuredGridInto(dims, split, mask, tets, source, monitor); });
   if (status != bridge::KernelStatus::Ok || this->GetAbortExecute())
   {
     output->Initialize();
@@ -344,17 +360,25 @@ int tvTetrahedralize::StructuredExecute(vtkDataSet* input, vtkUnstructuredGrid* 
   std::vector<double> pointBuffer;
   bridge::viewPoints(points, pv, pointBuffer);
   int flipped = 0;
-  if (totalSignedVolume(pv, tets) < 0.0)
+  if (totalSignedVolume(pv, tets, nTets) < 0.0)
   {
-    flipAll(tets);
+    flipAll(tets, nTets);
     flipped = 1;
   }
   this->UpdateProgress(0.8);
 
-  const vtkIdType nTets = static_cast<vtkIdType>(tets.size() / 4);
-  bridge::setTets(output, tets);
-  bridge::gatherAttributes(input->GetCellData(), output->GetCellData(), source.data(), nTets);
-  output->GetCellData()->AddArray(bridge::newIdArray(SourceCellArrayName(), source));
+  auto offsets = vtkSmartPointer<vtkCellArray::ArrayType64>::New();
+  offsets->SetNumberOfValues(nTets + 1);
+  auto* off = offsets->GetPointer(0);
+  vtkSMPTools::For(0, nTets + 1, [off](vtkIdType b, vtkIdType e) {
+    for (vtkIdType i = b; i < e; ++i)
+      off[i] = 4 * i;
+  });
+  vtkNew<vtkCellArray> cells;
+  cells->SetData(offsets, conn);
+  output->SetCells(VTK_TETRA, cells);
+  bridge::gatherAttributes(input->GetCellData(), output->GetCellData(), source, nTets);
+  output->GetCellData()->AddArray(sourceArray);
   setFieldData(input, output, "structured-split", flipped);
   this->UpdateProgress(1.0);
   return 1;

@@ -58,8 +58,18 @@ void splitHexahedron(const Id hex[8], HexSplit split, int parity, std::vector<Id
       out.push_back(hex[tet[k]]);
 }
 
-std::vector<Id> splitStructuredGrid(const std::array<Id, 3>& dims, HexSplit split,
-  const std::vector<unsigned char>& cellMask, std::vector<Id>* sourceCell, const Monitor& m)
+Id numberOfStructuredTets(const std::array<Id, 3>& dims, HexSplit split, const std::vector<unsigned char>& cellMask)
+{
+  if (dims[0] < 2 || dims[1] < 2 || dims[2] < 2)
+    return 0;
+  const Id ncells = (dims[0] - 1) * (dims[1] - 1) * (dims[2] - 1);
+  const Id kept =
+    cellMask.empty() ? ncells : static_cast<Id>(std::count_if(cellMask.begin(), cellMask.end(), [](unsigned char c) { return c != 0; }));
+  return kept * static_cast<int>(split);
+}
+
+void splitStructuredGridInto(const std::array<Id, 3>& dims, HexSplit split, const std::vector<unsigned char>& cellMask,
+  Id* tets, Id* sourceCell, const Monitor& m)
 {
   const Id ni = dims[0], nj = dims[1], nk = dims[2];
   if (ni < 1 || nj < 1 || nk < 1)
@@ -68,7 +78,7 @@ std::vector<Id> splitStructuredGrid(const std::array<Id, 3>& dims, HexSplit spli
   }
   if (ni < 2 || nj < 2 || nk < 2)
   {
-    return {};
+    return;
   }
   const Id ci = ni - 1, cj = nj - 1, ck = nk - 1;
   const Id ncells = ci * cj * ck;
@@ -81,21 +91,16 @@ std::vector<Id> splitStructuredGrid(const std::array<Id, 3>& dims, HexSplit spli
   const int per = static_cast<int>(split);
   // Output position of each kept cell (prefix sum over the mask).
   std::vector<Id> start;
-  Id kept = ncells;
   if (!cellMask.empty())
   {
     start.resize(static_cast<size_t>(ncells));
-    kept = 0;
+    Id kept = 0;
     for (Id c = 0; c < ncells; ++c)
     {
       start[c] = kept;
       kept += cellMask[c] ? 1 : 0;
     }
   }
-  std::vector<Id> tets(static_cast<size_t>(4 * per * kept));
-  if (sourceCell)
-    sourceCell->assign(static_cast<size_t>(per * kept), 0);
-
   const Id slab = std::max<Id>(1, (Id(1) << 16) / std::max<Id>(1, ci * cj));
   for (Id k0 = 0; k0 < ck; k0 += slab)
   {
@@ -117,13 +122,35 @@ std::vector<Id> splitStructuredGrid(const std::array<Id, 3>& dims, HexSplit spli
             local.clear();
             splitHexahedron(hex, split, static_cast<int>((i + j + k) & 1), local);
             const Id pos = cellMask.empty() ? cell : start[cell];
-            std::copy(local.begin(), local.end(), tets.begin() + 4 * per * pos);
+            std::copy(local.begin(), local.end(), tets + 4 * per * pos);
             if (sourceCell)
-              std::fill(sourceCell->begin() + per * pos, sourceCell->begin() + per * (pos + 1), cell);
+              std::fill(sourceCell + per * pos, sourceCell + per * (pos + 1), cell);
           }
     });
   }
   m.report(1.0, "split hexahedra");
+}
+
+std::vector<Id> splitStructuredGrid(const std::array<Id, 3>& dims, HexSplit split,
+  const std::vector<unsigned char>& cellMask, std::vector<Id>* sourceCell, const Monitor& m)
+{
+  if (dims[0] < 1 || dims[1] < 1 || dims[2] < 1)
+  {
+    throw Error("structured grid dimensions must be positive");
+  }
+  if (!cellMask.empty() && dims[0] >= 2 && dims[1] >= 2 && dims[2] >= 2 &&
+    static_cast<Id>(cellMask.size()) != (dims[0] - 1) * (dims[1] - 1) * (dims[2] - 1))
+  {
+    std::ostringstream s;
+    s << "cell mask has " << cellMask.size() << " entries for " << (dims[0] - 1) * (dims[1] - 1) * (dims[2] - 1)
+      << " cells";
+    throw Error(s.str());
+  }
+  const Id n = numberOfStructuredTets(dims, split, cellMask);
+  std::vector<Id> tets(static_cast<size_t>(4 * n));
+  if (sourceCell)
+    sourceCell->assign(static_cast<size_t>(n), 0);
+  splitStructuredGridInto(dims, split, cellMask, tets.data(), sourceCell ? sourceCell->data() : nullptr, m);
   return tets;
 }
 

@@ -1,5 +1,5 @@
 # CLI tests: one ctest per case of test_cli.py (exit 77 = skipped).
-set(_cases bucky ironprot neghip hydrogen tetramesh bluntfin post convert contour contour-bluntfin missing corrupt badargs)
+set(_cases bucky ironprot neghip hydrogen tetramesh bluntfin post convert contour contour-bluntfin mesh missing corrupt badargs)
 foreach(_c IN LISTS _cases)
   add_test(NAME cli.${_c} COMMAND /usr/bin/python3 "${CMAKE_CURRENT_SOURCE_DIR}/test_cli.py" $<TARGET_FILE:tetviz> ${_c})
   set_tests_properties(cli.${_c} PROPERTIES SKIP_RETURN_CODE 77

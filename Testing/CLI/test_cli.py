@@ -136,6 +136,40 @@ def main():
         check(j["tets"] == 224874, str(j["tets"]))
         check(j["tree"]["nodes"] > 0 and j["tree"]["depth"] > 0, str(j["tree"]))
         check(all(v["triangles"] > 0 for v in j["values"]), str(j["values"]))
+    elif CASE == "mesh":
+        # a closed sphere surface written with VTK's Python (Debian's python3-vtk9)
+        from vtkmodules.vtkFiltersSources import vtkSphereSource
+        from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter
+        field = os.path.join(os.environ["TETVIZ_EMBEDDED_DATA_DIR"], "c60.vti")
+        with tempfile.TemporaryDirectory() as d:
+            sph = vtkSphereSource()
+            sph.SetCenter(15.5, 15.5, 15.5)
+            sph.SetRadius(10)
+            sph.SetThetaResolution(24)
+            sph.SetPhiResolution(16)
+            w = vtkXMLPolyDataWriter()
+            w.SetInputConnection(sph.GetOutputPort())
+            surf = os.path.join(d, "sphere.vtp")
+            w.SetFileName(surf)
+            w.Write()
+            out = os.path.join(d, "ball.vtu")
+            code, o, err = run("--json", "mesh", surf, "-o", out, "--field", field, "--max-volume", "5")
+            check(code == 0, f"mesh exited {code}: {err}")
+            j = json.loads(o)
+            check(j["tets"] > 100 and j["points"] > sph.GetOutput().GetNumberOfPoints(), str(j))
+            mi = info(out)
+            check(mi["validation"]["inverted_tets"] == 0 and mi["validation"]["zero_volume_tets"] == 0, str(mi["validation"]))
+            # the polyhedral ball's volume is below the sphere's and close to it
+            vol = 4.0 / 3.0 * 3.141592653589793 * 10 ** 3
+            check(0.9 * vol < mi["volume"] < vol, f"volume {mi['volume']} vs sphere {vol}")
+            names = [a["name"] for a in mi["point_arrays"]]
+            check("density" in names, f"field sampled onto the mesh: {names}")
+            # an open surface (a hemisphere cap) is refused with one error line
+            sph.SetEndTheta(180)
+            w.SetFileName(os.path.join(d, "open.vtp"))
+            w.Write()
+            code, o, err = run("mesh", os.path.join(d, "open.vtp"), "-o", out)
+            check(code == 4 and "not closed" in err and err.count("tetviz: error:") == 1, f"{code} {err!r}")
     elif CASE == "missing":
         code, out, err = run("info", "/nonexistent/file.vti")
         check(code == 3, f"exit code {code}")

@@ -33,6 +33,15 @@ std::vector<Id> splitStructuredGrid(const std::array<Id, 3>& dims, HexSplit spli
   const std::vector<unsigned char>& cellMask = {}, std::vector<Id>* sourceCell = nullptr,
   const Monitor& m = silentMonitor());
 
+/// Number of tetrahedra splitStructuredGrid gives for these arguments.
+Id numberOfStructuredTets(const std::array<Id, 3>& dims, HexSplit split, const std::vector<unsigned char>& cellMask = {});
+
+/// The same split written into caller-owned memory (e.g. a vtkCellArray's
+/// connectivity, so nothing is copied afterwards): `tets` holds
+/// 4 * numberOfStructuredTets ids, `sourceCell` (may be null) one per tet.
+void splitStructuredGridInto(const std::array<Id, 3>& dims, HexSplit split, const std::vector<unsigned char>& cellMask,
+  Id* tets, Id* sourceCell, const Monitor& m = silentMonitor());
+
 /// Splits one hexahedron given by its 8 point ids in VTK_HEXAHEDRON order.
 /// `parity` chooses the 5-tet template (0 or 1). Appends to `out`.
 void splitHexahedron(const Id hex[8], HexSplit split, int parity, std::vector<Id>& out);
