@@ -55,15 +55,23 @@ FaceAdjacency buildFaceAdjacency(const TetsView& tets, Id numberOfPoints, const 
     return adj;
   }
   // Open addressing over face references (4*t+f); the key (sorted triple) is
-  // recomputed from the tets, a 32-bit tag of the hash avoids most recomputation.
+  // recomputed from the tets. Each slot packs the reference (low 40 bits)
+  // with 24 bits of the hash, which avoid most recomputations. The capacity
+  // exceeds 4*nt, the most distinct faces there can be, so probing ends; a
+  // conforming mesh has about 2*nt faces, a load factor below one half.
+  if (4 * nt >= (Id(1) << 40))
+  {
+    throw Error("face adjacency: too many tetrahedra");
+  }
   std::uint64_t capacity = 1;
-  while (capacity < static_cast<std::uint64_t>(6 * nt))
+  while (capacity <= static_cast<std::uint64_t>(4 * nt))
   {
     capacity <<= 1;
   }
   const std::uint64_t mask = capacity - 1;
-  std::vector<Id> slot(capacity, -1);
-  std::vector<std::uint32_t> tag(capacity, 0);
+  constexpr std::uint64_t kEmpty = ~std::uint64_t(0);
+  constexpr std::uint64_t kRefMask = (std::uint64_t(1) << 40) - 1;
+  std::vector<std::uint64_t> slot(capacity, kEmpty);
 
   ProgressTicker ticker(m, "face adjacency", nt);
   Id internal = 0;
@@ -76,20 +84,20 @@ FaceAdjacency buildFaceAdjacency(const TetsView& tets, Id numberOfPoints, const 
       Id key[3];
       sortedFace(v, f, key);
       const std::uint64_t h = hashFace(key);
-      const std::uint32_t tg = static_cast<std::uint32_t>(h >> 32);
+      const std::uint64_t tg = (h >> 40) << 40;
       std::uint64_t i = h & mask;
       const Id ref = 4 * t + f;
       for (;;)
       {
-        const Id s = slot[i];
-        if (s < 0)
+        const std::uint64_t word = slot[i];
+        if (word == kEmpty)
         {
-          slot[i] = ref;
-          tag[i] = tg;
+          slot[i] = tg | static_cast<std::uint64_t>(ref);
           break;
         }
-        if (tag[i] == tg)
+        if ((word & ~kRefMask) == tg)
         {
+          const Id s = static_cast<Id>(word & kRefMask);
           Id other[3];
           sortedFace(tets[s / 4], static_cast<int>(s % 4), other);
           if (other[0] == key[0] && other[1] == key[1] && other[2] == key[2])
@@ -202,10 +210,13 @@ EdgeTable buildEdgeTable(const TetsView& tets, Id numberOfPoints, const Monitor&
   EdgeTable e;
   const Id nt = tets.count;
   e.tetEdges.assign(static_cast<size_t>(6 * nt), -1);
-  // Bucket every tet edge by its smaller endpoint (counting sort), then
-  // number the distinct ones bucket by bucket with a marker array: linear
-  // time, no comparison sort, no hashing. Ids are grouped by the smaller
-  // endpoint, in first-use order inside a group.
+  // 1. Bucket the larger endpoint of every tet edge by its smaller endpoint
+  //    (counting sort). 2. Deduplicate each bucket in place (a bucket holds
+  //    the edge uses of one vertex, a few dozen: a short linear search), in
+  //    parallel. 3. Number the distinct edges bucket after bucket. 4. Look
+  //    every tet edge up in its bucket, in parallel. Linear time, no
+  //    comparison sort, no hashing; ids are grouped by the smaller endpoint,
+  //    in first-use order within a group, the same for any thread count.
   std::vector<Id> offsets(static_cast<size_t>(numberOfPoints + 1), 0);
   for (Id t = 0; t < nt; ++t)
   {
@@ -221,7 +232,7 @@ EdgeTable buildEdgeTable(const TetsView& tets, Id numberOfPoints, const Monitor&
   }
   m.checkAbort();
   m.report(0.2, "edge table");
-  std::vector<std::pair<Id, Id>> entries(static_cast<size_t>(offsets[numberOfPoints])); // (max, ref)
+  std::vector<Id> other(static_cast<size_t>(offsets[numberOfPoints]));
   {
     std::vector<Id> fill(offsets.begin(), offsets.end() - 1);
     for (Id t = 0; t < nt; ++t)
@@ -230,35 +241,61 @@ EdgeTable buildEdgeTable(const TetsView& tets, Id numberOfPoints, const Monitor&
       for (int k = 0; k < 6; ++k)
       {
         const Id a = v[kTetEdge[k][0]], b = v[kTetEdge[k][1]];
-        entries[fill[std::min(a, b)]++] = { std::max(a, b), 6 * t + k };
+        other[fill[std::min(a, b)]++] = std::max(a, b);
       }
     }
   }
   m.checkAbort();
-  m.report(0.5, "edge table");
-  // One pass over the buckets in vertex order: lastUse[b] == a marks that
-  // edge (a,b) already has the id idOf[b] (O(1) per edge use, no search).
-  std::vector<Id> lastUse(static_cast<size_t>(numberOfPoints), -1);
-  std::vector<Id> idOf(static_cast<size_t>(numberOfPoints), -1);
-  e.endpoints.reserve(static_cast<size_t>(2 * (offsets[numberOfPoints] / 5 + 16)));
-  ProgressTicker ticker(m, "edge table", numberOfPoints, 0, 0.5, 1.0);
-  Id next = 0;
-  for (Id a = 0; a < numberOfPoints; ++a)
-  {
-    ticker.tick(a);
-    for (Id i = offsets[a]; i < offsets[a + 1]; ++i)
+  m.report(0.45, "edge table");
+  std::vector<Id> first(static_cast<size_t>(numberOfPoints + 1), 0);
+  tbb::parallel_for(tbb::blocked_range<Id>(0, numberOfPoints, 2048), [&](const tbb::blocked_range<Id>& r) {
+    for (Id a = r.begin(); a != r.end(); ++a)
     {
-      const Id b = entries[i].first;
-      if (lastUse[b] != a)
+      Id* b0 = other.data() + offsets[a];
+      Id* b1 = other.data() + offsets[a + 1];
+      Id* end = b0; // distinct prefix [b0, end)
+      for (Id* it = b0; it != b1; ++it)
       {
-        lastUse[b] = a;
-        idOf[b] = next++;
-        e.endpoints.push_back(a);
-        e.endpoints.push_back(b);
+        if (std::find(b0, end, *it) == end)
+          *end++ = *it;
       }
-      e.tetEdges[entries[i].second] = idOf[b];
+      first[a + 1] = static_cast<Id>(end - b0);
     }
+  });
+  std::vector<Id> distinct(first.begin() + 1, first.end()); // per-bucket distinct counts
+  for (Id i = 0; i < numberOfPoints; ++i)
+  {
+    first[i + 1] += first[i];
   }
+  m.checkAbort();
+  m.report(0.65, "edge table");
+  e.endpoints.resize(static_cast<size_t>(2 * first[numberOfPoints]));
+  tbb::parallel_for(tbb::blocked_range<Id>(0, numberOfPoints, 4096), [&](const tbb::blocked_range<Id>& r) {
+    for (Id a = r.begin(); a != r.end(); ++a)
+    {
+      const Id* b0 = other.data() + offsets[a];
+      for (Id k = 0; k < distinct[a]; ++k)
+      {
+        e.endpoints[2 * (first[a] + k)] = a;
+        e.endpoints[2 * (first[a] + k) + 1] = b0[k];
+      }
+    }
+  });
+  m.checkAbort();
+  m.report(0.75, "edge table");
+  tbb::parallel_for(tbb::blocked_range<Id>(0, nt, 8192), [&](const tbb::blocked_range<Id>& r) {
+    for (Id t = r.begin(); t != r.end(); ++t)
+    {
+      const Id* v = tets[t];
+      for (int k = 0; k < 6; ++k)
+      {
+        const Id x = v[kTetEdge[k][0]], y = v[kTetEdge[k][1]];
+        const Id a = std::min(x, y), b = std::max(x, y);
+        const Id* b0 = other.data() + offsets[a];
+        e.tetEdges[6 * t + k] = first[a] + static_cast<Id>(std::find(b0, b0 + distinct[a], b) - b0);
+      }
+    }
+  });
   m.report(1.0, "edge table");
   return e;
 }
