@@ -186,7 +186,7 @@ Id countLocalDelaunayViolations(const MeshView& mesh, const Monitor& m)
   const Id nt = mesh.numberOfTets();
   const FaceAdjacency adj = buildFaceAdjacency(mesh.tets, mesh.numberOfPoints(), m);
 
-  // Tets of one tet t against the opposite vertices of its neighbours.
+  // Violations of tet t: the opposite vertices of its neighbours inside its circumsphere.
   auto countTet = [&mesh, &adj](Id t) -> Id {
     const Id* v = mesh.tets[t];
     std::array<Vec3, 4> p = mesh.corners(t);
