@@ -69,7 +69,9 @@ void runContour(const ContourOptions& o)
   for (size_t i = 0; i < o.values.size(); ++i)
     s << "  value " << o.values[i] << ": " << tvcli::humanCount(perValue[i]) << " triangles\n";
   s << "  interval tree: " << tvcli::humanCount(c->GetNumberOfTreeNodes()) << " nodes, depth " << c->GetTreeDepth()
-    << ", " << c->GetTreeMemorySize() / 1024 << " KiB, built in " << 1e3 * c->GetLastBuildSeconds() << " ms\n"
+    << ", " << c->GetTreeMemorySize() / 1024 << " KiB\n"
+    << "  search structures (interval tree, edge table, face adjacency, gradients) built in "
+    << 1e3 * c->GetLastBuildSeconds() << " ms\n"
     << "  query + extraction: " << 1e3 * c->GetLastExtractSeconds() << " ms\n";
   if (!o.out.empty())
     s << "wrote " << o.out << "\n";

@@ -293,11 +293,14 @@ int tvIntervalTreeContour::RequestData(
   {
     vtkIdType* off = offsets->GetPointer(0);
     vtkIdType* cn = conn->GetPointer(0);
+    const tetviz::Id* tri = iso.triangles.data();
     vtkSMPTools::For(0, nt + 1, [&](vtkIdType b, vtkIdType e) {
       for (vtkIdType i = b; i < e; ++i)
         off[i] = 3 * i;
+      const vtkIdType last = std::min(e, nt);
+      if (b < last)
+        std::copy(tri + 3 * b, tri + 3 * last, cn + 3 * b);
     });
-    std::copy(iso.triangles.begin(), iso.triangles.end(), cn);
   }
   vtkNew<vtkCellArray> polys;
   polys->SetData(offsets, conn);
@@ -306,13 +309,22 @@ int tvIntervalTreeContour::RequestData(
   vtkNew<vtkIdTypeArray> source;
   source->SetName("tvSourceCell");
   source->SetNumberOfValues(nt);
-  for (vtkIdType t = 0; t < nt; ++t)
-    source->SetValue(t, c->Bridge.cellOfTet(iso.triangleTet[t]));
-  output->GetCellData()->AddArray(source);
   vtkNew<vtkIntArray> which;
   which->SetName("tvContourIndex");
   which->SetNumberOfValues(nt);
-  std::copy(iso.triangleValue.begin(), iso.triangleValue.end(), which->GetPointer(0));
+  {
+    vtkIdType* src = source->GetPointer(0);
+    int* idx = which->GetPointer(0);
+    const auto& bridge = c->Bridge;
+    vtkSMPTools::For(0, nt, [&](vtkIdType b, vtkIdType e) {
+      for (vtkIdType t = b; t < e; ++t)
+      {
+        src[t] = bridge.cellOfTet(iso.triangleTet[t]);
+        idx[t] = iso.triangleValue[t];
+      }
+    });
+  }
+  output->GetCellData()->AddArray(source);
   output->GetCellData()->AddArray(which);
 
   if (this->InterpolateAttributes && !iso.sources.empty())

@@ -219,11 +219,13 @@ inline bool isNaN(double f)
   return f != f;
 }
 
-/// Sign of det[p1-p0, p2-p0, p3-p0] < 0, exactly: the floating-point
+/// Sign of det[p1-p0, p2-p0, p3-p0], exactly: the floating-point
 /// determinant decides when it clears Shewchuk's orient3d error bound
 /// (o3derrboundA; the differences are formed against p3 as in his
 /// orient3dfast), otherwise CGAL's exact predicate does.
-inline bool negativeOrientation(const std::array<Vec3, 4>& P)
+constexpr std::int8_t kBadTet = 2; // Orientation[] mark of a tet with a point id out of range
+
+inline int orientationSign(const std::array<Vec3, 4>& P)
 {
   const double adx = P[0][0] - P[3][0], bdx = P[1][0] - P[3][0], cdx = P[2][0] - P[3][0];
   const double ady = P[0][1] - P[3][1], bdy = P[1][1] - P[3][1], cdy = P[2][1] - P[3][1];
@@ -239,10 +241,10 @@ inline bool negativeOrientation(const std::array<Vec3, 4>& P)
   constexpr double eps = 1.1102230246251565e-16; // 2^-53
   const double errbound = (7.0 + 56.0 * eps) * eps * permanent;
   if (det > errbound)
-    return true; // orient3d > 0  <=>  det[b-a, c-a, d-a] < 0
+    return -1; // orient3d > 0  <=>  det[b-a, c-a, d-a] < 0
   if (-det > errbound)
-    return false;
-  return orientationExact(P[0], P[1], P[2], P[3]) < 0;
+    return 1;
+  return orientationExact(P[0], P[1], P[2], P[3]);
 }
 
 } // namespace
@@ -307,6 +309,24 @@ MarchingTetrahedra::MarchingTetrahedra(const MeshView& mesh, const EdgeTable& ed
   {
     throw Error("MarchingTetrahedra: the face adjacency does not match the mesh");
   }
+  // Exact orientation of every tet, once: the case table is for positive
+  // tets (negative ones get their triangles reversed), and only zero-volume
+  // tets can yield geometrically degenerate triangles (checked per triangle).
+  this->Orientation.assign(static_cast<std::size_t>(nt), 1);
+  const Id np = mesh.numberOfPoints();
+  tbb::parallel_for(tbb::blocked_range<Id>(0, nt, 4096), [&](const tbb::blocked_range<Id>& r) {
+    for (Id t = r.begin(); t != r.end(); ++t)
+    {
+      const Id* v = mesh.tets[t];
+      if (v[0] < 0 || v[1] < 0 || v[2] < 0 || v[3] < 0 || v[0] >= np || v[1] >= np || v[2] >= np || v[3] >= np)
+      {
+        this->Orientation[t] = kBadTet; // reported as a bad cell by the extraction
+        continue;
+      }
+      const std::array<Vec3, 4> P = mesh.corners(t);
+      this->Orientation[t] = static_cast<std::int8_t>(orientationSign(P));
+    }
+  });
 }
 
 void MarchingTetrahedra::begin(Isosurface& out, std::size_t values) const
@@ -343,12 +363,37 @@ Isosurface MarchingTetrahedra::extract(
   Isosurface out;
   this->begin(out, isovalues.size());
   std::vector<Id> cells;
+  std::vector<std::uint64_t> bits;
+  const Id nt = this->Mesh.numberOfTets();
   for (std::size_t j = 0; j < isovalues.size(); ++j)
   {
-    tree.query(isovalues[j], cells);
     if (this->Options.sortActiveCells)
     {
-      tbb::parallel_sort(cells.begin(), cells.end());
+      // ascending cell order through a bitmap: O(m/64 + k), no comparison sort
+      bits.assign(static_cast<std::size_t>((nt + 63) / 64), 0);
+      Id k = 0;
+      tree.visit(isovalues[j], [&](const Id* run, Id n) {
+        for (Id i = 0; i < n; ++i)
+        {
+          bits[static_cast<std::size_t>(run[i] >> 6)] |= std::uint64_t(1) << (run[i] & 63);
+        }
+        k += n;
+      });
+      cells.resize(static_cast<std::size_t>(k));
+      Id* out = cells.data();
+      for (std::size_t w = 0; w < bits.size(); ++w)
+      {
+        std::uint64_t word = bits[w];
+        while (word)
+        {
+          *out++ = static_cast<Id>(w * 64 + static_cast<std::size_t>(__builtin_ctzll(word)));
+          word &= word - 1;
+        }
+      }
+    }
+    else
+    {
+      tree.query(isovalues[j], cells);
     }
     this->extractOne(isovalues[j], static_cast<std::int32_t>(j), isovalues.size(), cells.data(), static_cast<Id>(cells.size()), out, m);
   }
@@ -399,6 +444,7 @@ void MarchingTetrahedra::extractOne(double q, std::int32_t j, std::size_t nValue
   const Id nt = mesh.numberOfTets();
   const Id np = mesh.numberOfPoints();
   const Id* conn = mesh.tets.data;
+  const std::int8_t* orientation = this->Orientation.data();
   const EdgeTable& edges = this->Edges;
   const FaceAdjacency* adj = this->Options.useAdjacency ? this->Adjacency : nullptr;
   const bool shortest = this->Options.shortestDiagonal;
@@ -423,16 +469,30 @@ void MarchingTetrahedra::extractOne(double q, std::int32_t j, std::size_t nValue
       ChunkOut& co = chunks[c];
       const Id i0 = c * grain;
       const Id i1 = std::min(count, i0 + grain);
+      co.keys.reserve(static_cast<std::size_t>(3 * (i1 - i0) * 3 / 2));
+      co.tets.reserve(static_cast<std::size_t>((i1 - i0) * 3 / 2));
       for (Id i = i0; i < i1; ++i)
       {
         const Id t = cells ? cells[i] : i;
+        if (cells && i + 8 < i1)
+        {
+          // active cells are sparse in the mesh arrays: fetch ahead
+          const Id ahead = cells[i + 8];
+          if (ahead >= 0 && ahead < nt)
+          {
+            __builtin_prefetch(conn + 4 * ahead);
+            __builtin_prefetch(edges.tetEdges.data() + 6 * ahead);
+            __builtin_prefetch(orientation + ahead);
+          }
+        }
         if (t < 0 || t >= nt)
         {
           co.badCell = true;
           continue;
         }
         const Id* v = conn + 4 * t;
-        if (v[0] < 0 || v[1] < 0 || v[2] < 0 || v[3] < 0 || v[0] >= np || v[1] >= np || v[2] >= np || v[3] >= np)
+        const int orient = orientation[t];
+        if (orient == kBadTet)
         {
           co.badCell = true;
           continue;
@@ -520,19 +580,40 @@ void MarchingTetrahedra::extractOne(double q, std::int32_t j, std::size_t nValue
           ++co.stats.faceEmitted;
         }
         // orientation of the tet: the table is for positive tets
-        const std::array<Vec3, 4> P = mesh.corners(t);
-        const bool flip = negativeOrientation(P);
+        const bool flip = orient < 0;
         std::uint64_t k[4];
         for (int c2 = 0; c2 < e.size; ++c2)
         {
           const std::uint8_t pc = e.poly[c2];
           k[c2] = pc >= kGrey ? pointKey(v[pc - kGrey]) : edgeKey(edges.edgeId(t, pc));
         }
-        auto emitTri = [&](std::uint64_t a, std::uint64_t b, std::uint64_t cc) {
+        // a zero-volume tet (duplicated points, flat cells) may give a
+        // triangle whose distinct corners coincide or are collinear: zero
+        // area, dropped. Corner positions only matter there.
+        Vec3 cp[4];
+        if (orient == 0)
+        {
+          for (int c2 = 0; c2 < e.size; ++c2)
+          {
+            const std::uint8_t pc = e.poly[c2];
+            cp[c2] = pc >= kGrey ? mesh.points[v[pc - kGrey]] : edgePoint(edges.edgeId(t, pc));
+          }
+        }
+        auto emitTri = [&](int ia, int ib, int ic) {
+          const std::uint64_t a = k[ia], b = k[ib], cc = k[ic];
           if (a == b || b == cc || a == cc)
           {
             ++co.stats.droppedDegenerate;
             return;
+          }
+          if (orient == 0)
+          {
+            const Vec3 n = cross(sub(cp[ib], cp[ia]), sub(cp[ic], cp[ia]));
+            if (n[0] == 0.0 && n[1] == 0.0 && n[2] == 0.0)
+            {
+              ++co.stats.droppedZeroArea;
+              return;
+            }
           }
           co.keys.push_back(a);
           if (flip)
@@ -549,7 +630,7 @@ void MarchingTetrahedra::extractOne(double q, std::int32_t j, std::size_t nValue
         };
         if (e.size == 3)
         {
-          emitTri(k[0], k[1], k[2]);
+          emitTri(0, 1, 2);
         }
         else
         {
@@ -567,13 +648,13 @@ void MarchingTetrahedra::extractOne(double q, std::int32_t j, std::size_t nValue
           }
           if (diag02)
           {
-            emitTri(k[0], k[1], k[2]);
-            emitTri(k[0], k[2], k[3]);
+            emitTri(0, 1, 2);
+            emitTri(0, 2, 3);
           }
           else
           {
-            emitTri(k[1], k[2], k[3]);
-            emitTri(k[1], k[3], k[0]);
+            emitTri(1, 2, 3);
+            emitTri(1, 3, 0);
           }
         }
       }
@@ -606,19 +687,14 @@ void MarchingTetrahedra::extractOne(double q, std::int32_t j, std::size_t nValue
       triStart[c + 1] = triStart[c] + static_cast<Id>(chunks[c].tets.size());
     }
     const Id nTri = triStart[nChunks];
-    std::vector<std::uint64_t> corner(static_cast<std::size_t>(3 * nTri));
     const Id triBase = out.numberOfTriangles();
     out.triangleTet.resize(static_cast<std::size_t>(triBase + nTri));
     out.triangleValue.resize(static_cast<std::size_t>(triBase + nTri), j);
-    tbb::parallel_for(tbb::blocked_range<Id>(0, nChunks, 1), [&](const tbb::blocked_range<Id>& r) {
-      for (Id c = r.begin(); c < r.end(); ++c)
-      {
-        std::copy(chunks[c].keys.begin(), chunks[c].keys.end(), corner.begin() + 3 * triStart[c]);
-        std::copy(chunks[c].tets.begin(), chunks[c].tets.end(), out.triangleTet.begin() + triBase + triStart[c]);
-        std::vector<std::uint64_t>().swap(chunks[c].keys);
-        std::vector<Id>().swap(chunks[c].tets);
-      }
-    });
+    for (Id c = 0; c < nChunks; ++c)
+    {
+      std::copy(chunks[c].tets.begin(), chunks[c].tets.end(), out.triangleTet.begin() + triBase + triStart[c]);
+      std::vector<Id>().swap(chunks[c].tets);
+    }
 
     // ---- shared vertices: each corner key (global edge id, or point id for
     //      a grey vertex) gets its vertex the first time it is met, in
@@ -638,25 +714,27 @@ void MarchingTetrahedra::extractOne(double q, std::int32_t j, std::size_t nValue
       }
       Id* slot = this->Slot.data();
       Id* tri = out.triangles.data() + 3 * triBase;
-      for (Id i = 0; i < 3 * nTri; ++i)
+      for (Id c = 0; c < nChunks; ++c)
       {
-        const std::uint64_t key = corner[i];
-        const Id idx = (key & 1u) ? nEdges + static_cast<Id>(key >> 1) : static_cast<Id>(key >> 1);
-        Id vtx = slot[idx];
-        if (vtx < 0)
+        for (const std::uint64_t key : chunks[c].keys)
         {
-          vtx = static_cast<Id>(vkeys.size());
-          slot[idx] = vtx;
-          vkeys.push_back(key);
+          const Id idx = (key & 1u) ? nEdges + static_cast<Id>(key >> 1) : static_cast<Id>(key >> 1);
+          Id vtx = slot[idx];
+          if (vtx < 0)
+          {
+            vtx = static_cast<Id>(vkeys.size());
+            slot[idx] = vtx;
+            vkeys.push_back(key);
+          }
+          *tri++ = vBase + vtx;
         }
-        tri[i] = vBase + vtx;
+        std::vector<std::uint64_t>().swap(chunks[c].keys);
       }
       for (const std::uint64_t key : vkeys)
       {
         slot[(key & 1u) ? nEdges + static_cast<Id>(key >> 1) : static_cast<Id>(key >> 1)] = -1;
       }
     }
-    std::vector<std::uint64_t>().swap(corner);
     const Id nV = static_cast<Id>(vkeys.size());
 
     // ---- vertex positions, sources, normals
@@ -723,35 +801,6 @@ void MarchingTetrahedra::extractOne(double q, std::int32_t j, std::size_t nValue
       }
     });
 
-    // ---- geometric degeneracy: distinct vertex ids can still sit at one
-    //      position (duplicated mesh points, zero-volume tets); such
-    //      triangles have exactly zero area and are dropped (counted).
-    Id kept = triBase;
-    for (Id t = triBase; t < triBase + nTri; ++t)
-    {
-      const Id* v = out.triangles.data() + 3 * t;
-      const double* p0 = out.points.data() + 3 * v[0];
-      const double* p1 = out.points.data() + 3 * v[1];
-      const double* p2 = out.points.data() + 3 * v[2];
-      const double u[3] = { p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2] };
-      const double w[3] = { p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2] };
-      const double n[3] = { u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0] };
-      if (n[0] == 0.0 && n[1] == 0.0 && n[2] == 0.0)
-      {
-        ++out.stats.droppedZeroArea;
-        continue;
-      }
-      if (kept != t)
-      {
-        std::copy(v, v + 3, out.triangles.data() + 3 * kept);
-        out.triangleTet[kept] = out.triangleTet[t];
-        out.triangleValue[kept] = out.triangleValue[t];
-      }
-      ++kept;
-    }
-    out.triangles.resize(static_cast<std::size_t>(3 * kept));
-    out.triangleTet.resize(static_cast<std::size_t>(kept));
-    out.triangleValue.resize(static_cast<std::size_t>(kept));
   });
 
   out.triangleOffsets.push_back(out.numberOfTriangles());

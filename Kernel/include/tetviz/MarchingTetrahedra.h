@@ -212,6 +212,8 @@ private:
   // SlotMutex: concurrent extract() calls on one object are safe (they
   // serialize on the numbering step).
   mutable std::vector<Id> Slot;
+  // exact orientation sign of every tet (+1, 0, -1), computed once
+  std::vector<std::int8_t> Orientation;
   mutable std::mutex SlotMutex;
 };
 
