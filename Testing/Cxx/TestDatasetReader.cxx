@@ -4,6 +4,7 @@
 // unknown extension, random bytes and truncated files of every format give
 // an ErrorEvent and an empty output, never a crash or an empty success.
 #include "tvTestData.h"
+#include "tvTestMessages.h"
 
 #include "tvDatasetReader.h"
 #include "tvTetrahedralize.h"
@@ -29,42 +30,7 @@
 
 namespace
 {
-/// Collects the ErrorEvent / WarningEvent messages of a reader and its executive.
-class Messages : public vtkCommand
-{
-public:
-  static Messages* New() { return new Messages; }
-  void Execute(vtkObject*, unsigned long event, void* callData) override
-  {
-    const std::string text = callData ? static_cast<const char*>(callData) : "";
-    (event == vtkCommand::ErrorEvent ? this->Errors : this->Warnings).push_back(text);
-  }
-  void observe(vtkAlgorithm* alg)
-  {
-    alg->AddObserver(vtkCommand::ErrorEvent, this);
-    alg->AddObserver(vtkCommand::WarningEvent, this);
-    alg->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, this);
-  }
-  bool errorContains(const std::string& what) const
-  {
-    for (const auto& e : this->Errors)
-    {
-      if (e.find(what) != std::string::npos)
-        return true;
-    }
-    return false;
-  }
-  std::string all() const
-  {
-    std::string s;
-    for (const auto& e : this->Errors)
-      s += "[E] " + e + "\n";
-    for (const auto& w : this->Warnings)
-      s += "[W] " + w + "\n";
-    return s;
-  }
-  std::vector<std::string> Errors, Warnings;
-};
+using Messages = tvtest::Messages;
 
 struct ReadResult
 {

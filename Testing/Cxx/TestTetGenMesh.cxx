@@ -3,6 +3,7 @@
 // scalar interpolation from a vtkImageData source against the linear field;
 // open and self-intersecting surfaces give an ErrorEvent, no crash.
 #include "tvTestData.h"
+#include "tvTestMessages.h"
 
 #include "tvTetGenMesh.h"
 
@@ -40,32 +41,7 @@
 
 namespace
 {
-/// Collects the ErrorEvent / WarningEvent messages of the objects it observes.
-class MessageObserver : public vtkCommand
-{
-public:
-  static MessageObserver* New() { return new MessageObserver; }
-  void Execute(vtkObject*, unsigned long event, void* callData) override
-  {
-    const std::string text = callData ? static_cast<const char*>(callData) : "";
-    (event == vtkCommand::ErrorEvent ? this->Errors : this->Warnings).push_back(text);
-  }
-  void observe(vtkAlgorithm* alg)
-  {
-    alg->AddObserver(vtkCommand::ErrorEvent, this);
-    alg->AddObserver(vtkCommand::WarningEvent, this);
-    // The executive reports "returned failure"; keep it off the console.
-    alg->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, this);
-  }
-  bool hasError(const std::string& what) const
-  {
-    for (const std::string& e : this->Errors)
-      if (e.find(what) != std::string::npos)
-        return true;
-    return false;
-  }
-  std::vector<std::string> Errors, Warnings;
-};
+using MessageObserver = tvtest::Messages;
 
 tetviz::Vec3 pointOf(vtkPoints* p, vtkIdType i)
 {

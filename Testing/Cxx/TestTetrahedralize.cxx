@@ -14,6 +14,7 @@
 // lower-dimensional cells dropped with a warning. Point clouds: Delaunay
 // (locally Delaunay, hull volume against vtkDelaunay3D).
 #include "tvTestData.h"
+#include "tvTestMessages.h"
 
 #include "tvDatasetReader.h"
 #include "tvTetrahedralize.h"
@@ -64,23 +65,7 @@ namespace
 using tetviz::Id;
 using Tri = std::array<Id, 3>;
 
-class Messages : public vtkCommand
-{
-public:
-  static Messages* New() { return new Messages; }
-  void Execute(vtkObject*, unsigned long event, void* callData) override
-  {
-    const std::string text = callData ? static_cast<const char*>(callData) : "";
-    (event == vtkCommand::ErrorEvent ? this->Errors : this->Warnings).push_back(text);
-  }
-  void observe(vtkAlgorithm* alg)
-  {
-    alg->AddObserver(vtkCommand::ErrorEvent, this);
-    alg->AddObserver(vtkCommand::WarningEvent, this);
-    alg->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, this);
-  }
-  std::vector<std::string> Errors, Warnings;
-};
+using Messages = tvtest::Messages;
 
 struct Run
 {
