@@ -327,6 +327,25 @@ MarchingTetrahedra::MarchingTetrahedra(const MeshView& mesh, const EdgeTable& ed
       this->Orientation[t] = static_cast<std::int8_t>(orientationSign(P));
     }
   });
+  // Packed per-tet records for the extraction's hot loop (vertices, edge ids
+  // and orientation in 48 bytes instead of three arrays), when every id fits
+  // in 32 bits: one memory access per active cell instead of three.
+  if (np < (Id(1) << 32) && edges.numberOfEdges() < (Id(1) << 32))
+  {
+    this->Packed.resize(static_cast<std::size_t>(nt));
+    tbb::parallel_for(tbb::blocked_range<Id>(0, nt, 8192), [&](const tbb::blocked_range<Id>& r) {
+      for (Id t = r.begin(); t != r.end(); ++t)
+      {
+        TetRecord& rec = this->Packed[t];
+        const Id* v = mesh.tets[t];
+        for (int k = 0; k < 4; ++k)
+          rec.v[k] = static_cast<std::uint32_t>(v[k]);
+        for (int k = 0; k < 6; ++k)
+          rec.e[k] = static_cast<std::uint32_t>(edges.tetEdges[6 * t + k]);
+        rec.orientation = this->Orientation[t];
+      }
+    });
+  }
 }
 
 void MarchingTetrahedra::begin(Isosurface& out, std::size_t values) const
@@ -445,6 +464,7 @@ void MarchingTetrahedra::extractOne(double q, std::int32_t j, std::size_t nValue
   const Id np = mesh.numberOfPoints();
   const Id* conn = mesh.tets.data;
   const std::int8_t* orientation = this->Orientation.data();
+  const TetRecord* packed = this->Packed.empty() ? nullptr : this->Packed.data();
   const EdgeTable& edges = this->Edges;
   const FaceAdjacency* adj = this->Options.useAdjacency ? this->Adjacency : nullptr;
   const bool shortest = this->Options.shortestDiagonal;
@@ -480,9 +500,16 @@ void MarchingTetrahedra::extractOne(double q, std::int32_t j, std::size_t nValue
           const Id ahead = cells[i + 8];
           if (ahead >= 0 && ahead < nt)
           {
-            __builtin_prefetch(conn + 4 * ahead);
-            __builtin_prefetch(edges.tetEdges.data() + 6 * ahead);
-            __builtin_prefetch(orientation + ahead);
+            if (packed)
+            {
+              __builtin_prefetch(packed + ahead);
+            }
+            else
+            {
+              __builtin_prefetch(conn + 4 * ahead);
+              __builtin_prefetch(edges.tetEdges.data() + 6 * ahead);
+              __builtin_prefetch(orientation + ahead);
+            }
           }
         }
         if (t < 0 || t >= nt)
@@ -490,8 +517,28 @@ void MarchingTetrahedra::extractOne(double q, std::int32_t j, std::size_t nValue
           co.badCell = true;
           continue;
         }
-        const Id* v = conn + 4 * t;
-        const int orient = orientation[t];
+        // the tet's vertices, edge ids and orientation: one packed record
+        // (one cache line) when the ids fit in 32 bits, else the mesh arrays
+        Id v[4];
+        Id te[6];
+        int orient;
+        if (packed)
+        {
+          const TetRecord& rec = packed[t];
+          for (int k = 0; k < 4; ++k)
+            v[k] = rec.v[k];
+          for (int k = 0; k < 6; ++k)
+            te[k] = rec.e[k];
+          orient = rec.orientation;
+        }
+        else
+        {
+          for (int k = 0; k < 4; ++k)
+            v[k] = conn[4 * t + k];
+          for (int k = 0; k < 6; ++k)
+            te[k] = edges.tetEdges[6 * t + k];
+          orient = orientation[t];
+        }
         if (orient == kBadTet)
         {
           co.badCell = true;
@@ -585,7 +632,7 @@ void MarchingTetrahedra::extractOne(double q, std::int32_t j, std::size_t nValue
         for (int c2 = 0; c2 < e.size; ++c2)
         {
           const std::uint8_t pc = e.poly[c2];
-          k[c2] = pc >= kGrey ? pointKey(v[pc - kGrey]) : edgeKey(edges.edgeId(t, pc));
+          k[c2] = pc >= kGrey ? pointKey(v[pc - kGrey]) : edgeKey(te[pc]);
         }
         // a zero-volume tet (duplicated points, flat cells) may give a
         // triangle whose distinct corners coincide or are collinear: zero
@@ -596,7 +643,7 @@ void MarchingTetrahedra::extractOne(double q, std::int32_t j, std::size_t nValue
           for (int c2 = 0; c2 < e.size; ++c2)
           {
             const std::uint8_t pc = e.poly[c2];
-            cp[c2] = pc >= kGrey ? mesh.points[v[pc - kGrey]] : edgePoint(edges.edgeId(t, pc));
+            cp[c2] = pc >= kGrey ? mesh.points[v[pc - kGrey]] : edgePoint(te[pc]);
           }
         }
         auto emitTri = [&](int ia, int ib, int ic) {
@@ -640,7 +687,7 @@ void MarchingTetrahedra::extractOne(double q, std::int32_t j, std::size_t nValue
             Vec3 p[4];
             for (int c2 = 0; c2 < 4; ++c2)
             {
-              p[c2] = edgePoint(edges.edgeId(t, e.poly[c2]));
+              p[c2] = edgePoint(te[e.poly[c2]]);
             }
             const Vec3 d02 = sub(p[2], p[0]);
             const Vec3 d13 = sub(p[3], p[1]);

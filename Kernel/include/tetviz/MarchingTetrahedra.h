@@ -214,6 +214,14 @@ private:
   mutable std::vector<Id> Slot;
   // exact orientation sign of every tet (+1, 0, -1), computed once
   std::vector<std::int8_t> Orientation;
+  struct TetRecord
+  {
+    std::uint32_t v[4];
+    std::uint32_t e[6];
+    std::int32_t orientation;
+    std::int32_t pad;
+  };
+  std::vector<TetRecord> Packed;
   mutable std::mutex SlotMutex;
 };
 
