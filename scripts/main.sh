@@ -27,5 +27,11 @@ echo "== stage 2: isosurfaces (interval tree + marching tetrahedra)"
 PYTHONPATH="$BUILD/python" bash "$ROOT/scripts/xvfb.sh" /usr/bin/python3 "$ROOT/Examples/Python/isosurfaces.py" \
   "$DATA" "$OUT/c60-isosurfaces.png"
 
+echo "== stage 3: direct volume rendering (exact projected tetrahedra, checked against the reference ray tracer)"
+"$TETVIZ" --quiet render "$DATA" --tf "$ROOT/Examples/TransferFunctions/relative-peaks.json" --size 512x512 \
+  --azimuth 30 --elevation 20 --zoom 1.6 -o "$OUT/c60-volume.png" | tee "$OUT/c60-volume.txt"
+"$TETVIZ" --json render "$DATA" --tf "$ROOT/Examples/TransferFunctions/relative-peaks.json" --size 256x256 \
+  --azimuth 30 --elevation 20 --zoom 1.6 --compare -o "$OUT/c60-volume-256.png" > "$OUT/c60-volume-compare.json"
+
 echo "main job done: outputs in $OUT"
 ls -l "$OUT"

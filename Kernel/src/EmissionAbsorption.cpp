@@ -127,7 +127,8 @@ double psiComposite(double z0, double z1)
 }
 } // namespace
 
-void pieceWeights(double z0, double z1, double& w0, double& w1, double& T)
+
+void pieceWeightsQuadrature(double z0, double z1, double& w0, double& w1, double& T)
 {
   z0 = z0 > 0.0 ? z0 : 0.0;
   z1 = z1 > 0.0 ? z1 : 0.0;

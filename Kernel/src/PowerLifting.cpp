@@ -92,6 +92,7 @@ struct Prepared
   {
     int v[5];      // variables: the vertex (e / u) first, then the 4 of the tet
     double c[5];
+    double par;    // the row's value for the paraboloid |x'|^2 (computed locally)
   };
   std::vector<Row> faceRows;
   std::vector<std::pair<Id, int>> faceOf; // row -> (tet s, local face f); e is the opposite vertex in nbr tet
@@ -132,12 +133,18 @@ bool makeRow(const Prepared& P, const int vars[4], const Id pts[4], int qVar, Id
   }
   row.v[0] = qVar;
   row.c[0] = 1.0 / norm;
+  // Paraboloid value: the row annihilates affine functions, so it is
+  // evaluated on |x - x_q|^2, small numbers with no cancellation.
+  const Vec3 q = P.x(qPt);
+  row.par = 0.0;
   for (int k = 0; k < 4; ++k)
   {
     row.v[k + 1] = vars[k];
     row.c[k + 1] = -lambda[k] / norm;
+    const Vec3 r = sub(P.x(pts[k]), q);
+    row.par += row.c[k + 1] * dot(r, r);
   }
-  return true;
+  return std::isfinite(row.par);
 }
 
 void checkInput(const MeshView& mesh)
@@ -358,6 +365,7 @@ void prepare(const MeshView& mesh, Prepared& P, bool buildRows, const Monitor& m
           {
             row.v[0] = P.var[e];
             row.c[0] = 0;
+            row.par = 0;
             for (int k = 0; k < 4; ++k)
             {
               row.v[k + 1] = vars[k];
@@ -467,9 +475,11 @@ bool boundaryIsConvex(const MeshView& mesh, const Prepared& P, Id* boundaryFaceC
 
 // ------------------------------------------------------------------ rows and heights
 
-inline double rowValue(const Prepared::Row& r, const std::vector<double>& h)
+/// The row's value for heights |x'|^2 + d (d: correction of the paraboloid per variable).
+inline double rowValue(const Prepared::Row& r, const std::vector<double>& d)
 {
-  return r.c[0] * h[r.v[0]] + r.c[1] * h[r.v[1]] + r.c[2] * h[r.v[2]] + r.c[3] * h[r.v[3]] + r.c[4] * h[r.v[4]];
+  return r.par + r.c[0] * d[r.v[0]] + r.c[1] * d[r.v[1]] + r.c[2] * d[r.v[2]] + r.c[3] * d[r.v[3]] +
+    r.c[4] * d[r.v[4]];
 }
 
 /// Rows (indices) whose value is below `threshold` and that are not flagged in `inLP`.
@@ -657,12 +667,31 @@ struct BoundaryRow
   int var; // the vertex below the tet's plane
 };
 
+/// A row "lifted u above the plane of lifted tet t", normalised by the tet's
+/// mean squared edge length.
+bool boundaryRow(const MeshView& mesh, const Prepared& P, Id t, int u, Prepared::Row& row)
+{
+  const Id* v = mesh.tets[t];
+  const Id pts[4] = { P.rep[v[0]], P.rep[v[1]], P.rep[v[2]], P.rep[v[3]] };
+  const int vars[4] = { P.var[v[0]], P.var[v[1]], P.var[v[2]], P.var[v[3]] };
+  double L2 = 0.0;
+  for (int e = 0; e < 6; ++e)
+  {
+    const Vec3 r = sub(P.x(pts[kTetEdge[e][0]]), P.x(pts[kTetEdge[e][1]]));
+    L2 += dot(r, r) / 6.0;
+  }
+  return makeRow(P, vars, pts, u, P.varPoint[u], L2 > 0 ? L2 : 1.0, row);
+}
+
 /// Builds the regular triangulation of the weighted points (scaled
 /// coordinates, weight -d) and, for every boundary tet that is not one of its
-/// cells, finds the lowest vertex relative to the tet's lifted plane.
-/// Returns the boundary tets that are not regular cells; appends new rows.
-Id boundaryCheck(const MeshView& mesh, const Prepared& P, const std::vector<double>& hVar,
-  const std::vector<double>& dVar, double threshold, std::vector<BoundaryRow>& newRows, const Monitor& m)
+/// cells, finds the lowest vertex relative to the tet's lifted plane by
+/// descent on the regular triangulation (a linear function on the vertices
+/// of the lower convex hull: a local minimum is the global one).
+/// Returns the boundary tets that are not regular cells; appends new rows
+/// (tet, vertex) whose value is below `threshold`.
+Id boundaryCheck(const MeshView& mesh, const Prepared& P, const std::vector<double>& dVar, double threshold,
+  std::vector<BoundaryRow>& newRows, const Monitor& m)
 {
   const int nv = P.numberOfVariables();
   std::vector<std::pair<WPoint, int>> wp;
@@ -681,8 +710,10 @@ Id boundaryCheck(const MeshView& mesh, const Prepared& P, const std::vector<doub
 
   Id notRegular = 0;
   std::vector<RT::Vertex_handle> adjv;
+  ProgressTicker ticker(m, "lifting: boundary tets", P.nTets);
   for (Id t = 0; t < P.nTets; ++t)
   {
+    ticker.tick(t);
     if (!P.boundaryTet[t])
       continue;
     const Id* v = mesh.tets[t];
@@ -700,20 +731,12 @@ Id boundaryCheck(const MeshView& mesh, const Prepared& P, const std::vector<doub
     if (allPresent && rt.is_cell(vh[0], vh[1], vh[2], vh[3], ch, i0, i1, i2, i3))
       continue;
     ++notRegular;
-    // f(u) = h_u - plane_t(x_u); descend on the regular triangulation.
-    Vec3 p[4];
-    double h[4];
-    for (int k = 0; k < 4; ++k)
-    {
-      p[k] = P.x(P.varPoint[vars[k]]);
-      h[k] = hVar[vars[k]];
-    }
-    double a[3], b;
-    if (!liftedPlane(p, h, a, b))
-      continue;
+    // f(u): height of lifted u above the plane of lifted t (row value).
+    Prepared::Row row;
     auto f = [&](int j) {
-      const Vec3 x = P.x(P.varPoint[j]);
-      return hVar[j] - (a[0] * x[0] + a[1] * x[1] + a[2] * x[2] + b);
+      if (j == vars[0] || j == vars[1] || j == vars[2] || j == vars[3])
+        return 0.0;
+      return boundaryRow(mesh, P, t, j, row) ? rowValue(row, dVar) : 0.0;
     };
     RT::Vertex_handle cur;
     for (int k = 0; k < 4 && cur == RT::Vertex_handle(); ++k)
@@ -721,8 +744,9 @@ Id boundaryCheck(const MeshView& mesh, const Prepared& P, const std::vector<doub
         cur = vh[k];
     if (cur == RT::Vertex_handle())
     {
-      const Vec3 c = { 0.25 * (p[0][0] + p[1][0] + p[2][0] + p[3][0]), 0.25 * (p[0][1] + p[1][1] + p[2][1] + p[3][1]),
-        0.25 * (p[0][2] + p[1][2] + p[2][2] + p[3][2]) };
+      Vec3 c{ 0, 0, 0 };
+      for (int k = 0; k < 4; ++k)
+        c = add(c, scale(P.x(v[k]), 0.25));
       RT::Cell_handle loc = rt.locate(WPoint(Point3(c[0], c[1], c[2]), 0.0));
       for (int k = 0; k < 4; ++k)
         if (!rt.is_infinite(loc->vertex(k)))
@@ -758,33 +782,44 @@ Id boundaryCheck(const MeshView& mesh, const Prepared& P, const std::vector<doub
     if (fc < threshold && u != vars[0] && u != vars[1] && u != vars[2] && u != vars[3])
       newRows.push_back({ t, u });
   }
+  ticker.done();
   return notRegular;
 }
 
 // ------------------------------------------------------------------ LP
 
+/// min sum (u + v) s.t. rows: sum_k c_k sigma_k (u - v)_k >= rhs, u, v >= 0;
+/// the correction of variable j is sigma_j (u_j - v_j). sigma_j = 1 / (the
+/// largest coefficient of j in any face row): corrections are measured in
+/// the local scale (rows of tiny cells have coefficients ~ 1/L^2), which keeps
+/// the LP well scaled when cell sizes vary by orders of magnitude.
 struct LP
 {
   ClpSimplex model;
   int nv = 0;
-  Id faceRowsIn = 0;
-  Id boundaryRowsIn = 0;
+  std::vector<double> sigma;
   Id iterations = 0;
 
-  explicit LP(int numberOfVariables, int logLevel)
-    : nv(numberOfVariables)
+  LP(const std::vector<double>& columnScale, int logLevel)
+    : nv(static_cast<int>(columnScale.size()))
+    , sigma(columnScale)
   {
     model.setLogLevel(logLevel);
-    // Columns u_j (correction up) and v_j (down), cost 1 each, >= 0.
     std::vector<double> lo(static_cast<size_t>(2 * nv), 0.0), up(static_cast<size_t>(2 * nv), COIN_DBL_MAX),
-      obj(static_cast<size_t>(2 * nv), 1.0);
+      obj(static_cast<size_t>(2 * nv), std::getenv("TETVIZ_LP_FEAS") ? 0.0 : 1.0);
     std::vector<CoinBigIndex> starts(static_cast<size_t>(2 * nv + 1), 0);
     model.loadProblem(2 * nv, 0, starts.data(), nullptr, nullptr, lo.data(), up.data(), obj.data(), nullptr, nullptr);
     model.setOptimizationDirection(1.0);
   }
 
-  /// Adds rows sum c_k (u - v)_k >= rhs.
+  /// Adds rows sum c_k d_k >= rhs (d the correction), each scaled to a largest entry of 1.
   void addRows(const std::vector<Prepared::Row>& rows, const std::vector<double>& rhs)
+  {
+    std::vector<double> up(rhs.size(), COIN_DBL_MAX);
+    addRows(rows, rhs, up);
+  }
+  /// Adds rows lo <= sum c_k d_k <= up.
+  void addRows(const std::vector<Prepared::Row>& rows, const std::vector<double>& rhs, const std::vector<double>& rup)
   {
     const int n = static_cast<int>(rows.size());
     if (n == 0)
@@ -798,7 +833,6 @@ struct LP
     for (int i = 0; i < n; ++i)
     {
       starts[i] = static_cast<CoinBigIndex>(cols.size());
-      // Merge repeated variables (a vertex may appear twice in a boundary row? never in face rows).
       int vs[5];
       double cs[5];
       int k = 0;
@@ -817,16 +851,24 @@ struct LP
           ++k;
         }
       }
+      double mx = 0.0;
+      for (int q = 0; q < k; ++q)
+      {
+        cs[q] *= sigma[vs[q]];
+        mx = std::max(mx, std::fabs(cs[q]));
+      }
+      const double f = mx > 0 ? 1.0 / mx : 1.0;
       for (int q = 0; q < k; ++q)
       {
         if (cs[q] == 0.0)
           continue;
         cols.push_back(vs[q]);
-        el.push_back(cs[q]);
+        el.push_back(f * cs[q]);
         cols.push_back(vs[q] + nv);
-        el.push_back(-cs[q]);
+        el.push_back(-f * cs[q]);
       }
-      lo[i] = rhs[i];
+      lo[i] = f * rhs[i];
+      up[i] = rup[i] >= COIN_DBL_MAX ? COIN_DBL_MAX : f * rup[i];
     }
     starts[n] = static_cast<CoinBigIndex>(cols.size());
     model.addRows(n, lo.data(), up.data(), starts.data(), cols.data(), el.data());
@@ -843,20 +885,21 @@ struct LP
       model.primal();
     else if (a == "initial")
       model.initialSolve();
+    else if (a == "scratch")
+    {
+      model.allSlackBasis(true);
+      model.initialSolve();
+    }
     else if (a == "barrier")
       model.barrier(true);
-    else if (a == "dualnp")
-    {
-      model.setPerturbation(100);
-      model.dual();
-    }
     else
       model.dual();
     iterations += model.numberIterations();
     int status = model.status();
+    if (status == 1 && std::getenv("TETVIZ_LP_DUMP"))
+      model.writeMps(std::getenv("TETVIZ_LP_DUMP"));
     if (status == 0 && model.numberPrimalInfeasibilities() > 0)
     {
-      // Clean up with primal from the current basis.
       model.primal(1);
       iterations += model.numberIterations();
       status = model.status();
@@ -864,14 +907,160 @@ struct LP
     return status;
   }
 
+  /// The correction (in height units) of every variable.
   void correction(std::vector<double>& d) const
   {
     const double* x = model.getColSolution();
     d.resize(static_cast<size_t>(nv));
     for (int j = 0; j < nv; ++j)
-      d[j] = x[j] - x[j + nv];
+      d[j] = sigma[j] * (x[j] - x[j + nv]);
   }
 };
+
+// ------------------------------------------------------------------ constraint generation
+
+/// What a row is in a constraint-generation LP.
+enum RowKind : signed char
+{
+  kSkip = 0,
+  kAtLeast = 1, // value >= margin when in the LP; accepted outside it when >= accept
+  kZero = 2,    // value == 0 when in the LP; accepted outside it when |value| <= zeroTol
+  kWeak = 3     // value >= 0 when in the LP; accepted outside it when >= -zeroTol
+};
+
+struct CGResult
+{
+  int status = 2;           // 0 solved, 1 infeasible (the LP's claim), 2 stopped
+  std::vector<double> d;    // base + correction
+  Id rows = 0;
+  Id iterations = 0;
+  int rounds = 0;
+  double seconds = 0;
+  std::string why;
+};
+
+/// Finds d = base + correction with every row of kind kAtLeast >= accept and
+/// every row of kind kZero within zeroTol of 0, by constraint generation
+/// (L1-minimal correction, rows added when violated). `withPar`: the row
+/// values include the paraboloid's (else they are the bends of d alone).
+CGResult constraintGeneration(const Prepared& P, const std::vector<signed char>& kind, const std::vector<double>& base,
+  bool withPar, double margin, double accept, double zeroTol, int maxRounds, double deadline, const Timer& clock,
+  int logLevel, const Monitor& m)
+{
+  const int nv = P.numberOfVariables();
+  const Id nr = static_cast<Id>(P.faceRows.size());
+  CGResult R;
+  R.d = base;
+  Timer t;
+  auto value = [&](Id i, const std::vector<double>& d) {
+    const Prepared::Row& r = P.faceRows[i];
+    return (withPar ? r.par : 0.0) + r.c[0] * d[r.v[0]] + r.c[1] * d[r.v[1]] + r.c[2] * d[r.v[2]] +
+      r.c[3] * d[r.v[3]] + r.c[4] * d[r.v[4]];
+  };
+  std::vector<unsigned char> inLP(static_cast<size_t>(nr), 0);
+  auto failing = [&](const std::vector<double>& d) {
+    std::vector<unsigned char> flag(static_cast<size_t>(nr), 0);
+    tbb::parallel_for(tbb::blocked_range<Id>(0, nr, 4096), [&](const tbb::blocked_range<Id>& r) {
+      for (Id i = r.begin(); i != r.end(); ++i)
+      {
+        if (inLP[i] || kind[i] == kSkip)
+          continue;
+        const double v = value(i, d);
+        flag[i] = kind[i] == kAtLeast ? (v < accept) : kind[i] == kWeak ? (v < -zeroTol) : (std::fabs(v) > zeroTol);
+      }
+    });
+    std::vector<Id> out;
+    for (Id i = 0; i < nr; ++i)
+      if (flag[i])
+        out.push_back(i);
+    return out;
+  };
+  std::vector<double> colScale(static_cast<size_t>(nv), 0.0);
+  for (Id i = 0; i < nr; ++i)
+  {
+    if (kind[i] == kSkip)
+      continue;
+    const Prepared::Row& r = P.faceRows[i];
+    for (int k = 0; k < 5; ++k)
+      colScale[r.v[k]] = std::max(colScale[r.v[k]], std::fabs(r.c[k]));
+  }
+  for (double& c : colScale)
+    c = c > 0 && std::isfinite(c) ? 1.0 / c : 1.0;
+  std::vector<Prepared::Row> allRows;
+  std::vector<double> allLo, allUp;
+  Id iterations = 0;
+  std::vector<Id> todo = failing(base);
+  std::vector<double> delta;
+  for (;;)
+  {
+    m.checkAbort();
+    if (todo.empty())
+    {
+      R.status = 0;
+      break;
+    }
+    if (R.rounds >= maxRounds)
+    {
+      R.why = "stopped after " + std::to_string(R.rounds) + " LP rounds";
+      break;
+    }
+    double left = 0;
+    if (deadline > 0)
+    {
+      left = deadline - clock.seconds();
+      if (left <= 0)
+      {
+        R.why = "time limit reached";
+        break;
+      }
+    }
+    // Add the failing rows: sum c (base + delta) (+ par) >= margin, or == 0.
+    std::vector<Prepared::Row> rows;
+    std::vector<double> lo, up;
+    for (Id i : todo)
+    {
+      inLP[i] = 1;
+      rows.push_back(P.faceRows[i]);
+      const double v0 = value(i, base);
+      lo.push_back((kind[i] == kAtLeast ? margin : 0.0) - v0);
+      up.push_back(kind[i] == kZero ? -v0 : COIN_DBL_MAX);
+    }
+    allRows.insert(allRows.end(), rows.begin(), rows.end());
+    allLo.insert(allLo.end(), lo.begin(), lo.end());
+    allUp.insert(allUp.end(), up.begin(), up.end());
+    R.rows += static_cast<Id>(todo.size());
+    // A fresh model each round (Clp's warm start after addRows misbehaves here).
+    LP lp(colScale, logLevel);
+    lp.addRows(allRows, allLo, allUp);
+    const int status = lp.solve(left);
+    iterations += lp.iterations;
+    ++R.rounds;
+    if (logLevel > 0)
+    {
+      m.info("  round " + std::to_string(R.rounds) + ": " + std::to_string(R.rows) + " rows, status " +
+        std::to_string(status) + ", " + std::to_string(iterations) + " iterations, " +
+        std::to_string(clock.seconds()) + " s");
+    }
+    if (status == 1)
+    {
+      R.status = 1;
+      R.why = "LP infeasible";
+      break;
+    }
+    if (status != 0)
+    {
+      R.why = "LP stopped (Clp status " + std::to_string(status) + ")";
+      break;
+    }
+    lp.correction(delta);
+    for (int j = 0; j < nv; ++j)
+      R.d[j] = base[j] + delta[j];
+    todo = failing(R.d);
+  }
+  R.iterations = iterations;
+  R.seconds = t.seconds();
+  return R;
+}
 
 } // namespace
 
@@ -995,13 +1184,15 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
         fprintf(stderr, "s%%6=%d f=%d t%%6=%d samehex=%d : outside %lld tie %lld inside %lld\n", std::get<0>(kv.first), std::get<1>(kv.first), std::get<2>(kv.first), (int)std::get<4>(kv.first), (long long)kv.second[0], (long long)kv.second[1], (long long)kv.second[2]);
     }
   }
-  std::vector<double> hVar(static_cast<size_t>(nv)), h0(static_cast<size_t>(nv)), dVar(static_cast<size_t>(nv), 0.0);
+  // Heights: paraboloid par, plus the start perturbation base (chosen below),
+  // plus the LP's correction; d = h - par is what the weights store.
+  std::vector<double> par(static_cast<size_t>(nv)), base(static_cast<size_t>(nv), 0.0);
   for (int j = 0; j < nv; ++j)
   {
     const Vec3 x = P.x(P.varPoint[j]);
-    h0[j] = dot(x, x);
+    par[j] = dot(x, x);
   }
-  hVar = h0;
+  std::vector<double> dVar(static_cast<size_t>(nv), 0.0);
 
   auto finish = [&](const std::vector<double>& d) {
     R.weights.assign(static_cast<size_t>(S.points), 0.0);
@@ -1040,7 +1231,7 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
     {
       Timer t;
       std::vector<BoundaryRow> rows;
-      S.boundaryTetsNotRegular = boundaryCheck(mesh, P, hVar, dVar, 0.0, rows, m);
+      S.boundaryTetsNotRegular = boundaryCheck(mesh, P, dVar, 0.0, rows, m);
       S.boundaryRounds = 1;
       S.secondsBoundary = t.seconds();
       fastPath = S.boundaryTetsNotRegular == 0;
@@ -1060,10 +1251,202 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
     return R;
   }
 
+  if (std::getenv("TETVIZ_RELAX"))
+  {
+    const double target = std::atof(std::getenv("TETVIZ_RELAX"));
+    std::vector<double> pIdx(static_cast<size_t>(nv)), d(static_cast<size_t>(nv)), best(static_cast<size_t>(nv), 0.0);
+    const double n = static_cast<double>(std::max<Id>(1, S.points));
+    for (int j = 0; j < nv; ++j)
+    {
+      const double v = static_cast<double>(P.varPoint[j]) / n;
+      pIdx[j] = -v * v;
+    }
+    Id bestC = -1;
+    for (double eta = 1; eta > 1e-14; eta *= 0.1)
+    {
+      for (int j = 0; j < nv; ++j)
+        d[j] = eta * pIdx[j];
+      Id c = 0;
+      for (const auto& r : P.faceRows)
+        c += rowValue(r, d) < opt.acceptMargin ? 1 : 0;
+      if (bestC < 0 || c < bestC)
+      {
+        bestC = c;
+        best = d;
+      }
+    }
+    d = best;
+    std::vector<double> norm2(P.faceRows.size());
+    for (size_t i = 0; i < P.faceRows.size(); ++i)
+    {
+      double q = 0;
+      for (int k = 0; k < 5; ++k)
+        q += P.faceRows[i].c[k] * P.faceRows[i].c[k];
+      norm2[i] = q;
+    }
+    const Id nr = static_cast<Id>(P.faceRows.size());
+    for (int sweep = 0; sweep < 100000; ++sweep)
+    {
+      std::vector<Id> bad = violatedRows(P.faceRows, d, opt.acceptMargin, nullptr);
+      if (sweep % 50 == 0 || bad.empty())
+        m.info("sweep " + std::to_string(sweep) + ": " + std::to_string(bad.size()) + " violated, " +
+          std::to_string(total.seconds()) + " s");
+      if (bad.empty() || total.seconds() > opt.timeLimit)
+        break;
+      for (Id i : bad)
+      {
+        const auto& r = P.faceRows[i];
+        const double v = rowValue(r, d);
+        if (v >= opt.acceptMargin)
+          continue;
+        static const double omega = std::getenv("TETVIZ_OMEGA") ? std::atof(std::getenv("TETVIZ_OMEGA")) : 1.0;
+        const double step = omega * (target - v) / norm2[i];
+        for (int k = 0; k < 5; ++k)
+          d[r.v[k]] += step * r.c[k];
+      }
+    }
+    (void)nr;
+    finish(d);
+    S.certificateFailures = certifyFaceRows(mesh, P, R.weights);
+    m.info("exact failures " + std::to_string(S.certificateFailures) + ", total " + std::to_string(total.seconds()) + " s");
+    R.message = "relaxation experiment";
+    return R;
+  }
+  if (std::getenv("TETVIZ_ONEPHASE"))
+  {
+    std::vector<signed char> kind(P.faceRows.size(), kAtLeast);
+    // base: best eta p_idx
+    std::vector<double> pIdx(static_cast<size_t>(nv)), d(static_cast<size_t>(nv)), best(static_cast<size_t>(nv), 0.0);
+    const double n = static_cast<double>(std::max<Id>(1, S.points));
+    for (int j = 0; j < nv; ++j)
+    {
+      const double v = static_cast<double>(P.varPoint[j]) / n;
+      pIdx[j] = -v * v;
+    }
+    Id bestC = -1;
+    for (double eta = 1; eta > 1e-14; eta *= 0.1)
+    {
+      for (int j = 0; j < nv; ++j)
+        d[j] = eta * pIdx[j];
+      Id c = 0;
+      for (const auto& r : P.faceRows)
+        c += rowValue(r, d) < opt.acceptMargin ? 1 : 0;
+      if (bestC < 0 || c < bestC)
+      {
+        bestC = c;
+        best = d;
+      }
+    }
+    m.info("start violations " + std::to_string(bestC));
+    CGResult A = constraintGeneration(P, kind, best, true, opt.margin, opt.acceptMargin, 0, opt.maxRounds, opt.timeLimit,
+      total, opt.lpLogLevel, m);
+    m.info("one phase: status " + std::to_string(A.status) + " rows " + std::to_string(A.rows) + " rounds " +
+      std::to_string(A.rounds) + " iterations " + std::to_string(A.iterations) + " " + std::to_string(A.seconds) + " s " + A.why);
+    finish(A.d);
+    S.certificateFailures = certifyFaceRows(mesh, P, R.weights);
+    m.info("exact failures " + std::to_string(S.certificateFailures) + ", total " + std::to_string(total.seconds()) + " s");
+    R.message = "one-phase experiment";
+    return R;
+  }
+  if (std::getenv("TETVIZ_TWOPHASE"))
+  {
+    const double eps = opt.margin > 0 ? opt.margin : 1e-3;
+    const double deadline = opt.timeLimit;
+    // Phase A: ties (exactly cospherical faces) stay flat (== 0), others >= eps.
+    std::vector<signed char> kindA(P.faceRows.size());
+    const bool strictTies = std::getenv("TETVIZ_ZEROTIES") != nullptr;
+    for (size_t i = 0; i < kindA.size(); ++i)
+      kindA[i] = side[i] == 0 ? (strictTies ? kZero : kWeak) : kAtLeast;
+    std::vector<double> zero(static_cast<size_t>(nv), 0.0);
+    m.info("phase A");
+    CGResult A = constraintGeneration(P, kindA, zero, true, eps, opt.acceptMargin, 1e-12, opt.maxRounds, deadline, total,
+      opt.lpLogLevel, m);
+    m.info("phase A: status " + std::to_string(A.status) + " rows " + std::to_string(A.rows) + " rounds " +
+      std::to_string(A.rounds) + " " + std::to_string(A.seconds) + " s " + A.why);
+    // Phase B: tie-breaker p: bends of p alone on tie rows >= margin, from p_idx.
+    std::vector<signed char> kindB(P.faceRows.size(), kSkip);
+    Id nties = 0;
+    const double tol0 = 1e-8;
+    for (size_t i = 0; i < kindB.size(); ++i)
+      if (rowValue(P.faceRows[i], A.d) <= tol0)
+      {
+        kindB[i] = kAtLeast;
+        ++nties;
+      }
+    std::vector<double> pIdx(static_cast<size_t>(nv));
+    const double n = static_cast<double>(std::max<Id>(1, S.points));
+    for (int j = 0; j < nv; ++j)
+    {
+      const double v = static_cast<double>(P.varPoint[j]) / n;
+      pIdx[j] = -v * v;
+    }
+    // typical bend of pIdx on ties
+    std::vector<double> bends;
+    for (size_t i = 0; i < kindB.size(); ++i)
+      if (kindB[i])
+      {
+        const auto& r = P.faceRows[i];
+        double v = 0;
+        for (int k = 0; k < 5; ++k)
+          v += r.c[k] * pIdx[r.v[k]];
+        if (v > 0)
+          bends.push_back(v);
+      }
+    double typ = 1.0;
+    if (!bends.empty())
+    {
+      std::nth_element(bends.begin(), bends.begin() + bends.size() / 2, bends.end());
+      typ = bends[bends.size() / 2];
+    }
+    m.info("phase B: " + std::to_string(nties) + " ties, pIdx positive on " + std::to_string(bends.size()) +
+      ", median " + std::to_string(typ));
+    CGResult B = constraintGeneration(P, kindB, pIdx, false, typ, 1e-3 * typ, 0, opt.maxRounds, deadline, total,
+      opt.lpLogLevel, m);
+    m.info("phase B: status " + std::to_string(B.status) + " rows " + std::to_string(B.rows) + " rounds " +
+      std::to_string(B.rounds) + " " + std::to_string(B.seconds) + " s " + B.why);
+    // Combine.
+    Id bestC = -1;
+    double bestEta = 0;
+    std::vector<double> d(static_cast<size_t>(nv));
+    for (double eta = 1; eta > 1e-14; eta *= 0.1)
+    {
+      for (int j = 0; j < nv; ++j)
+        d[j] = A.d[j] + eta * B.d[j];
+      Id c = 0;
+      for (const auto& r : P.faceRows)
+        c += rowValue(r, d) <= 0 ? 1 : 0;
+      m.info("  eta " + std::to_string(eta) + ": " + std::to_string(c) + " rows <= 0");
+      if (bestC < 0 || c < bestC)
+      {
+        bestC = c;
+        bestEta = eta;
+      }
+    }
+    for (int j = 0; j < nv; ++j)
+      d[j] = A.d[j] + bestEta * B.d[j];
+    finish(d);
+    S.certificateFailures = certifyFaceRows(mesh, P, R.weights);
+    m.info("combined: eta " + std::to_string(bestEta) + ", exact failures " + std::to_string(S.certificateFailures) +
+      ", total " + std::to_string(total.seconds()) + " s");
+    R.projectivity = S.certificateFailures == 0 ? Projectivity::Projective : Projectivity::Unknown;
+    R.certified = S.certificateFailures == 0;
+    S.secondsTotal = total.seconds();
+    R.message = "two-phase experiment";
+    return R;
+  }
+
   // ---- LP by constraint generation
   const double eps = opt.margin > 0 ? opt.margin : 1e-3;
-  const double accept = 0.5 * eps; // rows at or above this are accepted between rounds
-  LP lp(nv, opt.lpLogLevel);
+  // Rows at or above `accept` are accepted (the exact certificate decides in
+  // the end); rows that enter the LP get the margin eps.
+  const double accept = opt.acceptMargin;
+  std::vector<double> colMax(static_cast<size_t>(nv), 0.0);
+  for (const auto& r : P.faceRows)
+    for (int k = 0; k < 5; ++k)
+      colMax[r.v[k]] = std::max(colMax[r.v[k]], std::fabs(r.c[k]));
+  for (double& c : colMax)
+    c = c > 0 && std::isfinite(c) ? 1.0 / c : 1.0;
+  LP lp(colMax, opt.lpLogLevel);
   std::vector<unsigned char> inLP(P.faceRows.size(), 0);
   std::unordered_set<std::uint64_t> boundaryIn;
   std::vector<Prepared::Row> lpBoundaryRows;
@@ -1078,14 +1461,73 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
     {
       inLP[i] = 1;
       rows.push_back(P.faceRows[i]);
-      rhs.push_back(eps - rowValue(P.faceRows[i], h0));
+      rhs.push_back(eps - rowValue(P.faceRows[i], base));
     }
     lp.addRows(rows, rhs);
     S.lpRows += static_cast<Id>(ids.size());
   };
 
   Timer tcheck;
-  std::vector<Id> todo = violatedRows(P.faceRows, h0, eps, nullptr);
+  // Start: the paraboloid, or the paraboloid plus a small concave function of
+  // the point index, p_v = -(v/n)^2, which breaks cospherical ties the way a
+  // pulling triangulation in index order does (the Kuhn split of a structured
+  // grid in VTK's point order is one): the mixed second differences of p are
+  // negative along increasing index. Whichever violates fewer rows is kept.
+  {
+    auto countBelow = [&](const std::vector<double>& d) {
+      const Id n = static_cast<Id>(P.faceRows.size());
+      return tbb::parallel_reduce(
+        tbb::blocked_range<Id>(0, n, 4096), Id(0),
+        [&](const tbb::blocked_range<Id>& r, Id acc) {
+          for (Id i = r.begin(); i != r.end(); ++i)
+            acc += rowValue(P.faceRows[i], d) < accept ? 1 : 0;
+          return acc;
+        },
+        std::plus<Id>());
+    };
+    Id best = countBelow(dVar);
+    double bestEta = 0.0;
+    if (opt.indexPerturbation && best > 0)
+    {
+      std::vector<double> pIdx(static_cast<size_t>(nv)), d(static_cast<size_t>(nv));
+      const double n = static_cast<double>(std::max<Id>(1, S.points));
+      for (int j = 0; j < nv; ++j)
+      {
+        const double v = static_cast<double>(P.varPoint[j]) / n;
+        pIdx[j] = -v * v;
+      }
+      for (double eta = 1e-2; eta > 1e-11; eta *= 0.1)
+      {
+        for (int j = 0; j < nv; ++j)
+          d[j] = eta * pIdx[j];
+        const Id c = countBelow(d);
+        if (c < best)
+        {
+          best = c;
+          bestEta = eta;
+        }
+      }
+      for (int j = 0; j < nv; ++j)
+        base[j] = bestEta * pIdx[j];
+    }
+    S.startPerturbation = bestEta;
+    S.startViolations = best;
+    dVar = base;
+  }
+  if (std::getenv("TETVIZ_LIFT_COEF"))
+  {
+    std::map<int, Id> hist;
+    for (const auto& r : P.faceRows)
+    {
+      double mx = 0;
+      for (int k = 0; k < 5; ++k)
+        mx = std::max(mx, std::fabs(r.c[k]));
+      hist[mx > 0 ? int(std::floor(std::log10(mx))) : -99]++;
+    }
+    for (auto& kv : hist)
+      fprintf(stderr, "max|coef| 1e%d: %lld rows\n", kv.first, (long long)kv.second);
+  }
+  std::vector<Id> todo = violatedRows(P.faceRows, dVar, accept, nullptr);
   S.secondsCheck += tcheck.seconds();
   addFaceRows(todo);
 
@@ -1121,7 +1563,8 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
     {
       m.info("lifting round " + std::to_string(S.rounds) + ": rows " + std::to_string(S.lpRows) + " + " +
         std::to_string(S.lpBoundaryRows) + ", status " + std::to_string(status) + ", " +
-        std::to_string(tlp.seconds()) + " s");
+        std::to_string(tlp.seconds()) + " s, iterations " + std::to_string(lp.iterations) + ", objective " +
+        std::to_string(lp.model.objectiveValue()));
     }
     if (status == 1)
     {
@@ -1145,9 +1588,9 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
     }
     lp.correction(dVar);
     for (int j = 0; j < nv; ++j)
-      hVar[j] = h0[j] + dVar[j];
+      dVar[j] += base[j];
     tcheck.reset();
-    todo = violatedRows(P.faceRows, hVar, accept, &inLP);
+    todo = violatedRows(P.faceRows, dVar, accept, &inLP);
     S.secondsCheck += tcheck.seconds();
     if (!todo.empty())
     {
@@ -1166,7 +1609,7 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
     boundaryPhase = true;
     Timer tb;
     std::vector<BoundaryRow> found;
-    S.boundaryTetsNotRegular = boundaryCheck(mesh, P, hVar, dVar, accept, found, m);
+    S.boundaryTetsNotRegular = boundaryCheck(mesh, P, dVar, accept, found, m);
     ++S.boundaryRounds;
     std::vector<Prepared::Row> rows;
     std::vector<double> rhs;
@@ -1175,18 +1618,11 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
       const std::uint64_t key = static_cast<std::uint64_t>(br.tet) * 0x100000000ULL + static_cast<std::uint64_t>(br.var);
       if (!boundaryIn.insert(key).second)
         continue;
-      const Id* v = mesh.tets[br.tet];
-      const Id pts[4] = { P.rep[v[0]], P.rep[v[1]], P.rep[v[2]], P.rep[v[3]] };
-      const int vars[4] = { P.var[v[0]], P.var[v[1]], P.var[v[2]], P.var[v[3]] };
-      const Vec3 a = P.x(pts[0]), b = P.x(pts[1]), c = P.x(pts[2]), d = P.x(pts[3]);
-      const double L2 = (dot(sub(b, a), sub(b, a)) + dot(sub(c, a), sub(c, a)) + dot(sub(d, a), sub(d, a)) +
-                          dot(sub(c, b), sub(c, b)) + dot(sub(d, b), sub(d, b)) + dot(sub(d, c), sub(d, c))) /
-        6.0;
       Prepared::Row row;
-      if (!makeRow(P, vars, pts, br.var, P.varPoint[br.var], L2 > 0 ? L2 : 1.0, row))
+      if (!boundaryRow(mesh, P, br.tet, br.var, row))
         continue;
       rows.push_back(row);
-      rhs.push_back(eps - rowValue(row, h0));
+      rhs.push_back(eps - rowValue(row, base));
       lpBoundaryRows.push_back(row);
       lpBoundaryTet.push_back(br.tet);
     }

@@ -202,7 +202,32 @@ struct Footprint
 
 constexpr double kSpanEps = 1e-9; // pixels: conservative coverage (extra pixels are rejected exactly)
 
-bool computeFootprint(const Vec3 E[4], int sign, const PixelRays& rays, double farDepth, Footprint& fp)
+/// Orientation of face f as seen from the eye (+1 facing it, -1 away, 0
+/// edge-on within a relative 1e-12), from its outward normal n and a corner a
+/// (eye-space, eye at the origin; parallel: the view direction is +z).
+inline int faceSign(const Vec3& n, const Vec3& a, bool parallel)
+{
+  double v, tol2;
+  if (parallel)
+  {
+    v = -n[2];
+    tol2 = 1e-24 * dot(n, n);
+  }
+  else
+  {
+    v = -dot(n, a); // n . (eye - a)
+    tol2 = 1e-24 * dot(n, n) * dot(a, a);
+  }
+  return v * v <= tol2 ? 0 : (v > 0.0 ? 1 : -1);
+}
+
+/// The footprint of a tet with eye-space corners E and face signs fs (used
+/// for unclipped tets only): Shirley-Tuchman silhouette for classes 1 and 2,
+/// the convex hull of the projected corners otherwise (degenerate classes,
+/// or tets crossing the near plane: the hull of the clipped polytope). The
+/// pixel box is that of all projected corners (a superset of the polygon's),
+/// so that two computations of the same tet always agree on its tiles.
+bool computeFootprint(const Vec3 E[4], const int* fs, const PixelRays& rays, double farDepth, Footprint& fp)
 {
   double zmin = E[0][2], zmax = E[0][2];
   for (int k = 1; k < 4; ++k)
@@ -216,37 +241,17 @@ bool computeFootprint(const Vec3 E[4], int sign, const PixelRays& rays, double f
     return false;
   }
   fp.clipped = !rays.parallel() && zmin < zn;
+  Pt2 pts[8];
+  int n = 0;
   if (!fp.clipped)
   {
-    int fs[4];
-    for (int f = 0; f < 4; ++f)
-    {
-      const Vec3& a = E[kTetFace[f][0]];
-      const Vec3& b = E[kTetFace[f][1]];
-      const Vec3& c = E[kTetFace[f][2]];
-      Vec3 n = cross(sub(b, a), sub(c, a));
-      if (sign < 0)
-      {
-        n = scale(n, -1.0);
-      }
-      double v, tol;
-      if (rays.parallel())
-      {
-        v = -n[2];
-        tol = 1e-12 * norm(n);
-      }
-      else
-      {
-        v = -dot(n, a); // n . (eye - a), eye at the origin
-        tol = 1e-12 * norm(n) * norm(a);
-      }
-      fs[f] = v > tol ? 1 : (v < -tol ? -1 : 0);
-    }
     double px[4], py[4];
     for (int k = 0; k < 4; ++k)
     {
       rays.eyeToPixel(E[k], px[k], py[k]);
+      pts[k] = Pt2{ px[k], py[k] };
     }
+    n = 4;
     int sil[4], count = 0;
     fp.cls = classifyProjection(fs, px, py, sil, count);
     if (fp.cls == ProjectionClass::Class1 || fp.cls == ProjectionClass::Class2)
@@ -259,20 +264,14 @@ bool computeFootprint(const Vec3 E[4], int sign, const PixelRays& rays, double f
     }
     else
     {
-      Pt2 pts[4];
-      for (int k = 0; k < 4; ++k)
-      {
-        pts[k] = Pt2{ px[k], py[k] };
-      }
-      fp.count = convexHull(pts, 4, fp.poly);
+      Pt2 tmp[4] = { pts[0], pts[1], pts[2], pts[3] };
+      fp.count = convexHull(tmp, 4, fp.poly);
     }
   }
   else
   {
     // Clip by the near plane: the corners in front of it and the crossings
     // of the edges that cross it.
-    Pt2 pts[8];
-    int n = 0;
     for (int k = 0; k < 4; ++k)
     {
       if (E[k][2] >= zn)
@@ -293,7 +292,9 @@ bool computeFootprint(const Vec3 E[4], int sign, const PixelRays& rays, double f
         ++n;
       }
     }
-    fp.count = convexHull(pts, n, fp.poly);
+    Pt2 tmp[8];
+    std::copy(pts, pts + n, tmp);
+    fp.count = convexHull(tmp, n, fp.poly);
     fp.cls = ProjectionClass::Degenerate;
   }
   if (fp.count < 1)
@@ -301,12 +302,12 @@ bool computeFootprint(const Vec3 E[4], int sign, const PixelRays& rays, double f
     return false;
   }
   double xmin = HUGE_VAL, xmax = -HUGE_VAL, ymin = HUGE_VAL, ymax = -HUGE_VAL;
-  for (int k = 0; k < fp.count; ++k)
+  for (int k = 0; k < n; ++k)
   {
-    xmin = std::min(xmin, fp.poly[k].x);
-    xmax = std::max(xmax, fp.poly[k].x);
-    ymin = std::min(ymin, fp.poly[k].y);
-    ymax = std::max(ymax, fp.poly[k].y);
+    xmin = std::min(xmin, pts[k].x);
+    xmax = std::max(xmax, pts[k].x);
+    ymin = std::min(ymin, pts[k].y);
+    ymax = std::max(ymax, pts[k].y);
   }
   if (!std::isfinite(xmin) || !std::isfinite(xmax) || !std::isfinite(ymin) || !std::isfinite(ymax))
   {
@@ -319,6 +320,62 @@ bool computeFootprint(const Vec3 E[4], int sign, const PixelRays& rays, double f
   fp.y0 = clampIndex(std::ceil(ymin - 0.5 - kSpanEps), 0, H);
   fp.y1 = clampIndex(std::floor(ymax - 0.5 + kSpanEps), -1, H - 1);
   return fp.x0 <= fp.x1 && fp.y0 <= fp.y1;
+}
+
+/// The outward plane n . x <= h of face f (opposite corner f) of a tet with
+/// eye-space corners E and eye-space orientation sign `sign`, computed from
+/// the face's corners sorted lexicographically by position, so that the
+/// neighbour across the face computes exactly the negated plane. tieInside
+/// decides a ray lying exactly in the plane (n . d = 0 and h - n . o = 0):
+/// it is taken as perturbed by +e (e = eps x + eps^2 y + eps^3 z), so it is
+/// inside iff n . e < 0, which holds for exactly one of the two sides.
+struct FacePlane
+{
+  Vec3 n;
+  double h;
+  Vec3 a; // the face corner the plane was computed from
+  bool tieInside;
+};
+
+inline bool lexLess(const Vec3& a, const Vec3& b)
+{
+  return a[0] < b[0] || (a[0] == b[0] && (a[1] < b[1] || (a[1] == b[1] && a[2] < b[2])));
+}
+
+inline FacePlane canonicalPlane(const Vec3 E[4], int f, int sign)
+{
+  int v[3] = { kTetFace[f][0], kTetFace[f][1], kTetFace[f][2] };
+  int parity = 1;
+  // Sort three indices by position, tracking the permutation's parity.
+  if (lexLess(E[v[1]], E[v[0]]))
+  {
+    std::swap(v[0], v[1]);
+    parity = -parity;
+  }
+  if (lexLess(E[v[2]], E[v[1]]))
+  {
+    std::swap(v[1], v[2]);
+    parity = -parity;
+  }
+  if (lexLess(E[v[1]], E[v[0]]))
+  {
+    std::swap(v[0], v[1]);
+    parity = -parity;
+  }
+  const Vec3& a = E[v[0]];
+  Vec3 n = cross(sub(E[v[1]], a), sub(E[v[2]], a));
+  double h = dot(n, a);
+  if (sign * parity < 0)
+  {
+    n = scale(n, -1.0);
+    h = -h;
+  }
+  FacePlane p;
+  p.n = n;
+  p.h = h;
+  p.a = a;
+  p.tieInside = n[0] < 0.0 || (n[0] == 0.0 && (n[1] < 0.0 || (n[1] == 0.0 && n[2] < 0.0)));
+  return p;
 }
 
 /// One segment waiting in a pixel's k-buffer.
@@ -336,9 +393,9 @@ struct TileCounters
 
 struct TileState
 {
-  std::vector<double> rgb, T, Tall, last;
+  std::vector<double> rgb, T, Tall, last, dirLen;
   std::vector<std::int32_t> count;
-  std::vector<std::uint8_t> npend, violated;
+  std::vector<std::uint8_t> npend, head, violated;
   std::vector<Pending> pend;
   void reset(int pixels, int k)
   {
@@ -348,6 +405,7 @@ struct TileState
     last.assign(pixels, -HUGE_VAL);
     count.assign(pixels, 0);
     npend.assign(pixels, 0);
+    head.assign(pixels, 0);
     violated.assign(pixels, 0);
     pend.resize(static_cast<std::size_t>(pixels) * std::max(k, 1));
   }
@@ -373,6 +431,8 @@ inline void flushOne(TileState& st, int p, const Pending& e, TileCounters& c)
   st.last[p] = std::max(last, e.t1);
 }
 
+/// The pixel's k-buffer is a ring of K entries sorted by entry depth from
+/// its head; segments normally arrive in depth order and are appended.
 inline void submit(TileState& st, int p, const Pending& e, int K, TileCounters& c)
 {
   if (K <= 0)
@@ -381,37 +441,289 @@ inline void submit(TileState& st, int p, const Pending& e, int K, TileCounters& 
     return;
   }
   Pending* arr = st.pend.data() + static_cast<std::size_t>(p) * K;
+  int h = st.head[p];
   int m = st.npend[p];
+  auto at = [&](int q) -> Pending& {
+    int k = h + q;
+    if (k >= K)
+      k -= K;
+    return arr[k];
+  };
   if (m == K)
   {
-    if (e.t0 <= arr[0].t0)
+    if (e.t0 <= at(0).t0)
     {
-      if (e.t0 < arr[m - 1].t0)
+      if (e.t0 < at(m - 1).t0)
       {
         ++c.repairs;
       }
       flushOne(st, p, e, c);
       return;
     }
-    flushOne(st, p, arr[0], c);
-    for (int k = 1; k < m; ++k)
-    {
-      arr[k - 1] = arr[k];
-    }
+    flushOne(st, p, at(0), c);
+    h = h + 1 == K ? 0 : h + 1;
     --m;
   }
   int pos = m;
-  while (pos > 0 && arr[pos - 1].t0 > e.t0)
+  while (pos > 0 && at(pos - 1).t0 > e.t0)
   {
-    arr[pos] = arr[pos - 1];
+    at(pos) = at(pos - 1);
     --pos;
   }
   if (pos < m)
   {
     ++c.repairs;
   }
-  arr[pos] = e;
+  at(pos) = e;
+  st.head[p] = static_cast<std::uint8_t>(h);
   st.npend[p] = static_cast<std::uint8_t>(m + 1);
+}
+
+inline void flushAll(TileState& st, int p, int K, TileCounters& c)
+{
+  const Pending* arr = st.pend.data() + static_cast<std::size_t>(p) * K;
+  int k = st.head[p];
+  for (int q = 0; q < st.npend[p]; ++q)
+  {
+    flushOne(st, p, arr[k], c);
+    k = k + 1 == K ? 0 : k + 1;
+  }
+  st.npend[p] = 0;
+}
+
+/// Everything a tile needs (read-only but the image, the violation mask).
+struct TileJob
+{
+  const PixelRays& rays;
+  const MeshView& mesh;
+  const std::vector<signed char>& orientation;
+  const std::vector<Vec3>& eye;
+  const TransferFunction& tf;
+  const Id* order;
+  const std::vector<std::int32_t>& lists;
+  const std::vector<std::int64_t>& offsets;
+  const float* opaqueDepth;
+  std::vector<std::uint8_t>& violations;
+  VolumeImage& img;
+  int handed;
+  int K;
+  double termT;
+  double invUnit;
+  double farDepth;
+  int ts;
+  int tilesX;
+};
+
+/// Renders one tile: walks its list front to back; exact segment per
+/// covered pixel centre; k-buffer; writes the tile's pixels.
+template <bool Parallel>
+void renderTile(const TileJob& J, int tile, TileState& st, TileCounters& cnt)
+{
+  const PixelRays& rays = J.rays;
+  const int W = rays.width(), H = rays.height();
+  const int tx = tile % J.tilesX, ty = tile / J.tilesX;
+  const int X0 = tx * J.ts, Y0 = ty * J.ts;
+  const int X1 = std::min(W, X0 + J.ts) - 1, Y1 = std::min(H, Y0 + J.ts) - 1;
+  const int tw = X1 - X0 + 1, th = Y1 - Y0 + 1;
+  const int K = J.K;
+  const double zNear = rays.nearDepth();
+  st.reset(tw * th, K);
+  if (!Parallel)
+  {
+    st.dirLen.resize(static_cast<std::size_t>(tw) * th);
+    for (int j = Y0; j <= Y1; ++j)
+    {
+      const double Y = rays.planeY(j + 0.5);
+      for (int i = X0; i <= X1; ++i)
+      {
+        const double X = rays.planeX(i + 0.5);
+        st.dirLen[(j - Y0) * tw + (i - X0)] = std::sqrt(X * X + Y * Y + 1.0);
+      }
+    }
+  }
+  for (std::int64_t e = J.offsets[tile]; e < J.offsets[tile + 1]; ++e)
+  {
+    const Id k = J.lists[e];
+    const Id t = J.order[k];
+    const int o = J.orientation[t] * J.handed;
+    const Id* v = J.mesh.tets[t];
+    const Vec3 E[4] = { J.eye[v[0]], J.eye[v[1]], J.eye[v[2]], J.eye[v[3]] };
+    // Face planes. Each face's plane is computed from its corners in a
+    // canonical order (lexicographic by position), so the two tets sharing
+    // a face get exactly opposite planes: a ray leaves one at exactly the
+    // depth where it enters the other, and a ray lying in the plane is given
+    // to exactly one of them (tie rule, see canonicalPlane).
+    double nx[4], ny[4], nz[4], h[4], invH[4], sv[4];
+    bool tie[4];
+    int fs[4];
+    for (int f = 0; f < 4; ++f)
+    {
+      const FacePlane fpl = canonicalPlane(E, f, o);
+      nx[f] = fpl.n[0];
+      ny[f] = fpl.n[1];
+      nz[f] = fpl.n[2];
+      h[f] = fpl.h;
+      const double Hf = fpl.h - dot(fpl.n, E[f]);
+      invH[f] = Hf > 0.0 ? 1.0 / Hf : 0.0;
+      tie[f] = fpl.tieInside;
+      fs[f] = faceSign(fpl.n, fpl.a, Parallel);
+    }
+    Footprint fp;
+    if (!computeFootprint(E, fs, rays, J.farDepth, fp))
+    {
+      continue;
+    }
+    for (int f = 0; f < 4; ++f)
+    {
+      sv[f] = J.mesh.scalars[v[f]];
+    }
+    const double smin = std::min(std::min(sv[0], sv[1]), std::min(sv[2], sv[3]));
+    const double smax = std::max(std::max(sv[0], sv[1]), std::max(sv[2], sv[3]));
+    // Barycentric weights of the scalar: s(t) = A - t B along the ray, with
+    // lambda_f(t) = (num_f - t den_f) / H_f.
+    double ws[4];
+    for (int f = 0; f < 4; ++f)
+    {
+      ws[f] = sv[f] * invH[f];
+    }
+    // When the tet's scalar range lies in one transfer-function piece, every
+    // segment is a single piece (the computation integrateSegment does for
+    // it, inlined).
+    const int pieceLo = J.tf.pieceOf(smin);
+    const bool onePiece = pieceLo == J.tf.pieceOf(smax);
+    const int ya = std::max(fp.y0, Y0), yb = std::min(fp.y1, Y1);
+    const int xa = std::max(fp.x0, X0), xb = std::min(fp.x1, X1);
+    for (int j = ya; j <= yb; ++j)
+    {
+      double sx0, sx1;
+      if (!rowSpan(fp.poly, fp.count, j + 0.5, sx0, sx1))
+      {
+        continue;
+      }
+      const int i0 = std::max(xa, clampIndex(std::ceil(sx0 - 0.5 - kSpanEps), 0, W));
+      const int i1 = std::min(xb, clampIndex(std::floor(sx1 - 0.5 + kSpanEps), -1, W - 1));
+      const double Y = rays.planeY(j + 0.5);
+      // Row constants: per face, den = dx X + d0 and num = mx X + m0.
+      double d0[4], dx[4], m0[4], mx[4];
+      for (int f = 0; f < 4; ++f)
+      {
+        if (Parallel)
+        {
+          dx[f] = 0.0;
+          d0[f] = nz[f];
+          mx[f] = -nx[f];
+          m0[f] = h[f] - ny[f] * Y;
+        }
+        else
+        {
+          dx[f] = nx[f];
+          d0[f] = ny[f] * Y + nz[f];
+          mx[f] = 0.0;
+          m0[f] = h[f];
+        }
+      }
+      for (int i = i0; i <= i1; ++i)
+      {
+        const int p = (j - Y0) * tw + (i - X0);
+        if (st.Tall[p] < J.termT)
+        {
+          ++cnt.terminated;
+          continue;
+        }
+        double tFar = J.farDepth;
+        if (J.opaqueDepth)
+        {
+          tFar = std::min(tFar, static_cast<double>(J.opaqueDepth[static_cast<std::size_t>(j) * W + i]));
+        }
+        const double X = rays.planeX(i + 0.5);
+        double tin = zNear, tout = tFar;
+        double num[4], den[4];
+        bool miss = false;
+        for (int f = 0; f < 4; ++f)
+        {
+          // Parallel: den = nz, num = h - ny Y - nx X; perspective:
+          // den = nx X + (ny Y + nz), num = h: the same expressions as the
+          // neighbour's, with every term negated exactly.
+          den[f] = Parallel ? d0[f] : dx[f] * X + d0[f];
+          num[f] = Parallel ? mx[f] * X + m0[f] : m0[f];
+          const double q = num[f] / den[f];
+          if (den[f] > 0.0)
+          {
+            tout = q < tout ? q : tout;
+          }
+          else if (den[f] < 0.0)
+          {
+            tin = q > tin ? q : tin;
+          }
+          else if (num[f] < 0.0 || (num[f] == 0.0 && !tie[f]))
+          {
+            miss = true;
+          }
+        }
+        if (miss || !(tout > tin))
+        {
+          continue;
+        }
+        double A = 0.0, B = 0.0;
+        for (int f = 0; f < 4; ++f)
+        {
+          A += ws[f] * num[f];
+          B += ws[f] * den[f];
+        }
+        const double s0 = std::min(std::max(A - tin * B, smin), smax);
+        const double s1 = std::min(std::max(A - tout * B, smin), smax);
+        const double dl = Parallel ? 1.0 : st.dirLen[p];
+        const double len = (tout - tin) * dl;
+        Pending pe;
+        pe.t0 = tin;
+        pe.t1 = tout;
+        if (onePiece)
+        {
+          double ca[3], cb[3], oa, ob, w0, w1;
+          J.tf.evalPiece(pieceLo, s0, ca, oa);
+          J.tf.evalPiece(pieceLo, s1, cb, ob);
+          pieceWeights(std::max(oa, 0.0) * J.invUnit * len, std::max(ob, 0.0) * J.invUnit * len, w0, w1, pe.T);
+          pe.rgb[0] = ca[0] * w0 + cb[0] * w1;
+          pe.rgb[1] = ca[1] * w0 + cb[1] * w1;
+          pe.rgb[2] = ca[2] * w0 + cb[2] * w1;
+          ++cnt.pieces;
+        }
+        else
+        {
+          const SegmentColor c = integrateSegment(J.tf, s0, s1, len, J.invUnit);
+          pe.rgb[0] = c.rgb[0];
+          pe.rgb[1] = c.rgb[1];
+          pe.rgb[2] = c.rgb[2];
+          pe.T = c.transmittance;
+          cnt.pieces += c.pieces;
+        }
+        st.Tall[p] *= pe.T;
+        ++st.count[p];
+        ++cnt.fragments;
+        submit(st, p, pe, K, cnt);
+      }
+    }
+  }
+  // Flush the k-buffers and write the tile.
+  for (int j = Y0; j <= Y1; ++j)
+  {
+    for (int i = X0; i <= X1; ++i)
+    {
+      const int p = (j - Y0) * tw + (i - X0);
+      if (K > 0)
+      {
+        flushAll(st, p, K, cnt);
+      }
+      const std::size_t pix = static_cast<std::size_t>(j) * W + i;
+      float* out = J.img.rgba.data() + 4 * pix;
+      out[0] = static_cast<float>(st.rgb[3 * p + 0]);
+      out[1] = static_cast<float>(st.rgb[3 * p + 1]);
+      out[2] = static_cast<float>(st.rgb[3 * p + 2]);
+      out[3] = static_cast<float>(1.0 - st.T[p]);
+      J.img.segments[pix] = st.count[p];
+      J.violations[pix] = st.violated[p];
+    }
+  }
 }
 } // namespace
 
@@ -551,7 +863,7 @@ VolumeImage ProjectedTetrahedraRenderer::render(
     std::int32_t x0, x1, y0, y1;
   };
   std::vector<Box> boxes(static_cast<std::size_t>(n));
-  std::vector<std::uint8_t> info(static_cast<std::size_t>(n)); // 0..4 class, 8 clipped, 16 culled, 32 degenerate
+  std::vector<std::uint8_t> info(static_cast<std::size_t>(n)); // 0..4 class, 8 clipped, 16 culled, 32 degenerate, 64 transparent
   tbb::parallel_for(tbb::blocked_range<Id>(0, n, 2048), [&](const tbb::blocked_range<Id>& r) {
     for (Id k = r.begin(); k != r.end(); ++k)
     {
@@ -563,9 +875,29 @@ VolumeImage ProjectedTetrahedraRenderer::render(
         continue;
       }
       const Id* v = this->Mesh.tets[t];
+      {
+        double lo = this->Mesh.scalars[v[0]], hi = lo;
+        for (int c = 1; c < 4; ++c)
+        {
+          const double sc = this->Mesh.scalars[v[c]];
+          lo = std::min(lo, sc);
+          hi = std::max(hi, sc);
+        }
+        if (!(tf.maxOpacityOver(lo, hi) > 0.0))
+        {
+          info[k] = 64;
+          continue;
+        }
+      }
       const Vec3 E[4] = { eye[v[0]], eye[v[1]], eye[v[2]], eye[v[3]] };
+      int fs[4];
+      for (int f = 0; f < 4; ++f)
+      {
+        const FacePlane pl = canonicalPlane(E, f, o * handed);
+        fs[f] = faceSign(pl.n, pl.a, rays.parallel());
+      }
       Footprint fp;
-      if (!computeFootprint(E, o * handed, rays, farDepth, fp))
+      if (!computeFootprint(E, fs, rays, farDepth, fp))
       {
         info[k] = 16 | (fp.clipped ? 8 : 0);
         continue;
@@ -586,6 +918,11 @@ VolumeImage ProjectedTetrahedraRenderer::render(
     if (f & 32)
     {
       ++this->Stats.tetsDegenerate;
+      continue;
+    }
+    if (f & 64)
+    {
+      ++this->Stats.tetsTransparent;
       continue;
     }
     if (f & 8)
@@ -620,7 +957,7 @@ VolumeImage ProjectedTetrahedraRenderer::render(
     std::vector<std::int64_t> fill(offsets.begin(), offsets.end() - 1);
     for (Id k = n - 1; k >= 0; --k)
     {
-      if (info[k] & (16 | 32))
+      if (info[k] & (16 | 32 | 64))
       {
         continue;
       }
@@ -636,9 +973,9 @@ VolumeImage ProjectedTetrahedraRenderer::render(
   }
 
   // 4. Tiles in parallel.
-  const int K = std::min(std::max(this->Options.orderRepair, 0), 64);
-  const double termT = this->Options.terminationTransmittance;
-  const double zNear = rays.nearDepth();
+  TileJob job{ rays, this->Mesh, this->Orientation, eye, tf, order, lists, offsets, s.opaqueDepth,
+    this->Violations, img, handed, std::min(std::max(this->Options.orderRepair, 0), 64),
+    this->Options.terminationTransmittance, invUnit, farDepth, ts, tilesX };
   tbb::combinable<TileState> states;
   tbb::combinable<TileCounters> counters;
   const int batch = std::max(1, numTiles / 20);
@@ -652,161 +989,10 @@ VolumeImage ProjectedTetrahedraRenderer::render(
       TileCounters& cnt = counters.local();
       for (int tile = r.begin(); tile != r.end(); ++tile)
       {
-        const int tx = tile % tilesX, ty = tile / tilesX;
-        const int X0 = tx * ts, Y0 = ty * ts;
-        const int X1 = std::min(W, X0 + ts) - 1, Y1 = std::min(H, Y0 + ts) - 1;
-        const int tw = X1 - X0 + 1, th = Y1 - Y0 + 1;
-        st.reset(tw * th, K);
-        for (std::int64_t e = offsets[tile]; e < offsets[tile + 1]; ++e)
-        {
-          const Id k = lists[e];
-          const Id t = order[k];
-          const int o = this->Orientation[t] * handed;
-          const Id* v = this->Mesh.tets[t];
-          const Vec3 E[4] = { eye[v[0]], eye[v[1]], eye[v[2]], eye[v[3]] };
-          Footprint fp;
-          if (!computeFootprint(E, o, rays, farDepth, fp))
-          {
-            continue;
-          }
-          // Face planes (outward normals) and barycentric scales.
-          double nx[4], ny[4], nz[4], h[4], invH[4], sv[4];
-          for (int f = 0; f < 4; ++f)
-          {
-            const Vec3& a = E[kTetFace[f][0]];
-            const Vec3& b = E[kTetFace[f][1]];
-            const Vec3& c = E[kTetFace[f][2]];
-            Vec3 nn = cross(sub(b, a), sub(c, a));
-            if (o < 0)
-            {
-              nn = scale(nn, -1.0);
-            }
-            nx[f] = nn[0];
-            ny[f] = nn[1];
-            nz[f] = nn[2];
-            h[f] = dot(nn, a);
-            const double Hf = h[f] - dot(nn, E[f]);
-            invH[f] = Hf > 0.0 ? 1.0 / Hf : 0.0;
-            sv[f] = this->Mesh.scalars[v[f]];
-          }
-          double smin = std::min(std::min(sv[0], sv[1]), std::min(sv[2], sv[3]));
-          double smax = std::max(std::max(sv[0], sv[1]), std::max(sv[2], sv[3]));
-          const int ya = std::max(fp.y0, Y0), yb = std::min(fp.y1, Y1);
-          const int xa = std::max(fp.x0, X0), xb = std::min(fp.x1, X1);
-          for (int j = ya; j <= yb; ++j)
-          {
-            double sx0, sx1;
-            if (!rowSpan(fp.poly, fp.count, j + 0.5, sx0, sx1))
-            {
-              continue;
-            }
-            const int i0 = std::max(xa, clampIndex(std::ceil(sx0 - 0.5 - kSpanEps), 0, W));
-            const int i1 = std::min(xb, clampIndex(std::floor(sx1 - 0.5 + kSpanEps), -1, W - 1));
-            const double Y = rays.planeY(j + 0.5);
-            for (int i = i0; i <= i1; ++i)
-            {
-              const int p = (j - Y0) * tw + (i - X0);
-              if (st.Tall[p] < termT)
-              {
-                ++cnt.terminated;
-                continue;
-              }
-              const std::size_t pix = static_cast<std::size_t>(j) * W + i;
-              double tFar = farDepth;
-              if (s.opaqueDepth)
-              {
-                tFar = std::min(tFar, static_cast<double>(s.opaqueDepth[pix]));
-              }
-              const double X = rays.planeX(i + 0.5);
-              double tin = zNear, tout = tFar;
-              double num[4], den[4];
-              bool miss = false;
-              for (int f = 0; f < 4; ++f)
-              {
-                if (rays.parallel())
-                {
-                  den[f] = nz[f];
-                  num[f] = h[f] - nx[f] * X - ny[f] * Y;
-                }
-                else
-                {
-                  den[f] = nx[f] * X + ny[f] * Y + nz[f];
-                  num[f] = h[f];
-                }
-                if (den[f] > 0.0)
-                {
-                  tout = std::min(tout, num[f] / den[f]);
-                }
-                else if (den[f] < 0.0)
-                {
-                  tin = std::max(tin, num[f] / den[f]);
-                }
-                else if (num[f] < 0.0)
-                {
-                  miss = true;
-                }
-              }
-              if (miss || !(tout > tin))
-              {
-                continue;
-              }
-              auto scalarAt = [&](double tt) {
-                double l[4], sum = 0.0;
-                for (int f = 0; f < 4; ++f)
-                {
-                  l[f] = std::max((num[f] - tt * den[f]) * invH[f], 0.0);
-                  sum += l[f];
-                }
-                if (!(sum > 0.0))
-                {
-                  return 0.25 * (sv[0] + sv[1] + sv[2] + sv[3]);
-                }
-                const double sc = (l[0] * sv[0] + l[1] * sv[1] + l[2] * sv[2] + l[3] * sv[3]) / sum;
-                return std::min(std::max(sc, smin), smax);
-              };
-              const double s0 = scalarAt(tin);
-              const double s1 = scalarAt(tout);
-              const double dl = rays.parallel() ? 1.0 : std::sqrt(X * X + Y * Y + 1.0);
-              const SegmentColor c = integrateSegment(tf, s0, s1, (tout - tin) * dl, invUnit);
-              Pending pe;
-              pe.t0 = tin;
-              pe.t1 = tout;
-              pe.rgb[0] = c.rgb[0];
-              pe.rgb[1] = c.rgb[1];
-              pe.rgb[2] = c.rgb[2];
-              pe.T = c.transmittance;
-              st.Tall[p] *= c.transmittance;
-              ++st.count[p];
-              ++cnt.fragments;
-              cnt.pieces += c.pieces;
-              submit(st, p, pe, K, cnt);
-            }
-          }
-        }
-        // Flush the k-buffers and write the tile.
-        for (int j = Y0; j <= Y1; ++j)
-        {
-          for (int i = X0; i <= X1; ++i)
-          {
-            const int p = (j - Y0) * tw + (i - X0);
-            if (K > 0)
-            {
-              const Pending* arr = st.pend.data() + static_cast<std::size_t>(p) * K;
-              for (int m = 0; m < st.npend[p]; ++m)
-              {
-                flushOne(st, p, arr[m], cnt);
-              }
-            }
-            const std::size_t pix = static_cast<std::size_t>(j) * W + i;
-            float* out = img.rgba.data() + 4 * pix;
-            out[0] = static_cast<float>(st.rgb[3 * p + 0]);
-            out[1] = static_cast<float>(st.rgb[3 * p + 1]);
-            out[2] = static_cast<float>(st.rgb[3 * p + 2]);
-            out[3] = static_cast<float>(1.0 - st.T[p]);
-            img.segments[pix] = st.count[p];
-            this->Violations[pix] = st.violated[p];
-          }
-        }
+        if (rays.parallel())
+          renderTile<true>(job, tile, st, cnt);
+        else
+          renderTile<false>(job, tile, st, cnt);
       }
     });
   }

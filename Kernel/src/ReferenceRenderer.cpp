@@ -29,51 +29,79 @@ struct LocalStats
   long long evaluations = 0;
 };
 
+bool lexLess(const Vec3& a, const Vec3& b)
+{
+  return a[0] < b[0] || (a[0] == b[0] && (a[1] < b[1] || (a[1] == b[1] && a[2] < b[2])));
+}
+
 /// Exact (to rounding) interval of the ray o + t d inside tet `t`, and the
 /// scalar at both ends; false when the ray misses the interior.
+///
+/// Face i (opposite corner i) is the half-space m . x <= k with m the
+/// outward normal. So that neighbours agree exactly, m and k are computed
+/// from the face's corners taken in lexicographic order of their positions
+/// (the neighbour gets exactly -m, -k), and a ray lying in the plane belongs
+/// to the side whose outward normal points against the perturbation
+/// (eps, eps^2, eps^3): exactly one of the two tets sharing the face.
 bool intersectTet(const MeshView& mesh, Id t, int sign, const Vec3& o, const Vec3& d, RaySegment& seg)
 {
   const Id* v = mesh.tets[t];
   const std::array<Vec3, 4> P = { mesh.points[v[0]], mesh.points[v[1]], mesh.points[v[2]], mesh.points[v[3]] };
-  // lambda_i(o + t d) ~ alpha_i + t beta_i (unnormalized barycentric
-  // coordinate: six times the volume of the tet with corner i replaced by
-  // the point, made positive inside).
-  double alpha[4], beta[4];
+  double num[4], den[4], scaleH[4];
   double lo = -HUGE_VAL, hi = HUGE_VAL;
   for (int i = 0; i < 4; ++i)
   {
-    const Vec3& a = P[kTetFace[i][0]];
-    const Vec3& b = P[kTetFace[i][1]];
-    const Vec3& c = P[kTetFace[i][2]];
-    Vec3 inward = cross(sub(b, a), sub(c, a)); // outward for a positive tet
-    if (sign > 0)
+    int c[3] = { kTetFace[i][0], kTetFace[i][1], kTetFace[i][2] };
+    int parity = 1;
+    for (int pass = 0; pass < 2; ++pass)
     {
-      inward = scale(inward, -1.0);
+      for (int k = 0; k < 2; ++k)
+      {
+        if (lexLess(P[c[k + 1]], P[c[k]]))
+        {
+          std::swap(c[k], c[k + 1]);
+          parity = -parity;
+        }
+      }
     }
-    alpha[i] = dot(inward, sub(o, a));
-    beta[i] = dot(inward, d);
-    if (beta[i] > 0.0)
+    Vec3 m = cross(sub(P[c[1]], P[c[0]]), sub(P[c[2]], P[c[0]]));
+    double k0 = dot(m, P[c[0]]);
+    if (sign * parity < 0)
     {
-      lo = std::max(lo, -alpha[i] / beta[i]);
+      m = scale(m, -1.0);
+      k0 = -k0;
     }
-    else if (beta[i] < 0.0)
+    // Inside: t (m . d) <= k0 - m . o.
+    den[i] = dot(m, d);
+    num[i] = k0 - dot(m, o);
+    scaleH[i] = k0 - dot(m, P[i]); // > 0: distance-like value of the opposite corner
+    if (den[i] > 0.0)
     {
-      hi = std::min(hi, -alpha[i] / beta[i]);
+      hi = std::min(hi, num[i] / den[i]);
     }
-    else if (alpha[i] < 0.0)
+    else if (den[i] < 0.0)
     {
-      return false; // parallel to the face, outside it
+      lo = std::max(lo, num[i] / den[i]);
+    }
+    else
+    {
+      const bool tieInside = m[0] < 0.0 || (m[0] == 0.0 && (m[1] < 0.0 || (m[1] == 0.0 && m[2] < 0.0)));
+      if (num[i] < 0.0 || (num[i] == 0.0 && !tieInside))
+      {
+        return false; // parallel to the face plane, outside it
+      }
     }
   }
   if (!(hi > lo))
   {
     return false;
   }
+  // Barycentric coordinates: lambda_i = (num_i - t den_i) / scaleH_i.
   auto scalarAt = [&](double tt) {
     double l[4], sum = 0.0;
     for (int i = 0; i < 4; ++i)
     {
-      l[i] = std::max(alpha[i] + tt * beta[i], 0.0);
+      l[i] = scaleH[i] > 0.0 ? std::max((num[i] - tt * den[i]) / scaleH[i], 0.0) : 0.0;
       sum += l[i];
     }
     double s = 0.0;

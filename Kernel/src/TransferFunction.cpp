@@ -55,7 +55,19 @@ void TransferFunction::clear()
 
 void TransferFunction::setClamping(bool on)
 {
-  this->Clamp = on;
+  this->ClampColor = this->ClampOpacity = on;
+  this->Compiled = false;
+}
+
+void TransferFunction::setColorClamping(bool on)
+{
+  this->ClampColor = on;
+  this->Compiled = false;
+}
+
+void TransferFunction::setOpacityClamping(bool on)
+{
+  this->ClampOpacity = on;
   this->Compiled = false;
 }
 
@@ -68,7 +80,7 @@ std::array<double, 3> TransferFunction::color(double s) const
   }
   if (s < c.front().x || s > c.back().x)
   {
-    if (!this->Clamp)
+    if (!this->ClampColor)
     {
       return { 0.0, 0.0, 0.0 };
     }
@@ -95,7 +107,7 @@ double TransferFunction::opacity(double s) const
   }
   if (s < o.front().x || s > o.back().x)
   {
-    if (!this->Clamp)
+    if (!this->ClampOpacity)
     {
       return 0.0;
     }
@@ -177,7 +189,7 @@ void TransferFunction::compile()
     const auto& c = this->Colors;
     if (mid < c.front().x || mid > c.back().x)
     {
-      if (!this->Clamp)
+      if (!this->ClampColor)
       {
         out[0] = out[1] = out[2] = 0.0;
         return;
@@ -197,7 +209,7 @@ void TransferFunction::compile()
     const auto& o = this->Opacities;
     if (mid < o.front().x || mid > o.back().x)
     {
-      if (!this->Clamp)
+      if (!this->ClampOpacity)
       {
         return 0.0;
       }
@@ -235,22 +247,6 @@ void TransferFunction::compile()
     this->PieceInvW[p] = 1.0 / (x1 - x0);
   }
   this->Compiled = true;
-}
-
-int TransferFunction::pieceOf(double s) const
-{
-  // Piece p covers [X[p-1], X[p]).
-  return static_cast<int>(std::upper_bound(this->X.begin(), this->X.end(), s) - this->X.begin());
-}
-
-void TransferFunction::evalPiece(int p, double s, double rgb[3], double& opacity) const
-{
-  const double* v = &this->PieceVal[8 * static_cast<std::size_t>(p)];
-  const double w = (s - this->PieceX0[p]) * this->PieceInvW[p];
-  rgb[0] = v[0] + w * (v[4] - v[0]);
-  rgb[1] = v[1] + w * (v[5] - v[1]);
-  rgb[2] = v[2] + w * (v[6] - v[2]);
-  opacity = v[3] + w * (v[7] - v[3]);
 }
 
 } // namespace tetviz

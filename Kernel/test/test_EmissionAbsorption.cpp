@@ -49,7 +49,7 @@ void referenceWeights(long double z0, long double z1, long double& w0, long doub
   if (x.empty())
     gaussLD(30, x, w);
   const long double zmax = std::max(z0, z1);
-  const int m = static_cast<int>(std::min<long double>(4000, 50 + 4 * zmax));
+  const int m = static_cast<int>(std::min<long double>(2000, 20 + zmax)); // sub-intervals of optical depth <= 1
   const long double d = z1 - z0, D1 = (z0 + z1) / 2;
   long double s0 = 0, s1 = 0;
   for (int k = 0; k < m; ++k)
@@ -86,7 +86,7 @@ TEST(EmissionAbsorption, WeightsMatchExtendedPrecision)
     referenceWeights(z0, z1, r0, r1);
     double w0, w1, T;
     pieceWeights(z0, z1, w0, w1, T);
-    EXPECT_NEAR(T, std::exp(-0.5 * (z0 + z1)), 1e-16);
+    EXPECT_NEAR(T, std::exp(-0.5 * (z0 + z1)), 4e-16);
     if (r0 > 1e-300)
       worst0 = std::max(worst0, static_cast<double>(std::fabs((w0 - r0) / r0)));
     if (r1 > 1e-300)

@@ -278,6 +278,35 @@ TEST(ProjectedTetrahedra, MatchesReferenceOnAnalyticMeshes)
   expectClose(pt, ref, 1.0 / 255, 1.0 / 255);
 }
 
+TEST(ProjectedTetrahedra, TransparentTetsAreSkippedExactly)
+{
+  // Opacity 0 below s = 0.4 and in (0.9, 1.2): the tets whose whole scalar
+  // range falls there are skipped, and the image is still the reference's.
+  const double lo[3] = { 0, 0, 0 }, hi[3] = { 1, 1, 1 };
+  const int n[3] = { 6, 6, 6 };
+  TetMesh m = tvtest::boxMesh(lo, hi, n, field);
+  VolumeRenderSettings s = richSettings();
+  TransferFunction& tf = s.transferFunction;
+  tf.clear();
+  tf.addColor(-1.0, 0.1, 0.2, 1.0);
+  tf.addColor(1.6, 1.0, 0.4, 0.0);
+  tf.addOpacity(0.4, 0.0);
+  tf.addOpacity(0.6, 3.0);
+  tf.addOpacity(0.9, 0.0);
+  tf.addOpacity(1.2, 0.0);
+  tf.addOpacity(1.5, 2.0);
+  tf.compile();
+  EXPECT_EQ(tf.maxOpacityOver(-1.0, 0.4), 0.0);
+  EXPECT_EQ(tf.maxOpacityOver(0.95, 1.1), 0.0);
+  EXPECT_DOUBLE_EQ(tf.maxOpacityOver(0.3, 0.5), 1.5);
+  EXPECT_DOUBLE_EQ(tf.maxOpacityOver(0.0, 2.0), 3.0);
+  ProjectedTetrahedraStats st;
+  const VolumeImage pt = renderPT(m, s, tvtest::mpvoOrder(m.view(), s.camera), &st);
+  EXPECT_GT(st.tetsTransparent, 100);
+  const VolumeImage ref = renderRef(m, s);
+  expectClose(pt, ref, 1.0 / 255, 1.0 / 255);
+}
+
 TEST(ProjectedTetrahedra, CameraInsideTheMeshClipsAtTheNearPlane)
 {
   const double lo[3] = { -1, -1, -1 }, hi[3] = { 1, 1, 1 };

@@ -21,11 +21,17 @@
 //
 // Two evaluators are provided, deliberately independent:
 // - integrateSegment(): the projected-tetrahedra renderer's, the closed form
-//   above with G and 1 - G by Gauss-Legendre rules chosen so that the
-//   relative error of G, 1 - G and G - T is below kPsiRelativeError
-//   (measured against an extended-precision integration on a dense grid and
-//   on random samples, see Kernel/test/test_EmissionAbsorption.cpp); T and
-//   1 - T are exact to rounding (exp / expm1). Breakpoints come from the
+//   above. For optical depths (z0 + z1)/2 <= 0.06 (most segments of a fine
+//   mesh) 1 - G is the Taylor series of 1 - exp(-D(u)) integrated term by
+//   term, to an order chosen from the depth so that the truncation bound
+//   3 e^D D^K/(K+1)! on its relative error is below 3e-11, and 1 - T its own
+//   series (truncation < 2e-19); above, Gauss-Legendre rules of 3 to 6
+//   points (composite 8-point rules on sub-intervals of optical depth <= 2
+//   beyond depth 1, stopping where exp(-40) makes the rest negligible) with
+//   T and 1 - T from exp / expm1. The relative error of G, 1 - G and G - T is
+//   below kPsiRelativeError: measured against an extended-precision
+//   integration on 3000 log-uniform samples over 17 decades (max 4.3e-11;
+//   Kernel/test/test_EmissionAbsorption.cpp). Breakpoints come from the
 //   transfer function's compiled merged table.
 // - integrateSegmentAdaptive(): the reference renderer's, adaptive
 //   Gauss-Kronrod (7/15) quadrature of int C tau exp(-int tau) dt on each
@@ -47,7 +53,12 @@ double psi(double z0, double z1);
 
 /// The weights of one linear piece: colour = c0 * w0 + c1 * w1 with
 /// w0 = 1 - G, w1 = G - T, and the transmittance T. w0 + w1 = 1 - T.
-void pieceWeights(double z0, double z1, double& w0, double& w1, double& T);
+/// Optical depth D = (z0 + z1) / 2 <= 0.06: Taylor series of 1 - exp(-D(u))
+/// integrated term by term (order chosen from D so that the truncation
+/// bound 3 e^D D^K / (K+1)! on the relative error is below 3e-11); larger:
+/// Gauss-Legendre rules (see the .cpp).
+inline void pieceWeights(double z0, double z1, double& w0, double& w1, double& T);
+void pieceWeightsQuadrature(double z0, double z1, double& w0, double& w1, double& T);
 
 /// Colour (premultiplied, front to back) and transmittance of a segment.
 struct SegmentColor
@@ -70,5 +81,145 @@ SegmentColor integrateSegment(
 /// the number of integrand evaluations.
 SegmentColor integrateSegmentAdaptive(const TransferFunction& tf, double s0, double s1, double length,
   double invUnitDistance, double tolerance, long long* evaluations = nullptr);
+
+// ------------------------------------------------------------ inline part
+
+namespace detail
+{
+/// Coefficients of the order-K series of 1 - G as a polynomial in z0^a z1^b
+/// (a + b <= K), laid out as c[a * (K + 1) + b]:
+///   1 - G = sum_{k=1..K} (-1)^(k+1)/k! M_k,  M_k = int_0^1 (z0 u + b u^2)^k du
+///         = sum_j C(k,j) z0^(k-j) b^j / (k+j+1),  b = (z1 - z0)/2.
+template <int K>
+struct Series
+{
+  double c[(K + 1) * (K + 1)] = {};
+  constexpr Series()
+  {
+    double fact = 1.0;
+    for (int k = 1; k <= K; ++k)
+    {
+      fact *= k;
+      const double sk = ((k & 1) ? 1.0 : -1.0) / fact;
+      double ckj = 1.0; // C(k, j)
+      for (int j = 0; j <= k; ++j)
+      {
+        double pow2 = 1.0;
+        for (int q = 0; q < j; ++q)
+          pow2 *= 2.0;
+        const double base = sk * ckj / (k + j + 1) / pow2;
+        double cji = 1.0; // C(j, i)
+        for (int i = 0; i <= j; ++i)
+        {
+          // b^j = 2^-j sum_i C(j,i) z1^i (-z0)^(j-i)
+          const int az = (k - j) + (j - i), bz = i;
+          this->c[az * (K + 1) + bz] += base * cji * (((j - i) & 1) ? -1.0 : 1.0);
+          cji = cji * (j - i) / (i + 1);
+        }
+        ckj = ckj * (k - j) / (j + 1);
+      }
+    }
+  }
+};
+
+/// 1 - G for small optical depths: the order-K series, evaluated with
+/// independent row sums (no long dependency chain).
+template <int K>
+inline double oneMinusGSeries(double z0, double z1)
+{
+  static constexpr Series<K> S{};
+  double p[K + 1];
+  p[0] = 1.0;
+  for (int k = 1; k <= K; ++k)
+    p[k] = p[k - 1] * z1;
+  double rows[K + 1];
+  for (int a = 0; a <= K; ++a)
+  {
+    double r = 0.0;
+    for (int b = 0; b <= K - a; ++b)
+      r += S.c[a * (K + 1) + b] * p[b];
+    rows[a] = r;
+  }
+  double s = rows[K];
+  for (int a = K - 1; a >= 0; --a)
+    s = s * z0 + rows[a];
+  return s;
+}
+
+/// 1 - exp(-d) = sum_{k=1..N} (-1)^(k+1) d^k / k! (N = K + 3: truncation
+/// below d^(K+4)/(K+4)!, < 2e-19 in the range where it is used).
+template <int N>
+struct AlphaSeries
+{
+  double t[N + 1] = {};
+  constexpr AlphaSeries()
+  {
+    double f = 1.0;
+    for (int k = 1; k <= N; ++k)
+    {
+      f /= k;
+      this->t[k] = (k & 1) ? f : -f;
+    }
+  }
+};
+
+template <int N>
+inline double alphaSeries(double d)
+{
+  static constexpr AlphaSeries<N> A{};
+  double p[N + 1];
+  p[0] = 1.0;
+  for (int k = 1; k <= N; ++k)
+    p[k] = p[k - 1] * d;
+  double s = 0.0;
+  for (int k = N; k >= 1; --k)
+    s += A.t[k] * p[k];
+  return s;
+}
+} // namespace detail
+
+inline void pieceWeights(double z0, double z1, double& w0, double& w1, double& T)
+{
+  z0 = z0 > 0.0 ? z0 : 0.0;
+  z1 = z1 > 0.0 ? z1 : 0.0;
+  const double d1 = 0.5 * (z0 + z1);
+  if (!(d1 <= 0.06))
+  {
+    pieceWeightsQuadrature(z0, z1, w0, w1, T);
+    return;
+  }
+  // The order K of the series of 1 - G is chosen from the optical depth so
+  // that the truncation bound 3 e^d1 d1^K / (K+1)! on its relative error
+  // stays below 3e-11.
+  double s, alpha;
+  if (d1 <= 7e-6)
+  {
+    s = detail::oneMinusGSeries<2>(z0, z1);
+    alpha = detail::alphaSeries<5>(d1);
+  }
+  else if (d1 <= 5e-4)
+  {
+    s = detail::oneMinusGSeries<3>(z0, z1);
+    alpha = detail::alphaSeries<6>(d1);
+  }
+  else if (d1 <= 5e-3)
+  {
+    s = detail::oneMinusGSeries<4>(z0, z1);
+    alpha = detail::alphaSeries<7>(d1);
+  }
+  else if (d1 <= 0.02)
+  {
+    s = detail::oneMinusGSeries<5>(z0, z1);
+    alpha = detail::alphaSeries<8>(d1);
+  }
+  else
+  {
+    s = detail::oneMinusGSeries<6>(z0, z1);
+    alpha = detail::alphaSeries<9>(d1);
+  }
+  w0 = s < 0.0 ? 0.0 : (s > alpha ? alpha : s);
+  w1 = alpha - w0;
+  T = 1.0 - alpha;
+}
 
 } // namespace tetviz

@@ -74,6 +74,14 @@ struct LiftingOptions
   /// well-shaped Delaunay face). Any positive value decides projectivity the
   /// same way; a larger one gives larger key gaps per frame.
   double margin = 1e-3;
+  /// Rows whose value is at least this are accepted as they are (the exact
+  /// certificate has the last word); only rows below it enter the LP.
+  double acceptMargin = 1e-9;
+  /// Also try starting from the paraboloid plus a small concave function of
+  /// the point index (breaks cospherical ties like a pulling triangulation in
+  /// index order, e.g. the Kuhn split of a structured grid); the start that
+  /// violates fewer rows is used.
+  bool indexPerturbation = true;
   /// Constraint-generation rounds (LP solves) at most.
   int maxRounds = 200;
   /// Seconds for the whole lifting (0: no limit); Unknown when exceeded.
@@ -97,6 +105,8 @@ struct LiftingStats
   bool convex = false;       // the boundary is one closed surface, convex at every edge (exact)
   Id paraboloidViolations = 0; // internal faces the paraboloid does not bend strictly (>= 0 Delaunay test fails or ties)
   Id delaunayTies = 0;       // of which cospherical (exact side-of-sphere 0)
+  Id startViolations = 0;    // face rows below acceptMargin at the start of the LP
+  double startPerturbation = 0; // factor of the index perturbation used (0: plain paraboloid)
   Id lpRows = 0;             // face rows in the final LP
   Id lpBoundaryRows = 0;     // boundary (non-convex) rows in the final LP
   Id lpColumns = 0;

@@ -17,7 +17,8 @@
 //    crosses the near plane is clipped by it (the silhouette is that of the
 //    clipped polytope), so a camera inside the mesh sees everything in front
 //    of the near plane; tetrahedra entirely behind it, beyond the far plane
-//    or off screen are culled, zero-volume ones skipped;
+//    or off screen are culled, zero-volume ones skipped, and so are those
+//    whose scalar range maps to opacity 0 everywhere (they add nothing);
 // 3. the tetrahedra are binned into square tiles, keeping the order;
 // 4. tiles are rendered in parallel, each by one thread walking its list
 //    front to back: for every covered pixel centre, the ray is intersected
@@ -87,6 +88,7 @@ struct ProjectedTetrahedraStats
   Id tetsCulled = 0;      // behind the near plane, beyond the far plane, off screen
   Id tetsNearClipped = 0; // crossing the near plane (clipped)
   Id tetsDegenerate = 0;  // zero volume, skipped
+  Id tetsTransparent = 0; // opacity 0 over the tet's scalar range, skipped
   std::array<Id, 5> classCounts{}; // indexed by ProjectionClass (unclipped tets)
   Id fragments = 0;       // (pixel, tet) segments of positive length composited
   Id pieces = 0;          // transfer-function pieces integrated

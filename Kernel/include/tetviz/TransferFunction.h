@@ -22,6 +22,7 @@
 
 #include "tetviz/Core.h"
 
+#include <algorithm>
 #include <array>
 #include <vector>
 
@@ -50,9 +51,13 @@ public:
   void addOpacity(double x, double a);
   void clear();
   /// Clamping on (default): outside the node range the end values are kept.
-  /// Off: outside the range of a function its value is 0.
+  /// Off: outside the range of a function its value is 0. setClamping sets
+  /// both functions' flags.
   void setClamping(bool on);
-  bool clamping() const { return this->Clamp; }
+  void setColorClamping(bool on);
+  void setOpacityClamping(bool on);
+  bool colorClamping() const { return this->ClampColor; }
+  bool opacityClamping() const { return this->ClampOpacity; }
 
   const std::vector<ColorNode>& colorNodes() const { return this->Colors; }
   const std::vector<OpacityNode>& opacityNodes() const { return this->Opacities; }
@@ -76,13 +81,44 @@ public:
   int numberOfPieces() const { return static_cast<int>(this->X.size()) + 1; }
   /// The piece containing s (s exactly on a breakpoint belongs to the piece
   /// on its right).
-  int pieceOf(double s) const;
+  int pieceOf(double s) const
+  {
+    return static_cast<int>(std::upper_bound(this->X.begin(), this->X.end(), s) - this->X.begin());
+  }
   /// Colour and opacity of piece p's linear function at s (s need not lie in
   /// the piece: the piece's affine function is extended, so both ends of a
   /// sub-segment are evaluated with the same function).
-  void evalPiece(int p, double s, double rgb[3], double& opacity) const;
+  void evalPiece(int p, double s, double rgb[3], double& opacity) const
+  {
+    const double* v = &this->PieceVal[8 * static_cast<std::size_t>(p)];
+    const double w = (s - this->PieceX0[p]) * this->PieceInvW[p];
+    rgb[0] = v[0] + w * (v[4] - v[0]);
+    rgb[1] = v[1] + w * (v[5] - v[1]);
+    rgb[2] = v[2] + w * (v[6] - v[2]);
+    opacity = v[3] + w * (v[7] - v[3]);
+  }
   /// Evaluation through the merged table (same values as color()/opacity()).
   void eval(double s, double rgb[3], double& opacity) const { this->evalPiece(this->pieceOf(s), s, rgb, opacity); }
+
+  /// Largest opacity over the scalar interval [lo, hi] (requires compile()):
+  /// zero means a tetrahedron whose scalars lie in [lo, hi] is invisible.
+  double maxOpacityOver(double lo, double hi) const
+  {
+    const int p0 = this->pieceOf(lo), p1 = this->pieceOf(hi);
+    double rgb[3], a, m;
+    this->evalPiece(p0, lo, rgb, m);
+    this->evalPiece(p1, hi, rgb, a);
+    m = std::max(m, a);
+    for (int p = p0; p <= p1; ++p)
+    {
+      const double* v = &this->PieceVal[8 * static_cast<std::size_t>(p)];
+      if (p > p0)
+        m = std::max(m, v[3]); // left end X[p-1] lies in [lo, hi]
+      if (p < p1)
+        m = std::max(m, v[7]); // right end X[p] lies in [lo, hi]
+    }
+    return m;
+  }
 
   /// Largest opacity value of the function (0 when empty).
   double maxOpacity() const;
@@ -93,7 +129,8 @@ public:
 private:
   std::vector<ColorNode> Colors;     // sorted by x, distinct x
   std::vector<OpacityNode> Opacities; // sorted by x, distinct x
-  bool Clamp = true;
+  bool ClampColor = true;
+  bool ClampOpacity = true;
 
   bool Compiled = false;
   std::vector<double> X; // merged breakpoints

@@ -1,0 +1,358 @@
+#include "tvProjectedTetrahedraMapper.h"
+
+#include "tvVolumeRenderingInternal.h"
+
+#include "tetviz/ProjectedTetrahedra.h"
+
+#include "vtkCamera.h"
+#include "vtkCellCenterDepthSort.h"
+#include "vtkFloatArray.h"
+#include "vtkGarbageCollector.h"
+#include "vtkIdTypeArray.h"
+#include "vtkImageData.h"
+#include "vtkMatrix4x4.h"
+#include "vtkObjectFactory.h"
+#include "vtkOpenGLRenderWindow.h"
+#include "vtkOpenGLState.h"
+#include "vtk_glew.h"
+#include "vtkRenderWindow.h"
+#include "vtkRenderer.h"
+#include "vtkVisibilitySort.h"
+#include "vtkVolume.h"
+#include "vtkVolumeProperty.h"
+
+#if __has_include("tvPowerDiagramSort.h")
+#include "tvPowerDiagramSort.h"
+#define TV_HAVE_POWER_DIAGRAM_SORT 1
+#endif
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+vtkStandardNewMacro(tvProjectedTetrahedraMapper);
+
+struct tvProjectedTetrahedraMapper::Internals
+{
+  tvVolumeInternal::MeshCache mesh;
+  tetviz::ProjectedTetrahedraRenderer renderer;
+  vtkMTimeType rendererBuild = 0;
+  vtkVolumeProperty* property = nullptr;
+  vtkMTimeType propertyTime = 0;
+  tvVolumeInternal::PropertyConversion conversion;
+  std::vector<tetviz::Id> order;
+  tetviz::VolumeImage image;
+  std::vector<float> depth;
+};
+
+tvProjectedTetrahedraMapper::tvProjectedTetrahedraMapper()
+  : Internal(new Internals)
+{
+#ifdef TV_HAVE_POWER_DIAGRAM_SORT
+  this->VisibilitySort = tvPowerDiagramSort::New();
+#else
+  this->VisibilitySort = vtkCellCenterDepthSort::New();
+#endif
+}
+
+tvProjectedTetrahedraMapper::~tvProjectedTetrahedraMapper()
+{
+  this->SetVisibilitySort(nullptr);
+}
+
+void tvProjectedTetrahedraMapper::SetVisibilitySort(vtkVisibilitySort* sort)
+{
+  vtkSetObjectBodyMacro(VisibilitySort, vtkVisibilitySort, sort);
+}
+
+void tvProjectedTetrahedraMapper::ReportReferences(vtkGarbageCollector* collector)
+{
+  this->Superclass::ReportReferences(collector);
+  vtkGarbageCollectorReport(collector, this->VisibilitySort, "VisibilitySort");
+}
+
+void tvProjectedTetrahedraMapper::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "VisibilitySort: " << (this->VisibilitySort ? this->VisibilitySort->GetClassName() : "(none)")
+     << "\n";
+  os << indent << "OrderRepair: " << this->OrderRepair << "\n";
+  os << indent << "TerminationTransmittance: " << this->TerminationTransmittance << "\n";
+  os << indent << "IntermixIntersectingGeometry: " << this->IntermixIntersectingGeometry << "\n";
+  os << indent << "TetrahedralizeNonTetCells: " << this->TetrahedralizeNonTetCells << "\n";
+  os << indent << "AutoClippingRange: " << this->AutoClippingRange << "\n";
+  os << indent << "LastSortTime: " << this->LastSortTime << "\n";
+  os << indent << "LastRenderTime: " << this->LastRenderTime << "\n";
+  os << indent << "LastNumberOfFragments: " << this->LastNumberOfFragments << "\n";
+  os << indent << "LastNumberOfOrderViolations: " << this->LastNumberOfOrderViolations << "\n";
+}
+
+void tvProjectedTetrahedraMapper::ReleaseGraphicsResources(vtkWindow*)
+{
+  // No graphics resources of its own: the image is copied with
+  // vtkOpenGLRenderWindow::SetRGBAPixelData.
+}
+
+namespace
+{
+/// Bounds of `grid` after the volume's matrix.
+void transformedBounds(vtkDataSet* grid, vtkMatrix4x4* m, double out[6])
+{
+  double b[6];
+  grid->GetBounds(b);
+  out[0] = out[2] = out[4] = HUGE_VAL;
+  out[1] = out[3] = out[5] = -HUGE_VAL;
+  for (int k = 0; k < 8; ++k)
+  {
+    double p[4] = { b[(k & 1) ? 1 : 0], b[(k & 2) ? 3 : 2], b[(k & 4) ? 5 : 4], 1.0 };
+    double q[4];
+    if (m)
+    {
+      m->MultiplyPoint(p, q);
+    }
+    else
+    {
+      std::copy(p, p + 4, q);
+    }
+    for (int c = 0; c < 3; ++c)
+    {
+      out[2 * c] = std::min(out[2 * c], q[c]);
+      out[2 * c + 1] = std::max(out[2 * c + 1], q[c]);
+    }
+  }
+}
+} // namespace
+
+bool tvProjectedTetrahedraMapper::RenderFrame(
+  vtkCamera* camera, vtkVolume* volume, int width, int height, const float* depth, bool autoClip, vtkRenderer* ren)
+{
+  Internals& in = *this->Internal;
+  vtkDataSet* input = this->GetDataSetInput();
+  if (!input)
+  {
+    vtkErrorMacro("no input");
+    return false;
+  }
+  if (this->BlendMode != vtkUnstructuredGridVolumeMapper::COMPOSITE_BLEND)
+  {
+    vtkErrorMacro("only composite blending is supported");
+    return false;
+  }
+  if (!this->VisibilitySort)
+  {
+    vtkErrorMacro("no visibility sort");
+    return false;
+  }
+  int cellFlag = 0;
+  vtkDataArray* scalars = vtkAbstractMapper::GetScalars(
+    input, this->ScalarMode, this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
+  if (scalars && cellFlag)
+  {
+    vtkErrorMacro("cell scalars are not supported: convert them with vtkCellDataToPointData");
+    return false;
+  }
+  try
+  {
+    std::string notice;
+    if (tvVolumeInternal::prepareMesh(input, scalars, 0, this->TetrahedralizeNonTetCells != 0, in.mesh, notice))
+    {
+      if (!notice.empty())
+      {
+        vtkWarningMacro(<< notice);
+      }
+      if (scalars->GetNumberOfComponents() > 1)
+      {
+        vtkWarningMacro("the scalars have " << scalars->GetNumberOfComponents()
+                                            << " components: component 0 is rendered");
+      }
+    }
+    if (in.rendererBuild != in.mesh.buildTime)
+    {
+      in.renderer.setMesh(in.mesh.bridge.view);
+      in.rendererBuild = in.mesh.buildTime;
+    }
+    vtkVolumeProperty* property = volume->GetProperty();
+    if (!property)
+    {
+      vtkErrorMacro("the volume has no property");
+      return false;
+    }
+    if (property != in.property || property->GetMTime() != in.propertyTime)
+    {
+      in.conversion = tvVolumeInternal::convertProperty(property, 0);
+      in.property = property;
+      in.propertyTime = property->GetMTime();
+      if (!in.conversion.note.empty())
+      {
+        vtkWarningMacro(<< in.conversion.note);
+      }
+    }
+
+    tetviz::VolumeRenderSettings s;
+    s.camera = tvVolumeInternal::toKernelCamera(camera);
+    vtkMatrix4x4* matrix = volume->GetMatrix();
+    if (autoClip)
+    {
+      double b[6];
+      transformedBounds(in.mesh.grid, matrix, b);
+      s.camera.resetClippingRange(b);
+    }
+    s.width = width;
+    s.height = height;
+    s.transferFunction = in.conversion.tf;
+    s.unitDistance = in.conversion.unitDistance;
+    s.opaqueDepth = depth;
+
+    // Visibility order (back to front) from the sort, on the tetrahedral grid.
+    tetviz::Timer sortTimer;
+    vtkVisibilitySort* sort = this->VisibilitySort;
+    if (sort->GetInput() != in.mesh.grid)
+    {
+      sort->SetInput(in.mesh.grid);
+    }
+    sort->SetCamera(camera);
+    sort->SetModelTransform(matrix);
+    sort->SetDirectionToBackToFront();
+    sort->SetMaxCellsReturned(1 << 20);
+    sort->InitTraversal();
+    in.order.clear();
+    in.order.reserve(static_cast<std::size_t>(in.mesh.grid->GetNumberOfCells()));
+    while (vtkIdTypeArray* cells = sort->GetNextCells())
+    {
+      const vtkIdType* p = cells->GetPointer(0);
+      in.order.insert(in.order.end(), p, p + cells->GetNumberOfValues());
+    }
+    this->LastSortTime = sortTimer.seconds();
+
+    bool identity = true;
+    double m16[16];
+    for (int r = 0; r < 4; ++r)
+    {
+      for (int c = 0; c < 4; ++c)
+      {
+        m16[4 * r + c] = matrix->GetElement(r, c);
+        identity = identity && m16[4 * r + c] == (r == c ? 1.0 : 0.0);
+      }
+    }
+    in.renderer.setModelMatrix(identity ? nullptr : m16);
+    in.renderer.options().orderRepair = this->OrderRepair;
+    in.renderer.options().terminationTransmittance = this->TerminationTransmittance;
+
+    tetviz::Monitor monitor;
+    monitor.progress = [this](double f, const char*) { this->UpdateProgress(f); };
+    vtkRenderWindow* win = ren ? ren->GetRenderWindow() : nullptr;
+    monitor.abort = [this, win]() {
+      return win ? win->CheckAbortStatus() != 0 : this->GetAbortExecute() != 0;
+    };
+    tetviz::Timer renderTimer;
+    in.image = in.renderer.render(s, in.order.data(), static_cast<tetviz::Id>(in.order.size()), monitor);
+    this->LastRenderTime = renderTimer.seconds();
+    const tetviz::ProjectedTetrahedraStats& st = in.renderer.lastStats();
+    this->LastNumberOfFragments = st.fragments;
+    this->LastNumberOfOrderViolations = st.orderViolations;
+    this->LastNumberOfPixelsWithViolations = st.pixelsWithViolations;
+    this->LastNumberOfTetrahedraDrawn = st.tetsDrawn;
+    this->LastNumberOfTetrahedraClipped = st.tetsNearClipped;
+  }
+  catch (const tetviz::Aborted&)
+  {
+    return false;
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro(<< e.what());
+    return false;
+  }
+  return true;
+}
+
+void tvProjectedTetrahedraMapper::Render(vtkRenderer* ren, vtkVolume* vol)
+{
+  Internals& in = *this->Internal;
+  int width = 0, height = 0, x0 = 0, y0 = 0;
+  ren->GetTiledSizeAndOrigin(&width, &height, &x0, &y0);
+  if (width <= 0 || height <= 0)
+  {
+    return;
+  }
+  vtkCamera* camera = ren->GetActiveCamera();
+  const float* depth = nullptr;
+  if (this->IntermixIntersectingGeometry && ren->GetNumberOfPropsRendered() > 0)
+  {
+    vtkNew<vtkFloatArray> z;
+    ren->GetRenderWindow()->GetZbufferData(x0, y0, x0 + width - 1, y0 + height - 1, z);
+    if (z->GetNumberOfValues() == static_cast<vtkIdType>(width) * height)
+    {
+      tvVolumeInternal::zbufferToDepth(z->GetPointer(0), static_cast<std::size_t>(width) * height,
+        tvVolumeInternal::toKernelCamera(camera), in.depth);
+      depth = in.depth.data();
+    }
+  }
+  if (!this->RenderFrame(camera, vol, width, height, depth, false, ren))
+  {
+    return;
+  }
+  if (ren->GetRenderWindow()->GetAbortRender())
+  {
+    return;
+  }
+
+  // Composite the premultiplied float image over the viewport, one image
+  // pixel per window pixel: C + (1 - alpha) * framebuffer. (The ray-cast
+  // mapper's vtkRayCastImageDisplayHelper draws a linearly filtered textured
+  // quad, which resamples the image by up to half a pixel; a pixel copy with
+  // premultiplied blending does not.) No depth test, no depth writes: the
+  // rays already stopped at the opaque geometry's depth.
+  vtkOpenGLRenderWindow* glwin = vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow());
+  if (!glwin)
+  {
+    vtkErrorMacro("tvProjectedTetrahedraMapper draws into OpenGL render windows only (use RenderToImage)");
+    return;
+  }
+  vtkOpenGLState* state = glwin->GetState();
+  vtkOpenGLState::ScopedglBlendFuncSeparate blendFunc(state);
+  vtkOpenGLState::ScopedglEnableDisable blend(state, GL_BLEND);
+  vtkOpenGLState::ScopedglEnableDisable depthTest(state, GL_DEPTH_TEST);
+  vtkOpenGLState::ScopedglDepthMask depthMask(state);
+  state->vtkglEnable(GL_BLEND);
+  state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  glwin->SetRGBAPixelData(x0, y0, x0 + width - 1, y0 + height - 1, in.image.rgba.data(), 0, 1);
+}
+
+int tvProjectedTetrahedraMapper::RenderToImage(
+  vtkCamera* camera, vtkVolume* volume, int width, int height, vtkImageData* output)
+{
+  return this->RenderToImage(camera, volume, width, height, output, nullptr);
+}
+
+int tvProjectedTetrahedraMapper::RenderToImage(
+  vtkCamera* camera, vtkVolume* volume, int width, int height, vtkImageData* output, vtkFloatArray* depthArray)
+{
+  const float* opaqueDepth = nullptr;
+  if (depthArray)
+  {
+    if (depthArray->GetNumberOfValues() != static_cast<vtkIdType>(width) * height)
+    {
+      vtkErrorMacro("RenderToImage: the opaque depth array has " << depthArray->GetNumberOfValues()
+                                                               << " values for " << width << "x" << height << " pixels");
+      return 0;
+    }
+    opaqueDepth = depthArray->GetPointer(0);
+  }
+  if (!camera || !volume || !output)
+  {
+    vtkErrorMacro("RenderToImage needs a camera, a volume and an output image");
+    return 0;
+  }
+  if (width <= 0 || height <= 0)
+  {
+    vtkErrorMacro("RenderToImage: bad image size " << width << "x" << height);
+    return 0;
+  }
+  if (!this->RenderFrame(camera, volume, width, height, opaqueDepth, this->AutoClippingRange != 0, nullptr))
+  {
+    return 0;
+  }
+  tvVolumeInternal::toImageData(this->Internal->image, &this->Internal->renderer.violationMask(), output);
+  return 1;
+}

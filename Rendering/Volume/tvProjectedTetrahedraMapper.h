@@ -1,0 +1,183 @@
+/**
+ * @class   tvProjectedTetrahedraMapper
+ * @brief   exact software projected-tetrahedra volume mapper for tetrahedral grids
+ *
+ * A vtkUnstructuredGridVolumeMapper that renders the tetrahedra of its input
+ * in the order of a vtkVisibilitySort (thesis 2.3.4): each tetrahedron is
+ * projected, classified (Shirley-Tuchman classes, degenerate ones included),
+ * clipped by the near plane when the camera is inside the mesh, and
+ * scan-converted on the CPU; at every covered pixel centre the entry and exit
+ * depths and the scalar at both ends are exact, and the emission-absorption
+ * integral of the linear scalar through the piecewise-linear colour and
+ * opacity functions of the vtkVolumeProperty is computed in closed form
+ * (every node of both functions honoured, double precision, opacity per
+ * ScalarOpacityUnitDistance as VTK's unstructured-grid integrators). The
+ * kernel is tetviz::ProjectedTetrahedraRenderer (see
+ * Kernel/include/tetviz/ProjectedTetrahedra.h for the method, its error
+ * bounds and the order-repair k-buffer).
+ *
+ * In a render window the image is composited over what was drawn before,
+ * as vtkUnstructuredGridVolumeRayCastMapper does, but pixel for pixel
+ * (premultiplied blending of vtkOpenGLRenderWindow::SetRGBAPixelData; the
+ * ray caster's vtkRayCastImageDisplayHelper draws a linearly filtered
+ * textured quad that resamples by up to half a pixel); with IntermixIntersectingGeometry on
+ * (default) the depth buffer of the opaque geometry already drawn clips the
+ * rays per pixel, so a surface inside the volume is hidden exactly by what is
+ * in front of it. RenderToImage() renders without any window into a
+ * vtkImageData (for the command line and tests).
+ *
+ * Multithreaded by tiles (TBB); the image does not depend on the number of
+ * threads. Perspective and parallel cameras. Only composite blending.
+ *
+ * Input: point scalars (ScalarMode / SelectScalarArray as in other volume
+ * mappers; component 0 of a multi-component array). Non-tetrahedral cells
+ * are tetrahedralized with a warning (TetrahedralizeNonTetCells, default on)
+ * or refused with an error. No scalars, cell scalars or an empty mesh are
+ * errors.
+ *
+ * The default visibility sort is tvPowerDiagramSort when TetViz was built with
+ * it, else vtkCellCenterDepthSort (approximate; the k-buffer repairs most of
+ * its local errors and the statistics report the rest).
+ */
+#ifndef tvProjectedTetrahedraMapper_h
+#define tvProjectedTetrahedraMapper_h
+
+#include "tvRenderingVolumeModule.h" // For export macro
+
+#include "vtkUnstructuredGridVolumeMapper.h"
+
+#include <memory> // For std::unique_ptr
+
+class vtkCamera;
+class vtkFloatArray;
+class vtkImageData;
+class vtkRenderer;
+class vtkVisibilitySort;
+class vtkVolume;
+class vtkWindow;
+
+class TVRENDERINGVOLUME_EXPORT tvProjectedTetrahedraMapper : public vtkUnstructuredGridVolumeMapper
+{
+public:
+  static tvProjectedTetrahedraMapper* New();
+  vtkTypeMacro(tvProjectedTetrahedraMapper, vtkUnstructuredGridVolumeMapper);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  ///@{
+  /// The visibility sort giving the back-to-front order of the cells.
+  virtual void SetVisibilitySort(vtkVisibilitySort* sort);
+  vtkGetObjectMacro(VisibilitySort, vtkVisibilitySort);
+  ///@}
+
+  ///@{
+  /// Per-pixel k-buffer depth repairing local order errors (0 = composite in
+  /// the sort's order). Default 4.
+  vtkSetClampMacro(OrderRepair, int, 0, 64);
+  vtkGetMacro(OrderRepair, int);
+  ///@}
+
+  ///@{
+  /// Early ray termination below this transmittance (error below it).
+  /// Default 1e-6.
+  vtkSetClampMacro(TerminationTransmittance, double, 0.0, 1.0);
+  vtkGetMacro(TerminationTransmittance, double);
+  ///@}
+
+  ///@{
+  /// Clip rays at the depth buffer of the geometry drawn before (default on).
+  vtkSetMacro(IntermixIntersectingGeometry, vtkTypeBool);
+  vtkGetMacro(IntermixIntersectingGeometry, vtkTypeBool);
+  vtkBooleanMacro(IntermixIntersectingGeometry, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /// Tetrahedralize non-tetrahedral cells (with a warning) instead of
+  /// refusing them (default on).
+  vtkSetMacro(TetrahedralizeNonTetCells, vtkTypeBool);
+  vtkGetMacro(TetrahedralizeNonTetCells, vtkTypeBool);
+  vtkBooleanMacro(TetrahedralizeNonTetCells, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /// RenderToImage only: set the clipping range from the volume's bounds
+  /// (as vtkRenderer::ResetCameraClippingRange would) instead of using the
+  /// camera's (default on). The camera is not modified.
+  vtkSetMacro(AutoClippingRange, vtkTypeBool);
+  vtkGetMacro(AutoClippingRange, vtkTypeBool);
+  vtkBooleanMacro(AutoClippingRange, vtkTypeBool);
+  ///@}
+
+  /**
+   * WARNING: INTERNAL METHOD - NOT INTENDED FOR GENERAL USE
+   * Renders the volume into the renderer's viewport.
+   */
+  void Render(vtkRenderer* ren, vtkVolume* vol) override;
+
+  /**
+   * Renders `volume` (its input is this mapper's input, its property and
+   * matrix are used) as seen by `camera` into a width x height image, with no
+   * window. `output` gets point arrays "RGBA" (float, premultiplied, the
+   * active scalars), "RGBA8" (unsigned char, premultiplied), "SegmentCount"
+   * (int: segments composited per pixel) and "OrderViolation" (unsigned
+   * char: 1 where the visibility order was wrong beyond repair); row 0 at the
+   * bottom. Returns 1 on success, 0 on error (reported with vtkErrorMacro).
+   */
+  int RenderToImage(vtkCamera* camera, vtkVolume* volume, int width, int height, vtkImageData* output);
+  /**
+   * The same, with opaque geometry: `opaqueDepth` holds width*height eye
+   * depths (distance along the view direction; +inf where there is nothing),
+   * row 0 at the bottom, and the rays stop there.
+   */
+  int RenderToImage(vtkCamera* camera, vtkVolume* volume, int width, int height, vtkImageData* output,
+    vtkFloatArray* opaqueDepth);
+
+  ///@{
+  /// Figures of the last frame: seconds for sorting and for rendering,
+  /// fragments (pixel x tetrahedron segments) composited, order violations
+  /// and the pixels they touched, tetrahedra drawn and clipped by the near plane.
+  vtkGetMacro(LastSortTime, double);
+  vtkGetMacro(LastRenderTime, double);
+  vtkGetMacro(LastNumberOfFragments, vtkIdType);
+  vtkGetMacro(LastNumberOfOrderViolations, vtkIdType);
+  vtkGetMacro(LastNumberOfPixelsWithViolations, vtkIdType);
+  vtkGetMacro(LastNumberOfTetrahedraDrawn, vtkIdType);
+  vtkGetMacro(LastNumberOfTetrahedraClipped, vtkIdType);
+  ///@}
+
+  void ReleaseGraphicsResources(vtkWindow* win) override;
+
+protected:
+  tvProjectedTetrahedraMapper();
+  ~tvProjectedTetrahedraMapper() override;
+
+  void ReportReferences(vtkGarbageCollector* collector) override;
+
+  vtkVisibilitySort* VisibilitySort = nullptr;
+  int OrderRepair = 4;
+  double TerminationTransmittance = 1e-6;
+  vtkTypeBool IntermixIntersectingGeometry = 1;
+  vtkTypeBool TetrahedralizeNonTetCells = 1;
+  vtkTypeBool AutoClippingRange = 1;
+
+  double LastSortTime = 0.0;
+  double LastRenderTime = 0.0;
+  vtkIdType LastNumberOfFragments = 0;
+  vtkIdType LastNumberOfOrderViolations = 0;
+  vtkIdType LastNumberOfPixelsWithViolations = 0;
+  vtkIdType LastNumberOfTetrahedraDrawn = 0;
+  vtkIdType LastNumberOfTetrahedraClipped = 0;
+
+private:
+  tvProjectedTetrahedraMapper(const tvProjectedTetrahedraMapper&) = delete;
+  void operator=(const tvProjectedTetrahedraMapper&) = delete;
+
+  struct Internals;
+  std::unique_ptr<Internals> Internal;
+
+  /// Shared by Render and RenderToImage: sorts and renders one frame into
+  /// the internal kernel image. Returns false after reporting an error.
+  bool RenderFrame(vtkCamera* camera, vtkVolume* volume, int width, int height, const float* depth,
+    bool autoClip, vtkRenderer* ren);
+};
+
+#endif

@@ -1,0 +1,163 @@
+#include "tvReferenceVolumeRenderer.h"
+
+#include "tvVolumeRenderingInternal.h"
+
+#include "tetviz/ReferenceRenderer.h"
+
+#include "vtkCamera.h"
+#include "vtkDataObject.h"
+#include "vtkDataSet.h"
+#include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkObjectFactory.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
+#include "vtkVolumeProperty.h"
+
+#include <algorithm>
+
+vtkStandardNewMacro(tvReferenceVolumeRenderer);
+vtkCxxSetObjectMacro(tvReferenceVolumeRenderer, Camera, vtkCamera);
+vtkCxxSetObjectMacro(tvReferenceVolumeRenderer, VolumeProperty, vtkVolumeProperty);
+
+struct tvReferenceVolumeRenderer::Internals
+{
+  tvVolumeInternal::MeshCache mesh;
+  tetviz::ReferenceRenderer renderer;
+  vtkMTimeType rendererBuild = 0;
+};
+
+tvReferenceVolumeRenderer::tvReferenceVolumeRenderer()
+  : Internal(new Internals)
+{
+  this->SetNumberOfInputPorts(1);
+  this->SetNumberOfOutputPorts(1);
+  this->SetInputArrayToProcess(
+    0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, vtkDataSetAttributes::SCALARS);
+}
+
+tvReferenceVolumeRenderer::~tvReferenceVolumeRenderer()
+{
+  this->SetCamera(nullptr);
+  this->SetVolumeProperty(nullptr);
+}
+
+vtkMTimeType tvReferenceVolumeRenderer::GetMTime()
+{
+  vtkMTimeType t = this->Superclass::GetMTime();
+  if (this->Camera)
+  {
+    t = std::max(t, this->Camera->GetMTime());
+  }
+  if (this->VolumeProperty)
+  {
+    t = std::max(t, this->VolumeProperty->GetMTime());
+  }
+  return t;
+}
+
+void tvReferenceVolumeRenderer::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Camera: " << this->Camera << "\n";
+  os << indent << "VolumeProperty: " << this->VolumeProperty << "\n";
+  os << indent << "Size: " << this->Size[0] << " x " << this->Size[1] << "\n";
+  os << indent << "Tolerance: " << this->Tolerance << "\n";
+  os << indent << "AutoClippingRange: " << this->AutoClippingRange << "\n";
+  os << indent << "TetrahedralizeNonTetCells: " << this->TetrahedralizeNonTetCells << "\n";
+  os << indent << "LastRenderTime: " << this->LastRenderTime << "\n";
+  os << indent << "LastNumberOfSegments: " << this->LastNumberOfSegments << "\n";
+}
+
+int tvReferenceVolumeRenderer::FillInputPortInformation(int, vtkInformation* info)
+{
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkDataSet");
+  return 1;
+}
+
+int tvReferenceVolumeRenderer::RequestInformation(
+  vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
+{
+  vtkInformation* outInfo = outputVector->GetInformationObject(0);
+  const int extent[6] = { 0, std::max(this->Size[0], 1) - 1, 0, std::max(this->Size[1], 1) - 1, 0, 0 };
+  outInfo->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent, 6);
+  const double origin[3] = { 0, 0, 0 }, spacing[3] = { 1, 1, 1 };
+  outInfo->Set(vtkDataObject::ORIGIN(), origin, 3);
+  outInfo->Set(vtkDataObject::SPACING(), spacing, 3);
+  vtkDataObject::SetPointDataActiveScalarInfo(outInfo, VTK_FLOAT, 4);
+  return 1;
+}
+
+int tvReferenceVolumeRenderer::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkDataSet* input = vtkDataSet::GetData(inputVector[0], 0);
+  vtkImageData* output = vtkImageData::GetData(outputVector, 0);
+  if (!this->Camera)
+  {
+    vtkErrorMacro("no camera");
+    return 0;
+  }
+  if (!this->VolumeProperty)
+  {
+    vtkErrorMacro("no volume property");
+    return 0;
+  }
+  if (this->Size[0] <= 0 || this->Size[1] <= 0)
+  {
+    vtkErrorMacro("bad image size " << this->Size[0] << "x" << this->Size[1]);
+    return 0;
+  }
+  vtkDataArray* scalars = input ? this->GetInputArrayToProcess(0, input) : nullptr;
+  Internals& in = *this->Internal;
+  tetviz::VolumeImage image;
+  const auto status = tvKernelBridge::runKernel(this, "tvReferenceVolumeRenderer", [&]() {
+    std::string notice;
+    if (tvVolumeInternal::prepareMesh(
+          input, scalars, 0, this->TetrahedralizeNonTetCells != 0, in.mesh, notice) &&
+      !notice.empty())
+    {
+      vtkWarningMacro(<< notice);
+    }
+    const tetviz::Monitor monitor = tvKernelBridge::makeMonitor(this);
+    if (in.rendererBuild != in.mesh.buildTime)
+    {
+      in.renderer.setMesh(in.mesh.bridge.view, monitor);
+      in.rendererBuild = in.mesh.buildTime;
+    }
+    tvVolumeInternal::PropertyConversion conv = tvVolumeInternal::convertProperty(this->VolumeProperty, 0);
+    if (!conv.note.empty())
+    {
+      vtkWarningMacro(<< conv.note);
+    }
+    tetviz::VolumeRenderSettings s;
+    s.camera = tvVolumeInternal::toKernelCamera(this->Camera);
+    if (this->AutoClippingRange)
+    {
+      double b[6];
+      in.mesh.grid->GetBounds(b);
+      s.camera.resetClippingRange(b);
+    }
+    s.width = this->Size[0];
+    s.height = this->Size[1];
+    s.transferFunction = conv.tf;
+    s.unitDistance = conv.unitDistance;
+    in.renderer.setTolerance(this->Tolerance);
+    image = in.renderer.render(s, monitor);
+    const tetviz::ReferenceRenderStats& st = in.renderer.lastStats();
+    this->LastRenderTime = st.seconds;
+    this->LastNumberOfSegments = st.segments;
+    this->LastMaximumSegmentsPerPixel = st.maxSegmentsPerPixel;
+    this->LastNumberOfDegenerateTets = in.renderer.numberOfDegenerateTets();
+  });
+  if (status == tvKernelBridge::KernelStatus::Failed)
+  {
+    return 0;
+  }
+  if (status == tvKernelBridge::KernelStatus::Aborted)
+  {
+    return 1;
+  }
+  tvVolumeInternal::toImageData(image, nullptr, output);
+  return 1;
+}

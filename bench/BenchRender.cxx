@@ -1,0 +1,661 @@
+// tetviz_bench_render: direct volume rendering of tetrahedral grids, TetViz's
+// tvProjectedTetrahedraMapper next to VTK 9.1's unstructured-grid volume
+// mappers, on the same grids, camera and transfer function, in the same run
+// (issue 5). Every image is compared with tvReferenceVolumeRenderer's.
+//
+//   tetviz_bench_render [--data bluntfin,post,bucky,c60] [--size 512]
+//                       [--repeat 3] [--out DIR] [--json FILE]
+//                       [--skip zsweep,...] [--slow-repeat 1]
+//
+// Needs an X display (Debian's VTK renders through X only): run it under
+// scripts/xvfb.sh. Rows per dataset:
+//   tvProjectedTetrahedraMapper   in a render window (Render), default sort
+//   tvProjectedTetrahedraMapper   RenderToImage (no window: the kernel alone)
+//   vtkProjectedTetrahedraMapper  vtkCellCenterDepthSort
+//   vtkProjectedTetrahedraMapper  tvPowerDiagramSort (when built)
+//   vtkUnstructuredGridVolumeRayCastMapper  default integrator
+//                                 (vtkUnstructuredGridPreIntegration, incremental off)
+//   vtkUnstructuredGridVolumeRayCastMapper  vtkUnstructuredGridPartialPreIntegration
+//   vtkUnstructuredGridVolumeZSweepMapper
+// Fairness (vtk-peers.md): the transfer function has a colour node at every
+// opacity node (VTK's integrators only see the first opacity node otherwise),
+// the ray caster runs with AutoAdjustSampleDistances off and
+// ImageSampleDistance 1, pre-integration with IncrementalPreIntegration off;
+// every mapper is rendered once untimed (building its structures), then
+// --repeat times (--slow-repeat for ZSweep), and the median is reported. The
+// error figures compare the 8-bit RGB of the window (over black) with the
+// reference's premultiplied colour rounded to 8 bits, over the pixels that
+// either image covers: RMSE, max error, share of pixels off by more than 2/255.
+#include "tvDatasetReader.h"
+#include "tvProjectedTetrahedraMapper.h"
+#include "tvReferenceVolumeRenderer.h"
+#include "tvTetrahedralize.h"
+
+#if __has_include("tvPowerDiagramSort.h")
+#include "tvPowerDiagramSort.h"
+#define TVBENCH_HAVE_POWER_SORT 1
+#endif
+
+#include <vtkCamera.h>
+#include <vtkCellCenterDepthSort.h>
+#include <vtkColorTransferFunction.h>
+#include <vtkDataArray.h>
+#include <vtkFloatArray.h>
+#include <vtkImageData.h>
+#include <vtkNew.h>
+#include <vtkPNGReader.h>
+#include <vtkPNGWriter.h>
+#include <vtkPiecewiseFunction.h>
+#include <vtkPointData.h>
+#include <vtkProjectedTetrahedraMapper.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderer.h>
+#include <vtkSMPTools.h>
+#include <vtkSmartPointer.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkUnstructuredGridPartialPreIntegration.h>
+#include <vtkUnstructuredGridPreIntegration.h>
+#include <vtkUnstructuredGridVolumeRayCastMapper.h>
+#include <vtkUnstructuredGridVolumeZSweepMapper.h>
+#include <vtkVersion.h>
+#include <vtkVolume.h>
+#include <vtkVolumeProperty.h>
+#include <vtkWindowToImageFilter.h>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <functional>
+#include <string>
+#include <cstring>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <vector>
+
+namespace
+{
+using json = nlohmann::ordered_json;
+
+bool exists(const std::string& f)
+{
+  struct stat s;
+  return ::stat(f.c_str(), &s) == 0;
+}
+
+std::string dataDir()
+{
+  if (const char* e = std::getenv("TETVIZ_DATA"))
+    if (exists(e))
+      return e;
+  return exists(TETVIZ_DEFAULT_DATA_DIR) ? TETVIZ_DEFAULT_DATA_DIR : "";
+}
+
+struct Dataset
+{
+  std::string name, file;
+  int function = -1;
+  vtkSmartPointer<vtkUnstructuredGrid> grid;
+};
+
+bool load(Dataset& d)
+{
+  vtkNew<tvDatasetReader> r;
+  r->SetFileName(d.file.c_str());
+  if (d.function >= 0)
+    r->SetScalarFunctionNumber(d.function);
+  r->Update();
+  vtkNew<tvTetrahedralize> t;
+  t->SetInputConnection(r->GetOutputPort());
+  t->SetTetsPerHex(6);
+  t->Update();
+  d.grid = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  d.grid->ShallowCopy(t->GetOutput());
+  return d.grid->GetNumberOfCells() > 0 && d.grid->GetPointData()->GetScalars();
+}
+
+/// Colours blue - green - white - red; opacity peaks; a colour node at every
+/// opacity node (fair to VTK's integrators).
+vtkSmartPointer<vtkVolumeProperty> makeProperty(vtkUnstructuredGrid* g)
+{
+  double r[2];
+  g->GetPointData()->GetScalars()->GetRange(r);
+  double b[6];
+  g->GetBounds(b);
+  const double diag =
+    std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) + (b[5] - b[4]) * (b[5] - b[4]));
+  vtkNew<vtkColorTransferFunction> base;
+  const double w = r[1] - r[0];
+  base->AddRGBPoint(r[0], 0.05, 0.2, 0.9);
+  base->AddRGBPoint(r[0] + 0.35 * w, 0.2, 0.9, 0.6);
+  base->AddRGBPoint(r[0] + 0.6 * w, 1.0, 0.95, 0.8);
+  base->AddRGBPoint(r[1], 0.9, 0.15, 0.05);
+  const double opacity[][2] = { { 0.0, 0.0 }, { 0.12, 0.02 }, { 0.2, 0.3 }, { 0.3, 0.05 }, { 0.55, 0.6 },
+    { 1.0, 0.9 } };
+  vtkNew<vtkPiecewiseFunction> o;
+  vtkNew<vtkColorTransferFunction> c;
+  for (int k = 0; k < base->GetSize(); ++k)
+  {
+    double n[6];
+    base->GetNodeValue(k, n);
+    c->AddRGBPoint(n[0], n[1], n[2], n[3]);
+  }
+  for (const auto& n : opacity)
+  {
+    const double x = r[0] + n[0] * w;
+    o->AddPoint(x, n[1]);
+    double rgb[3];
+    base->GetColor(x, rgb);
+    c->AddRGBPoint(x, rgb[0], rgb[1], rgb[2]); // the same function, a node more
+  }
+  auto p = vtkSmartPointer<vtkVolumeProperty>::New();
+  p->SetColor(c);
+  p->SetScalarOpacity(o);
+  p->SetScalarOpacityUnitDistance(diag / 40);
+  p->SetInterpolationTypeToLinear();
+  return p;
+}
+
+void frame(vtkCamera* cam, const double b[6], double az, double el, double zoom)
+{
+  const double c[3] = { 0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]) };
+  const double r =
+    0.5 * std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) + (b[5] - b[4]) * (b[5] - b[4]));
+  cam->SetFocalPoint(c);
+  cam->SetPosition(c[0], c[1], c[2] + r / std::sin(0.5 * cam->GetViewAngle() * M_PI / 180.0));
+  cam->SetViewUp(0, 1, 0);
+  cam->Azimuth(az);
+  cam->Elevation(el);
+  cam->OrthogonalizeViewUp();
+  cam->Zoom(zoom);
+}
+
+/// 8-bit RGB of an image: the window's, or a renderer image's premultiplied colour.
+std::vector<unsigned char> rgbOf(vtkImageData* img)
+{
+  std::vector<unsigned char> out;
+  if (auto* q = vtkUnsignedCharArray::SafeDownCast(img->GetPointData()->GetArray("RGBA8")))
+  {
+    out.resize(3 * q->GetNumberOfTuples());
+    for (vtkIdType p = 0; p < q->GetNumberOfTuples(); ++p)
+      for (int c = 0; c < 3; ++c)
+        out[3 * p + c] = q->GetValue(4 * p + c);
+    return out;
+  }
+  auto* s = vtkUnsignedCharArray::SafeDownCast(img->GetPointData()->GetScalars());
+  const int nc = s->GetNumberOfComponents();
+  out.resize(3 * s->GetNumberOfTuples());
+  for (vtkIdType p = 0; p < s->GetNumberOfTuples(); ++p)
+    for (int c = 0; c < 3; ++c)
+      out[3 * p + c] = s->GetValue(nc * p + c);
+  return out;
+}
+
+struct Errors
+{
+  double rmse = 0, maxErr = 0, above2 = 0;
+  long long covered = 0;
+  double rmseAligned = 0; // RMSE against the reference shifted by the best of (0, 1/2) pixel in x and y
+};
+
+/// The reference image resampled half a pixel off in x and/or y (bilinear):
+/// VTK's ray caster samples its rays half a pixel away from the pixel
+/// centres, so its images are also compared after that shift.
+std::vector<double> shifted(const std::vector<unsigned char>& ref, int w, int h, double dx, double dy)
+{
+  std::vector<double> out(ref.size());
+  auto at = [&](int x, int y, int c) {
+    x = std::min(std::max(x, 0), w - 1);
+    y = std::min(std::max(y, 0), h - 1);
+    return double(ref[3 * (static_cast<std::size_t>(y) * w + x) + c]);
+  };
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int c = 0; c < 3; ++c)
+        out[3 * (static_cast<std::size_t>(y) * w + x) + c] = (1 - dx) * (1 - dy) * at(x, y, c) +
+          dx * (1 - dy) * at(x + 1, y, c) + (1 - dx) * dy * at(x, y + 1, c) + dx * dy * at(x + 1, y + 1, c);
+  return out;
+}
+
+Errors compare(const std::vector<unsigned char>& a, const std::vector<unsigned char>& ref, int w, int h)
+{
+  Errors e;
+  e.rmseAligned = HUGE_VAL;
+  {
+    // Shifts of +-1/2 pixel: resample at (x + dx, y + dy).
+    for (int sx = -1; sx <= 1; ++sx)
+      for (int sy = -1; sy <= 1; ++sy)
+      {
+        std::vector<double> r;
+        if (sx >= 0 && sy >= 0)
+          r = shifted(ref, w, h, 0.5 * sx, 0.5 * sy);
+        else
+        {
+          // Negative shifts: flip, shift, flip back.
+          std::vector<unsigned char> f(ref.size());
+          for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x)
+            {
+              const int xs = sx < 0 ? w - 1 - x : x, ys = sy < 0 ? h - 1 - y : y;
+              for (int c = 0; c < 3; ++c)
+                f[3 * (static_cast<std::size_t>(ys) * w + xs) + c] = ref[3 * (static_cast<std::size_t>(y) * w + x) + c];
+            }
+          const auto g = shifted(f, w, h, 0.5 * std::abs(sx), 0.5 * std::abs(sy));
+          r.resize(g.size());
+          for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x)
+            {
+              const int xs = sx < 0 ? w - 1 - x : x, ys = sy < 0 ? h - 1 - y : y;
+              for (int c = 0; c < 3; ++c)
+                r[3 * (static_cast<std::size_t>(y) * w + x) + c] = g[3 * (static_cast<std::size_t>(ys) * w + xs) + c];
+            }
+        }
+        double sum = 0;
+        long long cov = 0;
+        for (std::size_t p = 0; 3 * p < a.size(); ++p)
+        {
+          const bool c0 = a[3 * p] || a[3 * p + 1] || a[3 * p + 2] || r[3 * p] > 0 || r[3 * p + 1] > 0 || r[3 * p + 2] > 0;
+          if (!c0)
+            continue;
+          ++cov;
+          for (int c = 0; c < 3; ++c)
+            sum += (a[3 * p + c] - r[3 * p + c]) * (a[3 * p + c] - r[3 * p + c]);
+        }
+        if (cov)
+          e.rmseAligned = std::min(e.rmseAligned, std::sqrt(sum / (3.0 * cov)) / 255);
+      }
+  }
+  double sum = 0;
+  long long above = 0;
+  int mx = 0;
+  for (std::size_t p = 0; 3 * p < a.size(); ++p)
+  {
+    bool cov = false;
+    int pm = 0;
+    for (int c = 0; c < 3; ++c)
+    {
+      cov = cov || a[3 * p + c] || ref[3 * p + c];
+      const int d = std::abs(int(a[3 * p + c]) - int(ref[3 * p + c]));
+      pm = std::max(pm, d);
+      sum += double(d) * d;
+    }
+    if (cov)
+    {
+      ++e.covered;
+      above += pm > 2;
+    }
+    mx = std::max(mx, pm);
+  }
+  e.rmse = e.covered ? std::sqrt(sum / (3.0 * e.covered)) / 255 : 0;
+  e.maxErr = mx / 255.0;
+  e.above2 = e.covered ? double(above) / e.covered : 0;
+  return e;
+}
+
+void writePng(const std::vector<unsigned char>& rgb, int w, int h, const std::string& file)
+{
+  vtkNew<vtkImageData> img;
+  img->SetDimensions(w, h, 1);
+  img->AllocateScalars(VTK_UNSIGNED_CHAR, 3);
+  std::copy(rgb.begin(), rgb.end(), static_cast<unsigned char*>(img->GetScalarPointer()));
+  vtkNew<vtkPNGWriter> wr;
+  wr->SetFileName(file.c_str());
+  wr->SetInputData(img);
+  wr->Write();
+}
+
+/// Runs f in a forked child; empty on success, else what went wrong.
+std::string runChild(const std::function<int()>& f)
+{
+  std::fflush(stdout);
+  const pid_t pid = fork();
+  if (pid < 0)
+    return "fork failed";
+  if (pid == 0)
+  {
+    int rc = 1;
+    try
+    {
+      rc = f();
+    }
+    catch (const std::exception& e)
+    {
+      std::fprintf(stderr, "%s\n", e.what());
+    }
+    std::fflush(stdout);
+    _exit(rc);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (WIFSIGNALED(status))
+    return std::string("crashed (") + strsignal(WTERMSIG(status)) + ")";
+  if (WIFEXITED(status) && WEXITSTATUS(status) != 0)
+    return "exit code " + std::to_string(WEXITSTATUS(status));
+  return {};
+}
+
+std::vector<unsigned char> readPng(const std::string& file)
+{
+  vtkNew<vtkPNGReader> r;
+  r->SetFileName(file.c_str());
+  r->Update();
+  return rgbOf(r->GetOutput());
+}
+
+double median(std::vector<double> v)
+{
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : (v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]));
+}
+
+double now()
+{
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+struct Variant
+{
+  std::string name, label;
+  bool slow = false;
+  bool cpu = true; // a CPU mapper (vtkProjectedTetrahedraMapper draws with OpenGL; llvmpipe here)
+  std::function<vtkSmartPointer<vtkAbstractVolumeMapper>()> make;
+};
+} // namespace
+
+int main(int argc, char** argv)
+{
+  CLI::App app{ "tetviz_bench_render: TetViz's projected tetrahedra vs VTK's unstructured-grid volume mappers" };
+  std::vector<std::string> names{ "bluntfin", "post", "bucky" };
+  int size = 512, repeat = 3, slowRepeat = 1;
+  std::string out = "bench-render", jsonFile;
+  std::vector<std::string> skip;
+  double az = 30, el = 20, zoom = 1.2;
+  app.add_option("--data", names, "datasets: bluntfin, post, bucky, c60")->delimiter(',');
+  app.add_option("--size", size, "image width and height (default 512)");
+  app.add_option("--repeat", repeat, "timed frames per mapper (default 3; the median is reported)");
+  app.add_option("--slow-repeat", slowRepeat, "timed frames of ZSweep (default 1)");
+  app.add_option("--out", out, "folder for the images (default bench-render)");
+  app.add_option("--json", jsonFile, "write every figure as JSON");
+  app.add_option("--skip", skip, "variants to skip: tv-window, tv-image, vtk-pt-centroid, vtk-pt-power, "
+                                 "raycast-preint, raycast-partial, zsweep")
+    ->delimiter(',');
+  app.add_option("--azimuth", az);
+  app.add_option("--elevation", el);
+  app.add_option("--zoom", zoom);
+  CLI11_PARSE(app, argc, argv);
+  ::mkdir(out.c_str(), 0755);
+
+  const std::string real = dataDir();
+  std::vector<Dataset> sets;
+  for (const auto& n : names)
+  {
+    Dataset d;
+    d.name = n;
+    if (n == "bluntfin")
+    {
+      d.file = real + "/bluntfinxyz.bin";
+      d.function = 100;
+    }
+    else if (n == "post")
+    {
+      d.file = real + "/postxyz.bin";
+      d.function = 153;
+    }
+    else if (n == "bucky")
+      d.file = real + "/Bucky.raw";
+    else if (n == "c60")
+      d.file = std::string(TETVIZ_EMBEDDED_DATA_DIR) + "/c60.vti";
+    else
+    {
+      std::fprintf(stderr, "unknown dataset %s\n", n.c_str());
+      return 2;
+    }
+    if (exists(d.file))
+      sets.push_back(d);
+    else
+      std::printf("%s: %s not found, skipped\n", d.name.c_str(), d.file.c_str());
+  }
+
+  std::vector<Variant> variants;
+  variants.push_back({ "tv-window", "tvProjectedTetrahedraMapper (window)", false, true,
+    [] { return vtkSmartPointer<tvProjectedTetrahedraMapper>::New(); } });
+  variants.push_back({ "tv-image", "tvProjectedTetrahedraMapper (RenderToImage)", false, true, nullptr });
+  variants.push_back({ "vtk-pt-centroid", "vtkProjectedTetrahedraMapper + vtkCellCenterDepthSort", false, false, [] {
+                        auto m = vtkSmartPointer<vtkProjectedTetrahedraMapper>::New();
+                        vtkNew<vtkCellCenterDepthSort> s;
+                        m->SetVisibilitySort(s);
+                        return vtkSmartPointer<vtkAbstractVolumeMapper>(m);
+                      } });
+#ifdef TVBENCH_HAVE_POWER_SORT
+  variants.push_back({ "vtk-pt-power", "vtkProjectedTetrahedraMapper + tvPowerDiagramSort", false, false, [] {
+                        auto m = vtkSmartPointer<vtkProjectedTetrahedraMapper>::New();
+                        vtkNew<tvPowerDiagramSort> s;
+                        m->SetVisibilitySort(s);
+                        return vtkSmartPointer<vtkAbstractVolumeMapper>(m);
+                      } });
+#endif
+  variants.push_back({ "raycast-preint", "vtkUnstructuredGridVolumeRayCastMapper (PreIntegration, non-incremental)",
+    false, true, [] {
+      auto m = vtkSmartPointer<vtkUnstructuredGridVolumeRayCastMapper>::New();
+      m->AutoAdjustSampleDistancesOff();
+      m->SetImageSampleDistance(1.0f);
+      vtkNew<vtkUnstructuredGridPreIntegration> i;
+      i->IncrementalPreIntegrationOff();
+      m->SetRayIntegrator(i);
+      return vtkSmartPointer<vtkAbstractVolumeMapper>(m);
+    } });
+  variants.push_back({ "raycast-partial", "vtkUnstructuredGridVolumeRayCastMapper (PartialPreIntegration)", false,
+    true, [] {
+      auto m = vtkSmartPointer<vtkUnstructuredGridVolumeRayCastMapper>::New();
+      m->AutoAdjustSampleDistancesOff();
+      m->SetImageSampleDistance(1.0f);
+      vtkNew<vtkUnstructuredGridPartialPreIntegration> i;
+      m->SetRayIntegrator(i);
+      return vtkSmartPointer<vtkAbstractVolumeMapper>(m);
+    } });
+  variants.push_back({ "zsweep", "vtkUnstructuredGridVolumeZSweepMapper", true, true, [] {
+                        auto m = vtkSmartPointer<vtkUnstructuredGridVolumeZSweepMapper>::New();
+                        m->AutoAdjustSampleDistancesOff();
+                        m->SetImageSampleDistance(1.0f);
+                        return vtkSmartPointer<vtkAbstractVolumeMapper>(m);
+                      } });
+
+  double loadavg[3] = { 0, 0, 0 };
+  if (getloadavg(loadavg, 3) < 1)
+    loadavg[0] = -1;
+  std::printf("VTK %s, SMP %s, %d threads, load average %.2f at start; %dx%d; median of %d frames "
+              "(ZSweep: %d)\n\n",
+    vtkVersion::GetVTKVersion(), vtkSMPTools::GetBackend(), vtkSMPTools::GetEstimatedNumberOfThreads(), loadavg[0],
+    size, size, repeat, slowRepeat);
+  json all;
+  all["vtk"] = vtkVersion::GetVTKVersion();
+  all["threads"] = vtkSMPTools::GetEstimatedNumberOfThreads();
+  all["load_average"] = loadavg[0];
+  all["size"] = size;
+  all["repeat"] = repeat;
+  bool failed = false;
+
+  for (auto& d : sets)
+  {
+    // Every renderer runs in its own forked process (the orchestrator runs
+    // no VTK or TBB code, so each child starts TBB fresh; a crash fails one
+    // row only). The children exchange images and figures through files.
+    const std::string refPng = out + "/" + d.name + "-reference.png";
+    const std::string refJson = out + "/" + d.name + "-reference.json";
+    std::string crash = runChild([&]() {
+      if (!load(d))
+        return 3;
+      auto property = makeProperty(d.grid);
+      vtkNew<vtkCamera> camera;
+      double b[6];
+      d.grid->GetBounds(b);
+      frame(camera, b, az, el, zoom);
+      vtkNew<tvReferenceVolumeRenderer> ref;
+      ref->SetInputData(d.grid);
+      ref->SetCamera(camera);
+      ref->SetVolumeProperty(property);
+      ref->SetSize(size, size);
+      ref->Update();
+      writePng(rgbOf(ref->GetOutput()), size, size, refPng);
+      json j;
+      j["tets"] = d.grid->GetNumberOfCells();
+      j["seconds"] = ref->GetLastRenderTime();
+      j["segments"] = ref->GetLastNumberOfSegments();
+      std::ofstream(refJson) << j.dump();
+      return 0;
+    });
+    if (!crash.empty())
+    {
+      std::printf("%s: reference failed (%s), skipped\n", d.name.c_str(), crash.c_str());
+      failed = true;
+      continue;
+    }
+    json jr;
+    std::ifstream(refJson) >> jr;
+    std::printf("%s: %lld tets, reference %.2f s (%lld segments)\n", d.name.c_str(), jr["tets"].get<long long>(),
+      jr["seconds"].get<double>(), jr["segments"].get<long long>());
+    std::printf("  %-74s %9s %8s %6s %8s %9s\n", "mapper", "s/frame", "rmse", "max", ">2/255", "aligned");
+    json jd;
+    jd["tets"] = jr["tets"];
+    jd["reference_seconds"] = jr["seconds"];
+    double bestVtk = HUGE_VAL, ours = HUGE_VAL;
+    std::string bestVtkName;
+
+    for (const auto& v : variants)
+    {
+      if (std::find(skip.begin(), skip.end(), v.name) != skip.end())
+        continue;
+      const std::string rowJson = out + "/" + d.name + "-" + v.name + ".json";
+      std::remove(rowJson.c_str());
+      crash = runChild([&]() {
+        if (!load(d))
+          return 3;
+        auto property = makeProperty(d.grid);
+        vtkNew<vtkCamera> camera;
+        double b[6];
+        d.grid->GetBounds(b);
+        frame(camera, b, az, el, zoom);
+        std::vector<double> times;
+        std::vector<unsigned char> rgb;
+        const int n = v.slow ? slowRepeat : repeat;
+        if (!v.make)
+        {
+          // The kernel alone, through RenderToImage.
+          vtkNew<tvProjectedTetrahedraMapper> m;
+          m->SetInputData(d.grid);
+          vtkNew<vtkVolume> vol;
+          vol->SetMapper(m);
+          vol->SetProperty(property);
+          vtkNew<vtkImageData> img;
+          m->RenderToImage(camera, vol, size, size, img);
+          for (int k = 0; k < n; ++k)
+          {
+            const double t0 = now();
+            m->RenderToImage(camera, vol, size, size, img);
+            times.push_back(now() - t0);
+          }
+          rgb = rgbOf(img);
+        }
+        else
+        {
+          vtkNew<vtkRenderWindow> win;
+          win->SetSize(size, size);
+          win->SetMultiSamples(0);
+          win->OffScreenRenderingOn();
+          vtkNew<vtkRenderer> ren;
+          ren->SetBackground(0, 0, 0);
+          win->AddRenderer(ren);
+          auto mapper = v.make();
+          mapper->SetInputDataObject(d.grid);
+          vtkNew<vtkVolume> vol;
+          vol->SetMapper(mapper);
+          vol->SetProperty(property);
+          ren->AddVolume(vol);
+          ren->GetActiveCamera()->DeepCopy(camera);
+          ren->ResetCameraClippingRange();
+          if (!v.slow)
+            win->Render(); // untimed: builds the mapper's structures
+          for (int k = 0; k < n; ++k)
+          {
+            const double t0 = now();
+            win->Render();
+            times.push_back(now() - t0);
+          }
+          vtkNew<vtkWindowToImageFilter> w2i;
+          w2i->SetInput(win);
+          w2i->SetInputBufferTypeToRGB();
+          w2i->ReadFrontBufferOff();
+          w2i->Update();
+          rgb = rgbOf(w2i->GetOutput());
+        }
+        writePng(rgb, size, size, out + "/" + d.name + "-" + v.name + ".png");
+        const std::vector<unsigned char> refRgb = readPng(refPng);
+        const Errors e = compare(rgb, refRgb, size, size);
+        json jv;
+        jv["label"] = v.label;
+        jv["seconds_median"] = median(times);
+        jv["seconds"] = times;
+        jv["rmse"] = e.rmse;
+        jv["max_error"] = e.maxErr;
+        jv["share_above_2_of_255"] = e.above2;
+        jv["covered_pixels"] = e.covered;
+        jv["rmse_best_half_pixel_shift"] = e.rmseAligned;
+        jv["within_tolerance"] = e.rmse <= 1.0 / 255 && e.maxErr <= 4.0 / 255;
+        std::ofstream(rowJson) << jv.dump();
+        return 0;
+      });
+      if (!crash.empty())
+      {
+        std::printf("  %-74s %s\n", v.label.c_str(), ("FAILED: " + crash).c_str());
+        std::fflush(stdout);
+        jd["mappers"][v.name] = { { "label", v.label }, { "failed", crash } };
+        if (v.name == "tv-window")
+          failed = true;
+        continue;
+      }
+      json jv;
+      std::ifstream(rowJson) >> jv;
+      const double t = jv["seconds_median"].get<double>();
+      const bool within = jv["within_tolerance"].get<bool>();
+      std::printf("  %-74s %9.3f %8.3f %6.0f %7.2f%% %9.3f %s\n", v.label.c_str(), t,
+        255 * jv["rmse"].get<double>(), 255 * jv["max_error"].get<double>(),
+        100 * jv["share_above_2_of_255"].get<double>(), 255 * jv["rmse_best_half_pixel_shift"].get<double>(),
+        within ? "within tolerance" : "");
+      std::fflush(stdout);
+      jd["mappers"][v.name] = jv;
+      if (v.name == "tv-window")
+      {
+        ours = t;
+        failed = failed || !within;
+      }
+      else if (v.name.rfind("tv-", 0) != 0 && v.cpu && within && t < bestVtk)
+      {
+        bestVtk = t;
+        bestVtkName = v.label;
+      }
+    }
+    if (bestVtk < HUGE_VAL && ours < HUGE_VAL)
+    {
+      std::printf("  fastest VTK CPU mapper within tolerance: %s, %.3f s; tvProjectedTetrahedraMapper is %.1fx faster\n",
+        bestVtkName.c_str(), bestVtk, bestVtk / ours);
+      jd["fastest_vtk_within_tolerance"] = bestVtkName;
+      jd["speedup"] = bestVtk / ours;
+    }
+    else
+      std::printf("  no VTK CPU mapper within tolerance (RMSE <= 1/255 and max <= 4/255)\n");
+    std::printf("\n");
+    all["datasets"][d.name] = jd;
+  }
+  if (!jsonFile.empty())
+  {
+    std::ofstream(jsonFile) << all.dump(2) << "\n";
+  }
+  return failed ? 1 : 0;
+}
