@@ -53,3 +53,22 @@ if(TARGET TetViz::FiltersContour)
       PASS_REGULAR_EXPRESSION "sweep of 3 isovalues: median ratio")
   endif()
 endif()
+
+# Direct volume rendering (issue 5): tvProjectedTetrahedraMapper next to VTK's
+# unstructured-grid volume mappers, each image measured against the reference.
+if(TARGET TetViz::RenderingVolume)
+  add_executable(tetviz_bench_render render/RenderBench.cxx)
+  target_link_libraries(tetviz_bench_render PRIVATE TetViz::RenderingVolume TetViz::FiltersCore TetViz::IO
+    VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingVolume VTK::RenderingVolumeOpenGL2 VTK::IOImage
+    VTK::IOXML CLI11::CLI11 nlohmann_json::nlohmann_json)
+  foreach(_m IN ITEMS TetViz::FiltersSort)
+    if(TARGET ${_m})
+      target_link_libraries(tetviz_bench_render PRIVATE ${_m})
+    endif()
+  endforeach()
+  target_compile_definitions(tetviz_bench_render PRIVATE
+    TETVIZ_DEFAULT_DATA_DIR="${TETVIZ_DATA_DIR}"
+    TETVIZ_EMBEDDED_DATA_DIR="${tetviz_bench_embedded}")
+  vtk_module_autoinit(TARGETS tetviz_bench_render MODULES TetViz::RenderingVolume TetViz::IO
+    VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::IOImage VTK::IOXML)
+endif()

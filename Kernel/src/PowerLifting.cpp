@@ -1062,6 +1062,125 @@ CGResult constraintGeneration(const Prepared& P, const std::vector<signed char>&
   return R;
 }
 
+// ------------------------------------------------------------------ relaxation
+
+/// Rows incident to each variable (CSR).
+struct RowIncidence
+{
+  std::vector<Id> offsets, rows;
+  RowIncidence(const std::vector<Prepared::Row>& faceRows, int nv)
+  {
+    offsets.assign(static_cast<size_t>(nv + 1), 0);
+    for (const auto& r : faceRows)
+      for (int k = 0; k < 5; ++k)
+        ++offsets[r.v[k] + 1];
+    for (int j = 0; j < nv; ++j)
+      offsets[j + 1] += offsets[j];
+    rows.resize(static_cast<size_t>(offsets[nv]));
+    std::vector<Id> fill(offsets.begin(), offsets.end() - 1);
+    for (Id i = 0; i < static_cast<Id>(faceRows.size()); ++i)
+      for (int k = 0; k < 5; ++k)
+        rows[fill[faceRows[i].v[k]]++] = i;
+  }
+};
+
+struct RelaxResult
+{
+  Id projections = 0;
+  Id remaining = 0; // rows still violated when it stopped
+  double seconds = 0;
+};
+
+/// Relaxation for linear inequalities (Agmon-Motzkin-Schoenberg, over-relaxed):
+/// every violated row is projected onto {value >= target} (times omega),
+/// its neighbours re-checked through a work queue. kind[i]: 0 skip, 1 strict
+/// (violated below `accept`, projected to `target`), 2 weak (violated below
+/// -weakTol, projected to +weakTol). Converges to a point of the (feasible)
+/// system in finitely many projections; stops at the deadline otherwise.
+RelaxResult relax(const Prepared& P, const RowIncidence& inc, const std::vector<signed char>& kind, bool withPar,
+  double target, double accept, double weakTol, double omega, std::vector<double>& d, double deadline,
+  const Timer& clock, const Monitor& m)
+{
+  RelaxResult R;
+  Timer t;
+  const Id nr = static_cast<Id>(P.faceRows.size());
+  auto value = [&](Id i) {
+    const Prepared::Row& r = P.faceRows[i];
+    return (withPar ? r.par : 0.0) + r.c[0] * d[r.v[0]] + r.c[1] * d[r.v[1]] + r.c[2] * d[r.v[2]] +
+      r.c[3] * d[r.v[3]] + r.c[4] * d[r.v[4]];
+  };
+  auto violated = [&](Id i, double v) {
+    return kind[i] == 1 ? v < accept : (kind[i] == 2 ? v < -weakTol : false);
+  };
+  std::vector<double> norm2(static_cast<size_t>(nr), 0.0);
+  std::vector<unsigned char> queued(static_cast<size_t>(nr), 0);
+  std::vector<Id> queue;
+  {
+    std::vector<unsigned char> flag(static_cast<size_t>(nr), 0);
+    tbb::parallel_for(tbb::blocked_range<Id>(0, nr, 4096), [&](const tbb::blocked_range<Id>& r) {
+      for (Id i = r.begin(); i != r.end(); ++i)
+      {
+        const Prepared::Row& row = P.faceRows[i];
+        double q = 0;
+        for (int k = 0; k < 5; ++k)
+          q += row.c[k] * row.c[k];
+        norm2[i] = q;
+        flag[i] = kind[i] != 0 && q > 0 && violated(i, value(i));
+      }
+    });
+    for (Id i = 0; i < nr; ++i)
+      if (flag[i])
+      {
+        queue.push_back(i);
+        queued[i] = 1;
+      }
+  }
+  size_t head = 0;
+  Id sinceCheck = 0;
+  while (head < queue.size())
+  {
+    if (++sinceCheck >= 65536)
+    {
+      sinceCheck = 0;
+      m.checkAbort();
+      if (deadline > 0 && clock.seconds() > deadline)
+        break;
+      // Compact the queue.
+      queue.erase(queue.begin(), queue.begin() + static_cast<std::ptrdiff_t>(head));
+      head = 0;
+    }
+    const Id i = queue[head++];
+    queued[i] = 0;
+    const double v = value(i);
+    if (!violated(i, v))
+      continue;
+    const Prepared::Row& r = P.faceRows[i];
+    const double goal = kind[i] == 1 ? target : weakTol;
+    const double step = omega * (goal - v) / norm2[i];
+    for (int k = 0; k < 5; ++k)
+      d[r.v[k]] += step * r.c[k];
+    ++R.projections;
+    for (int k = 0; k < 5; ++k)
+    {
+      const int j = r.v[k];
+      for (Id q = inc.offsets[j]; q < inc.offsets[j + 1]; ++q)
+      {
+        const Id o = inc.rows[q];
+        if (queued[o] || kind[o] == 0)
+          continue;
+        if (violated(o, value(o)))
+        {
+          queued[o] = 1;
+          queue.push_back(o);
+        }
+      }
+    }
+  }
+  R.remaining = static_cast<Id>(queue.size() - head);
+  R.seconds = t.seconds();
+  return R;
+}
+
 } // namespace
 
 // ------------------------------------------------------------------ public
@@ -1251,6 +1370,80 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
     return R;
   }
 
+  if (std::getenv("TETVIZ_RELAX2"))
+  {
+    const double target = std::atof(std::getenv("TETVIZ_RELAX2"));
+    const double omega = std::getenv("TETVIZ_OMEGA") ? std::atof(std::getenv("TETVIZ_OMEGA")) : 1.8;
+    RowIncidence inc(P.faceRows, nv);
+    std::vector<signed char> kindA(P.faceRows.size());
+    for (size_t i = 0; i < kindA.size(); ++i)
+      kindA[i] = side[i] == 0 ? 2 : 1;
+    std::vector<double> dA(static_cast<size_t>(nv), 0.0);
+    RelaxResult A = relax(P, inc, kindA, true, target, opt.acceptMargin, 1e-13, omega, dA, opt.timeLimit, total, m);
+    m.info("level 1: " + std::to_string(A.projections) + " projections, remaining " + std::to_string(A.remaining) +
+      ", " + std::to_string(A.seconds) + " s");
+    // Level 2 on rows near zero.
+    std::vector<signed char> kindB(P.faceRows.size(), 0);
+    Id nz = 0;
+    for (size_t i = 0; i < kindB.size(); ++i)
+      if (rowValue(P.faceRows[i], dA) <= 1e-8)
+      {
+        kindB[i] = 1;
+        ++nz;
+      }
+    std::vector<double> dB(static_cast<size_t>(nv));
+    const double n = static_cast<double>(std::max<Id>(1, S.points));
+    for (int j = 0; j < nv; ++j)
+    {
+      const double v = static_cast<double>(P.varPoint[j]) / n;
+      dB[j] = -v * v;
+    }
+    std::vector<double> bends;
+    for (size_t i = 0; i < kindB.size(); ++i)
+      if (kindB[i])
+      {
+        const auto& r = P.faceRows[i];
+        double v = 0;
+        for (int k = 0; k < 5; ++k)
+          v += r.c[k] * dB[r.v[k]];
+        if (v > 0)
+          bends.push_back(v);
+      }
+    double typ = 1.0;
+    if (!bends.empty())
+    {
+      std::nth_element(bends.begin(), bends.begin() + bends.size() / 2, bends.end());
+      typ = bends[bends.size() / 2];
+    }
+    RelaxResult B = relax(P, inc, kindB, false, typ * target, typ * 1e-6, 0, omega, dB, opt.timeLimit, total, m);
+    m.info("level 2: " + std::to_string(nz) + " rows near 0, pIdx positive on " + std::to_string(bends.size()) + "; " +
+      std::to_string(B.projections) + " projections, remaining " + std::to_string(B.remaining) + ", " +
+      std::to_string(B.seconds) + " s");
+    Id bestC = -1;
+    double bestEta = 0;
+    std::vector<double> d(static_cast<size_t>(nv));
+    for (double eta = 1; eta > 1e-16; eta *= 0.1)
+    {
+      for (int j = 0; j < nv; ++j)
+        d[j] = dA[j] + eta * dB[j];
+      Id c = 0;
+      for (const auto& r : P.faceRows)
+        c += rowValue(r, d) <= 0 ? 1 : 0;
+      if (bestC < 0 || c < bestC)
+      {
+        bestC = c;
+        bestEta = eta;
+      }
+    }
+    for (int j = 0; j < nv; ++j)
+      d[j] = dA[j] + bestEta * dB[j];
+    finish(d);
+    S.certificateFailures = certifyFaceRows(mesh, P, R.weights);
+    m.info("combined eta " + std::to_string(bestEta) + ": " + std::to_string(bestC) + " rows <= 0; exact failures " +
+      std::to_string(S.certificateFailures) + ", total " + std::to_string(total.seconds()) + " s");
+    R.message = "relaxation 2-level experiment";
+    return R;
+  }
   if (std::getenv("TETVIZ_RELAX"))
   {
     const double target = std::atof(std::getenv("TETVIZ_RELAX"));
@@ -1285,14 +1478,17 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
       norm2[i] = q;
     }
     const Id nr = static_cast<Id>(P.faceRows.size());
-    for (int sweep = 0; sweep < 100000; ++sweep)
+    const int inner = std::getenv("TETVIZ_INNER") ? std::atoi(std::getenv("TETVIZ_INNER")) : 1;
+    Id proj = 0;
+    for (int sweep = 0; sweep < 1000000; ++sweep)
     {
       std::vector<Id> bad = violatedRows(P.faceRows, d, opt.acceptMargin, nullptr);
-      if (sweep % 50 == 0 || bad.empty())
+      if (sweep % 500 == 0 || bad.empty())
         m.info("sweep " + std::to_string(sweep) + ": " + std::to_string(bad.size()) + " violated, " +
-          std::to_string(total.seconds()) + " s");
+          std::to_string(total.seconds()) + " s, projections " + std::to_string(proj));
       if (bad.empty() || total.seconds() > opt.timeLimit)
         break;
+      for (int it = 0; it < inner; ++it)
       for (Id i : bad)
       {
         const auto& r = P.faceRows[i];
@@ -1303,6 +1499,7 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
         const double step = omega * (target - v) / norm2[i];
         for (int k = 0; k < 5; ++k)
           d[r.v[k]] += step * r.c[k];
+        ++proj;
       }
     }
     (void)nr;

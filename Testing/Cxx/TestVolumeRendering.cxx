@@ -10,6 +10,7 @@
 // compared with vtkImageDifference).
 #include "tvTestData.h"
 #include "tvTestMeshes.h"
+#include "tvTestMessages.h"
 
 #include "tvProjectedTetrahedraMapper.h"
 #include "tvReferenceVolumeRenderer.h"
@@ -54,30 +55,15 @@
 
 namespace
 {
-/// Collects error and warning messages of the objects it observes.
-class Messages : public vtkCommand
+using tvtest::Messages;
+
+bool warned(const Messages& m, const std::string& what)
 {
-public:
-  static Messages* New() { return new Messages; }
-  void Execute(vtkObject*, unsigned long event, void* callData) override
-  {
-    const std::string text = callData ? static_cast<const char*>(callData) : "";
-    (event == vtkCommand::ErrorEvent ? this->Errors : this->Warnings).push_back(text);
-  }
-  void observe(vtkObject* o)
-  {
-    o->AddObserver(vtkCommand::ErrorEvent, this);
-    o->AddObserver(vtkCommand::WarningEvent, this);
-  }
-  bool has(const std::vector<std::string>& v, const std::string& what) const
-  {
-    for (const auto& s : v)
-      if (s.find(what) != std::string::npos)
-        return true;
-    return false;
-  }
-  std::vector<std::string> Errors, Warnings;
-};
+  for (const auto& w : m.Warnings)
+    if (w.find(what) != std::string::npos)
+      return true;
+  return false;
+}
 
 /// A camera looking at `bounds` from (azimuth, elevation) degrees, the
 /// bounding sphere filling the view scaled by `zoom`.
@@ -545,7 +531,7 @@ TEST(VolumeRendering, NonTetrahedralCellsAreTetrahedralizedOrRefused)
   vol->SetProperty(s.property);
   vtkNew<vtkImageData> out;
   EXPECT_EQ(m->RenderToImage(s.camera, vol, 64, 64, out), 1);
-  EXPECT_TRUE(msg->has(msg->Warnings, "tetrahedralized"));
+  EXPECT_TRUE(warned(*msg, "tetrahedralized"));
   // Same image as the tetrahedralized grid's.
   Scene t = s;
   t.grid = tvtest::tetrahedralize(hexes, 6);
@@ -557,7 +543,7 @@ TEST(VolumeRendering, NonTetrahedralCellsAreTetrahedralizedOrRefused)
   m->Modified();
   hexes->Modified();
   EXPECT_EQ(m->RenderToImage(s.camera, vol, 64, 64, out), 0);
-  EXPECT_TRUE(msg->has(msg->Errors, "not tetrahedra"));
+  EXPECT_TRUE(msg->hasError("not tetrahedra"));
 }
 
 TEST(VolumeRendering, BadInputGivesClearErrors)
@@ -576,19 +562,19 @@ TEST(VolumeRendering, BadInputGivesClearErrors)
   vol->SetProperty(s.property);
   vtkNew<vtkImageData> out;
   EXPECT_EQ(m->RenderToImage(s.camera, vol, 32, 32, out), 0);
-  EXPECT_TRUE(msg->has(msg->Errors, "no point scalars"));
+  EXPECT_TRUE(msg->hasError("no point scalars"));
   // Empty mesh.
   vtkNew<vtkUnstructuredGrid> empty;
   m->SetInputData(empty);
   EXPECT_EQ(m->RenderToImage(s.camera, vol, 32, 32, out), 0);
-  EXPECT_TRUE(msg->has(msg->Errors, "no cells") || msg->has(msg->Errors, "no point scalars"));
+  EXPECT_TRUE(msg->hasError("no cells"));
   // Reference: no camera.
   vtkNew<tvReferenceVolumeRenderer> ref;
   msg->observe(ref);
   ref->SetInputData(s.grid);
   ref->SetVolumeProperty(s.property);
   ref->Update();
-  EXPECT_TRUE(msg->has(msg->Errors, "no camera"));
+  EXPECT_TRUE(msg->hasError("no camera"));
 }
 
 namespace

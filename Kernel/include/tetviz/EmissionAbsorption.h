@@ -30,7 +30,7 @@
 //   beyond depth 1, stopping where exp(-40) makes the rest negligible) with
 //   T and 1 - T from exp / expm1. The relative error of G, 1 - G and G - T is
 //   below kPsiRelativeError: measured against an extended-precision
-//   integration on 3000 log-uniform samples over 17 decades (max 4.3e-11;
+//   integration on 3000 log-uniform samples over 17 decades (max 3.3e-11;
 //   Kernel/test/test_EmissionAbsorption.cpp). Breakpoints come from the
 //   transfer function's compiled merged table.
 // - integrateSegmentAdaptive(): the reference renderer's, adaptive
