@@ -806,7 +806,7 @@ struct LP
   {
     model.setLogLevel(logLevel);
     std::vector<double> lo(static_cast<size_t>(2 * nv), 0.0), up(static_cast<size_t>(2 * nv), COIN_DBL_MAX),
-      obj(static_cast<size_t>(2 * nv), std::getenv("TETVIZ_LP_FEAS") ? 0.0 : 1.0);
+      obj(static_cast<size_t>(2 * nv), 1.0);
     std::vector<CoinBigIndex> starts(static_cast<size_t>(2 * nv + 1), 0);
     model.loadProblem(2 * nv, 0, starts.data(), nullptr, nullptr, lo.data(), up.data(), obj.data(), nullptr, nullptr);
     model.setOptimizationDirection(1.0);
@@ -879,25 +879,9 @@ struct LP
   {
     if (secondsLeft > 0)
       model.setMaximumSeconds(secondsLeft);
-    static const char* alg = std::getenv("TETVIZ_LP_ALG");
-    const std::string a = alg ? alg : "dual";
-    if (a == "primal")
-      model.primal();
-    else if (a == "initial")
-      model.initialSolve();
-    else if (a == "scratch")
-    {
-      model.allSlackBasis(true);
-      model.initialSolve();
-    }
-    else if (a == "barrier")
-      model.barrier(true);
-    else
-      model.dual();
+    model.initialSolve();
     iterations += model.numberIterations();
     int status = model.status();
-    if (status == 1 && std::getenv("TETVIZ_LP_DUMP"))
-      model.writeMps(std::getenv("TETVIZ_LP_DUMP"));
     if (status == 0 && model.numberPrimalInfeasibilities() > 0)
     {
       model.primal(1);
@@ -917,79 +901,173 @@ struct LP
   }
 };
 
-// ------------------------------------------------------------------ constraint generation
+// ------------------------------------------------------------------ relaxation
 
-/// What a row is in a constraint-generation LP.
-enum RowKind : signed char
+struct RelaxResult
 {
-  kSkip = 0,
-  kAtLeast = 1, // value >= margin when in the LP; accepted outside it when >= accept
-  kZero = 2,    // value == 0 when in the LP; accepted outside it when |value| <= zeroTol
-  kWeak = 3     // value >= 0 when in the LP; accepted outside it when >= -zeroTol
+  bool converged = false;
+  bool stalled = false;
+  Id sweeps = 0;
+  Id projections = 0;
+  Id remaining = 0;
+  double seconds = 0;
 };
+
+/// Local repair by relaxation for linear inequalities (Agmon, Motzkin and
+/// Schoenberg; over-relaxed Gauss-Seidel sweeps over the violated rows): each
+/// row below `accept` is projected towards value = target (step times
+/// omega), then every row is re-checked. For a feasible system it ends after
+/// finitely many projections (target > accept leaves room); it is stopped
+/// when the number of violated rows stops shrinking (compared at sweeps
+/// 2^k * 1000), at maxSweeps or at the deadline.
+RelaxResult relaxSweeps(const std::vector<Prepared::Row>& rows, std::vector<double>& d, double target, double accept,
+  double omega, double deadline, Id maxSweeps, const Timer& clock, const Monitor& m)
+{
+  RelaxResult R;
+  Timer t;
+  const Id nr = static_cast<Id>(rows.size());
+  std::vector<double> inv(static_cast<size_t>(nr), 0.0);
+  tbb::parallel_for(tbb::blocked_range<Id>(0, nr, 4096), [&](const tbb::blocked_range<Id>& r) {
+    for (Id i = r.begin(); i != r.end(); ++i)
+    {
+      double q = 0;
+      for (int k = 0; k < 5; ++k)
+        q += rows[i].c[k] * rows[i].c[k];
+      inv[i] = q > 0 ? omega / q : 0.0;
+    }
+  });
+  Id checkpoint = 1000, atHalf = -1;
+  for (;;)
+  {
+    std::vector<Id> bad = violatedRows(rows, d, accept, nullptr);
+    R.remaining = static_cast<Id>(bad.size());
+    if (bad.empty())
+    {
+      R.converged = true;
+      break;
+    }
+    if (R.sweeps == checkpoint / 2)
+      atHalf = R.remaining;
+    if (R.sweeps == checkpoint)
+    {
+      if (atHalf >= 0 && static_cast<double>(R.remaining) > 0.98 * static_cast<double>(atHalf))
+      {
+        R.stalled = true;
+        break;
+      }
+      checkpoint *= 2;
+    }
+    if ((maxSweeps > 0 && R.sweeps >= maxSweeps) || (deadline > 0 && clock.seconds() > deadline))
+      break;
+    if ((R.sweeps & 63) == 0)
+    {
+      m.checkAbort();
+      m.message(LogLevel::Debug, "relaxation sweep " + std::to_string(R.sweeps) + ": " + std::to_string(bad.size()) + " rows violated");
+    }
+    for (Id i : bad)
+    {
+      const Prepared::Row& r = rows[i];
+      const double v = rowValue(r, d);
+      if (v >= accept)
+        continue;
+      const double step = (target - v) * inv[i];
+      for (int k = 0; k < 5; ++k)
+        d[r.v[k]] += step * r.c[k];
+      ++R.projections;
+    }
+    ++R.sweeps;
+  }
+  R.seconds = t.seconds();
+  return R;
+}
+
+// ------------------------------------------------------------------ constraint generation
 
 struct CGResult
 {
-  int status = 2;           // 0 solved, 1 infeasible (the LP's claim), 2 stopped
+  int status = 2;           // 0 solved, 1 infeasible (Farkas ray checked), 2 stopped
   std::vector<double> d;    // base + correction
   Id rows = 0;
   Id iterations = 0;
   int rounds = 0;
   double seconds = 0;
+  double farkasResidual = -1; // relative residual of the infeasibility ray (-1: none)
   std::string why;
 };
 
-/// Finds d = base + correction with every row of kind kAtLeast >= accept and
-/// every row of kind kZero within zeroTol of 0, by constraint generation
-/// (L1-minimal correction, rows added when violated). `withPar`: the row
-/// values include the paraboloid's (else they are the bends of d alone).
-CGResult constraintGeneration(const Prepared& P, const std::vector<signed char>& kind, const std::vector<double>& base,
-  bool withPar, double margin, double accept, double zeroTol, int maxRounds, double deadline, const Timer& clock,
-  int logLevel, const Monitor& m)
+/// Checks Clp's infeasibility ray y of rows lo <= A x (x >= 0 here): a
+/// certificate needs y >= 0, y^T A <= 0 and y^T lo > 0. Returns the relative
+/// residual max(y^T A)_+ / (|y| |A|) when y^T lo > 0, else -1.
+double checkFarkas(ClpSimplex& model)
 {
-  const int nv = P.numberOfVariables();
-  const Id nr = static_cast<Id>(P.faceRows.size());
+  double* ray = model.infeasibilityRay();
+  if (!ray)
+    return -1;
+  const int nr = model.numberRows(), nc = model.numberColumns();
+  const CoinPackedMatrix* A = model.matrix();
+  const double* lo = model.rowLower();
+  double best = -1;
+  for (int sign = -1; sign <= 1; sign += 2)
+  {
+    std::vector<double> y(static_cast<size_t>(nr));
+    double yn = 0, gap = 0, neg = 0;
+    for (int i = 0; i < nr; ++i)
+    {
+      y[i] = sign * ray[i];
+      neg = std::max(neg, -y[i]);
+      if (y[i] < 0)
+        y[i] = 0;
+      yn = std::max(yn, y[i]);
+      gap += y[i] * lo[i];
+    }
+    if (!(yn > 0) || !(gap > 0))
+      continue;
+    double worst = 0, amax = 0;
+    for (int j = 0; j < nc; ++j)
+    {
+      double s = 0;
+      for (CoinBigIndex k = A->getVectorStarts()[j]; k < A->getVectorStarts()[j] + A->getVectorLengths()[j]; ++k)
+      {
+        s += y[A->getIndices()[k]] * A->getElements()[k];
+        amax = std::max(amax, std::fabs(A->getElements()[k]));
+      }
+      worst = std::max(worst, s);
+    }
+    const double res = std::max(worst, neg) / (yn * std::max(amax, 1e-300));
+    // The certificate must also beat the residual: y^T lo relative to |y|.
+    if (gap / yn > 10 * res && (best < 0 || res < best))
+      best = res;
+  }
+  delete[] ray;
+  return best;
+}
+
+/// Finds d = base + correction with every row >= accept, by constraint
+/// generation: rows below `accept` enter an L1-minimal-correction LP with the
+/// margin; the solution is re-checked against all rows and the violated ones
+/// added, until none is. A fresh Clp model each round, solved by
+/// initialSolve (presolve + dual simplex), which behaved where dual() from a
+/// warm start claimed false infeasibilities on these (badly conditioned)
+/// rows. An infeasible restricted LP proves the whole system infeasible; its
+/// Farkas ray is checked numerically before it is believed.
+CGResult constraintGeneration(const std::vector<Prepared::Row>& allRows, const std::vector<double>& base, double margin,
+  double accept, int maxRounds, double deadline, const Timer& clock, int logLevel, const Monitor& m)
+{
+  const int nv = static_cast<int>(base.size());
+  const Id nr = static_cast<Id>(allRows.size());
   CGResult R;
   R.d = base;
   Timer t;
-  auto value = [&](Id i, const std::vector<double>& d) {
-    const Prepared::Row& r = P.faceRows[i];
-    return (withPar ? r.par : 0.0) + r.c[0] * d[r.v[0]] + r.c[1] * d[r.v[1]] + r.c[2] * d[r.v[2]] +
-      r.c[3] * d[r.v[3]] + r.c[4] * d[r.v[4]];
-  };
   std::vector<unsigned char> inLP(static_cast<size_t>(nr), 0);
-  auto failing = [&](const std::vector<double>& d) {
-    std::vector<unsigned char> flag(static_cast<size_t>(nr), 0);
-    tbb::parallel_for(tbb::blocked_range<Id>(0, nr, 4096), [&](const tbb::blocked_range<Id>& r) {
-      for (Id i = r.begin(); i != r.end(); ++i)
-      {
-        if (inLP[i] || kind[i] == kSkip)
-          continue;
-        const double v = value(i, d);
-        flag[i] = kind[i] == kAtLeast ? (v < accept) : kind[i] == kWeak ? (v < -zeroTol) : (std::fabs(v) > zeroTol);
-      }
-    });
-    std::vector<Id> out;
-    for (Id i = 0; i < nr; ++i)
-      if (flag[i])
-        out.push_back(i);
-    return out;
-  };
   std::vector<double> colScale(static_cast<size_t>(nv), 0.0);
-  for (Id i = 0; i < nr; ++i)
-  {
-    if (kind[i] == kSkip)
-      continue;
-    const Prepared::Row& r = P.faceRows[i];
+  for (const auto& r : allRows)
     for (int k = 0; k < 5; ++k)
       colScale[r.v[k]] = std::max(colScale[r.v[k]], std::fabs(r.c[k]));
-  }
   for (double& c : colScale)
     c = c > 0 && std::isfinite(c) ? 1.0 / c : 1.0;
-  std::vector<Prepared::Row> allRows;
-  std::vector<double> allLo, allUp;
-  Id iterations = 0;
-  std::vector<Id> todo = failing(base);
+  std::vector<Prepared::Row> lpRows;
+  std::vector<double> lo;
+  std::vector<Id> todo = violatedRows(allRows, base, accept, &inLP);
   std::vector<double> delta;
   for (;;)
   {
@@ -1014,37 +1092,33 @@ CGResult constraintGeneration(const Prepared& P, const std::vector<signed char>&
         break;
       }
     }
-    // Add the failing rows: sum c (base + delta) (+ par) >= margin, or == 0.
-    std::vector<Prepared::Row> rows;
-    std::vector<double> lo, up;
     for (Id i : todo)
     {
       inLP[i] = 1;
-      rows.push_back(P.faceRows[i]);
-      const double v0 = value(i, base);
-      lo.push_back((kind[i] == kAtLeast ? margin : 0.0) - v0);
-      up.push_back(kind[i] == kZero ? -v0 : COIN_DBL_MAX);
+      lpRows.push_back(allRows[i]);
+      lo.push_back(margin - rowValue(allRows[i], base));
     }
-    allRows.insert(allRows.end(), rows.begin(), rows.end());
-    allLo.insert(allLo.end(), lo.begin(), lo.end());
-    allUp.insert(allUp.end(), up.begin(), up.end());
-    R.rows += static_cast<Id>(todo.size());
-    // A fresh model each round (Clp's warm start after addRows misbehaves here).
+    R.rows = static_cast<Id>(lpRows.size());
     LP lp(colScale, logLevel);
-    lp.addRows(allRows, allLo, allUp);
+    lp.addRows(lpRows, lo);
     const int status = lp.solve(left);
-    iterations += lp.iterations;
+    R.iterations += lp.iterations;
     ++R.rounds;
     if (logLevel > 0)
-    {
-      m.info("  round " + std::to_string(R.rounds) + ": " + std::to_string(R.rows) + " rows, status " +
-        std::to_string(status) + ", " + std::to_string(iterations) + " iterations, " +
-        std::to_string(clock.seconds()) + " s");
-    }
+      m.info("lifting LP round " + std::to_string(R.rounds) + ": " + std::to_string(R.rows) + " rows, status " +
+        std::to_string(status) + ", " + std::to_string(R.iterations) + " iterations, " + std::to_string(clock.seconds()) + " s");
     if (status == 1)
     {
-      R.status = 1;
-      R.why = "LP infeasible";
+      R.farkasResidual = checkFarkas(lp.model);
+      if (R.farkasResidual >= 0 && R.farkasResidual < 1e-6)
+      {
+        R.status = 1;
+        R.why = " (Farkas ray residual " + std::to_string(R.farkasResidual) + ")";
+      }
+      else
+      {
+        R.why = "LP claims infeasibility but its Farkas ray does not check";
+      }
       break;
     }
     if (status != 0)
@@ -1055,128 +1129,8 @@ CGResult constraintGeneration(const Prepared& P, const std::vector<signed char>&
     lp.correction(delta);
     for (int j = 0; j < nv; ++j)
       R.d[j] = base[j] + delta[j];
-    todo = failing(R.d);
+    todo = violatedRows(allRows, R.d, accept, &inLP);
   }
-  R.iterations = iterations;
-  R.seconds = t.seconds();
-  return R;
-}
-
-// ------------------------------------------------------------------ relaxation
-
-/// Rows incident to each variable (CSR).
-struct RowIncidence
-{
-  std::vector<Id> offsets, rows;
-  RowIncidence(const std::vector<Prepared::Row>& faceRows, int nv)
-  {
-    offsets.assign(static_cast<size_t>(nv + 1), 0);
-    for (const auto& r : faceRows)
-      for (int k = 0; k < 5; ++k)
-        ++offsets[r.v[k] + 1];
-    for (int j = 0; j < nv; ++j)
-      offsets[j + 1] += offsets[j];
-    rows.resize(static_cast<size_t>(offsets[nv]));
-    std::vector<Id> fill(offsets.begin(), offsets.end() - 1);
-    for (Id i = 0; i < static_cast<Id>(faceRows.size()); ++i)
-      for (int k = 0; k < 5; ++k)
-        rows[fill[faceRows[i].v[k]]++] = i;
-  }
-};
-
-struct RelaxResult
-{
-  Id projections = 0;
-  Id remaining = 0; // rows still violated when it stopped
-  double seconds = 0;
-};
-
-/// Relaxation for linear inequalities (Agmon-Motzkin-Schoenberg, over-relaxed):
-/// every violated row is projected onto {value >= target} (times omega),
-/// its neighbours re-checked through a work queue. kind[i]: 0 skip, 1 strict
-/// (violated below `accept`, projected to `target`), 2 weak (violated below
-/// -weakTol, projected to +weakTol). Converges to a point of the (feasible)
-/// system in finitely many projections; stops at the deadline otherwise.
-RelaxResult relax(const Prepared& P, const RowIncidence& inc, const std::vector<signed char>& kind, bool withPar,
-  double target, double accept, double weakTol, double omega, std::vector<double>& d, double deadline,
-  const Timer& clock, const Monitor& m)
-{
-  RelaxResult R;
-  Timer t;
-  const Id nr = static_cast<Id>(P.faceRows.size());
-  auto value = [&](Id i) {
-    const Prepared::Row& r = P.faceRows[i];
-    return (withPar ? r.par : 0.0) + r.c[0] * d[r.v[0]] + r.c[1] * d[r.v[1]] + r.c[2] * d[r.v[2]] +
-      r.c[3] * d[r.v[3]] + r.c[4] * d[r.v[4]];
-  };
-  auto violated = [&](Id i, double v) {
-    return kind[i] == 1 ? v < accept : (kind[i] == 2 ? v < -weakTol : false);
-  };
-  std::vector<double> norm2(static_cast<size_t>(nr), 0.0);
-  std::vector<unsigned char> queued(static_cast<size_t>(nr), 0);
-  std::vector<Id> queue;
-  {
-    std::vector<unsigned char> flag(static_cast<size_t>(nr), 0);
-    tbb::parallel_for(tbb::blocked_range<Id>(0, nr, 4096), [&](const tbb::blocked_range<Id>& r) {
-      for (Id i = r.begin(); i != r.end(); ++i)
-      {
-        const Prepared::Row& row = P.faceRows[i];
-        double q = 0;
-        for (int k = 0; k < 5; ++k)
-          q += row.c[k] * row.c[k];
-        norm2[i] = q;
-        flag[i] = kind[i] != 0 && q > 0 && violated(i, value(i));
-      }
-    });
-    for (Id i = 0; i < nr; ++i)
-      if (flag[i])
-      {
-        queue.push_back(i);
-        queued[i] = 1;
-      }
-  }
-  size_t head = 0;
-  Id sinceCheck = 0;
-  while (head < queue.size())
-  {
-    if (++sinceCheck >= 65536)
-    {
-      sinceCheck = 0;
-      m.checkAbort();
-      if (deadline > 0 && clock.seconds() > deadline)
-        break;
-      // Compact the queue.
-      queue.erase(queue.begin(), queue.begin() + static_cast<std::ptrdiff_t>(head));
-      head = 0;
-    }
-    const Id i = queue[head++];
-    queued[i] = 0;
-    const double v = value(i);
-    if (!violated(i, v))
-      continue;
-    const Prepared::Row& r = P.faceRows[i];
-    const double goal = kind[i] == 1 ? target : weakTol;
-    const double step = omega * (goal - v) / norm2[i];
-    for (int k = 0; k < 5; ++k)
-      d[r.v[k]] += step * r.c[k];
-    ++R.projections;
-    for (int k = 0; k < 5; ++k)
-    {
-      const int j = r.v[k];
-      for (Id q = inc.offsets[j]; q < inc.offsets[j + 1]; ++q)
-      {
-        const Id o = inc.rows[q];
-        if (queued[o] || kind[o] == 0)
-          continue;
-        if (violated(o, value(o)))
-        {
-          queued[o] = 1;
-          queue.push_back(o);
-        }
-      }
-    }
-  }
-  R.remaining = static_cast<Id>(queue.size() - head);
   R.seconds = t.seconds();
   return R;
 }
@@ -1289,30 +1243,19 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
         ++S.delaunayTies;
     }
     S.secondsDelaunayTest = t.seconds();
-    if (std::getenv("TETVIZ_LIFT_TYPES"))
-    {
-      std::map<std::tuple<int, int, int, int, bool>, std::array<Id, 3>> hist;
-      for (size_t i = 0; i < side.size(); ++i)
-      {
-        const Id s = P.faceOf[i].first;
-        const Id t2 = P.nbr[4 * s + P.faceOf[i].second];
-        auto& hh = hist[std::make_tuple(int(s % 6), P.faceOf[i].second, int(t2 % 6), 0, s / 6 == t2 / 6)];
-        hh[side[i] + 1]++;
-      }
-      for (auto& kv : hist)
-        fprintf(stderr, "s%%6=%d f=%d t%%6=%d samehex=%d : outside %lld tie %lld inside %lld\n", std::get<0>(kv.first), std::get<1>(kv.first), std::get<2>(kv.first), (int)std::get<4>(kv.first), (long long)kv.second[0], (long long)kv.second[1], (long long)kv.second[2]);
-    }
   }
-  // Heights: paraboloid par, plus the start perturbation base (chosen below),
-  // plus the LP's correction; d = h - par is what the weights store.
-  std::vector<double> par(static_cast<size_t>(nv)), base(static_cast<size_t>(nv), 0.0);
-  for (int j = 0; j < nv; ++j)
-  {
-    const Vec3 x = P.x(P.varPoint[j]);
-    par[j] = dot(x, x);
-  }
-  std::vector<double> dVar(static_cast<size_t>(nv), 0.0);
 
+  // ---- convexity of the domain: every boundary edge convex (or flat) and
+  // the boundary one connected surface. Then local convexity is global.
+  {
+    Timer t;
+    S.convex = boundaryIsConvex(mesh, P, &S.boundaryFaces);
+    S.secondsSetup += t.seconds();
+  }
+  const bool convexCheckNeeded = opt.nonConvex && !S.convex;
+  const double deadline = opt.timeLimit > 0 ? opt.timeLimit : 0.0;
+
+  std::vector<double> dVar(static_cast<size_t>(nv), 0.0);
   auto finish = [&](const std::vector<double>& d) {
     R.weights.assign(static_cast<size_t>(S.points), 0.0);
     std::vector<double> hPoint(static_cast<size_t>(S.points), 0.0);
@@ -1331,21 +1274,10 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
     R.spheres = spheresFromHeights(mesh, P, hPoint);
   };
 
-  // ---- convexity of the domain: every boundary edge convex (or flat) and
-  // the boundary one connected surface. Then local convexity is global.
-  {
-    Timer t;
-    S.convex = boundaryIsConvex(mesh, P, &S.boundaryFaces);
-    S.secondsSetup += t.seconds();
-  }
-  const bool convexCheckNeeded = opt.nonConvex && !S.convex;
-
   // ---- fast path
-  bool fastPath = false;
   if (opt.delaunayFastPath && S.paraboloidViolations == 0)
   {
-    R.delaunay = true;
-    fastPath = true;
+    bool ok = true;
     if (convexCheckNeeded)
     {
       Timer t;
@@ -1353,331 +1285,45 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
       S.boundaryTetsNotRegular = boundaryCheck(mesh, P, dVar, 0.0, rows, m);
       S.boundaryRounds = 1;
       S.secondsBoundary = t.seconds();
-      fastPath = S.boundaryTetsNotRegular == 0;
+      ok = S.boundaryTetsNotRegular == 0;
     }
-  }
-  if (fastPath)
-  {
-    R.projectivity = Projectivity::Projective;
-    R.global = S.convex || convexCheckNeeded ? Projectivity::Projective : Projectivity::Unknown;
-    finish(dVar);
-    S.certifiedRows = S.internalFaces;
-    R.certified = true; // the exact Delaunay test is the certificate
-    S.secondsTotal = total.seconds();
-    R.message = "Delaunay: every internal face passes the strict local Delaunay test; paraboloid lifting, no LP";
-    if (!S.convex)
-      R.message += convexCheckNeeded ? "; non-convex, every boundary tet is a Delaunay cell" : "; non-convex (not checked)";
-    return R;
-  }
-
-  if (std::getenv("TETVIZ_RELAX2"))
-  {
-    const double target = std::atof(std::getenv("TETVIZ_RELAX2"));
-    const double omega = std::getenv("TETVIZ_OMEGA") ? std::atof(std::getenv("TETVIZ_OMEGA")) : 1.8;
-    RowIncidence inc(P.faceRows, nv);
-    std::vector<signed char> kindA(P.faceRows.size());
-    for (size_t i = 0; i < kindA.size(); ++i)
-      kindA[i] = side[i] == 0 ? 2 : 1;
-    std::vector<double> dA(static_cast<size_t>(nv), 0.0);
-    RelaxResult A = relax(P, inc, kindA, true, target, opt.acceptMargin, 1e-13, omega, dA, opt.timeLimit, total, m);
-    m.info("level 1: " + std::to_string(A.projections) + " projections, remaining " + std::to_string(A.remaining) +
-      ", " + std::to_string(A.seconds) + " s");
-    // Level 2 on rows near zero.
-    std::vector<signed char> kindB(P.faceRows.size(), 0);
-    Id nz = 0;
-    for (size_t i = 0; i < kindB.size(); ++i)
-      if (rowValue(P.faceRows[i], dA) <= 1e-8)
-      {
-        kindB[i] = 1;
-        ++nz;
-      }
-    std::vector<double> dB(static_cast<size_t>(nv));
-    const double n = static_cast<double>(std::max<Id>(1, S.points));
-    for (int j = 0; j < nv; ++j)
+    if (ok)
     {
-      const double v = static_cast<double>(P.varPoint[j]) / n;
-      dB[j] = -v * v;
+      R.delaunay = true;
+      R.projectivity = Projectivity::Projective;
+      R.global = S.convex || convexCheckNeeded ? Projectivity::Projective : Projectivity::Unknown;
+      finish(dVar);
+      S.certifiedRows = S.internalFaces;
+      R.certified = true; // the exact Delaunay test is the certificate
+      S.secondsTotal = total.seconds();
+      R.message = "Delaunay: every internal face passes the strict local Delaunay test; paraboloid lifting, no LP";
+      if (!S.convex)
+        R.message += convexCheckNeeded ? "; non-convex, every boundary tet is a Delaunay cell" : "; non-convex (not checked)";
+      m.report(1.0, "lifting");
+      return R;
     }
-    std::vector<double> bends;
-    for (size_t i = 0; i < kindB.size(); ++i)
-      if (kindB[i])
-      {
-        const auto& r = P.faceRows[i];
-        double v = 0;
-        for (int k = 0; k < 5; ++k)
-          v += r.c[k] * dB[r.v[k]];
-        if (v > 0)
-          bends.push_back(v);
-      }
-    double typ = 1.0;
-    if (!bends.empty())
-    {
-      std::nth_element(bends.begin(), bends.begin() + bends.size() / 2, bends.end());
-      typ = bends[bends.size() / 2];
-    }
-    RelaxResult B = relax(P, inc, kindB, false, typ * target, typ * 1e-6, 0, omega, dB, opt.timeLimit, total, m);
-    m.info("level 2: " + std::to_string(nz) + " rows near 0, pIdx positive on " + std::to_string(bends.size()) + "; " +
-      std::to_string(B.projections) + " projections, remaining " + std::to_string(B.remaining) + ", " +
-      std::to_string(B.seconds) + " s");
-    Id bestC = -1;
-    double bestEta = 0;
-    std::vector<double> d(static_cast<size_t>(nv));
-    for (double eta = 1; eta > 1e-16; eta *= 0.1)
-    {
-      for (int j = 0; j < nv; ++j)
-        d[j] = dA[j] + eta * dB[j];
-      Id c = 0;
-      for (const auto& r : P.faceRows)
-        c += rowValue(r, d) <= 0 ? 1 : 0;
-      if (bestC < 0 || c < bestC)
-      {
-        bestC = c;
-        bestEta = eta;
-      }
-    }
-    for (int j = 0; j < nv; ++j)
-      d[j] = dA[j] + bestEta * dB[j];
-    finish(d);
-    S.certificateFailures = certifyFaceRows(mesh, P, R.weights);
-    m.info("combined eta " + std::to_string(bestEta) + ": " + std::to_string(bestC) + " rows <= 0; exact failures " +
-      std::to_string(S.certificateFailures) + ", total " + std::to_string(total.seconds()) + " s");
-    R.message = "relaxation 2-level experiment";
-    return R;
-  }
-  if (std::getenv("TETVIZ_RELAX"))
-  {
-    const double target = std::atof(std::getenv("TETVIZ_RELAX"));
-    std::vector<double> pIdx(static_cast<size_t>(nv)), d(static_cast<size_t>(nv)), best(static_cast<size_t>(nv), 0.0);
-    const double n = static_cast<double>(std::max<Id>(1, S.points));
-    for (int j = 0; j < nv; ++j)
-    {
-      const double v = static_cast<double>(P.varPoint[j]) / n;
-      pIdx[j] = -v * v;
-    }
-    Id bestC = -1;
-    for (double eta = 1; eta > 1e-14; eta *= 0.1)
-    {
-      for (int j = 0; j < nv; ++j)
-        d[j] = eta * pIdx[j];
-      Id c = 0;
-      for (const auto& r : P.faceRows)
-        c += rowValue(r, d) < opt.acceptMargin ? 1 : 0;
-      if (bestC < 0 || c < bestC)
-      {
-        bestC = c;
-        best = d;
-      }
-    }
-    d = best;
-    std::vector<double> norm2(P.faceRows.size());
-    for (size_t i = 0; i < P.faceRows.size(); ++i)
-    {
-      double q = 0;
-      for (int k = 0; k < 5; ++k)
-        q += P.faceRows[i].c[k] * P.faceRows[i].c[k];
-      norm2[i] = q;
-    }
-    const Id nr = static_cast<Id>(P.faceRows.size());
-    const int inner = std::getenv("TETVIZ_INNER") ? std::atoi(std::getenv("TETVIZ_INNER")) : 1;
-    Id proj = 0;
-    for (int sweep = 0; sweep < 1000000; ++sweep)
-    {
-      std::vector<Id> bad = violatedRows(P.faceRows, d, opt.acceptMargin, nullptr);
-      if (sweep % 500 == 0 || bad.empty())
-        m.info("sweep " + std::to_string(sweep) + ": " + std::to_string(bad.size()) + " violated, " +
-          std::to_string(total.seconds()) + " s, projections " + std::to_string(proj));
-      if (bad.empty() || total.seconds() > opt.timeLimit)
-        break;
-      for (int it = 0; it < inner; ++it)
-      for (Id i : bad)
-      {
-        const auto& r = P.faceRows[i];
-        const double v = rowValue(r, d);
-        if (v >= opt.acceptMargin)
-          continue;
-        static const double omega = std::getenv("TETVIZ_OMEGA") ? std::atof(std::getenv("TETVIZ_OMEGA")) : 1.0;
-        const double step = omega * (target - v) / norm2[i];
-        for (int k = 0; k < 5; ++k)
-          d[r.v[k]] += step * r.c[k];
-        ++proj;
-      }
-    }
-    (void)nr;
-    finish(d);
-    S.certificateFailures = certifyFaceRows(mesh, P, R.weights);
-    m.info("exact failures " + std::to_string(S.certificateFailures) + ", total " + std::to_string(total.seconds()) + " s");
-    R.message = "relaxation experiment";
-    return R;
-  }
-  if (std::getenv("TETVIZ_ONEPHASE"))
-  {
-    std::vector<signed char> kind(P.faceRows.size(), kAtLeast);
-    // base: best eta p_idx
-    std::vector<double> pIdx(static_cast<size_t>(nv)), d(static_cast<size_t>(nv)), best(static_cast<size_t>(nv), 0.0);
-    const double n = static_cast<double>(std::max<Id>(1, S.points));
-    for (int j = 0; j < nv; ++j)
-    {
-      const double v = static_cast<double>(P.varPoint[j]) / n;
-      pIdx[j] = -v * v;
-    }
-    Id bestC = -1;
-    for (double eta = 1; eta > 1e-14; eta *= 0.1)
-    {
-      for (int j = 0; j < nv; ++j)
-        d[j] = eta * pIdx[j];
-      Id c = 0;
-      for (const auto& r : P.faceRows)
-        c += rowValue(r, d) < opt.acceptMargin ? 1 : 0;
-      if (bestC < 0 || c < bestC)
-      {
-        bestC = c;
-        best = d;
-      }
-    }
-    m.info("start violations " + std::to_string(bestC));
-    CGResult A = constraintGeneration(P, kind, best, true, opt.margin, opt.acceptMargin, 0, opt.maxRounds, opt.timeLimit,
-      total, opt.lpLogLevel, m);
-    m.info("one phase: status " + std::to_string(A.status) + " rows " + std::to_string(A.rows) + " rounds " +
-      std::to_string(A.rounds) + " iterations " + std::to_string(A.iterations) + " " + std::to_string(A.seconds) + " s " + A.why);
-    finish(A.d);
-    S.certificateFailures = certifyFaceRows(mesh, P, R.weights);
-    m.info("exact failures " + std::to_string(S.certificateFailures) + ", total " + std::to_string(total.seconds()) + " s");
-    R.message = "one-phase experiment";
-    return R;
-  }
-  if (std::getenv("TETVIZ_TWOPHASE"))
-  {
-    const double eps = opt.margin > 0 ? opt.margin : 1e-3;
-    const double deadline = opt.timeLimit;
-    // Phase A: ties (exactly cospherical faces) stay flat (== 0), others >= eps.
-    std::vector<signed char> kindA(P.faceRows.size());
-    const bool strictTies = std::getenv("TETVIZ_ZEROTIES") != nullptr;
-    for (size_t i = 0; i < kindA.size(); ++i)
-      kindA[i] = side[i] == 0 ? (strictTies ? kZero : kWeak) : kAtLeast;
-    std::vector<double> zero(static_cast<size_t>(nv), 0.0);
-    m.info("phase A");
-    CGResult A = constraintGeneration(P, kindA, zero, true, eps, opt.acceptMargin, 1e-12, opt.maxRounds, deadline, total,
-      opt.lpLogLevel, m);
-    m.info("phase A: status " + std::to_string(A.status) + " rows " + std::to_string(A.rows) + " rounds " +
-      std::to_string(A.rounds) + " " + std::to_string(A.seconds) + " s " + A.why);
-    // Phase B: tie-breaker p: bends of p alone on tie rows >= margin, from p_idx.
-    std::vector<signed char> kindB(P.faceRows.size(), kSkip);
-    Id nties = 0;
-    const double tol0 = 1e-8;
-    for (size_t i = 0; i < kindB.size(); ++i)
-      if (rowValue(P.faceRows[i], A.d) <= tol0)
-      {
-        kindB[i] = kAtLeast;
-        ++nties;
-      }
-    std::vector<double> pIdx(static_cast<size_t>(nv));
-    const double n = static_cast<double>(std::max<Id>(1, S.points));
-    for (int j = 0; j < nv; ++j)
-    {
-      const double v = static_cast<double>(P.varPoint[j]) / n;
-      pIdx[j] = -v * v;
-    }
-    // typical bend of pIdx on ties
-    std::vector<double> bends;
-    for (size_t i = 0; i < kindB.size(); ++i)
-      if (kindB[i])
-      {
-        const auto& r = P.faceRows[i];
-        double v = 0;
-        for (int k = 0; k < 5; ++k)
-          v += r.c[k] * pIdx[r.v[k]];
-        if (v > 0)
-          bends.push_back(v);
-      }
-    double typ = 1.0;
-    if (!bends.empty())
-    {
-      std::nth_element(bends.begin(), bends.begin() + bends.size() / 2, bends.end());
-      typ = bends[bends.size() / 2];
-    }
-    m.info("phase B: " + std::to_string(nties) + " ties, pIdx positive on " + std::to_string(bends.size()) +
-      ", median " + std::to_string(typ));
-    CGResult B = constraintGeneration(P, kindB, pIdx, false, typ, 1e-3 * typ, 0, opt.maxRounds, deadline, total,
-      opt.lpLogLevel, m);
-    m.info("phase B: status " + std::to_string(B.status) + " rows " + std::to_string(B.rows) + " rounds " +
-      std::to_string(B.rounds) + " " + std::to_string(B.seconds) + " s " + B.why);
-    // Combine.
-    Id bestC = -1;
-    double bestEta = 0;
-    std::vector<double> d(static_cast<size_t>(nv));
-    for (double eta = 1; eta > 1e-14; eta *= 0.1)
-    {
-      for (int j = 0; j < nv; ++j)
-        d[j] = A.d[j] + eta * B.d[j];
-      Id c = 0;
-      for (const auto& r : P.faceRows)
-        c += rowValue(r, d) <= 0 ? 1 : 0;
-      m.info("  eta " + std::to_string(eta) + ": " + std::to_string(c) + " rows <= 0");
-      if (bestC < 0 || c < bestC)
-      {
-        bestC = c;
-        bestEta = eta;
-      }
-    }
-    for (int j = 0; j < nv; ++j)
-      d[j] = A.d[j] + bestEta * B.d[j];
-    finish(d);
-    S.certificateFailures = certifyFaceRows(mesh, P, R.weights);
-    m.info("combined: eta " + std::to_string(bestEta) + ", exact failures " + std::to_string(S.certificateFailures) +
-      ", total " + std::to_string(total.seconds()) + " s");
-    R.projectivity = S.certificateFailures == 0 ? Projectivity::Projective : Projectivity::Unknown;
-    R.certified = S.certificateFailures == 0;
-    S.secondsTotal = total.seconds();
-    R.message = "two-phase experiment";
-    return R;
   }
 
-  // ---- LP by constraint generation
-  const double eps = opt.margin > 0 ? opt.margin : 1e-3;
-  // Rows at or above `accept` are accepted (the exact certificate decides in
-  // the end); rows that enter the LP get the margin eps.
+  const double eps = opt.margin > 0 ? opt.margin : 3e-3;
   const double accept = opt.acceptMargin;
-  std::vector<double> colMax(static_cast<size_t>(nv), 0.0);
-  for (const auto& r : P.faceRows)
-    for (int k = 0; k < 5; ++k)
-      colMax[r.v[k]] = std::max(colMax[r.v[k]], std::fabs(r.c[k]));
-  for (double& c : colMax)
-    c = c > 0 && std::isfinite(c) ? 1.0 / c : 1.0;
-  LP lp(colMax, opt.lpLogLevel);
-  std::vector<unsigned char> inLP(P.faceRows.size(), 0);
-  std::unordered_set<std::uint64_t> boundaryIn;
-  std::vector<Prepared::Row> lpBoundaryRows;
-  std::vector<Id> lpBoundaryTet;
+  std::vector<Prepared::Row> rows = P.faceRows; // face rows, then boundary rows
+  std::vector<Id> rowTet;                         // tet of each boundary row
+  const Id nFace = static_cast<Id>(rows.size());
 
-  auto addFaceRows = [&](const std::vector<Id>& ids) {
-    std::vector<Prepared::Row> rows;
-    std::vector<double> rhs;
-    rows.reserve(ids.size());
-    rhs.reserve(ids.size());
-    for (Id i : ids)
-    {
-      inLP[i] = 1;
-      rows.push_back(P.faceRows[i]);
-      rhs.push_back(eps - rowValue(P.faceRows[i], base));
-    }
-    lp.addRows(rows, rhs);
-    S.lpRows += static_cast<Id>(ids.size());
-  };
-
-  Timer tcheck;
-  // Start: the paraboloid, or the paraboloid plus a small concave function of
-  // the point index, p_v = -(v/n)^2, which breaks cospherical ties the way a
-  // pulling triangulation in index order does (the Kuhn split of a structured
-  // grid in VTK's point order is one): the mixed second differences of p are
-  // negative along increasing index. Whichever violates fewer rows is kept.
+  // ---- start: the paraboloid, or the paraboloid plus a small concave
+  // function of the point index, p_v = -(v/n)^2, which breaks cospherical
+  // ties the way a pulling triangulation in index order does (the Kuhn split
+  // of a structured grid in VTK's point order is one: the mixed second
+  // differences of p are negative along increasing index). The factor that
+  // leaves the fewest rows below `accept` is kept.
   {
+    Timer t;
     auto countBelow = [&](const std::vector<double>& d) {
-      const Id n = static_cast<Id>(P.faceRows.size());
       return tbb::parallel_reduce(
-        tbb::blocked_range<Id>(0, n, 4096), Id(0),
+        tbb::blocked_range<Id>(0, nFace, 4096), Id(0),
         [&](const tbb::blocked_range<Id>& r, Id acc) {
           for (Id i = r.begin(); i != r.end(); ++i)
-            acc += rowValue(P.faceRows[i], d) < accept ? 1 : 0;
+            acc += rowValue(rows[i], d) < accept ? 1 : 0;
           return acc;
         },
         std::plus<Id>());
@@ -1693,7 +1339,7 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
         const double v = static_cast<double>(P.varPoint[j]) / n;
         pIdx[j] = -v * v;
       }
-      for (double eta = 1e-2; eta > 1e-11; eta *= 0.1)
+      for (double eta = 1e-2; eta > 1e-13; eta *= 0.1)
       {
         for (int j = 0; j < nv; ++j)
           d[j] = eta * pIdx[j];
@@ -1705,96 +1351,67 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
         }
       }
       for (int j = 0; j < nv; ++j)
-        base[j] = bestEta * pIdx[j];
+        dVar[j] = bestEta * pIdx[j];
     }
     S.startPerturbation = bestEta;
     S.startViolations = best;
-    dVar = base;
+    S.secondsCheck += t.seconds();
   }
-  if (std::getenv("TETVIZ_LIFT_COEF"))
-  {
-    std::map<int, Id> hist;
-    for (const auto& r : P.faceRows)
-    {
-      double mx = 0;
-      for (int k = 0; k < 5; ++k)
-        mx = std::max(mx, std::fabs(r.c[k]));
-      hist[mx > 0 ? int(std::floor(std::log10(mx))) : -99]++;
-    }
-    for (auto& kv : hist)
-      fprintf(stderr, "max|coef| 1e%d: %lld rows\n", kv.first, (long long)kv.second);
-  }
-  std::vector<Id> todo = violatedRows(P.faceRows, dVar, accept, nullptr);
-  S.secondsCheck += tcheck.seconds();
-  addFaceRows(todo);
 
   Projectivity local = Projectivity::Unknown, global = Projectivity::Unknown;
-  std::vector<double> dLocal;    // last correction satisfying every face row
-  bool boundaryPhase = false;
+  std::vector<double> dLocal;
   bool haveLocal = false;
-  std::ostringstream why;
+  bool boundaryPhase = false;
+  std::string why;
+  std::unordered_set<std::uint64_t> boundaryIn;
   for (;;)
   {
-    m.checkAbort();
-    if (S.rounds >= opt.maxRounds)
+    // 1. Local repair: relaxation.
+    m.report(0.1, "lifting: relaxation");
+    RelaxResult rr = relaxSweeps(rows, dVar, eps, accept, opt.relaxOmega, deadline, opt.maxSweeps, total, m);
+    S.relaxSweeps += rr.sweeps;
+    S.relaxProjections += rr.projections;
+    S.secondsRelax += rr.seconds;
+    bool solved = rr.converged;
+    if (!solved)
     {
-      why << "stopped after " << S.rounds << " LP rounds";
-      break;
-    }
-    double left = 0;
-    if (opt.timeLimit > 0)
-    {
-      left = opt.timeLimit - total.seconds();
-      if (left <= 0)
+      // 2. LP (Clp) from where the relaxation stopped.
+      m.report(0.6, "lifting: LP");
+      CGResult lr = constraintGeneration(rows, dVar, eps, accept, opt.maxRounds, deadline, total, opt.lpLogLevel, m);
+      S.rounds += lr.rounds;
+      S.lpIterations += lr.iterations;
+      S.lpRows = lr.rows;
+      S.secondsLP += lr.seconds;
+      S.farkasResidual = lr.farkasResidual;
+      if (lr.status == 0)
       {
-        why << "time limit reached";
-        break;
+        dVar = lr.d;
+        solved = true;
       }
-    }
-    m.report(std::min(0.9, 0.1 + 0.02 * S.rounds), "lifting: LP");
-    Timer tlp;
-    const int status = lp.solve(left);
-    S.secondsLP += tlp.seconds();
-    ++S.rounds;
-    if (opt.lpLogLevel > 0)
-    {
-      m.info("lifting round " + std::to_string(S.rounds) + ": rows " + std::to_string(S.lpRows) + " + " +
-        std::to_string(S.lpBoundaryRows) + ", status " + std::to_string(status) + ", " +
-        std::to_string(tlp.seconds()) + " s, iterations " + std::to_string(lp.iterations) + ", objective " +
-        std::to_string(lp.model.objectiveValue()));
-    }
-    if (status == 1)
-    {
-      if (!boundaryPhase)
+      else if (lr.status == 1)
       {
-        local = Projectivity::NotProjective;
-        global = Projectivity::NotProjective;
-        why << "LP infeasible on " << S.lpRows << " of " << S.internalFaces << " face rows: not projective";
+        if (!boundaryPhase)
+        {
+          local = global = Projectivity::NotProjective;
+          why = "LP infeasible on " + std::to_string(lr.rows) + " of " + std::to_string(S.internalFaces) +
+            " face rows: not projective" + lr.why;
+        }
+        else
+        {
+          global = Projectivity::NotProjective;
+          why = "the boundary constraints are infeasible: locally projective, not a subcomplex of a regular "
+                "triangulation" + lr.why;
+        }
+        break;
       }
       else
       {
-        global = Projectivity::NotProjective;
-        why << "boundary constraints infeasible: locally projective, but not a subcomplex of a regular triangulation";
+        why = (rr.stalled ? "relaxation stalled, " : "relaxation stopped, ") + lr.why;
+        break;
       }
-      break;
     }
-    if (status != 0)
-    {
-      why << "LP stopped (Clp status " << status << ")";
-      break;
-    }
-    lp.correction(dVar);
-    for (int j = 0; j < nv; ++j)
-      dVar[j] += base[j];
-    tcheck.reset();
-    todo = violatedRows(P.faceRows, dVar, accept, &inLP);
-    S.secondsCheck += tcheck.seconds();
-    if (!todo.empty())
-    {
-      addFaceRows(todo);
-      continue;
-    }
-    local = Projectivity::Projective;
+    if (!boundaryPhase)
+      local = Projectivity::Projective;
     dLocal = dVar;
     haveLocal = true;
     if (!convexCheckNeeded)
@@ -1802,14 +1419,19 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
       global = S.convex ? Projectivity::Projective : Projectivity::Unknown;
       break;
     }
-    // Boundary constraints.
+    // 3. Non-convex: boundary tets must be cells of the regular triangulation.
     boundaryPhase = true;
+    if (S.boundaryRounds >= opt.maxBoundaryRounds)
+    {
+      why = "boundary rounds exhausted";
+      break;
+    }
+    m.report(0.8, "lifting: boundary");
     Timer tb;
     std::vector<BoundaryRow> found;
     S.boundaryTetsNotRegular = boundaryCheck(mesh, P, dVar, accept, found, m);
     ++S.boundaryRounds;
-    std::vector<Prepared::Row> rows;
-    std::vector<double> rhs;
+    Id added = 0;
     for (const BoundaryRow& br : found)
     {
       const std::uint64_t key = static_cast<std::uint64_t>(br.tet) * 0x100000000ULL + static_cast<std::uint64_t>(br.var);
@@ -1819,55 +1441,43 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
       if (!boundaryRow(mesh, P, br.tet, br.var, row))
         continue;
       rows.push_back(row);
-      rhs.push_back(eps - rowValue(row, base));
-      lpBoundaryRows.push_back(row);
-      lpBoundaryTet.push_back(br.tet);
+      rowTet.push_back(br.tet);
+      ++added;
     }
+    S.lpBoundaryRows = static_cast<Id>(rows.size()) - nFace;
     S.secondsBoundary += tb.seconds();
-    if (rows.empty())
+    if (added == 0)
     {
       if (S.boundaryTetsNotRegular == 0)
         global = Projectivity::Projective;
       else
-        why << S.boundaryTetsNotRegular << " boundary tets are not regular cells but no violating vertex was found";
+        why = std::to_string(S.boundaryTetsNotRegular) +
+          " boundary tets are not cells of the regular triangulation but no vertex below their plane was found";
       break;
     }
-    lp.addRows(rows, rhs);
-    S.lpBoundaryRows += static_cast<Id>(rows.size());
   }
-  S.lpIterations = lp.iterations;
   R.projectivity = local;
   R.global = global;
-
-  // The lifting returned: the final one when everything held, else the last
-  // one satisfying every face row, else (stopped early) the best effort.
-  if (global == Projectivity::Projective || !haveLocal)
-  {
-    if (local != Projectivity::NotProjective && S.rounds > 0)
-      finish(dVar);
-  }
-  else
-  {
-    dVar = dLocal;
-    finish(dLocal);
-  }
+  if (haveLocal)
+    finish(global == Projectivity::Projective ? dVar : dLocal);
+  else if (local != Projectivity::NotProjective)
+    finish(dVar); // best effort (not a lifting)
 
   // ---- exact certificate
   if (opt.certify && !R.weights.empty())
   {
     Timer t;
     m.report(0.95, "lifting: certificate");
-    std::vector<double> w(R.weights);
-    S.certificateFailures = certifyFaceRows(mesh, P, w);
+    S.certificateFailures = certifyFaceRows(mesh, P, R.weights);
     S.certifiedRows = S.internalFaces;
     if (global == Projectivity::Projective && convexCheckNeeded)
     {
-      for (size_t i = 0; i < lpBoundaryRows.size(); ++i)
+      for (size_t i = 0; i < rowTet.size(); ++i)
       {
-        const Id* v = mesh.tets[lpBoundaryTet[i]];
+        const Id* v = mesh.tets[rowTet[i]];
         const Id pts[4] = { P.rep[v[0]], P.rep[v[1]], P.rep[v[2]], P.rep[v[3]] };
         ++S.certifiedRows;
-        if (!liftedAbove(mesh, pts, P.orient[lpBoundaryTet[i]], P.varPoint[lpBoundaryRows[i].v[0]], w))
+        if (!liftedAbove(mesh, pts, P.orient[rowTet[i]], P.varPoint[rows[nFace + i].v[0]], R.weights))
           ++S.certificateFailures;
       }
     }
@@ -1879,21 +1489,24 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
   std::ostringstream msg;
   if (local == Projectivity::Projective)
   {
-    msg << "LP: lifting found (" << S.rounds << " rounds, " << S.lpRows << " of " << S.internalFaces
-        << " face rows";
+    msg << "lifting found: " << S.startViolations << " of " << S.internalFaces << " face rows repaired ("
+        << S.relaxSweeps << " relaxation sweeps";
+    if (S.rounds)
+      msg << ", " << S.rounds << " LP rounds on " << S.lpRows << " rows";
     if (S.lpBoundaryRows)
       msg << ", " << S.lpBoundaryRows << " boundary rows";
     msg << ")";
     if (opt.certify)
       msg << (R.certified ? ", certified exactly" : ", exact check failed on " + std::to_string(S.certificateFailures) + " rows");
     if (convexCheckNeeded)
-      msg << "; non-convex: " << projectivityName(global);
-    if (!why.str().empty())
-      msg << " (" << why.str() << ")";
+      msg << "; non-convex mesh: " << (global == Projectivity::Projective ? "a subcomplex of a regular triangulation"
+                                                                        : std::string("global ") + projectivityName(global));
+    if (!why.empty())
+      msg << " (" << why << ")";
   }
   else
   {
-    msg << why.str();
+    msg << why;
   }
   R.message = msg.str();
   m.report(1.0, "lifting");

@@ -73,7 +73,7 @@ struct LiftingOptions
   /// coordinates scaled to [-1,1] (the paraboloid gives O(1) on a
   /// well-shaped Delaunay face). Any positive value decides projectivity the
   /// same way; a larger one gives larger key gaps per frame.
-  double margin = 1e-3;
+  double margin = 3e-3;
   /// Rows whose value is at least this are accepted as they are (the exact
   /// certificate has the last word); only rows below it enter the LP.
   double acceptMargin = 1e-9;
@@ -82,8 +82,14 @@ struct LiftingOptions
   /// index order, e.g. the Kuhn split of a structured grid); the start that
   /// violates fewer rows is used.
   bool indexPerturbation = true;
+  /// Relaxation: over-relaxation factor (0 < omega < 2) and sweeps at most
+  /// (0: until it converges or stalls).
+  double relaxOmega = 1.8;
+  Id maxSweeps = 0;
   /// Constraint-generation rounds (LP solves) at most.
   int maxRounds = 200;
+  /// Non-convex meshes: rounds of boundary constraints at most.
+  int maxBoundaryRounds = 50;
   /// Seconds for the whole lifting (0: no limit); Unknown when exceeded.
   double timeLimit = 0.0;
   /// Exact check of every constraint of the result.
@@ -111,6 +117,9 @@ struct LiftingStats
   Id lpBoundaryRows = 0;     // boundary (non-convex) rows in the final LP
   Id lpColumns = 0;
   Id lpIterations = 0;       // simplex iterations, all rounds
+  Id relaxSweeps = 0;        // relaxation sweeps (local repair)
+  Id relaxProjections = 0;   // row projections done by the relaxation
+  double farkasResidual = -1; // infeasible LP: relative residual of its checked Farkas ray
   int rounds = 0;            // LP solves
   int boundaryRounds = 0;    // regular-triangulation checks
   Id correctedPoints = 0;    // points whose height differs from the paraboloid
@@ -119,6 +128,7 @@ struct LiftingStats
   Id boundaryTetsNotRegular = 0; // boundary tets that are not cells of the regular triangulation at the end
   double secondsSetup = 0;   // merge, orientation, adjacency, rows
   double secondsDelaunayTest = 0;
+  double secondsRelax = 0;
   double secondsLP = 0;
   double secondsCheck = 0;   // row evaluation between rounds
   double secondsBoundary = 0;// regular triangulations and boundary searches
