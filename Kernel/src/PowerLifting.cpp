@@ -1,9 +1,20 @@
-// Lifting a tetrahedral complex (thesis 3.3.4): Delaunay fast path, LP by
-// constraint generation with Clp, lazy boundary constraints for non-convex
-// meshes, exact certificate. See PowerLifting.h for the method.
+// Lifting a tetrahedral complex (thesis 3.3.4): Delaunay fast path, local
+// repair by relaxation, LP (Clp) by constraint generation when it stalls,
+// lazy boundary constraints for non-convex meshes, exact certificate. See
+// PowerLifting.h for the method.
 //
-// Notation: coordinates are scaled to x' = (x - o) / s in [-1,1]^3 for the LP;
-// heights there are h' = |x'|^2 + d (d: the LP's correction of the
+// Measured (2-core machine shared with other jobs, see the issue note):
+// Kuhn 6-tet grids are solved by the start perturbation alone (0 rows to
+// repair); Kuhn 5-tet grids in a few sweeps; Blunt Fin split 6 per hex
+// (224,874 tets, 442,799 face rows, 189,009 not strictly Delaunay of which
+// 170,843 cospherical) by ~91,000 relaxation sweeps, certified exactly.
+// The plain LP (min sum of heights, or an L1 correction of the paraboloid
+// over all violated rows) was tried with Clp first: it needs ~n simplex
+// pivots and, on these badly scaled rows (cells 1e-4 to 1 in size), dual
+// simplex claimed false infeasibilities; hence the relaxation first.
+//
+// Notation: coordinates are scaled to x' = (x - o) / s in [-1,1]^3;
+// heights there are h' = |x'|^2 + d (d: the correction of the
 // paraboloid), and the power weights in the mesh's own coordinates are
 // w = -s^2 d (the paraboloid of the original coordinates differs from
 // s^2 |x'|^2 by an affine function, which changes no plane comparison).
@@ -31,6 +42,7 @@
 
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <atomic>
@@ -306,7 +318,6 @@ void prepare(const MeshView& mesh, Prepared& P, bool buildRows, const Monitor& m
   // Face rows, one per internal face (s < t).
   P.faceRows.clear();
   P.faceOf.clear();
-  std::vector<std::vector<Prepared::Row>> rowsPer(good.size() ? 1 : 0);
   // Count first, then fill in parallel.
   std::vector<Id> start(good.size() + 1, 0);
   for (size_t g = 0; g < good.size(); ++g)
@@ -482,24 +493,33 @@ inline double rowValue(const Prepared::Row& r, const std::vector<double>& d)
     r.c[4] * d[r.v[4]];
 }
 
-/// Rows (indices) whose value is below `threshold` and that are not flagged in `inLP`.
-std::vector<Id> violatedRows(const std::vector<Prepared::Row>& rows, const std::vector<double>& h, double threshold,
+/// Rows (indices, increasing) whose value is below `threshold` and that are
+/// not flagged in `inLP`. Parallel over fixed chunks, concatenated in order.
+std::vector<Id> violatedRows(const std::vector<Prepared::Row>& rows, const std::vector<double>& d, double threshold,
   const std::vector<unsigned char>* inLP)
 {
   const Id n = static_cast<Id>(rows.size());
-  std::vector<unsigned char> flag(static_cast<size_t>(n), 0);
-  tbb::parallel_for(tbb::blocked_range<Id>(0, n, 4096), [&](const tbb::blocked_range<Id>& r) {
-    for (Id i = r.begin(); i != r.end(); ++i)
+  const Id chunk = 16384;
+  const Id nc = (n + chunk - 1) / chunk;
+  std::vector<std::vector<Id>> parts(static_cast<size_t>(nc));
+  tbb::parallel_for(Id(0), nc, [&](Id c) {
+    std::vector<Id>& out = parts[c];
+    const Id e = std::min(n, (c + 1) * chunk);
+    for (Id i = c * chunk; i < e; ++i)
     {
       if (inLP && (*inLP)[i])
         continue;
-      flag[i] = rowValue(rows[i], h) < threshold ? 1 : 0;
+      if (rowValue(rows[i], d) < threshold)
+        out.push_back(i);
     }
   });
+  size_t total = 0;
+  for (const auto& p : parts)
+    total += p.size();
   std::vector<Id> out;
-  for (Id i = 0; i < n; ++i)
-    if (flag[i])
-      out.push_back(i);
+  out.reserve(total);
+  for (const auto& p : parts)
+    out.insert(out.end(), p.begin(), p.end());
   return out;
 }
 
@@ -911,6 +931,7 @@ struct RelaxResult
   Id projections = 0;
   Id remaining = 0;
   double seconds = 0;
+  double scanSeconds = 0;
 };
 
 /// Local repair by relaxation for linear inequalities (Agmon, Motzkin and
@@ -936,26 +957,36 @@ RelaxResult relaxSweeps(const std::vector<Prepared::Row>& rows, std::vector<doub
       inv[i] = q > 0 ? omega / q : 0.0;
     }
   });
-  Id checkpoint = 1000, atHalf = -1;
+  // Stall test at sweeps c = 8000, 16000, ...: the fewest violated rows seen
+  // in [c/2, c) must be below 98% of the fewest in [c/4, c/2). (The count
+  // often rises first, while corrections spread, then falls.)
+  Id checkpoint = 8000;
+  Id minPrev = std::numeric_limits<Id>::max(), minCur = std::numeric_limits<Id>::max();
   for (;;)
   {
+    Timer tscan;
     std::vector<Id> bad = violatedRows(rows, d, accept, nullptr);
+    R.scanSeconds += tscan.seconds();
     R.remaining = static_cast<Id>(bad.size());
     if (bad.empty())
     {
       R.converged = true;
       break;
     }
-    if (R.sweeps == checkpoint / 2)
-      atHalf = R.remaining;
+    if (R.sweeps >= checkpoint / 4 && R.sweeps < checkpoint / 2)
+      minPrev = std::min(minPrev, R.remaining);
+    else if (R.sweeps >= checkpoint / 2)
+      minCur = std::min(minCur, R.remaining);
     if (R.sweeps == checkpoint)
     {
-      if (atHalf >= 0 && static_cast<double>(R.remaining) > 0.98 * static_cast<double>(atHalf))
+      if (static_cast<double>(minCur) >= 0.98 * static_cast<double>(minPrev))
       {
         R.stalled = true;
         break;
       }
       checkpoint *= 2;
+      minPrev = minCur; // approximately the window [c/4, c/2) of the next checkpoint
+      minCur = std::numeric_limits<Id>::max();
     }
     if ((maxSweeps > 0 && R.sweeps >= maxSweeps) || (deadline > 0 && clock.seconds() > deadline))
       break;
@@ -964,7 +995,7 @@ RelaxResult relaxSweeps(const std::vector<Prepared::Row>& rows, std::vector<doub
       m.checkAbort();
       m.message(LogLevel::Debug, "relaxation sweep " + std::to_string(R.sweeps) + ": " + std::to_string(bad.size()) + " rows violated");
     }
-    for (Id i : bad)
+    for (const Id i : bad)
     {
       const Prepared::Row& r = rows[i];
       const double v = rowValue(r, d);
@@ -1372,6 +1403,8 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
     S.relaxSweeps += rr.sweeps;
     S.relaxProjections += rr.projections;
     S.secondsRelax += rr.seconds;
+    m.message(LogLevel::Info, "relaxation: " + std::to_string(rr.sweeps) + " sweeps, " + std::to_string(rr.seconds) +
+      " s of which scanning " + std::to_string(rr.scanSeconds) + " s");
     bool solved = rr.converged;
     if (!solved)
     {

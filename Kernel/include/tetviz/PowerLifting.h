@@ -13,27 +13,33 @@
 // b + |a|^2/4 (the inverse of the thesis's transform Pi). Sorting by the power
 // of the eye with respect to these spheres is then exact (VisibilitySort.h).
 //
-// How it is solved (see the .cpp for details and measured figures):
+// How it is solved:
 //  1. Delaunay fast path: when every internal face passes the strict local
 //     Delaunay test (CGAL exact predicate), the paraboloid h = |p|^2 (w = 0)
 //     is a lifting; no LP.
-//  2. Otherwise an LP (Clp) solved by constraint generation: heights are
-//     corrections of the paraboloid, h = |p|^2 + u - v with u, v >= 0,
-//     minimising sum(u + v) (L1: corrections stay local to non-Delaunay
-//     regions), with one row per internal face "bend >= margin". Only the
-//     rows violated by the current heights are in the LP; the solution is
-//     re-checked against all rows and violated ones are added (dual simplex,
-//     warm start) until none is violated. A restricted LP that is infeasible
-//     proves the full one infeasible.
-//  3. Non-convex meshes: the thesis's extra constraint (no lifted vertex below
+//  2. Start: the paraboloid, or the paraboloid plus a small concave function
+//     of the point index (breaks cospherical ties the way a pulling
+//     triangulation in index order does; the Kuhn split of a structured grid
+//     in VTK's point order is one), whichever violates fewer face rows.
+//  3. Local repair: relaxation for linear inequalities (Agmon, Motzkin and
+//     Schoenberg, over-relaxed Gauss-Seidel sweeps over the violated rows),
+//     one row per internal face "bend >= margin"; it ends in finitely many
+//     projections when a lifting exists and is stopped when it stalls.
+//  4. LP (Clp) when the relaxation stalls: constraint generation on the rows
+//     still violated, an L1-minimal correction of the heights, rows added
+//     when violated; a restricted LP that is infeasible proves the full one
+//     infeasible (its Farkas ray is checked numerically before it is trusted).
+//  5. Non-convex meshes: the thesis's extra constraint (no lifted vertex below
 //     the plane of a tet with a boundary face) is generated lazily: the
 //     regular triangulation (CGAL) of the weighted points is built, every
-//     boundary tet that is not one of its cells yields the most violating
-//     vertex (greedy descent on the regular triangulation), added as a row.
-//     When every boundary tet is a regular cell (and every internal face is
-//     locally convex), every tet is, so the mesh is a subcomplex of a regular
-//     triangulation: non-adjacent occlusions through concavities sort too.
-//  4. Certificate: every row of the final lifting is re-checked with CGAL's
+//     boundary tet that is not one of its cells yields its lowest vertex
+//     relative to its plane (descent on the regular triangulation), added as
+//     a row; steps 3-4 run again. When every boundary tet is a regular cell
+//     (and every internal face is locally convex), every tet is, so the mesh
+//     is a subcomplex of a regular triangulation: non-adjacent occlusions
+//     through concavities sort exactly too. Skipped for convex meshes (exact
+//     test of the boundary surface).
+//  6. Certificate: every row of the final lifting is re-checked with CGAL's
 //     exact power test (power_side_of_oriented_power_sphere_3) on the mesh's
 //     own coordinates and the returned weights.
 //
