@@ -13,6 +13,19 @@ target_link_libraries(tetviz_kernel
   PUBLIC Threads::Threads
   PRIVATE CGAL::CGAL TetGen::TetGen PkgConfig::CLP TBB::tbb)
 target_compile_options(tetviz_kernel PRIVATE -Wall -Wextra)
+# Generator of the tetrahedron-splitting tables (TetSplit.h). It compiles the
+# Marching Tetrahedra sources it reuses directly, so it never depends on the
+# generated file it writes. The output is checked in (src/generated/); the test
+# kernel.split_tables.regenerate rebuilds it and compares byte for byte.
+add_executable(tetviz_generate_split_tables tools/generate_split_tables.cpp
+  src/MarchingTetrahedra.cpp src/Geometry.cpp src/IntervalTree.cpp src/MeshView.cpp)
+target_include_directories(tetviz_generate_split_tables PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/include")
+target_link_libraries(tetviz_generate_split_tables PRIVATE CGAL::CGAL TBB::tbb Threads::Threads)
+add_custom_target(tetviz_update_split_tables
+  COMMAND tetviz_generate_split_tables "${CMAKE_CURRENT_SOURCE_DIR}/src/generated/TetSplitTables.inc"
+  COMMENT "Regenerating Kernel/src/generated/TetSplitTables.inc"
+  VERBATIM)
+
 install(TARGETS tetviz_kernel EXPORT TetViz
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
@@ -24,4 +37,11 @@ if(BUILD_TESTING)
   target_link_libraries(tetviz_kernel_tests PRIVATE tetviz_kernel GTest::gtest_main CGAL::CGAL TBB::tbb)
   include(GoogleTest)
   gtest_discover_tests(tetviz_kernel_tests TEST_PREFIX "kernel." DISCOVERY_TIMEOUT 60)
+  add_test(NAME kernel.split_tables.regenerate
+    COMMAND "${CMAKE_COMMAND}"
+      "-DGENERATOR=$<TARGET_FILE:tetviz_generate_split_tables>"
+      "-DOUT=${CMAKE_BINARY_DIR}/Testing/Temporary/TetSplitTables.inc"
+      "-DREFERENCE=${CMAKE_CURRENT_SOURCE_DIR}/src/generated/TetSplitTables.inc"
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/tools/check_split_tables.cmake")
+  set_tests_properties(kernel.split_tables.regenerate PROPERTIES LABELS "kernel" TIMEOUT 600)
 endif()

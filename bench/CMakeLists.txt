@@ -6,11 +6,11 @@ target_include_directories(tetviz_bench PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 
 set(tetviz_bench_vtk
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::CommonSystem
-  VTK::FiltersCore VTK::FiltersGeneral VTK::IOXML VTK::IOParallel)
+  VTK::FiltersCore VTK::FiltersGeneral VTK::IOXML VTK::IOParallel VTK::RenderingCore)
 # TetViz modules present in this build (cases use __has_include for classes
 # that may not exist yet).
 set(tetviz_bench_modules)
-foreach(_m IN ITEMS TetViz::FiltersCore TetViz::IO)
+foreach(_m IN ITEMS TetViz::FiltersCore TetViz::IO TetViz::FiltersSort)
   if(TARGET ${_m})
     list(APPEND tetviz_bench_modules ${_m})
   endif()
@@ -71,4 +71,22 @@ if(TARGET TetViz::RenderingVolume)
     TETVIZ_EMBEDDED_DATA_DIR="${tetviz_bench_embedded}")
   vtk_module_autoinit(TARGETS tetviz_bench_render MODULES TetViz::RenderingVolume TetViz::IO
     VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::IOImage VTK::IOXML)
+endif()
+
+# Isosurfaces inside the volume and DTFs (issue 6): the thesis's Table 4.1.
+if(TARGET TetViz::RenderingVolume)
+  add_executable(tetviz_bench_split split/SplitBench.cxx)
+  target_link_libraries(tetviz_bench_split PRIVATE TetViz::RenderingVolume TetViz::FiltersCore TetViz::IO
+    VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingVolume VTK::RenderingVolumeOpenGL2 VTK::IOImage
+    VTK::IOXML CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_compile_definitions(tetviz_bench_split PRIVATE
+    TETVIZ_DEFAULT_DATA_DIR="${TETVIZ_DATA_DIR}"
+    TETVIZ_EMBEDDED_DATA_DIR="${tetviz_bench_embedded}")
+  vtk_module_autoinit(TARGETS tetviz_bench_split MODULES TetViz::RenderingVolume TetViz::IO
+    VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::IOImage VTK::IOXML)
+  if(BUILD_TESTING)
+    add_test(NAME bench.split.smoke COMMAND tetviz_bench_split --size 64 --repeat 1 --no-reference)
+    set_tests_properties(bench.split.smoke PROPERTIES LABELS "bench" TIMEOUT 300
+      PASS_REGULAR_EXPRESSION "Table 4.1")
+  endif()
 endif()

@@ -33,5 +33,18 @@ echo "== stage 3: direct volume rendering (exact projected tetrahedra, checked a
 "$TETVIZ" --json render "$DATA" --tf "$ROOT/Examples/TransferFunctions/relative-peaks.json" --size 256x256 \
   --azimuth 30 --elevation 20 --zoom 1.6 --compare -o "$OUT/c60-volume-256.png" > "$OUT/c60-volume-compare.json"
 
+echo "== stage 4: visibility sorting (power diagram from the lifting, MPVO, VTK's centroid sort; violations counted)"
+"$TETVIZ" --quiet sort "$DATA" --eye 40,30,50 --method all --check --rays 2000 --save "$OUT/c60-lifted.vtu" \
+  | tee "$OUT/c60-sort.txt"
+"$TETVIZ" --json sort "$POINTS" --eye 2,1.5,3 --method all --check > "$OUT/scattered-sort.json"
+
+echo "== stage 5: isosurfaces inside the volume and discontinuous transfer functions (table-driven splitting)"
+"$TETVIZ" --quiet split "$DATA" --iso 0.15 --iso 0.35 -o "$OUT/c60-split.vtu" --facets "$OUT/c60-split-facets.vtp" \
+  | tee "$OUT/c60-split.txt"
+"$TETVIZ" --quiet render "$DATA" --dtf "$ROOT/Examples/TransferFunctions/c60-two-jumps.json" --size 512x512 \
+  --azimuth 30 --elevation 20 --zoom 1.6 -o "$OUT/c60-dtf.png" | tee "$OUT/c60-dtf.txt"
+PYTHONPATH="$BUILD/python" bash "$ROOT/scripts/xvfb.sh" /usr/bin/python3 "$ROOT/Examples/Python/isosurface_volume.py" \
+  "$DATA" "$OUT/c60-isosurface-volume-split-trivial-reference.png" | tee "$OUT/c60-isosurface-volume.txt"
+
 echo "main job done: outputs in $OUT"
 ls -l "$OUT"

@@ -13,6 +13,7 @@
 // them as ParaView exports; "Points" gives the opacity function when saved).
 #include "tvCli.h"
 
+#include "tvDiscontinuousTransferFunction.h"
 #include "tvProjectedTetrahedraMapper.h"
 #include "tvReferenceVolumeRenderer.h"
 
@@ -58,6 +59,14 @@ struct RenderOptions
   int orderRepair = 4;
   std::string sort = "default";
   double tolerance = 1e-6;
+  // Isosurfaces and discontinuous transfer functions (issue 6).
+  std::vector<std::string> iso;
+  std::string isoScale = "absolute";
+  std::string dtf;
+  std::string dtfMode = "split";
+  bool shade = false;
+  double c1Threshold = -1.0;
+  long long c1Budget = -1;
 };
 
 using tvcli::Failure;
@@ -210,6 +219,189 @@ vtkSmartPointer<vtkVolumeProperty> loadTransferFunction(
   return property;
 }
 
+/// An RGBA quadruple [r, g, b, a] of a DTF file.
+void rgbaOf(const json& v, const std::string& file, const char* what, double out[4])
+{
+  if (!v.is_array() || v.size() != 4)
+    throw Failure{ file + ": \"" + what + "\" must be [r, g, b, a]", 2 };
+  for (int k = 0; k < 4; ++k)
+  {
+    out[k] = v[k].get<double>();
+    if (!std::isfinite(out[k]) || out[k] < 0)
+      throw Failure{ file + ": \"" + what + "\" must hold finite non-negative numbers", 2 };
+  }
+}
+
+/// The discontinuous transfer function of --dtf FILE and --iso values (see
+/// Apps/tetviz/transfer-function.md); `base` receives a volume property made
+/// from the file's own base when it has one (colour and opacity).
+vtkSmartPointer<tvDiscontinuousTransferFunction> loadDtf(const RenderOptions& o, const double range[2],
+  double diagonal, json& info, vtkSmartPointer<vtkVolumeProperty>& base)
+{
+  auto dtf = vtkSmartPointer<tvDiscontinuousTransferFunction>::New();
+  if (!o.dtf.empty())
+  {
+    std::ifstream in(o.dtf);
+    if (!in)
+      throw Failure{ "no such file: " + o.dtf, 3 };
+    json j;
+    try
+    {
+      in >> j;
+    }
+    catch (const std::exception& e)
+    {
+      throw Failure{ o.dtf + ": not valid JSON (" + std::string(e.what()) + ")", 2 };
+    }
+    if (!j.is_object())
+      throw Failure{ o.dtf + ": expected a JSON object", 2 };
+    const std::string scale = j.value("scale", std::string("absolute"));
+    if (scale != "absolute" && scale != "relative")
+      throw Failure{ o.dtf + ": \"scale\" must be \"absolute\" or \"relative\"", 2 };
+    const bool relative = scale == "relative";
+    auto x = [&](const json& v) {
+      const double t = v.get<double>();
+      return relative ? range[0] + t * (range[1] - range[0]) : t;
+    };
+    const bool hasColor = j.contains("color"), hasOpacity = j.contains("opacity");
+    if (hasColor != hasOpacity)
+      throw Failure{ o.dtf + ": a base needs both \"color\" and \"opacity\"", 2 };
+    if (hasColor)
+    {
+      vtkNew<vtkColorTransferFunction> c;
+      vtkNew<vtkPiecewiseFunction> a;
+      if (!j["color"].is_array() || j["color"].empty() || !j["opacity"].is_array() || j["opacity"].empty())
+        throw Failure{ o.dtf + ": \"color\" and \"opacity\" must be non-empty arrays", 2 };
+      for (const auto& n : j["color"])
+      {
+        if (!n.is_array() || n.size() != 4)
+          throw Failure{ o.dtf + ": every colour node is [x, r, g, b]", 2 };
+        c->AddRGBPoint(x(n[0]), n[1].get<double>(), n[2].get<double>(), n[3].get<double>());
+      }
+      for (const auto& n : j["opacity"])
+      {
+        if (!n.is_array() || n.size() != 2 || n[1].get<double>() < 0)
+          throw Failure{ o.dtf + ": every opacity node is [x, a] with a >= 0", 2 };
+        a->AddPoint(x(n[0]), n[1].get<double>());
+      }
+      const bool clamping = j.value("clamping", true);
+      c->SetClamping(clamping);
+      a->SetClamping(clamping);
+      dtf->SetBase(c, a);
+      double unit = diagonal / 50.0;
+      if (j.contains("unit_distance"))
+        unit = j["unit_distance"].get<double>();
+      else if (j.contains("unit_distance_fraction"))
+        unit = j["unit_distance_fraction"].get<double>() * diagonal;
+      if (o.unitDistance > 0)
+        unit = o.unitDistance;
+      if (!(unit > 0))
+        throw Failure{ o.dtf + ": the unit distance must be positive", 2 };
+      base = vtkSmartPointer<vtkVolumeProperty>::New();
+      base->SetColor(c);
+      base->SetScalarOpacity(a);
+      base->SetScalarOpacityUnitDistance(unit);
+      base->SetInterpolationTypeToLinear();
+      info["base"] = "own";
+      info["unit_distance"] = unit;
+    }
+    else
+      info["base"] = "the --tf transfer function";
+    if (j.contains("discontinuities"))
+    {
+      if (!j["discontinuities"].is_array())
+        throw Failure{ o.dtf + ": \"discontinuities\" must be an array", 2 };
+      for (const auto& d : j["discontinuities"])
+      {
+        if (!d.is_object() || !d.contains("x"))
+          throw Failure{ o.dtf + ": every discontinuity is an object with \"x\"", 2 };
+        double l[4], r[4], v[4] = { 0, 0, 0, 0 };
+        const char* valueKey = d.contains("surface") ? "surface" : "value";
+        if (d.contains(valueKey))
+          rgbaOf(d[valueKey], o.dtf, valueKey, v);
+        if (v[3] > 1)
+          throw Failure{ o.dtf + ": a surface opacity must lie in [0, 1]", 2 };
+        const bool hasL = d.contains("left"), hasR = d.contains("right");
+        if (hasL != hasR)
+          throw Failure{ o.dtf + ": a discontinuity has both \"left\" and \"right\", or neither (an isosurface)", 2 };
+        if (hasL)
+        {
+          rgbaOf(d["left"], o.dtf, "left", l);
+          rgbaOf(d["right"], o.dtf, "right", r);
+          dtf->AddDiscontinuity(x(d["x"]), l, v, r);
+        }
+        else
+          dtf->AddIsosurface(x(d["x"]), v[0], v[1], v[2], v[3]);
+      }
+    }
+    if (j.contains("isosurfaces"))
+    {
+      for (const auto& d : j["isosurfaces"])
+      {
+        double v[4] = { 1, 1, 1, 0.5 };
+        if (!d.is_object() || !d.contains("x"))
+          throw Failure{ o.dtf + ": every isosurface is an object with \"x\"", 2 };
+        if (d.contains("color"))
+          rgbaOf(d["color"], o.dtf, "color", v);
+        if (v[3] > 1)
+          throw Failure{ o.dtf + ": a surface opacity must lie in [0, 1]", 2 };
+        dtf->AddIsosurface(x(d["x"]), v[0], v[1], v[2], v[3]);
+      }
+    }
+    if (j.contains("shading"))
+    {
+      const json& sh = j["shading"];
+      dtf->SetShading(sh.value("enabled", true));
+      dtf->SetAmbient(sh.value("ambient", dtf->GetAmbient()));
+      dtf->SetDiffuse(sh.value("diffuse", dtf->GetDiffuse()));
+      dtf->SetSpecular(sh.value("specular", dtf->GetSpecular()));
+      dtf->SetSpecularPower(sh.value("power", dtf->GetSpecularPower()));
+    }
+    info["file"] = o.dtf;
+  }
+  // --iso v[:r,g,b,a]
+  for (const std::string& spec : o.iso)
+  {
+    const auto colon = spec.find(':');
+    double v[4] = { 1, 1, 1, 0.5 };
+    double value = 0;
+    try
+    {
+      std::size_t used = 0;
+      const std::string head = spec.substr(0, colon);
+      value = std::stod(head, &used);
+      if (used != head.size())
+        throw std::invalid_argument(spec);
+      if (colon != std::string::npos)
+      {
+        std::istringstream c(spec.substr(colon + 1));
+        char comma = 0;
+        if (!(c >> v[0] >> comma >> v[1] >> comma >> v[2] >> comma >> v[3]) || !c.eof())
+          throw std::invalid_argument(spec);
+      }
+    }
+    catch (const std::exception&)
+    {
+      throw Failure{ "--iso must be VALUE or VALUE:r,g,b,a (e.g. 0.3:1,0.8,0.2,0.6), got '" + spec + "'", 2 };
+    }
+    for (double c : v)
+      if (!(c >= 0 && c <= 1))
+        throw Failure{ "--iso " + spec + ": colour and opacity must lie in [0, 1]", 2 };
+    if (o.isoScale == "relative")
+      value = range[0] + value * (range[1] - range[0]);
+    dtf->AddIsosurface(value, v[0], v[1], v[2], v[3]);
+  }
+  if (o.shade)
+    dtf->ShadingOn();
+  info["discontinuities"] = dtf->GetNumberOfDiscontinuities();
+  json values = json::array();
+  for (int i = 0; i < dtf->GetNumberOfDiscontinuities(); ++i)
+    values.push_back(dtf->GetDiscontinuityValue(i));
+  info["values"] = values;
+  info["shading"] = dtf->GetShading() != 0;
+  return dtf;
+}
+
 /// RGB (over the background) or straight-alpha RGBA PNG of a renderer image.
 void writePng(vtkImageData* img, const RenderOptions& o, const std::string& file)
 {
@@ -274,8 +466,27 @@ void runRender(const RenderOptions& o)
   grid->GetBounds(b);
   const double diag =
     std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) + (b[5] - b[4]) * (b[5] - b[4]));
-  json tfInfo;
-  vtkSmartPointer<vtkVolumeProperty> property = loadTransferFunction(o, range, diag, tfInfo);
+  json tfInfo, dtfInfo;
+  vtkSmartPointer<tvDiscontinuousTransferFunction> dtf;
+  vtkSmartPointer<vtkVolumeProperty> property;
+  if (!o.dtf.empty() || !o.iso.empty())
+  {
+    vtkSmartPointer<vtkVolumeProperty> base;
+    dtf = loadDtf(o, range, diag, dtfInfo, base);
+    if (o.tf.empty() && !base)
+      throw Failure{ "--iso and a --dtf file without a base of its own need --tf (the volume's transfer function)",
+        2 };
+    if (!o.tf.empty())
+      property = loadTransferFunction(o, range, diag, tfInfo);
+    else
+      property = base;
+  }
+  else
+  {
+    if (o.tf.empty())
+      throw Failure{ "--tf is required (or --dtf with a base)", 2 };
+    property = loadTransferFunction(o, range, diag, tfInfo);
+  }
   const double readSeconds = seconds(t0);
 
   // Camera: VTK's default view (down -z, y up) fitted to the bounding
@@ -306,6 +517,8 @@ void runRender(const RenderOptions& o)
   j["camera"] = { { "azimuth", o.azimuth }, { "elevation", o.elevation }, { "zoom", o.zoom },
     { "parallel", o.parallel }, { "view_angle", o.viewAngle } };
   j["transfer_function"] = tfInfo;
+  if (dtf)
+    j["dtf"] = dtfInfo;
   j["seconds_read"] = readSeconds;
 
   vtkSmartPointer<vtkImageData> ptImage, refImage;
@@ -322,6 +535,20 @@ void runRender(const RenderOptions& o)
     }
     else if (o.sort != "default")
       throw Failure{ "--sort must be default or centroid", 2 };
+    if (dtf)
+    {
+      mapper->SetDiscontinuousTransferFunction(dtf);
+      if (o.dtfMode == "split")
+        mapper->SetDiscontinuityRenderingToSplit();
+      else if (o.dtfMode == "trivial-behind")
+        mapper->SetDiscontinuityRenderingToTrivialFacetBehind();
+      else if (o.dtfMode == "trivial-front")
+        mapper->SetDiscontinuityRenderingToTrivialFacetInFront();
+      else
+        throw Failure{ "--dtf-mode must be split, trivial-behind or trivial-front", 2 };
+      mapper->SetC1Threshold(o.c1Threshold);
+      mapper->SetC1Budget(static_cast<vtkIdType>(o.c1Budget));
+    }
     vtkNew<vtkVolume> volume;
     volume->SetMapper(mapper);
     volume->SetProperty(property);
@@ -338,6 +565,36 @@ void runRender(const RenderOptions& o)
     r["tets_near_clipped"] = mapper->GetLastNumberOfTetrahedraClipped();
     r["order_violations"] = mapper->GetLastNumberOfOrderViolations();
     r["pixels_with_order_violations"] = mapper->GetLastNumberOfPixelsWithViolations();
+    if (dtf)
+    {
+      json d;
+      d["mode"] = o.dtfMode;
+      d["tets_crossed"] = mapper->GetLastNumberOfTetrahedraCrossed();
+      d["split_pieces"] = mapper->GetLastNumberOfSplitPieces();
+      d["tets_rendered"] = mapper->GetLastNumberOfTetrahedraDrawn() - mapper->GetLastNumberOfTetrahedraCrossed() +
+        (o.dtfMode == "split" ? mapper->GetLastNumberOfSplitPieces() : mapper->GetLastNumberOfTetrahedraCrossed());
+      d["isosurface_triangles"] = mapper->GetLastNumberOfIsosurfaceTriangles();
+      d["surface_fragments"] = mapper->GetLastNumberOfSurfaceFragments();
+      d["local_order_violations"] = mapper->GetLastNumberOfLocalOrderViolations();
+      if (o.c1Threshold >= 0)
+      {
+        d["c1_threshold"] = o.c1Threshold;
+        d["c1_budget"] = o.c1Budget;
+        d["c1_candidates"] = mapper->GetLastNumberOfC1Candidates();
+        d["c1_split"] = mapper->GetLastNumberOfC1Split();
+        d["c1_max_error"] = mapper->GetLastMaximumColorError();
+      }
+      r["dtf"] = d;
+      text << "discontinuities (" << o.dtfMode << "): " << tvcli::humanCount(mapper->GetLastNumberOfTetrahedraCrossed())
+           << " tetrahedra crossed";
+      if (o.dtfMode == "split")
+        text << ", split into " << tvcli::humanCount(mapper->GetLastNumberOfSplitPieces()) << " pieces";
+      text << ", " << tvcli::humanCount(mapper->GetLastNumberOfIsosurfaceTriangles()) << " isosurface triangles\n";
+      if (o.c1Threshold >= 0)
+        text << "C1 breakpoints: " << tvcli::humanCount(mapper->GetLastNumberOfC1Candidates())
+             << " tetrahedra with colour error above " << o.c1Threshold << ", " << tvcli::humanCount(mapper->GetLastNumberOfC1Split())
+             << " within the budget (max error " << mapper->GetLastMaximumColorError() << ")\n";
+    }
     j["projected_tetrahedra"] = r;
     text << "projected tetrahedra (" << mapper->GetVisibilitySort()->GetClassName() << "): "
          << mapper->GetLastSortTime() + mapper->GetLastRenderTime() << " s (sort " << mapper->GetLastSortTime()
@@ -351,6 +608,7 @@ void runRender(const RenderOptions& o)
     ref->SetInputData(grid);
     ref->SetCamera(camera);
     ref->SetVolumeProperty(property);
+    ref->SetDiscontinuousTransferFunction(dtf);
     ref->SetSize(width, height);
     ref->SetTolerance(o.tolerance);
     tvcli::run(ref, "reference render");
@@ -421,7 +679,8 @@ void setupRender(CLI::App& app)
   app.description("direct volume rendering into a PNG (exact projected tetrahedra; --reference: the reference "
                   "ray tracer). Transfer-function files: see Apps/tetviz/transfer-function.md");
   tvcli::addReadOptions(app, o->read);
-  app.add_option("--tf", o->tf, "transfer function (TetViz JSON or a ParaView colour-map preset)")->required();
+  app.add_option("--tf", o->tf, "transfer function (TetViz JSON or a ParaView colour-map preset); optional with a "
+                                "--dtf file that has its own base");
   app.add_option("--tf-name", o->tfName, "preset name in a ParaView preset list (default: the first)");
   app.add_option("--size", o->size, "image size WIDTHxHEIGHT (default 512x512)");
   app.add_option("-o,--output", o->out, "output PNG")->required();
@@ -441,6 +700,18 @@ void setupRender(CLI::App& app)
     ->check(CLI::Range(0, 64));
   app.add_option("--sort", o->sort, "visibility sort: default (power diagram when built, else centroid) or centroid");
   app.add_option("--tolerance", o->tolerance, "reference quadrature tolerance (default 1e-6)");
+  app.add_option("--iso", o->iso,
+    "isosurface inside the volume: VALUE or VALUE:r,g,b,a (colour and opacity in [0,1], default 1,1,1,0.5); "
+    "repeatable");
+  app.add_option("--iso-scale", o->isoScale, "--iso values: absolute (default) or relative to the scalar range")
+    ->check(CLI::IsMember({ "absolute", "relative" }));
+  app.add_option("--dtf", o->dtf, "discontinuous transfer function (JSON, see Apps/tetviz/transfer-function.md)");
+  app.add_option("--dtf-mode", o->dtfMode,
+    "split (default: crossed tetrahedra split on the fly), trivial-behind or trivial-front (no split, for comparison)")
+    ->check(CLI::IsMember({ "split", "trivial-behind", "trivial-front" }));
+  app.add_flag("--shade", o->shade, "shade the isosurfaces (headlight, interpolated gradient normals)");
+  app.add_option("--c1-threshold", o->c1Threshold, "report tetrahedra whose colour error Q exceeds this (thesis 4.3.1)");
+  app.add_option("--c1-budget", o->c1Budget, "at most this many C1 splits per frame (default: no limit)");
   app.callback([o]() { runRender(*o); });
 }
 } // namespace

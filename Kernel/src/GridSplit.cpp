@@ -50,6 +50,31 @@ const Template& fiveTemplate(int parity)
 }
 } // namespace
 
+std::vector<double> structuredLiftingHeights(const std::array<Id, 3>& dims, HexSplit split)
+{
+  if (dims[0] < 1 || dims[1] < 1 || dims[2] < 1)
+  {
+    throw Error("structured grid dimensions must be positive");
+  }
+  const Id ni = dims[0], nj = dims[1], nk = dims[2];
+  std::vector<double> h(static_cast<size_t>(ni * nj * nk));
+  tbb::parallel_for(tbb::blocked_range<Id>(0, nk), [&](const tbb::blocked_range<Id>& r) {
+    for (Id k = r.begin(); k != r.end(); ++k)
+      for (Id j = 0; j < nj; ++j)
+        for (Id i = 0; i < ni; ++i)
+        {
+          const double x = static_cast<double>(i), y = static_cast<double>(j), z = static_cast<double>(k);
+          double v = x * x + y * y + z * z;
+          if (split == HexSplit::Six)
+            v += (x - y) * (x - y) + (y - z) * (y - z) + (x - z) * (x - z);
+          else
+            v += ((i + j + k) & 1) == 0 ? 0.5 : 0.0;
+          h[static_cast<size_t>(i + ni * (j + nj * k))] = v;
+        }
+  });
+  return h;
+}
+
 void splitHexahedron(const Id hex[8], HexSplit split, int parity, std::vector<Id>& out)
 {
   const Template& t = split == HexSplit::Six ? kuhnTemplate() : fiveTemplate(parity & 1);

@@ -284,6 +284,24 @@ int caseTriangleCount(int c)
   const CaseEntry& e = caseTable().entries[c];
   return e.size == 4 ? 2 : (e.size == 3 ? 1 : 0);
 }
+
+int casePolygon(int c, int corners[4], int* faceVertex)
+{
+  if (c < 0 || c >= 81)
+  {
+    throw Error("mt::casePolygon: case index out of range");
+  }
+  const CaseEntry& e = caseTable().entries[c];
+  for (int k = 0; k < 4; ++k)
+  {
+    corners[k] = k < e.size ? e.poly[k] : -1;
+  }
+  if (faceVertex)
+  {
+    *faceVertex = e.faceVertex;
+  }
+  return e.size;
+}
 } // namespace mt
 
 // ---------------------------------------------------------------- extractor

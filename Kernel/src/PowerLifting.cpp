@@ -42,16 +42,11 @@
 
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
-#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
-#include <map>
-#include <tuple>
-#include <cstdlib>
 #include <limits>
 #include <numeric>
 #include <sstream>
@@ -509,7 +504,7 @@ std::vector<Id> violatedRows(const std::vector<Prepared::Row>& rows, const std::
     {
       if (inLP && (*inLP)[i])
         continue;
-      if (rowValue(rows[i], d) < threshold)
+      if (!(rowValue(rows[i], d) >= threshold)) // NaN counts as violated
         out.push_back(i);
     }
   });
@@ -942,7 +937,7 @@ struct RelaxResult
 /// when the number of violated rows stops shrinking (compared at sweeps
 /// 2^k * 1000), at maxSweeps or at the deadline.
 RelaxResult relaxSweeps(const std::vector<Prepared::Row>& rows, std::vector<double>& d, double target, double accept,
-  double omega, double deadline, Id maxSweeps, const Timer& clock, const Monitor& m)
+  double omega, double deadline, Id maxSweeps, bool stallDetection, const Timer& clock, const Monitor& m)
 {
   RelaxResult R;
   Timer t;
@@ -979,7 +974,7 @@ RelaxResult relaxSweeps(const std::vector<Prepared::Row>& rows, std::vector<doub
       minCur = std::min(minCur, R.remaining);
     if (R.sweeps == checkpoint)
     {
-      if (static_cast<double>(minCur) >= 0.98 * static_cast<double>(minPrev))
+      if (stallDetection && static_cast<double>(minCur) >= 0.98 * static_cast<double>(minPrev))
       {
         R.stalled = true;
         break;
@@ -995,17 +990,20 @@ RelaxResult relaxSweeps(const std::vector<Prepared::Row>& rows, std::vector<doub
       m.checkAbort();
       m.message(LogLevel::Debug, "relaxation sweep " + std::to_string(R.sweeps) + ": " + std::to_string(bad.size()) + " rows violated");
     }
-    for (const Id i : bad)
-    {
-      const Prepared::Row& r = rows[i];
-      const double v = rowValue(r, d);
-      if (v >= accept)
-        continue;
-      const double step = (target - v) * inv[i];
-      for (int k = 0; k < 5; ++k)
-        d[r.v[k]] += step * r.c[k];
-      ++R.projections;
-    }
+    // Two passes over the violated rows per scan of all rows (the scan is the
+    // expensive part; a row fixed in the first pass is skipped in the second).
+    for (int pass = 0; pass < 2; ++pass)
+      for (const Id i : bad)
+      {
+        const Prepared::Row& r = rows[i];
+        const double v = rowValue(r, d);
+        if (v >= accept)
+          continue;
+        const double step = (target - v) * inv[i];
+        for (int k = 0; k < 5; ++k)
+          d[r.v[k]] += step * r.c[k];
+        ++R.projections;
+      }
     ++R.sweeps;
   }
   R.seconds = t.seconds();
@@ -1141,6 +1139,21 @@ CGResult constraintGeneration(const std::vector<Prepared::Row>& allRows, const s
     if (status == 1)
     {
       R.farkasResidual = checkFarkas(lp.model);
+      if (R.farkasResidual < 0)
+      {
+        // Presolve can detect infeasibility without leaving a ray: solve
+        // again without it (dual, then primal simplex) to get one.
+        for (int pass = 0; pass < 2 && R.farkasResidual < 0; ++pass)
+        {
+          if (pass == 0)
+            lp.model.dual(0);
+          else
+            lp.model.primal(0);
+          R.iterations += lp.model.numberIterations();
+          if (lp.model.status() == 1)
+            R.farkasResidual = checkFarkas(lp.model);
+        }
+      }
       if (R.farkasResidual >= 0 && R.farkasResidual < 1e-6)
       {
         R.status = 1;
@@ -1215,6 +1228,17 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
 {
   Timer total;
   checkInput(mesh);
+  if (!opt.startHeights.empty())
+  {
+    if (static_cast<Id>(opt.startHeights.size()) != mesh.numberOfPoints())
+    {
+      throw Error("lifting: " + std::to_string(opt.startHeights.size()) + " start heights for " +
+        std::to_string(mesh.numberOfPoints()) + " points");
+    }
+    for (const double h : opt.startHeights)
+      if (!std::isfinite(h))
+        throw Error("lifting: a start height is not finite");
+  }
   LiftingResult R;
   LiftingStats& S = R.stats;
   S.points = mesh.numberOfPoints();
@@ -1385,6 +1409,56 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
         dVar[j] = bestEta * pIdx[j];
     }
     S.startPerturbation = bestEta;
+    if (!opt.startHeights.empty() && best > 0)
+    {
+      // h = |x'|^2 + beta * hint: beta from the ratio of the typical row
+      // values of the paraboloid and of the hint, over 13 decades around it.
+      std::vector<double> hint(static_cast<size_t>(nv)), d(static_cast<size_t>(nv));
+      for (int j = 0; j < nv; ++j)
+        hint[j] = opt.startHeights[static_cast<size_t>(P.varPoint[j])];
+      const Id sampleStep = std::max<Id>(1, nFace / 4096);
+      std::vector<double> par, hv;
+      for (Id i = 0; i < nFace; i += sampleStep)
+      {
+        const Prepared::Row& r = rows[i];
+        double v = 0;
+        for (int k = 0; k < 5; ++k)
+          v += r.c[k] * (hint[r.v[k]] - hint[r.v[0]]);
+        par.push_back(std::fabs(r.par));
+        hv.push_back(std::fabs(v));
+      }
+      double ratio = 1.0;
+      if (!par.empty())
+      {
+        std::nth_element(par.begin(), par.begin() + par.size() / 2, par.end());
+        std::nth_element(hv.begin(), hv.begin() + hv.size() / 2, hv.end());
+        if (hv[hv.size() / 2] > 0 && par[par.size() / 2] > 0)
+          ratio = par[par.size() / 2] / hv[hv.size() / 2];
+      }
+      Id bestHint = std::numeric_limits<Id>::max();
+      double bestBeta = 0;
+      for (int e = -6; e <= 6; ++e)
+      {
+        const double beta = ratio * std::pow(10.0, e);
+        for (int j = 0; j < nv; ++j)
+          d[j] = beta * hint[j];
+        const Id c = countBelow(d);
+        if (c < bestHint)
+        {
+          bestHint = c;
+          bestBeta = beta;
+        }
+      }
+      S.startHeightsViolations = bestHint;
+      if (bestHint < best)
+      {
+        best = bestHint;
+        S.startPerturbation = 0;
+        S.startHeightsFactor = bestBeta;
+        for (int j = 0; j < nv; ++j)
+          dVar[j] = bestBeta * hint[j];
+      }
+    }
     S.startViolations = best;
     S.secondsCheck += t.seconds();
   }
@@ -1399,13 +1473,21 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
   {
     // 1. Local repair: relaxation.
     m.report(0.1, "lifting: relaxation");
-    RelaxResult rr = relaxSweeps(rows, dVar, eps, accept, opt.relaxOmega, deadline, opt.maxSweeps, total, m);
+    RelaxResult rr =
+      relaxSweeps(rows, dVar, eps, accept, opt.relaxOmega, deadline, opt.maxSweeps, opt.stallDetection, total, m);
     S.relaxSweeps += rr.sweeps;
     S.relaxProjections += rr.projections;
     S.secondsRelax += rr.seconds;
     m.message(LogLevel::Info, "relaxation: " + std::to_string(rr.sweeps) + " sweeps, " + std::to_string(rr.seconds) +
       " s of which scanning " + std::to_string(rr.scanSeconds) + " s");
     bool solved = rr.converged;
+    if (!solved && rr.remaining > opt.maxLPRows)
+    {
+      why = std::string(rr.stalled ? "the relaxation stalled" : "the relaxation was stopped") + " after " +
+        std::to_string(rr.sweeps) + " sweeps with " + std::to_string(rr.remaining) +
+        " rows violated, too many for the LP (maxLPRows " + std::to_string(opt.maxLPRows) + ")";
+      break;
+    }
     if (!solved)
     {
       // 2. LP (Clp) from where the relaxation stopped.
@@ -1522,8 +1604,10 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
   std::ostringstream msg;
   if (local == Projectivity::Projective)
   {
-    msg << "lifting found: " << S.startViolations << " of " << S.internalFaces << " face rows repaired ("
-        << S.relaxSweeps << " relaxation sweeps";
+    msg << "lifting found: " << S.startViolations << " of " << S.internalFaces << " face rows repaired"
+        << (S.startHeightsFactor > 0 ? " from the given start heights" : "")
+        << " (" << S.relaxSweeps
+        << " relaxation sweeps";
     if (S.rounds)
       msg << ", " << S.rounds << " LP rounds on " << S.lpRows << " rows";
     if (S.lpBoundaryRows)
@@ -1540,6 +1624,15 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
   else
   {
     msg << why;
+  }
+  if (!R.delaunay)
+  {
+    msg << "; start: " << S.startViolations << " of " << S.internalFaces << " rows violated by "
+        << (S.startHeightsFactor > 0 ? std::string("the given start heights")
+            : S.startPerturbation > 0 ? std::string("the index-perturbed paraboloid")
+                                      : std::string("the paraboloid"));
+    if (S.startHeightsViolations >= 0 && !(S.startHeightsFactor > 0))
+      msg << " (start heights: " << S.startHeightsViolations << ")";
   }
   R.message = msg.str();
   m.report(1.0, "lifting");

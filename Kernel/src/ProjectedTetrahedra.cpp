@@ -1,7 +1,9 @@
 #include "tetviz/ProjectedTetrahedra.h"
 
+#include "tetviz/DiscontinuousTransferFunction.h"
 #include "tetviz/EmissionAbsorption.h"
 #include "tetviz/Geometry.h"
+#include "tetviz/TetSplit.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/combinable.h>
@@ -389,10 +391,21 @@ struct Pending
 struct TileCounters
 {
   Id fragments = 0, pieces = 0, repairs = 0, violations = 0, violationPixels = 0, terminated = 0;
+  Id surfaces = 0, localViolations = 0;
+};
+
+/// Per-thread scratch of the on-the-fly split.
+struct SplitScratch
+{
+  SplitResult split;
+  std::vector<SplitItem> items;
+  std::vector<double> planes; // per piece: 4 faces x (nx, ny, nz, h, tie)
+  std::vector<int> facetOrder;
 };
 
 struct TileState
 {
+  SplitScratch scratch;
   std::vector<double> rgb, T, Tall, last, dirLen;
   std::vector<std::int32_t> count;
   std::vector<std::uint8_t> npend, head, violated;
@@ -512,7 +525,441 @@ struct TileJob
   double farDepth;
   int ts;
   int tilesX;
+  // Discontinuous transfer function (nullptr: plain rendering).
+  const DiscontinuousTransferFunction* dtf = nullptr;
+  DtfRendering dtfMode = DtfRendering::Split;
+  const SurfaceShading* shading = nullptr;
+  const double* gradients = nullptr; // world, 3 per point (shading only)
+  double gradToEye[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
+  const std::vector<std::uint8_t>* jump = nullptr; // per discontinuity: left != right
 };
+
+/// Ray interval of a tet with face planes (nx, ny, nz, h, tie) at pixel
+/// (X, Y) on screen (the same arithmetic as renderTile's loop).
+template <bool Parallel>
+inline bool rayInterval(const double* nx, const double* ny, const double* nz, const double* h, const bool* tie,
+  double X, double Y, double& tin, double& tout, double num[4], double den[4])
+{
+  bool miss = false;
+  for (int f = 0; f < 4; ++f)
+  {
+    if (Parallel)
+    {
+      den[f] = nz[f];
+      num[f] = -nx[f] * X + (h[f] - ny[f] * Y);
+    }
+    else
+    {
+      den[f] = nx[f] * X + (ny[f] * Y + nz[f]);
+      num[f] = h[f];
+    }
+    const double q = num[f] / den[f];
+    if (den[f] > 0.0)
+    {
+      tout = q < tout ? q : tout;
+    }
+    else if (den[f] < 0.0)
+    {
+      tin = q > tin ? q : tin;
+    }
+    else if (num[f] < 0.0 || (num[f] == 0.0 && !tie[f]))
+    {
+      miss = true;
+    }
+  }
+  return !miss && tout > tin;
+}
+
+/// The volume of a ray segment through the DTF's blocks, exactly (the
+/// segment cut where it crosses a discontinuity, each part integrated with
+/// its block's function), no surfaces.
+inline void dtfVolume(const DiscontinuousTransferFunction& dtf, double s0, double s1, double len, double invUnit,
+  double rgb[3], double& T, Id& pieces)
+{
+  const std::vector<double>& X = dtf.values();
+  const double lo = std::min(s0, s1), hi = std::max(s0, s1);
+  const int i0 = static_cast<int>(std::upper_bound(X.begin(), X.end(), lo) - X.begin());
+  const int i1 = static_cast<int>(std::upper_bound(X.begin(), X.end(), hi) - X.begin());
+  const int n = hi > lo ? i1 - i0 : 0;
+  const bool increasing = s1 > s0;
+  double uPrev = 0.0, sPrev = s0;
+  auto part = [&](double u1, double sb) {
+    const double l = (u1 - uPrev) * len;
+    if (l > 0.0)
+    {
+      const SegmentColor c = integrateSegment(dtf.blockFunction(dtf.blockOf(0.5 * (sPrev + sb))), sPrev, sb, l, invUnit);
+      for (int k = 0; k < 3; ++k)
+      {
+        rgb[k] += T * c.rgb[k];
+      }
+      T *= c.transmittance;
+      pieces += c.pieces;
+    }
+  };
+  for (int q = 0; q < n; ++q)
+  {
+    const double x = X[increasing ? i0 + q : i1 - 1 - q];
+    const double u = std::min(std::max((x - s0) / (s1 - s0), uPrev), 1.0);
+    part(u, x);
+    uPrev = u;
+    sPrev = x;
+  }
+  part(1.0, s1);
+}
+
+/// True when a tet with scalar range [lo, hi] adds something under the DTF.
+inline bool dtfVisible(const DiscontinuousTransferFunction& dtf, double lo, double hi)
+{
+  const std::vector<double>& X = dtf.values();
+  const int b0 = dtf.blockOf(lo), b1 = dtf.blockOf(hi);
+  for (int b = b0; b <= b1; ++b)
+  {
+    const double a = b == b0 ? lo : X[b - 1];
+    const double c = b == b1 ? hi : X[b];
+    if (dtf.blockFunction(b).maxOpacityOver(a, c) > 0.0)
+    {
+      return true;
+    }
+  }
+  const int i0 = static_cast<int>(std::upper_bound(X.begin(), X.end(), lo) - X.begin());
+  const int i1 = static_cast<int>(std::upper_bound(X.begin(), X.end(), hi) - X.begin());
+  for (int i = i0; hi > lo && i < i1; ++i)
+  {
+    if (dtf.discontinuities()[i].point.a > 0.0)
+    {
+      return true;
+    }
+  }
+  return false;
+}
+
+/// Renders one tetrahedron crossed by the DTF's discontinuities i0..i1-1 into
+/// the tile (see DtfRendering). Per pixel the tet's whole contribution
+/// (pieces and facets in their local order) is accumulated front to back and
+/// submitted as one segment [tin, tout], so the pixel's k-buffer sees the
+/// same segments as without splitting.
+template <bool Parallel>
+void renderCrossedTet(const TileJob& J, TileState& st, TileCounters& cnt, SplitScratch& sc, int X0, int Y0, int X1,
+  int Y1, int tw, const Footprint& fp, Id t, const Vec3 E[4], int o, const double* nx, const double* ny,
+  const double* nz, const double* h, const double* invH, const bool* tie, const double sv[4], const double ws[4],
+  double smin, double smax, int i0, int i1)
+{
+  const PixelRays& rays = J.rays;
+  const int W = rays.width();
+  const double zNear = rays.nearDepth();
+  const DiscontinuousTransferFunction& dtf = *J.dtf;
+  const std::vector<double>& X = dtf.values();
+  const int nv = i1 - i0;
+  const bool surfacesOnly = dtf.surfacesOnly();
+  const bool split = J.dtfMode == DtfRendering::Split && !surfacesOnly;
+  const bool shade = J.shading && J.shading->enabled && J.gradients && dtf.hasSurfaces();
+  const Id* v = J.mesh.tets[t];
+  // Segment ends within rounding of a discontinuity are snapped onto it (as
+  // the reference renderer does; DiscontinuousTransferFunction::snap).
+  const double snapTol = 1e-11 * (std::fabs(smin) + std::fabs(smax));
+
+  // Vertex gradients in eye space.
+  Vec3 gv[4] = {};
+  if (shade)
+  {
+    const double* G = J.gradToEye;
+    for (int f = 0; f < 4; ++f)
+    {
+      const double* g = J.gradients + 3 * v[f];
+      gv[f] = { G[0] * g[0] + G[1] * g[1] + G[2] * g[2], G[3] * g[0] + G[4] * g[1] + G[5] * g[2],
+        G[6] * g[0] + G[7] * g[1] + G[8] * g[2] };
+    }
+  }
+
+  // Facet order by the +/- rule (thesis 2.2.3): the field extended to the
+  // eye; facets above it ('-') nearest first in increasing value, then those
+  // below ('+') in decreasing value: front to back.
+  sc.facetOrder.clear();
+  {
+    double sEye;
+    if (Parallel)
+    {
+      double dz = 0.0; // ds/dz along the view direction
+      for (int f = 0; f < 4; ++f)
+      {
+        dz -= ws[f] * nz[f];
+      }
+      sEye = dz > 0.0 ? -HUGE_VAL : HUGE_VAL;
+    }
+    else
+    {
+      sEye = 0.0;
+      for (int f = 0; f < 4; ++f)
+      {
+        sEye += ws[f] * h[f];
+      }
+    }
+    for (int i = i0; i < i1; ++i)
+    {
+      if (X[i] > sEye)
+      {
+        sc.facetOrder.push_back(i);
+      }
+    }
+    for (int i = i1 - 1; i >= i0; --i)
+    {
+      if (!(X[i] > sEye))
+      {
+        sc.facetOrder.push_back(i);
+      }
+    }
+  }
+
+  bool jump = false;
+  for (int i = i0; i < i1; ++i)
+  {
+    jump = jump || (*J.jump)[i];
+  }
+  Rgba vv[4];
+  if (!split && !surfacesOnly && jump)
+  {
+    for (int f = 0; f < 4; ++f)
+    {
+      vv[f] = dtf.vertexValue(sv[f]);
+    }
+  }
+
+  // The on-the-fly split: pieces, facets, their local order, piece planes.
+  int numPieces = 0;
+  if (split)
+  {
+    // orderSplit takes world positions of a positive tet: eye space is
+    // left-handed, so a tet positive in the world is negative here (o < 0);
+    // otherwise two local vertices are swapped.
+    int perm[4] = { 0, 1, 2, 3 };
+    if (o > 0)
+    {
+      std::swap(perm[0], perm[1]);
+    }
+    double ps[4];
+    Vec3 PE[4], PW[4];
+    const Vec3 &O = rays.origin(), &R = rays.right(), &U = rays.up(), &F = rays.forward();
+    for (int k = 0; k < 4; ++k)
+    {
+      ps[k] = sv[perm[k]];
+      PE[k] = E[perm[k]];
+      PW[k] = add(add(O, scale(R, PE[k][0])), add(scale(U, PE[k][1]), scale(F, PE[k][2])));
+    }
+    splitTetrahedron(ps, X.data() + i0, nv, sc.split);
+    const View view = Parallel ? View::orthographic(F) : View::perspective(O);
+    orderSplit(sc.split, PW, view, SortDirection::FrontToBack, sc.items);
+    numPieces = static_cast<int>(sc.split.pieces.size());
+    sc.planes.resize(static_cast<std::size_t>(numPieces) * 20);
+    for (int k = 0; k < numPieces; ++k)
+    {
+      const SplitPiece& pc = sc.split.pieces[k];
+      Vec3 C[4];
+      for (int c = 0; c < 4; ++c)
+      {
+        C[c] = splitVertexPosition(sc.split.vertices[pc.v[c]], PE);
+      }
+      double* pl = &sc.planes[static_cast<std::size_t>(k) * 20];
+      for (int f = 0; f < 4; ++f)
+      {
+        const FacePlane fpl = canonicalPlane(C, f, -1);
+        pl[f] = fpl.n[0];
+        pl[4 + f] = fpl.n[1];
+        pl[8 + f] = fpl.n[2];
+        pl[12 + f] = fpl.h;
+        pl[16 + f] = fpl.tieInside ? 1.0 : 0.0;
+      }
+    }
+  }
+
+  const int ya = std::max(fp.y0, Y0), yb = std::min(fp.y1, Y1);
+  const int xa = std::max(fp.x0, X0), xb = std::min(fp.x1, X1);
+  for (int j = ya; j <= yb; ++j)
+  {
+    double sx0, sx1;
+    if (!rowSpan(fp.poly, fp.count, j + 0.5, sx0, sx1))
+    {
+      continue;
+    }
+    const int i0p = std::max(xa, clampIndex(std::ceil(sx0 - 0.5 - kSpanEps), 0, W));
+    const int i1p = std::min(xb, clampIndex(std::floor(sx1 - 0.5 + kSpanEps), -1, W - 1));
+    const double Y = rays.planeY(j + 0.5);
+    for (int i = i0p; i <= i1p; ++i)
+    {
+      const int p = (j - Y0) * tw + (i - X0);
+      if (st.Tall[p] < J.termT)
+      {
+        ++cnt.terminated;
+        continue;
+      }
+      double tFar = J.farDepth;
+      if (J.opaqueDepth)
+      {
+        tFar = std::min(tFar, static_cast<double>(J.opaqueDepth[static_cast<std::size_t>(j) * W + i]));
+      }
+      const double Xp = rays.planeX(i + 0.5);
+      double tin = zNear, tout = tFar, num[4], den[4];
+      if (!rayInterval<Parallel>(nx, ny, nz, h, tie, Xp, Y, tin, tout, num, den))
+      {
+        continue;
+      }
+      double A = 0.0, B = 0.0;
+      for (int f = 0; f < 4; ++f)
+      {
+        A += ws[f] * num[f];
+        B += ws[f] * den[f];
+      }
+      const double s0 = dtf.snap(std::min(std::max(A - tin * B, smin), smax), snapTol);
+      const double s1 = dtf.snap(std::min(std::max(A - tout * B, smin), smax), snapTol);
+      const double lo = std::min(s0, s1), hi = std::max(s0, s1);
+      const double dl = Parallel ? 1.0 : st.dirLen[p];
+      const double len = (tout - tin) * dl;
+      const Vec3 dir = Parallel ? Vec3{ 0.0, 0.0, 1.0 } : Vec3{ Xp, Y, 1.0 };
+      double rgb[3] = { 0.0, 0.0, 0.0 }, T = 1.0;
+      Vec3 g0{}, g1{};
+      if (shade)
+      {
+        for (int f = 0; f < 4; ++f)
+        {
+          const double l0 = (num[f] - tin * den[f]) * invH[f], l1 = (num[f] - tout * den[f]) * invH[f];
+          g0 = add(g0, scale(gv[f], l0));
+          g1 = add(g1, scale(gv[f], l1));
+        }
+      }
+      // The surface of discontinuity `d` where this ray crosses it.
+      auto surface = [&](int d) {
+        const double x = X[d];
+        if (!(lo < x && x <= hi))
+        {
+          return;
+        }
+        const Rgba& pt = dtf.discontinuities()[d].point;
+        if (!(pt.a > 0.0))
+        {
+          return;
+        }
+        const double c[3] = { pt.r, pt.g, pt.b };
+        double out[3] = { pt.r, pt.g, pt.b };
+        if (J.shading && J.shading->enabled)
+        {
+          const double u = (x - s0) / (s1 - s0);
+          J.shading->shade(c, add(g0, scale(sub(g1, g0), u)), dir, out);
+        }
+        for (int k = 0; k < 3; ++k)
+        {
+          rgb[k] += T * pt.a * out[k];
+        }
+        T *= 1.0 - pt.a;
+        ++cnt.surfaces;
+      };
+      if (surfacesOnly)
+      {
+        for (int d : sc.facetOrder)
+        {
+          surface(d);
+        }
+      }
+      else if (split)
+      {
+        double prevOut = -HUGE_VAL;
+        for (const SplitItem& it : sc.items)
+        {
+          if (it.kind == 1)
+          {
+            surface(i0 + sc.split.facets[it.index].value);
+            continue;
+          }
+          const double* pl = &sc.planes[static_cast<std::size_t>(it.index) * 20];
+          const bool ptie[4] = { pl[16] != 0.0, pl[17] != 0.0, pl[18] != 0.0, pl[19] != 0.0 };
+          double pa = zNear, pb = tFar, pnum[4], pden[4];
+          if (!rayInterval<Parallel>(pl, pl + 4, pl + 8, pl + 12, ptie, Xp, Y, pa, pb, pnum, pden))
+          {
+            continue;
+          }
+          if (pa < prevOut - 1e-9 * std::fabs(prevOut) - 1e-12)
+          {
+            ++cnt.localViolations;
+          }
+          prevOut = std::max(prevOut, pb);
+          const int block = i0 + sc.split.pieces[it.index].block;
+          const double bl = block > 0 ? X[block - 1] : -HUGE_VAL;
+          const double bh = block < static_cast<int>(X.size()) ? X[block] : HUGE_VAL;
+          const double sa = std::min(std::max(std::min(std::max(A - pa * B, smin), smax), bl), bh);
+          const double sb = std::min(std::max(std::min(std::max(A - pb * B, smin), smax), bl), bh);
+          const SegmentColor c = integrateSegment(dtf.blockFunction(block), sa, sb, (pb - pa) * dl, J.invUnit);
+          for (int k = 0; k < 3; ++k)
+          {
+            rgb[k] += T * c.rgb[k];
+          }
+          T *= c.transmittance;
+          cnt.pieces += c.pieces;
+        }
+      }
+      else
+      {
+        // Trivial: the whole tet's volume, the facets behind or in front.
+        const bool behind = J.dtfMode == DtfRendering::TrivialFacetBehind;
+        if (!behind)
+        {
+          for (int d : sc.facetOrder)
+          {
+            surface(d);
+          }
+        }
+        double vr[3] = { 0.0, 0.0, 0.0 }, vT = 1.0;
+        if (jump)
+        {
+          // DTF applied at the vertices only: colour and opacity
+          // interpolated linearly from the vertices' values.
+          double c0[4] = { 0, 0, 0, 0 }, c1[4] = { 0, 0, 0, 0 };
+          for (int f = 0; f < 4; ++f)
+          {
+            const double l0 = (num[f] - tin * den[f]) * invH[f], l1 = (num[f] - tout * den[f]) * invH[f];
+            const double q[4] = { vv[f].r, vv[f].g, vv[f].b, vv[f].a };
+            for (int k = 0; k < 4; ++k)
+            {
+              c0[k] += l0 * q[k];
+              c1[k] += l1 * q[k];
+            }
+          }
+          double w0, w1;
+          pieceWeights(std::max(c0[3], 0.0) * J.invUnit * len, std::max(c1[3], 0.0) * J.invUnit * len, w0, w1, vT);
+          for (int k = 0; k < 3; ++k)
+          {
+            vr[k] = std::max(c0[k], 0.0) * w0 + std::max(c1[k], 0.0) * w1;
+          }
+          ++cnt.pieces;
+        }
+        else
+        {
+          dtfVolume(dtf, s0, s1, len, J.invUnit, vr, vT, cnt.pieces);
+        }
+        for (int k = 0; k < 3; ++k)
+        {
+          rgb[k] += T * vr[k];
+        }
+        T *= vT;
+        if (behind)
+        {
+          for (int d : sc.facetOrder)
+          {
+            surface(d);
+          }
+        }
+      }
+      Pending pe;
+      pe.t0 = tin;
+      pe.t1 = tout;
+      pe.rgb[0] = rgb[0];
+      pe.rgb[1] = rgb[1];
+      pe.rgb[2] = rgb[2];
+      pe.T = T;
+      st.Tall[p] *= pe.T;
+      ++st.count[p];
+      ++cnt.fragments;
+      submit(st, p, pe, J.K, cnt);
+    }
+  }
+}
 
 /// Renders one tile: walks its list front to back; exact segment per
 /// covered pixel centre; k-buffer; writes the tile's pixels.
@@ -586,11 +1033,29 @@ void renderTile(const TileJob& J, int tile, TileState& st, TileCounters& cnt)
     {
       ws[f] = sv[f] * invH[f];
     }
+    // With a DTF: a tet crossed by a discontinuity goes the split (or
+    // trivial) way; any other lies in one block and is rendered as usual
+    // with that block's function.
+    const TransferFunction* tfp = &J.tf;
+    if (J.dtf)
+    {
+      const std::vector<double>& DX = J.dtf->values();
+      const int c0 = static_cast<int>(std::upper_bound(DX.begin(), DX.end(), smin) - DX.begin());
+      const int c1 = static_cast<int>(std::upper_bound(DX.begin(), DX.end(), smax) - DX.begin());
+      if (smax > smin && c1 > c0)
+      {
+        renderCrossedTet<Parallel>(J, st, cnt, st.scratch, X0, Y0, X1, Y1, tw, fp, t, E, o, nx, ny, nz, h, invH, tie,
+          sv, ws, smin, smax, c0, c1);
+        continue;
+      }
+      tfp = &J.dtf->blockFunction(J.dtf->blockOf(smin));
+    }
+    const TransferFunction& tf = *tfp;
     // When the tet's scalar range lies in one transfer-function piece, every
     // segment is a single piece (the computation integrateSegment does for
     // it, inlined).
-    const int pieceLo = J.tf.pieceOf(smin);
-    const bool onePiece = pieceLo == J.tf.pieceOf(smax);
+    const int pieceLo = tf.pieceOf(smin);
+    const bool onePiece = pieceLo == tf.pieceOf(smax);
     const int ya = std::max(fp.y0, Y0), yb = std::min(fp.y1, Y1);
     const int xa = std::max(fp.x0, X0), xb = std::min(fp.x1, X1);
     for (int j = ya; j <= yb; ++j)
@@ -680,8 +1145,8 @@ void renderTile(const TileJob& J, int tile, TileState& st, TileCounters& cnt)
         if (onePiece)
         {
           double ca[3], cb[3], oa, ob, w0, w1;
-          J.tf.evalPiece(pieceLo, s0, ca, oa);
-          J.tf.evalPiece(pieceLo, s1, cb, ob);
+          tf.evalPiece(pieceLo, s0, ca, oa);
+          tf.evalPiece(pieceLo, s1, cb, ob);
           pieceWeights(std::max(oa, 0.0) * J.invUnit * len, std::max(ob, 0.0) * J.invUnit * len, w0, w1, pe.T);
           pe.rgb[0] = ca[0] * w0 + cb[0] * w1;
           pe.rgb[1] = ca[1] * w0 + cb[1] * w1;
@@ -690,7 +1155,7 @@ void renderTile(const TileJob& J, int tile, TileState& st, TileCounters& cnt)
         }
         else
         {
-          const SegmentColor c = integrateSegment(J.tf, s0, s1, len, J.invUnit);
+          const SegmentColor c = integrateSegment(tf, s0, s1, len, J.invUnit);
           pe.rgb[0] = c.rgb[0];
           pe.rgb[1] = c.rgb[1];
           pe.rgb[2] = c.rgb[2];
@@ -778,7 +1243,29 @@ VolumeImage ProjectedTetrahedraRenderer::render(
   this->Stats = ProjectedTetrahedraStats();
   const PixelRays rays(s.camera, s.width, s.height);
   TransferFunction tf = s.transferFunction;
-  tf.compile();
+  // Discontinuous transfer function (optional): a compiled copy, and which
+  // of its discontinuities are jumps.
+  DiscontinuousTransferFunction dtfCopy;
+  const DiscontinuousTransferFunction* dtf = nullptr;
+  std::vector<std::uint8_t> jump;
+  if (s.dtf)
+  {
+    dtfCopy = *s.dtf;
+    dtfCopy.compile();
+    dtf = &dtfCopy;
+    for (const auto& d : dtf->discontinuities())
+    {
+      jump.push_back(d.left.r != d.right.r || d.left.g != d.right.g || d.left.b != d.right.b || d.left.a != d.right.a);
+    }
+    if (s.shading.enabled && dtf->hasSurfaces() && !s.gradients)
+    {
+      throw Error("shaded isosurfaces need the vertex gradients (VolumeRenderSettings::gradients)");
+    }
+  }
+  else
+  {
+    tf.compile();
+  }
   if (!(s.unitDistance > 0.0) || !std::isfinite(s.unitDistance))
   {
     throw Error("the scalar opacity unit distance must be positive");
@@ -864,6 +1351,14 @@ VolumeImage ProjectedTetrahedraRenderer::render(
   };
   std::vector<Box> boxes(static_cast<std::size_t>(n));
   std::vector<std::uint8_t> info(static_cast<std::size_t>(n)); // 0..4 class, 8 clipped, 16 culled, 32 degenerate, 64 transparent
+  struct DtfCounts
+  {
+    Id crossed = 0, pieces = 0, facets = 0, triangles = 0;
+    SplitResult split;
+  };
+  tbb::combinable<DtfCounts> dtfCounts;
+  const bool c1On = dtf && this->Options.c1Threshold >= 0.0;
+  std::vector<float> colorErrors(c1On ? static_cast<std::size_t>(n) : 0, 0.0f);
   tbb::parallel_for(tbb::blocked_range<Id>(0, n, 2048), [&](const tbb::blocked_range<Id>& r) {
     for (Id k = r.begin(); k != r.end(); ++k)
     {
@@ -883,10 +1378,34 @@ VolumeImage ProjectedTetrahedraRenderer::render(
           lo = std::min(lo, sc);
           hi = std::max(hi, sc);
         }
-        if (!(tf.maxOpacityOver(lo, hi) > 0.0))
+        if (dtf ? !dtfVisible(*dtf, lo, hi) : !(tf.maxOpacityOver(lo, hi) > 0.0))
         {
           info[k] = 64;
           continue;
+        }
+        if (dtf)
+        {
+          DtfCounts& dc = dtfCounts.local();
+          const double sc[4] = { this->Mesh.scalars[v[0]], this->Mesh.scalars[v[1]], this->Mesh.scalars[v[2]],
+            this->Mesh.scalars[v[3]] };
+          if (c1On)
+          {
+            colorErrors[k] = static_cast<float>(dtf->colorError(sc));
+          }
+          const std::vector<double>& DX = dtf->values();
+          const int c0 = static_cast<int>(std::upper_bound(DX.begin(), DX.end(), lo) - DX.begin());
+          const int c1 = static_cast<int>(std::upper_bound(DX.begin(), DX.end(), hi) - DX.begin());
+          if (hi > lo && c1 > c0)
+          {
+            ++dc.crossed;
+            splitTetrahedron(sc, DX.data() + c0, c1 - c0, dc.split);
+            dc.pieces += static_cast<Id>(dc.split.pieces.size());
+            dc.facets += static_cast<Id>(dc.split.facets.size());
+            for (const auto& f : dc.split.facets)
+            {
+              dc.triangles += f.count - 2;
+            }
+          }
         }
       }
       const Vec3 E[4] = { eye[v[0]], eye[v[1]], eye[v[2]], eye[v[3]] };
@@ -906,6 +1425,36 @@ VolumeImage ProjectedTetrahedraRenderer::render(
       info[k] = static_cast<std::uint8_t>(fp.clipped ? 8 : static_cast<int>(fp.cls));
     }
   });
+
+  if (dtf)
+  {
+    dtfCounts.combine_each([&](const DtfCounts& c) {
+      this->Stats.tetsCrossed += c.crossed;
+      this->Stats.splitPieces += c.pieces;
+      this->Stats.isosurfaceFacets += c.facets;
+      this->Stats.isosurfaceTriangles += c.triangles;
+    });
+  }
+  if (c1On)
+  {
+    // C1 breakpoints: the tets whose colour error exceeds the threshold,
+    // largest first, within the budget (culled tets do not count).
+    std::vector<float> q;
+    for (Id k = 0; k < n; ++k)
+    {
+      if (!(info[k] & (16 | 32 | 64)))
+      {
+        this->Stats.c1MaxError = std::max(this->Stats.c1MaxError, static_cast<double>(colorErrors[k]));
+        if (colorErrors[k] > this->Options.c1Threshold)
+        {
+          q.push_back(colorErrors[k]);
+        }
+      }
+    }
+    this->Stats.c1Candidates = static_cast<Id>(q.size());
+    const Id budget = this->Options.c1Budget;
+    this->Stats.c1Split = budget < 0 ? this->Stats.c1Candidates : std::min(budget, this->Stats.c1Candidates);
+  }
 
   // 3. Binning into tiles, front to back (the order is back to front).
   const int ts = std::max(4, this->Options.tileSize);
@@ -976,6 +1525,41 @@ VolumeImage ProjectedTetrahedraRenderer::render(
   TileJob job{ rays, this->Mesh, this->Orientation, eye, tf, order, lists, offsets, s.opaqueDepth,
     this->Violations, img, handed, std::min(std::max(this->Options.orderRepair, 0), 64),
     this->Options.terminationTransmittance, invUnit, farDepth, ts, tilesX };
+  job.dtf = dtf;
+  job.dtfMode = this->Options.dtfRendering;
+  job.shading = &s.shading;
+  job.gradients = s.gradients;
+  job.jump = &jump;
+  {
+    // World gradients to eye space: [R; U; F] M^-T (M the model matrix's 3x3).
+    double Minv[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
+    if (this->HaveModel)
+    {
+      const double* M = this->Model;
+      const double a = M[0], b = M[1], c = M[2], d = M[4], e = M[5], f = M[6], g = M[8], hh = M[9], i = M[10];
+      const double det = a * (e * i - f * hh) - b * (d * i - f * g) + c * (d * hh - e * g);
+      const double adj[9] = { e * i - f * hh, c * hh - b * i, b * f - c * e, f * g - d * i, a * i - c * g,
+        c * d - a * f, d * hh - e * g, b * g - a * hh, a * e - b * d };
+      for (int k = 0; k < 9; ++k)
+      {
+        Minv[k] = adj[k] / det;
+      }
+    }
+    // M^-T: element (r, c) = Minv(c, r).
+    const Vec3 rows[3] = { rays.right(), rays.up(), rays.forward() };
+    for (int r = 0; r < 3; ++r)
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        double acc = 0.0;
+        for (int k = 0; k < 3; ++k)
+        {
+          acc += rows[r][k] * Minv[c * 3 + k];
+        }
+        job.gradToEye[r * 3 + c] = acc;
+      }
+    }
+  }
   tbb::combinable<TileState> states;
   tbb::combinable<TileCounters> counters;
   const int batch = std::max(1, numTiles / 20);
@@ -1003,6 +1587,8 @@ VolumeImage ProjectedTetrahedraRenderer::render(
     this->Stats.orderViolations += c.violations;
     this->Stats.pixelsWithViolations += c.violationPixels;
     this->Stats.terminatedFragments += c.terminated;
+    this->Stats.surfaceFragments += c.surfaces;
+    this->Stats.localOrderViolations += c.localViolations;
   });
   monitor.report(1.0, "projected tetrahedra: composite");
   this->Stats.seconds = timer.seconds();

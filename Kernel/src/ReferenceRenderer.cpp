@@ -1,5 +1,6 @@
 #include "tetviz/ReferenceRenderer.h"
 
+#include "tetviz/DiscontinuousTransferFunction.h"
 #include "tetviz/EmissionAbsorption.h"
 #include "tetviz/Geometry.h"
 
@@ -20,6 +21,7 @@ struct RaySegment
   double t0, t1; // depths along the view direction
   double s0, s1; // scalars at both ends
   Id tet;
+  Vec3 g0, g1;   // interpolated vertex gradients at both ends (shaded surfaces only)
 };
 
 struct LocalStats
@@ -43,7 +45,8 @@ bool lexLess(const Vec3& a, const Vec3& b)
 /// (the neighbour gets exactly -m, -k), and a ray lying in the plane belongs
 /// to the side whose outward normal points against the perturbation
 /// (eps, eps^2, eps^3): exactly one of the two tets sharing the face.
-bool intersectTet(const MeshView& mesh, Id t, int sign, const Vec3& o, const Vec3& d, RaySegment& seg)
+bool intersectTet(const MeshView& mesh, Id t, int sign, const Vec3& o, const Vec3& d, const double* gradients,
+  RaySegment& seg)
 {
   const Id* v = mesh.tets[t];
   const std::array<Vec3, 4> P = { mesh.points[v[0]], mesh.points[v[1]], mesh.points[v[2]], mesh.points[v[3]] };
@@ -126,7 +129,97 @@ bool intersectTet(const MeshView& mesh, Id t, int sign, const Vec3& o, const Vec
   seg.s0 = scalarAt(lo);
   seg.s1 = scalarAt(hi);
   seg.tet = t;
+  if (gradients)
+  {
+    // The vertex gradients interpolated with the same barycentric weights.
+    auto gradientAt = [&](double tt) {
+      double l[4], sum = 0.0;
+      for (int i = 0; i < 4; ++i)
+      {
+        l[i] = scaleH[i] > 0.0 ? std::max((num[i] - tt * den[i]) / scaleH[i], 0.0) : 0.0;
+        sum += l[i];
+      }
+      Vec3 g{ 0.0, 0.0, 0.0 };
+      for (int i = 0; i < 4; ++i)
+      {
+        const double w = sum > 0.0 ? l[i] / sum : 0.25;
+        const double* gv = gradients + 3 * v[i];
+        g[0] += w * gv[0];
+        g[1] += w * gv[1];
+        g[2] += w * gv[2];
+      }
+      return g;
+    };
+    seg.g0 = gradientAt(lo);
+    seg.g1 = gradientAt(hi);
+  }
   return true;
+}
+/// One ray segment through a DTF, exactly: the scalar is linear along it, so
+/// it is cut where it crosses a discontinuity; every part is integrated
+/// with the continuous function of its block (adaptive quadrature, the
+/// one-sided limits at its ends) and the surface at each crossing is
+/// composited with its colour (shaded with the gradient interpolated there)
+/// and opacity. A discontinuity x is crossed by the segment when
+/// min(s0, s1) < x <= max(s0, s1), so that a crossing on the face shared by
+/// two consecutive segments is counted once.
+void integrateDtfSegment(const DiscontinuousTransferFunction& dtf, const SurfaceShading& shading,
+  const RaySegment& seg, const Vec3& dir, double len, double invUnit, double tolerance, double rgb[3], double& T,
+  long long& evaluations)
+{
+  const std::vector<double>& X = dtf.values();
+  // Snap the ends onto a discontinuity they lie on up to rounding (see
+  // DiscontinuousTransferFunction::snap); the crossing rule below then
+  // counts a surface on a shared face exactly once.
+  RaySegment g = seg;
+  const double tol = 1e-11 * (std::fabs(g.s0) + std::fabs(g.s1));
+  g.s0 = dtf.snap(g.s0, tol);
+  g.s1 = dtf.snap(g.s1, tol);
+  const double lo = std::min(g.s0, g.s1), hi = std::max(g.s0, g.s1);
+  // Discontinuities crossed, in ray order.
+  int i0 = static_cast<int>(std::upper_bound(X.begin(), X.end(), lo) - X.begin()); // first x > lo
+  int i1 = static_cast<int>(std::upper_bound(X.begin(), X.end(), hi) - X.begin()); // one past the last x <= hi
+  const bool increasing = g.s1 > g.s0;
+  const int n = hi > lo ? i1 - i0 : 0;
+  double uPrev = 0.0, sPrev = g.s0;
+  auto part = [&](double u0, double u1, double sa, double sb) {
+    const double l = (u1 - u0) * len;
+    if (!(l > 0.0))
+    {
+      return;
+    }
+    const int block = dtf.blockOf(0.5 * (sa + sb));
+    const SegmentColor c =
+      integrateSegmentAdaptive(dtf.blockFunction(block), sa, sb, l, invUnit, tolerance * (u1 - u0), &evaluations);
+    for (int k = 0; k < 3; ++k)
+    {
+      rgb[k] += T * c.rgb[k];
+    }
+    T *= c.transmittance;
+  };
+  for (int q = 0; q < n; ++q)
+  {
+    const int i = increasing ? i0 + q : i1 - 1 - q;
+    const double x = X[i];
+    const double u = std::min(std::max((x - g.s0) / (g.s1 - g.s0), uPrev), 1.0);
+    part(uPrev, u, sPrev, x);
+    const Rgba& p = dtf.discontinuities()[i].point;
+    if (p.a > 0.0)
+    {
+      const double c[3] = { p.r, p.g, p.b };
+      double sh[3];
+      const Vec3 gu = add(g.g0, scale(sub(g.g1, g.g0), u));
+      shading.shade(c, gu, dir, sh);
+      for (int k = 0; k < 3; ++k)
+      {
+        rgb[k] += T * p.a * sh[k];
+      }
+      T *= 1.0 - p.a;
+    }
+    uPrev = u;
+    sPrev = x;
+  }
+  part(uPrev, 1.0, sPrev, g.s1);
 }
 } // namespace
 
@@ -167,7 +260,7 @@ VolumeImage ReferenceRenderer::render(const VolumeRenderSettings& s, const Monit
   Timer timer;
   const PixelRays rays(s.camera, s.width, s.height);
   const TransferFunction& tf = s.transferFunction;
-  if (tf.colorNodes().empty() || tf.opacityNodes().empty())
+  if (!s.dtf && (tf.colorNodes().empty() || tf.opacityNodes().empty()))
   {
     throw Error("transfer function: both the colour and the opacity function need a node");
   }
@@ -176,6 +269,20 @@ VolumeImage ReferenceRenderer::render(const VolumeRenderSettings& s, const Monit
     throw Error("the scalar opacity unit distance must be positive");
   }
   const double invUnit = 1.0 / s.unitDistance;
+  // Discontinuous transfer function (optional): compiled copy.
+  DiscontinuousTransferFunction dtfCopy;
+  const DiscontinuousTransferFunction* dtf = nullptr;
+  if (s.dtf)
+  {
+    dtfCopy = *s.dtf;
+    dtfCopy.compile();
+    dtf = &dtfCopy;
+  }
+  const double* gradients = dtf && s.shading.enabled && dtf->hasSurfaces() ? s.gradients : nullptr;
+  if (dtf && s.shading.enabled && dtf->hasSurfaces() && !s.gradients)
+  {
+    throw Error("shaded isosurfaces need the vertex gradients (VolumeRenderSettings::gradients)");
+  }
   VolumeImage img;
   img.resize(s.width, s.height);
 
@@ -208,7 +315,7 @@ VolumeImage ReferenceRenderer::render(const VolumeRenderSettings& s, const Monit
           {
             this->Tree.intersectRay(o, d, tNear, tFar, [&](Id t) {
               RaySegment seg;
-              if (intersectTet(this->Mesh, t, this->Orientation[t], o, d, seg))
+              if (intersectTet(this->Mesh, t, this->Orientation[t], o, d, gradients, seg))
               {
                 // Clip to [tNear, tFar], re-interpolating the scalar linearly.
                 const double a = std::max(seg.t0, tNear), b = std::min(seg.t1, tFar);
@@ -217,6 +324,14 @@ VolumeImage ReferenceRenderer::render(const VolumeRenderSettings& s, const Monit
                   const double w = seg.t1 - seg.t0;
                   const double sa = seg.s0 + (seg.s1 - seg.s0) * ((a - seg.t0) / w);
                   const double sb = seg.s0 + (seg.s1 - seg.s0) * ((b - seg.t0) / w);
+                  if (gradients)
+                  {
+                    const double ua = (a - seg.t0) / w, ub = (b - seg.t0) / w;
+                    const Vec3 dg = sub(seg.g1, seg.g0);
+                    const Vec3 ga = add(seg.g0, scale(dg, ua)), gb = add(seg.g0, scale(dg, ub));
+                    seg.g0 = ga;
+                    seg.g1 = gb;
+                  }
                   seg.t0 = a;
                   seg.t1 = b;
                   seg.s0 = sa;
@@ -244,6 +359,11 @@ VolumeImage ReferenceRenderer::render(const VolumeRenderSettings& s, const Monit
           {
             const double len = (g.t1 - g.t0) * dl;
             const double tol = this->Tolerance * ((g.t1 - g.t0) / total);
+            if (dtf)
+            {
+              integrateDtfSegment(*dtf, s.shading, g, d, len, invUnit, tol, rgb, T, st.evaluations);
+              continue;
+            }
             const SegmentColor c = integrateSegmentAdaptive(tf, g.s0, g.s1, len, invUnit, tol, &st.evaluations);
             for (int k = 0; k < 3; ++k)
             {

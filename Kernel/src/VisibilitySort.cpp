@@ -183,27 +183,35 @@ void PowerSort::setSpheres(const double* spheres, Id n)
     throw Error("power sort: no spheres");
   if (n > static_cast<Id>(std::numeric_limits<std::uint32_t>::max()))
     throw Error("power sort: more than 2^32 cells");
-  Vec3 lo{ std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
-    std::numeric_limits<double>::max() };
-  Vec3 hi{ -lo[0], -lo[1], -lo[2] };
   for (Id i = 0; i < n; ++i)
-  {
     for (int c = 0; c < 4; ++c)
       if (!std::isfinite(spheres[4 * i + c]))
         throw Error("power sort: sphere " + std::to_string(i) + " is not finite");
+  // A robust frame: the median centre, and the median distance to it. (Flat
+  // boundary cells have spheres far away; a bounding box of all centres would
+  // shrink the keys of every other cell below double precision.)
+  this->Origin = { 0, 0, 0 };
+  this->Scale = 1.0;
+  if (n > 0)
+  {
+    std::vector<double> v(static_cast<size_t>(n));
     for (int c = 0; c < 3; ++c)
     {
-      lo[c] = std::min(lo[c], spheres[4 * i + c]);
-      hi[c] = std::max(hi[c], spheres[4 * i + c]);
+      for (Id i = 0; i < n; ++i)
+        v[i] = spheres[4 * i + c];
+      std::nth_element(v.begin(), v.begin() + n / 2, v.end());
+      this->Origin[c] = v[n / 2];
     }
+    for (Id i = 0; i < n; ++i)
+    {
+      double m = 0;
+      for (int c = 0; c < 3; ++c)
+        m = std::max(m, std::fabs(spheres[4 * i + c] - this->Origin[c]));
+      v[i] = m;
+    }
+    std::nth_element(v.begin(), v.begin() + n / 2, v.end());
+    this->Scale = v[n / 2] > 0 ? v[n / 2] : 1.0;
   }
-  double half = 0.0;
-  for (int c = 0; c < 3; ++c)
-  {
-    this->Origin[c] = n ? 0.5 * (lo[c] + hi[c]) : 0.0;
-    half = std::max(half, n ? 0.5 * (hi[c] - lo[c]) : 0.0);
-  }
-  this->Scale = half > 0 ? half : 1.0;
   this->Planes.resize(static_cast<size_t>(4 * n));
   const double s = this->Scale;
   const Vec3 o = this->Origin;

@@ -324,7 +324,8 @@ TEST(Lifting, CyclicConfigurationIsNotProjectiveAndMPVOFindsACycle)
   EXPECT_LT(L.stats.farkasResidual, 1e-6);
   EXPECT_FALSE(L.certified);
   // The unrotated (homothetic) configuration, the classic non-regular one.
-  EXPECT_EQ(computeLifting(cyclicPrisms(0.4, 0.0).view()).projectivity, Projectivity::NotProjective);
+  const LiftingResult homothetic = computeLifting(cyclicPrisms(0.4, 0.0).view());
+  EXPECT_EQ(homothetic.projectivity, Projectivity::NotProjective) << homothetic.message;
   // Rotated the other way it is regular (and acyclic).
   const LiftingResult ok = computeLifting(cyclicPrisms(0.4, -0.3).view());
   EXPECT_EQ(ok.projectivity, Projectivity::Projective);
@@ -494,4 +495,64 @@ TEST(VisibilitySort, ParallelIsTheLimitOfPerspective)
   const FaceAdjacency adj = buildFaceAdjacency(v.tets, v.numberOfPoints());
   EXPECT_EQ(violationsOf(m, adj, View::orthographic(d), par).violations, 0);
   EXPECT_EQ(violationsOf(m, adj, View::orthographic(d), far).violations, 0);
+}
+
+// The index-space heights of a structured split lift the tets of any affine
+// image of the grid (every bend strictly positive, exact check), and the
+// heights of the other split do not: the test can fail.
+TEST(Lifting, StructuredHeightsLiftAffineGrids)
+{
+  const std::array<Id, 3> dims{ 7, 5, 6 };
+  // An anisotropic, sheared, rotated image of the lattice.
+  const double A[3][3] = { { 1.0, 0.3, 0.0 }, { -0.2, 0.25, 0.1 }, { 0.05, 0.0, 2.5 } };
+  for (const HexSplit split : { HexSplit::Six, HexSplit::Five })
+  {
+    TetMesh m;
+    for (Id k = 0; k < dims[2]; ++k)
+      for (Id j = 0; j < dims[1]; ++j)
+        for (Id i = 0; i < dims[0]; ++i)
+        {
+          const double v[3] = { double(i), double(j), double(k) };
+          double p[3];
+          for (int r = 0; r < 3; ++r)
+            p[r] = A[r][0] * v[0] + A[r][1] * v[1] + A[r][2] * v[2] + 10.0;
+          m.addPoint(p[0], p[1], p[2]);
+        }
+    const std::vector<Id> tets = splitStructuredGrid(dims, split);
+    for (size_t t = 0; t < tets.size(); t += 4)
+    {
+      Id q[4] = { tets[t], tets[t + 1], tets[t + 2], tets[t + 3] };
+      const MeshView v = m.view();
+      if (orientationExact(v.point(q[0]), v.point(q[1]), v.point(q[2]), v.point(q[3])) < 0)
+        std::swap(q[2], q[3]);
+      m.addTet(q[0], q[1], q[2], q[3]);
+    }
+    const MeshView v = m.view();
+    auto weightsOf = [&](const std::vector<double>& h) {
+      std::vector<double> w(h.size());
+      for (Id p = 0; p < v.numberOfPoints(); ++p)
+      {
+        const Vec3 x = v.point(p);
+        w[p] = dot(x, x) - h[p];
+      }
+      return w;
+    };
+    const std::vector<double> h = structuredLiftingHeights(dims, split);
+    Id faces = 0;
+    EXPECT_EQ(countLiftingFailures(v, weightsOf(h), &faces), 0) << static_cast<int>(split);
+    EXPECT_GT(faces, 0);
+    const HexSplit other = split == HexSplit::Six ? HexSplit::Five : HexSplit::Six;
+    EXPECT_GT(countLiftingFailures(v, weightsOf(structuredLiftingHeights(dims, other))), 0);
+    // As a start, the lifting needs no repair.
+    LiftingOptions opt;
+    opt.startHeights = h;
+    opt.indexPerturbation = false;
+    const LiftingResult L = computeLifting(v, opt);
+    EXPECT_EQ(L.projectivity, Projectivity::Projective) << L.message;
+    EXPECT_TRUE(L.certified);
+    EXPECT_EQ(L.stats.startViolations, 0) << L.message;
+    EXPECT_GT(L.stats.startHeightsFactor, 0.0);
+    opt.startHeights.pop_back();
+    EXPECT_THROW(computeLifting(v, opt), Error);
+  }
 }

@@ -1,7 +1,9 @@
 #include "tvProjectedTetrahedraMapper.h"
 
+#include "tvDiscontinuousTransferFunction.h"
 #include "tvVolumeRenderingInternal.h"
 
+#include "tetviz/Gradient.h"
 #include "tetviz/ProjectedTetrahedra.h"
 
 #include "vtkCamera.h"
@@ -43,13 +45,34 @@ struct tvProjectedTetrahedraMapper::Internals
   std::vector<tetviz::Id> order;
   tetviz::VolumeImage image;
   std::vector<float> depth;
+  vtkSmartPointer<tvDiscontinuousTransferFunction> dtf;
+  std::vector<double> gradients; // vertex gradients (shaded surfaces)
+  vtkMTimeType gradientsBuild = 0;
 };
+
+void tvProjectedTetrahedraMapper::SetDiscontinuousTransferFunction(tvDiscontinuousTransferFunction* dtf)
+{
+  if (this->Internal->dtf != dtf)
+  {
+    this->Internal->dtf = dtf;
+    this->Modified();
+  }
+}
+
+tvDiscontinuousTransferFunction* tvProjectedTetrahedraMapper::GetDiscontinuousTransferFunction()
+{
+  return this->Internal->dtf;
+}
 
 tvProjectedTetrahedraMapper::tvProjectedTetrahedraMapper()
   : Internal(new Internals)
 {
 #ifdef TV_HAVE_POWER_DIAGRAM_SORT
-  this->VisibilitySort = tvPowerDiagramSort::New();
+  // Power sort when the mesh lifts within 10 s, else MPVO (AUTO): a first
+  // frame never waits minutes for a lifting; store one with tvPowerLifting.
+  tvPowerDiagramSort* sort = tvPowerDiagramSort::New();
+  sort->SetTimeLimit(10.0);
+  this->VisibilitySort = sort;
 #else
   this->VisibilitySort = vtkCellCenterDepthSort::New();
 #endif
@@ -85,6 +108,9 @@ void tvProjectedTetrahedraMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "LastRenderTime: " << this->LastRenderTime << "\n";
   os << indent << "LastNumberOfFragments: " << this->LastNumberOfFragments << "\n";
   os << indent << "LastNumberOfOrderViolations: " << this->LastNumberOfOrderViolations << "\n";
+  os << indent << "DiscontinuousTransferFunction: " << this->Internal->dtf.GetPointer() << "\n";
+  os << indent << "DiscontinuityRendering: " << this->DiscontinuityRendering << "\n";
+  os << indent << "C1Threshold: " << this->C1Threshold << ", C1Budget: " << this->C1Budget << "\n";
 }
 
 void tvProjectedTetrahedraMapper::ReleaseGraphicsResources(vtkWindow*)
@@ -202,6 +228,22 @@ bool tvProjectedTetrahedraMapper::RenderFrame(
     s.transferFunction = in.conversion.tf;
     s.unitDistance = in.conversion.unitDistance;
     s.opaqueDepth = depth;
+    tetviz::DiscontinuousTransferFunction dtf;
+    if (in.dtf)
+    {
+      dtf = in.dtf->GetKernelFunction(&in.conversion.tf);
+      s.dtf = &dtf;
+      s.shading = in.dtf->GetKernelShading();
+      if (s.shading.enabled && dtf.hasSurfaces())
+      {
+        if (in.gradientsBuild != in.mesh.buildTime || in.gradients.empty())
+        {
+          in.gradients = tetviz::vertexGradients(in.mesh.bridge.view);
+          in.gradientsBuild = in.mesh.buildTime;
+        }
+        s.gradients = in.gradients.data();
+      }
+    }
 
     // Visibility order (back to front) from the sort, on the tetrahedral grid.
     tetviz::Timer sortTimer;
@@ -237,6 +279,12 @@ bool tvProjectedTetrahedraMapper::RenderFrame(
     in.renderer.setModelMatrix(identity ? nullptr : m16);
     in.renderer.options().orderRepair = this->OrderRepair;
     in.renderer.options().terminationTransmittance = this->TerminationTransmittance;
+    in.renderer.options().dtfRendering = this->DiscontinuityRendering == TRIVIAL_FACET_BEHIND
+      ? tetviz::DtfRendering::TrivialFacetBehind
+      : this->DiscontinuityRendering == TRIVIAL_FACET_IN_FRONT ? tetviz::DtfRendering::TrivialFacetInFront
+                                                               : tetviz::DtfRendering::Split;
+    in.renderer.options().c1Threshold = this->C1Threshold;
+    in.renderer.options().c1Budget = this->C1Budget;
 
     tetviz::Monitor monitor;
     monitor.progress = [this](double f, const char*) { this->UpdateProgress(f); };
@@ -253,6 +301,14 @@ bool tvProjectedTetrahedraMapper::RenderFrame(
     this->LastNumberOfPixelsWithViolations = st.pixelsWithViolations;
     this->LastNumberOfTetrahedraDrawn = st.tetsDrawn;
     this->LastNumberOfTetrahedraClipped = st.tetsNearClipped;
+    this->LastNumberOfTetrahedraCrossed = st.tetsCrossed;
+    this->LastNumberOfSplitPieces = st.splitPieces;
+    this->LastNumberOfIsosurfaceTriangles = st.isosurfaceTriangles;
+    this->LastNumberOfSurfaceFragments = st.surfaceFragments;
+    this->LastNumberOfLocalOrderViolations = st.localOrderViolations;
+    this->LastNumberOfC1Candidates = st.c1Candidates;
+    this->LastNumberOfC1Split = st.c1Split;
+    this->LastMaximumColorError = st.c1MaxError;
   }
   catch (const tetviz::Aborted&)
   {

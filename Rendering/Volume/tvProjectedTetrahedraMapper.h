@@ -35,9 +35,11 @@
  * or refused with an error. No scalars, cell scalars or an empty mesh are
  * errors.
  *
- * The default visibility sort is tvPowerDiagramSort when TetViz was built with
- * it, else vtkCellCenterDepthSort (approximate; the k-buffer repairs most of
- * its local errors and the statistics report the rest).
+ * The default visibility sort is tvPowerDiagramSort (Method AUTO, TimeLimit
+ * 10 s: the exact power sort when the mesh lifts in that time or carries
+ * stored spheres, else MPVO) when TetViz was built with it, else
+ * vtkCellCenterDepthSort (approximate; the k-buffer repairs most of its local
+ * errors and the statistics report the rest).
  */
 #ifndef tvProjectedTetrahedraMapper_h
 #define tvProjectedTetrahedraMapper_h
@@ -48,6 +50,7 @@
 
 #include <memory> // For std::unique_ptr
 
+class tvDiscontinuousTransferFunction;
 class vtkCamera;
 class vtkFloatArray;
 class vtkImageData;
@@ -105,6 +108,67 @@ public:
   vtkSetMacro(AutoClippingRange, vtkTypeBool);
   vtkGetMacro(AutoClippingRange, vtkTypeBool);
   vtkBooleanMacro(AutoClippingRange, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /**
+   * A Discontinuous Transfer Function (thesis 4.3; isosurfaces inside the
+   * volume are DTFs too): when set it replaces the volume property's colour
+   * and opacity functions (which are its base when it has none of its own;
+   * the property's opacity unit distance is used). Tetrahedra crossed by a
+   * discontinuity are split on the fly (DiscontinuityRendering).
+   */
+  virtual void SetDiscontinuousTransferFunction(tvDiscontinuousTransferFunction* dtf);
+  virtual tvDiscontinuousTransferFunction* GetDiscontinuousTransferFunction();
+  ///@}
+
+  /// How discontinuities are rendered: SPLIT (default; thesis chapter 4:
+  /// crossed tetrahedra split on the fly along the isosurfaces from the
+  /// tables, pieces and facets in their local order), or the trivial
+  /// rendering for comparison (no split; the DTF applied at the vertices of
+  /// a tetrahedron crossed by a jump; the facets composited behind or in
+  /// front of their tetrahedron).
+  enum
+  {
+    SPLIT = 0,
+    TRIVIAL_FACET_BEHIND = 1,
+    TRIVIAL_FACET_IN_FRONT = 2
+  };
+  ///@{
+  vtkSetClampMacro(DiscontinuityRendering, int, SPLIT, TRIVIAL_FACET_IN_FRONT);
+  vtkGetMacro(DiscontinuityRendering, int);
+  void SetDiscontinuityRenderingToSplit() { this->SetDiscontinuityRendering(SPLIT); }
+  void SetDiscontinuityRenderingToTrivialFacetBehind() { this->SetDiscontinuityRendering(TRIVIAL_FACET_BEHIND); }
+  void SetDiscontinuityRenderingToTrivialFacetInFront() { this->SetDiscontinuityRendering(TRIVIAL_FACET_IN_FRONT); }
+  ///@}
+
+  ///@{
+  /// C1 breakpoints (thesis 4.3.1): with C1Threshold >= 0 (default -1: off)
+  /// the colour error Q of every visible tetrahedron is computed each frame
+  /// and the tetrahedra with Q > C1Threshold, at most C1Budget of them
+  /// (< 0: no limit), are reported as those a vertex-colour renderer would
+  /// split (this mapper integrates the breakpoints exactly per pixel).
+  vtkSetMacro(C1Threshold, double);
+  vtkGetMacro(C1Threshold, double);
+  vtkSetMacro(C1Budget, vtkIdType);
+  vtkGetMacro(C1Budget, vtkIdType);
+  ///@}
+
+  ///@{
+  /// DTF figures of the last frame: tetrahedra crossed by a discontinuity,
+  /// the pieces they were split into, the isosurface triangles inside them,
+  /// (pixel, surface) composites, pixel segments of a split tetrahedron met
+  /// out of their depth order (a check of the local order, 0 when it is
+  /// right), the C1 candidates, how many of them the budget admits, and the
+  /// largest colour error.
+  vtkGetMacro(LastNumberOfTetrahedraCrossed, vtkIdType);
+  vtkGetMacro(LastNumberOfSplitPieces, vtkIdType);
+  vtkGetMacro(LastNumberOfIsosurfaceTriangles, vtkIdType);
+  vtkGetMacro(LastNumberOfSurfaceFragments, vtkIdType);
+  vtkGetMacro(LastNumberOfLocalOrderViolations, vtkIdType);
+  vtkGetMacro(LastNumberOfC1Candidates, vtkIdType);
+  vtkGetMacro(LastNumberOfC1Split, vtkIdType);
+  vtkGetMacro(LastMaximumColorError, double);
   ///@}
 
   /**
@@ -166,6 +230,18 @@ protected:
   vtkIdType LastNumberOfPixelsWithViolations = 0;
   vtkIdType LastNumberOfTetrahedraDrawn = 0;
   vtkIdType LastNumberOfTetrahedraClipped = 0;
+
+  int DiscontinuityRendering = SPLIT;
+  double C1Threshold = -1.0;
+  vtkIdType C1Budget = -1;
+  vtkIdType LastNumberOfTetrahedraCrossed = 0;
+  vtkIdType LastNumberOfSplitPieces = 0;
+  vtkIdType LastNumberOfIsosurfaceTriangles = 0;
+  vtkIdType LastNumberOfSurfaceFragments = 0;
+  vtkIdType LastNumberOfLocalOrderViolations = 0;
+  vtkIdType LastNumberOfC1Candidates = 0;
+  vtkIdType LastNumberOfC1Split = 0;
+  double LastMaximumColorError = 0.0;
 
 private:
   tvProjectedTetrahedraMapper(const tvProjectedTetrahedraMapper&) = delete;

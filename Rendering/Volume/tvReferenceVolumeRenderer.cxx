@@ -1,7 +1,9 @@
 #include "tvReferenceVolumeRenderer.h"
 
+#include "tvDiscontinuousTransferFunction.h"
 #include "tvVolumeRenderingInternal.h"
 
+#include "tetviz/Gradient.h"
 #include "tetviz/ReferenceRenderer.h"
 
 #include "vtkCamera.h"
@@ -19,12 +21,15 @@
 vtkStandardNewMacro(tvReferenceVolumeRenderer);
 vtkCxxSetObjectMacro(tvReferenceVolumeRenderer, Camera, vtkCamera);
 vtkCxxSetObjectMacro(tvReferenceVolumeRenderer, VolumeProperty, vtkVolumeProperty);
+vtkCxxSetObjectMacro(tvReferenceVolumeRenderer, DiscontinuousTransferFunction, tvDiscontinuousTransferFunction);
 
 struct tvReferenceVolumeRenderer::Internals
 {
   tvVolumeInternal::MeshCache mesh;
   tetviz::ReferenceRenderer renderer;
   vtkMTimeType rendererBuild = 0;
+  std::vector<double> gradients;
+  vtkMTimeType gradientsBuild = 0;
 };
 
 tvReferenceVolumeRenderer::tvReferenceVolumeRenderer()
@@ -40,6 +45,7 @@ tvReferenceVolumeRenderer::~tvReferenceVolumeRenderer()
 {
   this->SetCamera(nullptr);
   this->SetVolumeProperty(nullptr);
+  this->SetDiscontinuousTransferFunction(nullptr);
 }
 
 vtkMTimeType tvReferenceVolumeRenderer::GetMTime()
@@ -52,6 +58,10 @@ vtkMTimeType tvReferenceVolumeRenderer::GetMTime()
   if (this->VolumeProperty)
   {
     t = std::max(t, this->VolumeProperty->GetMTime());
+  }
+  if (this->DiscontinuousTransferFunction)
+  {
+    t = std::max(t, this->DiscontinuousTransferFunction->GetMTime());
   }
   return t;
 }
@@ -142,6 +152,22 @@ int tvReferenceVolumeRenderer::RequestData(
     s.height = this->Size[1];
     s.transferFunction = conv.tf;
     s.unitDistance = conv.unitDistance;
+    tetviz::DiscontinuousTransferFunction dtf;
+    if (this->DiscontinuousTransferFunction)
+    {
+      dtf = this->DiscontinuousTransferFunction->GetKernelFunction(&conv.tf);
+      s.dtf = &dtf;
+      s.shading = this->DiscontinuousTransferFunction->GetKernelShading();
+      if (s.shading.enabled && dtf.hasSurfaces())
+      {
+        if (in.gradientsBuild != in.mesh.buildTime || in.gradients.empty())
+        {
+          in.gradients = tetviz::vertexGradients(in.mesh.bridge.view);
+          in.gradientsBuild = in.mesh.buildTime;
+        }
+        s.gradients = in.gradients.data();
+      }
+    }
     in.renderer.setTolerance(this->Tolerance);
     image = in.renderer.render(s, monitor);
     const tetviz::ReferenceRenderStats& st = in.renderer.lastStats();

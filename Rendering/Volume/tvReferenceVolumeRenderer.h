@@ -34,6 +34,7 @@
 
 #include <memory> // For std::unique_ptr
 
+class tvDiscontinuousTransferFunction;
 class vtkCamera;
 class vtkVolumeProperty;
 
@@ -54,6 +55,16 @@ public:
   /// The transfer functions and opacity unit distance (required).
   virtual void SetVolumeProperty(vtkVolumeProperty* property);
   vtkGetObjectMacro(VolumeProperty, vtkVolumeProperty);
+  ///@}
+
+  ///@{
+  /// A Discontinuous Transfer Function replacing the property's functions
+  /// (they are its base when it has none; the property's unit distance is
+  /// used): evaluated exactly, every ray segment cut where it crosses a
+  /// discontinuity, each part integrated with its block's function and the
+  /// surface composited (shaded as the DTF says) at the crossing.
+  virtual void SetDiscontinuousTransferFunction(tvDiscontinuousTransferFunction* dtf);
+  vtkGetObjectMacro(DiscontinuousTransferFunction, tvDiscontinuousTransferFunction);
   ///@}
 
   ///@{
@@ -103,6 +114,7 @@ protected:
 
   vtkCamera* Camera = nullptr;
   vtkVolumeProperty* VolumeProperty = nullptr;
+  tvDiscontinuousTransferFunction* DiscontinuousTransferFunction = nullptr;
   int Size[2] = { 256, 256 };
   double Tolerance = 1e-6;
   vtkTypeBool AutoClippingRange = 1;

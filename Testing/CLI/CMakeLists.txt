@@ -7,8 +7,22 @@ foreach(_c IN LISTS _cases)
 endforeach()
 
 # tetviz render (issue 5)
-foreach(_c IN ITEMS render paraview bluntfin badtf)
+foreach(_c IN ITEMS render paraview bluntfin badtf iso dtf)
   add_test(NAME cli.render.${_c} COMMAND /usr/bin/python3 "${CMAKE_CURRENT_SOURCE_DIR}/test_render.py" $<TARGET_FILE:tetviz> ${_c})
   set_tests_properties(cli.render.${_c} PROPERTIES SKIP_RETURN_CODE 77
+    ENVIRONMENT "TETVIZ_DEFAULT_DATA_DIR=${TETVIZ_DATA_DIR};TETVIZ_EMBEDDED_DATA_DIR=${CMAKE_SOURCE_DIR}/Data")
+endforeach()
+
+# tetviz split (issue 6)
+foreach(_c IN ITEMS split split-bluntfin split-errors)
+  add_test(NAME cli.${_c} COMMAND /usr/bin/python3 "${CMAKE_CURRENT_SOURCE_DIR}/test_cli.py" $<TARGET_FILE:tetviz> ${_c})
+  set_tests_properties(cli.${_c} PROPERTIES SKIP_RETURN_CODE 77
+    ENVIRONMENT "TETVIZ_DEFAULT_DATA_DIR=${TETVIZ_DATA_DIR};TETVIZ_EMBEDDED_DATA_DIR=${CMAKE_SOURCE_DIR}/Data")
+endforeach()
+
+# tetviz sort (issue 4)
+foreach(_c IN ITEMS sort sort-save sort-errors)
+  add_test(NAME cli.${_c} COMMAND /usr/bin/python3 "${CMAKE_CURRENT_SOURCE_DIR}/test_sort.py" $<TARGET_FILE:tetviz> ${_c})
+  set_tests_properties(cli.${_c} PROPERTIES SKIP_RETURN_CODE 77
     ENVIRONMENT "TETVIZ_DEFAULT_DATA_DIR=${TETVIZ_DATA_DIR};TETVIZ_EMBEDDED_DATA_DIR=${CMAKE_SOURCE_DIR}/Data")
 endforeach()

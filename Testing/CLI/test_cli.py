@@ -193,6 +193,64 @@ def main():
         check(code == 2, f"bad --tets-per-hex: exit {code}")
         code, _, _ = run("--help")
         check(code == 0, "--help exits 0")
+    elif CASE in ("split", "split-bluntfin"):
+        # tetviz split (issue 6): the mesh split along isosurfaces (thesis chapter 4)
+        if CASE == "split":
+            src = os.path.join(os.environ.get("TETVIZ_EMBEDDED_DATA_DIR", os.path.join(SRC, "..", "..", "Data")), "c60.vti")
+            values = ["0.3", "0.6"]
+        else:
+            src = need("bluntfinxyz.bin")
+            values = ["0.5371", "2.1305"]
+        j0 = info(src)
+        with tempfile.TemporaryDirectory() as d:
+            out, facets = os.path.join(d, "split.vtu"), os.path.join(d, "facets.vtp")
+            args = ["--json", "split", src]
+            for v in values:
+                args += ["--iso", v]
+            code, o, err = run(*args, "-o", out, "--facets", facets)
+            check(code == 0, f"split exited {code}: {err}")
+            j = json.loads(o)
+            check(j["tets"] == j0["tets"], f"tets {j['tets']} != info's {j0['tets']}")
+            check(0 < j["split_tets"] < j["tets"], f"split tets {j['split_tets']}")
+            # every crossed tet gives at least two pieces, the others one
+            check(j["pieces"] >= j["tets"] + j["split_tets"], f"pieces {j['pieces']}")
+            check(sum(j["pieces_per_block"]) == j["pieces"], "pieces per block sum")
+            check(len(j["pieces_per_block"]) == len(values) + 1, "one block per interval")
+            check(all(n > 0 for n in j["pieces_per_block"]), f"empty block {j['pieces_per_block']}")
+            check(abs(j["volume_out"] - j["volume_in"]) <= 1e-9 * abs(j["volume_in"]), "volume conserved")
+            check(j["points"] == j0["points"] + j["new_points"], "points = input points + edge points")
+            check(all(v["facets"] > 0 for v in j["values"]), f"facets per value {j['values']}")
+            check(os.path.getsize(out) > 0 and os.path.getsize(facets) > 0, "outputs written")
+            # the written file, read back with VTK
+            from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridReader, vtkXMLPolyDataReader
+            r = vtkXMLUnstructuredGridReader()
+            r.SetFileName(out)
+            r.Update()
+            g = r.GetOutput()
+            check(g.GetNumberOfCells() == j["pieces"], f"written cells {g.GetNumberOfCells()}")
+            blocks = g.GetCellData().GetArray("tvBlock")
+            check(blocks is not None and g.GetCellData().GetArray("tvSourceCell") is not None, "cell arrays")
+            counts = [0] * (len(values) + 1)
+            for c in range(blocks.GetNumberOfTuples()):
+                counts[int(blocks.GetValue(c))] += 1
+            check(counts == j["pieces_per_block"], f"blocks in the file {counts}")
+            rp = vtkXMLPolyDataReader()
+            rp.SetFileName(facets)
+            rp.Update()
+            check(rp.GetOutput().GetNumberOfCells() == j["facets"], "written facets")
+            # the values' order does not matter
+            code, o2, err = run("--json", "split", src, *sum((["--iso", v] for v in reversed(values)), []))
+            check(code == 0, f"split (reversed values) exited {code}: {err}")
+            j2 = json.loads(o2)
+            check(j2["pieces"] == j["pieces"] and j2["pieces_per_block"] == j["pieces_per_block"], "order of --iso")
+    elif CASE == "split-errors":
+        src = os.path.join(os.environ.get("TETVIZ_EMBEDDED_DATA_DIR", os.path.join(SRC, "..", "..", "Data")), "c60.vti")
+        code, _, err = run("split", src, "-o", "x.vtu")
+        check(code == 2, f"split without --iso: exit {code}")
+        code, _, err = run("split", "/nonexistent/file.vti", "--iso", "1")
+        check(code == 3, f"split of a missing file: exit {code}")
+        code, _, err = run("split", src, "--iso", "nan")
+        check(code == 2 and err.startswith("tetviz: error:"), f"split --iso nan: exit {code}, {err!r}")
     else:
         print("unknown case", CASE)
         sys.exit(1)

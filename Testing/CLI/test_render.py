@@ -7,6 +7,9 @@ Cases:
   paraview      a ParaView colour-map preset as the transfer function
   bluntfin      real Blunt Fin (skipped without the data): RMSE <= 1/255, max <= 4/255
   badtf         a malformed transfer function: exit code 2, one-line message
+  iso           --iso values inside the volume (issue 6): split == reference, trivial worse, figures in JSON
+  dtf           a DTF file with two jumps and its own base (no --tf): split == reference, trivial worse;
+                bad --iso / DTF input gives exit code 2
 """
 import json
 import os
@@ -94,6 +97,47 @@ with tempfile.TemporaryDirectory() as tmp:
         check("colour node" in se and se.count("\n") == 1, f"message: {se!r}")
         code, so, se = run("render", os.path.join(EMBEDDED, "c60.vti"), "--tf", bad, "--size", "12", "-o", out)
         check(code == 2 and "--size" in se, f"bad size: {code} {se!r}")
+    elif CASE in ("iso", "dtf"):
+        c60 = os.path.join(EMBEDDED, "c60.vti")
+        if CASE == "iso":
+            args = ["--tf", os.path.join(TF, "relative-peaks.json"), "--iso", "0.3:1,0.8,0.2,0.6",
+                    "--iso", "0.55:0.9,0.2,0.2,0.8", "--shade"]
+        else:
+            args = ["--dtf", os.path.join(TF, "c60-two-jumps.json")]
+        rmse = {}
+        for mode in ("split", "trivial-behind", "trivial-front"):
+            code, so, se = run("--json", "render", c60, *args, "--size", "96x80", "--azimuth", "20",
+                               "--elevation", "30", "--compare", "--dtf-mode", mode, "--c1-threshold", "0.01",
+                               "--c1-budget", "100", "-o", out)
+            check(code == 0, f"exit {code}: {se}")
+            j = json.loads(so)
+            d = j["projected_tetrahedra"]["dtf"]
+            check(d["tets_crossed"] > 1000, f"crossed tets {d}")
+            check(d["isosurface_triangles"] > 1000, f"isosurface size {d}")
+            check(d["c1_split"] <= 100 and d["c1_candidates"] >= d["c1_split"], f"C1 budget {d}")
+            check(j["dtf"]["discontinuities"] == (2 if CASE == "iso" else 3), f"discontinuities {j['dtf']}")
+            if mode == "split":
+                check(d["split_pieces"] > 2 * d["tets_crossed"], f"pieces {d}")
+                check(d["local_order_violations"] == 0, f"local order {d}")
+                check(d["tets_rendered"] == j["projected_tetrahedra"]["tets_drawn"] - d["tets_crossed"]
+                      + d["split_pieces"], f"tets rendered {d}")
+            rmse[mode] = j["compare"]["rmse"]
+        print("rmse vs reference (1/255):", {k: round(255 * v, 3) for k, v in rmse.items()})
+        check(rmse["split"] <= 1 / 255, f"split rmse {rmse}")
+        check(rmse["trivial-behind"] > rmse["split"] and rmse["trivial-front"] > rmse["split"], f"trivial {rmse}")
+        if CASE == "dtf":
+            check(rmse["trivial-behind"] > rmse["split"] + 2 / 255, f"trivial with jumps {rmse}")
+            code, so, se = run("render", c60, "--iso", "0.3", "-o", out)
+            check(code == 2 and "--tf" in se and se.count("\n") == 1, f"--iso without --tf: {code} {se!r}")
+            code, so, se = run("render", c60, "--tf", os.path.join(TF, "relative-peaks.json"), "--iso", "0.3:1,1",
+                               "-o", out)
+            check(code == 2 and "--iso" in se, f"bad --iso: {code} {se!r}")
+            bad = os.path.join(tmp, "bad-dtf.json")
+            with open(bad, "w") as fh:
+                fh.write('{"discontinuities": [{"x": 0.3, "left": [1, 1, 1, 0.5]}]}')
+            code, so, se = run("render", c60, "--tf", os.path.join(TF, "relative-peaks.json"), "--dtf", bad, "-o",
+                               out)
+            check(code == 2 and "left" in se and se.count("\n") == 1, f"bad DTF: {code} {se!r}")
     else:
         print("unknown case", CASE)
         sys.exit(2)

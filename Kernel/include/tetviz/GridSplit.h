@@ -42,6 +42,19 @@ Id numberOfStructuredTets(const std::array<Id, 3>& dims, HexSplit split, const s
 void splitStructuredGridInto(const std::array<Id, 3>& dims, HexSplit split, const std::vector<unsigned char>& cellMask,
   Id* tets, Id* sourceCell, const Monitor& m = silentMonitor());
 
+/// Heights, one per grid point (VTK's structured order), of a lifting of the
+/// split in index space: the tets of splitStructuredGrid(dims, split) are
+/// exactly the lower facets of the points (i, j, k, h) (thesis 3.3.4), with
+/// every bend strictly positive. Six tets (Kuhn, diagonal v0-v6):
+/// h = |v|^2 + sum_{a<b} (v_a - v_b)^2, the quadratic form whose Delaunay
+/// triangulation of the integer lattice is the Freudenthal one; five tets:
+/// h = |v|^2 + [i+j+k even] / 2 (the even corners raised, so the central tet
+/// on the odd vertices is a lower facet). For a grid whose points are an
+/// affine image of the lattice these heights lift the tet mesh; for a smooth
+/// curvilinear grid they are a start that leaves only the faces distorted
+/// most to repair (LiftingOptions::startHeights).
+std::vector<double> structuredLiftingHeights(const std::array<Id, 3>& dims, HexSplit split);
+
 /// Splits one hexahedron given by its 8 point ids in VTK_HEXAHEDRON order.
 /// `parity` chooses the 5-tet template (0 or 1). Appends to `out`.
 void splitHexahedron(const Id hex[8], HexSplit split, int parity, std::vector<Id>& out);

@@ -166,6 +166,12 @@ int caseClass(int caseIndex);
 /// Triangles the case yields in a positive tet before the class-5 decision
 /// (class 5 counts 1).
 int caseTriangleCount(int caseIndex);
+/// The case's facet polygon for a positive tet, normal towards the white side
+/// (before the class-5 decision): corner codes 0..5 = point on local edge
+/// kTetEdge[k], 6..9 = grey vertex code-6; for class 5, *faceVertex (when not
+/// null) is the non-grey vertex. Returns the corner count (0, 3 or 4). Used by
+/// the tetrahedron-splitting table generator (TetSplit.h).
+int casePolygon(int caseIndex, int corners[4], int* faceVertex = nullptr);
 } // namespace mt
 
 class MarchingTetrahedra

@@ -88,10 +88,25 @@ struct LiftingOptions
   /// index order, e.g. the Kuhn split of a structured grid); the start that
   /// violates fewer rows is used.
   bool indexPerturbation = true;
+  /// Optional start: heights, one per input point, of a lifting that nearly
+  /// works (e.g. structuredLiftingHeights() of the grid a mesh was split
+  /// from: exact for an affine grid, a few faces off on a curvilinear one).
+  /// The starts |p|^2 + beta * startHeights for beta over 13 decades are
+  /// tried besides the others, and the one leaving the fewest rows violated
+  /// is kept. Empty: not used. Wrong size: tetviz::Error.
+  std::vector<double> startHeights;
   /// Relaxation: over-relaxation factor (0 < omega < 2) and sweeps at most
   /// (0: until it converges or stalls).
   double relaxOmega = 1.8;
   Id maxSweeps = 0;
+  /// Stop the relaxation when the number of violated rows stops shrinking
+  /// (checked at sweeps 8000, 16000, 32000, ...). Off: only maxSweeps and
+  /// timeLimit stop it.
+  bool stallDetection = true;
+  /// The LP is tried after the relaxation only when at most this many rows
+  /// are still violated (Clp needs about one pivot per row, and on the badly
+  /// scaled rows of large meshes it is unreliable); else Unknown.
+  Id maxLPRows = 60000;
   /// Constraint-generation rounds (LP solves) at most.
   int maxRounds = 200;
   /// Non-convex meshes: rounds of boundary constraints at most.
@@ -119,6 +134,8 @@ struct LiftingStats
   Id delaunayTies = 0;       // of which cospherical (exact side-of-sphere 0)
   Id startViolations = 0;    // face rows below acceptMargin at the start of the LP
   double startPerturbation = 0; // factor of the index perturbation used (0: plain paraboloid)
+  double startHeightsFactor = 0; // beta of the startHeights start used (0: not used)
+  Id startHeightsViolations = -1; // rows below acceptMargin for the best startHeights start (-1: none given)
   Id lpRows = 0;             // face rows in the final LP
   Id lpBoundaryRows = 0;     // boundary (non-convex) rows in the final LP
   Id lpColumns = 0;

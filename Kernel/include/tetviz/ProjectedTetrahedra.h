@@ -74,11 +74,42 @@ enum class ProjectionClass : std::uint8_t
 ProjectionClass classifyProjection(const int faceSign[4], const double px[4], const double py[4],
   int silhouette[4], int& count);
 
+/// How a Discontinuous Transfer Function (VolumeRenderSettings::dtf; plain
+/// isosurfaces in the volume are DTFs) is rendered.
+enum class DtfRendering : std::uint8_t
+{
+  /// Thesis chapter 4: every tetrahedron crossed by a discontinuity is split
+  /// on the fly (TetSplit.h tables, no storage) into pieces, ordered locally
+  /// (orderSplit); the pieces are integrated like tetrahedra with their
+  /// block's function (the one-sided limits), the isosurface facets
+  /// composited between them with the surface colour. Exact per pixel.
+  Split,
+  /// The trivial rendering, for comparison: no splitting; a crossed
+  /// tetrahedron is integrated whole, with the colour/opacity interpolated
+  /// from its vertices' DTF values when a discontinuity it crosses is a jump
+  /// (with only continuous isosurfaces, exactly through the base function),
+  /// and its isosurface facets are composited behind its volume (the facet
+  /// drawn before its tetrahedron, back to front: thesis Table 4.1) ...
+  TrivialFacetBehind,
+  /// ... or in front of it (drawn after its tetrahedron).
+  TrivialFacetInFront
+};
+
 struct ProjectedTetrahedraOptions
 {
   int orderRepair = 4;                    // k-buffer depth per pixel (0 = none)
   double terminationTransmittance = 1e-6; // early ray termination
   int tileSize = 32;                      // pixels per tile side
+  DtfRendering dtfRendering = DtfRendering::Split;
+  /// C1 breakpoints (thesis 4.3.1): when >= 0, the colour error Q(sigma)
+  /// (DiscontinuousTransferFunction::colorError) of every visible
+  /// tetrahedron is computed each frame, and those with Q > c1Threshold,
+  /// at most c1Budget of them (largest Q first; < 0: no limit), are the
+  /// ones a vertex-colour renderer would split at their worst breakpoint
+  /// (reported in the stats; this renderer integrates every breakpoint
+  /// exactly per pixel anyway, so the image does not change).
+  double c1Threshold = -1.0;
+  Id c1Budget = -1;
 };
 
 struct ProjectedTetrahedraStats
@@ -96,6 +127,16 @@ struct ProjectedTetrahedraStats
   Id orderViolations = 0; // segments composited out of depth order
   Id pixelsWithViolations = 0;
   Id terminatedFragments = 0; // skipped by early ray termination
+  // Discontinuous transfer functions / isosurfaces (settings.dtf):
+  Id tetsCrossed = 0;        // drawn tets crossed by a discontinuity (split on the fly in Split mode)
+  Id splitPieces = 0;        // pieces of the crossed tets (each counted once per frame)
+  Id isosurfaceFacets = 0;   // isosurface polygons inside the crossed tets (onFace ones counted in each tet)
+  Id isosurfaceTriangles = 0; // the same in triangles (a quadrilateral is two)
+  Id surfaceFragments = 0;   // (pixel, facet) surface composites
+  Id localOrderViolations = 0; // pixel segments of a split tet met out of depth order (orderSplit check)
+  Id c1Candidates = 0;       // tets with Q > c1Threshold
+  Id c1Split = 0;            // of these, within the budget
+  double c1MaxError = 0.0;   // largest Q(sigma) of the frame
   double seconds = 0.0;
 };
 

@@ -11,6 +11,7 @@
 
 #include "tetviz/Camera.h"
 #include "tetviz/Core.h"
+#include "tetviz/DiscontinuousTransferFunction.h"
 #include "tetviz/TransferFunction.h"
 
 #include <cstdint>
@@ -33,6 +34,18 @@ struct VolumeRenderSettings
   /// range), row 0 at the bottom. Segments are clipped at that depth; +inf
   /// (or any value >= the far plane) means no geometry. Not owned.
   const float* opaqueDepth = nullptr;
+  /// Optional Discontinuous Transfer Function (thesis 4.3; isosurfaces inside
+  /// the volume are DTFs too). When set it replaces transferFunction: the
+  /// volume between its discontinuities takes the block functions (one-sided
+  /// limits), and where a ray crosses a discontinuity the surface colour and
+  /// opacity are composited (DiscontinuousTransferFunction.h). Not owned.
+  const DiscontinuousTransferFunction* dtf = nullptr;
+  /// Shading of the DTF's surfaces (the same model in every renderer).
+  SurfaceShading shading;
+  /// 3 doubles per mesh point (Gradient.h's vertexGradients): the normals
+  /// shading interpolates. Required when shading.enabled and the DTF has
+  /// surfaces; not owned.
+  const double* gradients = nullptr;
 };
 
 struct VolumeImage

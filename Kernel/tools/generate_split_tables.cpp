@@ -1,0 +1,843 @@
+// Generator of the tetrahedron-splitting tables (thesis 4.2.2 "Building the
+// table"; layout and conventions in Kernel/include/tetviz/TetSplit.h).
+//
+// For every configuration, the block (the part of the tetrahedron between
+// the bounding values) is built on the regular tetrahedron with rational
+// vertices (1,1,1), (-1,1,-1), (1,-1,-1), (-1,-1,1) (positive orientation),
+// with the class values of the configuration (three-value: 0, v = 1, 2;
+// five-value: 0, q1 = 1, 2, q2 = 3, 4), and tetrahedralized by CGAL's
+// Delaunay_triangulation_3 on the exact kernel (Epeck): the blocks are full of
+// cospherical points and CGAL breaks the ties by its symbolic perturbation,
+// which depends only on the points (deterministic). Checks, all exact
+// (rational arithmetic), before anything is written:
+//  - every tetrahedron of every block has positive volume;
+//  - the blocks of a configuration fill the tetrahedron: below + above ==
+//    tet (81 cases), bottom + inner + top == tet (two values crossing);
+//  - the same two hold for random values of the same configuration (a
+//    decomposition valid for one set of values could in principle turn a
+//    tetrahedron inside out for another: this rejects it);
+//  - every internal facet is shared by exactly two tetrahedra; the orderings
+//    are topological orders of the oriented adjacency graph (a cyclic
+//    pattern, which no viewpoint can produce in an acyclic decomposition, is
+//    counted and reported).
+// Then writes the C++ tables (deterministic text) to the given file.
+//
+//   generate_split_tables OUT.inc        write the tables
+//   generate_split_tables --stats        print the counts only
+#include "tetviz/MarchingTetrahedra.h"
+#include "tetviz/MeshView.h"
+
+#include <CGAL/Delaunay_triangulation_3.h>
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Exact_rational.h>
+#include <CGAL/Triangulation_vertex_base_with_info_3.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace
+{
+using K = CGAL::Exact_predicates_exact_constructions_kernel;
+using Q = CGAL::Exact_rational;
+using QP = std::array<Q, 3>;
+using Vb = CGAL::Triangulation_vertex_base_with_info_3<int, K>;
+using Tds = CGAL::Triangulation_data_structure_3<Vb>;
+using DT = CGAL::Delaunay_triangulation_3<K, Tds>;
+using Tet = std::array<int, 4>;
+
+const int kRef[4][3] = { { 1, 1, 1 }, { -1, 1, -1 }, { 1, -1, -1 }, { -1, -1, 1 } };
+
+[[noreturn]] void fail(const std::string& what)
+{
+  std::cerr << "generate_split_tables: " << what << "\n";
+  std::exit(1);
+}
+
+QP refPoint(int i)
+{
+  return { Q(kRef[i][0]), Q(kRef[i][1]), Q(kRef[i][2]) };
+}
+
+Q det6(const QP& a, const QP& b, const QP& c, const QP& d)
+{
+  const Q ux = b[0] - a[0], uy = b[1] - a[1], uz = b[2] - a[2];
+  const Q vx = c[0] - a[0], vy = c[1] - a[1], vz = c[2] - a[2];
+  const Q wx = d[0] - a[0], wy = d[1] - a[1], wz = d[2] - a[2];
+  return ux * (vy * wz - vz * wy) - uy * (vx * wz - vz * wx) + uz * (vx * wy - vy * wx);
+}
+
+int sign(const Q& q)
+{
+  return q > 0 ? 1 : (q < 0 ? -1 : 0);
+}
+
+// The polygon corners of a three-value case (mt::casePolygon).
+struct Polygon
+{
+  int size = 0;
+  int corners[4] = { -1, -1, -1, -1 };
+  int faceVertex = -1;
+  int cls = 0;
+};
+
+Polygon polygonOf(int c81)
+{
+  Polygon p;
+  p.size = tetviz::mt::casePolygon(c81, p.corners, &p.faceVertex);
+  p.cls = tetviz::mt::caseClass(c81);
+  return p;
+}
+
+int case81(const Q s[4], const Q& q)
+{
+  int c = 0;
+  for (int i = 0, p = 1; i < 4; ++i, p *= 3)
+  {
+    c += (s[i] < q ? 0 : (s[i] > q ? 2 : 1)) * p;
+  }
+  return c;
+}
+
+// A block's vertices: table index -> position.
+struct PointSet
+{
+  std::vector<int> ids;
+  std::vector<QP> pts;
+  void add(int id, const QP& p)
+  {
+    this->ids.push_back(id);
+    this->pts.push_back(p);
+  }
+};
+
+// Adds the edge corners of value q's polygon (table indices base + k).
+void addIsoCorners(PointSet& ps, const Q s[4], const Q& q, int base)
+{
+  const Polygon poly = polygonOf(case81(s, q));
+  for (int k = 0; k < poly.size; ++k)
+  {
+    const int code = poly.corners[k];
+    if (code >= 6)
+    {
+      continue; // a tet vertex: index code-6, added as such
+    }
+    const int a = tetviz::kTetEdge[code][0], b = tetviz::kTetEdge[code][1];
+    const Q t = (q - s[a]) / (s[b] - s[a]);
+    if (!(t > 0 && t < 1))
+    {
+      fail("edge corner outside its edge");
+    }
+    const QP pa = refPoint(a), pb = refPoint(b);
+    ps.add(base + k, { pa[0] + t * (pb[0] - pa[0]), pa[1] + t * (pb[1] - pa[1]), pa[2] + t * (pb[2] - pa[2]) });
+  }
+}
+
+// The block of the tet between lo and hi (closed; null = unbounded) for values s.
+PointSet blockPoints(const Q s[4], const Q* lo, int loBase, const Q* hi, int hiBase)
+{
+  PointSet ps;
+  for (int i = 0; i < 4; ++i)
+  {
+    if ((!lo || s[i] >= *lo) && (!hi || s[i] <= *hi))
+    {
+      ps.add(i, refPoint(i));
+    }
+  }
+  if (lo)
+  {
+    addIsoCorners(ps, s, *lo, loBase);
+  }
+  if (hi)
+  {
+    addIsoCorners(ps, s, *hi, hiBase);
+  }
+  return ps;
+}
+
+// Even permutations of (0,1,2,3): the canonical (lexicographically smallest)
+// rotation of a tet keeps its orientation.
+Tet canonical(const Tet& t)
+{
+  static const int even[12][4] = { { 0, 1, 2, 3 }, { 0, 2, 3, 1 }, { 0, 3, 1, 2 }, { 1, 0, 3, 2 }, { 1, 2, 0, 3 },
+    { 1, 3, 2, 0 }, { 2, 0, 1, 3 }, { 2, 1, 3, 0 }, { 2, 3, 0, 1 }, { 3, 0, 2, 1 }, { 3, 1, 0, 2 }, { 3, 2, 1, 0 } };
+  Tet best = t;
+  for (const auto& p : even)
+  {
+    const Tet c{ t[p[0]], t[p[1]], t[p[2]], t[p[3]] };
+    best = std::min(best, c);
+  }
+  return best;
+}
+
+QP pointOf(const PointSet& ps, int id)
+{
+  for (std::size_t i = 0; i < ps.ids.size(); ++i)
+  {
+    if (ps.ids[i] == id)
+    {
+      return ps.pts[i];
+    }
+  }
+  fail("table index " + std::to_string(id) + " not in the block");
+}
+
+std::vector<Tet> delaunay(const PointSet& ps)
+{
+  if (ps.ids.size() < 4)
+  {
+    return {};
+  }
+  DT dt;
+  for (std::size_t i = 0; i < ps.ids.size(); ++i)
+  {
+    auto v = dt.insert(K::Point_3(K::FT(ps.pts[i][0]), K::FT(ps.pts[i][1]), K::FT(ps.pts[i][2])));
+    v->info() = ps.ids[i];
+  }
+  if (dt.number_of_vertices() != ps.ids.size())
+  {
+    fail("duplicated block vertices");
+  }
+  if (dt.dimension() < 3)
+  {
+    return {};
+  }
+  std::vector<Tet> tets;
+  for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c)
+  {
+    Tet t{ c->vertex(0)->info(), c->vertex(1)->info(), c->vertex(2)->info(), c->vertex(3)->info() };
+    if (sign(det6(pointOf(ps, t[0]), pointOf(ps, t[1]), pointOf(ps, t[2]), pointOf(ps, t[3]))) < 0)
+    {
+      std::swap(t[2], t[3]);
+    }
+    tets.push_back(canonical(t));
+  }
+  std::sort(tets.begin(), tets.end());
+  return tets;
+}
+
+struct Facet
+{
+  int v[3];
+  int from, to;
+};
+
+struct Block
+{
+  std::vector<Tet> tets;
+  std::vector<Facet> facets;
+  std::vector<int> orders; // (1 << facets) * tets
+  std::vector<std::vector<int>> faces; // boundary polygons, cyclic, outward (right-hand rule)
+  int cyclicPatterns = 0;
+  bool operator<(const Block& o) const
+  {
+    if (this->tets != o.tets)
+      return this->tets < o.tets;
+    return false;
+  }
+};
+
+int fourth(const Tet& t, const int f[3])
+{
+  for (int k = 0; k < 4; ++k)
+  {
+    if (t[k] != f[0] && t[k] != f[1] && t[k] != f[2])
+      return t[k];
+  }
+  fail("no fourth vertex");
+}
+
+Block makeBlock(const PointSet& ps)
+{
+  Block b;
+  b.tets = delaunay(ps);
+  const int n = static_cast<int>(b.tets.size());
+  // internal facets: the faces shared by two tets
+  std::map<std::array<int, 3>, std::vector<int>> faces;
+  for (int i = 0; i < n; ++i)
+  {
+    for (int f = 0; f < 4; ++f)
+    {
+      std::array<int, 3> key{ b.tets[i][tetviz::kTetFace[f][0]], b.tets[i][tetviz::kTetFace[f][1]],
+        b.tets[i][tetviz::kTetFace[f][2]] };
+      std::sort(key.begin(), key.end());
+      faces[key].push_back(i);
+    }
+  }
+  for (const auto& kv : faces)
+  {
+    if (kv.second.size() > 2)
+    {
+      fail("a face shared by more than two tetrahedra");
+    }
+    if (kv.second.size() == 2)
+    {
+      Facet f{ { kv.first[0], kv.first[1], kv.first[2] }, kv.second[0], kv.second[1] };
+      const int x = fourth(b.tets[f.from], f.v);
+      // normal (right-hand rule) from `from` into `to`: from's fourth vertex below
+      if (sign(det6(pointOf(ps, f.v[0]), pointOf(ps, f.v[1]), pointOf(ps, f.v[2]), pointOf(ps, x))) > 0)
+      {
+        std::swap(f.v[1], f.v[2]);
+      }
+      b.facets.push_back(f);
+    }
+  }
+  std::sort(b.facets.begin(), b.facets.end(), [](const Facet& a, const Facet& c) {
+    return std::make_pair(a.from, a.to) < std::make_pair(c.from, c.to);
+  });
+  const int nf = static_cast<int>(b.facets.size());
+  if (nf > 12)
+  {
+    fail("too many internal facets");
+  }
+  // orderings: pattern bit i set = eye on the normal side of facet i (`to` is nearer: from before to)
+  for (int p = 0; p < (1 << nf); ++p)
+  {
+    std::vector<std::vector<int>> after(n);
+    std::vector<int> indeg(n, 0);
+    for (int i = 0; i < nf; ++i)
+    {
+      const Facet& f = b.facets[i];
+      const int first = (p >> i) & 1 ? f.from : f.to;
+      const int second = (p >> i) & 1 ? f.to : f.from;
+      after[first].push_back(second);
+      ++indeg[second];
+    }
+    std::vector<bool> done(n, false);
+    bool cyclic = false;
+    for (int k = 0; k < n; ++k)
+    {
+      int pick = -1;
+      for (int i = 0; i < n; ++i)
+      {
+        if (!done[i] && indeg[i] == 0)
+        {
+          pick = i;
+          break;
+        }
+      }
+      if (pick < 0)
+      {
+        // a cycle: no viewpoint gives this pattern; break it at the smallest in-degree
+        cyclic = true;
+        for (int i = 0; i < n; ++i)
+        {
+          if (!done[i] && (pick < 0 || indeg[i] < indeg[pick]))
+            pick = i;
+        }
+      }
+      done[pick] = true;
+      b.orders.push_back(pick);
+      for (int j : after[pick])
+      {
+        --indeg[j];
+      }
+    }
+    b.cyclicPatterns += cyclic ? 1 : 0;
+  }
+  // boundary faces: the tets' faces met once, outward, merged into polygons by coplanarity
+  {
+    std::vector<std::array<int, 3>> tris;
+    for (const auto& kv : faces)
+    {
+      if (kv.second.size() != 1)
+        continue;
+      const Tet& t = b.tets[kv.second[0]];
+      std::array<int, 3> tri{ kv.first[0], kv.first[1], kv.first[2] };
+      const int x = fourth(t, tri.data());
+      if (sign(det6(pointOf(ps, tri[0]), pointOf(ps, tri[1]), pointOf(ps, tri[2]), pointOf(ps, x))) > 0)
+        std::swap(tri[1], tri[2]); // the fourth vertex below: the normal points out
+      tris.push_back(tri);
+    }
+    const int nt = static_cast<int>(tris.size());
+    std::vector<int> group(nt);
+    for (int i = 0; i < nt; ++i)
+      group[i] = i;
+    auto findRoot = [&](int i) {
+      while (group[i] != i)
+        i = group[i] = group[group[i]];
+      return i;
+    };
+    for (int i = 0; i < nt; ++i)
+      for (int j = i + 1; j < nt; ++j)
+      {
+        bool coplanar = true;
+        for (int k = 0; k < 3 && coplanar; ++k)
+          coplanar = sign(det6(pointOf(ps, tris[i][0]), pointOf(ps, tris[i][1]), pointOf(ps, tris[i][2]),
+                       pointOf(ps, tris[j][k]))) == 0;
+        if (coplanar)
+          group[findRoot(i)] = findRoot(j);
+      }
+    std::map<int, std::vector<int>> members;
+    for (int i = 0; i < nt; ++i)
+      members[findRoot(i)].push_back(i);
+    for (const auto& kv : members)
+    {
+      // directed boundary edges of the group, chained into the polygon
+      std::map<int, int> next;
+      std::set<std::pair<int, int>> edges;
+      for (int i : kv.second)
+        for (int k = 0; k < 3; ++k)
+          edges.insert({ tris[i][k], tris[i][(k + 1) % 3] });
+      for (const auto& e : edges)
+        if (!edges.count({ e.second, e.first }))
+          next[e.first] = e.second;
+      std::vector<int> poly;
+      int start = next.begin()->first, v = start;
+      do
+      {
+        poly.push_back(v);
+        if (!next.count(v) || poly.size() > next.size())
+          fail("a block face is not a simple polygon");
+        v = next[v];
+      } while (v != start);
+      if (poly.size() != next.size())
+        fail("a block face has a hole");
+      // start at the smallest index (deterministic), keep the orientation
+      std::rotate(poly.begin(), std::min_element(poly.begin(), poly.end()), poly.end());
+      b.faces.push_back(poly);
+    }
+    std::sort(b.faces.begin(), b.faces.end());
+  }
+  return b;
+}
+
+Q tetVolume6(const PointSet& ps, const Tet& t)
+{
+  return det6(pointOf(ps, t[0]), pointOf(ps, t[1]), pointOf(ps, t[2]), pointOf(ps, t[3]));
+}
+
+// The conforming decomposition of TetSplit.h (splitTetrahedronConforming): the
+// pulling triangulation from vertex v (the cone from v over every face not
+// containing it, each face fanned from its first vertex). Checked here for
+// every v on the reference values: positive tets filling the block. Returns
+// the largest number of tets over v.
+int checkPulling(const Block& b, const PointSet& ps, const std::string& where)
+{
+  Q whole = 0;
+  for (const Tet& t : b.tets)
+    whole += tetVolume6(ps, t);
+  int most = 0;
+  for (int v : ps.ids)
+  {
+    Q sum = 0;
+    int count = 0;
+    for (const auto& f : b.faces)
+    {
+      if (std::find(f.begin(), f.end(), v) != f.end())
+        continue;
+      for (std::size_t k = 1; k + 1 < f.size(); ++k)
+      {
+        // outward face (f0, fk, fk+1), v inside: (f0, fk+1, fk, v) is positive
+        const Q vol = tetVolume6(ps, Tet{ f[0], f[k + 1], f[k], v });
+        if (!(vol > 0))
+          fail(where + ": a pulled tetrahedron of non-positive volume");
+        sum += vol;
+        ++count;
+      }
+    }
+    if (sum != whole)
+      fail(where + ": the pulling triangulation does not fill the block");
+    most = std::max(most, count);
+  }
+  return most;
+}
+
+// Sum of 6*volume over a block's tets for the values s; fails on a non-positive tet.
+Q blockVolume6(const Block& b, const PointSet& ps, const std::string& where)
+{
+  Q sum = 0;
+  for (const Tet& t : b.tets)
+  {
+    const Q v = tetVolume6(ps, t);
+    if (!(v > 0))
+    {
+      fail(where + ": a tetrahedron of non-positive volume");
+    }
+    sum += v;
+  }
+  return sum;
+}
+
+// Sum of 6*volume over a block's tets; false when one is not positive.
+bool volume6(const Block& b, const PointSet& ps, Q& sum)
+{
+  sum = 0;
+  for (const Tet& t : b.tets)
+  {
+    const Q v = tetVolume6(ps, t);
+    if (!(v > 0))
+      return false;
+    sum += v;
+  }
+  return true;
+}
+
+// Deterministic generator (the standard distributions are not portable).
+struct Rng
+{
+  std::uint64_t s;
+  std::uint64_t next()
+  {
+    s ^= s << 13;
+    s ^= s >> 7;
+    s ^= s << 17;
+    return s;
+  }
+  // a rational in (lo, hi), lo < hi
+  Q between(const Q& lo, const Q& hi)
+  {
+    const std::uint64_t n = 1 + this->next() % 9999;
+    return lo + (hi - lo) * Q(static_cast<long>(n)) / Q(10000);
+  }
+};
+
+const Q kTetVolume6 = det6(refPoint(0), refPoint(1), refPoint(2), refPoint(3));
+
+struct Tables
+{
+  std::vector<Block> blocks; // pool, [0] = empty
+  // blocks are shared by the rows with the same tets and the same faces (the
+  // faces depend on the geometry of the indices, not on the tets alone)
+  std::map<std::pair<std::vector<Tet>, std::vector<std::vector<int>>>, int> index;
+  int single[81][2];
+  Polygon polygons[81];
+  int inner[625];
+  int innerStrict = 0, innerFace = 0, innerThesis = 0, singleTwo = 0;
+  int maxSingleTets = 0, maxInnerTets = 0, maxSingleFacets = 0, maxInnerFacets = 0;
+  int cyclicPatterns = 0, totalPatterns = 0, randomChecks = 0, perturbedReference = 0;
+  int rejectedTooMany = 0, rejectedInvalid = 0, maxPulled = 0, maxFaces = 0, maxFaceSize = 0;
+
+  int add(const Block& b)
+  {
+    if (b.tets.empty())
+      return 0;
+    auto it = this->index.find({ b.tets, b.faces });
+    if (it != this->index.end())
+      return it->second;
+    const int id = static_cast<int>(this->blocks.size());
+    this->blocks.push_back(b);
+    this->index[{ b.tets, b.faces }] = id;
+    this->cyclicPatterns += b.cyclicPatterns;
+    this->totalPatterns += 1 << b.facets.size();
+    return id;
+  }
+};
+
+void classesOf(int code, int base, int cl[4])
+{
+  for (int i = 0; i < 4; ++i)
+  {
+    cl[i] = code % base;
+    code /= base;
+  }
+}
+
+// Is the inner-block decomposition b valid for the configuration cl: positive
+// tets, and (both values crossing) bottom + inner + top == tet, on the class
+// values s and on random values of the configuration?
+bool validInner(Tables& T, const Block& b, const int cl[4], const Q s[4], Rng& rng, bool strict)
+{
+  constexpr int kSamples = 200;
+  for (int r = 0; r <= kSamples; ++r)
+  {
+    Q rs[4];
+    Q q1(1), q2(3);
+    if (r == 0)
+    {
+      std::copy(s, s + 4, rs);
+    }
+    else
+    {
+      q1 = Q(0);
+      q2 = rng.between(Q(1, 100), Q(10));
+      for (int i = 0; i < 4; ++i)
+      {
+        switch (cl[i])
+        {
+          case 0: rs[i] = rng.between(Q(-10), q1); break;
+          case 1: rs[i] = q1; break;
+          case 2: rs[i] = rng.between(q1, q2); break;
+          case 3: rs[i] = q2; break;
+          default: rs[i] = rng.between(q2, q2 + Q(10)); break;
+        }
+      }
+    }
+    Q vi;
+    if (!volume6(b, blockPoints(rs, &q1, 4, &q2, 8), vi))
+      return false;
+    if (strict)
+    {
+      Q vb, vt;
+      if (!volume6(T.blocks[T.single[case81(rs, q1)][0]], blockPoints(rs, nullptr, 0, &q1, 4), vb) ||
+        !volume6(T.blocks[T.single[case81(rs, q2)][1]], blockPoints(rs, &q2, 4, nullptr, 0), vt))
+        fail("an outer block is not valid");
+      if (vb + vi + vt != kTetVolume6)
+        return false;
+    }
+    ++T.randomChecks;
+  }
+  return true;
+}
+
+void build(Tables& T)
+{
+  T.blocks.push_back(Block{});
+  const Q one(1), three(3);
+  Rng rng{ 0x9E3779B97F4A7C15ull };
+  Rng pick{ 0x2545F4914F6CDD1Dull };
+  constexpr int kSamples = 200;
+  // ---- single isosurface: 81 cases, value 1, classes 0, 1, 2
+  for (int c = 0; c < 81; ++c)
+  {
+    int cl[4];
+    classesOf(c, 3, cl);
+    Q s[4];
+    for (int i = 0; i < 4; ++i)
+      s[i] = Q(cl[i]);
+    T.polygons[c] = polygonOf(c);
+    const bool allGrey = cl[0] == 1 && cl[1] == 1 && cl[2] == 1 && cl[3] == 1;
+    const PointSet below = blockPoints(s, nullptr, 0, &one, 4);
+    const PointSet above = blockPoints(s, &one, 4, nullptr, 0);
+    const Block bb = allGrey ? Block{} : makeBlock(below);
+    const Block ba = makeBlock(above);
+    // exact fill on the reference values
+    const Q vb = blockVolume6(bb, below, "case " + std::to_string(c));
+    const Q va = blockVolume6(ba, above, "case " + std::to_string(c));
+    if (vb + va != kTetVolume6)
+      fail("case " + std::to_string(c) + ": the blocks do not fill the tetrahedron");
+    // the same decomposition for random values of this case
+    for (int r = 0; r < kSamples; ++r)
+    {
+      Q rs[4];
+      for (int i = 0; i < 4; ++i)
+        rs[i] = cl[i] == 1 ? Q(0) : (cl[i] == 0 ? rng.between(Q(-10), Q(0)) : rng.between(Q(0), Q(10)));
+      const Q zero(0);
+      const PointSet rb = blockPoints(rs, nullptr, 0, &zero, 4);
+      const PointSet ra = blockPoints(rs, &zero, 4, nullptr, 0);
+      const Q sb = blockVolume6(bb, rb, "case " + std::to_string(c) + " (random values)");
+      const Q sa = blockVolume6(ba, ra, "case " + std::to_string(c) + " (random values)");
+      if (sb + sa != kTetVolume6)
+        fail("case " + std::to_string(c) + ": the blocks do not fill the tetrahedron for random values");
+      ++T.randomChecks;
+    }
+    if (bb.tets.size() > 6 || ba.tets.size() > 6)
+      fail("case " + std::to_string(c) + ": a block with more than six tetrahedra");
+    T.maxPulled = std::max({ T.maxPulled, checkPulling(bb, below, "case " + std::to_string(c)),
+      checkPulling(ba, above, "case " + std::to_string(c)) });
+    T.single[c][0] = T.add(bb);
+    T.single[c][1] = T.add(ba);
+    T.singleTwo += (!bb.tets.empty() && !ba.tets.empty()) ? 1 : 0;
+    T.maxSingleTets = std::max({ T.maxSingleTets, static_cast<int>(bb.tets.size()), static_cast<int>(ba.tets.size()) });
+    T.maxSingleFacets =
+      std::max({ T.maxSingleFacets, static_cast<int>(bb.facets.size()), static_cast<int>(ba.facets.size()) });
+  }
+  // ---- two isosurfaces: 625 configurations, values 1 and 3, classes 0..4
+  for (int c = 0; c < 625; ++c)
+  {
+    T.inner[c] = 0;
+    int cl[4];
+    classesOf(c, 5, cl);
+    Q s[4];
+    for (int i = 0; i < 4; ++i)
+      s[i] = Q(cl[i]);
+    const int c1 = case81(s, one), c2 = case81(s, three);
+    const int k1 = tetviz::mt::caseClass(c1), k2 = tetviz::mt::caseClass(c2);
+    const bool has0 = std::count(cl, cl + 4, 0) > 0, has4 = std::count(cl, cl + 4, 4) > 0;
+    const bool strict = has0 && has4;
+    // a value lying on a face of the block (class 5) with the block on the other side of it
+    const Polygon p1 = polygonOf(c1), p2 = polygonOf(c2);
+    const bool face1 = k1 == 5 && cl[p1.faceVertex] > 1 && (k2 >= 1 && k2 <= 4);
+    const bool face2 = k2 == 5 && cl[p2.faceVertex] < 3 && (k1 >= 1 && k1 <= 4);
+    if (!strict && !face1 && !face2)
+    {
+      continue;
+    }
+    // The decomposition: the Delaunay triangulation of the block for the
+    // class values (candidate 0), else for perturbed values of the same
+    // configuration (candidates 1, 2, ...): the first one with at most six
+    // tetrahedra that stays valid for every sampled set of values.
+    Block b;
+    int used = -1;
+    for (int cand = 0; cand < 64 && used < 0; ++cand)
+    {
+      Q cs[4];
+      for (int i = 0; i < 4; ++i)
+      {
+        cs[i] = s[i];
+        if (cand > 0 && cl[i] != 1 && cl[i] != 3)
+        {
+          const Q lo = cl[i] == 0 ? Q(-1) : (cl[i] == 2 ? one : three);
+          cs[i] = pick.between(lo, lo + Q(2));
+        }
+      }
+      const PointSet ps = blockPoints(cs, &one, 4, &three, 8);
+      Block cb = makeBlock(ps);
+      if (cb.tets.empty())
+        fail("configuration " + std::to_string(c) + ": empty inner block");
+      if (cb.tets.size() > 6)
+      {
+        ++T.rejectedTooMany;
+        continue;
+      }
+      if (!validInner(T, cb, cl, s, rng, strict))
+      {
+        ++T.rejectedInvalid;
+        continue;
+      }
+      b = cb;
+      used = cand;
+      T.maxPulled = std::max(T.maxPulled, checkPulling(cb, ps, "configuration " + std::to_string(c)));
+    }
+    if (used < 0)
+      fail("configuration " + std::to_string(c) + ": no valid decomposition with at most six tetrahedra");
+    T.perturbedReference += used > 0 ? 1 : 0;
+    T.inner[c] = T.add(b);
+    T.innerStrict += strict ? 1 : 0;
+    T.innerFace += (!strict) ? 1 : 0;
+    // the thesis's class-5 rule emits a face facet only when the non-grey vertex is above the value
+    T.innerThesis += (strict || (face1 && cl[p1.faceVertex] > 1) || (face2 && cl[p2.faceVertex] > 3)) ? 1 : 0;
+    T.maxInnerTets = std::max(T.maxInnerTets, static_cast<int>(b.tets.size()));
+    T.maxInnerFacets = std::max(T.maxInnerFacets, static_cast<int>(b.facets.size()));
+  }
+}
+
+std::string write(const Tables& T)
+{
+  std::ostringstream o;
+  o << "// Generated by Kernel/tools/generate_split_tables.cpp: do not edit.\n"
+       "// Tetrahedron-splitting tables (thesis 4.1.1, 4.2, 4.2.2); layout in tetviz/TetSplit.h.\n"
+       "// Rebuild: cmake --build <build> --target tetviz_update_split_tables\n"
+    << "// blocks in the pool (distinct decompositions): " << T.blocks.size() - 1 << "\n"
+    << "// 81-case rows with a block on both sides: " << T.singleTwo << "\n"
+    << "// 625-case rows with an inner block: " << T.innerStrict + T.innerFace << " (" << T.innerStrict
+    << " with both values crossing, " << T.innerFace << " with one value on a face; " << T.innerThesis
+    << " by the thesis's class-5 rule)\n"
+    << "// max tets per block: " << T.maxSingleTets << " (single), " << T.maxInnerTets
+    << " (inner); max internal facets: " << T.maxSingleFacets << ", " << T.maxInnerFacets << "\n"
+    << "// depth-order patterns: " << T.totalPatterns << ", of which cyclic (unrealizable): " << T.cyclicPatterns
+    << "\n"
+    << "// inner blocks triangulated on perturbed values of their configuration: " << T.perturbedReference
+    << " (Delaunay candidates rejected: " << T.rejectedTooMany << " with more than six tets, " << T.rejectedInvalid
+    << " not valid for every value of the configuration)\n"
+    << "// exact checks on random values: " << T.randomChecks << "\n"
+    << "// conforming (pulling) decompositions: at most " << T.maxPulled << " tets per block\n";
+  // pools
+  std::vector<int> tetStart, facetStart, orderStart, faceStart;
+  int nt = 0, nf = 0, no = 0, nfc = 0;
+  for (const Block& b : T.blocks)
+  {
+    tetStart.push_back(nt);
+    facetStart.push_back(nf);
+    orderStart.push_back(no);
+    faceStart.push_back(nfc);
+    nt += static_cast<int>(b.tets.size());
+    nf += static_cast<int>(b.facets.size());
+    no += static_cast<int>(b.orders.size());
+    for (const auto& f : b.faces)
+      nfc += 1 + static_cast<int>(f.size());
+  }
+  o << "namespace tetviz\n{\nnamespace split\n{\nnamespace generated\n{\n";
+  o << "constexpr int kMaxPulledTets = " << T.maxPulled << ";\n";
+  o << "constexpr int kStats[8] = { " << T.singleTwo << ", " << T.innerStrict << ", "
+    << T.innerStrict + T.innerFace << ", " << T.innerThesis << ", " << T.maxSingleTets << ", " << T.maxInnerTets
+    << ", " << T.maxSingleFacets << ", " << T.maxInnerFacets << " };\n";
+  o << "constexpr std::uint8_t kTets[" << std::max(nt, 1) << "][4] = {\n";
+  for (const Block& b : T.blocks)
+    for (const Tet& t : b.tets)
+      o << "  { " << t[0] << ", " << t[1] << ", " << t[2] << ", " << t[3] << " },\n";
+  o << "};\n";
+  o << "constexpr std::uint8_t kFacets[" << std::max(nf, 1) << "][5] = {\n";
+  for (const Block& b : T.blocks)
+    for (const Facet& f : b.facets)
+      o << "  { " << f.v[0] << ", " << f.v[1] << ", " << f.v[2] << ", " << f.from << ", " << f.to << " },\n";
+  o << "};\n";
+  o << "constexpr std::uint8_t kOrders[" << std::max(no, 1) << "] = {";
+  int col = 0;
+  for (const Block& b : T.blocks)
+    for (int x : b.orders)
+      o << (col++ % 24 == 0 ? "\n  " : " ") << x << ",";
+  o << "\n};\n";
+  o << "// boundary faces of the blocks: size, then the vertices (cyclic, outward)\n";
+  o << "constexpr std::uint8_t kFaces[" << std::max(nfc, 1) << "] = {";
+  for (const Block& b : T.blocks)
+    if (!b.faces.empty())
+    {
+      o << "\n ";
+      for (const auto& f : b.faces)
+      {
+        o << " " << f.size() << ",";
+        for (int x : f)
+          o << " " << x << ",";
+      }
+    }
+  o << "\n};\n";
+  o << "// block: first tet, first facet, first order entry, first face entry, tets, facets, faces\n";
+  o << "constexpr BlockRecord kBlocks[" << T.blocks.size() << "] = {\n";
+  for (std::size_t i = 0; i < T.blocks.size(); ++i)
+    o << "  { " << tetStart[i] << ", " << facetStart[i] << ", " << orderStart[i] << ", " << faceStart[i] << ", "
+      << T.blocks[i].tets.size() << ", " << T.blocks[i].facets.size() << ", " << T.blocks[i].faces.size() << " },\n";
+  o << "};\n";
+  o << "// 81 cases: block below, block above; polygon size and corners (MT codes)\n";
+  o << "constexpr std::uint16_t kSingle[81][2] = {\n";
+  for (int c = 0; c < 81; ++c)
+    o << "  { " << T.single[c][0] << ", " << T.single[c][1] << " }, // case " << c << "\n";
+  o << "};\n";
+  o << "constexpr std::int8_t kPolygon[81][6] = {\n";
+  for (int c = 0; c < 81; ++c)
+  {
+    const Polygon& p = T.polygons[c];
+    o << "  { " << p.size;
+    for (int k = 0; k < 4; ++k)
+      o << ", " << p.corners[k];
+    o << ", " << p.faceVertex << " },\n";
+  }
+  o << "};\n";
+  o << "constexpr std::uint16_t kInner[625] = {";
+  for (int c = 0; c < 625; ++c)
+    o << (c % 25 == 0 ? "\n  " : " ") << T.inner[c] << ",";
+  o << "\n};\n";
+  o << "} // namespace generated\n} // namespace split\n} // namespace tetviz\n";
+  return o.str();
+}
+
+} // namespace
+
+int main(int argc, char** argv)
+{
+  if (argc != 2)
+  {
+    std::cerr << "usage: generate_split_tables OUT.inc | --stats\n";
+    return 2;
+  }
+  if (kTetVolume6 <= 0)
+  {
+    fail("the reference tetrahedron is not positive");
+  }
+  Tables T;
+  build(T);
+  const std::string text = write(T);
+  if (std::string(argv[1]) == "--stats")
+  {
+    std::istringstream in(text);
+    std::string line;
+    while (std::getline(in, line) && line.rfind("//", 0) == 0)
+      std::cout << line << "\n";
+    return 0;
+  }
+  std::ofstream f(argv[1], std::ios::binary);
+  f << text;
+  if (!f)
+  {
+    fail(std::string("cannot write ") + argv[1]);
+  }
+  return 0;
+}

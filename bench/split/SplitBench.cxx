@@ -1,0 +1,294 @@
+// tetviz_bench_split: isosurfaces inside the volume and discontinuous transfer
+// functions (issue 6), the thesis's Table 4.1 and its DTF experiment (4.3.2).
+//
+//   tetviz_bench_split [--data c60|bucky|FILE] [--size 512] [--repeat 3]
+//                      [--values 0.15,0.27,0.30] [--no-reference] [--json FILE]
+//
+// Table 4.1 (BuckyBall 32^3, one isosurface per row at a fraction of the
+// normalized scalar range, inside a volume): isosurface size (triangles of
+// the facets inside the crossed tetrahedra), tetrahedra rendered (the drawn
+// ones, each crossed tetrahedron counted as its pieces), the splitting
+// overhead (pieces - crossed tetrahedra), the overhead factor (rendered /
+// drawn without splitting), the time of the trivial rendering (no split,
+// facet composited behind its tetrahedron, as the thesis's "drawn before"),
+// of the correct one (split on the fly), and trivial time x overhead factor
+// (the thesis's target: correct <= trivial x overhead). Then the DTF case: a
+// function with two jumps and a surface, the tetrahedra split and the time
+// against plain rendering of its base function. Every image is compared with
+// tvReferenceVolumeRenderer's (RMSE on the 8-bit RGBA, in 1/255) unless
+// --no-reference.
+//
+// Times: tvProjectedTetrahedraMapper::GetLastRenderTime (the kernel's frame
+// without the visibility sort, which is the same in every row: the centroid
+// sort with the default k-buffer), RenderToImage (no window), one untimed
+// run, then the median of --repeat. The real shared/data/Bucky.raw is a
+// linear ramp, not the C60 density (see its README and Data/README.md), so
+// the default dataset is the embedded analytic C60 field Data/c60.vti on the
+// same 32^3 grid; --data bucky uses the real file anyway.
+#include "tvDatasetReader.h"
+#include "tvDiscontinuousTransferFunction.h"
+#include "tvProjectedTetrahedraMapper.h"
+#include "tvReferenceVolumeRenderer.h"
+#include "tvTetrahedralize.h"
+
+#include <vtkCamera.h>
+#include <vtkCellCenterDepthSort.h>
+#include <vtkColorTransferFunction.h>
+#include <vtkDataArray.h>
+#include <vtkImageData.h>
+#include <vtkNew.h>
+#include <vtkPiecewiseFunction.h>
+#include <vtkPointData.h>
+#include <vtkSmartPointer.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkVolume.h>
+#include <vtkVolumeProperty.h>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/stat.h>
+#include <vector>
+
+namespace
+{
+using json = nlohmann::json;
+
+bool exists(const std::string& p)
+{
+  struct stat st;
+  return ::stat(p.c_str(), &st) == 0;
+}
+
+std::string dataFile(const std::string& name)
+{
+  if (name == "c60")
+  {
+    const char* e = std::getenv("TETVIZ_EMBEDDED_DATA");
+    return std::string(e ? e : TETVIZ_EMBEDDED_DATA_DIR) + "/c60.vti";
+  }
+  if (name == "bucky")
+  {
+    const char* d = std::getenv("TETVIZ_DATA");
+    return std::string(d ? d : TETVIZ_DEFAULT_DATA_DIR) + "/Bucky.raw";
+  }
+  return name;
+}
+
+double rmse(vtkImageData* a, vtkImageData* b)
+{
+  auto* qa = vtkUnsignedCharArray::SafeDownCast(a->GetPointData()->GetArray("RGBA8"));
+  auto* qb = vtkUnsignedCharArray::SafeDownCast(b->GetPointData()->GetArray("RGBA8"));
+  double s = 0;
+  for (vtkIdType k = 0; k < qa->GetNumberOfValues(); ++k)
+  {
+    const double e = double(qa->GetValue(k)) - double(qb->GetValue(k));
+    s += e * e;
+  }
+  return std::sqrt(s / qa->GetNumberOfValues());
+}
+
+struct Frame
+{
+  double ms = 0;
+  vtkIdType drawn = 0, crossed = 0, pieces = 0, triangles = 0;
+  double rmse = -1;
+};
+
+struct Bench
+{
+  vtkUnstructuredGrid* grid;
+  vtkCamera* camera;
+  vtkVolumeProperty* property;
+  int size;
+  int repeat;
+  bool reference;
+
+  Frame run(tvDiscontinuousTransferFunction* dtf, int mode)
+  {
+    vtkNew<tvProjectedTetrahedraMapper> mapper;
+    mapper->SetInputData(this->grid);
+    vtkNew<vtkCellCenterDepthSort> sort;
+    mapper->SetVisibilitySort(sort);
+    mapper->SetDiscontinuousTransferFunction(dtf);
+    mapper->SetDiscontinuityRendering(mode);
+    vtkNew<vtkVolume> vol;
+    vol->SetMapper(mapper);
+    vol->SetProperty(this->property);
+    vtkNew<vtkImageData> img;
+    mapper->RenderToImage(this->camera, vol, this->size, this->size, img); // untimed
+    std::vector<double> t;
+    for (int r = 0; r < this->repeat; ++r)
+    {
+      mapper->RenderToImage(this->camera, vol, this->size, this->size, img);
+      t.push_back(1000 * mapper->GetLastRenderTime());
+    }
+    std::sort(t.begin(), t.end());
+    Frame f;
+    f.ms = t[t.size() / 2];
+    f.drawn = mapper->GetLastNumberOfTetrahedraDrawn();
+    f.crossed = mapper->GetLastNumberOfTetrahedraCrossed();
+    f.pieces = mapper->GetLastNumberOfSplitPieces();
+    f.triangles = mapper->GetLastNumberOfIsosurfaceTriangles();
+    if (this->reference)
+    {
+      vtkNew<tvReferenceVolumeRenderer> ref;
+      ref->SetInputData(this->grid);
+      ref->SetCamera(this->camera);
+      ref->SetVolumeProperty(this->property);
+      ref->SetDiscontinuousTransferFunction(dtf);
+      ref->SetSize(this->size, this->size);
+      ref->Update();
+      f.rmse = rmse(img, ref->GetOutput());
+    }
+    return f;
+  }
+};
+
+std::string fmt(double v, int prec)
+{
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", prec, v);
+  return b;
+}
+} // namespace
+
+int main(int argc, char** argv)
+{
+  CLI::App app{ "tetviz_bench_split: isosurfaces in the volume and DTFs (thesis Table 4.1, 4.3.2)" };
+  std::string data = "c60", jsonFile;
+  int size = 512, repeat = 3;
+  std::vector<double> values{ 0.15, 0.27, 0.30 };
+  bool noReference = false;
+  app.add_option("--data", data, "c60 (default: Data/c60.vti), bucky (shared/data/Bucky.raw) or a file");
+  app.add_option("--size", size, "image size (square, default 512)");
+  app.add_option("--repeat", repeat, "timed frames per row (median, default 3)");
+  app.add_option("--values", values, "isovalues as fractions of the scalar range")->delimiter(',');
+  app.add_flag("--no-reference", noReference, "skip the reference images (no RMSE)");
+  app.add_option("--json", jsonFile, "write the figures as JSON");
+  CLI11_PARSE(app, argc, argv);
+
+  const std::string file = dataFile(data);
+  if (!exists(file))
+  {
+    std::fprintf(stderr, "dataset not found: %s\n", file.c_str());
+    return 3;
+  }
+  vtkNew<tvDatasetReader> reader;
+  reader->SetFileName(file.c_str());
+  vtkNew<tvTetrahedralize> tet;
+  tet->SetInputConnection(reader->GetOutputPort());
+  tet->SetTetsPerHex(6);
+  tet->Update();
+  vtkUnstructuredGrid* grid = tet->GetOutput();
+  double range[2];
+  grid->GetPointData()->GetScalars()->GetRange(range);
+  double b[6];
+  grid->GetBounds(b);
+  const double diag =
+    std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) + (b[5] - b[4]) * (b[5] - b[4]));
+  const double lo = range[0], w = range[1] - range[0];
+
+  // The volume: a low-opacity ramp; the camera: the tests' view of C60.
+  vtkNew<vtkVolumeProperty> property;
+  vtkNew<vtkColorTransferFunction> color;
+  color->AddRGBPoint(lo, 0.1, 0.2, 0.8);
+  color->AddRGBPoint(lo + 0.4 * w, 0.3, 0.8, 0.5);
+  color->AddRGBPoint(lo + w, 0.9, 0.3, 0.1);
+  vtkNew<vtkPiecewiseFunction> opacity;
+  opacity->AddPoint(lo, 0.0);
+  opacity->AddPoint(lo + 0.15 * w, 0.05);
+  opacity->AddPoint(lo + 0.5 * w, 0.4);
+  opacity->AddPoint(lo + w, 0.8);
+  property->SetColor(color);
+  property->SetScalarOpacity(opacity);
+  property->SetScalarOpacityUnitDistance(diag / 25);
+  vtkNew<vtkCamera> camera;
+  {
+    const double c[3] = { 0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]) };
+    camera->SetFocalPoint(c);
+    camera->SetPosition(c[0], c[1], c[2] + 0.5 * diag / std::sin(0.5 * camera->GetViewAngle() * M_PI / 180.0));
+    camera->SetViewUp(0, 1, 0);
+    camera->Azimuth(20);
+    camera->Elevation(35);
+    camera->OrthogonalizeViewUp();
+    camera->Zoom(1.2);
+  }
+  Bench bench{ grid, camera, property, size, std::max(1, repeat), !noReference };
+
+  json j;
+  j["dataset"] = file;
+  j["tets"] = grid->GetNumberOfCells();
+  j["size"] = size;
+  j["repeat"] = repeat;
+  std::printf("tetviz_bench_split: %s, %lld tetrahedra, %dx%d, median of %d frames (render time, centroid sort "
+              "excluded)\n\n",
+    file.c_str(), static_cast<long long>(grid->GetNumberOfCells()), size, size, repeat);
+  std::printf("Table 4.1: one isosurface (opacity 0.6, shaded) inside the volume\n");
+  std::printf("%6s %10s %12s %10s %9s %11s %11s %13s %12s %12s\n", "thr", "iso tris", "tets rendered", "overhead",
+    "factor", "trivial ms", "correct ms", "trivial x f", "rmse trivial", "rmse split");
+  const Frame plain = bench.run(nullptr, 0);
+  json rows = json::array();
+  for (double v : values)
+  {
+    vtkNew<tvDiscontinuousTransferFunction> dtf;
+    dtf->AddIsosurface(lo + v * w, 0.95, 0.85, 0.3, 0.6);
+    dtf->ShadingOn();
+    const Frame trivial = bench.run(dtf, tvProjectedTetrahedraMapper::TRIVIAL_FACET_BEHIND);
+    const Frame correct = bench.run(dtf, tvProjectedTetrahedraMapper::SPLIT);
+    const vtkIdType rendered = correct.drawn - correct.crossed + correct.pieces;
+    const vtkIdType overhead = correct.pieces - correct.crossed;
+    const double factor = double(rendered) / double(correct.drawn);
+    std::printf("%6.2f %10lld %12lld %10lld %9.2f %11.1f %11.1f %13.1f %12s %12s\n", v,
+      static_cast<long long>(correct.triangles), static_cast<long long>(rendered), static_cast<long long>(overhead),
+      factor, trivial.ms, correct.ms, trivial.ms * factor, trivial.rmse < 0 ? "-" : fmt(trivial.rmse, 3).c_str(),
+      correct.rmse < 0 ? "-" : fmt(correct.rmse, 3).c_str());
+    rows.push_back({ { "threshold", v }, { "isovalue", lo + v * w }, { "isosurface_triangles", correct.triangles },
+      { "tets_drawn", correct.drawn }, { "tets_crossed", correct.crossed }, { "pieces", correct.pieces },
+      { "tets_rendered", rendered }, { "overhead", overhead }, { "overhead_factor", factor },
+      { "trivial_ms", trivial.ms }, { "correct_ms", correct.ms }, { "trivial_x_factor_ms", trivial.ms * factor },
+      { "rmse_trivial", trivial.rmse }, { "rmse_correct", correct.rmse } });
+  }
+  j["table_4_1"] = rows;
+  std::printf("(plain rendering without isosurface: %.1f ms, %lld tets drawn)\n\n", plain.ms,
+    static_cast<long long>(plain.drawn));
+
+  // DTF (thesis 4.3.2): two jumps, a surface on the second, no split of C1.
+  vtkNew<tvDiscontinuousTransferFunction> dtf;
+  {
+    const double l1[4] = { 0.1, 0.3, 0.9, 0.02 }, r1[4] = { 1.0, 0.8, 0.1, 0.6 };
+    dtf->AddJump(lo + 0.2 * w, l1, r1);
+    const double l2[4] = { 0.9, 0.5, 0.1, 0.9 }, v2[4] = { 1.0, 1.0, 1.0, 0.5 }, r2[4] = { 0.2, 0.9, 0.3, 0.05 };
+    dtf->AddDiscontinuity(lo + 0.45 * w, l2, v2, r2);
+  }
+  const Frame dtfTrivial = bench.run(dtf, tvProjectedTetrahedraMapper::TRIVIAL_FACET_BEHIND);
+  const Frame dtfSplit = bench.run(dtf, tvProjectedTetrahedraMapper::SPLIT);
+  const Frame base = bench.run(nullptr, 0);
+  std::printf("DTF with two jumps (0.20, 0.45 of the range; a surface on the second):\n");
+  std::printf("  %lld of %lld drawn tetrahedra contain a discontinuity -> %lld pieces: %lld tetrahedra rendered "
+              "(factor %.2f)\n",
+    static_cast<long long>(dtfSplit.crossed), static_cast<long long>(dtfSplit.drawn),
+    static_cast<long long>(dtfSplit.pieces),
+    static_cast<long long>(dtfSplit.drawn - dtfSplit.crossed + dtfSplit.pieces),
+    double(dtfSplit.drawn - dtfSplit.crossed + dtfSplit.pieces) / double(dtfSplit.drawn));
+  std::printf("  plain rendering (base function only) %.1f ms; DTF at the vertices (trivial) %.1f ms, rmse %s; "
+              "split %.1f ms (x%.2f of plain), rmse %s\n",
+    base.ms, dtfTrivial.ms, dtfTrivial.rmse < 0 ? "-" : fmt(dtfTrivial.rmse, 3).c_str(), dtfSplit.ms,
+    dtfSplit.ms / base.ms, dtfSplit.rmse < 0 ? "-" : fmt(dtfSplit.rmse, 3).c_str());
+  j["dtf"] = { { "tets_drawn", dtfSplit.drawn }, { "tets_crossed", dtfSplit.crossed }, { "pieces", dtfSplit.pieces },
+    { "plain_ms", base.ms }, { "trivial_ms", dtfTrivial.ms }, { "split_ms", dtfSplit.ms },
+    { "rmse_trivial", dtfTrivial.rmse }, { "rmse_split", dtfSplit.rmse } };
+  if (!jsonFile.empty())
+  {
+    std::ofstream(jsonFile) << j.dump(2) << "\n";
+  }
+  return 0;
+}
