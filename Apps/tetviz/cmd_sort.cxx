@@ -5,6 +5,7 @@
 // occlusions through empty space).
 #include "tvCli.h"
 
+#include "tvKernelBridgeInternal.h"
 #include "tvPowerDiagramSort.h"
 
 #include "tetviz/Adjacency.h"
@@ -45,30 +46,18 @@ struct SortOptions
   std::string save;
 };
 
-/// The kernel's view of the grid (copies; the grid is all tets).
+/// The kernel's view of an all-tet VTK grid (the shared bridge: zero copy
+/// where the arrays allow) and its face adjacency.
 struct KernelMesh
 {
-  std::vector<double> xyz;
-  std::vector<Id> tets;
+  tvKernelBridge::MeshBridge bridge;
   tetviz::MeshView view;
   tetviz::FaceAdjacency adj;
   explicit KernelMesh(vtkUnstructuredGrid* g)
   {
-    const vtkIdType np = g->GetNumberOfPoints();
-    xyz.resize(static_cast<size_t>(3 * np));
-    for (vtkIdType i = 0; i < np; ++i)
-      g->GetPoint(i, xyz.data() + 3 * i);
-    vtkNew<vtkIdList> ids;
-    tets.reserve(static_cast<size_t>(4 * g->GetNumberOfCells()));
-    for (vtkIdType c = 0; c < g->GetNumberOfCells(); ++c)
-    {
-      g->GetCellPoints(c, ids);
-      for (int k = 0; k < 4; ++k)
-        tets.push_back(ids->GetId(k));
-    }
-    view.points = tetviz::PointsView(xyz.data(), np);
-    view.tets = tetviz::TetsView(tets.data(), static_cast<Id>(tets.size() / 4));
-    adj = tetviz::buildFaceAdjacency(view.tets, np);
+    tvKernelBridge::makeMeshView(g, nullptr, 0, bridge);
+    view = bridge.view;
+    adj = tetviz::buildFaceAdjacency(view.tets, view.numberOfPoints());
   }
 };
 

@@ -532,6 +532,15 @@ struct TileJob
   const double* gradients = nullptr; // world, 3 per point (shading only)
   double gradToEye[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
   const std::vector<std::uint8_t>* jump = nullptr; // per discontinuity: left != right
+
+  /// Depth where the ray of pixel (i, j) ends: the far plane, or the opaque
+  /// geometry drawn before when nearer (image width W).
+  double farDepthAt(int i, int j, int W) const
+  {
+    return this->opaqueDepth
+      ? std::min(this->farDepth, static_cast<double>(this->opaqueDepth[static_cast<std::size_t>(j) * W + i]))
+      : this->farDepth;
+  }
 };
 
 /// Ray interval of a tet with face planes (nx, ny, nz, h, tie) at pixel
@@ -791,11 +800,7 @@ void renderCrossedTet(const TileJob& J, TileState& st, TileCounters& cnt, SplitS
         ++cnt.terminated;
         continue;
       }
-      double tFar = J.farDepth;
-      if (J.opaqueDepth)
-      {
-        tFar = std::min(tFar, static_cast<double>(J.opaqueDepth[static_cast<std::size_t>(j) * W + i]));
-      }
+      const double tFar = J.farDepthAt(i, j, W);
       const double Xp = rays.planeX(i + 0.5);
       double tin = zNear, tout = tFar, num[4], den[4];
       if (!rayInterval<Parallel>(nx, ny, nz, h, tie, Xp, Y, tin, tout, num, den))
@@ -1095,11 +1100,7 @@ void renderTile(const TileJob& J, int tile, TileState& st, TileCounters& cnt)
           ++cnt.terminated;
           continue;
         }
-        double tFar = J.farDepth;
-        if (J.opaqueDepth)
-        {
-          tFar = std::min(tFar, static_cast<double>(J.opaqueDepth[static_cast<std::size_t>(j) * W + i]));
-        }
+        const double tFar = J.farDepthAt(i, j, W);
         const double X = rays.planeX(i + 0.5);
         double tin = zNear, tout = tFar;
         double num[4], den[4];

@@ -4,6 +4,7 @@
 #include "tvTestMeshes.h"
 #include "tvTestMessages.h"
 
+#include "tvKernelBridgeInternal.h"
 #include "tvPowerDiagramSort.h"
 #include "tvPowerLifting.h"
 #include "tvProjectedTetrahedraMapper.h"
@@ -93,29 +94,18 @@ vtkSmartPointer<vtkUnstructuredGrid> delaunayGrid(int n, unsigned seed)
   return g;
 }
 
-/// The kernel's view of a VTK tet grid (copies).
+/// The kernel's view of an all-tet VTK grid (the shared bridge: zero copy
+/// where the arrays allow) and its face adjacency.
 struct KernelMesh
 {
-  std::vector<double> xyz;
-  std::vector<Id> tets;
+  tvKernelBridge::MeshBridge bridge;
   tetviz::MeshView view;
   tetviz::FaceAdjacency adj;
   explicit KernelMesh(vtkUnstructuredGrid* g)
   {
-    const vtkIdType np = g->GetNumberOfPoints();
-    xyz.resize(static_cast<size_t>(3 * np));
-    for (vtkIdType i = 0; i < np; ++i)
-      g->GetPoint(i, xyz.data() + 3 * i);
-    vtkNew<vtkIdList> ids;
-    for (vtkIdType c = 0; c < g->GetNumberOfCells(); ++c)
-    {
-      g->GetCellPoints(c, ids);
-      for (int k = 0; k < 4; ++k)
-        tets.push_back(ids->GetId(k));
-    }
-    view.points = tetviz::PointsView(xyz.data(), np);
-    view.tets = tetviz::TetsView(tets.data(), static_cast<Id>(tets.size() / 4));
-    adj = tetviz::buildFaceAdjacency(view.tets, np);
+    tvKernelBridge::makeMeshView(g, nullptr, 0, bridge);
+    view = bridge.view;
+    adj = tetviz::buildFaceAdjacency(view.tets, view.numberOfPoints());
   }
 };
 

@@ -295,6 +295,26 @@ TEST(VolumeRendering, AnalyticDatasetMatchesReference)
   EXPECT_LE(dp.maxErr, 4.0 / 255);
 }
 
+/// A real-data scene: the grid's scalar range mapped by the opacity nodes
+/// (relative positions), unit distance diagonal / unitDivisor, camera framed
+/// at (azimuth, elevation, zoom); rendered at 256^2 by the mapper and the
+/// reference, which must agree.
+void expectMatchesReference(const char* name, Scene& s, double unitDivisor,
+  const std::vector<std::pair<double, double>>& opacity, double azimuth, double elevation, double zoom)
+{
+  double range[2];
+  s.grid->GetPointData()->GetScalars()->GetRange(range);
+  s.property = makeProperty(range, diagonal(s.grid) / unitDivisor, opacity);
+  s.camera = vtkSmartPointer<vtkCamera>::New();
+  double b[6];
+  s.grid->GetBounds(b);
+  frame(s.camera, b, azimuth, elevation, zoom);
+  const Diff d = renderBoth(name, s, 256);
+  EXPECT_LE(d.rmse, 1.0 / 255);
+  EXPECT_LE(d.maxErr, 4.0 / 255);
+  EXPECT_GT(d.covered, 10000);
+}
+
 TEST(VolumeRendering, BluntFinMatchesReference)
 {
   std::string f = TV_REQUIRE_DATA("bluntfinxyz.bin");
@@ -302,18 +322,7 @@ TEST(VolumeRendering, BluntFinMatchesReference)
   s.grid = tvtest::tetMesh(f, 6);
   ASSERT_TRUE(s.grid);
   ASSERT_EQ(s.grid->GetNumberOfCells(), 224874);
-  double range[2];
-  s.grid->GetPointData()->GetScalars()->GetRange(range);
-  s.property = makeProperty(range, diagonal(s.grid) / 40,
-    { { 0.0, 0.0 }, { 0.12, 0.02 }, { 0.2, 0.25 }, { 0.3, 0.05 }, { 0.55, 0.6 }, { 1.0, 0.9 } });
-  s.camera = vtkSmartPointer<vtkCamera>::New();
-  double b[6];
-  s.grid->GetBounds(b);
-  frame(s.camera, b, 30, 20, 1.2);
-  const Diff d = renderBoth("bluntfin", s, 256);
-  EXPECT_LE(d.rmse, 1.0 / 255);
-  EXPECT_LE(d.maxErr, 4.0 / 255);
-  EXPECT_GT(d.covered, 10000);
+  expectMatchesReference("bluntfin", s, 40, { { 0.0, 0.0 }, { 0.12, 0.02 }, { 0.2, 0.25 }, { 0.3, 0.05 }, { 0.55, 0.6 }, { 1.0, 0.9 } }, 30, 20, 1.2);
 }
 
 TEST(VolumeRendering, BuckyBallMatchesReference)
@@ -322,18 +331,7 @@ TEST(VolumeRendering, BuckyBallMatchesReference)
   Scene s;
   s.grid = tvtest::tetMesh(f, 6);
   ASSERT_TRUE(s.grid);
-  double range[2];
-  s.grid->GetPointData()->GetScalars()->GetRange(range);
-  s.property = makeProperty(range, diagonal(s.grid) / 30,
-    { { 0.0, 0.0 }, { 0.25, 0.0 }, { 0.4, 0.3 }, { 0.5, 0.02 }, { 0.7, 0.7 }, { 1.0, 1.0 } });
-  s.camera = vtkSmartPointer<vtkCamera>::New();
-  double b[6];
-  s.grid->GetBounds(b);
-  frame(s.camera, b, -25, 30, 1.3);
-  const Diff d = renderBoth("bucky", s, 256);
-  EXPECT_LE(d.rmse, 1.0 / 255);
-  EXPECT_LE(d.maxErr, 4.0 / 255);
-  EXPECT_GT(d.covered, 10000);
+  expectMatchesReference("bucky", s, 30, { { 0.0, 0.0 }, { 0.25, 0.0 }, { 0.4, 0.3 }, { 0.5, 0.02 }, { 0.7, 0.7 }, { 1.0, 1.0 } }, -25, 30, 1.3);
 }
 
 TEST(VolumeRendering, EmbeddedC60MatchesReference)
@@ -344,18 +342,7 @@ TEST(VolumeRendering, EmbeddedC60MatchesReference)
   ASSERT_TRUE(ds);
   Scene s;
   s.grid = tvtest::tetrahedralize(ds, 6);
-  double range[2];
-  s.grid->GetPointData()->GetScalars()->GetRange(range);
-  s.property = makeProperty(range, diagonal(s.grid) / 25,
-    { { 0.0, 0.0 }, { 0.2, 0.0 }, { 0.35, 0.4 }, { 0.5, 0.05 }, { 0.75, 0.8 }, { 1.0, 1.0 } });
-  s.camera = vtkSmartPointer<vtkCamera>::New();
-  double b[6];
-  s.grid->GetBounds(b);
-  frame(s.camera, b, 20, 35, 1.2);
-  const Diff d = renderBoth("c60", s, 256);
-  EXPECT_LE(d.rmse, 1.0 / 255);
-  EXPECT_LE(d.maxErr, 4.0 / 255);
-  EXPECT_GT(d.covered, 10000);
+  expectMatchesReference("c60", s, 25, { { 0.0, 0.0 }, { 0.2, 0.0 }, { 0.35, 0.4 }, { 0.5, 0.05 }, { 0.75, 0.8 }, { 1.0, 1.0 } }, 20, 35, 1.2);
 }
 
 TEST(VolumeRendering, PostMatchesReference)
@@ -365,18 +352,7 @@ TEST(VolumeRendering, PostMatchesReference)
   s.grid = tvtest::tetMesh(f, 6, 153); // velocity magnitude
   ASSERT_TRUE(s.grid);
   ASSERT_EQ(s.grid->GetNumberOfCells(), 616050);
-  double range[2];
-  s.grid->GetPointData()->GetScalars()->GetRange(range);
-  s.property = makeProperty(range, diagonal(s.grid) / 30,
-    { { 0.0, 0.0 }, { 0.15, 0.0 }, { 0.3, 0.15 }, { 0.45, 0.02 }, { 0.7, 0.5 }, { 1.0, 0.8 } });
-  s.camera = vtkSmartPointer<vtkCamera>::New();
-  double b[6];
-  s.grid->GetBounds(b);
-  frame(s.camera, b, 40, 25, 1.1);
-  const Diff d = renderBoth("post", s, 256);
-  EXPECT_LE(d.rmse, 1.0 / 255);
-  EXPECT_LE(d.maxErr, 4.0 / 255);
-  EXPECT_GT(d.covered, 10000);
+  expectMatchesReference("post", s, 30, { { 0.0, 0.0 }, { 0.15, 0.0 }, { 0.3, 0.15 }, { 0.45, 0.02 }, { 0.7, 0.5 }, { 1.0, 0.8 } }, 40, 25, 1.1);
 }
 
 TEST(VolumeRendering, SameBytesWithOneAndTwoThreads)
