@@ -27,6 +27,7 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/lib")
 # ---------------------------------------------------------------- dependencies
 find_package(Threads REQUIRED)
 find_package(CGAL REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE) # libeigen3-dev: the lifting's small dense eigenproblem
 find_package(TBB REQUIRED)
 find_package(TetGen REQUIRED)          # cmake/FindTetGen.cmake (Debian ships no config)
 find_package(PkgConfig REQUIRED)

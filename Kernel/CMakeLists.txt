@@ -11,7 +11,7 @@ target_include_directories(tetviz_kernel PUBLIC
 target_compile_features(tetviz_kernel PUBLIC cxx_std_17)
 target_link_libraries(tetviz_kernel
   PUBLIC Threads::Threads
-  PRIVATE CGAL::CGAL TetGen::TetGen PkgConfig::CLP TBB::tbb)
+  PRIVATE CGAL::CGAL TetGen::TetGen PkgConfig::CLP TBB::tbb Eigen3::Eigen)
 target_compile_options(tetviz_kernel PRIVATE -Wall -Wextra)
 # Generator of the tetrahedron-splitting tables (TetSplit.h). It compiles the
 # Marching Tetrahedra sources it reuses directly, so it never depends on the

@@ -45,6 +45,8 @@ echo "== stage 5: isosurfaces inside the volume and discontinuous transfer funct
   --azimuth 30 --elevation 20 --zoom 1.6 -o "$OUT/c60-dtf.png" | tee "$OUT/c60-dtf.txt"
 PYTHONPATH="$BUILD/python" bash "$ROOT/scripts/xvfb.sh" /usr/bin/python3 "$ROOT/Examples/Python/isosurface_volume.py" \
   "$DATA" "$OUT/c60-isosurface-volume-split-trivial-reference.png" | tee "$OUT/c60-isosurface-volume.txt"
+PYTHONPATH="$BUILD/python" bash "$ROOT/scripts/xvfb.sh" /usr/bin/python3 "$ROOT/Examples/Python/c1_breakpoints.py" \
+  "$DATA" "$OUT/c60-vertex-colors-c1-reference.png" | tee "$OUT/c60-c1-breakpoints.txt"
 
 echo "main job done: outputs in $OUT"
 ls -l "$OUT"

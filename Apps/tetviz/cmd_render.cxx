@@ -544,8 +544,10 @@ void runRender(const RenderOptions& o)
         mapper->SetDiscontinuityRenderingToTrivialFacetBehind();
       else if (o.dtfMode == "trivial-front")
         mapper->SetDiscontinuityRenderingToTrivialFacetInFront();
+      else if (o.dtfMode == "vertex")
+        mapper->SetDiscontinuityRenderingToVertexColors();
       else
-        throw Failure{ "--dtf-mode must be split, trivial-behind or trivial-front", 2 };
+        throw Failure{ "--dtf-mode must be split, trivial-behind, trivial-front or vertex", 2 };
       mapper->SetC1Threshold(o.c1Threshold);
       mapper->SetC1Budget(static_cast<vtkIdType>(o.c1Budget));
     }
@@ -572,7 +574,8 @@ void runRender(const RenderOptions& o)
       d["tets_crossed"] = mapper->GetLastNumberOfTetrahedraCrossed();
       d["split_pieces"] = mapper->GetLastNumberOfSplitPieces();
       d["tets_rendered"] = mapper->GetLastNumberOfTetrahedraDrawn() - mapper->GetLastNumberOfTetrahedraCrossed() +
-        (o.dtfMode == "split" ? mapper->GetLastNumberOfSplitPieces() : mapper->GetLastNumberOfTetrahedraCrossed());
+        (o.dtfMode == "split" || o.dtfMode == "vertex" ? mapper->GetLastNumberOfSplitPieces()
+                                                        : mapper->GetLastNumberOfTetrahedraCrossed());
       d["isosurface_triangles"] = mapper->GetLastNumberOfIsosurfaceTriangles();
       d["surface_fragments"] = mapper->GetLastNumberOfSurfaceFragments();
       d["local_order_violations"] = mapper->GetLastNumberOfLocalOrderViolations();
@@ -587,13 +590,14 @@ void runRender(const RenderOptions& o)
       r["dtf"] = d;
       text << "discontinuities (" << o.dtfMode << "): " << tvcli::humanCount(mapper->GetLastNumberOfTetrahedraCrossed())
            << " tetrahedra crossed";
-      if (o.dtfMode == "split")
+      if (o.dtfMode == "split" || o.dtfMode == "vertex")
         text << ", split into " << tvcli::humanCount(mapper->GetLastNumberOfSplitPieces()) << " pieces";
       text << ", " << tvcli::humanCount(mapper->GetLastNumberOfIsosurfaceTriangles()) << " isosurface triangles\n";
       if (o.c1Threshold >= 0)
         text << "C1 breakpoints: " << tvcli::humanCount(mapper->GetLastNumberOfC1Candidates())
              << " tetrahedra with colour error above " << o.c1Threshold << ", " << tvcli::humanCount(mapper->GetLastNumberOfC1Split())
-             << " within the budget (max error " << mapper->GetLastMaximumColorError() << ")\n";
+             << " within the budget" << (o.dtfMode == "vertex" ? ", split at their worst breakpoint" : "")
+             << " (max error " << mapper->GetLastMaximumColorError() << ")\n";
     }
     j["projected_tetrahedra"] = r;
     text << "projected tetrahedra (" << mapper->GetVisibilitySort()->GetClassName() << "): "
@@ -707,10 +711,12 @@ void setupRender(CLI::App& app)
     ->check(CLI::IsMember({ "absolute", "relative" }));
   app.add_option("--dtf", o->dtf, "discontinuous transfer function (JSON, see Apps/tetviz/transfer-function.md)");
   app.add_option("--dtf-mode", o->dtfMode,
-    "split (default: crossed tetrahedra split on the fly), trivial-behind or trivial-front (no split, for comparison)")
-    ->check(CLI::IsMember({ "split", "trivial-behind", "trivial-front" }));
+    "split (default: crossed tetrahedra split on the fly), trivial-behind or trivial-front (no split, for comparison), "
+    "vertex (split, colours from the vertices: the thesis's hardware model, with C1 splitting by --c1-threshold)")
+    ->check(CLI::IsMember({ "split", "trivial-behind", "trivial-front", "vertex" }));
   app.add_flag("--shade", o->shade, "shade the isosurfaces (headlight, interpolated gradient normals)");
-  app.add_option("--c1-threshold", o->c1Threshold, "report tetrahedra whose colour error Q exceeds this (thesis 4.3.1)");
+  app.add_option("--c1-threshold", o->c1Threshold,
+    "tetrahedra whose colour error Q exceeds this (thesis 4.3.1): reported, and split at their worst breakpoint with --dtf-mode vertex");
   app.add_option("--c1-budget", o->c1Budget, "at most this many C1 splits per frame (default: no limit)");
   app.callback([o]() { runRender(*o); });
 }

@@ -14,24 +14,17 @@ its tetrahedron, the jump applied at the vertices), and the reference ray
 tracer evaluating the same function exactly; the RMSE of both against the
 reference is printed, and the example fails if the split one is above 1/255.
 """
-import math
 import sys
 
 import tetviz
 from vtkmodules.vtkCommonDataModel import vtkImageData, vtkPiecewiseFunction
-from vtkmodules.vtkIOImage import vtkPNGWriter
 from vtkmodules.vtkRenderingCore import vtkCamera, vtkColorTransferFunction, vtkVolume, vtkVolumeProperty
 
 src = sys.argv[1] if len(sys.argv) > 1 else tetviz.embedded_data("c60.vti")
 out = sys.argv[2] if len(sys.argv) > 2 else "isosurface_volume.png"
 size = 200
 
-reader = tetviz.tvDatasetReader()
-reader.SetFileName(src)
-tets = tetviz.tvTetrahedralize()
-tets.SetInputConnection(reader.GetOutputPort())
-tets.Update()
-grid = tets.GetOutput()
+grid = tetviz.tet_mesh(src)
 lo, hi = grid.GetPointData().GetScalars().GetRange()
 w = hi - lo
 
@@ -45,12 +38,10 @@ opacity.AddPoint(lo, 0.0)
 opacity.AddPoint(lo + 0.15 * w, 0.05)
 opacity.AddPoint(lo + 0.5 * w, 0.4)
 opacity.AddPoint(hi, 0.8)
-b = grid.GetBounds()
-diag = math.sqrt((b[1] - b[0]) ** 2 + (b[3] - b[2]) ** 2 + (b[5] - b[4]) ** 2)
 prop = vtkVolumeProperty()
 prop.SetColor(color)
 prop.SetScalarOpacity(opacity)
-prop.SetScalarOpacityUnitDistance(diag / 25)
+prop.SetScalarOpacityUnitDistance(tetviz.diagonal(grid) / 25)
 
 # The DTF: the property's functions are its base; a jump of the volume at
 # 0.2 of the range (blue, faint -> yellow, dense) and two shaded isosurfaces.
@@ -61,14 +52,7 @@ dtf.AddIsosurface(lo + 0.7 * w, 0.9, 0.2, 0.2, 0.8)
 dtf.ShadingOn()
 dtf.SetSpecular(0.15)
 
-camera = vtkCamera()
-c = [(b[0] + b[1]) / 2, (b[2] + b[3]) / 2, (b[4] + b[5]) / 2]
-camera.SetFocalPoint(c)
-camera.SetPosition(c[0], c[1], c[2] + 0.5 * diag / math.sin(math.radians(camera.GetViewAngle() / 2)))
-camera.Azimuth(20)
-camera.Elevation(35)
-camera.OrthogonalizeViewUp()
-camera.Zoom(1.2)
+camera = tetviz.frame_camera(vtkCamera(), grid, azimuth=20, elevation=35, zoom=1.2)
 
 mapper = tetviz.tvProjectedTetrahedraMapper()
 mapper.SetInputData(grid)
@@ -99,31 +83,10 @@ reference.SetSize(size, size)
 reference.Update()
 images["reference"] = reference.GetOutput()
 
-r = images["reference"].GetPointData().GetArray("RGBA8")
-rmse = {}
-for name in ("split", "trivial"):
-    a = images[name].GetPointData().GetArray("RGBA8")
-    d = [a.GetValue(k) - r.GetValue(k) for k in range(a.GetNumberOfValues())]
-    rmse[name] = math.sqrt(sum(x * x for x in d) / len(d))
+rmse = {name: tetviz.rgba8_difference(images[name], images["reference"])[0] for name in ("split", "trivial")}
 print(f"RMSE against the reference: split {rmse['split']:.3f}/255, trivial {rmse['trivial']:.3f}/255")
 
 # Three panels side by side, over black.
-panels = [images["split"], images["trivial"], images["reference"]]
-rgb = vtkImageData()
-rgb.SetDimensions(3 * size, size, 1)
-rgb.AllocateScalars(3, 3)  # VTK_UNSIGNED_CHAR, 3 components
-s = rgb.GetPointData().GetScalars()
-for k, img in enumerate(panels):
-    q = img.GetPointData().GetArray("RGBA8")
-    for j in range(size):
-        for i in range(size):
-            p = j * size + i
-            o = j * 3 * size + k * size + i
-            for ch in range(3):
-                s.SetValue(3 * o + ch, q.GetValue(4 * p + ch))
-writer = vtkPNGWriter()
-writer.SetFileName(out)
-writer.SetInputData(rgb)
-writer.Write()
+tetviz.write_panels([images["split"], images["trivial"], images["reference"]], out)
 print("wrote", out, "(split | trivial | reference)")
 sys.exit(0 if rmse["split"] <= 1.0 and rmse["trivial"] > rmse["split"] else 1)

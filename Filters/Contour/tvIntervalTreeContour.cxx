@@ -201,7 +201,97 @@ int tvIntervalTreeContour::RequestData(
   for (int i = 0; i < numValues; ++i)
     values[i] = this->ContourValues->GetValue(i);
 
-  tetviz::Isosurface iso;
+  // The kernel writes straight into the output arrays (one block per
+  // isovalue, the arrays growing with each): no intermediate copy.
+  const int ptype = c->Tets->GetPoints() ? c->Tets->GetPoints()->GetDataType() : VTK_DOUBLE;
+  const bool floatPoints = ptype == VTK_FLOAT;
+  vtkNew<vtkPoints> points;
+  points->SetDataType(floatPoints ? VTK_FLOAT : VTK_DOUBLE);
+  vtkNew<vtkIdTypeArray> offsets;
+  vtkNew<vtkIdTypeArray> conn;
+  vtkNew<vtkIdTypeArray> source;
+  source->SetName("tvSourceCell");
+  vtkNew<vtkIntArray> which;
+  which->SetName("tvContourIndex");
+  vtkNew<vtkFloatArray> normals;
+  normals->SetName("Normals");
+  normals->SetNumberOfComponents(3);
+  std::vector<tetviz::IsoVertexSource> sources;
+  static_assert(sizeof(vtkIdType) == sizeof(tetviz::Id), "vtkIdType and tetviz::Id must have the same size");
+
+  struct Sink : public tetviz::IsosurfaceSink
+  {
+    // n tuples, keeping the existing ones (SetNumberOfTuples alone would
+    // reallocate without copying when it grows); geometric growth over
+    // several contour values
+    static void grow(vtkDataArray* a, vtkIdType n)
+    {
+      const vtkIdType have = a->GetNumberOfTuples();
+      if (n > have && have > 0)
+      {
+        a->Resize(std::max(n, 2 * have));
+      }
+      a->SetNumberOfTuples(n);
+    }
+
+    vtkDataArray* Points;
+    bool Float;
+    vtkIdTypeArray* Offsets;
+    vtkIdTypeArray* Conn;
+    vtkIdTypeArray* Source;
+    vtkIntArray* Which;
+    vtkFloatArray* Normals; // null: none
+    std::vector<tetviz::IsoVertexSource>* Sources; // null: none
+    vtkIdType NumPoints = 0;
+    vtkIdType NumTris = 0;
+
+    tetviz::IsosurfaceBlock allocate(std::int32_t j, tetviz::Id nTri, tetviz::Id nV) override
+    {
+      const vtkIdType t0 = this->NumTris, v0 = this->NumPoints;
+      this->NumTris += nTri;
+      this->NumPoints += nV;
+      grow(this->Points, this->NumPoints);
+      grow(this->Offsets, this->NumTris + 1);
+      grow(this->Conn, 3 * this->NumTris);
+      grow(this->Source, this->NumTris);
+      grow(this->Which, this->NumTris);
+      int* w = this->Which->GetPointer(0);
+      std::fill(w + t0, w + this->NumTris, static_cast<int>(j));
+      tetviz::IsosurfaceBlock b;
+      if (this->Float)
+        b.pointsFloat = static_cast<float*>(this->Points->GetVoidPointer(0)) + 3 * v0;
+      else
+        b.points = static_cast<double*>(this->Points->GetVoidPointer(0)) + 3 * v0;
+      b.triangles = reinterpret_cast<tetviz::Id*>(this->Conn->GetPointer(0)) + 3 * t0;
+      b.vertexBase = v0;
+      b.triangleTet = reinterpret_cast<tetviz::Id*>(this->Source->GetPointer(0)) + t0;
+      b.offsets = reinterpret_cast<tetviz::Id*>(this->Offsets->GetPointer(0)) + t0;
+      b.offsetBase = 3 * t0;
+      if (this->Normals)
+      {
+        grow(this->Normals, this->NumPoints);
+        b.normalsFloat = this->Normals->GetPointer(0) + 3 * v0;
+      }
+      if (this->Sources)
+      {
+        this->Sources->resize(static_cast<size_t>(this->NumPoints));
+        b.sources = this->Sources->data() + v0;
+      }
+      return b;
+    }
+  } sink;
+  sink.Points = points->GetData();
+  sink.Float = floatPoints;
+  sink.Offsets = offsets;
+  sink.Conn = conn;
+  sink.Source = source;
+  sink.Which = which;
+  sink.Normals = this->ComputeNormals ? normals.GetPointer() : nullptr;
+  sink.Sources = this->InterpolateAttributes ? &sources : nullptr;
+  offsets->SetNumberOfValues(1);
+  offsets->SetValue(0, 0);
+
+  tetviz::MarchingTetrahedraStats stats;
   const auto status = tvKernelBridge::runKernel(this, "isosurface", [&]() {
     if (!c->HaveEdges)
     {
@@ -248,7 +338,7 @@ int tvIntervalTreeContour::RequestData(
     o.computeSources = this->InterpolateAttributes;
     o.shortestDiagonal = this->ShortestDiagonal;
     mt.setOptions(o);
-    iso = this->UseIntervalTree ? mt.extract(values, c->Tree, monitor) : mt.extract(values, monitor);
+    stats = this->UseIntervalTree ? mt.extract(values, c->Tree, sink, monitor) : mt.extract(values, sink, monitor);
     this->LastExtractSeconds = seconds(tExtract);
   });
   if (status == tvKernelBridge::KernelStatus::Failed)
@@ -259,75 +349,40 @@ int tvIntervalTreeContour::RequestData(
   {
     return 1;
   }
-  this->LastActiveCells = iso.stats.cellsProcessed;
-  if (iso.stats.skippedNaN > 0 && !this->UseIntervalTree)
+  this->LastActiveCells = stats.cellsProcessed;
+  if (stats.skippedNaN > 0 && !this->UseIntervalTree)
   {
-    vtkWarningMacro(<< iso.stats.skippedNaN << " cells have a NaN scalar and are skipped");
+    vtkWarningMacro(<< stats.skippedNaN << " cells have a NaN scalar and are skipped");
   }
 
   // ---------------------------------------------------------------- output
-  const vtkIdType np = iso.numberOfPoints();
-  const vtkIdType nt = iso.numberOfTriangles();
-  vtkNew<vtkPoints> points;
-  const int ptype = c->Tets->GetPoints() ? c->Tets->GetPoints()->GetDataType() : VTK_DOUBLE;
-  points->SetDataType(ptype == VTK_FLOAT ? VTK_FLOAT : VTK_DOUBLE);
-  points->SetNumberOfPoints(np);
-  if (ptype == VTK_FLOAT)
+  const vtkIdType np = sink.NumPoints;
+  const vtkIdType nt = sink.NumTris;
+  if (numValues > 1) // the arrays grew geometrically: give the spare capacity back
   {
-    float* dst = static_cast<float*>(points->GetVoidPointer(0));
-    vtkSMPTools::For(0, 3 * np, [&](vtkIdType b, vtkIdType e) {
-      for (vtkIdType i = b; i < e; ++i)
-        dst[i] = static_cast<float>(iso.points[i]);
-    });
-  }
-  else
-  {
-    std::copy(iso.points.begin(), iso.points.end(), static_cast<double*>(points->GetVoidPointer(0)));
+    for (vtkDataArray* a : { points->GetData(), static_cast<vtkDataArray*>(offsets.GetPointer()),
+           static_cast<vtkDataArray*>(conn.GetPointer()), static_cast<vtkDataArray*>(source.GetPointer()),
+           static_cast<vtkDataArray*>(which.GetPointer()), static_cast<vtkDataArray*>(normals.GetPointer()) })
+      a->Squeeze();
   }
   output->SetPoints(points);
-
-  vtkNew<vtkIdTypeArray> offsets;
-  offsets->SetNumberOfValues(nt + 1);
-  vtkNew<vtkIdTypeArray> conn;
-  conn->SetNumberOfValues(3 * nt);
-  {
-    vtkIdType* off = offsets->GetPointer(0);
-    vtkIdType* cn = conn->GetPointer(0);
-    const tetviz::Id* tri = iso.triangles.data();
-    vtkSMPTools::For(0, nt + 1, [&](vtkIdType b, vtkIdType e) {
-      for (vtkIdType i = b; i < e; ++i)
-        off[i] = 3 * i;
-      const vtkIdType last = std::min(e, nt);
-      if (b < last)
-        std::copy(tri + 3 * b, tri + 3 * last, cn + 3 * b);
-    });
-  }
   vtkNew<vtkCellArray> polys;
   polys->SetData(offsets, conn);
   output->SetPolys(polys);
-
-  vtkNew<vtkIdTypeArray> source;
-  source->SetName("tvSourceCell");
-  source->SetNumberOfValues(nt);
-  vtkNew<vtkIntArray> which;
-  which->SetName("tvContourIndex");
-  which->SetNumberOfValues(nt);
+  // source tets -> input cells (the identity for a grid of tets)
+  const auto& bridge = c->Bridge;
+  if (!bridge.tetCellIds.empty())
   {
     vtkIdType* src = source->GetPointer(0);
-    int* idx = which->GetPointer(0);
-    const auto& bridge = c->Bridge;
     vtkSMPTools::For(0, nt, [&](vtkIdType b, vtkIdType e) {
       for (vtkIdType t = b; t < e; ++t)
-      {
-        src[t] = bridge.cellOfTet(iso.triangleTet[t]);
-        idx[t] = iso.triangleValue[t];
-      }
+        src[t] = bridge.cellOfTet(src[t]);
     });
   }
   output->GetCellData()->AddArray(source);
   output->GetCellData()->AddArray(which);
 
-  if (this->InterpolateAttributes && !iso.sources.empty())
+  if (this->InterpolateAttributes && !sources.empty())
   {
     vtkPointData* inPD = c->Tets->GetPointData();
     vtkPointData* outPD = output->GetPointData();
@@ -345,7 +400,7 @@ int tvIntervalTreeContour::RequestData(
       vtkSMPTools::For(0, np, [&](vtkIdType b, vtkIdType e) {
         for (vtkIdType v = b; v < e; ++v)
         {
-          const tetviz::IsoVertexSource& s = iso.sources[v];
+          const tetviz::IsoVertexSource& s = sources[v];
           for (int k = 0; k < nc; ++k)
           {
             const double x = in->GetComponent(s.a, k), y = in->GetComponent(s.b, k);
@@ -358,17 +413,8 @@ int tvIntervalTreeContour::RequestData(
         outPD->SetActiveScalars(out->GetName());
     }
   }
-  if (this->ComputeNormals && !iso.normals.empty())
+  if (this->ComputeNormals && np > 0)
   {
-    vtkNew<vtkFloatArray> normals;
-    normals->SetName("Normals");
-    normals->SetNumberOfComponents(3);
-    normals->SetNumberOfTuples(np);
-    float* n = normals->GetPointer(0);
-    vtkSMPTools::For(0, 3 * np, [&](vtkIdType b, vtkIdType e) {
-      for (vtkIdType i = b; i < e; ++i)
-        n[i] = static_cast<float>(iso.normals[i]);
-    });
     output->GetPointData()->SetNormals(normals);
   }
   return 1;

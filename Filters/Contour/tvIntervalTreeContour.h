@@ -18,7 +18,8 @@
  * on; cell arrays "tvSourceCell" (the tetrahedron each triangle came from,
  * thesis 2.2.3 needs it to draw transparent isosurfaces in depth order) and
  * "tvContourIndex" (which contour value). Output points have the input
- * points' precision.
+ * points' precision; the kernel writes them, the connectivity and the source
+ * cells straight into the output arrays (tetviz::IsosurfaceSink, no copy).
  *
  * The tree, the edge table, the face adjacency and the gradients are built
  * once per mesh and scalar field and kept between executions: changing only

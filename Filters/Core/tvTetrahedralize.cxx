@@ -380,6 +380,39 @@ int tvTetrahedralize::StructuredExecute(vtkDataSet* input, vtkUnstructuredGrid* 
   bridge::gatherAttributes(input->GetCellData(), output->GetCellData(), source, nTets);
   output->GetCellData()->AddArray(sourceArray);
   setFieldData(input, output, "structured-split", flipped);
+  if (this->GenerateGridIndex)
+  {
+    // Grid index of every point (VTK's structured order) and the split, for
+    // the lifting's smooth-basis start (tetviz::smoothBasisLiftingHeights).
+    auto index = vtkSmartPointer<vtkIntArray>::New();
+    index->SetName(GridIndexArrayName());
+    index->SetNumberOfComponents(3);
+    index->SetComponentName(0, "i");
+    index->SetComponentName(1, "j");
+    index->SetComponentName(2, "k");
+    const vtkIdType np = Id(d[0]) * d[1] * d[2];
+    index->SetNumberOfTuples(np);
+    int* ijk = index->GetPointer(0);
+    const Id ni = d[0], nj = d[1];
+    vtkSMPTools::For(0, np, [&](vtkIdType b, vtkIdType e) {
+      for (vtkIdType p = b; p < e; ++p)
+      {
+        ijk[3 * p] = static_cast<int>(p % ni);
+        ijk[3 * p + 1] = static_cast<int>((p / ni) % nj);
+        ijk[3 * p + 2] = static_cast<int>(p / (ni * nj));
+      }
+    });
+    output->GetPointData()->AddArray(index);
+    vtkNew<vtkIntArray> gd;
+    gd->SetName(GridDimensionsArrayName());
+    for (int c = 0; c < 3; ++c)
+      gd->InsertNextValue(d[c]);
+    output->GetFieldData()->AddArray(gd);
+    vtkNew<vtkIntArray> th;
+    th->SetName(TetsPerHexArrayName());
+    th->InsertNextValue(this->TetsPerHex);
+    output->GetFieldData()->AddArray(th);
+  }
   this->UpdateProgress(1.0);
   return 1;
 }
@@ -582,4 +615,5 @@ void tvTetrahedralize::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "TetsPerHex: " << this->TetsPerHex << "\n";
+  os << indent << "GenerateGridIndex: " << this->GenerateGridIndex << "\n";
 }

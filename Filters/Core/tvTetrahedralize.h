@@ -38,6 +38,15 @@
  * "tvTetrahedralizeMethod" (a string: "structured-split", "pass-through",
  * "cell-split" or "delaunay") and "tvOrientationFlipped".
  *
+ * Structured input (3D), unless GenerateGridIndex is off: the point array
+ * "tvGridIndex" (vtkIntArray, 3 components: i, j, k of each point) and the
+ * field-data arrays "tvGridDimensions" (3 ints: the point dimensions) and
+ * "tvTetsPerHex" (1 int: 5 or 6). They say which structured split the tets
+ * are, so that the lifting of power-diagram sorting (tvPowerLifting,
+ * tvPowerDiagramSort) can start from smooth functions of the grid index
+ * (tetviz::smoothBasisLiftingHeights), also after downstream filters have
+ * renumbered the points.
+ *
  * Progress is reported through UpdateProgress; AbortExecute leaves an empty
  * output (no error).
  */
@@ -70,7 +79,20 @@ public:
   void SetTetsPerHexToSix() { this->SetTetsPerHex(6); }
   ///@}
 
+  ///@{
+  /**
+   * Structured input: write the grid index of every point ("tvGridIndex")
+   * and the grid's dimensions and split as field data (default on).
+   */
+  vtkSetMacro(GenerateGridIndex, bool);
+  vtkGetMacro(GenerateGridIndex, bool);
+  vtkBooleanMacro(GenerateGridIndex, bool);
+  ///@}
+
   /// Names of the arrays this filter adds.
+  static const char* GridIndexArrayName() { return "tvGridIndex"; }
+  static const char* GridDimensionsArrayName() { return "tvGridDimensions"; }
+  static const char* TetsPerHexArrayName() { return "tvTetsPerHex"; }
   static const char* SourceCellArrayName() { return "tvSourceCell"; }
   static const char* OrientationFlippedArrayName() { return "tvOrientationFlipped"; }
   static const char* MethodArrayName() { return "tvTetrahedralizeMethod"; }
@@ -84,6 +106,7 @@ protected:
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   int TetsPerHex = 6;
+  bool GenerateGridIndex = true;
 
 private:
   int StructuredExecute(vtkDataSet* input, vtkUnstructuredGrid* output);

@@ -145,7 +145,8 @@ bool tvPowerDiagramSort::Prepare()
       {
         tetviz::LiftingOptions o;
         o.nonConvex = this->NonConvex;
-            o.timeLimit = this->TimeLimit;
+        o.timeLimit = this->TimeLimit;
+        tvSort::gridOrigin(grid, o.grid); // split from a structured grid: smooth-basis start
         const tetviz::LiftingResult L = tetviz::computeLifting(bridge.view, o, monitor);
         I.Projectivity = tvSort::code(L.projectivity);
         I.Global = tvSort::code(L.global);

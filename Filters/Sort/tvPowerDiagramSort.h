@@ -29,6 +29,10 @@
  * eye, started from the boundary cells in decreasing centroid distance (the
  * non-convex extension); cycles are broken and counted (GetCyclesBroken).
  *
+ * A mesh split from a structured grid by tvTetrahedralize (point array
+ * "tvGridIndex" and its field data) is lifted from the smooth-basis start
+ * (tetviz::smoothBasisLiftingHeights; see tvPowerLifting).
+ *
  * The lifting (or MPVO's face planes) is computed once and cached on the
  * input's modification time. Input: a vtkUnstructuredGrid of tetrahedra.
  *

@@ -35,6 +35,7 @@ int tvPowerLifting::RequestData(vtkInformation*, vtkInformationVector** inputVec
     tetviz::LiftingOptions o;
     o.nonConvex = this->NonConvex;
     o.timeLimit = this->TimeLimit;
+    tvSort::gridOrigin(input, o.grid); // split from a structured grid: smooth-basis start
     L = tetviz::computeLifting(bridge.view, o, tvKernelBridge::makeMonitor(this));
   });
   if (status == tvKernelBridge::KernelStatus::Failed)

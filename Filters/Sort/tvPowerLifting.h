@@ -21,6 +21,12 @@
  *    unknown, 1 projective, 2 not projective) and "PowerLiftingMessage".
  * When no lifting exists (not projective) the sphere array is left out.
  *
+ * Meshes split from a curvilinear grid by tvTetrahedralize carry the grid
+ * index of every point ("tvGridIndex", field data "tvGridDimensions" and
+ * "tvTetsPerHex"); the lifting then starts from the smooth-basis heights
+ * (tetviz::smoothBasisLiftingHeights), which makes NASA Blunt Fin (224,874
+ * tets) a matter of seconds.
+ *
  * The input must consist of tetrahedra only (run tvTetrahedralize first).
  */
 #ifndef tvPowerLifting_h

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "tvKernelBridgeInternal.h"
+#include "tvTetrahedralize.h"
 
 #include "tetviz/PowerLifting.h"
 
@@ -72,6 +73,43 @@ inline bool storedStatus(vtkDataSet* grid, int codes[3], std::string* message = 
     vtkStringArray* s = vtkStringArray::SafeDownCast(grid->GetFieldData()->GetAbstractArray(kMessageArray));
     *message = s && s->GetNumberOfValues() > 0 ? s->GetValue(0) : std::string();
   }
+  return true;
+}
+
+/// The structured grid a tet grid was split from, as tvTetrahedralize
+/// records it (point array tvGridIndex, field data tvGridDimensions and
+/// tvTetsPerHex); false (and `out` invalid) when absent or malformed.
+inline bool gridOrigin(vtkDataSet* grid, tetviz::StructuredGridOrigin& out)
+{
+  out = tetviz::StructuredGridOrigin();
+  if (!grid || !grid->GetFieldData())
+    return false;
+  vtkDataArray* dims = grid->GetFieldData()->GetArray(tvTetrahedralize::GridDimensionsArrayName());
+  vtkDataArray* split = grid->GetFieldData()->GetArray(tvTetrahedralize::TetsPerHexArrayName());
+  vtkDataArray* index = grid->GetPointData()->GetArray(tvTetrahedralize::GridIndexArrayName());
+  if (!dims || dims->GetNumberOfValues() != 3 || !split || split->GetNumberOfValues() != 1 || !index ||
+    index->GetNumberOfComponents() != 3 || index->GetNumberOfTuples() != grid->GetNumberOfPoints())
+    return false;
+  const int tph = static_cast<int>(split->GetComponent(0, 0));
+  if (tph != 5 && tph != 6)
+    return false;
+  tetviz::StructuredGridOrigin g;
+  for (int c = 0; c < 3; ++c)
+    g.dims[c] = static_cast<tetviz::Id>(dims->GetComponent(c, 0));
+  g.split = tph == 5 ? tetviz::HexSplit::Five : tetviz::HexSplit::Six;
+  if (!g.valid())
+    return false;
+  const vtkIdType n = index->GetNumberOfTuples();
+  g.gridIndex.resize(static_cast<size_t>(3 * n));
+  for (vtkIdType p = 0; p < n; ++p)
+    for (int c = 0; c < 3; ++c)
+    {
+      const double v = index->GetComponent(p, c);
+      if (!(v >= 0 && v < static_cast<double>(g.dims[c])))
+        return false;
+      g.gridIndex[3 * p + c] = static_cast<int>(v);
+    }
+  out = std::move(g);
   return true;
 }
 

@@ -188,13 +188,117 @@ inline std::uint64_t pointKey(Id p)
   return (static_cast<std::uint64_t>(p) << 1) | 1u;
 }
 
+// Slot table entries (one per edge, then one per point): epoch (23 bits) |
+// extra flag (bit 40) | provisional vertex index (40 bits). The provisional
+// index of an owned edge vertex is chunk << 20 | local index in the chunk;
+// of an extra vertex (numbered serially), its index among the extras.
+constexpr int kEpochShift = 41;
+constexpr std::uint64_t kExtraFlag = std::uint64_t(1) << 40;
+constexpr std::uint64_t kIndexMask = kExtraFlag - 1;
+constexpr int kLocalBits = 20;
+constexpr std::uint64_t kLocalMask = (std::uint64_t(1) << kLocalBits) - 1;
+constexpr std::uint64_t kMaxEpoch = std::uint64_t(1) << 23;
+constexpr Id kMaxGrain = Id(1) << 17; // 6 * grain owned vertices < 2^20
+constexpr Id kMaxChunks = Id(1) << 20;
+// A corner key with this bit holds its provisional vertex index already
+// (resolved in pass 1 when the owner was met earlier in the same chunk).
+constexpr std::uint64_t kResolved = std::uint64_t(1) << 63;
+
+// Slots are written by the owner's chunk and may be read by other chunks of
+// the same pass (which then only use a value stamped by their own chunk):
+// relaxed atomic accesses on the plain array.
+inline std::uint64_t loadSlot(const std::uint64_t* p)
+{
+  return __atomic_load_n(p, __ATOMIC_RELAXED);
+}
+inline void storeSlot(std::uint64_t* p, std::uint64_t v)
+{
+  __atomic_store_n(p, v, __ATOMIC_RELAXED);
+}
+
+struct OwnedVertex
+{
+  Id a;
+  Id b;
+  double t;
+};
+
+// A growable array of trivial values without initialization and with an
+// unchecked push: the hot loop reserves the worst case of a chunk first.
+template <class T>
+class PodBuffer
+{
+public:
+  void reserve(std::size_t n)
+  {
+    if (n > this->Capacity)
+    {
+      std::unique_ptr<T[]> p(new T[n]);
+      std::copy(this->Data.get(), this->Data.get() + this->Size, p.get());
+      this->Data = std::move(p);
+      this->Capacity = n;
+    }
+  }
+  void push_back(const T& v) { this->Data[this->Size++] = v; }
+  void clear() { this->Size = 0; }
+  std::size_t size() const { return this->Size; }
+  T* data() { return this->Data.get(); }
+  const T* data() const { return this->Data.get(); }
+  T& operator[](std::size_t i) { return this->Data[i]; }
+  const T& operator[](std::size_t i) const { return this->Data[i]; }
+  const T* begin() const { return this->Data.get(); }
+  const T* end() const { return this->Data.get() + this->Size; }
+
+private:
+  std::unique_ptr<T[]> Data;
+  std::size_t Size = 0;
+  std::size_t Capacity = 0;
+};
+
 struct ChunkOut
 {
-  std::vector<std::uint64_t> keys; // 3 per triangle
-  std::vector<Id> tets;            // 1 per triangle
+  PodBuffer<std::uint64_t> keys;        // 3 per triangle: edge key 2e, point key 2p+1
+  PodBuffer<Id> tets;                   // 1 per triangle
+  PodBuffer<OwnedVertex> owned;         // the vertices this chunk creates
+  std::vector<std::uint32_t> extraPos;  // positions in keys of the corners numbered serially
   MarchingTetrahedraStats stats;
   bool badCell = false;
+  Id triBase = 0;                       // first triangle of the chunk (in the isovalue)
+  Id vertexBase = 0;                    // first owned vertex of the chunk
+  Id extraBegin = 0, extraEnd = 0;      // its range of extra vertices
+
+  void clear()
+  {
+    this->keys.clear();
+    this->tets.clear();
+    this->owned.clear();
+    this->extraPos.clear();
+    this->stats = MarchingTetrahedraStats();
+    this->badCell = false;
+  }
 };
+
+// Runs f(c) for c in [0, n): inline for one chunk (no task overhead for
+// small isosurfaces), else in parallel.
+template <class F>
+void forChunks(Id n, F&& f)
+{
+  if (n <= 0)
+  {
+    return;
+  }
+  if (n == 1)
+  {
+    f(Id(0));
+    return;
+  }
+  tbb::parallel_for(tbb::blocked_range<Id>(0, n, 1), [&](const tbb::blocked_range<Id>& r) {
+    for (Id c = r.begin(); c < r.end(); ++c)
+    {
+      f(c);
+    }
+  });
+}
 
 void addStats(MarchingTetrahedraStats& s, const MarchingTetrahedraStats& t)
 {
@@ -304,11 +408,29 @@ int casePolygon(int c, int corners[4], int* faceVertex)
 }
 } // namespace mt
 
+
 // ---------------------------------------------------------------- extractor
+struct MarchingTetrahedra::Scratch
+{
+  std::vector<ChunkOut> chunks;
+  std::vector<std::uint64_t> slot; // nEdges + nPoints entries, epoch-stamped
+  std::uint64_t epoch = 0;
+  std::vector<std::uint64_t> extraKeys;
+  std::vector<Id> chunkVertexBase;
+  // tree path: the active cells in ascending order
+  std::vector<Id> cells;
+  std::vector<std::uint64_t> bits; // all zero between calls
+  std::vector<Id> sorted;
+  std::vector<IntervalTree::CellRun> runs;
+};
+
+MarchingTetrahedra::~MarchingTetrahedra() = default;
+
 MarchingTetrahedra::MarchingTetrahedra(const MeshView& mesh, const EdgeTable& edges, const FaceAdjacency* adjacency)
   : Mesh(mesh)
   , Edges(edges)
   , Adjacency(adjacency)
+  , Work(new Scratch)
 {
   const Id nt = mesh.numberOfTets();
   if (!mesh.hasScalars())
@@ -327,68 +449,194 @@ MarchingTetrahedra::MarchingTetrahedra(const MeshView& mesh, const EdgeTable& ed
   {
     throw Error("MarchingTetrahedra: the face adjacency does not match the mesh");
   }
+  const Id ne = edges.numberOfEdges();
   // Exact orientation of every tet, once: the case table is for positive
   // tets (negative ones get their triangles reversed), and only zero-volume
   // tets can yield geometrically degenerate triangles (checked per triangle).
   this->Orientation.assign(static_cast<std::size_t>(nt), 1);
   const Id np = mesh.numberOfPoints();
+  std::vector<std::uint8_t> usable(static_cast<std::size_t>(nt), 0); // may own edges
+  mesh.scalars.visit([&](auto* s, int stride, int comp) {
+    tbb::parallel_for(tbb::blocked_range<Id>(0, nt, 4096), [&](const tbb::blocked_range<Id>& r) {
+      for (Id t = r.begin(); t != r.end(); ++t)
+      {
+        const Id* v = mesh.tets[t];
+        if (v[0] < 0 || v[1] < 0 || v[2] < 0 || v[3] < 0 || v[0] >= np || v[1] >= np || v[2] >= np || v[3] >= np)
+        {
+          this->Orientation[t] = kBadTet; // reported as a bad cell by the extraction
+          continue;
+        }
+        const std::array<Vec3, 4> P = mesh.corners(t);
+        this->Orientation[t] = static_cast<std::int8_t>(orientationSign(P));
+        bool nan = false;
+        for (int k = 0; k < 4; ++k)
+        {
+          nan = nan || isNaN(static_cast<double>(s[v[k] * stride + comp]));
+        }
+        usable[t] = this->Orientation[t] != 0 && !nan;
+      }
+    });
+  });
+  // Edge owners: the smallest usable (non-flat, no NaN, valid) tet around
+  // each edge. Such a tet is active whenever the edge is crossed, so it
+  // creates the edge's vertex; every other tet finds it in the slot table.
+  std::unique_ptr<std::atomic<Id>[]> owner(new std::atomic<Id>[static_cast<std::size_t>(std::max<Id>(ne, 1))]);
+  tbb::parallel_for(tbb::blocked_range<Id>(0, ne, 16384), [&](const tbb::blocked_range<Id>& r) {
+    for (Id e = r.begin(); e != r.end(); ++e)
+      owner[e].store(nt, std::memory_order_relaxed);
+  });
+  const Id* te = edges.tetEdges.data();
   tbb::parallel_for(tbb::blocked_range<Id>(0, nt, 4096), [&](const tbb::blocked_range<Id>& r) {
     for (Id t = r.begin(); t != r.end(); ++t)
     {
-      const Id* v = mesh.tets[t];
-      if (v[0] < 0 || v[1] < 0 || v[2] < 0 || v[3] < 0 || v[0] >= np || v[1] >= np || v[2] >= np || v[3] >= np)
-      {
-        this->Orientation[t] = kBadTet; // reported as a bad cell by the extraction
+      if (!usable[t])
         continue;
+      for (int k = 0; k < 6; ++k)
+      {
+        const Id e = te[6 * t + k];
+        if (e < 0 || e >= ne)
+          continue;
+        Id cur = owner[e].load(std::memory_order_relaxed);
+        while (t < cur && !owner[e].compare_exchange_weak(cur, t, std::memory_order_relaxed))
+        {
+        }
       }
-      const std::array<Vec3, 4> P = mesh.corners(t);
-      this->Orientation[t] = static_cast<std::int8_t>(orientationSign(P));
     }
   });
-  // Packed per-tet records for the extraction's hot loop (vertices, edge ids
-  // and orientation in 48 bytes instead of three arrays), when every id fits
-  // in 32 bits: one memory access per active cell instead of three.
-  if (np < (Id(1) << 32) && edges.numberOfEdges() < (Id(1) << 32))
+  this->EdgeMasks.assign(static_cast<std::size_t>(nt), 0);
+  tbb::parallel_for(tbb::blocked_range<Id>(0, nt, 4096), [&](const tbb::blocked_range<Id>& r) {
+    for (Id t = r.begin(); t != r.end(); ++t)
+    {
+      std::uint16_t m = 0;
+      for (int k = 0; k < 6; ++k)
+      {
+        const Id e = te[6 * t + k];
+        if (e < 0 || e >= ne)
+          continue;
+        const Id o = owner[e].load(std::memory_order_relaxed);
+        if (o < nt)
+        {
+          m |= static_cast<std::uint16_t>(1u << (8 + k));
+          if (o == t)
+            m |= static_cast<std::uint16_t>(1u << k);
+        }
+      }
+      this->EdgeMasks[t] = m;
+    }
+  });
+  // Packed per-tet records for the extraction's hot loop (vertices, edge ids,
+  // orientation and edge masks in 32 bytes instead of four arrays), when
+  // every id fits in 32 bits: one memory access per active cell, two records
+  // per cache line.
+  static_assert(sizeof(TetRecord) == 32, "TetRecord must be 32 bytes");
+  if (np < (Id(1) << 32) && ne < (Id(1) << 32))
   {
     this->Packed.resize(static_cast<std::size_t>(nt));
     tbb::parallel_for(tbb::blocked_range<Id>(0, nt, 8192), [&](const tbb::blocked_range<Id>& r) {
       for (Id t = r.begin(); t != r.end(); ++t)
       {
         TetRecord& rec = this->Packed[t];
+        rec = TetRecord();
         const Id* v = mesh.tets[t];
-        for (int k = 0; k < 4; ++k)
-          rec.v[k] = static_cast<std::uint32_t>(v[k]);
-        for (int k = 0; k < 6; ++k)
-          rec.e[k] = static_cast<std::uint32_t>(edges.tetEdges[6 * t + k]);
+        const Id* e = edges.tetEdges.data() + 6 * t;
+        bool wide = this->Orientation[t] == kBadTet;
+        Id e0 = e[0];
+        for (int k = 1; k < 6; ++k)
+          e0 = std::min(e0, e[k]);
+        wide = wide || e0 < 0;
+        if (!wide)
+        {
+          rec.v0 = static_cast<std::uint32_t>(v[0]);
+          rec.e0 = static_cast<std::uint32_t>(e0);
+          for (int k = 1; k < 4; ++k)
+          {
+            const Id d = v[k] - v[0];
+            wide = wide || d < -32768 || d > 32767;
+            rec.dv[k - 1] = static_cast<std::int16_t>(d);
+          }
+          for (int k = 0; k < 6; ++k)
+          {
+            const Id d = e[k] - e0;
+            wide = wide || d > 65535;
+            rec.de[k] = static_cast<std::uint16_t>(d);
+          }
+        }
         rec.orientation = this->Orientation[t];
+        rec.masks = this->EdgeMasks[t];
+        rec.wide = wide ? 1 : 0;
       }
     });
   }
 }
 
-void MarchingTetrahedra::begin(Isosurface& out, std::size_t values) const
+void MarchingTetrahedra::checkGradients() const
 {
-  out = Isosurface();
-  out.triangleOffsets.reserve(values + 1);
-  out.vertexOffsets.reserve(values + 1);
-  out.triangleOffsets.push_back(0);
-  out.vertexOffsets.push_back(0);
   if (this->Gradients && static_cast<Id>(this->Gradients->size()) != 3 * this->Mesh.numberOfPoints())
   {
     throw Error("MarchingTetrahedra: gradients must have 3 values per point");
   }
 }
 
+namespace
+{
+// The Isosurface as a sink: appends every isovalue's block to its vectors.
+class VectorSink : public IsosurfaceSink
+{
+public:
+  VectorSink(Isosurface& out, bool sources, bool normals, std::size_t values)
+    : Out(out)
+    , Sources(sources)
+    , Normals(normals)
+  {
+    out = Isosurface();
+    out.triangleOffsets.reserve(values + 1);
+    out.vertexOffsets.reserve(values + 1);
+    out.triangleOffsets.push_back(0);
+    out.vertexOffsets.push_back(0);
+  }
+
+  IsosurfaceBlock allocate(std::int32_t j, Id nTri, Id nV) override
+  {
+    Isosurface& o = this->Out;
+    const Id t0 = o.numberOfTriangles(), v0 = o.numberOfPoints();
+    o.triangles.resize(static_cast<std::size_t>(3 * (t0 + nTri)));
+    o.triangleTet.resize(static_cast<std::size_t>(t0 + nTri));
+    o.triangleValue.resize(static_cast<std::size_t>(t0 + nTri), j);
+    o.points.resize(static_cast<std::size_t>(3 * (v0 + nV)));
+    o.vertexValue.resize(static_cast<std::size_t>(v0 + nV), j);
+    IsosurfaceBlock b;
+    b.points = o.points.data() + 3 * v0;
+    b.triangles = o.triangles.data() + 3 * t0;
+    b.vertexBase = v0;
+    b.triangleTet = o.triangleTet.data() + t0;
+    if (this->Sources)
+    {
+      o.sources.resize(static_cast<std::size_t>(v0 + nV));
+      b.sources = o.sources.data() + v0;
+    }
+    if (this->Normals)
+    {
+      o.normals.resize(static_cast<std::size_t>(3 * (v0 + nV)));
+      b.normals = o.normals.data() + 3 * v0;
+    }
+    o.triangleOffsets.push_back(t0 + nTri);
+    o.vertexOffsets.push_back(v0 + nV);
+    return b;
+  }
+
+private:
+  Isosurface& Out;
+  bool Sources;
+  bool Normals;
+};
+} // namespace
+
 Isosurface MarchingTetrahedra::extract(const std::vector<double>& isovalues, const Monitor& m) const
 {
   Timer timer;
   Isosurface out;
-  this->begin(out, isovalues.size());
-  for (std::size_t j = 0; j < isovalues.size(); ++j)
-  {
-    this->extractOne(isovalues[j], static_cast<std::int32_t>(j), isovalues.size(), nullptr, this->Mesh.numberOfTets(), out, m);
-  }
-  m.report(1.0, "marching tetrahedra");
+  VectorSink sink(out, this->Options.computeSources, this->Gradients != nullptr, isovalues.size());
+  out.stats = this->extract(isovalues, static_cast<IsosurfaceSink&>(sink), m);
   out.stats.seconds = timer.seconds();
   return out;
 }
@@ -398,43 +646,8 @@ Isosurface MarchingTetrahedra::extract(
 {
   Timer timer;
   Isosurface out;
-  this->begin(out, isovalues.size());
-  std::vector<Id> cells;
-  std::vector<std::uint64_t> bits;
-  const Id nt = this->Mesh.numberOfTets();
-  for (std::size_t j = 0; j < isovalues.size(); ++j)
-  {
-    if (this->Options.sortActiveCells)
-    {
-      // ascending cell order through a bitmap: O(m/64 + k), no comparison sort
-      bits.assign(static_cast<std::size_t>((nt + 63) / 64), 0);
-      Id k = 0;
-      tree.visit(isovalues[j], [&](const Id* run, Id n) {
-        for (Id i = 0; i < n; ++i)
-        {
-          bits[static_cast<std::size_t>(run[i] >> 6)] |= std::uint64_t(1) << (run[i] & 63);
-        }
-        k += n;
-      });
-      cells.resize(static_cast<std::size_t>(k));
-      Id* out = cells.data();
-      for (std::size_t w = 0; w < bits.size(); ++w)
-      {
-        std::uint64_t word = bits[w];
-        while (word)
-        {
-          *out++ = static_cast<Id>(w * 64 + static_cast<std::size_t>(__builtin_ctzll(word)));
-          word &= word - 1;
-        }
-      }
-    }
-    else
-    {
-      tree.query(isovalues[j], cells);
-    }
-    this->extractOne(isovalues[j], static_cast<std::int32_t>(j), isovalues.size(), cells.data(), static_cast<Id>(cells.size()), out, m);
-  }
-  m.report(1.0, "marching tetrahedra");
+  VectorSink sink(out, this->Options.computeSources, this->Gradients != nullptr, isovalues.size());
+  out.stats = this->extract(isovalues, tree, static_cast<IsosurfaceSink&>(sink), m);
   out.stats.seconds = timer.seconds();
   return out;
 }
@@ -443,37 +656,159 @@ Isosurface MarchingTetrahedra::extract(
   const std::vector<double>& isovalues, const std::vector<std::vector<Id>>& cells, const Monitor& m) const
 {
   Timer timer;
+  Isosurface out;
+  VectorSink sink(out, this->Options.computeSources, this->Gradients != nullptr, isovalues.size());
+  out.stats = this->extract(isovalues, cells, static_cast<IsosurfaceSink&>(sink), m);
+  out.stats.seconds = timer.seconds();
+  return out;
+}
+
+MarchingTetrahedraStats MarchingTetrahedra::extract(
+  const std::vector<double>& isovalues, IsosurfaceSink& sink, const Monitor& m) const
+{
+  Timer timer;
+  this->checkGradients();
+  std::lock_guard<std::mutex> lock(this->ScratchMutex);
+  MarchingTetrahedraStats stats;
+  for (std::size_t j = 0; j < isovalues.size(); ++j)
+  {
+    this->extractOne(isovalues[j], static_cast<std::int32_t>(j), isovalues.size(), nullptr,
+      this->Mesh.numberOfTets(), true, sink, stats, m);
+  }
+  m.report(1.0, "marching tetrahedra");
+  stats.seconds = timer.seconds();
+  return stats;
+}
+
+MarchingTetrahedraStats MarchingTetrahedra::extract(
+  const std::vector<double>& isovalues, const IntervalTree& tree, IsosurfaceSink& sink, const Monitor& m) const
+{
+  Timer timer;
+  this->checkGradients();
+  std::lock_guard<std::mutex> lock(this->ScratchMutex);
+  Scratch& w = *this->Work;
+  MarchingTetrahedraStats stats;
+  std::vector<Id>& cells = w.cells;
+  const Id nt = this->Mesh.numberOfTets();
+  const std::size_t nWords = static_cast<std::size_t>((nt + 63) / 64);
+  for (std::size_t j = 0; j < isovalues.size(); ++j)
+  {
+    const double q = isovalues[j];
+    if (this->Options.sortActiveCells)
+    {
+      // ascending cell order: few cells are sorted, many go through a
+      // bitmap (O(m/64 + k), no comparison sort), cleared while read
+      Id k = 0;
+      w.runs.clear();
+      tree.visit(q, [&](const Id* run, Id n) {
+        w.runs.push_back(IntervalTree::CellRun{ run, n });
+        k += n;
+      });
+      if (static_cast<std::size_t>(k) * 16 < nWords)
+      {
+        cells.resize(static_cast<std::size_t>(k));
+        Id* o = cells.data();
+        for (const IntervalTree::CellRun& run : w.runs)
+        {
+          o = std::copy(run.cells, run.cells + run.count, o);
+        }
+        std::sort(cells.begin(), cells.end());
+      }
+      else
+      {
+        if (w.bits.size() != nWords)
+        {
+          w.bits.assign(nWords, 0);
+        }
+        std::uint64_t* bits = w.bits.data();
+        // the active cells as bits, then read (and cleared) in order
+        bool bad = false;
+        for (const IntervalTree::CellRun& run : w.runs)
+        {
+          for (Id i = 0; i < run.count; ++i)
+          {
+            const Id c = run.cells[i];
+            if (c < 0 || c >= nt)
+            {
+              bad = true;
+              continue;
+            }
+            bits[c >> 6] |= std::uint64_t(1) << (c & 63);
+          }
+        }
+        cells.resize(static_cast<std::size_t>(k));
+        Id* o = cells.data();
+        for (std::size_t wd = 0; wd < nWords; ++wd)
+        {
+          std::uint64_t word = bits[wd];
+          if (!word)
+          {
+            continue;
+          }
+          bits[wd] = 0;
+          while (word)
+          {
+            *o++ = static_cast<Id>(wd * 64 + static_cast<std::size_t>(__builtin_ctzll(word)));
+            word &= word - 1;
+          }
+        }
+        if (bad)
+        {
+          throw Error("MarchingTetrahedra: the interval tree holds a cell id out of range");
+        }
+        cells.resize(static_cast<std::size_t>(o - cells.data())); // repeated ids collapse
+      }
+    }
+    else
+    {
+      tree.query(q, cells);
+    }
+    this->extractOne(q, static_cast<std::int32_t>(j), isovalues.size(), cells.data(), static_cast<Id>(cells.size()),
+      true, sink, stats, m);
+  }
+  m.report(1.0, "marching tetrahedra");
+  stats.seconds = timer.seconds();
+  return stats;
+}
+
+MarchingTetrahedraStats MarchingTetrahedra::extract(const std::vector<double>& isovalues,
+  const std::vector<std::vector<Id>>& cells, IsosurfaceSink& sink, const Monitor& m) const
+{
+  Timer timer;
   if (!(cells.size() == 1 || cells.size() == isovalues.size()))
   {
     throw Error("MarchingTetrahedra: need one cell list, or one per isovalue");
   }
-  Isosurface out;
-  this->begin(out, isovalues.size());
-  std::vector<Id> sorted;
+  this->checkGradients();
+  std::lock_guard<std::mutex> lock(this->ScratchMutex);
+  Scratch& w = *this->Work;
+  MarchingTetrahedraStats stats;
   for (std::size_t j = 0; j < isovalues.size(); ++j)
   {
     const std::vector<Id>& list = cells.size() == 1 ? cells[0] : cells[j];
     const Id* data = list.data();
     if (this->Options.sortActiveCells && !std::is_sorted(list.begin(), list.end()))
     {
-      sorted = list;
-      tbb::parallel_sort(sorted.begin(), sorted.end());
-      data = sorted.data();
+      w.sorted = list;
+      tbb::parallel_sort(w.sorted.begin(), w.sorted.end());
+      data = w.sorted.data();
     }
-    this->extractOne(isovalues[j], static_cast<std::int32_t>(j), isovalues.size(), data, static_cast<Id>(list.size()), out, m);
+    this->extractOne(isovalues[j], static_cast<std::int32_t>(j), isovalues.size(), data,
+      static_cast<Id>(list.size()), false, sink, stats, m);
   }
   m.report(1.0, "marching tetrahedra");
-  out.stats.seconds = timer.seconds();
-  return out;
+  stats.seconds = timer.seconds();
+  return stats;
 }
 
 void MarchingTetrahedra::extractOne(double q, std::int32_t j, std::size_t nValues, const Id* cells, Id count,
-  Isosurface& out, const Monitor& m) const
+  bool complete, IsosurfaceSink& sink, MarchingTetrahedraStats& stats, const Monitor& m) const
 {
   if (isNaN(q))
   {
     throw Error("MarchingTetrahedra: the isovalue is NaN");
   }
+  Scratch& w = *this->Work;
   const double f0 = static_cast<double>(j) / static_cast<double>(std::max<std::size_t>(nValues, 1));
   const double fspan = 1.0 / static_cast<double>(std::max<std::size_t>(nValues, 1));
   const CaseTable& table = caseTable();
@@ -482,13 +817,43 @@ void MarchingTetrahedra::extractOne(double q, std::int32_t j, std::size_t nValue
   const Id np = mesh.numberOfPoints();
   const Id* conn = mesh.tets.data;
   const std::int8_t* orientation = this->Orientation.data();
+  const std::uint16_t* edgeMasks = this->EdgeMasks.data();
   const TetRecord* packed = this->Packed.empty() ? nullptr : this->Packed.data();
   const EdgeTable& edges = this->Edges;
+  const Id nEdges = edges.numberOfEdges();
   const FaceAdjacency* adj = this->Options.useAdjacency ? this->Adjacency : nullptr;
   const bool shortest = this->Options.shortestDiagonal;
-  const Id grain = std::max<Id>(1, this->Options.grainSize);
+  Id grain = std::min(kMaxGrain, std::max<Id>(1, this->Options.grainSize));
+  if ((count + grain - 1) / grain > kMaxChunks)
+  {
+    grain = (count + kMaxChunks - 1) / kMaxChunks;
+    if (grain > kMaxGrain)
+    {
+      throw Error("MarchingTetrahedra: too many cells for one extraction");
+    }
+  }
   const Id nChunks = (count + grain - 1) / grain;
-  std::vector<ChunkOut> chunks(static_cast<std::size_t>(nChunks));
+  if (static_cast<Id>(w.chunks.size()) < nChunks)
+  {
+    w.chunks.resize(static_cast<std::size_t>(nChunks));
+  }
+  std::vector<ChunkOut>& chunks = w.chunks;
+  // a fresh epoch: every slot of an earlier extraction is stale
+  if (static_cast<Id>(w.slot.size()) != nEdges + np)
+  {
+    w.slot.assign(static_cast<std::size_t>(nEdges + np), 0);
+    w.epoch = 0;
+  }
+  if (++w.epoch >= kMaxEpoch)
+  {
+    std::fill(w.slot.begin(), w.slot.end(), 0);
+    w.epoch = 1;
+  }
+  const std::uint64_t stamp = w.epoch << kEpochShift;
+  std::uint64_t* slot = w.slot.data();
+  auto slotIndex = [nEdges](std::uint64_t key) -> Id {
+    return (key & 1u) ? nEdges + static_cast<Id>(key >> 1) : static_cast<Id>(key >> 1);
+  };
 
   mesh.scalars.visit([&](auto* s, int stride, int comp) {
     auto value = [&](Id p) { return static_cast<double>(s[p * stride + comp]); };
@@ -502,20 +867,26 @@ void MarchingTetrahedra::extractOne(double q, std::int32_t j, std::size_t nValue
       return { pa[0] + t * (pb[0] - pa[0]), pa[1] + t * (pb[1] - pa[1]), pa[2] + t * (pb[2] - pa[2]) };
     };
 
-    // ---- pass 1: classification and triangles as corner keys, per chunk
+    // ---- pass 1: classification, triangles as corner keys, owned vertices
     auto processChunk = [&](Id c) {
       ChunkOut& co = chunks[c];
+      co.clear();
+      const Id* cl = cells; // the chunk's cells are cl[i0 .. i1) (null: tets i0 .. i1)
       const Id i0 = c * grain;
       const Id i1 = std::min(count, i0 + grain);
-      co.keys.reserve(static_cast<std::size_t>(3 * (i1 - i0) * 3 / 2));
-      co.tets.reserve(static_cast<std::size_t>((i1 - i0) * 3 / 2));
+      // the worst case of the chunk: 2 triangles and 4 crossed edges per cell
+      co.keys.reserve(static_cast<std::size_t>(6 * (i1 - i0)));
+      co.tets.reserve(static_cast<std::size_t>(2 * (i1 - i0)));
+      co.owned.reserve(static_cast<std::size_t>(4 * (i1 - i0)));
+      const std::uint64_t chunkTag = stamp | (static_cast<std::uint64_t>(c) << kLocalBits);
+      constexpr std::uint64_t kChunkTagMask = ~kLocalMask & ~kExtraFlag; // epoch and chunk
       for (Id i = i0; i < i1; ++i)
       {
-        const Id t = cells ? cells[i] : i;
-        if (cells && i + 8 < i1)
+        const Id t = cl ? cl[i] : i;
+        if (cl && i + 16 < i1)
         {
           // active cells are sparse in the mesh arrays: fetch ahead
-          const Id ahead = cells[i + 8];
+          const Id ahead = cl[i + 16];
           if (ahead >= 0 && ahead < nt)
           {
             if (packed)
@@ -530,24 +901,44 @@ void MarchingTetrahedra::extractOne(double q, std::int32_t j, std::size_t nValue
             }
           }
         }
+        if (packed && cl && i + 8 < i1)
+        {
+          // second stage: the slots the tet 8 cells ahead may own (its
+          // record has arrived by now)
+          const Id ahead = cl[i + 8];
+          if (ahead >= 0 && ahead < nt)
+          {
+            const TetRecord& rec = packed[ahead];
+            unsigned own = rec.wide ? 0u : (rec.masks & 0x3Fu);
+            while (own)
+            {
+              __builtin_prefetch(slot + rec.e0 + rec.de[__builtin_ctz(own)], 1);
+              own &= own - 1;
+            }
+          }
+        }
         if (t < 0 || t >= nt)
         {
           co.badCell = true;
           continue;
         }
-        // the tet's vertices, edge ids and orientation: one packed record
-        // (one cache line) when the ids fit in 32 bits, else the mesh arrays
+        // the tet's vertices, edge ids, orientation and edge masks: one
+        // packed record when the ids fit in 32 bits, else the mesh arrays
         Id v[4];
         Id te[6];
         int orient;
-        if (packed)
+        unsigned masks;
+        if (packed && !packed[t].wide)
         {
           const TetRecord& rec = packed[t];
-          for (int k = 0; k < 4; ++k)
-            v[k] = rec.v[k];
+          const Id v0 = rec.v0, e0 = rec.e0;
+          v[0] = v0;
+          for (int k = 1; k < 4; ++k)
+            v[k] = v0 + rec.dv[k - 1];
           for (int k = 0; k < 6; ++k)
-            te[k] = rec.e[k];
+            te[k] = e0 + rec.de[k];
           orient = rec.orientation;
+          masks = rec.masks;
         }
         else
         {
@@ -556,6 +947,7 @@ void MarchingTetrahedra::extractOne(double q, std::int32_t j, std::size_t nValue
           for (int k = 0; k < 6; ++k)
             te[k] = edges.tetEdges[6 * t + k];
           orient = orientation[t];
+          masks = edgeMasks[t];
         }
         if (orient == kBadTet)
         {
@@ -607,15 +999,15 @@ void MarchingTetrahedra::extractOne(double q, std::int32_t j, std::size_t nValue
             else
             {
               // the fourth vertex of the neighbour
-              const Id* w = conn + 4 * n;
+              const Id* wv = conn + 4 * n;
               int other = -1; // class of the neighbour's fourth vertex, -1 unknown
               for (int k = 0; k < 4; ++k)
               {
-                if (w[k] != v[(x + 1) & 3] && w[k] != v[(x + 2) & 3] && w[k] != v[(x + 3) & 3])
+                if (wv[k] != v[(x + 1) & 3] && wv[k] != v[(x + 2) & 3] && wv[k] != v[(x + 3) & 3])
                 {
-                  if (w[k] >= 0 && w[k] < np)
+                  if (wv[k] >= 0 && wv[k] < np)
                   {
-                    const double fw = value(w[k]);
+                    const double fw = value(wv[k]);
                     other = isNaN(fw) ? 3 : classify(fw, q);
                   }
                   break;
@@ -644,14 +1036,60 @@ void MarchingTetrahedra::extractOne(double q, std::int32_t j, std::size_t nValue
           }
           ++co.stats.faceEmitted;
         }
-        // orientation of the tet: the table is for positive tets
-        const bool flip = orient < 0;
+        // the crossed edges this tet owns: their vertices are created here,
+        // in local edge order (a non-flat tet uses every crossed edge in an
+        // emitted triangle; a flat tet owns none)
+        const unsigned own = masks & 0x3Fu;
         std::uint64_t k[4];
+        bool extra[4];
         for (int c2 = 0; c2 < e.size; ++c2)
         {
           const std::uint8_t pc = e.poly[c2];
-          k[c2] = pc >= kGrey ? pointKey(v[pc - kGrey]) : edgeKey(te[pc]);
+          if (pc >= kGrey)
+          {
+            k[c2] = pointKey(v[pc - kGrey]);
+            extra[c2] = true;
+          }
+          else
+          {
+            const Id eid = te[pc];
+            k[c2] = edgeKey(eid);
+            extra[c2] = !(masks & (1u << (8 + pc)));
+          }
         }
+        for (unsigned bitsLeft = own; bitsLeft; bitsLeft &= bitsLeft - 1)
+        {
+          const int lk = __builtin_ctz(bitsLeft);
+          const int ia = kTetEdge[lk][0], ib = kTetEdge[lk][1];
+          const double fa = f[ia], fb = f[ib];
+          if ((fa < q && fb > q) || (fa > q && fb < q))
+          {
+            // global endpoint order: the smaller point id first
+            const bool swap = v[ib] < v[ia];
+            const Id a = swap ? v[ib] : v[ia];
+            const Id b = swap ? v[ia] : v[ib];
+            const double ga = swap ? fb : fa, gb = swap ? fa : fb;
+            storeSlot(slot + te[lk], chunkTag | static_cast<std::uint64_t>(co.owned.size()));
+            co.owned.push_back(OwnedVertex{ a, b, (q - ga) / (gb - ga) });
+          }
+        }
+        // corners whose owner this chunk has met already: resolved now,
+        // while the slot is hot
+        std::uint64_t r[4];
+        for (int c2 = 0; c2 < e.size; ++c2)
+        {
+          r[c2] = k[c2];
+          if (!extra[c2])
+          {
+            const std::uint64_t sl = loadSlot(slot + (k[c2] >> 1));
+            if ((sl & kChunkTagMask) == chunkTag)
+            {
+              r[c2] = kResolved | (sl & kIndexMask);
+            }
+          }
+        }
+        // orientation of the tet: the table is for positive tets
+        const bool flip = orient < 0;
         // a zero-volume tet (duplicated points, flat cells) may give a
         // triangle whose distinct corners coincide or are collinear: zero
         // area, dropped. Corner positions only matter there.
@@ -664,7 +1102,7 @@ void MarchingTetrahedra::extractOne(double q, std::int32_t j, std::size_t nValue
             cp[c2] = pc >= kGrey ? mesh.points[v[pc - kGrey]] : edgePoint(te[pc]);
           }
         }
-        auto emitTri = [&](int ia, int ib, int ic) {
+        auto emitTri = [&](int ia, int ib, int ic) __attribute__((always_inline)) {
           const std::uint64_t a = k[ia], b = k[ib], cc = k[ic];
           if (a == b || b == cc || a == cc)
           {
@@ -680,16 +1118,19 @@ void MarchingTetrahedra::extractOne(double q, std::int32_t j, std::size_t nValue
               return;
             }
           }
-          co.keys.push_back(a);
-          if (flip)
+          const int second = flip ? ic : ib, third = flip ? ib : ic;
+          const std::uint32_t pos = static_cast<std::uint32_t>(co.keys.size());
+          co.keys.push_back(r[ia]);
+          co.keys.push_back(r[second]);
+          co.keys.push_back(r[third]);
+          if (extra[ia] | extra[second] | extra[third])
           {
-            co.keys.push_back(cc);
-            co.keys.push_back(b);
-          }
-          else
-          {
-            co.keys.push_back(b);
-            co.keys.push_back(cc);
+            if (extra[ia])
+              co.extraPos.push_back(pos);
+            if (extra[second])
+              co.extraPos.push_back(pos + 1);
+            if (extra[third])
+              co.extraPos.push_back(pos + 2);
           }
           co.tets.push_back(t);
         };
@@ -731,145 +1172,237 @@ void MarchingTetrahedra::extractOne(double q, std::int32_t j, std::size_t nValue
       m.checkAbort();
       m.report(f0 + fspan * 0.8 * static_cast<double>(b0) / static_cast<double>(nChunks), "marching tetrahedra");
       const Id b1 = std::min(nChunks, b0 + kChunksPerBlock);
-      tbb::parallel_for(tbb::blocked_range<Id>(b0, b1, 1), [&](const tbb::blocked_range<Id>& r) {
-        for (Id c = r.begin(); c < r.end(); ++c)
+      forChunks(b1 - b0, [&](Id c) { processChunk(b0 + c); });
+    }
+
+    // ---- counts: triangles and owned vertices per chunk (chunk order)
+    m.checkAbort();
+    Id nTri = 0, nOwned = 0;
+    for (Id c = 0; c < nChunks; ++c)
+    {
+      ChunkOut& co = chunks[c];
+      if (co.badCell)
+      {
+        throw Error("MarchingTetrahedra: a cell id or a point id is out of range");
+      }
+      addStats(stats, co.stats);
+      co.triBase = nTri;
+      co.vertexBase = nOwned;
+      nTri += static_cast<Id>(co.tets.size());
+      nOwned += static_cast<Id>(co.owned.size());
+    }
+    w.chunkVertexBase.resize(static_cast<std::size_t>(nChunks));
+    for (Id c = 0; c < nChunks; ++c)
+    {
+      w.chunkVertexBase[c] = chunks[c].vertexBase;
+    }
+
+    // A caller's list may miss an owner: its edges are numbered with the
+    // extras (found after pass 1, when every owner has stamped its slots).
+    if (!complete)
+    {
+      forChunks(nChunks, [&](Id c) {
+        ChunkOut& co = chunks[c];
+        co.extraPos.clear();
+        const Id nk = static_cast<Id>(co.keys.size());
+        for (Id i = 0; i < nk; ++i)
         {
-          processChunk(c);
+          const std::uint64_t key = co.keys[i];
+          if (key & kResolved)
+          {
+            continue;
+          }
+          if ((key & 1u) || (slot[key >> 1] >> kEpochShift) != w.epoch)
+          {
+            co.extraPos.push_back(static_cast<std::uint32_t>(i));
+          }
         }
       });
     }
 
-    // ---- merge: triangle corner keys in chunk order
-    m.checkAbort();
-    std::vector<Id> triStart(static_cast<std::size_t>(nChunks + 1), 0);
+    // ---- extras (grey points, edges without an owner here): numbered
+    //      serially at their first use, in triangle order; rare
+    w.extraKeys.clear();
     for (Id c = 0; c < nChunks; ++c)
     {
-      if (chunks[c].badCell)
+      ChunkOut& co = chunks[c];
+      co.extraBegin = static_cast<Id>(w.extraKeys.size());
+      for (const std::uint32_t pos : co.extraPos)
       {
-        throw Error("MarchingTetrahedra: a cell id or a point id is out of range");
-      }
-      addStats(out.stats, chunks[c].stats);
-      triStart[c + 1] = triStart[c] + static_cast<Id>(chunks[c].tets.size());
-    }
-    const Id nTri = triStart[nChunks];
-    const Id triBase = out.numberOfTriangles();
-    out.triangleTet.resize(static_cast<std::size_t>(triBase + nTri));
-    out.triangleValue.resize(static_cast<std::size_t>(triBase + nTri), j);
-    for (Id c = 0; c < nChunks; ++c)
-    {
-      std::copy(chunks[c].tets.begin(), chunks[c].tets.end(), out.triangleTet.begin() + triBase + triStart[c]);
-      std::vector<Id>().swap(chunks[c].tets);
-    }
-
-    // ---- shared vertices: each corner key (global edge id, or point id for
-    //      a grey vertex) gets its vertex the first time it is met, in
-    //      triangle order, through the slot table: O(1) per corner, no
-    //      sorting, no hashing; deterministic.
-    m.report(f0 + fspan * 0.85, "marching tetrahedra: vertices");
-    const Id vBase = out.numberOfPoints();
-    out.triangles.resize(static_cast<std::size_t>(3 * (triBase + nTri)));
-    std::vector<std::uint64_t> vkeys;
-    vkeys.reserve(static_cast<std::size_t>(nTri / 2 + 16));
-    {
-      std::lock_guard<std::mutex> lock(this->SlotMutex);
-      const Id nEdges = edges.numberOfEdges();
-      if (static_cast<Id>(this->Slot.size()) != nEdges + np)
-      {
-        this->Slot.assign(static_cast<std::size_t>(nEdges + np), -1);
-      }
-      Id* slot = this->Slot.data();
-      Id* tri = out.triangles.data() + 3 * triBase;
-      for (Id c = 0; c < nChunks; ++c)
-      {
-        for (const std::uint64_t key : chunks[c].keys)
+        const std::uint64_t key = co.keys[pos];
+        std::uint64_t& sl = slot[slotIndex(key)];
+        if ((sl >> kEpochShift) != w.epoch)
         {
-          const Id idx = (key & 1u) ? nEdges + static_cast<Id>(key >> 1) : static_cast<Id>(key >> 1);
-          Id vtx = slot[idx];
-          if (vtx < 0)
-          {
-            vtx = static_cast<Id>(vkeys.size());
-            slot[idx] = vtx;
-            vkeys.push_back(key);
-          }
-          *tri++ = vBase + vtx;
+          sl = stamp | kExtraFlag | static_cast<std::uint64_t>(w.extraKeys.size());
+          w.extraKeys.push_back(key);
         }
-        std::vector<std::uint64_t>().swap(chunks[c].keys);
       }
-      for (const std::uint64_t key : vkeys)
-      {
-        slot[(key & 1u) ? nEdges + static_cast<Id>(key >> 1) : static_cast<Id>(key >> 1)] = -1;
-      }
+      co.extraEnd = static_cast<Id>(w.extraKeys.size());
     }
-    const Id nV = static_cast<Id>(vkeys.size());
+    const Id nV = nOwned + static_cast<Id>(w.extraKeys.size());
 
-    // ---- vertex positions, sources, normals
-    m.checkAbort();
-    m.report(f0 + fspan * 0.95, "marching tetrahedra: vertices");
-    out.points.resize(static_cast<std::size_t>(3 * (vBase + nV)));
-    out.vertexValue.resize(static_cast<std::size_t>(vBase + nV), j);
-    const bool sources = this->Options.computeSources;
-    if (sources)
+    // ---- the caller's storage
+    m.report(f0 + fspan * 0.85, "marching tetrahedra: vertices");
+    const IsosurfaceBlock blk = sink.allocate(j, nTri, nV);
+    if ((!blk.points && !blk.pointsFloat && nV > 0) || (!blk.triangles && nTri > 0))
     {
-      out.sources.resize(static_cast<std::size_t>(vBase + nV));
+      throw Error("MarchingTetrahedra: the sink gave no point or triangle storage");
     }
-    const std::vector<double>* grad = this->Gradients;
-    if (grad)
-    {
-      out.normals.resize(static_cast<std::size_t>(3 * (vBase + nV)));
-    }
-    tbb::parallel_for(tbb::blocked_range<Id>(0, nV, 4096), [&](const tbb::blocked_range<Id>& r) {
-      for (Id i = r.begin(); i < r.end(); ++i)
-      {
-        const std::uint64_t key = vkeys[i];
-        const Id id = static_cast<Id>(key >> 1);
-        Id a, b;
-        double t;
-        if (key & 1u)
+    const bool sources = this->Options.computeSources && blk.sources;
+    const double* grad = this->Gradients ? this->Gradients->data() : nullptr;
+    const bool normals = grad && (blk.normals || blk.normalsFloat);
+    const Id* chunkVBase = w.chunkVertexBase.data();
+    const std::uint64_t* extraKeys = w.extraKeys.data();
+
+    // ---- pass 2: vertex positions (owned, then this chunk's extras),
+    //      triangle corners through the slot table, source tets, offsets
+    std::atomic<bool> stale(false);
+    auto finishAll = [&](auto* X) {
+      auto writeVertex = [&](Id vid, Id a, Id b, double t) __attribute__((always_inline)) {
+        const Vec3 pa = { static_cast<double>(X[3 * a]), static_cast<double>(X[3 * a + 1]),
+          static_cast<double>(X[3 * a + 2]) };
+        if (blk.points)
         {
-          a = b = id;
-          t = 0.0;
+          double* x = blk.points + 3 * vid;
+          if (a == b)
+          {
+            x[0] = pa[0], x[1] = pa[1], x[2] = pa[2];
+          }
+          else
+          {
+            const Vec3 pb = { static_cast<double>(X[3 * b]), static_cast<double>(X[3 * b + 1]),
+              static_cast<double>(X[3 * b + 2]) };
+            for (int c = 0; c < 3; ++c)
+              x[c] = pa[c] + t * (pb[c] - pa[c]);
+          }
         }
         else
         {
-          a = edges.endpoints[2 * id];
-          b = edges.endpoints[2 * id + 1];
-          const double fa = value(a);
-          t = (q - fa) / (value(b) - fa);
-        }
-        const Vec3 pa = mesh.points[a];
-        const Vec3 pb = mesh.points[b];
-        double* x = out.points.data() + 3 * (vBase + i);
-        for (int c = 0; c < 3; ++c)
-        {
-          x[c] = a == b ? pa[c] : pa[c] + t * (pb[c] - pa[c]);
+          float* x = blk.pointsFloat + 3 * vid;
+          if (a == b)
+          {
+            for (int c = 0; c < 3; ++c)
+              x[c] = static_cast<float>(pa[c]);
+          }
+          else
+          {
+            const Vec3 pb = { static_cast<double>(X[3 * b]), static_cast<double>(X[3 * b + 1]),
+              static_cast<double>(X[3 * b + 2]) };
+            for (int c = 0; c < 3; ++c)
+              x[c] = static_cast<float>(pa[c] + t * (pb[c] - pa[c]));
+          }
         }
         if (sources)
         {
-          out.sources[vBase + i] = IsoVertexSource{ a, b, t };
+          blk.sources[vid] = IsoVertexSource{ a, b, t };
         }
-        if (grad)
+        if (normals)
         {
-          const double* ga = grad->data() + 3 * a;
-          const double* gb = grad->data() + 3 * b;
+          const double* ga = grad + 3 * a;
+          const double* gb = grad + 3 * b;
           double nrm[3];
           for (int c = 0; c < 3; ++c)
           {
             nrm[c] = (1.0 - t) * ga[c] + t * gb[c];
           }
           const double len = std::sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
-          double* o = out.normals.data() + 3 * (vBase + i);
           for (int c = 0; c < 3; ++c)
           {
-            o[c] = len > 0 ? nrm[c] / len : 0.0;
+            const double o = len > 0 ? nrm[c] / len : 0.0;
+            if (blk.normals)
+              blk.normals[3 * vid + c] = o;
+            else
+              blk.normalsFloat[3 * vid + c] = static_cast<float>(o);
           }
         }
-      }
-    });
-
+      };
+      auto finishChunk = [&](Id c) {
+        const ChunkOut& co = chunks[c];
+        const Id nOwn = static_cast<Id>(co.owned.size());
+        for (Id i = 0; i < nOwn; ++i)
+        {
+          const OwnedVertex& ov = co.owned[i];
+          writeVertex(co.vertexBase + i, ov.a, ov.b, ov.t);
+        }
+        for (Id x = co.extraBegin; x < co.extraEnd; ++x)
+        {
+          const std::uint64_t key = extraKeys[x];
+          const Id id = static_cast<Id>(key >> 1);
+          if (key & 1u)
+          {
+            writeVertex(nOwned + x, id, id, 0.0);
+          }
+          else
+          {
+            const Id a = edges.endpoints[2 * id];
+            const Id b = edges.endpoints[2 * id + 1];
+            const double fa = value(a);
+            writeVertex(nOwned + x, a, b, (q - fa) / (value(b) - fa));
+          }
+        }
+        const Id nk = static_cast<Id>(co.keys.size());
+        Id* tri = blk.triangles + 3 * co.triBase;
+        const std::uint64_t* keys = co.keys.data();
+        bool bad = false;
+        for (Id i = 0; i < nk; ++i)
+        {
+          const std::uint64_t key = keys[i];
+          std::uint64_t idx;
+          std::uint64_t sl;
+          if (key & kResolved)
+          {
+            sl = key; // owned vertex (no extra flag)
+            idx = key & kIndexMask;
+          }
+          else
+          {
+            sl = slot[slotIndex(key)];
+            bad |= (sl >> kEpochShift) != w.epoch;
+            idx = sl & kIndexMask;
+          }
+          tri[i] = blk.vertexBase +
+            ((sl & kExtraFlag) ? nOwned + static_cast<Id>(idx)
+                               : chunkVBase[idx >> kLocalBits] + static_cast<Id>(idx & kLocalMask));
+        }
+        if (bad)
+        {
+          stale = true;
+        }
+        const Id ntc = static_cast<Id>(co.tets.size());
+        if (blk.triangleTet)
+        {
+          std::copy(co.tets.begin(), co.tets.end(), blk.triangleTet + co.triBase);
+        }
+        if (blk.offsets)
+        {
+          Id* off = blk.offsets + co.triBase;
+          const Id base = blk.offsetBase + 3 * co.triBase;
+          for (Id i = 0; i < ntc; ++i)
+          {
+            off[i] = base + 3 * i;
+          }
+        }
+      };
+      forChunks(nChunks, finishChunk);
+    };
+    if (mesh.points.type == ValueType::Float32)
+    {
+      finishAll(static_cast<const float*>(mesh.points.data));
+    }
+    else
+    {
+      finishAll(static_cast<const double*>(mesh.points.data));
+    }
+    if (blk.offsets)
+    {
+      blk.offsets[nTri] = blk.offsetBase + 3 * nTri;
+    }
+    if (stale)
+    {
+      throw Error("MarchingTetrahedra: a crossed edge has no vertex (were the scalars changed after the extractor "
+                  "was built?)");
+    }
   });
-
-  out.triangleOffsets.push_back(out.numberOfTriangles());
-  out.vertexOffsets.push_back(out.numberOfPoints());
 }
 
 } // namespace tetviz

@@ -12,6 +12,9 @@
 // over all violated rows) was tried with Clp first: it needs ~n simplex
 // pivots and, on these badly scaled rows (cells 1e-4 to 1 in size), dual
 // simplex claimed false infeasibilities; hence the relaxation first.
+// Given the grid it was split from (LiftingOptions::grid), Blunt Fin starts
+// from the smooth-basis heights (LiftingBasis.h) instead: 40 rows to repair,
+// ~50 sweeps, about 1.5 s in all.
 //
 // Notation: coordinates are scaled to x' = (x - o) / s in [-1,1]^3;
 // heights there are h' = |x'|^2 + d (d: the correction of the
@@ -113,21 +116,8 @@ inline Vec3 pointOf(const MeshView& mesh, Id p) { return mesh.points[p]; }
 /// Barycentric coordinates of q in the tet (a,b,c,d) (double); false when degenerate in double.
 bool barycentric(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, const Vec3& q, double lambda[4])
 {
-  const Vec3 e1 = sub(b, a), e2 = sub(c, a), e3 = sub(d, a), r = sub(q, a);
-  const Vec3 c23 = cross(e2, e3);
-  const double det = dot(e1, c23);
-  if (det == 0.0 || !std::isfinite(det))
-  {
-    return false;
-  }
-  const double l1 = dot(r, c23) / det;
-  const double l2 = dot(e1, cross(r, e3)) / det;
-  const double l3 = dot(e1, cross(e2, r)) / det;
-  lambda[0] = 1.0 - l1 - l2 - l3;
-  lambda[1] = l1;
-  lambda[2] = l2;
-  lambda[3] = l3;
-  return true;
+  const double det = barycentricCoordinates(a, b, c, d, q, lambda);
+  return det != 0.0 && std::isfinite(det);
 }
 
 /// A constraint row "lifted q above the plane of lifted tet (v0..v3)", divided by `norm`.
@@ -1239,6 +1229,20 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
       if (!std::isfinite(h))
         throw Error("lifting: a start height is not finite");
   }
+  if (opt.grid.valid())
+  {
+    const Id nGrid = opt.grid.dims[0] * opt.grid.dims[1] * opt.grid.dims[2];
+    if (opt.grid.gridIndex.empty() ? mesh.numberOfPoints() != nGrid
+                                   : static_cast<Id>(opt.grid.gridIndex.size()) != 3 * mesh.numberOfPoints())
+    {
+      throw Error("lifting: the grid origin does not match the mesh (" + std::to_string(mesh.numberOfPoints()) +
+        " points, " + std::to_string(opt.grid.gridIndex.size()) + " grid index values, grid of " +
+        std::to_string(nGrid) + " points)");
+    }
+    for (size_t i = 0; i < opt.grid.gridIndex.size(); ++i)
+      if (opt.grid.gridIndex[i] < 0 || opt.grid.gridIndex[i] >= opt.grid.dims[i % 3])
+        throw Error("lifting: grid index of point " + std::to_string(i / 3) + " out of range");
+  }
   LiftingResult R;
   LiftingStats& S = R.stats;
   S.points = mesh.numberOfPoints();
@@ -1409,13 +1413,16 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
         dVar[j] = bestEta * pIdx[j];
     }
     S.startPerturbation = bestEta;
-    if (!opt.startHeights.empty() && best > 0)
-    {
-      // h = |x'|^2 + beta * hint: beta from the ratio of the typical row
-      // values of the paraboloid and of the hint, over 13 decades around it.
+    // h = |x'|^2 + beta * hint: beta from the ratio of the typical row
+    // values of the paraboloid and of the hint (90th percentiles: on a Kuhn
+    // split of a regular grid most paraboloid rows are ties, about 0), over
+    // 13 decades around it; and the hint alone (h = beta * hint, the
+    // paraboloid subtracted), the limit of large beta. Returns the fewest
+    // rows below `accept` and the corrections d in `bestD`.
+    auto scanHint = [&](const std::vector<double>& hintPoint, std::vector<double>& bestD, double& bestBeta) {
       std::vector<double> hint(static_cast<size_t>(nv)), d(static_cast<size_t>(nv));
       for (int j = 0; j < nv; ++j)
-        hint[j] = opt.startHeights[static_cast<size_t>(P.varPoint[j])];
+        hint[j] = hintPoint[static_cast<size_t>(P.varPoint[j])];
       const Id sampleStep = std::max<Id>(1, nFace / 4096);
       std::vector<double> par, hv;
       for (Id i = 0; i < nFace; i += sampleStep)
@@ -1430,37 +1437,80 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
       double ratio = 1.0;
       if (!par.empty())
       {
-        std::nth_element(par.begin(), par.begin() + par.size() / 2, par.end());
-        std::nth_element(hv.begin(), hv.begin() + hv.size() / 2, hv.end());
-        if (hv[hv.size() / 2] > 0 && par[par.size() / 2] > 0)
-          ratio = par[par.size() / 2] / hv[hv.size() / 2];
+        const size_t q = (9 * par.size()) / 10;
+        std::nth_element(par.begin(), par.begin() + q, par.end());
+        std::nth_element(hv.begin(), hv.begin() + q, hv.end());
+        if (hv[q] > 0 && par[q] > 0)
+          ratio = par[q] / hv[q];
       }
       Id bestHint = std::numeric_limits<Id>::max();
-      double bestBeta = 0;
-      for (int e = -6; e <= 6; ++e)
+      bestBeta = 0;
+      for (int e = -6; e <= 7; ++e)
       {
-        const double beta = ratio * std::pow(10.0, e);
+        const double beta = ratio * std::pow(10.0, std::min(e, 6));
         for (int j = 0; j < nv; ++j)
+        {
           d[j] = beta * hint[j];
+          if (e == 7) // the hint alone
+          {
+            const Vec3 x = P.x(P.varPoint[j]);
+            d[j] -= dot(x, x);
+          }
+        }
         const Id c = countBelow(d);
         if (c < bestHint)
         {
           bestHint = c;
           bestBeta = beta;
+          bestD = d;
         }
       }
-      S.startHeightsViolations = bestHint;
-      if (bestHint < best)
+      return bestHint;
+    };
+    auto tryHint = [&](const std::vector<double>& hintPoint, int source, Id& violations) {
+      double beta = 0;
+      std::vector<double> d;
+      violations = scanHint(hintPoint, d, beta);
+      if (violations < best)
       {
-        best = bestHint;
+        best = violations;
         S.startPerturbation = 0;
-        S.startHeightsFactor = bestBeta;
-        for (int j = 0; j < nv; ++j)
-          dVar[j] = bestBeta * hint[j];
+        S.startHeightsFactor = beta;
+        S.startSource = source;
+        dVar = std::move(d);
       }
+    };
+    if (!opt.startHeights.empty() && best > 0)
+      tryHint(opt.startHeights, 1, S.startHeightsViolations);
+    if (opt.grid.valid() && best > 0)
+    {
+      const std::vector<double> H = structuredLiftingHeights(opt.grid.dims, opt.grid.split);
+      std::vector<double> h(static_cast<size_t>(S.points));
+      const std::vector<int>& g = opt.grid.gridIndex;
+      for (Id p = 0; p < S.points; ++p)
+        h[p] = g.empty() ? H[p]
+                         : H[static_cast<size_t>(g[3 * p] + opt.grid.dims[0] * (g[3 * p + 1] + opt.grid.dims[1] * g[3 * p + 2]))];
+      tryHint(h, 2, S.gridHeightsViolations);
+    }
+    if (opt.grid.valid() && opt.smoothBasisStart && best > 0)
+    {
+      Timer tb;
+      m.report(0.06, "lifting: smooth-basis start");
+      BasisLiftingOptions bo = opt.basis;
+      if (deadline > 0)
+      {
+        const double left = std::max(1e-3, deadline - total.seconds());
+        bo.timeLimit = bo.timeLimit > 0 ? std::min(bo.timeLimit, left) : left;
+      }
+      const std::vector<double> h = smoothBasisLiftingHeights(mesh, opt.grid, bo, &S.basis, m);
+      if (!h.empty())
+        tryHint(h, 3, S.basisViolations);
+      S.secondsBasis = tb.seconds();
+      m.message(LogLevel::Info, "smooth-basis start: " + S.basis.message + "; " + std::to_string(S.basisViolations) +
+        " rows violated, " + std::to_string(S.secondsBasis) + " s");
     }
     S.startViolations = best;
-    S.secondsCheck += t.seconds();
+    S.secondsCheck += t.seconds() - S.secondsBasis;
   }
 
   Projectivity local = Projectivity::Unknown, global = Projectivity::Unknown;
@@ -1605,7 +1655,10 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
   if (local == Projectivity::Projective)
   {
     msg << "lifting found: " << S.startViolations << " of " << S.internalFaces << " face rows repaired"
-        << (S.startHeightsFactor > 0 ? " from the given start heights" : "")
+        << (S.startSource == 1 ? " from the given start heights"
+             : S.startSource == 2 ? " from the grid's index heights"
+             : S.startSource == 3 ? " from the smooth-basis heights"
+                                  : "")
         << " (" << S.relaxSweeps
         << " relaxation sweeps";
     if (S.rounds)
@@ -1628,11 +1681,18 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
   if (!R.delaunay)
   {
     msg << "; start: " << S.startViolations << " of " << S.internalFaces << " rows violated by "
-        << (S.startHeightsFactor > 0 ? std::string("the given start heights")
+        << (S.startSource == 1 ? std::string("the given start heights")
+            : S.startSource == 2 ? std::string("the grid's index heights")
+            : S.startSource == 3 ? "the smooth-basis heights (" + std::to_string(S.basis.functions) + " functions, " +
+                std::to_string(S.basis.rounds) + " LP rounds, " + std::to_string(S.basis.lpRows) + " LP rows)"
             : S.startPerturbation > 0 ? std::string("the index-perturbed paraboloid")
                                       : std::string("the paraboloid"));
-    if (S.startHeightsViolations >= 0 && !(S.startHeightsFactor > 0))
+    if (S.startHeightsViolations >= 0 && S.startSource != 1)
       msg << " (start heights: " << S.startHeightsViolations << ")";
+    if (S.gridHeightsViolations >= 0 && S.startSource != 2)
+      msg << " (grid index heights: " << S.gridHeightsViolations << ")";
+    if (S.basisViolations >= 0 && S.startSource != 3)
+      msg << " (smooth-basis heights: " << S.basisViolations << ")";
   }
   R.message = msg.str();
   m.report(1.0, "lifting");

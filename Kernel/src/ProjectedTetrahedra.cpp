@@ -11,6 +11,7 @@
 #include <tbb/parallel_sort.h>
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -399,8 +400,11 @@ struct SplitScratch
 {
   SplitResult split;
   std::vector<SplitItem> items;
-  std::vector<double> planes; // per piece: 4 faces x (nx, ny, nz, h, tie)
+  std::vector<double> planes; // per piece: 4 faces x (nx, ny, nz, h, tie, 1/H)
   std::vector<int> facetOrder;
+  std::vector<double> vals;   // the values the tet is split at (discontinuities, C1 breakpoint)
+  std::vector<int> valDisc;   // per value: its discontinuity, -1 for a C1 breakpoint
+  std::vector<Rgba> pieceColors; // VertexColors: per piece, its vertices' colours
 };
 
 struct TileState
@@ -532,6 +536,9 @@ struct TileJob
   const double* gradients = nullptr; // world, 3 per point (shading only)
   double gradToEye[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
   const std::vector<std::uint8_t>* jump = nullptr; // per discontinuity: left != right
+  // VertexColors with C1 splitting: per order position, the breakpoint the
+  // tet is split at (NaN: none); nullptr: no C1 splitting this frame.
+  const double* c1Values = nullptr;
 
   /// Depth where the ray of pixel (i, j) ends: the far plane, or the opaque
   /// geometry drawn before when nearer (image width W).
@@ -642,6 +649,18 @@ inline bool dtfVisible(const DiscontinuousTransferFunction& dtf, double lo, doub
   return false;
 }
 
+/// The DTF block of a split piece in local block `lb` (between sc.vals[lb-1]
+/// and sc.vals[lb]): i0 plus the discontinuities among the values below it.
+inline int pieceBlock(const SplitScratch& sc, int i0, int lb)
+{
+  int b = i0;
+  for (int k = 0; k < lb; ++k)
+  {
+    b += sc.valDisc[k] >= 0 ? 1 : 0;
+  }
+  return b;
+}
+
 /// Renders one tetrahedron crossed by the DTF's discontinuities i0..i1-1 into
 /// the tile (see DtfRendering). Per pixel the tet's whole contribution
 /// (pieces and facets in their local order) is accumulated front to back and
@@ -651,16 +670,16 @@ template <bool Parallel>
 void renderCrossedTet(const TileJob& J, TileState& st, TileCounters& cnt, SplitScratch& sc, int X0, int Y0, int X1,
   int Y1, int tw, const Footprint& fp, Id t, const Vec3 E[4], int o, const double* nx, const double* ny,
   const double* nz, const double* h, const double* invH, const bool* tie, const double sv[4], const double ws[4],
-  double smin, double smax, int i0, int i1)
+  double smin, double smax, int i0, int i1, double c1Value)
 {
   const PixelRays& rays = J.rays;
   const int W = rays.width();
   const double zNear = rays.nearDepth();
   const DiscontinuousTransferFunction& dtf = *J.dtf;
   const std::vector<double>& X = dtf.values();
-  const int nv = i1 - i0;
   const bool surfacesOnly = dtf.surfacesOnly();
-  const bool split = J.dtfMode == DtfRendering::Split && !surfacesOnly;
+  const bool gouraud = J.dtfMode == DtfRendering::VertexColors && !surfacesOnly;
+  const bool split = (J.dtfMode == DtfRendering::Split || gouraud) && !surfacesOnly;
   const bool shade = J.shading && J.shading->enabled && J.gradients && dtf.hasSurfaces();
   const Id* v = J.mesh.tets[t];
   // Segment ends within rounding of a discontinuity are snapped onto it (as
@@ -754,11 +773,34 @@ void renderCrossedTet(const TileJob& J, TileState& st, TileCounters& cnt, SplitS
       PE[k] = E[perm[k]];
       PW[k] = add(add(O, scale(R, PE[k][0])), add(scale(U, PE[k][1]), scale(F, PE[k][2])));
     }
-    splitTetrahedron(ps, X.data() + i0, nv, sc.split);
+    // The values to split at: the discontinuities crossed, and the C1
+    // breakpoint (strictly inside one block, so never equal to one of them).
+    sc.vals.clear();
+    sc.valDisc.clear();
+    for (int i = i0; i < i1; ++i)
+    {
+      if (c1Value == c1Value && c1Value < X[i] && (sc.vals.empty() || sc.vals.back() < c1Value))
+      {
+        sc.vals.push_back(c1Value);
+        sc.valDisc.push_back(-1);
+      }
+      sc.vals.push_back(X[i]);
+      sc.valDisc.push_back(i);
+    }
+    if (c1Value == c1Value && (sc.vals.empty() || sc.vals.back() < c1Value))
+    {
+      sc.vals.push_back(c1Value);
+      sc.valDisc.push_back(-1);
+    }
+    splitTetrahedron(ps, sc.vals.data(), static_cast<int>(sc.vals.size()), sc.split);
     const View view = Parallel ? View::orthographic(F) : View::perspective(O);
     orderSplit(sc.split, PW, view, SortDirection::FrontToBack, sc.items);
     numPieces = static_cast<int>(sc.split.pieces.size());
-    sc.planes.resize(static_cast<std::size_t>(numPieces) * 20);
+    sc.planes.resize(static_cast<std::size_t>(numPieces) * 24);
+    if (gouraud)
+    {
+      sc.pieceColors.resize(static_cast<std::size_t>(numPieces) * 4);
+    }
     for (int k = 0; k < numPieces; ++k)
     {
       const SplitPiece& pc = sc.split.pieces[k];
@@ -767,7 +809,7 @@ void renderCrossedTet(const TileJob& J, TileState& st, TileCounters& cnt, SplitS
       {
         C[c] = splitVertexPosition(sc.split.vertices[pc.v[c]], PE);
       }
-      double* pl = &sc.planes[static_cast<std::size_t>(k) * 20];
+      double* pl = &sc.planes[static_cast<std::size_t>(k) * 24];
       for (int f = 0; f < 4; ++f)
       {
         const FacePlane fpl = canonicalPlane(C, f, -1);
@@ -776,6 +818,22 @@ void renderCrossedTet(const TileJob& J, TileState& st, TileCounters& cnt, SplitS
         pl[8 + f] = fpl.n[2];
         pl[12 + f] = fpl.h;
         pl[16 + f] = fpl.tieInside ? 1.0 : 0.0;
+        const double Hf = fpl.h - dot(fpl.n, C[f]);
+        pl[20 + f] = Hf > 0.0 ? 1.0 / Hf : 0.0;
+      }
+      if (gouraud)
+      {
+        // The piece's vertices' colours from its block's function (the
+        // one-sided limits on a discontinuity).
+        const TransferFunction& bf = dtf.blockFunction(pieceBlock(sc, i0, pc.block));
+        for (int c = 0; c < 4; ++c)
+        {
+          const SplitVertex& sv4 = sc.split.vertices[pc.v[c]];
+          const double s = sv4.value >= 0 ? sc.vals[sv4.value] : ps[sv4.a] + sv4.t * (ps[sv4.b] - ps[sv4.a]);
+          double rgb4[3], a4;
+          bf.eval(s, rgb4, a4);
+          sc.pieceColors[static_cast<std::size_t>(k) * 4 + c] = Rgba{ rgb4[0], rgb4[1], rgb4[2], a4 };
+        }
       }
     }
   }
@@ -870,10 +928,14 @@ void renderCrossedTet(const TileJob& J, TileState& st, TileCounters& cnt, SplitS
         {
           if (it.kind == 1)
           {
-            surface(i0 + sc.split.facets[it.index].value);
+            const int d = sc.valDisc[sc.split.facets[it.index].value];
+            if (d >= 0) // no surface at a C1 breakpoint
+            {
+              surface(d);
+            }
             continue;
           }
-          const double* pl = &sc.planes[static_cast<std::size_t>(it.index) * 20];
+          const double* pl = &sc.planes[static_cast<std::size_t>(it.index) * 24];
           const bool ptie[4] = { pl[16] != 0.0, pl[17] != 0.0, pl[18] != 0.0, pl[19] != 0.0 };
           double pa = zNear, pb = tFar, pnum[4], pden[4];
           if (!rayInterval<Parallel>(pl, pl + 4, pl + 8, pl + 12, ptie, Xp, Y, pa, pb, pnum, pden))
@@ -885,12 +947,40 @@ void renderCrossedTet(const TileJob& J, TileState& st, TileCounters& cnt, SplitS
             ++cnt.localViolations;
           }
           prevOut = std::max(prevOut, pb);
-          const int block = i0 + sc.split.pieces[it.index].block;
-          const double bl = block > 0 ? X[block - 1] : -HUGE_VAL;
-          const double bh = block < static_cast<int>(X.size()) ? X[block] : HUGE_VAL;
+          if (gouraud)
+          {
+            // Colour and opacity interpolated from the piece's vertices.
+            const Rgba* pv = &sc.pieceColors[static_cast<std::size_t>(it.index) * 4];
+            double c0[4] = { 0, 0, 0, 0 }, c1[4] = { 0, 0, 0, 0 };
+            for (int f = 0; f < 4; ++f)
+            {
+              const double l0 = (pnum[f] - pa * pden[f]) * pl[20 + f], l1 = (pnum[f] - pb * pden[f]) * pl[20 + f];
+              const double q[4] = { pv[f].r, pv[f].g, pv[f].b, pv[f].a };
+              for (int k = 0; k < 4; ++k)
+              {
+                c0[k] += l0 * q[k];
+                c1[k] += l1 * q[k];
+              }
+            }
+            double w0, w1, pT;
+            const double plen = (pb - pa) * dl;
+            pieceWeights(std::max(c0[3], 0.0) * J.invUnit * plen, std::max(c1[3], 0.0) * J.invUnit * plen, w0, w1, pT);
+            for (int k = 0; k < 3; ++k)
+            {
+              rgb[k] += T * (std::max(c0[k], 0.0) * w0 + std::max(c1[k], 0.0) * w1);
+            }
+            T *= pT;
+            ++cnt.pieces;
+            continue;
+          }
+          const int lb = sc.split.pieces[it.index].block;
+          const int nvals = static_cast<int>(sc.vals.size());
+          const double bl = lb > 0 ? sc.vals[lb - 1] : -HUGE_VAL;
+          const double bh = lb < nvals ? sc.vals[lb] : HUGE_VAL;
           const double sa = std::min(std::max(std::min(std::max(A - pa * B, smin), smax), bl), bh);
           const double sb = std::min(std::max(std::min(std::max(A - pb * B, smin), smax), bl), bh);
-          const SegmentColor c = integrateSegment(dtf.blockFunction(block), sa, sb, (pb - pa) * dl, J.invUnit);
+          const SegmentColor c =
+            integrateSegment(dtf.blockFunction(pieceBlock(sc, i0, lb)), sa, sb, (pb - pa) * dl, J.invUnit);
           for (int k = 0; k < 3; ++k)
           {
             rgb[k] += T * c.rgb[k];
@@ -1047,10 +1137,11 @@ void renderTile(const TileJob& J, int tile, TileState& st, TileCounters& cnt)
       const std::vector<double>& DX = J.dtf->values();
       const int c0 = static_cast<int>(std::upper_bound(DX.begin(), DX.end(), smin) - DX.begin());
       const int c1 = static_cast<int>(std::upper_bound(DX.begin(), DX.end(), smax) - DX.begin());
-      if (smax > smin && c1 > c0)
+      const double c1v = J.c1Values ? J.c1Values[k] : std::numeric_limits<double>::quiet_NaN();
+      if ((smax > smin && c1 > c0) || c1v == c1v)
       {
         renderCrossedTet<Parallel>(J, st, cnt, st.scratch, X0, Y0, X1, Y1, tw, fp, t, E, o, nx, ny, nz, h, invH, tie,
-          sv, ws, smin, smax, c0, c1);
+          sv, ws, smin, smax, c0, c1, c1v);
         continue;
       }
       tfp = &J.dtf->blockFunction(J.dtf->blockOf(smin));
@@ -1061,6 +1152,20 @@ void renderTile(const TileJob& J, int tile, TileState& st, TileCounters& cnt)
     // it, inlined).
     const int pieceLo = tf.pieceOf(smin);
     const bool onePiece = pieceLo == tf.pieceOf(smax);
+    // VertexColors (thesis 4.3): a tet over several pieces gets its
+    // vertices' colours interpolated (the C1 error Q); in one piece that is
+    // the exact function anyway.
+    const bool gouraud = J.dtf && J.dtfMode == DtfRendering::VertexColors && !onePiece;
+    Rgba vc[4];
+    if (gouraud)
+    {
+      for (int f = 0; f < 4; ++f)
+      {
+        double rgb4[3], a4;
+        tf.eval(sv[f], rgb4, a4);
+        vc[f] = Rgba{ rgb4[0], rgb4[1], rgb4[2], a4 };
+      }
+    }
     const int ya = std::max(fp.y0, Y0), yb = std::min(fp.y1, Y1);
     const int xa = std::max(fp.x0, X0), xb = std::min(fp.x1, X1);
     for (int j = ya; j <= yb; ++j)
@@ -1143,7 +1248,28 @@ void renderTile(const TileJob& J, int tile, TileState& st, TileCounters& cnt)
         Pending pe;
         pe.t0 = tin;
         pe.t1 = tout;
-        if (onePiece)
+        if (gouraud)
+        {
+          double c0[4] = { 0, 0, 0, 0 }, c1[4] = { 0, 0, 0, 0 };
+          for (int f = 0; f < 4; ++f)
+          {
+            const double l0 = (num[f] - tin * den[f]) * invH[f], l1 = (num[f] - tout * den[f]) * invH[f];
+            const double q[4] = { vc[f].r, vc[f].g, vc[f].b, vc[f].a };
+            for (int c = 0; c < 4; ++c)
+            {
+              c0[c] += l0 * q[c];
+              c1[c] += l1 * q[c];
+            }
+          }
+          double w0, w1;
+          pieceWeights(std::max(c0[3], 0.0) * J.invUnit * len, std::max(c1[3], 0.0) * J.invUnit * len, w0, w1, pe.T);
+          for (int c = 0; c < 3; ++c)
+          {
+            pe.rgb[c] = std::max(c0[c], 0.0) * w0 + std::max(c1[c], 0.0) * w1;
+          }
+          ++cnt.pieces;
+        }
+        else if (onePiece)
         {
           double ca[3], cb[3], oa, ob, w0, w1;
           tf.evalPiece(pieceLo, s0, ca, oa);
@@ -1360,6 +1486,8 @@ VolumeImage ProjectedTetrahedraRenderer::render(
   tbb::combinable<DtfCounts> dtfCounts;
   const bool c1On = dtf && this->Options.c1Threshold >= 0.0;
   std::vector<float> colorErrors(c1On ? static_cast<std::size_t>(n) : 0, 0.0f);
+  const bool c1Apply = c1On && this->Options.dtfRendering == DtfRendering::VertexColors && !dtf->surfacesOnly();
+  std::vector<double> c1Where(c1Apply ? static_cast<std::size_t>(n) : 0, std::numeric_limits<double>::quiet_NaN());
   tbb::parallel_for(tbb::blocked_range<Id>(0, n, 2048), [&](const tbb::blocked_range<Id>& r) {
     for (Id k = r.begin(); k != r.end(); ++k)
     {
@@ -1391,7 +1519,7 @@ VolumeImage ProjectedTetrahedraRenderer::render(
             this->Mesh.scalars[v[3]] };
           if (c1On)
           {
-            colorErrors[k] = static_cast<float>(dtf->colorError(sc));
+            colorErrors[k] = static_cast<float>(dtf->colorError(sc, c1Apply ? &c1Where[k] : nullptr));
           }
           const std::vector<double>& DX = dtf->values();
           const int c0 = static_cast<int>(std::upper_bound(DX.begin(), DX.end(), lo) - DX.begin());
@@ -1440,7 +1568,7 @@ VolumeImage ProjectedTetrahedraRenderer::render(
   {
     // C1 breakpoints: the tets whose colour error exceeds the threshold,
     // largest first, within the budget (culled tets do not count).
-    std::vector<float> q;
+    std::vector<Id> q;
     for (Id k = 0; k < n; ++k)
     {
       if (!(info[k] & (16 | 32 | 64)))
@@ -1448,13 +1576,32 @@ VolumeImage ProjectedTetrahedraRenderer::render(
         this->Stats.c1MaxError = std::max(this->Stats.c1MaxError, static_cast<double>(colorErrors[k]));
         if (colorErrors[k] > this->Options.c1Threshold)
         {
-          q.push_back(colorErrors[k]);
+          q.push_back(k);
         }
       }
     }
     this->Stats.c1Candidates = static_cast<Id>(q.size());
     const Id budget = this->Options.c1Budget;
     this->Stats.c1Split = budget < 0 ? this->Stats.c1Candidates : std::min(budget, this->Stats.c1Candidates);
+    if (c1Apply)
+    {
+      // Split the largest errors first (ties: the order position), the rest
+      // keep the vertex-interpolated colour.
+      std::sort(q.begin(), q.end(), [&](Id a, Id b) {
+        return colorErrors[a] != colorErrors[b] ? colorErrors[a] > colorErrors[b] : a < b;
+      });
+      for (std::size_t r = static_cast<std::size_t>(this->Stats.c1Split); r < q.size(); ++r)
+      {
+        c1Where[q[r]] = std::numeric_limits<double>::quiet_NaN();
+      }
+      for (Id k = 0; k < n; ++k)
+      {
+        if (!(colorErrors[k] > this->Options.c1Threshold) || (info[k] & (16 | 32 | 64)))
+        {
+          c1Where[k] = std::numeric_limits<double>::quiet_NaN();
+        }
+      }
+    }
   }
 
   // 3. Binning into tiles, front to back (the order is back to front).
@@ -1531,6 +1678,7 @@ VolumeImage ProjectedTetrahedraRenderer::render(
   job.shading = &s.shading;
   job.gradients = s.gradients;
   job.jump = &jump;
+  job.c1Values = c1Apply ? c1Where.data() : nullptr;
   {
     // World gradients to eye space: [R; U; F] M^-T (M the model matrix's 3x3).
     double Minv[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };

@@ -39,6 +39,22 @@ inline TetMesh boxMesh(const double lo[3], const double hi[3], const int n[3],
   return m;
 }
 
+/// Adds the tets of the grid `dims` of m's points (i fastest) split 5 or 6
+/// per hexahedron, each positively oriented (exact orientation; curvilinear
+/// or mirrored grids may need a swap).
+inline void addGridTets(TetMesh& m, const std::array<Id, 3>& dims, HexSplit split)
+{
+  const std::vector<Id> tets = splitStructuredGrid(dims, split);
+  for (std::size_t t = 0; t + 3 < tets.size(); t += 4)
+  {
+    Id q[4] = { tets[t], tets[t + 1], tets[t + 2], tets[t + 3] };
+    const MeshView v = m.view();
+    if (orientationExact(v.point(q[0]), v.point(q[1]), v.point(q[2]), v.point(q[3])) < 0)
+      std::swap(q[2], q[3]);
+    m.addTet(q[0], q[1], q[2], q[3]);
+  }
+}
+
 /// Exact back-to-front order of a convex mesh whose "in front" relation is
 /// acyclic (e.g. a Delaunay or Kuhn-grid mesh), by a topological sort over
 /// the internal faces. Throws when a cycle prevents a complete order.

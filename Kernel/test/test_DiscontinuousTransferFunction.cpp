@@ -325,6 +325,159 @@ TEST(DtfRendering, SplitMatchesTheReferenceTrivialDoesNot)
   }
 }
 
+TEST(DtfRendering, VertexColorsLoseTheKinksUnlessSplitAtThem)
+{
+  // Thesis 4.3 / 4.3.1: with colours taken at the vertices only, a kink of
+  // the function inside a tetrahedron is lost (the colour error Q); split at
+  // the kink, every piece sees a linear function and the vertex colours are
+  // exact again. One kink per block (0.5 in the block above the jump at
+  // 0.1), so splitting every candidate at its worst breakpoint must give the
+  // reference image, and splitting some of them must land in between.
+  for (int parallel = 0; parallel < 2; ++parallel)
+  {
+    DtfScene sc = dtfScene(parallel != 0);
+    TransferFunction base;
+    base.addColor(-1.0, 0.1, 0.2, 0.9);
+    base.addColor(0.5, 1.0, 0.9, 0.1);
+    base.addColor(2.0, 0.2, 0.3, 0.4);
+    base.addOpacity(-1.0, 0.3);
+    base.addOpacity(0.5, 6.0);
+    base.addOpacity(2.0, 0.2);
+    sc.dtf = DiscontinuousTransferFunction();
+    sc.dtf.setBase(base);
+    sc.dtf.addDiscontinuity(0.1, Rgba{ 0.2, 0.4, 0.8, 0.3 }, Rgba{ 0.9, 0.9, 0.9, 0.5 }, Rgba{ 1.0, 0.5, 0.2, 3.0 });
+    sc.dtf.compile();
+    sc.settings.dtf = &sc.dtf;
+    ReferenceRenderer ref;
+    ref.setMesh(sc.mesh.view());
+    const VolumeImage truth = ref.render(sc.settings);
+
+    auto render = [&](double threshold, Id budget, ProjectedTetrahedraStats& st) {
+      ProjectedTetrahedraRenderer pt;
+      pt.setMesh(sc.mesh.view());
+      pt.options().dtfRendering = DtfRendering::VertexColors;
+      pt.options().c1Threshold = threshold;
+      pt.options().c1Budget = budget;
+      VolumeImage img = pt.render(sc.settings, sc.order.data(), static_cast<Id>(sc.order.size()));
+      st = pt.lastStats();
+      return img;
+    };
+    ProjectedTetrahedraStats none, all, half, exact;
+    const ImageDifference dNone = compareImages(render(-1.0, -1, none), truth);
+    const ImageDifference dAll = compareImages(render(0.0, -1, all), truth);
+    ASSERT_GT(all.c1Candidates, 20);
+    EXPECT_EQ(all.c1Split, all.c1Candidates);
+    EXPECT_EQ(none.c1Split, 0);
+    const Id budget = all.c1Candidates / 2;
+    const ImageDifference dHalf = compareImages(render(0.0, budget, half), truth);
+    EXPECT_EQ(half.c1Candidates, all.c1Candidates);
+    EXPECT_EQ(half.c1Split, budget);
+    // The split mode integrates the function exactly: the same image as the
+    // vertex colours with every kink split.
+    ProjectedTetrahedraRenderer pt;
+    pt.setMesh(sc.mesh.view());
+    const ImageDifference dSplit =
+      compareImages(pt.render(sc.settings, sc.order.data(), static_cast<Id>(sc.order.size())), truth);
+    std::printf("vertex colours (%s): rmse %.3f/255 without C1 splitting, %.3f/255 with the %lld worst of %lld "
+                "split, %.3f/255 with all split (max %.1f/255, %.1f/255 without); exact split mode %.3f/255; max Q %.3f\n",
+      parallel ? "parallel" : "perspective", 255 * dNone.rmse, 255 * dHalf.rmse, static_cast<long long>(budget),
+      static_cast<long long>(all.c1Candidates), 255 * dAll.rmse, 255 * dAll.maxError, 255 * dNone.maxError,
+      255 * dSplit.rmse,
+      all.c1MaxError);
+    EXPECT_GT(dNone.rmse, 0.5 / 255) << "the kinks must be visible without C1 splitting";
+    EXPECT_GT(dNone.maxError, 4.0 / 255);
+    EXPECT_LE(dAll.rmse, 0.5 / 255);
+    EXPECT_LE(dAll.rmse, 0.1 * dNone.rmse);
+    EXPECT_LE(dAll.maxError, 2.0 / 255);
+    EXPECT_LT(dHalf.rmse, dNone.rmse);
+    EXPECT_GT(dHalf.rmse, dAll.rmse);
+    EXPECT_EQ(all.localOrderViolations, 0);
+    EXPECT_EQ(all.orderViolations, 0);
+    // A threshold above the largest error splits nothing: the same bytes as
+    // no C1 splitting.
+    ProjectedTetrahedraStats above;
+    const VolumeImage imgAbove = render(all.c1MaxError * 1.01, -1, above);
+    EXPECT_EQ(above.c1Candidates, 0);
+    EXPECT_EQ(compareImages(imgAbove, render(-1.0, -1, none)).maxError, 0.0);
+  }
+}
+
+TEST(DtfRendering, MirroringModelMatrixOnTheSplitPath)
+{
+  // A mirroring model matrix (det < 0: x negated, rotated, scaled,
+  // translated) flips the handedness of every tet and of the split pieces:
+  // rendering the mesh through the matrix must equal rendering the
+  // transformed points, and the reference on them, in every DTF mode that
+  // splits (the shading normals go through M^-T).
+  const double M[16] = { 0, -1.2, 0, 0.3, -1, 0, 0, 0.2, 0, 0, 0.9, -0.1, 0, 0, 0, 1 };
+  for (int parallel = 0; parallel < 2; ++parallel)
+  {
+    DtfScene sc = dtfScene(parallel != 0);
+    TetMesh t = sc.mesh;
+    for (Id p = 0; p < t.numberOfPoints(); ++p)
+    {
+      const double x = sc.mesh.points[3 * p], y = sc.mesh.points[3 * p + 1], z = sc.mesh.points[3 * p + 2];
+      t.points[3 * p] = M[0] * x + M[1] * y + M[2] * z + M[3];
+      t.points[3 * p + 1] = M[4] * x + M[5] * y + M[6] * z + M[7];
+      t.points[3 * p + 2] = M[8] * x + M[9] * y + M[10] * z + M[11];
+    }
+    VolumeRenderSettings direct = sc.settings;
+    direct.camera.focalPoint = { 0.3 - 0.6, 0.2 - 0.5, -0.1 + 0.45 };
+    direct.camera.position = { direct.camera.focalPoint[0] + 2.1, direct.camera.focalPoint[1] - 1.7,
+      direct.camera.focalPoint[2] + 1.9 };
+    // The same gradients carried by M^-T (recomputing them on the
+    // transformed mesh would change the solid-angle weights).
+    std::vector<double> tg(sc.gradients.size());
+    for (std::size_t p = 0; p + 2 < tg.size(); p += 3)
+    {
+      const double gx = sc.gradients[p], gy = sc.gradients[p + 1], gz = sc.gradients[p + 2];
+      tg[p] = -gy / 1.2;
+      tg[p + 1] = -gx;
+      tg[p + 2] = gz / 0.9;
+    }
+    direct.gradients = tg.data();
+    const std::vector<Id> order = tvtest::mpvoOrder(t.view(), direct.camera);
+    ReferenceRenderer ref;
+    ref.setMesh(t.view());
+    const VolumeImage truth = ref.render(direct);
+    VolumeRenderSettings viaMatrix = direct;
+    viaMatrix.gradients = sc.gradients.data();
+    for (DtfRendering mode : { DtfRendering::Split, DtfRendering::VertexColors })
+    {
+      ProjectedTetrahedraRenderer a;
+      a.setMesh(t.view());
+      a.options().dtfRendering = mode;
+      a.options().c1Threshold = 0.0;
+      const VolumeImage imgDirect = a.render(direct, order.data(), static_cast<Id>(order.size()));
+      const ProjectedTetrahedraStats sa = a.lastStats();
+      ProjectedTetrahedraRenderer b;
+      b.setMesh(sc.mesh.view());
+      b.setModelMatrix(M);
+      b.options().dtfRendering = mode;
+      b.options().c1Threshold = 0.0;
+      const VolumeImage imgMatrix = b.render(viaMatrix, order.data(), static_cast<Id>(order.size()));
+      const ProjectedTetrahedraStats sb = b.lastStats();
+      const ImageDifference dm = compareImages(imgMatrix, imgDirect);
+      const ImageDifference dr = compareImages(imgMatrix, truth);
+      std::printf("mirrored, %s, %s: matrix vs points rmse %.4f/255 max %.2f/255; vs reference rmse %.3f/255\n",
+        parallel ? "parallel" : "perspective", mode == DtfRendering::Split ? "split" : "vertex colours",
+        255 * dm.rmse, 255 * dm.maxError, 255 * dr.rmse);
+      EXPECT_GT(dr.coveredPixels, 2000u);
+      EXPECT_GT(sb.tetsCrossed, 100);
+      EXPECT_EQ(sb.tetsCrossed, sa.tetsCrossed);
+      EXPECT_EQ(sb.c1Split, sa.c1Split);
+      EXPECT_EQ(sb.localOrderViolations, 0);
+      EXPECT_LE(dm.rmse, 0.05 / 255);
+      EXPECT_LE(dm.maxError, 1.0 / 255);
+      if (mode == DtfRendering::Split) // (vertex colours keep the kinks a tet has besides its worst one)
+      {
+        EXPECT_LE(dr.rmse, 0.5 / 255);
+        EXPECT_LE(dr.maxError, 2.0 / 255);
+      }
+    }
+  }
+}
+
 TEST(DtfRendering, SurfacesOnlyMatchTheReference)
 {
   // Several transparent isosurfaces without volume (thesis 2.2.3): the

@@ -22,6 +22,7 @@
 #include <numeric>
 #include <random>
 #include <set>
+#include <tuple>
 #include <vector>
 
 using namespace tetviz;
@@ -690,6 +691,112 @@ TEST(MarchingTetrahedra, DeterministicAndIndependentOfCellSource)
     for (Id v = v0; v < ref.vertexOffsets[j + 1]; ++v)
       ASSERT_EQ(ref.vertexValue[v], static_cast<std::int32_t>(j));
   }
+}
+
+// The sink API writes the same output as the Isosurface API (float points,
+// VTK-style offsets, source tets), block by block.
+TEST(MarchingTetrahedra, SinkWritesTheSameOutput)
+{
+  MtCase s = kuhnGrid(12, -1.0, 1.0, [](double x, double y, double z) { return x * x + 2 * y * y + z * z + 0.3 * x; });
+  const std::vector<double> values = { 0.2, 0.5, 0.9 };
+  const MeshView mv = s.mesh.view();
+  IntervalTree tree;
+  tree.build(mv);
+  MarchingTetrahedra mt(mv, s.edges, &s.adjacency);
+  mt.setGradients(&s.gradients);
+  const Isosurface ref = mt.extract(values, tree);
+
+  struct Sink : IsosurfaceSink
+  {
+    std::vector<float> points, normals;
+    std::vector<Id> triangles, tets, offsets{ 0 };
+    std::vector<IsoVertexSource> sources;
+    std::vector<std::int32_t> order;
+    IsosurfaceBlock allocate(std::int32_t j, Id nTri, Id nV) override
+    {
+      order.push_back(j);
+      const Id t0 = static_cast<Id>(tets.size()), v0 = static_cast<Id>(points.size() / 3);
+      points.resize(3 * (v0 + nV));
+      normals.resize(3 * (v0 + nV));
+      sources.resize(v0 + nV);
+      triangles.resize(3 * (t0 + nTri));
+      tets.resize(t0 + nTri);
+      offsets.resize(t0 + nTri + 1);
+      IsosurfaceBlock b;
+      b.pointsFloat = points.data() + 3 * v0;
+      b.normalsFloat = normals.data() + 3 * v0;
+      b.sources = sources.data() + v0;
+      b.triangles = triangles.data() + 3 * t0;
+      b.vertexBase = v0;
+      b.triangleTet = tets.data() + t0;
+      b.offsets = offsets.data() + t0;
+      b.offsetBase = 3 * t0;
+      return b;
+    }
+  } sink;
+  const MarchingTetrahedraStats st = mt.extract(values, tree, sink);
+  EXPECT_EQ(sink.order, (std::vector<std::int32_t>{ 0, 1, 2 }));
+  EXPECT_EQ(st.cellsProcessed, ref.stats.cellsProcessed);
+  EXPECT_EQ(sink.triangles, ref.triangles);
+  EXPECT_EQ(sink.tets, ref.triangleTet);
+  ASSERT_EQ(sink.points.size(), ref.points.size());
+  for (std::size_t i = 0; i < ref.points.size(); ++i)
+  {
+    ASSERT_EQ(sink.points[i], static_cast<float>(ref.points[i]));
+    ASSERT_EQ(sink.normals[i], static_cast<float>(ref.normals[i]));
+  }
+  for (std::size_t i = 0; i < sink.offsets.size(); ++i)
+    ASSERT_EQ(sink.offsets[i], static_cast<Id>(3 * i));
+  for (std::size_t v = 0; v < ref.sources.size(); ++v)
+  {
+    EXPECT_EQ(sink.sources[v].a, ref.sources[v].a);
+    EXPECT_EQ(sink.sources[v].t, ref.sources[v].t);
+  }
+}
+
+// A caller's list may leave out the tets that own (create) shared vertices:
+// the cells it holds give exactly their triangles of the full extraction,
+// every vertex once and used.
+TEST(MarchingTetrahedra, PartialCellListGivesItsCellsTriangles)
+{
+  MtCase s = kuhnGrid(10, -1.0, 1.0, [](double x, double y, double z) { return std::round(8 * (x * x + y * y + z * z)) + 0.25 * z; });
+  const std::vector<double> values = { 2.0, 3.25, 5.0 };
+  const MeshView mv = s.mesh.view();
+  MarchingTetrahedra mt(mv, s.edges, &s.adjacency);
+  mt.setGradients(&s.gradients);
+  const Isosurface full = mt.extract(values);
+  std::vector<Id> every(static_cast<std::size_t>(mv.numberOfTets()));
+  std::iota(every.begin(), every.end(), Id(0));
+  std::mt19937 rng(7);
+  std::vector<Id> some;
+  for (Id t : every)
+    if (rng() % 3 == 0)
+      some.push_back(t);
+  const Isosurface part = mt.extract(values, std::vector<std::vector<Id>>{ some });
+  const std::set<Id> keep(some.begin(), some.end());
+  auto corners = [](const Isosurface& iso, Id t) {
+    std::array<std::array<double, 3>, 3> c;
+    for (int k = 0; k < 3; ++k)
+      for (int d = 0; d < 3; ++d)
+        c[k][d] = iso.points[3 * iso.triangles[3 * t + k] + d];
+    return c;
+  };
+  std::multiset<std::pair<Id, std::array<std::array<double, 3>, 3>>> want, got;
+  for (Id t = 0; t < full.numberOfTriangles(); ++t)
+    if (keep.count(full.triangleTet[t]))
+      want.insert({ full.triangleTet[t] * 8 + full.triangleValue[t], corners(full, t) });
+  for (Id t = 0; t < part.numberOfTriangles(); ++t)
+    got.insert({ part.triangleTet[t] * 8 + part.triangleValue[t], corners(part, t) });
+  EXPECT_FALSE(got.empty());
+  EXPECT_EQ(got, want);
+  // every vertex used, and no two vertices of one isovalue from the same source
+  std::vector<int> used(static_cast<std::size_t>(part.numberOfPoints()), 0);
+  for (Id c : part.triangles)
+    used[c] = 1;
+  EXPECT_EQ(std::count(used.begin(), used.end(), 0), 0);
+  std::set<std::tuple<std::int32_t, Id, Id>> src;
+  for (Id v = 0; v < part.numberOfPoints(); ++v)
+    EXPECT_TRUE(src.insert({ part.vertexValue[v], part.sources[v].a, part.sources[v].b }).second);
 }
 
 TEST(MarchingTetrahedra, TypedScalarsMatchDouble)

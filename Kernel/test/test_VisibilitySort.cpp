@@ -6,6 +6,8 @@
 #include "tetviz/PowerLifting.h"
 #include "tetviz/VisibilitySort.h"
 
+#include "VolumeTestUtil.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -518,15 +520,7 @@ TEST(Lifting, StructuredHeightsLiftAffineGrids)
             p[r] = A[r][0] * v[0] + A[r][1] * v[1] + A[r][2] * v[2] + 10.0;
           m.addPoint(p[0], p[1], p[2]);
         }
-    const std::vector<Id> tets = splitStructuredGrid(dims, split);
-    for (size_t t = 0; t < tets.size(); t += 4)
-    {
-      Id q[4] = { tets[t], tets[t + 1], tets[t + 2], tets[t + 3] };
-      const MeshView v = m.view();
-      if (orientationExact(v.point(q[0]), v.point(q[1]), v.point(q[2]), v.point(q[3])) < 0)
-        std::swap(q[2], q[3]);
-      m.addTet(q[0], q[1], q[2], q[3]);
-    }
+    tvtest::addGridTets(m, dims, split);
     const MeshView v = m.view();
     auto weightsOf = [&](const std::vector<double>& h) {
       std::vector<double> w(h.size());

@@ -282,6 +282,7 @@ bool tvProjectedTetrahedraMapper::RenderFrame(
     in.renderer.options().dtfRendering = this->DiscontinuityRendering == TRIVIAL_FACET_BEHIND
       ? tetviz::DtfRendering::TrivialFacetBehind
       : this->DiscontinuityRendering == TRIVIAL_FACET_IN_FRONT ? tetviz::DtfRendering::TrivialFacetInFront
+      : this->DiscontinuityRendering == VERTEX_COLORS          ? tetviz::DtfRendering::VertexColors
                                                                : tetviz::DtfRendering::Split;
     in.renderer.options().c1Threshold = this->C1Threshold;
     in.renderer.options().c1Budget = this->C1Budget;

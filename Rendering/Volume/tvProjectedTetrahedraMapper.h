@@ -127,27 +127,34 @@ public:
   /// tables, pieces and facets in their local order), or the trivial
   /// rendering for comparison (no split; the DTF applied at the vertices of
   /// a tetrahedron crossed by a jump; the facets composited behind or in
-  /// front of their tetrahedron).
+  /// front of their tetrahedron), or VERTEX_COLORS, the thesis's hardware
+  /// model (4.3): split as SPLIT, but colour and opacity evaluated at the
+  /// vertices of each tetrahedron or piece and interpolated linearly, so
+  /// the function's kinks inside a tetrahedron are lost unless it is split
+  /// at them (C1Threshold, C1Budget).
   enum
   {
     SPLIT = 0,
     TRIVIAL_FACET_BEHIND = 1,
-    TRIVIAL_FACET_IN_FRONT = 2
+    TRIVIAL_FACET_IN_FRONT = 2,
+    VERTEX_COLORS = 3
   };
   ///@{
-  vtkSetClampMacro(DiscontinuityRendering, int, SPLIT, TRIVIAL_FACET_IN_FRONT);
+  vtkSetClampMacro(DiscontinuityRendering, int, SPLIT, VERTEX_COLORS);
   vtkGetMacro(DiscontinuityRendering, int);
   void SetDiscontinuityRenderingToSplit() { this->SetDiscontinuityRendering(SPLIT); }
   void SetDiscontinuityRenderingToTrivialFacetBehind() { this->SetDiscontinuityRendering(TRIVIAL_FACET_BEHIND); }
   void SetDiscontinuityRenderingToTrivialFacetInFront() { this->SetDiscontinuityRendering(TRIVIAL_FACET_IN_FRONT); }
+  void SetDiscontinuityRenderingToVertexColors() { this->SetDiscontinuityRendering(VERTEX_COLORS); }
   ///@}
 
   ///@{
   /// C1 breakpoints (thesis 4.3.1): with C1Threshold >= 0 (default -1: off)
   /// the colour error Q of every visible tetrahedron is computed each frame
   /// and the tetrahedra with Q > C1Threshold, at most C1Budget of them
-  /// (< 0: no limit), are reported as those a vertex-colour renderer would
-  /// split (this mapper integrates the breakpoints exactly per pixel).
+  /// (< 0: no limit; largest Q first), are split at their worst breakpoint
+  /// when DiscontinuityRendering is VERTEX_COLORS (the other modes integrate
+  /// every breakpoint exactly per pixel, so there they are only counted).
   vtkSetMacro(C1Threshold, double);
   vtkGetMacro(C1Threshold, double);
   vtkSetMacro(C1Budget, vtkIdType);

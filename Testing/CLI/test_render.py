@@ -127,6 +127,22 @@ with tempfile.TemporaryDirectory() as tmp:
         check(rmse["trivial-behind"] > rmse["split"] and rmse["trivial-front"] > rmse["split"], f"trivial {rmse}")
         if CASE == "dtf":
             check(rmse["trivial-behind"] > rmse["split"] + 2 / 255, f"trivial with jumps {rmse}")
+            # Vertex colours (thesis 4.3): the C1 splitting of every tet with an error brings the image
+            # towards the reference; without it the kinks are lost.
+            vertex = {}
+            for threshold in ("-1", "0"):
+                code, so, se = run("--json", "render", c60, *args, "--size", "96x80", "--azimuth", "20",
+                                   "--elevation", "30", "--compare", "--dtf-mode", "vertex", "--c1-threshold",
+                                   threshold, "-o", out)
+                check(code == 0, f"exit {code}: {se}")
+                j = json.loads(so)
+                d = j["projected_tetrahedra"]["dtf"]
+                if threshold == "0":
+                    check(d["c1_candidates"] > 100 and d["c1_split"] == d["c1_candidates"], f"C1 split {d}")
+                vertex[threshold] = j["compare"]["rmse"]
+            print("vertex colours rmse vs reference (1/255), without / with C1 splitting:",
+                  round(255 * vertex["-1"], 3), round(255 * vertex["0"], 3))
+            check(vertex["0"] < vertex["-1"], f"C1 splitting must help: {vertex}")
             code, so, se = run("render", c60, "--iso", "0.3", "-o", out)
             check(code == 2 and "--tf" in se and se.count("\n") == 1, f"--iso without --tf: {code} {se!r}")
             code, so, se = run("render", c60, "--tf", os.path.join(TF, "relative-peaks.json"), "--iso", "0.3:1,1",

@@ -21,6 +21,7 @@
 #include <vtkDoubleArray.h>
 #include <vtkIdList.h>
 #include <vtkIdTypeArray.h>
+#include <vtkIntArray.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
@@ -751,4 +752,53 @@ TEST(IntervalTreeContour, AreaMatchesExactEvaluation)
   {
     std::string f = TV_REQUIRE_DATA("bluntfinxyz.bin");
   }
+}
+
+// Several contour values in one execution: the output arrays grow value by
+// value (the kernel writes straight into them), and every block must equal
+// the surface of that value alone: points, normals, triangles, source cells.
+TEST(IntervalTreeContour, SeveralValuesEqualSingleValueRuns)
+{
+  auto g = c60Tets();
+  const std::vector<double> values = { 0.15, 0.4, 0.62, 0.8 };
+  vtkSmartPointer<vtkPolyData> all = tvContour(g, values);
+  auto* index = vtkIntArray::SafeDownCast(all->GetCellData()->GetArray("tvContourIndex"));
+  auto* source = vtkIdTypeArray::SafeDownCast(all->GetCellData()->GetArray("tvSourceCell"));
+  ASSERT_NE(index, nullptr);
+  ASSERT_NE(source, nullptr);
+  vtkIdType cell = 0, pointBase = 0;
+  for (std::size_t j = 0; j < values.size(); ++j)
+  {
+    vtkSmartPointer<vtkPolyData> one = tvContour(g, { values[j] });
+    ASSERT_GT(one->GetNumberOfPolys(), 0);
+    auto* oneSource = vtkIdTypeArray::SafeDownCast(one->GetCellData()->GetArray("tvSourceCell"));
+    const vtkIdType* ids;
+    const vtkIdType* oneIds;
+    vtkIdType n, oneN;
+    for (vtkIdType c = 0; c < one->GetNumberOfPolys(); ++c, ++cell)
+    {
+      ASSERT_LT(cell, all->GetNumberOfPolys());
+      ASSERT_EQ(index->GetValue(cell), static_cast<int>(j));
+      ASSERT_EQ(source->GetValue(cell), oneSource->GetValue(c));
+      all->GetCellPoints(cell, n, ids);
+      one->GetCellPoints(c, oneN, oneIds);
+      ASSERT_EQ(n, 3);
+      ASSERT_EQ(oneN, 3);
+      for (int k = 0; k < 3; ++k)
+      {
+        ASSERT_EQ(ids[k], pointBase + oneIds[k]);
+        ASSERT_EQ(P(all->GetPoints(), ids[k]), P(one->GetPoints(), oneIds[k]));
+        double a[3], b[3];
+        all->GetPointData()->GetNormals()->GetTuple(ids[k], a);
+        one->GetPointData()->GetNormals()->GetTuple(oneIds[k], b);
+        ASSERT_EQ(a[0], b[0]);
+        ASSERT_EQ(a[1], b[1]);
+        ASSERT_EQ(a[2], b[2]);
+      }
+    }
+    pointBase += one->GetNumberOfPoints();
+  }
+  EXPECT_EQ(cell, all->GetNumberOfPolys());
+  EXPECT_EQ(pointBase, all->GetNumberOfPoints());
+  EXPECT_EQ(all->GetPolys()->GetOffsetsArray()->GetNumberOfValues(), all->GetNumberOfPolys() + 1);
 }

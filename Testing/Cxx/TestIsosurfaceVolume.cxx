@@ -143,19 +143,41 @@ struct Result
   vtkIdType crossed = 0, pieces = 0, triangles = 0, localViolations = 0;
 };
 
-/// Mapper in the three modes against the reference, for one DTF.
-Result renderCase(const std::string& name, vtkUnstructuredGrid* grid, vtkVolumeProperty* property, vtkCamera* camera,
-  tvDiscontinuousTransferFunction* dtf, int size = 256)
+/// The reference image of a view (written as NAME-reference.png when a name
+/// is given).
+vtkSmartPointer<tvReferenceVolumeRenderer> reference(vtkUnstructuredGrid* grid, vtkVolumeProperty* property,
+  vtkCamera* camera, tvDiscontinuousTransferFunction* dtf, int size, const std::string& name = "")
 {
-  Result r;
-  vtkNew<tvReferenceVolumeRenderer> ref;
+  auto ref = vtkSmartPointer<tvReferenceVolumeRenderer>::New();
   ref->SetInputData(grid);
   ref->SetCamera(camera);
   ref->SetVolumeProperty(property);
   ref->SetDiscontinuousTransferFunction(dtf);
   ref->SetSize(size, size);
   ref->Update();
-  writePng(ref->GetOutput(), name + "-reference");
+  if (!name.empty())
+    writePng(ref->GetOutput(), name + "-reference");
+  return ref;
+}
+
+/// The embedded C60 field, 6 tets per voxel, and its scalar range.
+vtkSmartPointer<vtkUnstructuredGrid> c60Grid(double range[2])
+{
+  auto ds = tvtest::readDataset(tvtest::embeddedData("c60.vti"));
+  EXPECT_TRUE(ds);
+  if (!ds)
+    return nullptr;
+  vtkSmartPointer<vtkUnstructuredGrid> grid = tvtest::tetrahedralize(ds, 6);
+  grid->GetPointData()->GetScalars()->GetRange(range);
+  return grid;
+}
+
+/// Mapper in the three modes against the reference, for one DTF.
+Result renderCase(const std::string& name, vtkUnstructuredGrid* grid, vtkVolumeProperty* property, vtkCamera* camera,
+  tvDiscontinuousTransferFunction* dtf, int size = 256)
+{
+  Result r;
+  auto ref = reference(grid, property, camera, dtf, size, name);
   vtkNew<tvProjectedTetrahedraMapper> mapper;
   mapper->SetInputData(grid);
   mapper->SetDiscontinuousTransferFunction(dtf);
@@ -292,11 +314,9 @@ TEST(IsosurfaceVolume, DiscontinuousTransferFunctionObject)
 
 TEST(IsosurfaceVolume, EmbeddedC60)
 {
-  auto ds = tvtest::readDataset(tvtest::embeddedData("c60.vti"));
-  ASSERT_TRUE(ds);
-  vtkSmartPointer<vtkUnstructuredGrid> grid = tvtest::tetrahedralize(ds, 6);
   double range[2];
-  grid->GetPointData()->GetScalars()->GetRange(range);
+  vtkSmartPointer<vtkUnstructuredGrid> grid = c60Grid(range);
+  ASSERT_TRUE(grid);
   auto property = volumeProperty(range, diagonalOf(grid) / 25, 1.0);
   vtkNew<vtkCamera> cam;
   frameCamera(cam, grid, 20, 35, 1.2);
@@ -333,6 +353,70 @@ TEST(IsosurfaceVolume, BluntFin)
   frameCamera(cam, grid, 30, 20, 1.2);
   expectGood(renderCase("bluntfin-iso", grid, property, cam, isosurfaces(range, 0.1, 0.4)), 0.1 / 255);
   expectGood(renderCase("bluntfin-dtf", grid, property, cam, twoJumps(range, 0.15, 0.35, 1.0)), 2.0 / 255);
+}
+
+TEST(IsosurfaceVolume, VertexColorsWithC1Splitting)
+{
+  // Thesis 4.3 / 4.3.1 on the embedded C60 field: colours taken at the
+  // vertices (VERTEX_COLORS) lose the kinks of the transfer function inside
+  // a tetrahedron; splitting the tetrahedra of largest colour error Q at
+  // their worst breakpoint, within a budget, brings the image towards the
+  // reference, the more the larger the budget.
+  double range[2];
+  vtkSmartPointer<vtkUnstructuredGrid> grid = c60Grid(range);
+  ASSERT_TRUE(grid);
+  auto property = volumeProperty(range, diagonalOf(grid) / 25, 3.0);
+  vtkNew<vtkCamera> cam;
+  frameCamera(cam, grid, 20, 35, 1.2);
+  auto dtf = twoJumps(range, 0.2, 0.45, 1.0);
+  const int size = 192;
+  auto ref = reference(grid, property, cam, dtf, size);
+  vtkNew<tvProjectedTetrahedraMapper> mapper;
+  mapper->SetInputData(grid);
+  mapper->SetDiscontinuousTransferFunction(dtf);
+  vtkNew<vtkCellCenterDepthSort> sort;
+  mapper->SetVisibilitySort(sort);
+  mapper->SetOrderRepair(64);
+  mapper->SetDiscontinuityRenderingToVertexColors();
+  vtkNew<vtkVolume> vol;
+  vol->SetMapper(mapper);
+  vol->SetProperty(property);
+  auto run = [&](double threshold, vtkIdType budget, const char* png) {
+    mapper->SetC1Threshold(threshold);
+    mapper->SetC1Budget(budget);
+    vtkNew<vtkImageData> img;
+    EXPECT_EQ(mapper->RenderToImage(cam, vol, size, size, img), 1);
+    writePng(img, png);
+    return compare(img, ref->GetOutput());
+  };
+  const Diff none = run(-1.0, -1, "c60-vertex-colors");
+  EXPECT_EQ(mapper->GetLastNumberOfC1Split(), 0);
+  const Diff all = run(0.0, -1, "c60-vertex-colors-c1-all");
+  const vtkIdType candidates = mapper->GetLastNumberOfC1Candidates();
+  ASSERT_GT(candidates, 1000);
+  EXPECT_EQ(mapper->GetLastNumberOfC1Split(), candidates);
+  const double maxQ = mapper->GetLastMaximumColorError();
+  const Diff quarter = run(0.0, candidates / 4, "c60-vertex-colors-c1-quarter");
+  EXPECT_EQ(mapper->GetLastNumberOfC1Split(), candidates / 4);
+  EXPECT_EQ(mapper->GetLastNumberOfC1Candidates(), candidates);
+  // The threshold alone: only the tets with Q above a tenth of the largest.
+  const Diff tenth = run(0.1 * maxQ, -1, "c60-vertex-colors-c1-tenth");
+  const vtkIdType aboveTenth = mapper->GetLastNumberOfC1Candidates();
+  EXPECT_LT(aboveTenth, candidates);
+  EXPECT_EQ(mapper->GetLastNumberOfC1Split(), aboveTenth);
+  mapper->SetDiscontinuityRenderingToSplit();
+  const Diff exact = run(-1.0, -1, "c60-split-exact");
+  std::printf("c60 %dx%d vertex colours, RMSE vs reference: %.3f/255 (max %.0f/255) without C1 splitting; "
+              "%.3f/255 with the %lld worst of %lld tets split; %.3f/255 with the %lld above Q %.3f; %.3f/255 "
+              "(max %.0f/255) with all split; the exact split mode %.3f/255\n",
+    size, size, 255 * none.rmse, 255 * none.maxErr, 255 * quarter.rmse, static_cast<long long>(candidates / 4),
+    static_cast<long long>(candidates), 255 * tenth.rmse, static_cast<long long>(aboveTenth), 0.1 * maxQ,
+    255 * all.rmse, 255 * all.maxErr, 255 * exact.rmse);
+  EXPECT_GT(none.rmse, 2 * all.rmse);
+  EXPECT_LT(quarter.rmse, none.rmse);
+  EXPECT_GT(quarter.rmse, all.rmse);
+  EXPECT_LT(tenth.rmse, none.rmse);
+  EXPECT_LE(exact.rmse, 1.0 / 255);
 }
 
 #ifdef TV_HAVE_TETRA_SPLIT

@@ -348,13 +348,35 @@ void checkStructuredSplit(vtkStructuredGrid* sg, int tetsPerHex, Id expectedTets
   std::cout << "  tvTetrahedralize " << tetsPerHex << "-split of " << sg->GetNumberOfCells() << " hexahedra: " << ms
             << " ms\n";
 
-  // Same points (the vtkPoints object itself), same point data arrays.
+  // Same points (the vtkPoints object itself), same point data arrays, plus
+  // the grid index of every point.
   EXPECT_EQ(out->GetPoints(), sg->GetPoints());
-  ASSERT_EQ(out->GetPointData()->GetNumberOfArrays(), sg->GetPointData()->GetNumberOfArrays());
+  ASSERT_EQ(out->GetPointData()->GetNumberOfArrays(), sg->GetPointData()->GetNumberOfArrays() + 1);
   for (int i = 0; i < sg->GetPointData()->GetNumberOfArrays(); ++i)
     EXPECT_EQ(out->GetPointData()->GetAbstractArray(sg->GetPointData()->GetArrayName(i)),
       sg->GetPointData()->GetAbstractArray(i));
   EXPECT_EQ(out->GetPointData()->GetScalars(), sg->GetPointData()->GetScalars());
+  {
+    int gd[3];
+    sg->GetDimensions(gd);
+    auto* index = vtkIntArray::SafeDownCast(out->GetPointData()->GetArray(tvTetrahedralize::GridIndexArrayName()));
+    ASSERT_NE(index, nullptr);
+    ASSERT_EQ(index->GetNumberOfComponents(), 3);
+    ASSERT_EQ(index->GetNumberOfTuples(), sg->GetNumberOfPoints());
+    Id wrong = 0;
+    for (vtkIdType p = 0; p < sg->GetNumberOfPoints(); ++p)
+    {
+      const Id i = index->GetTypedComponent(p, 0), j = index->GetTypedComponent(p, 1), k = index->GetTypedComponent(p, 2);
+      wrong += (i + gd[0] * (j + Id(gd[1]) * k) == p && i < gd[0] && j < gd[1] && k < gd[2]) ? 0 : 1;
+    }
+    EXPECT_EQ(wrong, 0);
+    auto* dimsArray = vtkIntArray::SafeDownCast(out->GetFieldData()->GetAbstractArray(tvTetrahedralize::GridDimensionsArrayName()));
+    ASSERT_NE(dimsArray, nullptr);
+    ASSERT_EQ(dimsArray->GetNumberOfValues(), 3);
+    for (int c = 0; c < 3; ++c)
+      EXPECT_EQ(dimsArray->GetValue(c), gd[c]);
+    EXPECT_EQ(fieldInt(out, tvTetrahedralize::TetsPerHexArrayName()), tetsPerHex);
+  }
 
   // Conformity.
   const auto tets = tetsOf(out);

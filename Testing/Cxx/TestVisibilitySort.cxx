@@ -8,6 +8,7 @@
 #include "tvPowerDiagramSort.h"
 #include "tvPowerLifting.h"
 #include "tvProjectedTetrahedraMapper.h"
+#include "tvTetrahedralize.h"
 
 #include "tetviz/Adjacency.h"
 #include "tetviz/Delaunay.h"
@@ -490,8 +491,9 @@ TEST(VisibilitySortRealData, BuckyBallKuhnSplit)
 }
 
 /// Seconds the real-data tests give the lifting: TETVIZ_TEST_LIFT_SECONDS
-/// (0 = no limit), default 60. Blunt Fin split 6 per hex lifts (certified) in
-/// about 5 minutes of relaxation on these machines: run with 0 to see it.
+/// (0 = no limit), default 60. Blunt Fin lifts from the smooth-basis start in
+/// a few seconds (the grid index that tvTetrahedralize records); without it
+/// (the paraboloid start) it did not finish in 15 minutes.
 double liftSeconds()
 {
   const char* e = std::getenv("TETVIZ_TEST_LIFT_SECONDS");
@@ -524,14 +526,46 @@ void checkCFD(const char* name, vtkUnstructuredGrid* g, unsigned seed)
   EXPECT_GT(r.centroid.fraction(), 0.05);
 }
 
-TEST(VisibilitySortRealData, BluntFinSixTetsPerHex)
+/// Blunt Fin (the thesis's mesh): tvTetrahedralize records the grid index,
+/// the lifting starts from the smooth basis of the grid (LiftingBasis.h) and
+/// is certified exactly; the power sort then has no face violation where
+/// vtkCellCenterDepthSort misorders a third of the face checks.
+void checkBluntFin(int tetsPerHex, Id tets, unsigned seed)
 {
   const std::string f = TV_REQUIRE_DATA("bluntfinxyz.bin");
-  auto g = tvtest::tetMesh(f, 6);
+  auto g = tvtest::tetMesh(f, tetsPerHex);
   ASSERT_TRUE(g);
-  EXPECT_EQ(g->GetNumberOfCells(), 224874);
-  checkCFD("Blunt Fin, 6 tets/hex", g, 12);
+  EXPECT_EQ(g->GetNumberOfCells(), tets);
+  ASSERT_NE(g->GetPointData()->GetArray(tvTetrahedralize::GridIndexArrayName()), nullptr);
+  vtkNew<tvPowerDiagramSort> sort;
+  sort->SetTimeLimit(liftSeconds());
+  const RealResult r = compareMethods(g, sort, 5, seed);
+  const std::string name = "Blunt Fin, " + std::to_string(tetsPerHex) + " tets/hex";
+  report(name.c_str(), g, sort, r);
+  EXPECT_EQ(sort->GetProjectivity(), 1) << sort->GetLiftingMessage();
+  EXPECT_TRUE(sort->GetCertified()) << sort->GetLiftingMessage();
+  EXPECT_NE(std::string(sort->GetLiftingMessage()).find("smooth-basis"), std::string::npos)
+    << sort->GetLiftingMessage();
+  EXPECT_EQ(sort->GetLastMethod(), tvPowerDiagramSort::POWER);
+  EXPECT_GT(r.power.faces, 0);
+  EXPECT_EQ(r.power.violations, 0);
+  EXPECT_EQ(r.cycles, 0); // projective: acyclic
+  EXPECT_EQ(r.mpvo.violations, 0);
+  EXPECT_GT(r.centroid.fraction(), 0.05);
+
+  // tvPowerLifting (the stored lifting) takes the same start.
+  vtkNew<tvPowerLifting> lift;
+  lift->SetInputData(g);
+  lift->SetTimeLimit(liftSeconds());
+  lift->Update();
+  EXPECT_EQ(lift->GetProjectivity(), 1) << lift->GetMessage();
+  EXPECT_TRUE(lift->GetCertified());
+  EXPECT_NE(std::string(lift->GetMessage()).find("smooth-basis"), std::string::npos) << lift->GetMessage();
 }
+
+TEST(VisibilitySortRealData, BluntFinSixTetsPerHex) { checkBluntFin(6, 224874, 12); }
+
+TEST(VisibilitySortRealData, BluntFinFiveTetsPerHex) { checkBluntFin(5, 187395, 14); }
 
 TEST(VisibilitySortRealData, PostSixTetsPerHex)
 {

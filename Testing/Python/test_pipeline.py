@@ -69,6 +69,60 @@ class PipelineTest(unittest.TestCase):
         tet.Update()
         self.assertEqual(tet.GetOutput().GetNumberOfCells(), vtk_tri.GetOutput().GetNumberOfCells())
 
+    def test_helpers(self):
+        # tet_mesh: 5 or 6 tets per hexahedron of c60.vti; diagonal and
+        # frame_camera against the bounds; rgba8_difference and write_panels
+        # on images with known pixels.
+        import math
+        import tempfile
+
+        from vtkmodules.vtkIOImage import vtkPNGReader
+        from vtkmodules.vtkRenderingCore import vtkCamera
+
+        dims = c60().GetOutput().GetDimensions()
+        hexes = (dims[0] - 1) * (dims[1] - 1) * (dims[2] - 1)
+        self.assertEqual(tetviz.tet_mesh(tetviz.embedded_data("c60.vti")).GetNumberOfCells(), 6 * hexes)
+        grid = tetviz.tet_mesh(tetviz.embedded_data("c60.vti"), split=5)
+        self.assertEqual(grid.GetNumberOfCells(), 5 * hexes)
+        b = grid.GetBounds()
+        self.assertAlmostEqual(tetviz.diagonal(grid), math.dist((b[0], b[2], b[4]), (b[1], b[3], b[5])))
+        cam = tetviz.frame_camera(vtkCamera(), grid, azimuth=30, elevation=20)
+        c = [(b[0] + b[1]) / 2, (b[2] + b[3]) / 2, (b[4] + b[5]) / 2]
+        for k in range(3):
+            self.assertAlmostEqual(cam.GetFocalPoint()[k], c[k])
+        self.assertAlmostEqual(cam.GetDistance(),
+                               0.5 * tetviz.diagonal(grid) / math.sin(math.radians(cam.GetViewAngle() / 2)))
+
+        def image(values):
+            from vtkmodules.vtkCommonCore import vtkUnsignedCharArray
+
+            img = vtkImageData()
+            img.SetDimensions(2, 1, 1)
+            a = vtkUnsignedCharArray()
+            a.SetName("RGBA8")
+            a.SetNumberOfComponents(4)
+            for v in values:
+                a.InsertNextValue(v)
+            img.GetPointData().AddArray(a)
+            return img
+
+        x = image([10, 20, 30, 255, 0, 0, 0, 0])
+        y = image([10, 20, 34, 255, 0, 0, 0, 0])
+        rmse, worst = tetviz.rgba8_difference(x, y)
+        self.assertEqual(worst, 4)
+        self.assertAlmostEqual(rmse, math.sqrt(16 / 8))
+        with self.assertRaises(ValueError):
+            tetviz.rgba8_difference(x, vtkImageData())
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "panels.png")
+            tetviz.write_panels([x, y], path)
+            r = vtkPNGReader()
+            r.SetFileName(path)
+            r.Update()
+            self.assertEqual(r.GetOutput().GetDimensions()[:2], (4, 1))
+            s = r.GetOutput().GetPointData().GetScalars()
+            self.assertEqual([s.GetValue(k) for k in range(12)], [10, 20, 30, 0, 0, 0, 10, 20, 34, 0, 0, 0])
+
     def test_bad_input_reports_error(self):
         q = tetviz.tvMeshQuality()
         q.RepairOn()

@@ -19,8 +19,9 @@
 //  - "per frame, MPVO": the same with Method MPVO.
 //  - "lifting": tvPowerLifting (the per-mesh preprocessing: Delaunay test,
 //    relaxation, LP) next to vtkCellCenterDepthSort's per-mesh preprocessing
-//    (its first traversal computes the cell centres). Long on the CFD meshes
-//    (minutes): run it with --repeat 1 --warmup 0.
+//    (its first traversal computes the cell centres). Structured inputs carry
+//    the grid index (as tvTetrahedralize writes it), so the CFD meshes
+//    ("bluntfin", "post") start from the smooth-basis heights.
 // Figures: "violations %" = misordered face-adjacent pairs (exact
 // predicates) over the 20 viewpoints, per 100 face checks.
 #include "Bench.h"
@@ -28,6 +29,7 @@
 #if __has_include("tvPowerDiagramSort.h")
 #include "tvPowerDiagramSort.h"
 #include "tvPowerLifting.h"
+#include "tvTetrahedralize.h"
 #define TVBENCH_HAVE_SORT 1
 #else
 #define TVBENCH_HAVE_SORT 0
@@ -46,8 +48,10 @@
 
 #include <vtkCellArray.h>
 #include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
 #include <vtkIdTypeArray.h>
 #include <vtkImageData.h>
+#include <vtkIntArray.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
@@ -78,6 +82,9 @@ using tetviz::Id;
 
 #if TVBENCH_HAVE_SORT
 constexpr int kViews = 20;
+/// Time limit of the lifting, as tvPowerDiagramSort's default: a mesh that
+/// does not lift in it (NASA Post) is sorted by MPVO.
+constexpr double kLiftSeconds = 60.0;
 
 /// The tetrahedral complex both sides sort, and the kernel's view of it.
 struct Mesh
@@ -130,6 +137,32 @@ std::shared_ptr<Mesh> makeMesh(const Input& in)
   vtkNew<vtkCellArray> cells;
   cells->SetData(off, conn);
   m->grid->SetCells(VTK_TETRA, cells);
+  if (dims[0] > 1 && dims[1] > 1 && dims[2] > 1)
+  {
+    // What tvTetrahedralize records for a structured split: the grid index
+    // of every point and the split, from which the lifting starts (the
+    // smooth-basis start, tetviz::smoothBasisLiftingHeights).
+    vtkNew<vtkIntArray> index;
+    index->SetName(tvTetrahedralize::GridIndexArrayName());
+    index->SetNumberOfComponents(3);
+    index->SetNumberOfTuples(np);
+    for (vtkIdType p = 0; p < np; ++p)
+    {
+      index->SetTypedComponent(p, 0, static_cast<int>(p % dims[0]));
+      index->SetTypedComponent(p, 1, static_cast<int>((p / dims[0]) % dims[1]));
+      index->SetTypedComponent(p, 2, static_cast<int>(p / (vtkIdType(dims[0]) * dims[1])));
+    }
+    m->grid->GetPointData()->AddArray(index);
+    vtkNew<vtkIntArray> gd;
+    gd->SetName(tvTetrahedralize::GridDimensionsArrayName());
+    for (int c = 0; c < 3; ++c)
+      gd->InsertNextValue(dims[c]);
+    m->grid->GetFieldData()->AddArray(gd);
+    vtkNew<vtkIntArray> th;
+    th->SetName(tvTetrahedralize::TetsPerHexArrayName());
+    th->InsertNextValue(6);
+    m->grid->GetFieldData()->AddArray(th);
+  }
   return m;
 }
 
@@ -198,8 +231,8 @@ double violationPercent(const Mesh& m, vtkVisibilitySort* sort)
   return faces ? 100.0 * static_cast<double>(bad) / static_cast<double>(faces) : 0.0;
 }
 
-/// The spheres of the mesh's lifting, cached in $TMPDIR (the lifting of the
-/// CFD meshes takes minutes; a saved mesh carries them the same way).
+/// The spheres of the mesh's lifting, cached in $TMPDIR (a saved mesh carries
+/// them the same way).
 bool cachedSpheres(const Mesh& m, std::vector<double>& spheres, double& liftSeconds, int& projectivity)
 {
   const char* tmp = std::getenv("TMPDIR");
@@ -213,6 +246,11 @@ bool cachedSpheres(const Mesh& m, std::vector<double>& spheres, double& liftSeco
       f.read(reinterpret_cast<char*>(&n), sizeof n);
       f.read(reinterpret_cast<char*>(&liftSeconds), sizeof liftSeconds);
       f.read(reinterpret_cast<char*>(&projectivity), sizeof projectivity);
+      if (f && n == 0 && projectivity != 1)
+      {
+        spheres.clear(); // cached: no lifting within the time limit
+        return false;
+      }
       if (n == 4 * m.view.numberOfTets())
       {
         spheres.resize(static_cast<size_t>(n));
@@ -224,6 +262,7 @@ bool cachedSpheres(const Mesh& m, std::vector<double>& spheres, double& liftSeco
   }
   vtkNew<tvPowerLifting> lift;
   lift->SetInputData(m.grid);
+  lift->SetTimeLimit(kLiftSeconds);
   lift->Update();
   liftSeconds = lift->GetSeconds();
   projectivity = lift->GetProjectivity();
@@ -375,6 +414,7 @@ Side oursLifting()
             w.run = [s] {
               s->lift = vtkSmartPointer<tvPowerLifting>::New();
               s->lift->SetInputData(s->mesh->grid);
+              s->lift->SetTimeLimit(kLiftSeconds);
               s->lift->Update();
             };
             w.reset = [s] { s->lift = nullptr; };
@@ -529,7 +569,7 @@ TVBENCH_REGISTER(registerSortCases)
       c.ours = unavailable("tvPowerLifting");
       c.peer = unavailable("vtkCellCenterDepthSort (first traversal)");
 #endif
-      c.note = "per-mesh preprocessing; the lifting of the CFD meshes takes minutes: use --repeat 1 --warmup 0";
+      c.note = "per-mesh preprocessing (structured grids: from the smooth-basis start of the grid index), 60 s at most";
       registerComparison(std::move(c));
     }
   }

@@ -5,12 +5,41 @@
 // Columns per isovalue: triangles out; tvIntervalTreeContour (interval-tree
 // query + marching tetrahedra, shared vertices); vtkContour3DLinearGrid with a
 // full scan (its fastest path: threaded, unmerged points), with vtkSpanSpace,
-// and with tvIntervalTree plugged in through SetScalarTree. Every time is the
-// median of --repeat runs of the filter's Update() after the contour value
-// changed (output assembly included for both). Search structures are built
-// before the timed runs and reported separately: build time, memory, time to
-// the first isosurface including the build, and the number of isovalues after
-// which each tree has paid for itself against the full scan.
+// with tvIntervalTree plugged in through SetScalarTree, and with vtkSpanSpace
+// and MergePointsOn ("Span+mrg"). Every time is the median of --repeat runs
+// of the filter's Update() after the contour value changed (output assembly
+// included for both); the runs of one side follow one another (each side in
+// its own steady state, as when a user sweeps isovalues with that filter),
+// sides one after the other per isovalue. The sweep uses the same --repeat.
+// Search structures are built before the timed runs and reported separately:
+// build time, memory, time to the first isosurface including the build, and
+// the number of isovalues after which each tree has paid for itself against
+// the full scan.
+//
+// What each side computes (fairness):
+//  - TetViz: triangles with SHARED vertices (each isovalue vertex once, the
+//    issue's contract), the cell arrays tvSourceCell (source tet of each
+//    triangle, required by the issue) and tvContourIndex; normals and point
+//    data interpolation are OFF (VTK computes neither here). Output points in
+//    the input's precision (float for these meshes).
+//  - VTK "scan", "Span", "tvIT": vtkContour3DLinearGrid's fast path: no point
+//    merging (3 points per triangle), no normals, no attributes, no cell
+//    arrays: less work than TetViz's output. "Span+mrg": the same filter with
+//    MergePointsOn (shared vertices, like TetViz's output): the like-for-like
+//    comparison; both ratios are printed.
+//  - Threads: one TBB pool for both (TetViz's kernel calls TBB directly,
+//    vtkSMPTools without Initialize runs in the same default arena). --threads N
+//    limits both with a tbb::global_control (vtkSMPTools::Initialize would only
+//    size VTK's own arena).
+//  - Both read the same vtkUnstructuredGrid (float points, float scalars).
+//  - The sweep checks that TetViz's triangle count matches VTK's (up to VTK's
+//    few degenerate triangles): a failed extraction cannot pass for a fast one.
+// The machine may be shared: the load average at the start is printed, and
+// ratios from a loaded machine are not comparable.
+//
+// --profile N [--profile-side tetviz|span|scan]: runs only one side over the
+// sweep N times and prints its wall and process CPU time (for a profiler).
+//
 // vtkSimpleScalarTree is left out: in VTK 9.1 it returns no cell batches, so
 // vtkContour3DLinearGrid gives no output with it.
 #include "tvDatasetReader.h"
@@ -33,6 +62,7 @@
 #include <vtkXMLImageDataReader.h>
 
 #include <CLI/CLI.hpp>
+#include <tbb/global_control.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -41,9 +71,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <fstream>
 #include <iostream>
 #include <malloc.h>
+#include <memory>
 #include <set>
 #include <sys/stat.h>
 
@@ -159,6 +191,7 @@ struct Row
   double q;
   vtkIdType ours = 0, vtkTris = 0;
   double tOurs, tScan, tSpan, tVtkTree;
+  double tSpanMerged = 0;
 };
 
 struct Peers
@@ -167,10 +200,16 @@ struct Peers
   vtkNew<vtkContour3DLinearGrid> scan;
   vtkNew<vtkContour3DLinearGrid> span;
   vtkNew<vtkContour3DLinearGrid> withTree;
+  vtkNew<vtkContour3DLinearGrid> spanMerged; // MergePointsOn: shared vertices, like TetViz's output
+  vtkNew<vtkSpanSpace> spanMergedTree;
   vtkNew<vtkSpanSpace> spanTree;
   vtkNew<tvIntervalTree> tvTree;
 };
 
+/// One isovalue on every side, side after side: each side's runs follow one
+/// another (as when a user sweeps isovalues with that one filter), so each
+/// is measured in its own steady state, not in the cache state another side
+/// left (the full scan evicts everything). Median of `repeat` runs each.
 Row measure(Peers& p, double q, int repeat)
 {
   Row r;
@@ -181,6 +220,7 @@ Row measure(Peers& p, double q, int repeat)
   r.vtkTris = triangles(p.scan->GetOutput());
   r.tSpan = timeUpdate(p.span.GetPointer(), q, repeat);
   r.tVtkTree = timeUpdate(p.withTree.GetPointer(), q, repeat);
+  r.tSpanMerged = timeUpdate(p.spanMerged.GetPointer(), q, repeat);
   return r;
 }
 } // namespace
@@ -196,7 +236,21 @@ int main(int argc, char** argv)
   app.add_option("--sweep", sweep, "isovalues in the sweep (0: none)");
   app.add_option("--json", jsonFile, "write every figure as JSON");
   app.add_option("--data", only, "datasets: c60 bluntfin5 bluntfin post bucky (default: all found)");
+  int profile = 0;
+  std::string profileSide = "tetviz";
+  app.add_option("--profile-side", profileSide, "with --profile: tetviz (default), span (VTK+SpanSpace) or scan");
+  app.add_option("--profile", profile,
+    "run only tvIntervalTreeContour over the sweep this many times (for a profiler), print its total time");
+  int threads = 0;
+  app.add_option("--threads", threads, "threads for vtkSMPTools and TBB, both sides (default: all cores)");
   CLI11_PARSE(app, argc, argv);
+  // One limit for both sides: a tbb::global_control caps every TBB arena
+  // (VTK 9.1's vtkSMPTools::Initialize(n) would only size VTK's own arena,
+  // not the default arena that TetViz's kernel and an uninitialized
+  // vtkSMPTools both run in).
+  std::unique_ptr<tbb::global_control> limit;
+  if (threads > 0)
+    limit.reset(new tbb::global_control(tbb::global_control::max_allowed_parallelism, threads));
 
   std::vector<Dataset> sets;
   auto want = [&](const std::string& n) { return only.empty() || std::count(only.begin(), only.end(), n); };
@@ -231,13 +285,16 @@ int main(int argc, char** argv)
   json all;
   all["vtk_version"] = vtkVersion::GetVTKVersion();
   all["smp_backend"] = vtkSMPTools::GetBackend();
-  all["threads"] = vtkSMPTools::GetEstimatedNumberOfThreads();
+  const int nThreads = threads > 0 ? threads
+                                   : static_cast<int>(tbb::global_control::active_value(
+                                       tbb::global_control::max_allowed_parallelism));
+  all["threads"] = nThreads;
   double load[3] = { 0, 0, 0 };
   if (getloadavg(load, 3) < 0)
     load[0] = -1;
   all["load_average"] = load[0];
-  std::printf("VTK %s, SMP %s, %d threads, load average %.2f\n", vtkVersion::GetVTKVersion(),
-    vtkSMPTools::GetBackend(), vtkSMPTools::GetEstimatedNumberOfThreads(), load[0]);
+  std::printf("VTK %s, SMP %s, %d threads (both sides, one TBB pool), load average %.2f\n",
+    vtkVersion::GetVTKVersion(), vtkSMPTools::GetBackend(), nThreads, load[0]);
   std::printf("times: median of %d Update() calls after a value change, ms; ratios TetViz / VTK\n\n", repeat);
 
   int status = 0;
@@ -252,6 +309,45 @@ int main(int argc, char** argv)
     dj["points"] = g->GetNumberOfPoints();
 
     Peers p;
+    if (profile > 0)
+    {
+      p.ours->SetInputData(g);
+      p.ours->ComputeNormalsOff();
+      p.ours->InterpolateAttributesOff();
+      p.span->SetInputData(g);
+      p.span->UseScalarTreeOn();
+      p.span->SetScalarTree(p.spanTree);
+      p.scan->SetInputData(g);
+      vtkContour3DLinearGrid* peer = profileSide == "span" ? p.span.GetPointer()
+        : profileSide == "scan"                              ? p.scan.GetPointer()
+                                                             : nullptr;
+      vtkAlgorithm* f = peer ? static_cast<vtkAlgorithm*>(peer) : static_cast<vtkAlgorithm*>(p.ours.GetPointer());
+      auto setValue = [&](double q) {
+        if (peer)
+          peer->SetValue(0, q);
+        else
+          p.ours->SetValue(0, q);
+      };
+      setValue(range[0]);
+      f->Update();
+      timespec c0, c1;
+      clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c0);
+      const double t0 = now();
+      vtkIdType tris = 0;
+      for (int k = 0; k < profile; ++k)
+        for (int i = 1; i <= sweep; ++i)
+        {
+          setValue(range[0] + (range[1] - range[0]) * i / (sweep + 1.0));
+          f->Update();
+          tris += triangles(f->GetOutputDataObject(0));
+        }
+      const double wall = 1e3 * (now() - t0);
+      clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c1);
+      const double cpu = 1e3 * (c1.tv_sec - c0.tv_sec) + 1e-6 * (c1.tv_nsec - c0.tv_nsec);
+      std::printf("%s, %s: %d x %d isovalues, %lld triangles, cpu %.1f ms, %.1f ms\n", d.name.c_str(),
+        profileSide.c_str(), profile, sweep, static_cast<long long>(tris), cpu, wall);
+      continue;
+    }
     // --- structures and time to the first isosurface (build included)
     const double q0 = 0.5 * (range[0] + range[1]);
     p.ours->SetInputData(g);
@@ -280,6 +376,12 @@ int main(int argc, char** argv)
     t0 = now();
     p.withTree->Update();
     const double firstVtkTree = 1e3 * (now() - t0);
+    p.spanMerged->SetInputData(g);
+    p.spanMerged->MergePointsOn();
+    p.spanMerged->UseScalarTreeOn();
+    p.spanMerged->SetScalarTree(p.spanMergedTree);
+    p.spanMerged->SetValue(0, q0);
+    p.spanMerged->Update();
 
     // tree build alone: time and heap growth, each on a fresh tree
     size_t h0 = heapBytes();
@@ -319,33 +421,42 @@ int main(int argc, char** argv)
     if (qs.empty())
       for (double f : { 0.98, 0.9, 0.75, 0.5, 0.3, 0.1 })
         qs.push_back(range[0] + f * (range[1] - range[0]));
-    std::printf("\n%10s %9s %9s | %9s %9s %9s %9s | %7s %7s\n", "isovalue", "tris", "VTK tris", "TetViz", "VTK scan",
-      "VTK+Span", "VTK+tvIT", "/scan", "/Span");
+    std::printf("\n%10s %9s %9s | %9s %9s %9s %9s %9s | %7s %7s %7s\n", "isovalue", "tris", "VTK tris", "TetViz",
+      "VTK scan", "VTK+Span", "VTK+tvIT", "Span+mrg", "/scan", "/Span", "/mrg");
     json rows = json::array();
     for (double q : qs)
     {
       const Row r = measure(p, q, repeat);
-      std::printf("%10.4f %9lld %9lld | %9.2f %9.2f %9.2f %9.2f | %7.2f %7.2f\n", q, static_cast<long long>(r.ours),
-        static_cast<long long>(r.vtkTris), r.tOurs, r.tScan, r.tSpan, r.tVtkTree, r.tOurs / r.tScan,
-        r.tOurs / r.tSpan);
+      std::printf("%10.4f %9lld %9lld | %9.2f %9.2f %9.2f %9.2f %9.2f | %7.2f %7.2f %7.2f\n", q,
+        static_cast<long long>(r.ours), static_cast<long long>(r.vtkTris), r.tOurs, r.tScan, r.tSpan, r.tVtkTree,
+        r.tSpanMerged, r.tOurs / r.tScan, r.tOurs / r.tSpan, r.tOurs / r.tSpanMerged);
       rows.push_back({ { "isovalue", q }, { "triangles", r.ours }, { "vtk_triangles", r.vtkTris },
         { "tetviz_ms", r.tOurs }, { "vtk_scan_ms", r.tScan }, { "vtk_spanspace_ms", r.tSpan },
-        { "vtk_tvintervaltree_ms", r.tVtkTree } });
+        { "vtk_tvintervaltree_ms", r.tVtkTree }, { "vtk_spanspace_merged_ms", r.tSpanMerged } });
     }
     dj["table"] = rows;
 
     // --- sweep
     if (sweep > 0)
     {
-      std::vector<double> rSpan, rScan, gainScan, gainSpan;
+      std::vector<double> rSpan, rScan, rMerged, gainScan, gainSpan;
       double worst = 0.0, worstQ = 0.0;
       json sw = json::array();
       for (int i = 1; i <= sweep; ++i)
       {
         const double q = range[0] + (range[1] - range[0]) * i / (sweep + 1.0);
-        const Row r = measure(p, q, std::max(1, repeat / 2));
+        const Row r = measure(p, q, repeat);
+        // a failed or wrong extraction must not pass for a fast one: the
+        // counts may differ only by VTK's degenerate triangles (a few)
+        if (std::llabs(static_cast<long long>(r.ours - r.vtkTris)) > 16 + r.vtkTris / 100)
+        {
+          std::printf("FAILED: %lld triangles at %g, VTK %lld\n", static_cast<long long>(r.ours), q,
+            static_cast<long long>(r.vtkTris));
+          status = 1;
+        }
         rSpan.push_back(r.tOurs / r.tSpan);
         rScan.push_back(r.tOurs / r.tScan);
+        rMerged.push_back(r.tOurs / r.tSpanMerged);
         gainScan.push_back(r.tScan - r.tOurs);
         gainSpan.push_back(r.tScan - r.tSpan);
         if (r.tOurs / r.tSpan > worst)
@@ -353,20 +464,26 @@ int main(int argc, char** argv)
           worst = r.tOurs / r.tSpan;
           worstQ = q;
         }
-        sw.push_back({ { "isovalue", q }, { "triangles", r.ours }, { "tetviz_ms", r.tOurs }, { "vtk_scan_ms", r.tScan },
-          { "vtk_spanspace_ms", r.tSpan } });
+        sw.push_back({ { "isovalue", q }, { "triangles", r.ours }, { "vtk_triangles", r.vtkTris },
+          { "tetviz_ms", r.tOurs }, { "vtk_scan_ms", r.tScan }, { "vtk_spanspace_ms", r.tSpan },
+          { "vtk_tvintervaltree_ms", r.tVtkTree }, { "vtk_spanspace_merged_ms", r.tSpanMerged } });
       }
-      const double mSpan = median(rSpan), mScan = median(rScan);
+      const double mSpan = median(rSpan), mScan = median(rScan), mMerged = median(rMerged);
+      const double worstMerged = *std::max_element(rMerged.begin(), rMerged.end());
       const double avgGainOurs = std::accumulate(gainScan.begin(), gainScan.end(), 0.0) / gainScan.size();
       const double avgGainSpan = std::accumulate(gainSpan.begin(), gainSpan.end(), 0.0) / gainSpan.size();
       std::printf("\nsweep of %d isovalues: median ratio TetViz / VTK+SpanSpace %.3f (%.2fx faster), "
                   "TetViz / VTK scan %.3f; worst TetViz / VTK+SpanSpace %.3f at %g\n",
         sweep, mSpan, 1.0 / mSpan, mScan, worst, worstQ);
+      std::printf("like for like (VTK+SpanSpace with MergePointsOn: shared vertices, as TetViz's output): median "
+                  "ratio %.3f (%.2fx faster), worst %.3f\n",
+        mMerged, 1.0 / mMerged, worstMerged);
       std::printf("break-even against the VTK scan: interval tree after %.1f isovalues (build %.1f ms, saves %.2f ms "
                   "each), vtkSpanSpace after %.1f (build %.1f ms, saves %.2f ms each)\n\n",
         avgGainOurs > 0 ? itBuild / avgGainOurs : INFINITY, itBuild, avgGainOurs,
         avgGainSpan > 0 ? ssBuild / avgGainSpan : INFINITY, ssBuild, avgGainSpan);
       dj["sweep"] = { { "isovalues", sweep }, { "median_ratio_vs_spanspace", mSpan }, { "median_ratio_vs_scan", mScan },
+        { "median_ratio_vs_spanspace_merged", mMerged }, { "worst_ratio_vs_spanspace_merged", worstMerged },
         { "worst_ratio_vs_spanspace", worst }, { "worst_isovalue", worstQ },
         { "breakeven_isovalues_interval_tree", avgGainOurs > 0 ? itBuild / avgGainOurs : -1 },
         { "breakeven_isovalues_spanspace", avgGainSpan > 0 ? ssBuild / avgGainSpan : -1 }, { "samples", sw } };

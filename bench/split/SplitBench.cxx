@@ -21,7 +21,11 @@
 // Times: tvProjectedTetrahedraMapper::GetLastRenderTime (the kernel's frame
 // without the visibility sort, which is the same in every row: the centroid
 // sort with the default k-buffer), RenderToImage (no window), one untimed
-// run, then the median of --repeat. The real shared/data/Bucky.raw is a
+// run, then the median of --repeat; the configurations compared in a row
+// (trivial and correct) are timed interleaved, a frame of each in turn, so
+// that a change in the machine's load hits both alike. The DTF case also
+// times the vertex-colour mode (thesis 4.3) without and with the C1
+// splitting of every tetrahedron of colour error Q > 0. The real shared/data/Bucky.raw is a
 // linear ramp, not the C60 density (see its README and Data/README.md), so
 // the default dataset is the embedded analytic C60 field Data/c60.vti on the
 // same 32^3 grid; --data bucky uses the real file anyway.
@@ -99,8 +103,16 @@ double rmse(vtkImageData* a, vtkImageData* b)
 struct Frame
 {
   double ms = 0;
-  vtkIdType drawn = 0, crossed = 0, pieces = 0, triangles = 0;
+  vtkIdType drawn = 0, crossed = 0, pieces = 0, triangles = 0, c1Split = 0;
   double rmse = -1;
+};
+
+/// One configuration of the mapper to time.
+struct Config
+{
+  tvDiscontinuousTransferFunction* dtf = nullptr;
+  int mode = tvProjectedTetrahedraMapper::SPLIT;
+  double c1Threshold = -1.0;
 };
 
 struct Bench
@@ -112,45 +124,92 @@ struct Bench
   int repeat;
   bool reference;
 
-  Frame run(tvDiscontinuousTransferFunction* dtf, int mode)
+  /// Times the configurations interleaved (one frame of each in turn,
+  /// --repeat rounds, after one untimed frame of each), so that a change of
+  /// the machine's load hits every configuration alike; medians.
+  std::vector<Frame> run(const std::vector<Config>& configs)
   {
-    vtkNew<tvProjectedTetrahedraMapper> mapper;
-    mapper->SetInputData(this->grid);
-    vtkNew<vtkCellCenterDepthSort> sort;
-    mapper->SetVisibilitySort(sort);
-    mapper->SetDiscontinuousTransferFunction(dtf);
-    mapper->SetDiscontinuityRendering(mode);
-    vtkNew<vtkVolume> vol;
-    vol->SetMapper(mapper);
-    vol->SetProperty(this->property);
-    vtkNew<vtkImageData> img;
-    mapper->RenderToImage(this->camera, vol, this->size, this->size, img); // untimed
-    std::vector<double> t;
+    const std::size_t n = configs.size();
+    std::vector<vtkSmartPointer<tvProjectedTetrahedraMapper>> mappers(n);
+    std::vector<vtkSmartPointer<vtkVolume>> vols(n);
+    std::vector<vtkSmartPointer<vtkImageData>> imgs(n);
+    std::vector<vtkSmartPointer<vtkCellCenterDepthSort>> sorts(n);
+    for (std::size_t c = 0; c < n; ++c)
+    {
+      mappers[c] = vtkSmartPointer<tvProjectedTetrahedraMapper>::New();
+      mappers[c]->SetInputData(this->grid);
+      sorts[c] = vtkSmartPointer<vtkCellCenterDepthSort>::New();
+      mappers[c]->SetVisibilitySort(sorts[c]);
+      mappers[c]->SetDiscontinuousTransferFunction(configs[c].dtf);
+      mappers[c]->SetDiscontinuityRendering(configs[c].mode);
+      mappers[c]->SetC1Threshold(configs[c].c1Threshold);
+      vols[c] = vtkSmartPointer<vtkVolume>::New();
+      vols[c]->SetMapper(mappers[c]);
+      vols[c]->SetProperty(this->property);
+      imgs[c] = vtkSmartPointer<vtkImageData>::New();
+      mappers[c]->RenderToImage(this->camera, vols[c], this->size, this->size, imgs[c]); // untimed
+    }
+    std::vector<std::vector<double>> t(n);
     for (int r = 0; r < this->repeat; ++r)
     {
-      mapper->RenderToImage(this->camera, vol, this->size, this->size, img);
-      t.push_back(1000 * mapper->GetLastRenderTime());
+      for (std::size_t c = 0; c < n; ++c)
+      {
+        mappers[c]->RenderToImage(this->camera, vols[c], this->size, this->size, imgs[c]);
+        t[c].push_back(1000 * mappers[c]->GetLastRenderTime());
+      }
     }
-    std::sort(t.begin(), t.end());
-    Frame f;
-    f.ms = t[t.size() / 2];
-    f.drawn = mapper->GetLastNumberOfTetrahedraDrawn();
-    f.crossed = mapper->GetLastNumberOfTetrahedraCrossed();
-    f.pieces = mapper->GetLastNumberOfSplitPieces();
-    f.triangles = mapper->GetLastNumberOfIsosurfaceTriangles();
-    if (this->reference)
+    std::vector<Frame> frames(n);
+    for (std::size_t c = 0; c < n; ++c)
     {
-      vtkNew<tvReferenceVolumeRenderer> ref;
-      ref->SetInputData(this->grid);
-      ref->SetCamera(this->camera);
-      ref->SetVolumeProperty(this->property);
-      ref->SetDiscontinuousTransferFunction(dtf);
-      ref->SetSize(this->size, this->size);
-      ref->Update();
-      f.rmse = rmse(img, ref->GetOutput());
+      std::sort(t[c].begin(), t[c].end());
+      Frame& f = frames[c];
+      f.ms = t[c][t[c].size() / 2];
+      tvProjectedTetrahedraMapper* m = mappers[c];
+      f.drawn = m->GetLastNumberOfTetrahedraDrawn();
+      f.crossed = m->GetLastNumberOfTetrahedraCrossed();
+      f.pieces = m->GetLastNumberOfSplitPieces();
+      f.triangles = m->GetLastNumberOfIsosurfaceTriangles();
+      f.c1Split = m->GetLastNumberOfC1Split();
+      if (this->reference)
+      {
+        // One reference per distinct DTF (the mode does not change it).
+        std::size_t same = c;
+        for (std::size_t k = 0; k < c; ++k)
+        {
+          if (configs[k].dtf == configs[c].dtf)
+          {
+            same = k;
+            break;
+          }
+        }
+        if (same == c)
+        {
+          vtkNew<tvReferenceVolumeRenderer> ref;
+          ref->SetInputData(this->grid);
+          ref->SetCamera(this->camera);
+          ref->SetVolumeProperty(this->property);
+          ref->SetDiscontinuousTransferFunction(configs[c].dtf);
+          ref->SetSize(this->size, this->size);
+          ref->Update();
+          this->refs.push_back(ref->GetOutput());
+          this->refIndex.push_back(c);
+        }
+        for (std::size_t k = 0; k < this->refIndex.size(); ++k)
+        {
+          if (configs[this->refIndex[k]].dtf == configs[c].dtf)
+          {
+            f.rmse = rmse(imgs[c], this->refs[k]);
+          }
+        }
+      }
     }
-    return f;
+    this->refs.clear();
+    this->refIndex.clear();
+    return frames;
   }
+
+  std::vector<vtkSmartPointer<vtkImageData>> refs;
+  std::vector<std::size_t> refIndex;
 };
 
 std::string fmt(double v, int prec)
@@ -235,15 +294,17 @@ int main(int argc, char** argv)
   std::printf("Table 4.1: one isosurface (opacity 0.6, shaded) inside the volume\n");
   std::printf("%6s %10s %12s %10s %9s %11s %11s %13s %12s %12s\n", "thr", "iso tris", "tets rendered", "overhead",
     "factor", "trivial ms", "correct ms", "trivial x f", "rmse trivial", "rmse split");
-  const Frame plain = bench.run(nullptr, 0);
+  const Frame plain = bench.run({ Config{} })[0];
   json rows = json::array();
   for (double v : values)
   {
     vtkNew<tvDiscontinuousTransferFunction> dtf;
     dtf->AddIsosurface(lo + v * w, 0.95, 0.85, 0.3, 0.6);
     dtf->ShadingOn();
-    const Frame trivial = bench.run(dtf, tvProjectedTetrahedraMapper::TRIVIAL_FACET_BEHIND);
-    const Frame correct = bench.run(dtf, tvProjectedTetrahedraMapper::SPLIT);
+    const std::vector<Frame> fr = bench.run({ Config{ dtf, tvProjectedTetrahedraMapper::TRIVIAL_FACET_BEHIND },
+      Config{ dtf, tvProjectedTetrahedraMapper::SPLIT } });
+    const Frame& trivial = fr[0];
+    const Frame& correct = fr[1];
     const vtkIdType rendered = correct.drawn - correct.crossed + correct.pieces;
     const vtkIdType overhead = correct.pieces - correct.crossed;
     const double factor = double(rendered) / double(correct.drawn);
@@ -269,9 +330,14 @@ int main(int argc, char** argv)
     const double l2[4] = { 0.9, 0.5, 0.1, 0.9 }, v2[4] = { 1.0, 1.0, 1.0, 0.5 }, r2[4] = { 0.2, 0.9, 0.3, 0.05 };
     dtf->AddDiscontinuity(lo + 0.45 * w, l2, v2, r2);
   }
-  const Frame dtfTrivial = bench.run(dtf, tvProjectedTetrahedraMapper::TRIVIAL_FACET_BEHIND);
-  const Frame dtfSplit = bench.run(dtf, tvProjectedTetrahedraMapper::SPLIT);
-  const Frame base = bench.run(nullptr, 0);
+  const std::vector<Frame> fd = bench.run({ Config{ dtf, tvProjectedTetrahedraMapper::TRIVIAL_FACET_BEHIND },
+    Config{ dtf, tvProjectedTetrahedraMapper::SPLIT }, Config{}, Config{ dtf, tvProjectedTetrahedraMapper::VERTEX_COLORS },
+    Config{ dtf, tvProjectedTetrahedraMapper::VERTEX_COLORS, 0.0 } });
+  const Frame& dtfTrivial = fd[0];
+  const Frame& dtfSplit = fd[1];
+  const Frame& base = fd[2];
+  const Frame& vertex = fd[3];
+  const Frame& vertexC1 = fd[4];
   std::printf("DTF with two jumps (0.20, 0.45 of the range; a surface on the second):\n");
   std::printf("  %lld of %lld drawn tetrahedra contain a discontinuity -> %lld pieces: %lld tetrahedra rendered "
               "(factor %.2f)\n",
@@ -283,9 +349,15 @@ int main(int argc, char** argv)
               "split %.1f ms (x%.2f of plain), rmse %s\n",
     base.ms, dtfTrivial.ms, dtfTrivial.rmse < 0 ? "-" : fmt(dtfTrivial.rmse, 3).c_str(), dtfSplit.ms,
     dtfSplit.ms / base.ms, dtfSplit.rmse < 0 ? "-" : fmt(dtfSplit.rmse, 3).c_str());
+  std::printf("  vertex colours (thesis 4.3, split at the jumps): %.1f ms, rmse %s; with the %lld tetrahedra of "
+              "colour error Q > 0 also split at their worst C1 breakpoint: %.1f ms, rmse %s\n",
+    vertex.ms, vertex.rmse < 0 ? "-" : fmt(vertex.rmse, 3).c_str(), static_cast<long long>(vertexC1.c1Split),
+    vertexC1.ms, vertexC1.rmse < 0 ? "-" : fmt(vertexC1.rmse, 3).c_str());
   j["dtf"] = { { "tets_drawn", dtfSplit.drawn }, { "tets_crossed", dtfSplit.crossed }, { "pieces", dtfSplit.pieces },
     { "plain_ms", base.ms }, { "trivial_ms", dtfTrivial.ms }, { "split_ms", dtfSplit.ms },
-    { "rmse_trivial", dtfTrivial.rmse }, { "rmse_split", dtfSplit.rmse } };
+    { "rmse_trivial", dtfTrivial.rmse }, { "rmse_split", dtfSplit.rmse }, { "vertex_colors_ms", vertex.ms },
+    { "rmse_vertex_colors", vertex.rmse }, { "c1_split", vertexC1.c1Split }, { "vertex_colors_c1_ms", vertexC1.ms },
+    { "rmse_vertex_colors_c1", vertexC1.rmse } };
   if (!jsonFile.empty())
   {
     std::ofstream(jsonFile) << j.dump(2) << "\n";

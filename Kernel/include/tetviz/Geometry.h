@@ -21,6 +21,28 @@ inline Vec3 cross(const Vec3& a, const Vec3& b)
 }
 double norm(const Vec3& a);
 
+/// Barycentric coordinates lambda of q in the tetrahedron (a, b, c, d), in
+/// double (lambda[0] for a). Returns det[b-a, c-a, d-a]; lambda is written
+/// only when that is finite and non-zero.
+inline double barycentricCoordinates(
+  const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, const Vec3& q, double lambda[4])
+{
+  const Vec3 e1 = sub(b, a), e2 = sub(c, a), e3 = sub(d, a), r = sub(q, a);
+  const Vec3 c23 = cross(e2, e3);
+  const double det = dot(e1, c23);
+  if (det != 0.0 && det - det == 0.0)
+  {
+    const double l1 = dot(r, c23) / det;
+    const double l2 = dot(e1, cross(r, e3)) / det;
+    const double l3 = dot(e1, cross(e2, r)) / det;
+    lambda[0] = 1.0 - l1 - l2 - l3;
+    lambda[1] = l1;
+    lambda[2] = l2;
+    lambda[3] = l3;
+  }
+  return det;
+}
+
 /// det[b-a, c-a, d-a] / 6 (floating point).
 double signedVolume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
 

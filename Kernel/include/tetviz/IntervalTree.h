@@ -30,6 +30,8 @@
 // Query (the thesis's visit, iterative), from the root:
 //  - q <  d: report AL entries while a <= q (stop at the first a > q), go left;
 //  - q >  d: report DR entries while b >= q (stop at the first b < q), go right;
+//    (the stop is found by binary search on the sorted keys, so the keys are
+//    read O(log) times per visited node and only the reported ids are read);
 //  - q == d: report the whole AL list and stop (no interval below or above
 //    the node can contain q).
 // Children whose subtree holds no interval are stored as -1, so the walk stops
@@ -52,6 +54,7 @@
 #include "tetviz/Core.h"
 #include "tetviz/MeshView.h"
 
+#include <algorithm>
 #include <cstddef>
 #include <vector>
 
@@ -183,11 +186,7 @@ void IntervalTree::visit(double q, F&& f) const
     {
       // AL ascending by a: every entry has b >= d > q, so it is active iff a <= q.
       const double* key = this->ALKeys.data() + n.begin;
-      Id k = 0;
-      while (k < n.count && key[k] <= q)
-      {
-        ++k;
-      }
+      const Id k = static_cast<Id>(std::upper_bound(key, key + n.count, q) - key);
       if (k > 0)
       {
         f(this->ALCells.data() + n.begin, k);
@@ -198,11 +197,8 @@ void IntervalTree::visit(double q, F&& f) const
     {
       // DR descending by b: every entry has a <= d < q, so it is active iff b >= q.
       const double* key = this->DRKeys.data() + n.begin;
-      Id k = 0;
-      while (k < n.count && key[k] >= q)
-      {
-        ++k;
-      }
+      const Id k =
+        static_cast<Id>(std::partition_point(key, key + n.count, [q](double b) { return b >= q; }) - key);
       if (k > 0)
       {
         f(this->DRCells.data() + n.begin, k);

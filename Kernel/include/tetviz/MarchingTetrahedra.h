@@ -66,14 +66,24 @@
 //
 // Output order: isovalue by isovalue; inside one isovalue, triangles follow
 // the order of the processed cells (tet order in a full scan; the tree's
-// order, or ascending tet order when sortActiveCells is on, otherwise);
-// vertices are ordered by key (edge points by edge id and grey points by
-// point id, interleaved as key = 2*edge or 2*point+1). The output is
-// identical whatever the number of threads.
+// order, or ascending tet order when sortActiveCells is on, otherwise).
+// Vertices: first the edge points, each created by the edge's owner (the
+// smallest non-flat tet id around the edge whose scalars are not NaN; it is
+// active whenever the edge is crossed), in the order of the processed cells
+// and, inside a cell, of its local edges; then the points that have no owner
+// among the processed cells (grey mesh points, edges whose tets are all flat,
+// owners missing from a caller's cell list), in the order of their first use
+// by a triangle. The output is identical whatever the number of threads and
+// the grain size.
 //
-// Complexity: O(k log k) for k active cells of one isovalue (classification
-// and triangles O(k), parallel; vertex merging by a parallel sort of the
-// triangle corner keys), memory O(k). A full scan adds O(m) classification.
+// Complexity: O(k) for k active cells of one isovalue (classification,
+// triangles, vertex numbering and positions, all parallel over fixed chunks
+// of the cell list; no hashing, no clearing of O(mesh) buffers: the slot
+// table of the numbering is epoch-stamped), memory O(k) plus the persistent
+// O(m) tables (packed tet records, slot table), kept between calls with the
+// chunk buffers. The tree path orders the k cells ascending by a sort when
+// k < m/1024, else through a bitmap (m/64 words read). A full scan adds
+// O(m) classification.
 // NaN scalars: a tet with a NaN vertex is skipped.
 #pragma once
 
@@ -84,6 +94,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <mutex>
 #include <vector>
 
@@ -139,6 +150,34 @@ struct Isosurface
   Id numberOfTriangles() const { return static_cast<Id>(this->triangles.size() / 3); }
 };
 
+/// Where extract() writes the output of one isovalue, for callers that hold
+/// their own arrays (e.g. VTK's: the filter avoids a copy). The pointers are
+/// set by IsosurfaceSink::allocate; null optional arrays are not written.
+struct IsosurfaceBlock
+{
+  double* points = nullptr;      // 3 per vertex; or
+  float* pointsFloat = nullptr;  // 3 per vertex, single precision (one of the two is required)
+  Id* triangles = nullptr;       // 3 vertex ids per triangle (required), vertexBase added
+  Id vertexBase = 0;
+  Id* triangleTet = nullptr;     // source tet per triangle (optional)
+  /// VTK-style cell offsets (optional): offsets[i] = offsetBase + 3 i for
+  /// i = 0 .. triangles (one more entry than triangles).
+  Id* offsets = nullptr;
+  Id offsetBase = 0;
+  IsoVertexSource* sources = nullptr; // optional, only written when computeSources
+  double* normals = nullptr;          // optional, 3 per vertex (needs gradients); or
+  float* normalsFloat = nullptr;
+};
+
+class IsosurfaceSink
+{
+public:
+  virtual ~IsosurfaceSink() = default;
+  /// Called once per isovalue, in isovalue order, on the calling thread, when
+  /// the counts of isovalue `valueIndex` are known (possibly 0 and 0).
+  virtual IsosurfaceBlock allocate(std::int32_t valueIndex, Id triangles, Id vertices) = 0;
+};
+
 struct MarchingTetrahedraOptions
 {
   /// Use the FaceAdjacency (when given) for class-5 faces; off: thesis rule only.
@@ -150,9 +189,9 @@ struct MarchingTetrahedraOptions
   /// Sort each isovalue's active cell list (from the tree or the caller)
   /// ascending first: the same triangle order as a full scan, better locality.
   bool sortActiveCells = true;
-  /// Cells per parallel task. The split depends only on this, never on the
-  /// number of threads, so results are deterministic.
-  Id grainSize = 4096;
+  /// Cells per parallel task (clamped to [1, 131072]). The output depends
+  /// neither on it nor on the number of threads.
+  Id grainSize = 2048;
 };
 
 /// The 81-case table, for tests and for callers that need the class.
@@ -180,7 +219,9 @@ public:
   /// `edges` must be buildEdgeTable(mesh.tets, ...) of the same mesh;
   /// `adjacency` (may be null: thesis class-5 rule only) buildFaceAdjacency of
   /// the same mesh. The mesh must have scalars. The referenced objects must
-  /// outlive the extractor.
+  /// outlive the extractor, and the scalars must not change while it exists
+  /// (the edge owners depend on which tets have a NaN; extract() throws when
+  /// it detects such a change).
   MarchingTetrahedra(const MeshView& mesh, const EdgeTable& edges, const FaceAdjacency* adjacency = nullptr);
 
   /// 3 doubles per point (tetviz::vertexGradients); null: no normals.
@@ -201,34 +242,56 @@ public:
   Isosurface extract(const std::vector<double>& isovalues, const std::vector<std::vector<Id>>& cells,
     const Monitor& m = silentMonitor()) const;
 
+  /// The same extractions written through a sink (same vertex and triangle
+  /// order as the Isosurface versions); return the counters.
+  MarchingTetrahedraStats extract(const std::vector<double>& isovalues, IsosurfaceSink& sink,
+    const Monitor& m = silentMonitor()) const;
+  MarchingTetrahedraStats extract(const std::vector<double>& isovalues, const IntervalTree& tree,
+    IsosurfaceSink& sink, const Monitor& m = silentMonitor()) const;
+  MarchingTetrahedraStats extract(const std::vector<double>& isovalues, const std::vector<std::vector<Id>>& cells,
+    IsosurfaceSink& sink, const Monitor& m = silentMonitor()) const;
+
+  ~MarchingTetrahedra();
+
 private:
-  // Appends the isosurface of isovalues[j] over `cells` (null: all tets).
-  void extractOne(double q, std::int32_t j, std::size_t nValues, const Id* cells, Id count, Isosurface& out,
-    const Monitor& m) const;
-  void begin(Isosurface& out, std::size_t values) const;
+  struct Scratch;
+  // The isosurface of isovalues[j] over `cells` (null: all tets) into the
+  // sink; `complete`: the list holds every active cell (full scan, tree), so
+  // every crossed edge's owner is in it.
+  void extractOne(double q, std::int32_t j, std::size_t nValues, const Id* cells, Id count, bool complete,
+    IsosurfaceSink& sink, MarchingTetrahedraStats& stats, const Monitor& m) const;
+  void checkGradients() const;
 
   MeshView Mesh;
   const EdgeTable& Edges;
   const FaceAdjacency* Adjacency;
   const std::vector<double>* Gradients = nullptr;
   MarchingTetrahedraOptions Options;
-  // Vertex numbering scratch: one slot per edge and per point (-1 = free),
-  // allocated on first use and returned to all -1 after every extraction, so
-  // shared vertices are found in O(1) without sorting or hashing. Guarded by
-  // SlotMutex: concurrent extract() calls on one object are safe (they
-  // serialize on the numbering step).
-  mutable std::vector<Id> Slot;
-  // exact orientation sign of every tet (+1, 0, -1), computed once
+  // exact orientation sign of every tet (+1, 0, -1; 2: bad point id), computed once
   std::vector<std::int8_t> Orientation;
-  struct TetRecord
+  // per tet: bits 0-5 = the tet owns local edge k (creates its vertex),
+  // bits 8-13 = local edge k has an owner
+  std::vector<std::uint16_t> EdgeMasks;
+  // 32 bytes (two per cache line): vertices and edge ids as a base and
+  // 16-bit offsets; `wide` when an offset does not fit (then the extraction
+  // reads the mesh arrays for that tet)
+  struct alignas(32) TetRecord
   {
-    std::uint32_t v[4];
-    std::uint32_t e[6];
-    std::int32_t orientation;
-    std::int32_t pad;
+    std::uint32_t v0;    // first vertex
+    std::uint32_t e0;    // smallest edge id
+    std::int16_t dv[3];  // v[k] = v0 + dv[k-1], k = 1..3
+    std::uint16_t de[6]; // e[k] = e0 + de[k]
+    std::uint16_t masks; // EdgeMasks
+    std::int8_t orientation;
+    std::uint8_t wide;
   };
   std::vector<TetRecord> Packed;
-  mutable std::mutex SlotMutex;
+  // Per-extraction scratch kept between calls (chunk buffers, the
+  // epoch-stamped vertex slot table, the active-cell bitmap), guarded by
+  // ScratchMutex: concurrent extract() calls on one object are safe and
+  // serialize.
+  mutable std::unique_ptr<Scratch> Work;
+  mutable std::mutex ScratchMutex;
 };
 
 } // namespace tetviz

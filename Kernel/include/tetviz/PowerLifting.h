@@ -20,7 +20,11 @@
 //  2. Start: the paraboloid, or the paraboloid plus a small concave function
 //     of the point index (breaks cospherical ties the way a pulling
 //     triangulation in index order does; the Kuhn split of a structured grid
-//     in VTK's point order is one), whichever violates fewer face rows.
+//     in VTK's point order is one), whichever violates fewer face rows. For a
+//     mesh split from a structured grid (LiftingOptions::grid) also the
+//     index-space heights of the split and the smooth-basis heights of
+//     LiftingBasis.h (a max-min LP with a few dozen unknowns), which leave
+//     40 rows of Blunt Fin to repair where the paraboloid leaves 66k.
 //  3. Local repair: relaxation for linear inequalities (Agmon, Motzkin and
 //     Schoenberg, over-relaxed Gauss-Seidel sweeps over the violated rows),
 //     one row per internal face "bend >= margin"; it ends in finitely many
@@ -52,6 +56,7 @@
 // change an image). Faces shared by more than two tets are ignored (reported).
 #pragma once
 
+#include "tetviz/LiftingBasis.h"
 #include "tetviz/MeshView.h"
 
 #include <string>
@@ -91,10 +96,24 @@ struct LiftingOptions
   /// Optional start: heights, one per input point, of a lifting that nearly
   /// works (e.g. structuredLiftingHeights() of the grid a mesh was split
   /// from: exact for an affine grid, a few faces off on a curvilinear one).
-  /// The starts |p|^2 + beta * startHeights for beta over 13 decades are
-  /// tried besides the others, and the one leaving the fewest rows violated
-  /// is kept. Empty: not used. Wrong size: tetviz::Error.
+  /// The starts |p|^2 + beta * startHeights for beta over 13 decades, and
+  /// the start heights alone, are tried besides the others, and the one
+  /// leaving the fewest rows violated is kept. Empty: not used. Wrong size:
+  /// tetviz::Error.
   std::vector<double> startHeights;
+  /// Optional: the structured grid the mesh was split from (dims, split,
+  /// grid index of every point; LiftingBasis.h). When valid, the index-space
+  /// heights of the split (structuredLiftingHeights) are tried as a start like
+  /// startHeights, and, when rows are still violated, the smooth-basis start
+  /// (smoothBasisLiftingHeights: a max-min LP with a few dozen unknowns over
+  /// smooth functions of the grid index and position), which lifts a smooth
+  /// curvilinear grid but for a few rows that the local repair then fixes.
+  /// Invalid dims: not used; a grid index that does not match the mesh:
+  /// tetviz::Error.
+  StructuredGridOrigin grid;
+  /// Use the smooth-basis start when `grid` is valid.
+  bool smoothBasisStart = true;
+  BasisLiftingOptions basis;
   /// Relaxation: over-relaxation factor (0 < omega < 2) and sweeps at most
   /// (0: until it converges or stalls).
   double relaxOmega = 1.8;
@@ -136,6 +155,11 @@ struct LiftingStats
   double startPerturbation = 0; // factor of the index perturbation used (0: plain paraboloid)
   double startHeightsFactor = 0; // beta of the startHeights start used (0: not used)
   Id startHeightsViolations = -1; // rows below acceptMargin for the best startHeights start (-1: none given)
+  Id gridHeightsViolations = -1;  // the same for the index-space heights of LiftingOptions::grid (-1: not tried)
+  Id basisViolations = -1;   // the same for the smooth-basis heights (-1: not tried)
+  int startSource = 0;       // the start used: 0 paraboloid (perturbed or not), 1 startHeights, 2 grid index heights, 3 smooth basis
+  BasisLiftingInfo basis;    // the smooth-basis start, when tried
+  double secondsBasis = 0;   // of which the smooth-basis start
   Id lpRows = 0;             // face rows in the final LP
   Id lpBoundaryRows = 0;     // boundary (non-convex) rows in the final LP
   Id lpColumns = 0;

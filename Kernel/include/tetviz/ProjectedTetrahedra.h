@@ -92,7 +92,15 @@ enum class DtfRendering : std::uint8_t
   /// drawn before its tetrahedron, back to front: thesis Table 4.1) ...
   TrivialFacetBehind,
   /// ... or in front of it (drawn after its tetrahedron).
-  TrivialFacetInFront
+  TrivialFacetInFront,
+  /// The hardware model of the thesis (4.3): colour and opacity evaluated
+  /// at the vertices only, of every tetrahedron or split piece, and
+  /// interpolated linearly inside it (Gouraud). Discontinuities are split
+  /// as in Split; inside a block the kinks of the function (C1 breakpoints)
+  /// are lost, by the colour error Q of each tetrahedron, unless it is also
+  /// split at its worst breakpoint: the tets with Q > c1Threshold, at most
+  /// c1Budget of them (4.3.1).
+  VertexColors
 };
 
 struct ProjectedTetrahedraOptions
@@ -104,10 +112,10 @@ struct ProjectedTetrahedraOptions
   /// C1 breakpoints (thesis 4.3.1): when >= 0, the colour error Q(sigma)
   /// (DiscontinuousTransferFunction::colorError) of every visible
   /// tetrahedron is computed each frame, and those with Q > c1Threshold,
-  /// at most c1Budget of them (largest Q first; < 0: no limit), are the
-  /// ones a vertex-colour renderer would split at their worst breakpoint
-  /// (reported in the stats; this renderer integrates every breakpoint
-  /// exactly per pixel anyway, so the image does not change).
+  /// at most c1Budget of them (largest Q first, ties by depth order; < 0:
+  /// no limit), are split at their worst breakpoint (DtfRendering::
+  /// VertexColors; the other modes integrate every breakpoint exactly per
+  /// pixel, so there they are only counted).
   double c1Threshold = -1.0;
   Id c1Budget = -1;
 };
@@ -135,7 +143,7 @@ struct ProjectedTetrahedraStats
   Id surfaceFragments = 0;   // (pixel, facet) surface composites
   Id localOrderViolations = 0; // pixel segments of a split tet met out of depth order (orderSplit check)
   Id c1Candidates = 0;       // tets with Q > c1Threshold
-  Id c1Split = 0;            // of these, within the budget
+  Id c1Split = 0;            // of these, within the budget (split at their worst breakpoint in VertexColors mode)
   double c1MaxError = 0.0;   // largest Q(sigma) of the frame
   double seconds = 0.0;
 };

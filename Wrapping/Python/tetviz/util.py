@@ -2,7 +2,8 @@
 
 import os
 
-__all__ = ["data_dir", "real_data", "embedded_data"]
+__all__ = ["data_dir", "real_data", "embedded_data", "tet_mesh", "diagonal", "frame_camera", "rgba8_difference",
+           "write_panels"]
 
 
 def data_dir():
@@ -32,3 +33,85 @@ def embedded_data(name):
     from . import _config
 
     return os.path.join(_config.EMBEDDED_DATA_DIR, name)
+
+
+def tet_mesh(path, split=6):
+    """Reads any dataset tvDatasetReader reads and returns it as a tetrahedral
+    vtkUnstructuredGrid (tvTetrahedralize; `split` 5 or 6 tets per hexahedron)."""
+    from . import tvDatasetReader, tvTetrahedralize
+
+    reader = tvDatasetReader()
+    reader.SetFileName(path)
+    tets = tvTetrahedralize()
+    tets.SetInputConnection(reader.GetOutputPort())
+    if split == 5:
+        tets.SetTetsPerHexToFive()
+    tets.Update()
+    return tets.GetOutput()
+
+
+def diagonal(dataset):
+    """Length of the bounding-box diagonal of a dataset."""
+    import math
+
+    b = dataset.GetBounds()
+    return math.sqrt((b[1] - b[0]) ** 2 + (b[3] - b[2]) ** 2 + (b[5] - b[4]) ** 2)
+
+
+def frame_camera(camera, dataset, azimuth=0.0, elevation=0.0, zoom=1.0):
+    """Points a vtkCamera at the centre of the dataset from along +z, at the
+    distance where the bounding sphere fills the view angle, then turns it by
+    azimuth and elevation (degrees) and zooms."""
+    import math
+
+    b = dataset.GetBounds()
+    c = [(b[0] + b[1]) / 2, (b[2] + b[3]) / 2, (b[4] + b[5]) / 2]
+    camera.SetFocalPoint(c)
+    camera.SetPosition(c[0], c[1], c[2] + 0.5 * diagonal(dataset) / math.sin(math.radians(camera.GetViewAngle() / 2)))
+    camera.Azimuth(azimuth)
+    camera.Elevation(elevation)
+    camera.OrthogonalizeViewUp()
+    if zoom != 1.0:
+        camera.Zoom(zoom)
+    return camera
+
+
+def rgba8_difference(a, b):
+    """RMSE and largest difference, in 1/255, between the "RGBA8" arrays of two
+    images of the same size (RenderToImage, tvReferenceVolumeRenderer)."""
+    import math
+
+    qa = a.GetPointData().GetArray("RGBA8")
+    qb = b.GetPointData().GetArray("RGBA8")
+    if qa is None or qb is None or qa.GetNumberOfValues() != qb.GetNumberOfValues():
+        raise ValueError("rgba8_difference: both images need RGBA8 arrays of the same size")
+    d = [abs(qa.GetValue(k) - qb.GetValue(k)) for k in range(qa.GetNumberOfValues())]
+    return math.sqrt(sum(x * x for x in d) / len(d)), max(d)
+
+
+def write_panels(images, path):
+    """Writes the RGB of the "RGBA8" arrays of equally sized images side by
+    side, left to right, into one PNG (over black)."""
+    from vtkmodules.vtkCommonDataModel import vtkImageData
+    from vtkmodules.vtkIOImage import vtkPNGWriter
+
+    dims = images[0].GetDimensions()
+    w, h = dims[0], dims[1]
+    rgb = vtkImageData()
+    rgb.SetDimensions(len(images) * w, h, 1)
+    rgb.AllocateScalars(3, 3)  # VTK_UNSIGNED_CHAR, 3 components
+    s = rgb.GetPointData().GetScalars()
+    for k, img in enumerate(images):
+        if tuple(img.GetDimensions()[:2]) != (w, h):
+            raise ValueError("write_panels: the images differ in size")
+        q = img.GetPointData().GetArray("RGBA8")
+        for j in range(h):
+            for i in range(w):
+                p = j * w + i
+                o = j * len(images) * w + k * w + i
+                for ch in range(3):
+                    s.SetValue(3 * o + ch, q.GetValue(4 * p + ch))
+    writer = vtkPNGWriter()
+    writer.SetFileName(path)
+    writer.SetInputData(rgb)
+    writer.Write()
