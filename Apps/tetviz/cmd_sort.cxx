@@ -46,20 +46,8 @@ struct SortOptions
   std::string save;
 };
 
-/// The kernel's view of an all-tet VTK grid (the shared bridge: zero copy
-/// where the arrays allow) and its face adjacency.
-struct KernelMesh
-{
-  tvKernelBridge::MeshBridge bridge;
-  tetviz::MeshView view;
-  tetviz::FaceAdjacency adj;
-  explicit KernelMesh(vtkUnstructuredGrid* g)
-  {
-    tvKernelBridge::makeMeshView(g, nullptr, 0, bridge);
-    view = bridge.view;
-    adj = tetviz::buildFaceAdjacency(view.tets, view.numberOfPoints());
-  }
-};
+/// The kernel's view of an all-tet VTK grid and its face adjacency.
+using KernelMesh = tvKernelBridge::MeshWithFaces;
 
 struct Outcome
 {

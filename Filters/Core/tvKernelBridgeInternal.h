@@ -27,6 +27,7 @@
 // coordinates, magnitudes) is converted into a buffer the caller holds.
 #pragma once
 
+#include "tetviz/Adjacency.h"
 #include "tetviz/Core.h"
 #include "tetviz/MeshView.h"
 
@@ -523,6 +524,22 @@ inline void gatherAttributes(vtkDataSetAttributes* in, vtkDataSetAttributes* out
 }
 
 // ------------------------------------------------------------------ algorithm glue
+
+/// The kernel's view of an all-tet grid (zero copy where the arrays allow,
+/// no scalars) with its face adjacency: what the visibility sorts and their
+/// checkers need.
+struct MeshWithFaces
+{
+  MeshBridge bridge;
+  tetviz::MeshView view;
+  tetviz::FaceAdjacency adj;
+  explicit MeshWithFaces(vtkUnstructuredGrid* g)
+  {
+    makeMeshView(g, nullptr, 0, this->bridge);
+    this->view = this->bridge.view;
+    this->adj = tetviz::buildFaceAdjacency(this->view.tets, this->view.numberOfPoints());
+  }
+};
 
 /// A Monitor forwarding progress to alg->UpdateProgress (mapped into
 /// [from, to]), abort to alg->GetAbortExecute(), warnings and errors to the

@@ -649,6 +649,33 @@ inline bool dtfVisible(const DiscontinuousTransferFunction& dtf, double lo, doub
   return false;
 }
 
+/// Colour (premultiplied) and transmittance of the segment [ta, tb] of a ray
+/// through a tetrahedron (or piece) whose colour and opacity are interpolated
+/// linearly from its four vertices' values vc (Gouraud, thesis 4.3): the
+/// barycentric weight of vertex f at depth t is (num_f - t den_f) invH_f;
+/// `length` is the segment's length.
+inline void vertexInterpolatedSegment(const Rgba vc[4], const double num[4], const double den[4],
+  const double invH[4], double ta, double tb, double length, double invUnit, double rgb[3], double& T)
+{
+  double c0[4] = { 0, 0, 0, 0 }, c1[4] = { 0, 0, 0, 0 };
+  for (int f = 0; f < 4; ++f)
+  {
+    const double l0 = (num[f] - ta * den[f]) * invH[f], l1 = (num[f] - tb * den[f]) * invH[f];
+    const double q[4] = { vc[f].r, vc[f].g, vc[f].b, vc[f].a };
+    for (int k = 0; k < 4; ++k)
+    {
+      c0[k] += l0 * q[k];
+      c1[k] += l1 * q[k];
+    }
+  }
+  double w0, w1;
+  pieceWeights(std::max(c0[3], 0.0) * invUnit * length, std::max(c1[3], 0.0) * invUnit * length, w0, w1, T);
+  for (int k = 0; k < 3; ++k)
+  {
+    rgb[k] = std::max(c0[k], 0.0) * w0 + std::max(c1[k], 0.0) * w1;
+  }
+}
+
 /// The DTF block of a split piece in local block `lb` (between sc.vals[lb-1]
 /// and sc.vals[lb]): i0 plus the discontinuities among the values below it.
 inline int pieceBlock(const SplitScratch& sc, int i0, int lb)
@@ -950,24 +977,12 @@ void renderCrossedTet(const TileJob& J, TileState& st, TileCounters& cnt, SplitS
           if (gouraud)
           {
             // Colour and opacity interpolated from the piece's vertices.
-            const Rgba* pv = &sc.pieceColors[static_cast<std::size_t>(it.index) * 4];
-            double c0[4] = { 0, 0, 0, 0 }, c1[4] = { 0, 0, 0, 0 };
-            for (int f = 0; f < 4; ++f)
-            {
-              const double l0 = (pnum[f] - pa * pden[f]) * pl[20 + f], l1 = (pnum[f] - pb * pden[f]) * pl[20 + f];
-              const double q[4] = { pv[f].r, pv[f].g, pv[f].b, pv[f].a };
-              for (int k = 0; k < 4; ++k)
-              {
-                c0[k] += l0 * q[k];
-                c1[k] += l1 * q[k];
-              }
-            }
-            double w0, w1, pT;
-            const double plen = (pb - pa) * dl;
-            pieceWeights(std::max(c0[3], 0.0) * J.invUnit * plen, std::max(c1[3], 0.0) * J.invUnit * plen, w0, w1, pT);
+            double prgb[3], pT;
+            vertexInterpolatedSegment(&sc.pieceColors[static_cast<std::size_t>(it.index) * 4], pnum, pden, pl + 20, pa,
+              pb, (pb - pa) * dl, J.invUnit, prgb, pT);
             for (int k = 0; k < 3; ++k)
             {
-              rgb[k] += T * (std::max(c0[k], 0.0) * w0 + std::max(c1[k], 0.0) * w1);
+              rgb[k] += T * prgb[k];
             }
             T *= pT;
             ++cnt.pieces;
@@ -1005,23 +1020,7 @@ void renderCrossedTet(const TileJob& J, TileState& st, TileCounters& cnt, SplitS
         {
           // DTF applied at the vertices only: colour and opacity
           // interpolated linearly from the vertices' values.
-          double c0[4] = { 0, 0, 0, 0 }, c1[4] = { 0, 0, 0, 0 };
-          for (int f = 0; f < 4; ++f)
-          {
-            const double l0 = (num[f] - tin * den[f]) * invH[f], l1 = (num[f] - tout * den[f]) * invH[f];
-            const double q[4] = { vv[f].r, vv[f].g, vv[f].b, vv[f].a };
-            for (int k = 0; k < 4; ++k)
-            {
-              c0[k] += l0 * q[k];
-              c1[k] += l1 * q[k];
-            }
-          }
-          double w0, w1;
-          pieceWeights(std::max(c0[3], 0.0) * J.invUnit * len, std::max(c1[3], 0.0) * J.invUnit * len, w0, w1, vT);
-          for (int k = 0; k < 3; ++k)
-          {
-            vr[k] = std::max(c0[k], 0.0) * w0 + std::max(c1[k], 0.0) * w1;
-          }
+          vertexInterpolatedSegment(vv, num, den, invH, tin, tout, len, J.invUnit, vr, vT);
           ++cnt.pieces;
         }
         else
@@ -1250,23 +1249,7 @@ void renderTile(const TileJob& J, int tile, TileState& st, TileCounters& cnt)
         pe.t1 = tout;
         if (gouraud)
         {
-          double c0[4] = { 0, 0, 0, 0 }, c1[4] = { 0, 0, 0, 0 };
-          for (int f = 0; f < 4; ++f)
-          {
-            const double l0 = (num[f] - tin * den[f]) * invH[f], l1 = (num[f] - tout * den[f]) * invH[f];
-            const double q[4] = { vc[f].r, vc[f].g, vc[f].b, vc[f].a };
-            for (int c = 0; c < 4; ++c)
-            {
-              c0[c] += l0 * q[c];
-              c1[c] += l1 * q[c];
-            }
-          }
-          double w0, w1;
-          pieceWeights(std::max(c0[3], 0.0) * J.invUnit * len, std::max(c1[3], 0.0) * J.invUnit * len, w0, w1, pe.T);
-          for (int c = 0; c < 3; ++c)
-          {
-            pe.rgb[c] = std::max(c0[c], 0.0) * w0 + std::max(c1[c], 0.0) * w1;
-          }
+          vertexInterpolatedSegment(vc, num, den, invH, tin, tout, len, J.invUnit, pe.rgb, pe.T);
           ++cnt.pieces;
         }
         else if (onePiece)

@@ -9,6 +9,7 @@
 // tetrahedron crossed by a jump) is measured, printed and asserted worse.
 // Plus tvDiscontinuousTransferFunction's evaluation and its VTK round trip.
 #include "tvTestData.h"
+#include "tvTestImages.h"
 #include "tvTestMeshes.h"
 
 #include "tvDiscontinuousTransferFunction.h"
@@ -44,12 +45,7 @@
 
 namespace
 {
-double diagonalOf(vtkDataSet* ds)
-{
-  double b[6];
-  ds->GetBounds(b);
-  return std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) + (b[5] - b[4]) * (b[5] - b[4]));
-}
+using tvtest::diagonalOf;
 
 void frameCamera(vtkCamera* cam, vtkDataSet* ds, double azimuth, double elevation, double zoom)
 {
@@ -86,55 +82,13 @@ vtkSmartPointer<vtkVolumeProperty> volumeProperty(const double range[2], double 
   return p;
 }
 
-struct Diff
-{
-  double rmse = 0, maxErr = 0;
-  long long covered = 0;
-};
+using Diff = tvtest::ImageDiff;
 
-Diff compare(vtkImageData* a, vtkImageData* b)
-{
-  auto* qa = vtkUnsignedCharArray::SafeDownCast(a->GetPointData()->GetArray("RGBA8"));
-  auto* qb = vtkUnsignedCharArray::SafeDownCast(b->GetPointData()->GetArray("RGBA8"));
-  Diff d;
-  if (!qa || !qb || qa->GetNumberOfTuples() != qb->GetNumberOfTuples())
-  {
-    ADD_FAILURE() << "images missing or of different sizes";
-    return d;
-  }
-  double sum = 0;
-  int mx = 0;
-  for (vtkIdType p = 0; p < qa->GetNumberOfTuples(); ++p)
-  {
-    for (int c = 0; c < 4; ++c)
-    {
-      const int e = std::abs(int(qa->GetValue(4 * p + c)) - int(qb->GetValue(4 * p + c)));
-      sum += double(e) * e;
-      mx = std::max(mx, e);
-    }
-    d.covered += qa->GetValue(4 * p + 3) > 0 || qb->GetValue(4 * p + 3) > 0;
-  }
-  d.rmse = std::sqrt(sum / (4.0 * qa->GetNumberOfTuples())) / 255;
-  d.maxErr = mx / 255.0;
-  return d;
-}
+Diff compare(vtkImageData* a, vtkImageData* b) { return tvtest::compareRGBA8(a, b); }
 
 void writePng(vtkImageData* img, const std::string& name)
 {
-  auto* q = vtkUnsignedCharArray::SafeDownCast(img->GetPointData()->GetArray("RGBA8"));
-  int dims[3];
-  img->GetDimensions(dims);
-  vtkNew<vtkImageData> rgb;
-  rgb->SetDimensions(dims[0], dims[1], 1);
-  rgb->AllocateScalars(VTK_UNSIGNED_CHAR, 3);
-  auto* out = static_cast<unsigned char*>(rgb->GetScalarPointer());
-  for (vtkIdType p = 0; p < q->GetNumberOfTuples(); ++p)
-    for (int c = 0; c < 3; ++c)
-      out[3 * p + c] = q->GetValue(4 * p + c);
-  vtkNew<vtkPNGWriter> w;
-  w->SetFileName((tvtest::outputDir() + "/" + name + ".png").c_str());
-  w->SetInputData(rgb);
-  w->Write();
+  tvtest::writeRGBA8Png(img, tvtest::outputDir() + "/" + name + ".png");
 }
 
 struct Result

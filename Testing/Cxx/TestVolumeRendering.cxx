@@ -9,6 +9,7 @@
 // the opaque geometry, clipped by its depth buffer; plus a regression image
 // compared with vtkImageDifference).
 #include "tvTestData.h"
+#include "tvTestImages.h"
 #include "tvTestMeshes.h"
 #include "tvTestMessages.h"
 
@@ -105,73 +106,17 @@ vtkSmartPointer<vtkVolumeProperty> makeProperty(const double range[2], double un
   return p;
 }
 
-double diagonal(vtkDataSet* ds)
-{
-  double b[6];
-  ds->GetBounds(b);
-  return std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) + (b[5] - b[4]) * (b[5] - b[4]));
-}
+double diagonal(vtkDataSet* ds) { return tvtest::diagonalOf(ds); }
 
-struct Diff
-{
-  double rmse = 0, maxErr = 0, above2 = 0, rmseCovered = 0;
-  vtkIdType covered = 0;
-};
+using Diff = tvtest::ImageDiff;
 
 /// 8-bit RGBA difference of two images made by the renderers ("RGBA8").
-Diff compare(vtkImageData* a, vtkImageData* b)
-{
-  auto* qa = vtkUnsignedCharArray::SafeDownCast(a->GetPointData()->GetArray("RGBA8"));
-  auto* qb = vtkUnsignedCharArray::SafeDownCast(b->GetPointData()->GetArray("RGBA8"));
-  Diff d;
-  if (!qa || !qb || qa->GetNumberOfTuples() != qb->GetNumberOfTuples())
-  {
-    ADD_FAILURE() << "images missing or of different sizes";
-    return d;
-  }
-  const vtkIdType n = qa->GetNumberOfTuples();
-  double sum = 0;
-  vtkIdType above = 0;
-  int mx = 0;
-  for (vtkIdType p = 0; p < n; ++p)
-  {
-    int pm = 0;
-    for (int c = 0; c < 4; ++c)
-    {
-      const int e = std::abs(int(qa->GetValue(4 * p + c)) - int(qb->GetValue(4 * p + c)));
-      sum += double(e) * e;
-      pm = std::max(pm, e);
-    }
-    mx = std::max(mx, pm);
-    above += pm > 2;
-    d.covered += qa->GetValue(4 * p + 3) > 0 || qb->GetValue(4 * p + 3) > 0;
-  }
-  d.rmse = std::sqrt(sum / (4.0 * n)) / 255;
-  d.rmseCovered = d.covered ? std::sqrt(sum / (4.0 * d.covered)) / 255 : 0;
-  d.maxErr = mx / 255.0;
-  d.above2 = d.covered ? double(above) / d.covered : 0;
-  return d;
-}
+Diff compare(vtkImageData* a, vtkImageData* b) { return tvtest::compareRGBA8(a, b); }
 
 /// Writes the image composited over black, and a difference image (x16).
 void writeImages(const std::string& name, vtkImageData* pt, vtkImageData* ref)
 {
-  auto toPng = [](vtkImageData* img, const std::string& file) {
-    vtkNew<vtkImageData> rgb;
-    int dims[3];
-    img->GetDimensions(dims);
-    rgb->SetDimensions(dims[0], dims[1], 1);
-    rgb->AllocateScalars(VTK_UNSIGNED_CHAR, 3);
-    auto* q = vtkUnsignedCharArray::SafeDownCast(img->GetPointData()->GetArray("RGBA8"));
-    auto* out = static_cast<unsigned char*>(rgb->GetScalarPointer());
-    for (vtkIdType p = 0; p < q->GetNumberOfTuples(); ++p)
-      for (int c = 0; c < 3; ++c)
-        out[3 * p + c] = q->GetValue(4 * p + c);
-    vtkNew<vtkPNGWriter> w;
-    w->SetFileName(file.c_str());
-    w->SetInputData(rgb);
-    w->Write();
-  };
+  auto toPng = [](vtkImageData* img, const std::string& file) { tvtest::writeRGBA8Png(img, file); };
   const std::string dir = tvtest::outputDir();
   toPng(pt, dir + "/" + name + "-pt.png");
   toPng(ref, dir + "/" + name + "-reference.png");
