@@ -13,6 +13,16 @@ target_link_libraries(tetviz_kernel
   PUBLIC Threads::Threads
   PRIVATE CGAL::CGAL TetGen::TetGen PkgConfig::CLP TBB::tbb Eigen3::Eigen)
 target_compile_options(tetviz_kernel PRIVATE -Wall -Wextra)
+# Vectorized loops (#pragma omp simd, no OpenMP runtime) and direct calls
+# between the library's own functions (no PLT detour for inline helpers).
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(tetviz_kernel PRIVATE -fopenmp-simd -fno-semantic-interposition)
+  # The projected-tetrahedra renderer: fused multiply-adds where the CPU has
+  # them (its AVX2 clone). Its watertightness needs only that a face's two
+  # tetrahedra evaluate exactly negated expressions, which fma keeps; the
+  # image is the same for any thread count on a given machine.
+  set_source_files_properties(src/ProjectedTetrahedra.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=fast")
+endif()
 # Generator of the tetrahedron-splitting tables (TetSplit.h). It compiles the
 # Marching Tetrahedra sources it reuses directly, so it never depends on the
 # generated file it writes. The output is checked in (src/generated/); the test

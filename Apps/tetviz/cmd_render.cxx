@@ -565,6 +565,7 @@ void runRender(const RenderOptions& o)
     r["fragments"] = mapper->GetLastNumberOfFragments();
     r["tets_drawn"] = mapper->GetLastNumberOfTetrahedraDrawn();
     r["tets_near_clipped"] = mapper->GetLastNumberOfTetrahedraClipped();
+    r["order_repair"] = mapper->GetLastOrderRepair();
     r["order_violations"] = mapper->GetLastNumberOfOrderViolations();
     r["pixels_with_order_violations"] = mapper->GetLastNumberOfPixelsWithViolations();
     if (dtf)
@@ -700,7 +701,7 @@ void setupRender(CLI::App& app)
     "render with both, write OUT-reference.png and report RMSE / max error of the mapper against the reference");
   app.add_option("--unit-distance", o->unitDistance, "scalar opacity unit distance (overrides the file)");
   app.add_option("--tets-per-hex", o->tetsPerHex, "5 or 6 tetrahedra per hexahedron")->check(CLI::IsMember({ 5, 6 }));
-  app.add_option("--order-repair", o->orderRepair, "per-pixel k-buffer depth repairing the sort (0-64, default 4)")
+  app.add_option("--order-repair", o->orderRepair, "per-pixel k-buffer depth repairing the sort (0-64, default 4; not used when the power sort proves its order exact)")
     ->check(CLI::Range(0, 64));
   app.add_option("--sort", o->sort, "visibility sort: default (power diagram when built, else centroid) or centroid");
   app.add_option("--tolerance", o->tolerance, "reference quadrature tolerance (default 1e-6)");

@@ -274,6 +274,11 @@ bool tvPowerDiagramSort::GetUsedStoredSpheres() const { return this->Internal->S
 const char* tvPowerDiagramSort::GetLiftingMessage() const { return this->Internal->Message.c_str(); }
 double tvPowerDiagramSort::GetLiftingSeconds() const { return this->Internal->LiftingSeconds; }
 int tvPowerDiagramSort::GetLastMethod() const { return this->Internal->LastMethod; }
+bool tvPowerDiagramSort::GetLastOrderIsExact() const
+{
+  const Internals& I = *this->Internal;
+  return I.Ok && I.HavePower && I.LastMethod == POWER && I.Certified && I.Projectivity == 1 && I.Global == 1;
+}
 vtkIdType tvPowerDiagramSort::GetCyclesBroken() const { return this->Internal->Cycles; }
 double tvPowerDiagramSort::GetLastSortSeconds() const { return this->Internal->SortSeconds; }
 const vtkIdType* tvPowerDiagramSort::GetOrder() const { return this->Internal->OrderIds.data(); }

@@ -122,6 +122,13 @@ public:
   double GetLastSortSeconds() const;
   ///@}
 
+  /// Whether the last traversal's order is an exact visibility order from
+  /// its viewpoint: the power sort (method POWER used) of a lifting that is
+  /// projective for the whole mesh (its non-convex boundary included) and
+  /// certified by the exact power test. A volume mapper need not repair
+  /// such an order (tvProjectedTetrahedraMapper::SkipOrderRepairWhenExact).
+  bool GetLastOrderIsExact() const;
+
   /// The power spheres of the prepared mesh as a cell array named
   /// SphereArrayName (4 components), to store with the mesh; nullptr when
   /// there are none.

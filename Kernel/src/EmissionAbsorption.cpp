@@ -67,7 +67,7 @@ const GaussRule& gauss(int n)
 // piece selects the number of points. Measured maximal relative errors of
 // 1 - G and G - T over a 41x41 grid of (zeta0, zeta1) in [0, h]^2 against a
 // 30-point x 100-interval rule in long double (see test_EmissionAbsorption):
-//   n=3, h=0.001: 4.5e-11    n=4, h=0.05: 4.7e-11 (the series covers depth <= 0.06 now)
+//   n=3, h=0.001: 4.5e-11    n=4, h=0.05: 4.7e-11 (the series cover depth <= 0.5 now)
 //   n=5, h=0.3:  ~2.5e-11    n=6, h=1.0:  3.4e-11
 // Above zmax = 1 the piece is cut into sub-intervals of optical depth <= 2,
 // each integrated by the 8-point rule (relative error 7e-14 for G).

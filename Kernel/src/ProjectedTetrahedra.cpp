@@ -1,3 +1,7 @@
+// The vector lane type below is passed only between inlined functions, so
+// the ABI note on passing it by value does not apply.
+#pragma GCC diagnostic ignored "-Wpsabi"
+
 #include "tetviz/ProjectedTetrahedra.h"
 
 #include "tetviz/DiscontinuousTransferFunction.h"
@@ -10,11 +14,22 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 
+// The batch loops of the renderer are compiled twice where the compiler can
+// (GCC, x86-64): for AVX2 + FMA and for the baseline, picked at load time.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(TETVIZ_NO_SIMD_CLONES)
+#define TETVIZ_SIMD_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
+#define TETVIZ_SIMD_CLONES
+#endif
+
 #include <algorithm>
+#include <atomic>
+#include <cstring>
 #include <limits>
 #include <cmath>
 #include <limits>
 #include <string>
+#include <thread>
 
 namespace tetviz
 {
@@ -155,42 +170,72 @@ int convexHull(Pt2* p, int n, Pt2* out)
   return k - 1;
 }
 
-/// x extent of a convex polygon on the horizontal line at y.
-inline bool rowSpan(const Pt2* poly, int n, double y, double& x0, double& x1)
+/// The edges of a convex polygon, prepared for rowSpan(): the x extent of
+/// the polygon on the horizontal line at y (a product per edge and row, the
+/// slopes divided once).
+struct PolygonEdges
 {
-  x0 = HUGE_VAL;
-  x1 = -HUGE_VAL;
-  for (int k = 0; k < n; ++k)
+  int n = 0;
+  double py[16], qy[16], px[16], qx[16], slope[16];
+  explicit PolygonEdges(const Pt2* poly, int count)
+    : n(count)
   {
-    const Pt2& p = poly[k];
-    const Pt2& q = poly[(k + 1) % n];
-    if ((p.y - y) * (q.y - y) > 0.0)
+    for (int k = 0; k < n; ++k)
     {
-      continue;
+      const Pt2& p = poly[k];
+      const Pt2& q = poly[k + 1 == n ? 0 : k + 1];
+      py[k] = p.y;
+      qy[k] = q.y;
+      px[k] = p.x;
+      qx[k] = q.x;
+      slope[k] = p.y == q.y ? 0.0 : (q.x - p.x) / (q.y - p.y);
     }
-    if (p.y == q.y)
-    {
-      if (p.y == y)
-      {
-        x0 = std::min(x0, std::min(p.x, q.x));
-        x1 = std::max(x1, std::max(p.x, q.x));
-      }
-      continue;
-    }
-    const double x = p.x + (y - p.y) * (q.x - p.x) / (q.y - p.y);
-    x0 = std::min(x0, x);
-    x1 = std::max(x1, x);
   }
-  return x0 <= x1;
-}
+  bool rowSpan(double y, double& x0, double& x1) const
+  {
+    x0 = HUGE_VAL;
+    x1 = -HUGE_VAL;
+    for (int k = 0; k < n; ++k)
+    {
+      if ((py[k] - y) * (qy[k] - y) > 0.0)
+      {
+        continue;
+      }
+      if (py[k] == qy[k])
+      {
+        if (py[k] == y)
+        {
+          x0 = std::min(x0, std::min(px[k], qx[k]));
+          x1 = std::max(x1, std::max(px[k], qx[k]));
+        }
+        continue;
+      }
+      const double x = px[k] + (y - py[k]) * slope[k];
+      x0 = std::min(x0, x);
+      x1 = std::max(x1, x);
+    }
+    return x0 <= x1;
+  }
+};
 
-inline int clampIndex(double v, int lo, int hi)
+/// min(max(ceil(v), lo), hi) and min(max(floor(v), lo), hi) for integers
+/// lo >= -1 (lo for NaN), without a libm call.
+inline int clampCeil(double v, int lo, int hi)
 {
   if (!(v > lo))
     return lo;
   if (!(v < hi))
     return hi;
-  return static_cast<int>(v);
+  const int c = static_cast<int>(v); // v > -1: truncation is the floor, or 0
+  return c < v ? c + 1 : c;
+}
+inline int clampFloor(double v, int lo, int hi)
+{
+  if (!(v >= lo + 1))
+    return lo;
+  if (!(v < hi))
+    return hi;
+  return static_cast<int>(v); // v >= 0
 }
 
 /// The screen footprint of one tetrahedron (eye-space corners E).
@@ -318,10 +363,10 @@ bool computeFootprint(const Vec3 E[4], const int* fs, const PixelRays& rays, dou
   }
   // Pixel i is covered when its centre i + 0.5 lies in [xmin, xmax].
   const int W = rays.width(), H = rays.height();
-  fp.x0 = clampIndex(std::ceil(xmin - 0.5 - kSpanEps), 0, W);
-  fp.x1 = clampIndex(std::floor(xmax - 0.5 + kSpanEps), -1, W - 1);
-  fp.y0 = clampIndex(std::ceil(ymin - 0.5 - kSpanEps), 0, H);
-  fp.y1 = clampIndex(std::floor(ymax - 0.5 + kSpanEps), -1, H - 1);
+  fp.x0 = clampCeil(xmin - 0.5 - kSpanEps, 0, W);
+  fp.x1 = clampFloor(xmax - 0.5 + kSpanEps, -1, W - 1);
+  fp.y0 = clampCeil(ymin - 0.5 - kSpanEps, 0, H);
+  fp.y1 = clampFloor(ymax - 0.5 + kSpanEps, -1, H - 1);
   return fp.x0 <= fp.x1 && fp.y0 <= fp.y1;
 }
 
@@ -407,10 +452,195 @@ struct SplitScratch
   std::vector<Rgba> pieceColors; // VertexColors: per piece, its vertices' colours
 };
 
+/// Pixels of one tetrahedron in a tile processed together (renderTile): a
+/// multiple of the lane count.
+constexpr int kBatch = 64;
+constexpr int kLanes = 4;
+
+// Four doubles, and their comparison masks (GCC/Clang vector extensions:
+// AVX2 registers in the x86-64-v3 clone, pairs of SSE2 registers in the
+// baseline one; the same arithmetic on every lane as the scalar code).
+typedef double Lane4 __attribute__((vector_size(32)));
+typedef long long Mask4 __attribute__((vector_size(32)));
+
+inline Lane4 load4(const double* p)
+{
+  Lane4 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void store4(double* p, const Lane4& v)
+{
+  std::memcpy(p, &v, sizeof v);
+}
+
+/// The pixels of one tet covered in a tile, and per pixel its segment.
+struct PixelBatch
+{
+  alignas(32) double X[kBatch], Y[kBatch], tFar[kBatch], Tall[kBatch], dirLen[kBatch];
+  int p[kBatch];
+  alignas(32) double tin[kBatch], tout[kBatch], s0[kBatch], s1[kBatch], len[kBatch];
+  alignas(32) double ok[kBatch], term[kBatch]; // masks (0 or all ones)
+  alignas(32) double rgb[3][kBatch], T[kBatch];
+};
+
+/// A tet's face planes and scalar weights, as the batch needs them.
+struct TetPlanes
+{
+  double nx[4], ny[4], nz[4], h[4], ws[4];
+  bool tie[4];
+  double smin, smax;
+};
+
+inline Lane4 maskToLane(const Mask4& m)
+{
+  Lane4 v;
+  std::memcpy(&v, &m, sizeof v);
+  return v;
+}
+
+/// The segments of the batch's m pixels (m a multiple of kLanes): per
+/// pixel, the ray interval through the tet clipped at the near plane and
+/// the pixel's far depth, the scalar at both ends and the length; ok = the
+/// ray crosses the tet and the pixel is not terminated. The arithmetic of
+/// rayInterval, lane-wise and without branches.
+template <bool Parallel>
+TETVIZ_SIMD_CLONES void batchSegments(PixelBatch& b, int m, const TetPlanes& tp, double zNear, double termT)
+{
+  for (int q = 0; q < m; q += kLanes)
+  {
+    const Lane4 X = load4(b.X + q), Y = load4(b.Y + q);
+    Lane4 tin = Lane4{} + zNear, tout = load4(b.tFar + q), A{}, B{};
+    Mask4 miss{};
+    for (int f = 0; f < 4; ++f)
+    {
+      // Parallel: den = nz, num = (h - ny Y) - nx X; perspective:
+      // den = nx X + (ny Y + nz), num = h: the same expressions as the
+      // neighbour's, with every term negated exactly.
+      const Lane4 den = Parallel ? Lane4{} + tp.nz[f] : tp.nx[f] * X + (tp.ny[f] * Y + tp.nz[f]);
+      const Lane4 num = Parallel ? (-tp.nx[f]) * X + (tp.h[f] - tp.ny[f] * Y) : Lane4{} + tp.h[f];
+      const Lane4 r = num / den;
+      tout = (den > 0.0) & (r < tout) ? r : tout;
+      tin = (den < 0.0) & (r > tin) ? r : tin;
+      const Mask4 onPlane = tp.tie[f] ? (num < 0.0) : (num <= 0.0);
+      miss |= (den == 0.0) & onPlane;
+      A += tp.ws[f] * num;
+      B += tp.ws[f] * den;
+    }
+    const Mask4 term = load4(b.Tall + q) < termT;
+    const Mask4 ok = ~term & ~miss & (tout > tin);
+    store4(b.term + q, maskToLane(term));
+    store4(b.ok + q, maskToLane(ok));
+    store4(b.tin + q, tin);
+    store4(b.tout + q, tout);
+    const Lane4 a0 = A - tin * B, a1 = A - tout * B;
+    store4(b.s0 + q, a0 < tp.smin ? Lane4{} + tp.smin : (a0 > tp.smax ? Lane4{} + tp.smax : a0));
+    store4(b.s1 + q, a1 < tp.smin ? Lane4{} + tp.smin : (a1 > tp.smax ? Lane4{} + tp.smax : a1));
+    store4(b.len + q, (tout - tin) * load4(b.dirLen + q));
+  }
+}
+
+/// The transfer-function pieces a tet's scalar range spans (at most
+/// kMaxBatchPieces, else the segments go through integrateSegment), each
+/// as c(s) = c0 + (s - x0) invW cd on [xa, xb).
+constexpr int kMaxBatchPieces = 8;
+struct PieceLines
+{
+  int count = 0;
+  double c0[kMaxBatchPieces][4], cd[kMaxBatchPieces][4], x0[kMaxBatchPieces], invW[kMaxBatchPieces];
+  double xa[kMaxBatchPieces], xb[kMaxBatchPieces];
+};
+
+inline bool anyLane(const Mask4& m)
+{
+  return (m[0] | m[1] | m[2] | m[3]) != 0;
+}
+
+/// Colour (premultiplied) and transmittance of the batch's segments, exact
+/// for the piecewise-linear transfer function: each segment is cut at the
+/// breakpoints it crosses, every piece's weights come from the series
+/// (EmissionAbsorption.h: both tiers, pieceWeightsQuadrature() for the
+/// lanes deeper than kDeepSeriesDepth), and the pieces are composited front to back along
+/// the ray (for a segment whose scalar decreases, the pieces are met in
+/// decreasing order: they are composited back to front, the same sum).
+/// `pieces` counts the non-empty pieces of the ok lanes.
+TETVIZ_SIMD_CLONES void batchPieces(PixelBatch& b, int m, const PieceLines& pl, double invUnit, Id& pieces)
+{
+  const Lane4 zero{}, one = zero + 1.0;
+  for (int q = 0; q < m; q += kLanes)
+  {
+    const Lane4 s0 = load4(b.s0 + q), s1 = load4(b.s1 + q), len = load4(b.len + q);
+    const Mask4 ok = load4(b.ok + q) != 0.0;
+    const Mask4 asc = s1 > s0;
+    const Lane4 lo = asc ? s0 : s1, hi = asc ? s1 : s0;
+    const Mask4 flat = !(hi > lo);
+    const Lane4 invRange = flat ? zero : one / (flat ? one : hi - lo);
+    Lane4 C[3] = { zero, zero, zero }, T = one;
+    Mask4 count{};
+    for (int k = 0; k < pl.count; ++k)
+    {
+      Lane4 sa = lo, sb = hi, frac = one;
+      if (pl.count > 1)
+      {
+        sa = lo > pl.xa[k] ? lo : zero + pl.xa[k];
+        sb = hi < pl.xb[k] ? hi : zero + pl.xb[k];
+        const Lane4 inside = flat ? ((lo >= pl.xa[k]) & (lo < pl.xb[k]) ? one : zero) : zero;
+        frac = flat ? inside : (sb > sa ? (sb - sa) * invRange : zero);
+      }
+      const Lane4 sf = asc ? sa : sb, sk = asc ? sb : sa; // front and back ends
+      const Lane4 uf = (sf - pl.x0[k]) * pl.invW[k], uk = (sk - pl.x0[k]) * pl.invW[k];
+      const Lane4 of = pl.c0[k][3] + uf * pl.cd[k][3], ok2 = pl.c0[k][3] + uk * pl.cd[k][3];
+      const Lane4 scale = (invUnit * len) * frac;
+      const Lane4 z0 = (of > 0.0 ? of : zero) * scale, z1 = (ok2 > 0.0 ? ok2 : zero) * scale;
+      Lane4 w0, w1, Tp;
+      seriesWeights(z0, z1, w0, w1, Tp);
+      const Lane4 depth = 0.5 * (z0 + z1);
+      const Mask4 mid = ok & (depth > kSeriesDepth) & (depth <= kDeepSeriesDepth);
+      if (anyLane(mid))
+      {
+        Lane4 v0, v1, vT;
+        seriesWeightsDeep(z0, z1, v0, v1, vT);
+        w0 = mid ? v0 : w0;
+        w1 = mid ? v1 : w1;
+        Tp = mid ? vT : Tp;
+      }
+      const Mask4 deep = ok & !(depth <= kDeepSeriesDepth);
+      if (anyLane(deep))
+      {
+        for (int l = 0; l < kLanes; ++l)
+        {
+          if (deep[l])
+          {
+            double a, c, t;
+            pieceWeightsQuadrature(z0[l], z1[l], a, c, t);
+            w0[l] = a;
+            w1[l] = c;
+            Tp[l] = t;
+          }
+        }
+      }
+      for (int c = 0; c < 3; ++c)
+      {
+        const Lane4 cp = (pl.c0[k][c] + uf * pl.cd[k][c]) * w0 + (pl.c0[k][c] + uk * pl.cd[k][c]) * w1;
+        C[c] = asc ? C[c] + T * cp : cp + Tp * C[c];
+      }
+      T = T * Tp;
+      count -= ok & (frac > 0.0);
+    }
+    for (int c = 0; c < 3; ++c)
+    {
+      store4(b.rgb[c] + q, C[c]);
+    }
+    store4(b.T + q, T);
+    pieces += count[0] + count[1] + count[2] + count[3];
+  }
+}
+
 struct TileState
 {
   SplitScratch scratch;
-  std::vector<double> rgb, T, Tall, last, dirLen;
+  std::vector<double> rgb, T, Tall, last, dirLen, tFar, X;
+  PixelBatch batch;
   std::vector<std::int32_t> count;
   std::vector<std::uint8_t> npend, head, violated;
   std::vector<Pending> pend;
@@ -428,7 +658,7 @@ struct TileState
   }
 };
 
-inline void flushOne(TileState& st, int p, const Pending& e, TileCounters& c)
+[[gnu::always_inline]] inline void flushOne(TileState& st, int p, const Pending& e, TileCounters& c)
 {
   const double last = st.last[p];
   if (e.t0 < last - 1e-9 * std::fabs(last))
@@ -450,7 +680,7 @@ inline void flushOne(TileState& st, int p, const Pending& e, TileCounters& c)
 
 /// The pixel's k-buffer is a ring of K entries sorted by entry depth from
 /// its head; segments normally arrive in depth order and are appended.
-inline void submit(TileState& st, int p, const Pending& e, int K, TileCounters& c)
+[[gnu::always_inline]] inline void submit(TileState& st, int p, const Pending& e, int K, TileCounters& c)
 {
   if (K <= 0)
   {
@@ -867,15 +1097,16 @@ void renderCrossedTet(const TileJob& J, TileState& st, TileCounters& cnt, SplitS
 
   const int ya = std::max(fp.y0, Y0), yb = std::min(fp.y1, Y1);
   const int xa = std::max(fp.x0, X0), xb = std::min(fp.x1, X1);
+  const PolygonEdges edges(fp.poly, fp.count);
   for (int j = ya; j <= yb; ++j)
   {
     double sx0, sx1;
-    if (!rowSpan(fp.poly, fp.count, j + 0.5, sx0, sx1))
+    if (!edges.rowSpan(j + 0.5, sx0, sx1))
     {
       continue;
     }
-    const int i0p = std::max(xa, clampIndex(std::ceil(sx0 - 0.5 - kSpanEps), 0, W));
-    const int i1p = std::min(xb, clampIndex(std::floor(sx1 - 0.5 + kSpanEps), -1, W - 1));
+    const int i0p = std::max(xa, clampCeil(sx0 - 0.5 - kSpanEps, 0, W));
+    const int i1p = std::min(xb, clampFloor(sx1 - 0.5 + kSpanEps, -1, W - 1));
     const double Y = rays.planeY(j + 0.5);
     for (int i = i0p; i <= i1p; ++i)
     {
@@ -1069,17 +1300,24 @@ void renderTile(const TileJob& J, int tile, TileState& st, TileCounters& cnt)
   const int K = J.K;
   const double zNear = rays.nearDepth();
   st.reset(tw * th, K);
-  if (!Parallel)
+  // Per pixel of the tile: the ray's length per unit depth and its far end;
+  // per column the image-plane X.
+  st.dirLen.resize(static_cast<std::size_t>(tw) * th);
+  st.tFar.resize(static_cast<std::size_t>(tw) * th);
+  st.X.resize(static_cast<std::size_t>(tw));
+  for (int i = X0; i <= X1; ++i)
   {
-    st.dirLen.resize(static_cast<std::size_t>(tw) * th);
-    for (int j = Y0; j <= Y1; ++j)
+    st.X[i - X0] = rays.planeX(i + 0.5);
+  }
+  for (int j = Y0; j <= Y1; ++j)
+  {
+    const double Y = rays.planeY(j + 0.5);
+    for (int i = X0; i <= X1; ++i)
     {
-      const double Y = rays.planeY(j + 0.5);
-      for (int i = X0; i <= X1; ++i)
-      {
-        const double X = rays.planeX(i + 0.5);
-        st.dirLen[(j - Y0) * tw + (i - X0)] = std::sqrt(X * X + Y * Y + 1.0);
-      }
+      const double X = st.X[i - X0];
+      const int p = (j - Y0) * tw + (i - X0);
+      st.dirLen[p] = Parallel ? 1.0 : std::sqrt(X * X + Y * Y + 1.0);
+      st.tFar[p] = J.farDepthAt(i, j, W);
     }
   }
   for (std::int64_t e = J.offsets[tile]; e < J.offsets[tile + 1]; ++e)
@@ -1146,11 +1384,9 @@ void renderTile(const TileJob& J, int tile, TileState& st, TileCounters& cnt)
       tfp = &J.dtf->blockFunction(J.dtf->blockOf(smin));
     }
     const TransferFunction& tf = *tfp;
-    // When the tet's scalar range lies in one transfer-function piece, every
-    // segment is a single piece (the computation integrateSegment does for
-    // it, inlined).
-    const int pieceLo = tf.pieceOf(smin);
-    const bool onePiece = pieceLo == tf.pieceOf(smax);
+    // The transfer-function pieces the tet's scalar range spans.
+    const int pieceLo = tf.pieceOf(smin), pieceHi = tf.pieceOf(smax);
+    const bool onePiece = pieceLo == pieceHi;
     // VertexColors (thesis 4.3): a tet over several pieces gets its
     // vertices' colours interpolated (the C1 error Q); in one piece that is
     // the exact function anyway.
@@ -1165,107 +1401,92 @@ void renderTile(const TileJob& J, int tile, TileState& st, TileCounters& cnt)
         vc[f] = Rgba{ rgb4[0], rgb4[1], rgb4[2], a4 };
       }
     }
-    const int ya = std::max(fp.y0, Y0), yb = std::min(fp.y1, Y1);
-    const int xa = std::max(fp.x0, X0), xb = std::min(fp.x1, X1);
-    for (int j = ya; j <= yb; ++j)
+    // Their lines, for the batch (a tet over more pieces, or VertexColors,
+    // goes pixel by pixel).
+    PieceLines pl;
+    const bool batched = !gouraud && pieceHi - pieceLo < kMaxBatchPieces;
+    if (batched)
     {
-      double sx0, sx1;
-      if (!rowSpan(fp.poly, fp.count, j + 0.5, sx0, sx1))
+      const std::vector<double>& BX = tf.breakpoints();
+      pl.count = pieceHi - pieceLo + 1;
+      for (int k = 0; k < pl.count; ++k)
       {
-        continue;
+        const int pc = pieceLo + k;
+        tf.pieceLine(pc, pl.c0[k], pl.cd[k], pl.x0[k], pl.invW[k]);
+        pl.xa[k] = k == 0 ? -HUGE_VAL : BX[pc - 1];
+        pl.xb[k] = k == pl.count - 1 ? HUGE_VAL : BX[pc];
       }
-      const int i0 = std::max(xa, clampIndex(std::ceil(sx0 - 0.5 - kSpanEps), 0, W));
-      const int i1 = std::min(xb, clampIndex(std::floor(sx1 - 0.5 + kSpanEps), -1, W - 1));
-      const double Y = rays.planeY(j + 0.5);
-      // Row constants: per face, den = dx X + d0 and num = mx X + m0.
-      double d0[4], dx[4], m0[4], mx[4];
-      for (int f = 0; f < 4; ++f)
+    }
+    TetPlanes tp;
+    for (int f = 0; f < 4; ++f)
+    {
+      tp.nx[f] = nx[f];
+      tp.ny[f] = ny[f];
+      tp.nz[f] = nz[f];
+      tp.h[f] = h[f];
+      tp.ws[f] = ws[f];
+      tp.tie[f] = tie[f];
+    }
+    tp.smin = smin;
+    tp.smax = smax;
+    // The covered pixels, in batches: first the segments of all of them
+    // (ray interval, scalars, colours and weights: straight-line lane-wise
+    // code), then the composite, pixel by pixel.
+    PixelBatch& b = st.batch;
+    int m = 0;
+    auto flushBatch = [&]() {
+      const int mPad = (m + kLanes - 1) / kLanes * kLanes;
+      for (int q = m; q < mPad; ++q)
       {
-        if (Parallel)
-        {
-          dx[f] = 0.0;
-          d0[f] = nz[f];
-          mx[f] = -nx[f];
-          m0[f] = h[f] - ny[f] * Y;
-        }
-        else
-        {
-          dx[f] = nx[f];
-          d0[f] = ny[f] * Y + nz[f];
-          mx[f] = 0.0;
-          m0[f] = h[f];
-        }
+        // Padding lanes: a copy of the first pixel, never composited.
+        b.X[q] = b.X[0];
+        b.Y[q] = b.Y[0];
+        b.tFar[q] = b.tFar[0];
+        b.Tall[q] = b.Tall[0];
+        b.dirLen[q] = b.dirLen[0];
       }
-      for (int i = i0; i <= i1; ++i)
+      batchSegments<Parallel>(b, mPad, tp, zNear, J.termT);
+      for (int q = m; q < mPad; ++q)
       {
-        const int p = (j - Y0) * tw + (i - X0);
-        if (st.Tall[p] < J.termT)
+        b.ok[q] = 0.0;
+      }
+      if (batched)
+      {
+        batchPieces(b, mPad, pl, J.invUnit, cnt.pieces);
+      }
+      for (int q = 0; q < m; ++q)
+      {
+        if (b.ok[q] == 0.0)
         {
-          ++cnt.terminated;
+          cnt.terminated += b.term[q] != 0.0;
           continue;
         }
-        const double tFar = J.farDepthAt(i, j, W);
-        const double X = rays.planeX(i + 0.5);
-        double tin = zNear, tout = tFar;
-        double num[4], den[4];
-        bool miss = false;
-        for (int f = 0; f < 4; ++f)
-        {
-          // Parallel: den = nz, num = h - ny Y - nx X; perspective:
-          // den = nx X + (ny Y + nz), num = h: the same expressions as the
-          // neighbour's, with every term negated exactly.
-          den[f] = Parallel ? d0[f] : dx[f] * X + d0[f];
-          num[f] = Parallel ? mx[f] * X + m0[f] : m0[f];
-          const double q = num[f] / den[f];
-          if (den[f] > 0.0)
-          {
-            tout = q < tout ? q : tout;
-          }
-          else if (den[f] < 0.0)
-          {
-            tin = q > tin ? q : tin;
-          }
-          else if (num[f] < 0.0 || (num[f] == 0.0 && !tie[f]))
-          {
-            miss = true;
-          }
-        }
-        if (miss || !(tout > tin))
-        {
-          continue;
-        }
-        double A = 0.0, B = 0.0;
-        for (int f = 0; f < 4; ++f)
-        {
-          A += ws[f] * num[f];
-          B += ws[f] * den[f];
-        }
-        const double s0 = std::min(std::max(A - tin * B, smin), smax);
-        const double s1 = std::min(std::max(A - tout * B, smin), smax);
-        const double dl = Parallel ? 1.0 : st.dirLen[p];
-        const double len = (tout - tin) * dl;
+        const int p = b.p[q];
         Pending pe;
-        pe.t0 = tin;
-        pe.t1 = tout;
+        pe.t0 = b.tin[q];
+        pe.t1 = b.tout[q];
         if (gouraud)
         {
-          vertexInterpolatedSegment(vc, num, den, invH, tin, tout, len, J.invUnit, pe.rgb, pe.T);
+          const double X = b.X[q], Y = b.Y[q];
+          double num[4], den[4];
+          for (int f = 0; f < 4; ++f)
+          {
+            den[f] = Parallel ? nz[f] : nx[f] * X + (ny[f] * Y + nz[f]);
+            num[f] = Parallel ? (-nx[f]) * X + (h[f] - ny[f] * Y) : h[f];
+          }
+          vertexInterpolatedSegment(vc, num, den, invH, pe.t0, pe.t1, b.len[q], J.invUnit, pe.rgb, pe.T);
           ++cnt.pieces;
         }
-        else if (onePiece)
+        else if (batched)
         {
-          double ca[3], cb[3], oa, ob, w0, w1;
-          tf.evalPiece(pieceLo, s0, ca, oa);
-          tf.evalPiece(pieceLo, s1, cb, ob);
-          pieceWeights(std::max(oa, 0.0) * J.invUnit * len, std::max(ob, 0.0) * J.invUnit * len, w0, w1, pe.T);
-          pe.rgb[0] = ca[0] * w0 + cb[0] * w1;
-          pe.rgb[1] = ca[1] * w0 + cb[1] * w1;
-          pe.rgb[2] = ca[2] * w0 + cb[2] * w1;
-          ++cnt.pieces;
+          pe.rgb[0] = b.rgb[0][q];
+          pe.rgb[1] = b.rgb[1][q];
+          pe.rgb[2] = b.rgb[2][q];
+          pe.T = b.T[q];
         }
         else
         {
-          const SegmentColor c = integrateSegment(tf, s0, s1, len, J.invUnit);
+          const SegmentColor c = integrateSegment(tf, b.s0[q], b.s1[q], b.len[q], J.invUnit);
           pe.rgb[0] = c.rgb[0];
           pe.rgb[1] = c.rgb[1];
           pe.rgb[2] = c.rgb[2];
@@ -1277,6 +1498,39 @@ void renderTile(const TileJob& J, int tile, TileState& st, TileCounters& cnt)
         ++cnt.fragments;
         submit(st, p, pe, K, cnt);
       }
+      m = 0;
+    };
+    const int ya = std::max(fp.y0, Y0), yb = std::min(fp.y1, Y1);
+    const int xa = std::max(fp.x0, X0), xb = std::min(fp.x1, X1);
+    const PolygonEdges edges(fp.poly, fp.count);
+    for (int j = ya; j <= yb; ++j)
+    {
+      double sx0, sx1;
+      if (!edges.rowSpan(j + 0.5, sx0, sx1))
+      {
+        continue;
+      }
+      const int i0 = std::max(xa, clampCeil(sx0 - 0.5 - kSpanEps, 0, W));
+      const int i1 = std::min(xb, clampFloor(sx1 - 0.5 + kSpanEps, -1, W - 1));
+      const double Y = rays.planeY(j + 0.5);
+      for (int i = i0; i <= i1; ++i)
+      {
+        const int p = (j - Y0) * tw + (i - X0);
+        b.X[m] = st.X[i - X0];
+        b.Y[m] = Y;
+        b.tFar[m] = st.tFar[p];
+        b.Tall[m] = st.Tall[p];
+        b.dirLen[m] = st.dirLen[p];
+        b.p[m] = p;
+        if (++m == kBatch)
+        {
+          flushBatch();
+        }
+      }
+    }
+    if (m > 0)
+    {
+      flushBatch();
     }
   }
   // Flush the k-buffers and write the tile.
@@ -1694,23 +1948,44 @@ VolumeImage ProjectedTetrahedraRenderer::render(
   }
   tbb::combinable<TileState> states;
   tbb::combinable<TileCounters> counters;
-  const int batch = std::max(1, numTiles / 20);
-  for (int b0 = 0; b0 < numTiles; b0 += batch)
-  {
-    monitor.checkAbort();
-    monitor.report(0.1 + 0.9 * b0 / numTiles, "projected tetrahedra: composite");
-    const int b1 = std::min(numTiles, b0 + batch);
-    tbb::parallel_for(tbb::blocked_range<int>(b0, b1, 1), [&](const tbb::blocked_range<int>& r) {
+  // One parallel loop over the tiles (dynamic: tiles differ in cost by
+  // orders of magnitude); progress and the abort check from the thread that
+  // called render(), between its tiles.
+  std::atomic<int> tilesDone{ 0 };
+  std::atomic<bool> stop{ false };
+  const auto caller = std::this_thread::get_id();
+  monitor.report(0.1, "projected tetrahedra: composite");
+  tbb::parallel_for(
+    tbb::blocked_range<int>(0, numTiles, 1),
+    [&](const tbb::blocked_range<int>& r) {
       TileState& st = states.local();
       TileCounters& cnt = counters.local();
       for (int tile = r.begin(); tile != r.end(); ++tile)
       {
+        if (stop.load(std::memory_order_relaxed))
+        {
+          return;
+        }
         if (rays.parallel())
           renderTile<true>(job, tile, st, cnt);
         else
           renderTile<false>(job, tile, st, cnt);
+        const int done = tilesDone.fetch_add(1, std::memory_order_relaxed) + 1;
+        if (std::this_thread::get_id() == caller)
+        {
+          if (monitor.abort && monitor.abort())
+          {
+            stop = true;
+            return;
+          }
+          monitor.report(0.1 + 0.9 * done / numTiles, "projected tetrahedra: composite");
+        }
       }
-    });
+    },
+    tbb::simple_partitioner());
+  if (stop)
+  {
+    throw Aborted();
   }
   counters.combine_each([&](const TileCounters& c) {
     this->Stats.fragments += c.fragments;

@@ -203,6 +203,80 @@ TEST(ProjectedTetrahedra, SingleTetrahedronClosedForm)
   EXPECT_GT(inside, 400);
 }
 
+// The renderer computes its segments in batches of pixels, four lanes at a
+// time: the ray interval, the cut at the transfer function's breakpoints
+// (for tets over at most 8 pieces; more go pixel by pixel), the pieces in
+// front-to-back order whether the scalar rises or falls along the ray, and
+// the weights from the two series tiers or the quadrature beyond. Every
+// pixel of a single tet must equal the reference's adaptive integral.
+TEST(ProjectedTetrahedra, EveryPixelOfATetMatchesTheReference)
+{
+  TetMesh m;
+  m.addPoint(0, 0, 0);
+  m.addPoint(1, 0, 0);
+  m.addPoint(0, 1, 0);
+  m.addPoint(0.3, 0.2, 1);
+  m.addTet(0, 1, 2, 3);
+  VolumeRenderSettings s;
+  s.camera.position = { 1.9, -1.2, 2.4 };
+  s.camera.focalPoint = { 0.35, 0.3, 0.3 };
+  s.camera.viewUp = { 0, 0, 1 };
+  s.camera.viewAngle = 40;
+  s.camera.nearClip = 0.1;
+  s.camera.farClip = 20;
+  s.width = 121;
+  s.height = 93;
+  // 14 opacity and 6 colour nodes on [0, 1]: 19 pieces.
+  TransferFunction& tf = s.transferFunction;
+  for (int k = 0; k <= 5; ++k)
+    tf.addColor(0.2 * k, 0.5 + 0.5 * std::sin(3.0 * k), 0.5 + 0.5 * std::cos(2.0 * k), 0.1 * k);
+  for (int k = 0; k <= 13; ++k)
+    tf.addOpacity(k / 13.0 + (k % 3 == 1 ? 0.013 : 0.0) * (k < 13), (k % 2 ? 1.6 : 0.25) + 0.05 * k);
+  struct Case
+  {
+    double scalars[4];
+    int minPieces; // pieces the tet's range spans
+  };
+  // Scalar ranges over 3-4 pieces (batched), over all 19 (pixel by pixel),
+  // and a constant one (flat segments).
+  const Case cases[] = { { { 0.31, 0.52, 0.40, 0.36 }, 3 }, { { 0.0, 1.0, 0.45, 0.8 }, 19 },
+    { { 0.5, 0.5, 0.5, 0.5 }, 1 } };
+  int batchedMulti = 0;
+  for (const Case& c : cases)
+  {
+    m.scalars.assign(c.scalars, c.scalars + 4);
+    // Optical depths per piece from ~0.005 (first series tier) through 0.06-0.5
+    // (second) to several units (quadrature).
+    for (double unit : { 60.0, 2.5, 0.12 })
+    {
+      s.unitDistance = unit;
+      ReferenceRenderer ref;
+      ref.setMesh(m.view());
+      ref.setTolerance(1e-10);
+      const VolumeImage r = ref.render(s);
+      ProjectedTetrahedraStats st;
+      const VolumeImage p = renderPT(m, s, { 0 }, &st);
+      ASSERT_GT(st.fragments, 500);
+      if (c.minPieces > 1)
+        EXPECT_GT(st.pieces, st.fragments) << "unit " << unit;
+      batchedMulti += c.minPieces > 1 && c.minPieces <= 8;
+      double worst = 0.0, alpha = 0.0;
+      for (std::size_t k = 0; k < p.rgba.size(); ++k)
+      {
+        worst = std::max(worst, std::fabs(static_cast<double>(p.rgba[k]) - r.rgba[k]));
+        if (k % 4 == 3)
+          alpha = std::max(alpha, static_cast<double>(r.rgba[k]));
+      }
+      // Both images are stored in float: 2e-7 is a few float ulps of 1.
+      EXPECT_LE(worst, 2e-7) << "scalars " << c.scalars[0] << ".. unit " << unit;
+      std::printf("tet over %d pieces, unit distance %g: %lld fragments, %lld pieces, max opacity %.3f, "
+                  "max |PT - reference| %.2g\n",
+        c.minPieces, unit, static_cast<long long>(st.fragments), static_cast<long long>(st.pieces), alpha, worst);
+    }
+  }
+  EXPECT_GT(batchedMulti, 0);
+}
+
 TEST(ProjectedTetrahedra, SlabOfConstantExtinctionInPerspective)
 {
   const double lo[3] = { 0, 0, 0 }, hi[3] = { 1, 1, 0.2 };

@@ -100,6 +100,8 @@ void tvProjectedTetrahedraMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "VisibilitySort: " << (this->VisibilitySort ? this->VisibilitySort->GetClassName() : "(none)")
      << "\n";
   os << indent << "OrderRepair: " << this->OrderRepair << "\n";
+  os << indent << "SkipOrderRepairWhenExact: " << this->SkipOrderRepairWhenExact << "\n";
+  os << indent << "LastOrderRepair: " << this->LastOrderRepair << "\n";
   os << indent << "TerminationTransmittance: " << this->TerminationTransmittance << "\n";
   os << indent << "IntermixIntersectingGeometry: " << this->IntermixIntersectingGeometry << "\n";
   os << indent << "TetrahedralizeNonTetCells: " << this->TetrahedralizeNonTetCells << "\n";
@@ -277,7 +279,16 @@ bool tvProjectedTetrahedraMapper::RenderFrame(
       }
     }
     in.renderer.setModelMatrix(identity ? nullptr : m16);
-    in.renderer.options().orderRepair = this->OrderRepair;
+    // An order the sort proves exact needs no repair.
+    bool exactOrder = false;
+#ifdef TV_HAVE_POWER_DIAGRAM_SORT
+    if (auto* power = tvPowerDiagramSort::SafeDownCast(sort))
+    {
+      exactOrder = power->GetLastOrderIsExact();
+    }
+#endif
+    this->LastOrderRepair = exactOrder && this->SkipOrderRepairWhenExact ? 0 : this->OrderRepair;
+    in.renderer.options().orderRepair = this->LastOrderRepair;
     in.renderer.options().terminationTransmittance = this->TerminationTransmittance;
     in.renderer.options().dtfRendering = this->DiscontinuityRendering == TRIVIAL_FACET_BEHIND
       ? tetviz::DtfRendering::TrivialFacetBehind

@@ -80,6 +80,18 @@ public:
   ///@}
 
   ///@{
+  /// When the visibility sort proves its order exact (tvPowerDiagramSort::
+  /// GetLastOrderIsExact: the power sort of a certified, globally projective
+  /// lifting), composite in that order without the k-buffer: there is
+  /// nothing to repair, and order violations are still counted. Default on.
+  /// GetLastOrderRepair() is the depth the last frame used.
+  vtkSetMacro(SkipOrderRepairWhenExact, vtkTypeBool);
+  vtkGetMacro(SkipOrderRepairWhenExact, vtkTypeBool);
+  vtkBooleanMacro(SkipOrderRepairWhenExact, vtkTypeBool);
+  vtkGetMacro(LastOrderRepair, int);
+  ///@}
+
+  ///@{
   /// Early ray termination below this transmittance (error below it).
   /// Default 1e-6.
   vtkSetClampMacro(TerminationTransmittance, double, 0.0, 1.0);
@@ -225,6 +237,8 @@ protected:
 
   vtkVisibilitySort* VisibilitySort = nullptr;
   int OrderRepair = 4;
+  vtkTypeBool SkipOrderRepairWhenExact = 1;
+  int LastOrderRepair = 0;
   double TerminationTransmittance = 1e-6;
   vtkTypeBool IntermixIntersectingGeometry = 1;
   vtkTypeBool TetrahedralizeNonTetCells = 1;

@@ -381,6 +381,36 @@ TEST(VisibilitySort, DefaultSortOfTheVolumeMapperIsExact)
   EXPECT_GT(fragments, 10000);
   EXPECT_EQ(powerViolations, 0);
   EXPECT_GT(centroidViolations, 0);
+
+  // The order is certified exact, so with the default k-buffer the mapper
+  // skips it (SkipOrderRepairWhenExact) and gives the same bytes as with the
+  // k-buffer forced on; VTK's centroid order keeps it.
+  mapper->SetOrderRepair(4);
+  int compared = 0;
+  for (const auto& cam : cameras(g, 4, 31))
+  {
+    mapper->SetVisibilitySort(power);
+    mapper->SkipOrderRepairWhenExactOn();
+    vtkNew<vtkImageData> skipped, repaired;
+    ASSERT_EQ(mapper->RenderToImage(cam, volume, 96, 96, skipped), 1);
+    EXPECT_TRUE(power->GetLastOrderIsExact());
+    EXPECT_EQ(mapper->GetLastOrderRepair(), 0);
+    mapper->SkipOrderRepairWhenExactOff();
+    ASSERT_EQ(mapper->RenderToImage(cam, volume, 96, 96, repaired), 1);
+    EXPECT_EQ(mapper->GetLastOrderRepair(), 4);
+    vtkDataArray* a = skipped->GetPointData()->GetScalars();
+    vtkDataArray* b = repaired->GetPointData()->GetScalars();
+    ASSERT_EQ(a->GetNumberOfValues(), b->GetNumberOfValues());
+    for (vtkIdType k = 0; k < a->GetNumberOfValues(); ++k)
+      ASSERT_EQ(a->GetVariantValue(k), b->GetVariantValue(k)) << "value " << k;
+    ++compared;
+    vtkNew<vtkCellCenterDepthSort> centroid;
+    mapper->SetVisibilitySort(centroid);
+    mapper->SkipOrderRepairWhenExactOn();
+    ASSERT_EQ(mapper->RenderToImage(cam, volume, 96, 96, skipped), 1);
+    EXPECT_EQ(mapper->GetLastOrderRepair(), 4);
+  }
+  EXPECT_EQ(compared, 4);
 }
 
 TEST(VisibilitySort, RejectsNonTetrahedra)

@@ -15,8 +15,12 @@
 //   vtkProjectedTetrahedraMapper  tvPowerDiagramSort (when built)
 //   vtkUnstructuredGridVolumeRayCastMapper  default integrator
 //                                 (vtkUnstructuredGridPreIntegration, incremental off)
+//   vtkUnstructuredGridVolumeRayCastMapper  vtkUnstructuredGridLinearRayIntegrator
+//                                 (the integrator that is exact for linear
+//                                 transfer functions, up to its float fits)
 //   vtkUnstructuredGridVolumeRayCastMapper  vtkUnstructuredGridPartialPreIntegration
-//   vtkUnstructuredGridVolumeZSweepMapper
+//   vtkUnstructuredGridVolumeZSweepMapper   default integrator, and with
+//                                 vtkUnstructuredGridLinearRayIntegrator
 // Fairness (vtk-peers.md): the transfer function has a colour node at every
 // opacity node (VTK's integrators only see the first opacity node otherwise),
 // the ray caster runs with AutoAdjustSampleDistances off and
@@ -54,6 +58,7 @@
 #include <vtkSmartPointer.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkUnstructuredGrid.h>
+#include <vtkUnstructuredGridLinearRayIntegrator.h>
 #include <vtkUnstructuredGridPartialPreIntegration.h>
 #include <vtkUnstructuredGridPreIntegration.h>
 #include <vtkUnstructuredGridVolumeRayCastMapper.h>
@@ -384,7 +389,7 @@ int main(int argc, char** argv)
   app.add_option("--out", out, "folder for the images (default bench-render)");
   app.add_option("--json", jsonFile, "write every figure as JSON");
   app.add_option("--skip", skip, "variants to skip: tv-window, tv-image, vtk-pt-centroid, vtk-pt-power, "
-                                 "raycast-preint, raycast-partial, zsweep")
+                                 "raycast-preint, raycast-linear, raycast-partial, zsweep, zsweep-linear")
     ->delimiter(',');
   app.add_option("--azimuth", az);
   app.add_option("--elevation", el);
@@ -451,6 +456,15 @@ int main(int argc, char** argv)
       m->SetRayIntegrator(i);
       return vtkSmartPointer<vtkAbstractVolumeMapper>(m);
     } });
+  variants.push_back({ "raycast-linear", "vtkUnstructuredGridVolumeRayCastMapper (LinearRayIntegrator)", false,
+    true, [] {
+      auto m = vtkSmartPointer<vtkUnstructuredGridVolumeRayCastMapper>::New();
+      m->AutoAdjustSampleDistancesOff();
+      m->SetImageSampleDistance(1.0f);
+      vtkNew<vtkUnstructuredGridLinearRayIntegrator> i;
+      m->SetRayIntegrator(i);
+      return vtkSmartPointer<vtkAbstractVolumeMapper>(m);
+    } });
   variants.push_back({ "raycast-partial", "vtkUnstructuredGridVolumeRayCastMapper (PartialPreIntegration)", false,
     true, [] {
       auto m = vtkSmartPointer<vtkUnstructuredGridVolumeRayCastMapper>::New();
@@ -464,6 +478,14 @@ int main(int argc, char** argv)
                         auto m = vtkSmartPointer<vtkUnstructuredGridVolumeZSweepMapper>::New();
                         m->AutoAdjustSampleDistancesOff();
                         m->SetImageSampleDistance(1.0f);
+                        return vtkSmartPointer<vtkAbstractVolumeMapper>(m);
+                      } });
+  variants.push_back({ "zsweep-linear", "vtkUnstructuredGridVolumeZSweepMapper (LinearRayIntegrator)", true, true, [] {
+                        auto m = vtkSmartPointer<vtkUnstructuredGridVolumeZSweepMapper>::New();
+                        m->AutoAdjustSampleDistancesOff();
+                        m->SetImageSampleDistance(1.0f);
+                        vtkNew<vtkUnstructuredGridLinearRayIntegrator> i;
+                        m->SetRayIntegrator(i);
                         return vtkSmartPointer<vtkAbstractVolumeMapper>(m);
                       } });
 

@@ -21,16 +21,18 @@
 //
 // Two evaluators are provided, deliberately independent:
 // - integrateSegment(): the projected-tetrahedra renderer's, the closed form
-//   above. For optical depths (z0 + z1)/2 <= 0.06 (most segments of a fine
-//   mesh) 1 - G is the Taylor series of 1 - exp(-D(u)) integrated term by
-//   term, to an order chosen from the depth so that the truncation bound
-//   3 e^D D^K/(K+1)! on its relative error is below 3e-11, and 1 - T its own
-//   series (truncation < 2e-19); above, Gauss-Legendre rules of 3 to 6
+//   above. For optical depths D = (z0 + z1)/2 <= 0.1 (most segments of a
+//   fine mesh) 1 - G is the Taylor series of 1 - exp(-D(u)) integrated term
+//   by term, to order 7 (the truncation bound 3 e^D D^K/(K+1)! on its
+//   relative error is below 1e-11; one fixed order, no branch, so that a
+//   renderer's batch of segments vectorizes), and 1 - T its own series of
+//   order 10; for 0.1 < D <= 0.5 the same with orders 12 and 17; above,
+//   Gauss-Legendre rules of 3 to 6
 //   points (composite 8-point rules on sub-intervals of optical depth <= 2
 //   beyond depth 1, stopping where exp(-40) makes the rest negligible) with
 //   T and 1 - T from exp / expm1. The relative error of G, 1 - G and G - T is
 //   below kPsiRelativeError: measured against an extended-precision
-//   integration on 3000 log-uniform samples over 17 decades (max 3.3e-11;
+//   integration on 3000 log-uniform samples over 17 decades (max 2.2e-12;
 //   Kernel/test/test_EmissionAbsorption.cpp). Breakpoints come from the
 //   transfer function's compiled merged table.
 // - integrateSegmentAdaptive(): the reference renderer's, adaptive
@@ -53,10 +55,11 @@ double psi(double z0, double z1);
 
 /// The weights of one linear piece: colour = c0 * w0 + c1 * w1 with
 /// w0 = 1 - G, w1 = G - T, and the transmittance T. w0 + w1 = 1 - T.
-/// Optical depth D = (z0 + z1) / 2 <= 0.06: Taylor series of 1 - exp(-D(u))
-/// integrated term by term (order chosen from D so that the truncation
-/// bound 3 e^D D^K / (K+1)! on the relative error is below 3e-11); larger:
-/// Gauss-Legendre rules (see the .cpp).
+/// Optical depth D = (z0 + z1) / 2 <= 0.5: Taylor series of 1 - exp(-D(u))
+/// integrated term by term (order 7 up to D = 0.1, 12 up to 0.5, so that
+/// the truncation bound 3 e^D D^K / (K+1)! on the relative error is below
+/// 1e-11; seriesWeights(), seriesWeightsDeep()); larger: Gauss-Legendre
+/// rules (see the .cpp).
 inline void pieceWeights(double z0, double z1, double& w0, double& w1, double& T);
 void pieceWeightsQuadrature(double z0, double z1, double& w0, double& w1, double& T);
 
@@ -123,24 +126,25 @@ struct Series
 };
 
 /// 1 - G for small optical depths: the order-K series, evaluated with
-/// independent row sums (no long dependency chain).
-template <int K>
-inline double oneMinusGSeries(double z0, double z1)
+/// independent row sums (no long dependency chain). V is double or a GCC
+/// vector of doubles (the same arithmetic on every lane).
+template <int K, class V = double>
+inline V oneMinusGSeries(const V& z0, const V& z1)
 {
   static constexpr Series<K> S{};
-  double p[K + 1];
-  p[0] = 1.0;
+  V p[K + 1];
+  p[0] = V{} + 1.0;
   for (int k = 1; k <= K; ++k)
     p[k] = p[k - 1] * z1;
-  double rows[K + 1];
+  V rows[K + 1];
   for (int a = 0; a <= K; ++a)
   {
-    double r = 0.0;
+    V r{};
     for (int b = 0; b <= K - a; ++b)
       r += S.c[a * (K + 1) + b] * p[b];
     rows[a] = r;
   }
-  double s = rows[K];
+  V s = rows[K];
   for (int a = K - 1; a >= 0; --a)
     s = s * z0 + rows[a];
   return s;
@@ -163,63 +167,70 @@ struct AlphaSeries
   }
 };
 
-template <int N>
-inline double alphaSeries(double d)
+template <int N, class V = double>
+inline V alphaSeries(const V& d)
 {
   static constexpr AlphaSeries<N> A{};
-  double p[N + 1];
-  p[0] = 1.0;
+  V p[N + 1];
+  p[0] = V{} + 1.0;
   for (int k = 1; k <= N; ++k)
     p[k] = p[k - 1] * d;
-  double s = 0.0;
+  V s{};
   for (int k = N; k >= 1; --k)
     s += A.t[k] * p[k];
   return s;
 }
 } // namespace detail
 
+/// The weights of the series tiers, without branches (so that a batch of
+/// segments vectorizes), for z0, z1 >= 0 and the optical depth
+/// d = (z0 + z1) / 2 in the tier's range. The truncation bound of the order-K
+/// series of 1 - G is 3 e^d d^K / (K+1)! relative; 1 - T has its own series
+/// of order N (truncation d^(N+1) / (N+1)! relative to d, below 1e-16):
+/// - seriesWeights: d <= kSeriesDepth = 0.1, K = 7, N = 10 (8.2e-12);
+/// - seriesWeightsDeep: d <= kDeepSeriesDepth = 0.5, K = 12, N = 17
+///   (1.9e-13).
+/// Beyond, pieceWeightsQuadrature().
+inline constexpr double kSeriesDepth = 0.1;
+inline constexpr double kDeepSeriesDepth = 0.5;
+template <int K, int N, class V>
+inline void seriesWeightsOfOrder(const V& z0, const V& z1, V& w0, V& w1, V& T)
+{
+  const V s = detail::oneMinusGSeries<K, V>(z0, z1);
+  const V alpha = detail::alphaSeries<N, V>(0.5 * (z0 + z1));
+  const V zero{};
+  w0 = s < 0.0 ? zero : (s > alpha ? alpha : s);
+  w1 = alpha - w0;
+  T = 1.0 - alpha;
+}
+template <class V>
+inline void seriesWeights(const V& z0, const V& z1, V& w0, V& w1, V& T)
+{
+  seriesWeightsOfOrder<7, 10>(z0, z1, w0, w1, T);
+}
+template <class V>
+inline void seriesWeightsDeep(const V& z0, const V& z1, V& w0, V& w1, V& T)
+{
+  seriesWeightsOfOrder<12, 17>(z0, z1, w0, w1, T);
+}
+
 inline void pieceWeights(double z0, double z1, double& w0, double& w1, double& T)
 {
   z0 = z0 > 0.0 ? z0 : 0.0;
   z1 = z1 > 0.0 ? z1 : 0.0;
-  const double d1 = 0.5 * (z0 + z1);
-  if (!(d1 <= 0.06))
+  const double d = 0.5 * (z0 + z1);
+  if (d <= kSeriesDepth)
   {
-    pieceWeightsQuadrature(z0, z1, w0, w1, T);
-    return;
+    seriesWeights(z0, z1, w0, w1, T);
   }
-  // The order K of the series of 1 - G is chosen from the optical depth so
-  // that the truncation bound 3 e^d1 d1^K / (K+1)! on its relative error
-  // stays below 3e-11.
-  double s, alpha;
-  if (d1 <= 7e-6)
+  else if (d <= kDeepSeriesDepth)
   {
-    s = detail::oneMinusGSeries<2>(z0, z1);
-    alpha = detail::alphaSeries<5>(d1);
-  }
-  else if (d1 <= 5e-4)
-  {
-    s = detail::oneMinusGSeries<3>(z0, z1);
-    alpha = detail::alphaSeries<6>(d1);
-  }
-  else if (d1 <= 5e-3)
-  {
-    s = detail::oneMinusGSeries<4>(z0, z1);
-    alpha = detail::alphaSeries<7>(d1);
-  }
-  else if (d1 <= 0.02)
-  {
-    s = detail::oneMinusGSeries<5>(z0, z1);
-    alpha = detail::alphaSeries<8>(d1);
+    seriesWeightsDeep(z0, z1, w0, w1, T);
   }
   else
   {
-    s = detail::oneMinusGSeries<6>(z0, z1);
-    alpha = detail::alphaSeries<9>(d1);
+    pieceWeightsQuadrature(z0, z1, w0, w1, T);
   }
-  w0 = s < 0.0 ? 0.0 : (s > alpha ? alpha : s);
-  w1 = alpha - w0;
-  T = 1.0 - alpha;
 }
 
 } // namespace tetviz

@@ -97,6 +97,19 @@ public:
     rgb[2] = v[2] + w * (v[6] - v[2]);
     opacity = v[3] + w * (v[7] - v[3]);
   }
+  /// Piece p's affine function as c(s) = c0 + (s - x0) invW cd (rgba), the
+  /// same arithmetic as evalPiece().
+  void pieceLine(int p, double c0[4], double cd[4], double& x0, double& invW) const
+  {
+    const double* v = &this->PieceVal[8 * static_cast<std::size_t>(p)];
+    for (int k = 0; k < 4; ++k)
+    {
+      c0[k] = v[k];
+      cd[k] = v[4 + k] - v[k];
+    }
+    x0 = this->PieceX0[p];
+    invW = this->PieceInvW[p];
+  }
   /// Evaluation through the merged table (same values as color()/opacity()).
   void eval(double s, double rgb[3], double& opacity) const { this->evalPiece(this->pieceOf(s), s, rgb, opacity); }
 
