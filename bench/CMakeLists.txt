@@ -71,6 +71,15 @@ if(TARGET TetViz::RenderingVolume)
     TETVIZ_EMBEDDED_DATA_DIR="${tetviz_bench_embedded}")
   vtk_module_autoinit(TARGETS tetviz_bench_render MODULES TetViz::RenderingVolume TetViz::IO
     VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::IOImage VTK::IOXML)
+  if(BUILD_TESTING)
+    # Every mapper on the embedded C60 at 64x64: TetViz's in-window image must
+    # be within tolerance of the reference, and no row may fail.
+    add_test(NAME bench.render.smoke COMMAND tetviz_bench_render --data c60 --size 64 --repeat 1
+      --out "${CMAKE_BINARY_DIR}/Testing/Temporary/bench-render-smoke")
+    set_tests_properties(bench.render.smoke PROPERTIES LABELS "bench" TIMEOUT 300
+      PASS_REGULAR_EXPRESSION "tvProjectedTetrahedraMapper \\(window\\)[^\n]*within tolerance"
+      FAIL_REGULAR_EXPRESSION "FAILED")
+  endif()
 endif()
 
 # Isosurfaces inside the volume and DTFs (issue 6): the thesis's Table 4.1.
