@@ -125,29 +125,60 @@ struct Series
   }
 };
 
-/// 1 - G for small optical depths: the order-K series, evaluated with
-/// independent row sums (no long dependency chain). V is double or a GCC
-/// vector of doubles (the same arithmetic on every lane).
+/// Estrin's scheme: sum_{i<N} c[i] x^i with pw[k] = x^(2^k), split as
+/// P_lo(x) + x^m P_hi(x) (m the largest power of two below N), so the
+/// dependency chain is about log2(N) multiply-adds deep instead of N (the
+/// series below are latency-bound otherwise). C is double or V.
+template <int N, class V, class C>
+inline V estrin(const C* c, const V* pw)
+{
+  if constexpr (N == 1)
+  {
+    return V{} + c[0];
+  }
+  else
+  {
+    constexpr int m = N > 16 ? 16 : N > 8 ? 8 : N > 4 ? 4 : N > 2 ? 2 : 1;
+    constexpr int k = m == 16 ? 4 : m == 8 ? 3 : m == 4 ? 2 : m == 2 ? 1 : 0;
+    return estrin<m, V>(c, pw) + pw[k] * estrin<N - m, V>(c + m, pw);
+  }
+}
+
+/// rows[a] = sum_b c[a (K+1) + b] z1^b for a = A..K (a compile-time loop:
+/// row a has K - a + 1 terms).
+template <int K, int A, class V>
+inline void rowsOf(const double* c, const V* p1, V* rows)
+{
+  if constexpr (A <= K)
+  {
+    rows[A] = estrin<K - A + 1, V>(c + A * (K + 1), p1);
+    rowsOf<K, A + 1>(c, p1, rows);
+  }
+}
+
+/// x, x^2, x^4, x^8, x^16.
+template <class V>
+inline void estrinPowers(const V& x, V pw[5])
+{
+  pw[0] = x;
+  for (int k = 1; k < 5; ++k)
+    pw[k] = pw[k - 1] * pw[k - 1];
+}
+
+/// 1 - G for small optical depths: the order-K series, as a polynomial in
+/// z0 whose coefficients are polynomials in z1, both levels by Estrin's
+/// scheme. V is double or a GCC vector of doubles (the same arithmetic on
+/// every lane).
 template <int K, class V = double>
 inline V oneMinusGSeries(const V& z0, const V& z1)
 {
   static constexpr Series<K> S{};
-  V p[K + 1];
-  p[0] = V{} + 1.0;
-  for (int k = 1; k <= K; ++k)
-    p[k] = p[k - 1] * z1;
+  V p1[5], p0[5];
+  estrinPowers(z1, p1);
+  estrinPowers(z0, p0);
   V rows[K + 1];
-  for (int a = 0; a <= K; ++a)
-  {
-    V r{};
-    for (int b = 0; b <= K - a; ++b)
-      r += S.c[a * (K + 1) + b] * p[b];
-    rows[a] = r;
-  }
-  V s = rows[K];
-  for (int a = K - 1; a >= 0; --a)
-    s = s * z0 + rows[a];
-  return s;
+  detail::rowsOf<K, 0>(S.c, p1, rows);
+  return estrin<K + 1, V>(rows, p0);
 }
 
 /// 1 - exp(-d) = sum_{k=1..N} (-1)^(k+1) d^k / k! (N = K + 3: truncation
@@ -171,14 +202,10 @@ template <int N, class V = double>
 inline V alphaSeries(const V& d)
 {
   static constexpr AlphaSeries<N> A{};
-  V p[N + 1];
-  p[0] = V{} + 1.0;
-  for (int k = 1; k <= N; ++k)
-    p[k] = p[k - 1] * d;
-  V s{};
-  for (int k = N; k >= 1; --k)
-    s += A.t[k] * p[k];
-  return s;
+  V pw[5];
+  estrinPowers(d, pw);
+  // d (t_1 + t_2 d + ... + t_N d^(N-1))
+  return d * estrin<N, V>(A.t + 1, pw);
 }
 } // namespace detail
 
