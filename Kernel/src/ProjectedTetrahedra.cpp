@@ -250,6 +250,37 @@ struct Footprint
 
 constexpr double kSpanEps = 1e-9; // pixels: conservative coverage (extra pixels are rejected exactly)
 
+/// Calls f(i, j, p, Y) for every pixel centre of the tile [X0, X1] x
+/// [Y0, Y1] (width tw, p the pixel's index in the tile) that the
+/// footprint's polygon may cover, row by row; Y is the row's image-plane
+/// coordinate. Conservative by kSpanEps: extra pixels are rejected by the
+/// exact ray test.
+template <class F>
+inline void forEachCandidatePixel(
+  const Footprint& fp, const PixelRays& rays, int X0, int Y0, int X1, int Y1, int tw, F&& f)
+{
+  const int W = rays.width();
+  const int ya = std::max(fp.y0, Y0), yb = std::min(fp.y1, Y1);
+  const int xa = std::max(fp.x0, X0), xb = std::min(fp.x1, X1);
+  const PolygonEdges edges(fp.poly, fp.count);
+  for (int j = ya; j <= yb; ++j)
+  {
+    double sx0, sx1;
+    if (!edges.rowSpan(j + 0.5, sx0, sx1))
+    {
+      continue;
+    }
+    const int i0 = std::max(xa, clampCeil(sx0 - 0.5 - kSpanEps, 0, W));
+    const int i1 = std::min(xb, clampFloor(sx1 - 0.5 + kSpanEps, -1, W - 1));
+    const double Y = rays.planeY(j + 0.5);
+    for (int i = i0; i <= i1; ++i)
+    {
+      f(i, j, (j - Y0) * tw + (i - X0), Y);
+    }
+  }
+}
+
+
 /// Orientation of face f as seen from the eye (+1 facing it, -1 away, 0
 /// edge-on within a relative 1e-12), from its outward normal n and a corner a
 /// (eye-space, eye at the origin; parallel: the view direction is +z).
@@ -1095,195 +1126,179 @@ void renderCrossedTet(const TileJob& J, TileState& st, TileCounters& cnt, SplitS
     }
   }
 
-  const int ya = std::max(fp.y0, Y0), yb = std::min(fp.y1, Y1);
-  const int xa = std::max(fp.x0, X0), xb = std::min(fp.x1, X1);
-  const PolygonEdges edges(fp.poly, fp.count);
-  for (int j = ya; j <= yb; ++j)
-  {
-    double sx0, sx1;
-    if (!edges.rowSpan(j + 0.5, sx0, sx1))
+  forEachCandidatePixel(fp, rays, X0, Y0, X1, Y1, tw, [&](int i, int j, int p, double Y) {
+    if (st.Tall[p] < J.termT)
     {
-      continue;
+      ++cnt.terminated;
+      return;
     }
-    const int i0p = std::max(xa, clampCeil(sx0 - 0.5 - kSpanEps, 0, W));
-    const int i1p = std::min(xb, clampFloor(sx1 - 0.5 + kSpanEps, -1, W - 1));
-    const double Y = rays.planeY(j + 0.5);
-    for (int i = i0p; i <= i1p; ++i)
+    const double tFar = J.farDepthAt(i, j, W);
+    const double Xp = rays.planeX(i + 0.5);
+    double tin = zNear, tout = tFar, num[4], den[4];
+    if (!rayInterval<Parallel>(nx, ny, nz, h, tie, Xp, Y, tin, tout, num, den))
     {
-      const int p = (j - Y0) * tw + (i - X0);
-      if (st.Tall[p] < J.termT)
-      {
-        ++cnt.terminated;
-        continue;
-      }
-      const double tFar = J.farDepthAt(i, j, W);
-      const double Xp = rays.planeX(i + 0.5);
-      double tin = zNear, tout = tFar, num[4], den[4];
-      if (!rayInterval<Parallel>(nx, ny, nz, h, tie, Xp, Y, tin, tout, num, den))
-      {
-        continue;
-      }
-      double A = 0.0, B = 0.0;
+      return;
+    }
+    double A = 0.0, B = 0.0;
+    for (int f = 0; f < 4; ++f)
+    {
+      A += ws[f] * num[f];
+      B += ws[f] * den[f];
+    }
+    const double s0 = dtf.snap(std::min(std::max(A - tin * B, smin), smax), snapTol);
+    const double s1 = dtf.snap(std::min(std::max(A - tout * B, smin), smax), snapTol);
+    const double lo = std::min(s0, s1), hi = std::max(s0, s1);
+    const double dl = Parallel ? 1.0 : st.dirLen[p];
+    const double len = (tout - tin) * dl;
+    const Vec3 dir = Parallel ? Vec3{ 0.0, 0.0, 1.0 } : Vec3{ Xp, Y, 1.0 };
+    double rgb[3] = { 0.0, 0.0, 0.0 }, T = 1.0;
+    Vec3 g0{}, g1{};
+    if (shade)
+    {
       for (int f = 0; f < 4; ++f)
       {
-        A += ws[f] * num[f];
-        B += ws[f] * den[f];
+        const double l0 = (num[f] - tin * den[f]) * invH[f], l1 = (num[f] - tout * den[f]) * invH[f];
+        g0 = add(g0, scale(gv[f], l0));
+        g1 = add(g1, scale(gv[f], l1));
       }
-      const double s0 = dtf.snap(std::min(std::max(A - tin * B, smin), smax), snapTol);
-      const double s1 = dtf.snap(std::min(std::max(A - tout * B, smin), smax), snapTol);
-      const double lo = std::min(s0, s1), hi = std::max(s0, s1);
-      const double dl = Parallel ? 1.0 : st.dirLen[p];
-      const double len = (tout - tin) * dl;
-      const Vec3 dir = Parallel ? Vec3{ 0.0, 0.0, 1.0 } : Vec3{ Xp, Y, 1.0 };
-      double rgb[3] = { 0.0, 0.0, 0.0 }, T = 1.0;
-      Vec3 g0{}, g1{};
-      if (shade)
+    }
+    // The surface of discontinuity `d` where this ray crosses it.
+    auto surface = [&](int d) {
+      const double x = X[d];
+      if (!(lo < x && x <= hi))
       {
-        for (int f = 0; f < 4; ++f)
-        {
-          const double l0 = (num[f] - tin * den[f]) * invH[f], l1 = (num[f] - tout * den[f]) * invH[f];
-          g0 = add(g0, scale(gv[f], l0));
-          g1 = add(g1, scale(gv[f], l1));
-        }
+        return;
       }
-      // The surface of discontinuity `d` where this ray crosses it.
-      auto surface = [&](int d) {
-        const double x = X[d];
-        if (!(lo < x && x <= hi))
+      const Rgba& pt = dtf.discontinuities()[d].point;
+      if (!(pt.a > 0.0))
+      {
+        return;
+      }
+      const double c[3] = { pt.r, pt.g, pt.b };
+      double out[3] = { pt.r, pt.g, pt.b };
+      if (J.shading && J.shading->enabled)
+      {
+        const double u = (x - s0) / (s1 - s0);
+        J.shading->shade(c, add(g0, scale(sub(g1, g0), u)), dir, out);
+      }
+      for (int k = 0; k < 3; ++k)
+      {
+        rgb[k] += T * pt.a * out[k];
+      }
+      T *= 1.0 - pt.a;
+      ++cnt.surfaces;
+    };
+    if (surfacesOnly)
+    {
+      for (int d : sc.facetOrder)
+      {
+        surface(d);
+      }
+    }
+    else if (split)
+    {
+      double prevOut = -HUGE_VAL;
+      for (const SplitItem& it : sc.items)
+      {
+        if (it.kind == 1)
         {
-          return;
+          const int d = sc.valDisc[sc.split.facets[it.index].value];
+          if (d >= 0) // no surface at a C1 breakpoint
+          {
+            surface(d);
+          }
+          continue;
         }
-        const Rgba& pt = dtf.discontinuities()[d].point;
-        if (!(pt.a > 0.0))
+        const double* pl = &sc.planes[static_cast<std::size_t>(it.index) * 24];
+        const bool ptie[4] = { pl[16] != 0.0, pl[17] != 0.0, pl[18] != 0.0, pl[19] != 0.0 };
+        double pa = zNear, pb = tFar, pnum[4], pden[4];
+        if (!rayInterval<Parallel>(pl, pl + 4, pl + 8, pl + 12, ptie, Xp, Y, pa, pb, pnum, pden))
         {
-          return;
+          continue;
         }
-        const double c[3] = { pt.r, pt.g, pt.b };
-        double out[3] = { pt.r, pt.g, pt.b };
-        if (J.shading && J.shading->enabled)
+        if (pa < prevOut - 1e-9 * std::fabs(prevOut) - 1e-12)
         {
-          const double u = (x - s0) / (s1 - s0);
-          J.shading->shade(c, add(g0, scale(sub(g1, g0), u)), dir, out);
+          ++cnt.localViolations;
         }
+        prevOut = std::max(prevOut, pb);
+        if (gouraud)
+        {
+          // Colour and opacity interpolated from the piece's vertices.
+          double prgb[3], pT;
+          vertexInterpolatedSegment(&sc.pieceColors[static_cast<std::size_t>(it.index) * 4], pnum, pden, pl + 20, pa,
+            pb, (pb - pa) * dl, J.invUnit, prgb, pT);
+          for (int k = 0; k < 3; ++k)
+          {
+            rgb[k] += T * prgb[k];
+          }
+          T *= pT;
+          ++cnt.pieces;
+          continue;
+        }
+        const int lb = sc.split.pieces[it.index].block;
+        const int nvals = static_cast<int>(sc.vals.size());
+        const double bl = lb > 0 ? sc.vals[lb - 1] : -HUGE_VAL;
+        const double bh = lb < nvals ? sc.vals[lb] : HUGE_VAL;
+        const double sa = std::min(std::max(std::min(std::max(A - pa * B, smin), smax), bl), bh);
+        const double sb = std::min(std::max(std::min(std::max(A - pb * B, smin), smax), bl), bh);
+        const SegmentColor c =
+          integrateSegment(dtf.blockFunction(pieceBlock(sc, i0, lb)), sa, sb, (pb - pa) * dl, J.invUnit);
         for (int k = 0; k < 3; ++k)
         {
-          rgb[k] += T * pt.a * out[k];
+          rgb[k] += T * c.rgb[k];
         }
-        T *= 1.0 - pt.a;
-        ++cnt.surfaces;
-      };
-      if (surfacesOnly)
+        T *= c.transmittance;
+        cnt.pieces += c.pieces;
+      }
+    }
+    else
+    {
+      // Trivial: the whole tet's volume, the facets behind or in front.
+      const bool behind = J.dtfMode == DtfRendering::TrivialFacetBehind;
+      if (!behind)
       {
         for (int d : sc.facetOrder)
         {
           surface(d);
         }
       }
-      else if (split)
+      double vr[3] = { 0.0, 0.0, 0.0 }, vT = 1.0;
+      if (jump)
       {
-        double prevOut = -HUGE_VAL;
-        for (const SplitItem& it : sc.items)
-        {
-          if (it.kind == 1)
-          {
-            const int d = sc.valDisc[sc.split.facets[it.index].value];
-            if (d >= 0) // no surface at a C1 breakpoint
-            {
-              surface(d);
-            }
-            continue;
-          }
-          const double* pl = &sc.planes[static_cast<std::size_t>(it.index) * 24];
-          const bool ptie[4] = { pl[16] != 0.0, pl[17] != 0.0, pl[18] != 0.0, pl[19] != 0.0 };
-          double pa = zNear, pb = tFar, pnum[4], pden[4];
-          if (!rayInterval<Parallel>(pl, pl + 4, pl + 8, pl + 12, ptie, Xp, Y, pa, pb, pnum, pden))
-          {
-            continue;
-          }
-          if (pa < prevOut - 1e-9 * std::fabs(prevOut) - 1e-12)
-          {
-            ++cnt.localViolations;
-          }
-          prevOut = std::max(prevOut, pb);
-          if (gouraud)
-          {
-            // Colour and opacity interpolated from the piece's vertices.
-            double prgb[3], pT;
-            vertexInterpolatedSegment(&sc.pieceColors[static_cast<std::size_t>(it.index) * 4], pnum, pden, pl + 20, pa,
-              pb, (pb - pa) * dl, J.invUnit, prgb, pT);
-            for (int k = 0; k < 3; ++k)
-            {
-              rgb[k] += T * prgb[k];
-            }
-            T *= pT;
-            ++cnt.pieces;
-            continue;
-          }
-          const int lb = sc.split.pieces[it.index].block;
-          const int nvals = static_cast<int>(sc.vals.size());
-          const double bl = lb > 0 ? sc.vals[lb - 1] : -HUGE_VAL;
-          const double bh = lb < nvals ? sc.vals[lb] : HUGE_VAL;
-          const double sa = std::min(std::max(std::min(std::max(A - pa * B, smin), smax), bl), bh);
-          const double sb = std::min(std::max(std::min(std::max(A - pb * B, smin), smax), bl), bh);
-          const SegmentColor c =
-            integrateSegment(dtf.blockFunction(pieceBlock(sc, i0, lb)), sa, sb, (pb - pa) * dl, J.invUnit);
-          for (int k = 0; k < 3; ++k)
-          {
-            rgb[k] += T * c.rgb[k];
-          }
-          T *= c.transmittance;
-          cnt.pieces += c.pieces;
-        }
+        // DTF applied at the vertices only: colour and opacity
+        // interpolated linearly from the vertices' values.
+        vertexInterpolatedSegment(vv, num, den, invH, tin, tout, len, J.invUnit, vr, vT);
+        ++cnt.pieces;
       }
       else
       {
-        // Trivial: the whole tet's volume, the facets behind or in front.
-        const bool behind = J.dtfMode == DtfRendering::TrivialFacetBehind;
-        if (!behind)
+        dtfVolume(dtf, s0, s1, len, J.invUnit, vr, vT, cnt.pieces);
+      }
+      for (int k = 0; k < 3; ++k)
+      {
+        rgb[k] += T * vr[k];
+      }
+      T *= vT;
+      if (behind)
+      {
+        for (int d : sc.facetOrder)
         {
-          for (int d : sc.facetOrder)
-          {
-            surface(d);
-          }
-        }
-        double vr[3] = { 0.0, 0.0, 0.0 }, vT = 1.0;
-        if (jump)
-        {
-          // DTF applied at the vertices only: colour and opacity
-          // interpolated linearly from the vertices' values.
-          vertexInterpolatedSegment(vv, num, den, invH, tin, tout, len, J.invUnit, vr, vT);
-          ++cnt.pieces;
-        }
-        else
-        {
-          dtfVolume(dtf, s0, s1, len, J.invUnit, vr, vT, cnt.pieces);
-        }
-        for (int k = 0; k < 3; ++k)
-        {
-          rgb[k] += T * vr[k];
-        }
-        T *= vT;
-        if (behind)
-        {
-          for (int d : sc.facetOrder)
-          {
-            surface(d);
-          }
+          surface(d);
         }
       }
-      Pending pe;
-      pe.t0 = tin;
-      pe.t1 = tout;
-      pe.rgb[0] = rgb[0];
-      pe.rgb[1] = rgb[1];
-      pe.rgb[2] = rgb[2];
-      pe.T = T;
-      st.Tall[p] *= pe.T;
-      ++st.count[p];
-      ++cnt.fragments;
-      submit(st, p, pe, J.K, cnt);
     }
-  }
+    Pending pe;
+    pe.t0 = tin;
+    pe.t1 = tout;
+    pe.rgb[0] = rgb[0];
+    pe.rgb[1] = rgb[1];
+    pe.rgb[2] = rgb[2];
+    pe.T = T;
+    st.Tall[p] *= pe.T;
+    ++st.count[p];
+    ++cnt.fragments;
+    submit(st, p, pe, J.K, cnt);
+  });
 }
 
 /// Renders one tile: walks its list front to back; exact segment per
@@ -1500,34 +1515,18 @@ void renderTile(const TileJob& J, int tile, TileState& st, TileCounters& cnt)
       }
       m = 0;
     };
-    const int ya = std::max(fp.y0, Y0), yb = std::min(fp.y1, Y1);
-    const int xa = std::max(fp.x0, X0), xb = std::min(fp.x1, X1);
-    const PolygonEdges edges(fp.poly, fp.count);
-    for (int j = ya; j <= yb; ++j)
-    {
-      double sx0, sx1;
-      if (!edges.rowSpan(j + 0.5, sx0, sx1))
+    forEachCandidatePixel(fp, rays, X0, Y0, X1, Y1, tw, [&](int i, int, int p, double Y) {
+      b.X[m] = st.X[i - X0];
+      b.Y[m] = Y;
+      b.tFar[m] = st.tFar[p];
+      b.Tall[m] = st.Tall[p];
+      b.dirLen[m] = st.dirLen[p];
+      b.p[m] = p;
+      if (++m == kBatch)
       {
-        continue;
+        flushBatch();
       }
-      const int i0 = std::max(xa, clampCeil(sx0 - 0.5 - kSpanEps, 0, W));
-      const int i1 = std::min(xb, clampFloor(sx1 - 0.5 + kSpanEps, -1, W - 1));
-      const double Y = rays.planeY(j + 0.5);
-      for (int i = i0; i <= i1; ++i)
-      {
-        const int p = (j - Y0) * tw + (i - X0);
-        b.X[m] = st.X[i - X0];
-        b.Y[m] = Y;
-        b.tFar[m] = st.tFar[p];
-        b.Tall[m] = st.Tall[p];
-        b.dirLen[m] = st.dirLen[p];
-        b.p[m] = p;
-        if (++m == kBatch)
-        {
-          flushBatch();
-        }
-      }
-    }
+    });
     if (m > 0)
     {
       flushBatch();
