@@ -74,14 +74,7 @@ for name, threshold in (("vertex", -1.0), ("vertex+C1", 0.0)):
               f"{mapper.GetLastNumberOfC1Split()} split at their worst breakpoint; "
               f"{mapper.GetLastRenderTime():.3f} s")
 
-reference = tetviz.tvReferenceVolumeRenderer()
-reference.SetInputData(grid)
-reference.SetCamera(camera)
-reference.SetVolumeProperty(prop)
-reference.SetDiscontinuousTransferFunction(dtf)
-reference.SetSize(size, size)
-reference.Update()
-images["reference"] = reference.GetOutput()
+images["reference"] = tetviz.render_reference(grid, camera, prop, size, dtf).GetOutput()
 
 rmse = {name: tetviz.rgba8_difference(images[name], images["reference"])[0] for name in ("vertex", "vertex+C1")}
 print(f"RMSE against the reference: vertex colours {rmse['vertex']:.3f}/255, "

@@ -74,14 +74,7 @@ for name, mode in (("split", mapper.SPLIT), ("trivial", mapper.TRIVIAL_FACET_BEH
               f"{mapper.GetLastNumberOfIsosurfaceTriangles()} isosurface triangles; "
               f"{mapper.GetLastRenderTime():.3f} s")
 
-reference = tetviz.tvReferenceVolumeRenderer()
-reference.SetInputData(grid)
-reference.SetCamera(camera)
-reference.SetVolumeProperty(prop)
-reference.SetDiscontinuousTransferFunction(dtf)
-reference.SetSize(size, size)
-reference.Update()
-images["reference"] = reference.GetOutput()
+images["reference"] = tetviz.render_reference(grid, camera, prop, size, dtf).GetOutput()
 
 rmse = {name: tetviz.rgba8_difference(images[name], images["reference"])[0] for name in ("split", "trivial")}
 print(f"RMSE against the reference: split {rmse['split']:.3f}/255, trivial {rmse['trivial']:.3f}/255")

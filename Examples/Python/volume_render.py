@@ -49,12 +49,7 @@ image = vtkImageData()
 if not mapper.RenderToImage(camera, volume, size, size, image):
     sys.exit(1)
 
-reference = tetviz.tvReferenceVolumeRenderer()
-reference.SetInputData(grid)
-reference.SetCamera(camera)
-reference.SetVolumeProperty(prop)
-reference.SetSize(size, size)
-reference.Update()
+reference = tetviz.render_reference(grid, camera, prop, size)
 
 rmse, worst = tetviz.rgba8_difference(image, reference.GetOutput())
 print(f"{grid.GetNumberOfCells()} tetrahedra, {size}x{size}: projected tetrahedra "

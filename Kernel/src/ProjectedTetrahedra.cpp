@@ -250,10 +250,10 @@ struct Footprint
 
 constexpr double kSpanEps = 1e-9; // pixels: conservative coverage (extra pixels are rejected exactly)
 
-/// Calls f(i, j, p, Y) for every pixel centre of the tile [X0, X1] x
+/// Calls f(i, p, Y) for every pixel centre of the tile [X0, X1] x
 /// [Y0, Y1] (width tw, p the pixel's index in the tile) that the
-/// footprint's polygon may cover, row by row; Y is the row's image-plane
-/// coordinate. Conservative by kSpanEps: extra pixels are rejected by the
+/// footprint's polygon may cover, row by row (i its column); Y is the row's
+/// image-plane coordinate. Conservative by kSpanEps: extra pixels are rejected by the
 /// exact ray test.
 template <class F>
 inline void forEachCandidatePixel(
@@ -275,7 +275,7 @@ inline void forEachCandidatePixel(
     const double Y = rays.planeY(j + 0.5);
     for (int i = i0; i <= i1; ++i)
     {
-      f(i, j, (j - Y0) * tw + (i - X0), Y);
+      f(i, (j - Y0) * tw + (i - X0), Y);
     }
   }
 }
@@ -545,9 +545,7 @@ TETVIZ_SIMD_CLONES void batchSegments(PixelBatch& b, int m, const TetPlanes& tp,
     Mask4 miss{};
     for (int f = 0; f < 4; ++f)
     {
-      // Parallel: den = nz, num = (h - ny Y) - nx X; perspective:
-      // den = nx X + (ny Y + nz), num = h: the same expressions as the
-      // neighbour's, with every term negated exactly.
+      // faceTerms(), lane-wise.
       const Lane4 den = Parallel ? Lane4{} + tp.nz[f] : tp.nx[f] * X + (tp.ny[f] * Y + tp.nz[f]);
       const Lane4 num = Parallel ? (-tp.nx[f]) * X + (tp.h[f] - tp.ny[f] * Y) : Lane4{} + tp.h[f];
       const Lane4 r = num / den;
@@ -811,25 +809,32 @@ struct TileJob
   }
 };
 
+/// Per face of a tet with planes (nx, ny, nz, h), at pixel (X, Y) on screen:
+/// the ray meets the plane where num - t den = 0 (parallel: den = nz,
+/// num = (h - ny Y) - nx X; perspective: den = nx X + (ny Y + nz), num = h:
+/// the same expressions as the neighbour's, with every term negated
+/// exactly). batchSegments evaluates the same expressions lane-wise.
+template <bool Parallel>
+inline void faceTerms(
+  const double* nx, const double* ny, const double* nz, const double* h, double X, double Y, double num[4], double den[4])
+{
+  for (int f = 0; f < 4; ++f)
+  {
+    den[f] = Parallel ? nz[f] : nx[f] * X + (ny[f] * Y + nz[f]);
+    num[f] = Parallel ? (-nx[f]) * X + (h[f] - ny[f] * Y) : h[f];
+  }
+}
+
 /// Ray interval of a tet with face planes (nx, ny, nz, h, tie) at pixel
-/// (X, Y) on screen (the same arithmetic as renderTile's loop).
+/// (X, Y) on screen, and the face terms (faceTerms).
 template <bool Parallel>
 inline bool rayInterval(const double* nx, const double* ny, const double* nz, const double* h, const bool* tie,
   double X, double Y, double& tin, double& tout, double num[4], double den[4])
 {
+  faceTerms<Parallel>(nx, ny, nz, h, X, Y, num, den);
   bool miss = false;
   for (int f = 0; f < 4; ++f)
   {
-    if (Parallel)
-    {
-      den[f] = nz[f];
-      num[f] = -nx[f] * X + (h[f] - ny[f] * Y);
-    }
-    else
-    {
-      den[f] = nx[f] * X + (ny[f] * Y + nz[f]);
-      num[f] = h[f];
-    }
     const double q = num[f] / den[f];
     if (den[f] > 0.0)
     {
@@ -961,7 +966,6 @@ void renderCrossedTet(const TileJob& J, TileState& st, TileCounters& cnt, SplitS
   double smin, double smax, int i0, int i1, double c1Value)
 {
   const PixelRays& rays = J.rays;
-  const int W = rays.width();
   const double zNear = rays.nearDepth();
   const DiscontinuousTransferFunction& dtf = *J.dtf;
   const std::vector<double>& X = dtf.values();
@@ -1126,14 +1130,14 @@ void renderCrossedTet(const TileJob& J, TileState& st, TileCounters& cnt, SplitS
     }
   }
 
-  forEachCandidatePixel(fp, rays, X0, Y0, X1, Y1, tw, [&](int i, int j, int p, double Y) {
+  forEachCandidatePixel(fp, rays, X0, Y0, X1, Y1, tw, [&](int i, int p, double Y) {
     if (st.Tall[p] < J.termT)
     {
       ++cnt.terminated;
       return;
     }
-    const double tFar = J.farDepthAt(i, j, W);
-    const double Xp = rays.planeX(i + 0.5);
+    const double tFar = st.tFar[p];
+    const double Xp = st.X[i - X0];
     double tin = zNear, tout = tFar, num[4], den[4];
     if (!rayInterval<Parallel>(nx, ny, nz, h, tie, Xp, Y, tin, tout, num, den))
     {
@@ -1347,19 +1351,19 @@ void renderTile(const TileJob& J, int tile, TileState& st, TileCounters& cnt)
     // a face get exactly opposite planes: a ray leaves one at exactly the
     // depth where it enters the other, and a ray lying in the plane is given
     // to exactly one of them (tie rule, see canonicalPlane).
-    double nx[4], ny[4], nz[4], h[4], invH[4], sv[4];
-    bool tie[4];
+    TetPlanes tp;
+    double invH[4], sv[4];
     int fs[4];
     for (int f = 0; f < 4; ++f)
     {
       const FacePlane fpl = canonicalPlane(E, f, o);
-      nx[f] = fpl.n[0];
-      ny[f] = fpl.n[1];
-      nz[f] = fpl.n[2];
-      h[f] = fpl.h;
+      tp.nx[f] = fpl.n[0];
+      tp.ny[f] = fpl.n[1];
+      tp.nz[f] = fpl.n[2];
+      tp.h[f] = fpl.h;
       const double Hf = fpl.h - dot(fpl.n, E[f]);
       invH[f] = Hf > 0.0 ? 1.0 / Hf : 0.0;
-      tie[f] = fpl.tieInside;
+      tp.tie[f] = fpl.tieInside;
       fs[f] = faceSign(fpl.n, fpl.a, Parallel);
     }
     Footprint fp;
@@ -1373,12 +1377,13 @@ void renderTile(const TileJob& J, int tile, TileState& st, TileCounters& cnt)
     }
     const double smin = std::min(std::min(sv[0], sv[1]), std::min(sv[2], sv[3]));
     const double smax = std::max(std::max(sv[0], sv[1]), std::max(sv[2], sv[3]));
+    tp.smin = smin;
+    tp.smax = smax;
     // Barycentric weights of the scalar: s(t) = A - t B along the ray, with
     // lambda_f(t) = (num_f - t den_f) / H_f.
-    double ws[4];
     for (int f = 0; f < 4; ++f)
     {
-      ws[f] = sv[f] * invH[f];
+      tp.ws[f] = sv[f] * invH[f];
     }
     // With a DTF: a tet crossed by a discontinuity goes the split (or
     // trivial) way; any other lies in one block and is rendered as usual
@@ -1392,8 +1397,8 @@ void renderTile(const TileJob& J, int tile, TileState& st, TileCounters& cnt)
       const double c1v = J.c1Values ? J.c1Values[k] : std::numeric_limits<double>::quiet_NaN();
       if ((smax > smin && c1 > c0) || c1v == c1v)
       {
-        renderCrossedTet<Parallel>(J, st, cnt, st.scratch, X0, Y0, X1, Y1, tw, fp, t, E, o, nx, ny, nz, h, invH, tie,
-          sv, ws, smin, smax, c0, c1, c1v);
+        renderCrossedTet<Parallel>(J, st, cnt, st.scratch, X0, Y0, X1, Y1, tw, fp, t, E, o, tp.nx, tp.ny, tp.nz,
+          tp.h, invH, tp.tie, sv, tp.ws, smin, smax, c0, c1, c1v);
         continue;
       }
       tfp = &J.dtf->blockFunction(J.dtf->blockOf(smin));
@@ -1432,18 +1437,6 @@ void renderTile(const TileJob& J, int tile, TileState& st, TileCounters& cnt)
         pl.xb[k] = k == pl.count - 1 ? HUGE_VAL : BX[pc];
       }
     }
-    TetPlanes tp;
-    for (int f = 0; f < 4; ++f)
-    {
-      tp.nx[f] = nx[f];
-      tp.ny[f] = ny[f];
-      tp.nz[f] = nz[f];
-      tp.h[f] = h[f];
-      tp.ws[f] = ws[f];
-      tp.tie[f] = tie[f];
-    }
-    tp.smin = smin;
-    tp.smax = smax;
     // The covered pixels, in batches: first the segments of all of them
     // (ray interval, scalars, colours and weights: straight-line lane-wise
     // code), then the composite, pixel by pixel.
@@ -1482,13 +1475,8 @@ void renderTile(const TileJob& J, int tile, TileState& st, TileCounters& cnt)
         pe.t1 = b.tout[q];
         if (gouraud)
         {
-          const double X = b.X[q], Y = b.Y[q];
           double num[4], den[4];
-          for (int f = 0; f < 4; ++f)
-          {
-            den[f] = Parallel ? nz[f] : nx[f] * X + (ny[f] * Y + nz[f]);
-            num[f] = Parallel ? (-nx[f]) * X + (h[f] - ny[f] * Y) : h[f];
-          }
+          faceTerms<Parallel>(tp.nx, tp.ny, tp.nz, tp.h, b.X[q], b.Y[q], num, den);
           vertexInterpolatedSegment(vc, num, den, invH, pe.t0, pe.t1, b.len[q], J.invUnit, pe.rgb, pe.T);
           ++cnt.pieces;
         }
@@ -1515,7 +1503,7 @@ void renderTile(const TileJob& J, int tile, TileState& st, TileCounters& cnt)
       }
       m = 0;
     };
-    forEachCandidatePixel(fp, rays, X0, Y0, X1, Y1, tw, [&](int i, int, int p, double Y) {
+    forEachCandidatePixel(fp, rays, X0, Y0, X1, Y1, tw, [&](int i, int p, double Y) {
       b.X[m] = st.X[i - X0];
       b.Y[m] = Y;
       b.tFar[m] = st.tFar[p];

@@ -365,6 +365,24 @@ double now()
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
+using IntegratorMaker = std::function<vtkSmartPointer<vtkUnstructuredGridVolumeRayIntegrator>()>;
+
+/// A maker of VTK's ray caster or ZSweep (M), timed fairly
+/// (AutoAdjustSampleDistances off, ImageSampleDistance 1), with the
+/// integrator `integrator` makes (empty: the mapper's default).
+template <class M>
+std::function<vtkSmartPointer<vtkAbstractVolumeMapper>()> unstructured(IntegratorMaker integrator)
+{
+  return [integrator]() {
+    auto m = vtkSmartPointer<M>::New();
+    m->AutoAdjustSampleDistancesOff();
+    m->SetImageSampleDistance(1.0f);
+    if (integrator)
+      m->SetRayIntegrator(integrator());
+    return vtkSmartPointer<vtkAbstractVolumeMapper>(m);
+  };
+}
+
 struct Variant
 {
   std::string name, label;
@@ -446,48 +464,29 @@ int main(int argc, char** argv)
                         return vtkSmartPointer<vtkAbstractVolumeMapper>(m);
                       } });
 #endif
+  const IntegratorMaker preIntegration = [] {
+    auto i = vtkSmartPointer<vtkUnstructuredGridPreIntegration>::New();
+    i->IncrementalPreIntegrationOff();
+    return vtkSmartPointer<vtkUnstructuredGridVolumeRayIntegrator>(i);
+  };
+  const IntegratorMaker linear = [] {
+    return vtkSmartPointer<vtkUnstructuredGridVolumeRayIntegrator>(
+      vtkSmartPointer<vtkUnstructuredGridLinearRayIntegrator>::New());
+  };
+  const IntegratorMaker partial = [] {
+    return vtkSmartPointer<vtkUnstructuredGridVolumeRayIntegrator>(
+      vtkSmartPointer<vtkUnstructuredGridPartialPreIntegration>::New());
+  };
   variants.push_back({ "raycast-preint", "vtkUnstructuredGridVolumeRayCastMapper (PreIntegration, non-incremental)",
-    false, true, [] {
-      auto m = vtkSmartPointer<vtkUnstructuredGridVolumeRayCastMapper>::New();
-      m->AutoAdjustSampleDistancesOff();
-      m->SetImageSampleDistance(1.0f);
-      vtkNew<vtkUnstructuredGridPreIntegration> i;
-      i->IncrementalPreIntegrationOff();
-      m->SetRayIntegrator(i);
-      return vtkSmartPointer<vtkAbstractVolumeMapper>(m);
-    } });
-  variants.push_back({ "raycast-linear", "vtkUnstructuredGridVolumeRayCastMapper (LinearRayIntegrator)", false,
-    true, [] {
-      auto m = vtkSmartPointer<vtkUnstructuredGridVolumeRayCastMapper>::New();
-      m->AutoAdjustSampleDistancesOff();
-      m->SetImageSampleDistance(1.0f);
-      vtkNew<vtkUnstructuredGridLinearRayIntegrator> i;
-      m->SetRayIntegrator(i);
-      return vtkSmartPointer<vtkAbstractVolumeMapper>(m);
-    } });
+    false, true, unstructured<vtkUnstructuredGridVolumeRayCastMapper>(preIntegration) });
+  variants.push_back({ "raycast-linear", "vtkUnstructuredGridVolumeRayCastMapper (LinearRayIntegrator)", false, true,
+    unstructured<vtkUnstructuredGridVolumeRayCastMapper>(linear) });
   variants.push_back({ "raycast-partial", "vtkUnstructuredGridVolumeRayCastMapper (PartialPreIntegration)", false,
-    true, [] {
-      auto m = vtkSmartPointer<vtkUnstructuredGridVolumeRayCastMapper>::New();
-      m->AutoAdjustSampleDistancesOff();
-      m->SetImageSampleDistance(1.0f);
-      vtkNew<vtkUnstructuredGridPartialPreIntegration> i;
-      m->SetRayIntegrator(i);
-      return vtkSmartPointer<vtkAbstractVolumeMapper>(m);
-    } });
-  variants.push_back({ "zsweep", "vtkUnstructuredGridVolumeZSweepMapper", true, true, [] {
-                        auto m = vtkSmartPointer<vtkUnstructuredGridVolumeZSweepMapper>::New();
-                        m->AutoAdjustSampleDistancesOff();
-                        m->SetImageSampleDistance(1.0f);
-                        return vtkSmartPointer<vtkAbstractVolumeMapper>(m);
-                      } });
-  variants.push_back({ "zsweep-linear", "vtkUnstructuredGridVolumeZSweepMapper (LinearRayIntegrator)", true, true, [] {
-                        auto m = vtkSmartPointer<vtkUnstructuredGridVolumeZSweepMapper>::New();
-                        m->AutoAdjustSampleDistancesOff();
-                        m->SetImageSampleDistance(1.0f);
-                        vtkNew<vtkUnstructuredGridLinearRayIntegrator> i;
-                        m->SetRayIntegrator(i);
-                        return vtkSmartPointer<vtkAbstractVolumeMapper>(m);
-                      } });
+    true, unstructured<vtkUnstructuredGridVolumeRayCastMapper>(partial) });
+  variants.push_back({ "zsweep", "vtkUnstructuredGridVolumeZSweepMapper", true, true,
+    unstructured<vtkUnstructuredGridVolumeZSweepMapper>(nullptr) });
+  variants.push_back({ "zsweep-linear", "vtkUnstructuredGridVolumeZSweepMapper (LinearRayIntegrator)", true, true,
+    unstructured<vtkUnstructuredGridVolumeZSweepMapper>(linear) });
 
   double loadavg[3] = { 0, 0, 0 };
   if (getloadavg(loadavg, 3) < 1)

@@ -2,8 +2,8 @@
 
 import os
 
-__all__ = ["data_dir", "real_data", "embedded_data", "tet_mesh", "diagonal", "frame_camera", "rgba8_difference",
-           "write_panels"]
+__all__ = ["data_dir", "real_data", "embedded_data", "tet_mesh", "diagonal", "frame_camera", "render_reference",
+           "rgba8_difference", "write_panels"]
 
 
 def data_dir():
@@ -74,6 +74,23 @@ def frame_camera(camera, dataset, azimuth=0.0, elevation=0.0, zoom=1.0):
     if zoom != 1.0:
         camera.Zoom(zoom)
     return camera
+
+
+def render_reference(grid, camera, volume_property, size, dtf=None):
+    """Renders grid with the reference ray tracer (tvReferenceVolumeRenderer)
+    at size x size, with the optional discontinuous transfer function dtf;
+    returns the renderer, updated (GetOutput(), GetLastRenderTime())."""
+    import tetviz
+
+    reference = tetviz.tvReferenceVolumeRenderer()
+    reference.SetInputData(grid)
+    reference.SetCamera(camera)
+    reference.SetVolumeProperty(volume_property)
+    if dtf is not None:
+        reference.SetDiscontinuousTransferFunction(dtf)
+    reference.SetSize(size, size)
+    reference.Update()
+    return reference
 
 
 def rgba8_difference(a, b):
