@@ -1,7 +1,16 @@
 # The pure algorithm layer: plain C++17, no VTK. Depends on CGAL (exact
 # predicates, Delaunay), TetGen, Clp and TBB only.
-file(GLOB tetviz_kernel_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
-file(GLOB tetviz_kernel_headers CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/include/tetviz/*.h")
+# Grouped by the thesis's parts, the same words as Filters/: mesh, contour,
+# sort, render, split, simplify, multires (docs/ARCHITECTURE.md).
+set(TETVIZ_KERNEL_PARTS mesh contour sort render split simplify multires)
+set(tetviz_kernel_sources)
+set(tetviz_kernel_headers "${CMAKE_CURRENT_SOURCE_DIR}/include/tetviz/Core.h")
+foreach(_part IN LISTS TETVIZ_KERNEL_PARTS)
+  file(GLOB _src CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/${_part}/*.cpp")
+  file(GLOB _hdr CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/include/tetviz/${_part}/*.h")
+  list(APPEND tetviz_kernel_sources ${_src})
+  list(APPEND tetviz_kernel_headers ${_hdr})
+endforeach()
 
 add_library(tetviz_kernel ${tetviz_kernel_sources} ${tetviz_kernel_headers})
 add_library(TetViz::Kernel ALIAS tetviz_kernel)
@@ -21,19 +30,19 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   # them (its AVX2 clone). Its watertightness needs only that a face's two
   # tetrahedra evaluate exactly negated expressions, which fma keeps; the
   # image is the same for any thread count on a given machine.
-  set_source_files_properties(src/ProjectedTetrahedra.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=fast")
+  set_source_files_properties(src/render/ProjectedTetrahedra.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=fast")
 endif()
 # Generator of the tetrahedron-splitting tables (TetSplit.h). It compiles the
 # Marching Tetrahedra sources it reuses directly, so it never depends on the
-# generated file it writes. The output is checked in (src/generated/); the test
+# generated file it writes. The output is checked in (src/split/generated/); the test
 # kernel.split_tables.regenerate rebuilds it and compares byte for byte.
 add_executable(tetviz_generate_split_tables tools/generate_split_tables.cpp
-  src/MarchingTetrahedra.cpp src/Geometry.cpp src/IntervalTree.cpp src/MeshView.cpp)
+  src/contour/MarchingTetrahedra.cpp src/mesh/Geometry.cpp src/contour/IntervalTree.cpp src/mesh/MeshView.cpp)
 target_include_directories(tetviz_generate_split_tables PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/include")
 target_link_libraries(tetviz_generate_split_tables PRIVATE CGAL::CGAL TBB::tbb Threads::Threads)
 add_custom_target(tetviz_update_split_tables
-  COMMAND tetviz_generate_split_tables "${CMAKE_CURRENT_SOURCE_DIR}/src/generated/TetSplitTables.inc"
-  COMMENT "Regenerating Kernel/src/generated/TetSplitTables.inc"
+  COMMAND tetviz_generate_split_tables "${CMAKE_CURRENT_SOURCE_DIR}/src/split/generated/TetSplitTables.inc"
+  COMMENT "Regenerating Kernel/src/split/generated/TetSplitTables.inc"
   VERBATIM)
 
 install(TARGETS tetviz_kernel EXPORT TetViz
@@ -42,8 +51,13 @@ install(TARGETS tetviz_kernel EXPORT TetViz
 install(DIRECTORY include/tetviz DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 if(BUILD_TESTING)
-  file(GLOB tetviz_kernel_test_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test/*.cpp")
+  set(tetviz_kernel_test_sources)
+  foreach(_part IN LISTS TETVIZ_KERNEL_PARTS)
+    file(GLOB _tst CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test/${_part}/*.cpp")
+    list(APPEND tetviz_kernel_test_sources ${_tst})
+  endforeach()
   add_executable(tetviz_kernel_tests ${tetviz_kernel_test_sources})
+  target_include_directories(tetviz_kernel_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/test")
   target_link_libraries(tetviz_kernel_tests PRIVATE tetviz_kernel GTest::gtest_main CGAL::CGAL TBB::tbb)
   include(GoogleTest)
   gtest_discover_tests(tetviz_kernel_tests TEST_PREFIX "kernel." DISCOVERY_TIMEOUT 60)
@@ -51,7 +65,7 @@ if(BUILD_TESTING)
     COMMAND "${CMAKE_COMMAND}"
       "-DGENERATOR=$<TARGET_FILE:tetviz_generate_split_tables>"
       "-DOUT=${CMAKE_BINARY_DIR}/Testing/Temporary/TetSplitTables.inc"
-      "-DREFERENCE=${CMAKE_CURRENT_SOURCE_DIR}/src/generated/TetSplitTables.inc"
+      "-DREFERENCE=${CMAKE_CURRENT_SOURCE_DIR}/src/split/generated/TetSplitTables.inc"
       -P "${CMAKE_CURRENT_SOURCE_DIR}/tools/check_split_tables.cmake")
   set_tests_properties(kernel.split_tables.regenerate PROPERTIES LABELS "kernel" TIMEOUT 600)
 endif()

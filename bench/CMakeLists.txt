@@ -10,7 +10,7 @@ set(tetviz_bench_vtk
 # TetViz modules present in this build (cases use __has_include for classes
 # that may not exist yet).
 set(tetviz_bench_modules)
-foreach(_m IN ITEMS TetViz::FiltersCore TetViz::IO TetViz::FiltersSort)
+foreach(_m IN ITEMS TetViz::FiltersMesh TetViz::IO TetViz::FiltersSort)
   if(TARGET ${_m})
     list(APPEND tetviz_bench_modules ${_m})
   endif()
@@ -41,7 +41,7 @@ endif()
 # a sweep with median ratios) does not fit the one-peer rows above.
 if(TARGET TetViz::FiltersContour)
   add_executable(tetviz_bench_contour contour/ContourBench.cxx)
-  target_link_libraries(tetviz_bench_contour PRIVATE TetViz::FiltersContour TetViz::FiltersCore TetViz::IO
+  target_link_libraries(tetviz_bench_contour PRIVATE TetViz::FiltersContour TetViz::FiltersMesh TetViz::IO
     VTK::FiltersCore VTK::IOXML VTK::CommonExecutionModel CLI11::CLI11 nlohmann_json::nlohmann_json)
   target_compile_definitions(tetviz_bench_contour PRIVATE
     TETVIZ_DEFAULT_DATA_DIR="${TETVIZ_DATA_DIR}"
@@ -58,7 +58,7 @@ endif()
 # unstructured-grid volume mappers, each image measured against the reference.
 if(TARGET TetViz::RenderingVolume)
   add_executable(tetviz_bench_render render/RenderBench.cxx)
-  target_link_libraries(tetviz_bench_render PRIVATE TetViz::RenderingVolume TetViz::FiltersCore TetViz::IO
+  target_link_libraries(tetviz_bench_render PRIVATE TetViz::RenderingVolume TetViz::FiltersMesh TetViz::IO
     VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingVolume VTK::RenderingVolumeOpenGL2 VTK::IOImage
     VTK::IOXML CLI11::CLI11 nlohmann_json::nlohmann_json)
   foreach(_m IN ITEMS TetViz::FiltersSort)
@@ -85,7 +85,7 @@ endif()
 # Isosurfaces inside the volume and DTFs (issue 6): the thesis's Table 4.1.
 if(TARGET TetViz::RenderingVolume)
   add_executable(tetviz_bench_split split/SplitBench.cxx)
-  target_link_libraries(tetviz_bench_split PRIVATE TetViz::RenderingVolume TetViz::FiltersCore TetViz::IO
+  target_link_libraries(tetviz_bench_split PRIVATE TetViz::RenderingVolume TetViz::FiltersMesh TetViz::IO
     VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingVolume VTK::RenderingVolumeOpenGL2 VTK::IOImage
     VTK::IOXML CLI11::CLI11 nlohmann_json::nlohmann_json)
   target_compile_definitions(tetviz_bench_split PRIVATE

@@ -11,7 +11,7 @@ PACKAGES=(
   libtet1.5-dev coinor-libclp-dev libtbb-dev
   libcli11-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev
-  xvfb xauth libgl1-mesa-dri mesa-utils
+  xvfb xauth libgl1-mesa-dri mesa-utils ccache
 )
 
 missing=()

@@ -8,9 +8,9 @@
 #include "tvKernelBridgeInternal.h"
 #include "tvPowerDiagramSort.h"
 
-#include "tetviz/Adjacency.h"
+#include "tetviz/mesh/Adjacency.h"
 #include "tetviz/Core.h"
-#include "tetviz/VisibilitySort.h"
+#include "tetviz/sort/VisibilitySort.h"
 
 #include <vtkCamera.h>
 #include <vtkCellCenterDepthSort.h>

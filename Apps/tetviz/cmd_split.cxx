@@ -5,7 +5,7 @@
 
 #include "tvTetraSplit.h"
 
-#include "tetviz/Geometry.h"
+#include "tetviz/mesh/Geometry.h"
 
 #include <vtkCellData.h>
 #include <vtkDataSet.h>

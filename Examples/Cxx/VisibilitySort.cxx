@@ -11,8 +11,8 @@
 #include "tvPowerLifting.h"
 #include "tvTetrahedralize.h"
 
-#include "tetviz/Adjacency.h"
-#include "tetviz/VisibilitySort.h"
+#include "tetviz/mesh/Adjacency.h"
+#include "tetviz/sort/VisibilitySort.h"
 
 #include <vtkCamera.h>
 #include <vtkCellCenterDepthSort.h>

@@ -3,10 +3,10 @@
 #include "tvKernelBridgeInternal.h"
 #include "tvTetrahedralize.h"
 
-#include "tetviz/Adjacency.h"
-#include "tetviz/Gradient.h"
-#include "tetviz/IntervalTree.h"
-#include "tetviz/MarchingTetrahedra.h"
+#include "tetviz/mesh/Adjacency.h"
+#include "tetviz/mesh/Gradient.h"
+#include "tetviz/contour/IntervalTree.h"
+#include "tetviz/contour/MarchingTetrahedra.h"
 
 #include <vtkCellArray.h>
 #include <vtkCellData.h>

@@ -4,7 +4,7 @@
 
 #include "tvIntervalTree.h"
 
-#include "tetviz/IntervalTree.h"
+#include "tetviz/contour/IntervalTree.h"
 
 #include <vtkGenericCell.h>
 #include <vtkNew.h>

@@ -2,7 +2,7 @@
 
 #include "tvSortInternal.h"
 
-#include "tetviz/VisibilitySort.h"
+#include "tetviz/sort/VisibilitySort.h"
 
 #include <vtkCamera.h>
 #include <vtkDoubleArray.h>

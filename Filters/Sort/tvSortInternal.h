@@ -5,7 +5,7 @@
 #include "tvKernelBridgeInternal.h"
 #include "tvTetrahedralize.h"
 
-#include "tetviz/PowerLifting.h"
+#include "tetviz/sort/PowerLifting.h"
 
 #include <vtkCellData.h>
 #include <vtkDataArray.h>

@@ -3,9 +3,9 @@
 
 #include "tvKernelBridgeInternal.h"
 
-#include "tetviz/Adjacency.h"
-#include "tetviz/Geometry.h"
-#include "tetviz/TetSplit.h"
+#include "tetviz/mesh/Adjacency.h"
+#include "tetviz/mesh/Geometry.h"
+#include "tetviz/split/TetSplit.h"
 
 #include <vtkCellArray.h>
 #include <vtkCellData.h>

@@ -6,7 +6,7 @@
  * every tetrahedron crossed by one or more of the contour values is cut into
  * its blocks (the parts between consecutive values) and every block into
  * tetrahedra, from the generated tables of tetviz::splitTetrahedron
- * (tetviz/TetSplit.h); no vertex is created except the isosurface vertices
+ * (tetviz/split/TetSplit.h); no vertex is created except the isosurface vertices
  * on the tet edges. This is what the on-the-fly splitting of the volume
  * mapper does per frame, made explicit, for export and for checking the
  * on-the-fly path against it.

@@ -3,11 +3,11 @@
 // "behind" relation across shared faces, Williams 1992), checked acyclic.
 #pragma once
 
-#include "tetviz/Adjacency.h"
-#include "tetviz/Camera.h"
-#include "tetviz/Geometry.h"
-#include "tetviz/GridSplit.h"
-#include "tetviz/MeshView.h"
+#include "tetviz/mesh/Adjacency.h"
+#include "tetviz/render/Camera.h"
+#include "tetviz/mesh/Geometry.h"
+#include "tetviz/mesh/GridSplit.h"
+#include "tetviz/mesh/MeshView.h"
 
 #include <functional>
 #include <queue>

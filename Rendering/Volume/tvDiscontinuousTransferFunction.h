@@ -11,7 +11,7 @@
  * are the base's values (AddIsosurface); a jump of the volume's colour or
  * opacity without a surface has a value of opacity 0 (AddJump). The kernel
  * class is tetviz::DiscontinuousTransferFunction
- * (Kernel/include/tetviz/DiscontinuousTransferFunction.h, where the optical
+ * (Kernel/include/tetviz/split/DiscontinuousTransferFunction.h, where the optical
  * meaning of every value is given): the block functions between the
  * discontinuities take the one-sided limits at their ends, and a surface's
  * opacity is a fraction in [0, 1].
@@ -44,7 +44,7 @@
 #include <memory> // For std::unique_ptr
 
 #ifndef __VTK_WRAP__
-#include "tetviz/DiscontinuousTransferFunction.h" // For the kernel function
+#include "tetviz/split/DiscontinuousTransferFunction.h" // For the kernel function
 #endif
 
 class vtkColorTransferFunction;

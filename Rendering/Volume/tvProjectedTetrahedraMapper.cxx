@@ -3,8 +3,8 @@
 #include "tvDiscontinuousTransferFunction.h"
 #include "tvVolumeRenderingInternal.h"
 
-#include "tetviz/Gradient.h"
-#include "tetviz/ProjectedTetrahedra.h"
+#include "tetviz/mesh/Gradient.h"
+#include "tetviz/render/ProjectedTetrahedra.h"
 
 #include "vtkCamera.h"
 #include "vtkCellCenterDepthSort.h"

@@ -13,7 +13,7 @@
  * (every node of both functions honoured, double precision, opacity per
  * ScalarOpacityUnitDistance as VTK's unstructured-grid integrators). The
  * kernel is tetviz::ProjectedTetrahedraRenderer (see
- * Kernel/include/tetviz/ProjectedTetrahedra.h for the method, its error
+ * Kernel/include/tetviz/render/ProjectedTetrahedra.h for the method, its error
  * bounds and the order-repair k-buffer).
  *
  * In a render window the image is composited over what was drawn before,

@@ -3,8 +3,8 @@
 #include "tvDiscontinuousTransferFunction.h"
 #include "tvVolumeRenderingInternal.h"
 
-#include "tetviz/Gradient.h"
-#include "tetviz/ReferenceRenderer.h"
+#include "tetviz/mesh/Gradient.h"
+#include "tetviz/render/ReferenceRenderer.h"
 
 #include "vtkCamera.h"
 #include "vtkDataObject.h"

@@ -11,9 +11,9 @@
 #include "tvKernelBridgeInternal.h"
 #include "tvTetrahedralize.h"
 
-#include "tetviz/Camera.h"
-#include "tetviz/TransferFunction.h"
-#include "tetviz/VolumeRendering.h"
+#include "tetviz/render/Camera.h"
+#include "tetviz/render/TransferFunction.h"
+#include "tetviz/render/VolumeRendering.h"
 
 #include "vtkCamera.h"
 #include "vtkColorTransferFunction.h"

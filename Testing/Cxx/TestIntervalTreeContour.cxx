@@ -5,7 +5,7 @@
 #include "tvTestMeshes.h"
 
 #include "tvIntervalTree.h"
-#include "tetviz/Geometry.h"
+#include "tetviz/mesh/Geometry.h"
 #include "tvIntervalTreeContour.h"
 
 #include <vtkCellArray.h>

@@ -7,7 +7,7 @@
 
 #include "tvTetGenMesh.h"
 
-#include "tetviz/Geometry.h"
+#include "tetviz/mesh/Geometry.h"
 
 #include <vtkAppendPolyData.h>
 #include <vtkCellArray.h>

@@ -12,8 +12,8 @@
 #include "tvMeshQuality.h"
 #include "tvTetraSplit.h"
 
-#include "tetviz/Adjacency.h"
-#include "tetviz/Geometry.h"
+#include "tetviz/mesh/Adjacency.h"
+#include "tetviz/mesh/Geometry.h"
 
 #include <vtkCellArray.h>
 #include <vtkCellData.h>

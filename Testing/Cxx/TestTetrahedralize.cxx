@@ -19,11 +19,11 @@
 #include "tvDatasetReader.h"
 #include "tvTetrahedralize.h"
 
-#include "../../Filters/Core/tvKernelBridgeInternal.h"
+#include "../../Filters/Mesh/tvKernelBridgeInternal.h"
 
-#include "tetviz/Delaunay.h"
-#include "tetviz/Geometry.h"
-#include "tetviz/Validation.h"
+#include "tetviz/mesh/Delaunay.h"
+#include "tetviz/mesh/Geometry.h"
+#include "tetviz/mesh/Validation.h"
 
 #include <vtkCallbackCommand.h>
 #include <vtkCellArray.h>

@@ -10,10 +10,10 @@
 #include "tvProjectedTetrahedraMapper.h"
 #include "tvTetrahedralize.h"
 
-#include "tetviz/Adjacency.h"
-#include "tetviz/Delaunay.h"
-#include "tetviz/GridSplit.h"
-#include "tetviz/VisibilitySort.h"
+#include "tetviz/mesh/Adjacency.h"
+#include "tetviz/mesh/Delaunay.h"
+#include "tetviz/mesh/GridSplit.h"
+#include "tetviz/sort/VisibilitySort.h"
 
 #include <vtkCamera.h>
 #include <vtkColorTransferFunction.h>

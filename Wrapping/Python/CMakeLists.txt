@@ -1,5 +1,5 @@
 # The pure-Python part of the `tetviz` package: __init__.py gathers the
-# wrapped VTK modules (tvFiltersCore, tvIO, ...) into one namespace, next to
+# wrapped VTK modules (tvFiltersMesh, tvIO, ...) into one namespace, next to
 # the compiled extension modules in <build>/python/tetviz.
 set(_tv_python_modules)
 foreach(_m IN LISTS tetviz_wrapped_modules)

@@ -14,9 +14,9 @@
 // the same two arrays.
 #include "Bench.h"
 
-#include "tetviz/Adjacency.h"
-#include "tetviz/GridSplit.h"
-#include "tetviz/MeshView.h"
+#include "tetviz/mesh/Adjacency.h"
+#include "tetviz/mesh/GridSplit.h"
+#include "tetviz/mesh/MeshView.h"
 
 #include <vtkCellArray.h>
 #include <vtkCellType.h>

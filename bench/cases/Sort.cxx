@@ -41,10 +41,10 @@
 #define TVBENCH_SORT_HAVE_READER 0
 #endif
 
-#include "tetviz/Adjacency.h"
-#include "tetviz/Delaunay.h"
-#include "tetviz/GridSplit.h"
-#include "tetviz/VisibilitySort.h"
+#include "tetviz/mesh/Adjacency.h"
+#include "tetviz/mesh/Delaunay.h"
+#include "tetviz/mesh/GridSplit.h"
+#include "tetviz/sort/VisibilitySort.h"
 
 #include <vtkCellArray.h>
 #include <vtkDoubleArray.h>

@@ -1,5 +1,5 @@
 // Case "tetrahedralize": a structured grid split into 5 or 6 tetrahedra per
-// hexahedron. TetViz: tvTetrahedralize (Filters/Core). VTK peer:
+// hexahedron. TetViz: tvTetrahedralize (Filters/Mesh). VTK peer:
 // vtkDataSetTriangleFilter, which gives 5 tets/hex on structured input and
 // 6 tets/hex on the same grid given as an unstructured grid of hexahedra
 // (converted with vtkAppendFilter before the measurement; see README.md).

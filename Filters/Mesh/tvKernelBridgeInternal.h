@@ -1,0 +1,605 @@
+// TetViz VTK layer: the bridge between VTK data objects and the kernel's
+// zero-copy views (private header of TetViz::FiltersMesh, header-only).
+//
+// VTK -> kernel (no copy when the memory layout allows it):
+//   tvKernelBridge::viewPoints(vtkPoints*, PointsView&, buffer)
+//   tvKernelBridge::viewTets(vtkUnstructuredGrid*, TetsView&, buffer, ...)
+//   tvKernelBridge::viewScalars(vtkDataArray*, component, ScalarView&, buffer)
+//   tvKernelBridge::MeshBridge / makeMeshView(grid, scalars, component, bridge)
+// kernel -> VTK:
+//   tvKernelBridge::newPoints, newTetCells, setTets, newDoubleArray, newIdArray
+//   tvKernelBridge::toUnstructuredGrid(const tetviz::TetMesh&)
+// and the glue every TetViz filter needs:
+//   tvKernelBridge::makeMonitor(vtkAlgorithm*)   progress / abort / log
+//   tvKernelBridge::runKernel(vtkAlgorithm*, f)  tetviz::Error -> vtkErrorMacro
+//   tvKernelBridge::copyTuples(src, ids, n)       gather tuples (cell data of split cells)
+//
+// Memory layout facts this relies on (checked at compile time below):
+// - vtkIdType is 64-bit (VTK_USE_64BIT_IDS) so that ids survive a round trip;
+// - vtkCellArray's 64-bit storage (vtkCellArray::ArrayType64 = vtkTypeInt64Array)
+//   holds std::int64_t = tetviz::Id, contiguous. When every cell of a grid is a
+//   VTK_TETRA, that connectivity array *is* a TetsView (4 ids per tet).
+// - vtkPoints of VTK_FLOAT / VTK_DOUBLE in the standard (AOS) layout are
+//   contiguous xyz triples: a PointsView.
+// - any AOS vtkDataArray of an arithmetic type is a ScalarView (stride =
+//   number of components, component offset), whatever the element type.
+// Everything else (32-bit cell storage, SoA or implicit arrays, integer point
+// coordinates, magnitudes) is converted into a buffer the caller holds.
+#pragma once
+
+#include "tetviz/mesh/Adjacency.h"
+#include "tetviz/Core.h"
+#include "tetviz/mesh/MeshView.h"
+
+#include "vtkAOSDataArrayTemplate.h"
+#include "vtkAlgorithm.h"
+#include "vtkArrayDispatch.h"
+#include "vtkCellArray.h"
+#include "vtkCellData.h"
+#include "vtkCellType.h"
+#include "vtkDataArray.h"
+#include "vtkDataArrayRange.h"
+#include "vtkDataSetAttributes.h"
+#include "vtkDoubleArray.h"
+#include "vtkIdTypeArray.h"
+#include "vtkPointData.h"
+#include "vtkPoints.h"
+#include "vtkSMPTools.h"
+#include "vtkSetGet.h"
+#include "vtkSmartPointer.h"
+#include "vtkType.h"
+#include "vtkTypeInt64Array.h"
+#include "vtkUnsignedCharArray.h"
+#include "vtkUnstructuredGrid.h"
+
+#include <cmath>
+#include <cstring>
+#include <exception>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+namespace tvKernelBridge
+{
+using tetviz::Id;
+
+static_assert(sizeof(vtkIdType) == sizeof(Id), "TetViz needs VTK built with VTK_USE_64BIT_IDS");
+
+/// Element type of vtkCellArray's 64-bit storage (vtkTypeInt64: `long long`
+/// with this VTK, while tetviz::Id = std::int64_t is `long` on LP64 Linux).
+using VtkInt64 = vtkCellArray::ArrayType64::ValueType;
+static_assert(sizeof(VtkInt64) == sizeof(Id) && std::is_signed<VtkInt64>::value &&
+    std::is_integral<VtkInt64>::value,
+  "vtkCellArray 64-bit storage must have the representation of tetviz::Id (std::int64_t)");
+
+/// The kernel's view of VTK's 64-bit ids. When the two types are distinct
+/// (long long vs long, same size and representation) the pointer is
+/// reinterpreted: the memory is only read through it by the kernel, after
+/// VTK wrote it in another translation unit.
+inline const Id* asKernelIds(const VtkInt64* p)
+{
+  return reinterpret_cast<const Id*>(p);
+}
+inline Id* asKernelIds(VtkInt64* p)
+{
+  return reinterpret_cast<Id*>(p);
+}
+
+// ------------------------------------------------------------------ points
+
+/// Views the coordinates of `points`. Zero-copy (returns true) for float or
+/// double points in the standard layout; otherwise converts to double into
+/// `buffer` (returns false). An empty/null vtkPoints gives an empty view.
+inline bool viewPoints(vtkPoints* points, tetviz::PointsView& view, std::vector<double>& buffer)
+{
+  view = tetviz::PointsView();
+  if (!points || points->GetNumberOfPoints() == 0)
+  {
+    return true;
+  }
+  vtkDataArray* data = points->GetData();
+  const Id n = points->GetNumberOfPoints();
+  if (auto* f = vtkAOSDataArrayTemplate<float>::FastDownCast(data))
+  {
+    view = tetviz::PointsView(f->GetPointer(0), n);
+    return true;
+  }
+  if (auto* d = vtkAOSDataArrayTemplate<double>::FastDownCast(data))
+  {
+    view = tetviz::PointsView(d->GetPointer(0), n);
+    return true;
+  }
+  buffer.resize(static_cast<std::size_t>(3 * n));
+  double* out = buffer.data();
+  vtkSMPTools::For(0, n, [&](vtkIdType b, vtkIdType e) {
+    for (vtkIdType i = b; i < e; ++i)
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        out[3 * i + c] = data->GetComponent(i, c);
+      }
+    }
+  });
+  view = tetviz::PointsView(buffer.data(), n);
+  return false;
+}
+
+// ------------------------------------------------------------------ tets
+
+/// Views the tetrahedra of `grid`.
+/// Zero-copy (returns true) when every cell is a VTK_TETRA of 4 points and the
+/// cell array uses 64-bit storage: the view is the connectivity array itself.
+/// Otherwise the tets are copied into `buffer` (returns false): only the
+/// VTK_TETRA cells with 4 points, in cell order. `nonTetCells` (optional)
+/// receives the ids of the cells that are not tetrahedra (skipped), and
+/// `tetCellIds` (optional) the cell id of each viewed tet when some cells were
+/// skipped (left empty when tet t is cell t).
+inline bool viewTets(vtkUnstructuredGrid* grid, tetviz::TetsView& view, std::vector<Id>& buffer,
+  std::vector<vtkIdType>* nonTetCells = nullptr, std::vector<vtkIdType>* tetCellIds = nullptr)
+{
+  view = tetviz::TetsView();
+  if (nonTetCells)
+  {
+    nonTetCells->clear();
+  }
+  if (tetCellIds)
+  {
+    tetCellIds->clear();
+  }
+  if (!grid || grid->GetNumberOfCells() == 0)
+  {
+    return true;
+  }
+  vtkCellArray* cells = grid->GetCells();
+  vtkUnsignedCharArray* types = grid->GetCellTypesArray();
+  const vtkIdType nCells = grid->GetNumberOfCells();
+  if (!cells || !types)
+  {
+    return true;
+  }
+  const unsigned char* type = types->GetPointer(0);
+
+  // Fast path: all tets, 64-bit storage, offsets 0,4,8,...
+  bool allTets = true;
+  for (vtkIdType c = 0; c < nCells && allTets; ++c)
+  {
+    allTets = type[c] == VTK_TETRA;
+  }
+  if (allTets && cells->IsStorage64Bit() && cells->GetNumberOfConnectivityIds() == 4 * nCells)
+  {
+    const VtkInt64* off = cells->GetOffsetsArray64()->GetPointer(0);
+    bool regular = true;
+    for (vtkIdType c = 0; c <= nCells && regular; ++c)
+    {
+      regular = off[c] == 4 * c;
+    }
+    if (regular)
+    {
+      view = tetviz::TetsView(asKernelIds(cells->GetConnectivityArray64()->GetPointer(0)), nCells);
+      return true;
+    }
+  }
+
+  // Copy path.
+  buffer.clear();
+  buffer.reserve(static_cast<std::size_t>(4 * nCells));
+  std::vector<vtkIdType> cellIds;
+  bool skipped = false;
+  vtkIdType npts = 0;
+  const vtkIdType* pts = nullptr;
+  for (vtkIdType c = 0; c < nCells; ++c)
+  {
+    bool isTet = type[c] == VTK_TETRA;
+    if (isTet)
+    {
+      cells->GetCellAtId(c, npts, pts);
+      isTet = npts == 4;
+    }
+    if (!isTet)
+    {
+      skipped = true;
+      if (nonTetCells)
+      {
+        nonTetCells->push_back(c);
+      }
+      continue;
+    }
+    buffer.insert(buffer.end(), pts, pts + 4);
+    cellIds.push_back(c);
+  }
+  if (skipped && tetCellIds)
+  {
+    *tetCellIds = std::move(cellIds);
+  }
+  view = tetviz::TetsView(buffer.data(), static_cast<Id>(buffer.size() / 4));
+  return false;
+}
+
+// ------------------------------------------------------------------ scalars
+
+/// Views one component of `array` (component < 0: the Euclidean magnitude of
+/// the tuple). Zero-copy (returns true) for any arithmetic array in the
+/// standard layout and a component >= 0; otherwise the values are converted
+/// to double into `buffer` (returns false). Throws tetviz::Error when the
+/// component is out of range.
+inline bool viewScalars(vtkDataArray* array, int component, tetviz::ScalarView& view, std::vector<double>& buffer)
+{
+  view = tetviz::ScalarView();
+  if (!array)
+  {
+    return true;
+  }
+  const int nc = array->GetNumberOfComponents();
+  const Id n = array->GetNumberOfTuples();
+  if (component >= nc)
+  {
+    throw tetviz::Error(std::string("array '") + (array->GetName() ? array->GetName() : "") + "' has " +
+      std::to_string(nc) + " component(s); component " + std::to_string(component) + " requested");
+  }
+  if (component >= 0 && array->HasStandardMemoryLayout() && n > 0)
+  {
+    bool done = true;
+    void* p = array->GetVoidPointer(0);
+    switch (array->GetDataType())
+    {
+      vtkTemplateMacro(view = tetviz::ScalarView(static_cast<const VTK_TT*>(p), n, nc, component));
+      default:
+        done = false;
+    }
+    if (done)
+    {
+      return true;
+    }
+  }
+  buffer.resize(static_cast<std::size_t>(n));
+  double* out = buffer.data();
+  vtkSMPTools::For(0, n, [&](vtkIdType b, vtkIdType e) {
+    for (vtkIdType i = b; i < e; ++i)
+    {
+      if (component >= 0)
+      {
+        out[i] = array->GetComponent(i, component);
+      }
+      else
+      {
+        double s = 0.0;
+        for (int c = 0; c < nc; ++c)
+        {
+          const double v = array->GetComponent(i, c);
+          s += v * v;
+        }
+        out[i] = std::sqrt(s);
+      }
+    }
+  });
+  view = tetviz::ScalarView(buffer.data(), n);
+  return false;
+}
+
+// ------------------------------------------------------------------ whole mesh
+
+/// A tetviz::MeshView of a VTK tetrahedral grid plus whatever buffers it
+/// needed. Keep it alive while the view is used; it may be moved (the
+/// buffers' storage moves with it) but not copied.
+struct MeshBridge
+{
+  tetviz::MeshView view;
+  std::vector<double> pointBuffer;
+  std::vector<Id> tetBuffer;
+  std::vector<double> scalarBuffer;
+  /// Cells of the grid that are not VTK_TETRA (they are not in the view).
+  std::vector<vtkIdType> nonTetCells;
+  /// Cell id of each viewed tet; empty when tet t is cell t.
+  std::vector<vtkIdType> tetCellIds;
+  bool zeroCopyPoints = false;
+  bool zeroCopyTets = false;
+  bool zeroCopyScalars = false;
+
+  MeshBridge() = default;
+  MeshBridge(const MeshBridge&) = delete;
+  MeshBridge& operator=(const MeshBridge&) = delete;
+  MeshBridge(MeshBridge&&) = default;
+  MeshBridge& operator=(MeshBridge&&) = default;
+
+  vtkIdType cellOfTet(Id t) const { return this->tetCellIds.empty() ? t : this->tetCellIds[t]; }
+  bool allTets() const { return this->nonTetCells.empty(); }
+};
+
+/// Fills `bridge` with a view of `grid` (its tets), its points and one
+/// component of `scalars` (may be null: no scalars; component < 0: magnitude).
+/// Non-tet cells are left out and listed in bridge.nonTetCells: the caller
+/// decides whether that is an error. Throws tetviz::Error when the scalars
+/// do not have one tuple per point or the component is out of range.
+inline void makeMeshView(vtkUnstructuredGrid* grid, vtkDataArray* scalars, int component, MeshBridge& bridge)
+{
+  bridge = MeshBridge();
+  if (!grid)
+  {
+    return;
+  }
+  bridge.zeroCopyPoints = viewPoints(grid->GetPoints(), bridge.view.points, bridge.pointBuffer);
+  bridge.zeroCopyTets =
+    viewTets(grid, bridge.view.tets, bridge.tetBuffer, &bridge.nonTetCells, &bridge.tetCellIds);
+  if (scalars)
+  {
+    if (scalars->GetNumberOfTuples() != grid->GetNumberOfPoints())
+    {
+      throw tetviz::Error(std::string("scalar array '") + (scalars->GetName() ? scalars->GetName() : "") +
+        "' has " + std::to_string(scalars->GetNumberOfTuples()) + " tuples for " +
+        std::to_string(grid->GetNumberOfPoints()) + " points (point data expected)");
+    }
+    bridge.zeroCopyScalars = viewScalars(scalars, component, bridge.view.scalars, bridge.scalarBuffer);
+  }
+}
+
+/// A human-readable list of the first non-tet cells, for error messages.
+inline std::string describeNonTetCells(vtkUnstructuredGrid* grid, const std::vector<vtkIdType>& cells, std::size_t max = 5)
+{
+  std::string s = std::to_string(cells.size()) + " cell(s) are not tetrahedra (";
+  for (std::size_t i = 0; i < cells.size() && i < max; ++i)
+  {
+    s += (i ? ", " : "") + std::string("cell ") + std::to_string(cells[i]) + " type " +
+      std::to_string(grid ? grid->GetCellType(cells[i]) : -1);
+  }
+  if (cells.size() > max)
+  {
+    s += ", ...";
+  }
+  return s + ")";
+}
+
+// ------------------------------------------------------------------ kernel -> VTK
+
+/// Double-precision vtkPoints holding a copy of `xyz` (3 per point).
+inline vtkSmartPointer<vtkPoints> newPoints(const double* xyz, Id n)
+{
+  auto pts = vtkSmartPointer<vtkPoints>::New();
+  pts->SetDataTypeToDouble();
+  pts->SetNumberOfPoints(n);
+  if (n > 0)
+  {
+    std::memcpy(vtkDoubleArray::SafeDownCast(pts->GetData())->GetPointer(0), xyz,
+      static_cast<std::size_t>(3 * n) * sizeof(double));
+  }
+  return pts;
+}
+inline vtkSmartPointer<vtkPoints> newPoints(const std::vector<double>& xyz)
+{
+  return newPoints(xyz.data(), static_cast<Id>(xyz.size() / 3));
+}
+
+/// A vtkCellArray of `n` tetrahedra (4 ids each, copied) in 64-bit storage, so
+/// that viewTets() on the result is zero-copy.
+inline vtkSmartPointer<vtkCellArray> newTetCells(const Id* tets, Id n)
+{
+  auto conn = vtkSmartPointer<vtkCellArray::ArrayType64>::New();
+  conn->SetNumberOfValues(4 * n);
+  if (n > 0)
+  {
+    std::memcpy(asKernelIds(conn->GetPointer(0)), tets, static_cast<std::size_t>(4 * n) * sizeof(Id));
+  }
+  auto offsets = vtkSmartPointer<vtkCellArray::ArrayType64>::New();
+  offsets->SetNumberOfValues(n + 1);
+  VtkInt64* off = offsets->GetPointer(0);
+  vtkSMPTools::For(0, n + 1, [off](vtkIdType b, vtkIdType e) {
+    for (vtkIdType i = b; i < e; ++i)
+    {
+      off[i] = 4 * i;
+    }
+  });
+  auto cells = vtkSmartPointer<vtkCellArray>::New();
+  cells->SetData(offsets, conn);
+  return cells;
+}
+inline vtkSmartPointer<vtkCellArray> newTetCells(const std::vector<Id>& tets)
+{
+  return newTetCells(tets.data(), static_cast<Id>(tets.size() / 4));
+}
+
+/// Replaces the cells of `grid` by the tets (copied), all VTK_TETRA.
+inline void setTets(vtkUnstructuredGrid* grid, const std::vector<Id>& tets)
+{
+  grid->SetCells(VTK_TETRA, newTetCells(tets));
+}
+
+/// A named double array holding a copy of `values` (numComponents per tuple).
+inline vtkSmartPointer<vtkDoubleArray> newDoubleArray(const char* name, const std::vector<double>& values, int numComponents = 1)
+{
+  auto a = vtkSmartPointer<vtkDoubleArray>::New();
+  a->SetName(name);
+  a->SetNumberOfComponents(numComponents);
+  a->SetNumberOfTuples(static_cast<vtkIdType>(values.size() / numComponents));
+  if (!values.empty())
+  {
+    std::memcpy(a->GetPointer(0), values.data(), values.size() * sizeof(double));
+  }
+  return a;
+}
+
+/// A named vtkIdTypeArray holding a copy of `values`.
+inline vtkSmartPointer<vtkIdTypeArray> newIdArray(const char* name, const Id* values, Id n)
+{
+  auto a = vtkSmartPointer<vtkIdTypeArray>::New();
+  a->SetName(name);
+  a->SetNumberOfValues(n);
+  vtkIdType* out = a->GetPointer(0);
+  vtkSMPTools::For(0, n, [&](vtkIdType b, vtkIdType e) {
+    for (vtkIdType i = b; i < e; ++i)
+    {
+      out[i] = static_cast<vtkIdType>(values[i]);
+    }
+  });
+  return a;
+}
+inline vtkSmartPointer<vtkIdTypeArray> newIdArray(const char* name, const std::vector<Id>& values)
+{
+  return newIdArray(name, values.data(), static_cast<Id>(values.size()));
+}
+
+/// An unstructured grid of the owned mesh: double points, VTK_TETRA cells,
+/// and the scalars (when present) as the active point scalars `scalarName`.
+inline vtkSmartPointer<vtkUnstructuredGrid> toUnstructuredGrid(const tetviz::TetMesh& mesh, const char* scalarName = "scalars")
+{
+  auto grid = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  grid->SetPoints(newPoints(mesh.points));
+  setTets(grid, mesh.tets);
+  if (!mesh.scalars.empty())
+  {
+    if (static_cast<Id>(mesh.scalars.size()) != mesh.numberOfPoints())
+    {
+      throw tetviz::Error("TetMesh has " + std::to_string(mesh.scalars.size()) + " scalars for " +
+        std::to_string(mesh.numberOfPoints()) + " points");
+    }
+    grid->GetPointData()->SetScalars(newDoubleArray(scalarName, mesh.scalars));
+  }
+  return grid;
+}
+
+// ------------------------------------------------------------------ tuple gathering
+
+namespace detail
+{
+struct GatherWorker
+{
+  template <class ArrayT>
+  void operator()(ArrayT* src, vtkDataArray* dstArray, const Id* ids, vtkIdType n) const
+  {
+    ArrayT* dst = static_cast<ArrayT*>(dstArray); // NewInstance of src: same class
+    const auto in = vtk::DataArrayTupleRange(src);
+    auto out = vtk::DataArrayTupleRange(dst);
+    vtkSMPTools::For(0, n, [&](vtkIdType b, vtkIdType e) {
+      for (vtkIdType t = b; t < e; ++t)
+      {
+        out[t] = in[ids[t]];
+      }
+    });
+  }
+};
+} // namespace detail
+
+/// A new array of the class of `src` whose tuple t is src's tuple ids[t]
+/// (name and component names kept). Parallel for data arrays.
+inline vtkSmartPointer<vtkAbstractArray> copyTuples(vtkAbstractArray* src, const Id* ids, vtkIdType n)
+{
+  vtkSmartPointer<vtkAbstractArray> dst;
+  dst.TakeReference(src->NewInstance());
+  dst->SetName(src->GetName());
+  dst->SetNumberOfComponents(src->GetNumberOfComponents());
+  dst->CopyComponentNames(src);
+  dst->SetNumberOfTuples(n);
+  auto* srcData = vtkDataArray::SafeDownCast(src);
+  auto* dstData = vtkDataArray::SafeDownCast(dst);
+  if (srcData && dstData && vtkArrayDispatch::Dispatch::Execute(srcData, detail::GatherWorker{}, dstData, ids, n))
+  {
+    return dst;
+  }
+  for (vtkIdType t = 0; t < n; ++t)
+  {
+    dst->SetTuple(t, ids[t], src);
+  }
+  return dst;
+}
+
+/// Fills `out` with the arrays of `in` gathered through ids (tuple t of every
+/// output array is tuple ids[t] of the input array); the active attributes
+/// (scalars, vectors, ghost array, ...) are kept.
+inline void gatherAttributes(vtkDataSetAttributes* in, vtkDataSetAttributes* out, const Id* ids, vtkIdType n)
+{
+  out->Initialize();
+  for (int i = 0; i < in->GetNumberOfArrays(); ++i)
+  {
+    vtkAbstractArray* a = in->GetAbstractArray(i);
+    if (!a)
+    {
+      continue;
+    }
+    const int idx = out->AddArray(copyTuples(a, ids, n));
+    const int attr = in->IsArrayAnAttribute(i);
+    if (attr >= 0)
+    {
+      out->SetActiveAttribute(idx, attr);
+    }
+  }
+}
+
+// ------------------------------------------------------------------ algorithm glue
+
+/// The kernel's view of an all-tet grid (zero copy where the arrays allow,
+/// no scalars) with its face adjacency: what the visibility sorts and their
+/// checkers need.
+struct MeshWithFaces
+{
+  MeshBridge bridge;
+  tetviz::MeshView view;
+  tetviz::FaceAdjacency adj;
+  explicit MeshWithFaces(vtkUnstructuredGrid* g)
+  {
+    makeMeshView(g, nullptr, 0, this->bridge);
+    this->view = this->bridge.view;
+    this->adj = tetviz::buildFaceAdjacency(this->view.tets, this->view.numberOfPoints());
+  }
+};
+
+/// A Monitor forwarding progress to alg->UpdateProgress (mapped into
+/// [from, to]), abort to alg->GetAbortExecute(), warnings and errors to the
+/// algorithm's warning/error output, and info/debug to its debug output.
+/// Use from RequestData (the calling thread) only.
+inline tetviz::Monitor makeMonitor(vtkAlgorithm* alg, double from = 0.0, double to = 1.0)
+{
+  tetviz::Monitor m;
+  m.progress = [alg, from, to](double f, const char*) { alg->UpdateProgress(from + (to - from) * f); };
+  m.abort = [alg]() { return alg->GetAbortExecute() != 0; };
+  m.log = [alg](tetviz::LogLevel level, const std::string& text) {
+    switch (level)
+    {
+      case tetviz::LogLevel::Error:
+        vtkErrorWithObjectMacro(alg, << text);
+        break;
+      case tetviz::LogLevel::Warning:
+        vtkWarningWithObjectMacro(alg, << text);
+        break;
+      default:
+        vtkDebugWithObjectMacro(alg, << text);
+        break;
+    }
+  };
+  return m;
+}
+
+/// Outcome of runKernel().
+enum class KernelStatus
+{
+  Ok,
+  Aborted, // the user aborted: leave the output empty, return 1 from RequestData
+  Failed   // reported through vtkErrorMacro: return 0 from RequestData
+};
+
+/// Runs f() and turns the kernel's exceptions into VTK reporting:
+/// tetviz::Aborted -> Aborted (no message), tetviz::Error / std::exception ->
+/// vtkErrorWithObjectMacro(alg, context: message) and Failed.
+template <class F>
+KernelStatus runKernel(vtkAlgorithm* alg, const char* context, F&& f)
+{
+  try
+  {
+    f();
+    return KernelStatus::Ok;
+  }
+  catch (const tetviz::Aborted&)
+  {
+    return KernelStatus::Aborted;
+  }
+  catch (const std::bad_alloc&)
+  {
+    vtkErrorWithObjectMacro(alg, << context << ": out of memory");
+    return KernelStatus::Failed;
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorWithObjectMacro(alg, << context << ": " << e.what());
+    return KernelStatus::Failed;
+  }
+}
+
+} // namespace tvKernelBridge

@@ -1,0 +1,67 @@
+// TetViz kernel: geometric primitives on tetrahedra.
+// Orientation uses CGAL's filtered exact predicate (Epick): the sign is exact
+// for the double coordinates given, fast in the non-degenerate case.
+#pragma once
+
+#include "tetviz/mesh/MeshView.h"
+
+#include <array>
+
+namespace tetviz
+{
+using Vec3 = std::array<double, 3>;
+
+inline Vec3 sub(const Vec3& a, const Vec3& b) { return { a[0] - b[0], a[1] - b[1], a[2] - b[2] }; }
+inline Vec3 add(const Vec3& a, const Vec3& b) { return { a[0] + b[0], a[1] + b[1], a[2] + b[2] }; }
+inline Vec3 scale(const Vec3& a, double s) { return { a[0] * s, a[1] * s, a[2] * s }; }
+inline double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+inline Vec3 cross(const Vec3& a, const Vec3& b)
+{
+  return { a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0] };
+}
+double norm(const Vec3& a);
+
+/// Barycentric coordinates lambda of q in the tetrahedron (a, b, c, d), in
+/// double (lambda[0] for a). Returns det[b-a, c-a, d-a]; lambda is written
+/// only when that is finite and non-zero.
+inline double barycentricCoordinates(
+  const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, const Vec3& q, double lambda[4])
+{
+  const Vec3 e1 = sub(b, a), e2 = sub(c, a), e3 = sub(d, a), r = sub(q, a);
+  const Vec3 c23 = cross(e2, e3);
+  const double det = dot(e1, c23);
+  if (det != 0.0 && det - det == 0.0)
+  {
+    const double l1 = dot(r, c23) / det;
+    const double l2 = dot(e1, cross(r, e3)) / det;
+    const double l3 = dot(e1, cross(e2, r)) / det;
+    lambda[0] = 1.0 - l1 - l2 - l3;
+    lambda[1] = l1;
+    lambda[2] = l2;
+    lambda[3] = l3;
+  }
+  return det;
+}
+
+/// det[b-a, c-a, d-a] / 6 (floating point).
+double signedVolume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+
+/// Exact sign of det[b-a, c-a, d-a]: +1, 0 or -1 (CGAL filtered predicate).
+int orientationExact(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+
+/// Exact: is e strictly inside (+1), on (0) or outside (-1) the circumsphere
+/// of the positive tetrahedron (a,b,c,d)? (CGAL side_of_oriented_sphere)
+int sideOfSphereExact(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, const Vec3& e);
+
+/// Solid angle (steradians) at vertex a of the tetrahedron (a,b,c,d)
+/// (Van Oosterom-Strackee); 0 for a degenerate tetrahedron.
+double solidAngle(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+
+/// Gradient of the linear function taking f[i] at p[i]. Returns false (and a
+/// zero vector) when the tetrahedron is degenerate.
+bool tetGradient(const std::array<Vec3, 4>& p, const std::array<double, 4>& f, Vec3& grad);
+
+/// Total signed volume of the mesh.
+double totalVolume(const MeshView& mesh);
+
+} // namespace tetviz

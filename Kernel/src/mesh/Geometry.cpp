@@ -1,0 +1,84 @@
+#include "tetviz/mesh/Geometry.h"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include <cmath>
+
+namespace tetviz
+{
+namespace
+{
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+inline K::Point_3 P(const Vec3& a) { return K::Point_3(a[0], a[1], a[2]); }
+}
+
+double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
+
+double signedVolume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d)
+{
+  return dot(cross(sub(b, a), sub(c, a)), sub(d, a)) / 6.0;
+}
+
+int orientationExact(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d)
+{
+  // CGAL::orientation(p,q,r,s) is the sign of det[q-p, r-p, s-p].
+  return static_cast<int>(CGAL::orientation(P(a), P(b), P(c), P(d)));
+}
+
+int sideOfSphereExact(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, const Vec3& e)
+{
+  // ON_POSITIVE_SIDE (+1) is the bounded side for a positively oriented tet.
+  return static_cast<int>(CGAL::side_of_oriented_sphere(P(a), P(b), P(c), P(d), P(e)));
+}
+
+double solidAngle(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d)
+{
+  const Vec3 r1 = sub(b, a), r2 = sub(c, a), r3 = sub(d, a);
+  const double l1 = norm(r1), l2 = norm(r2), l3 = norm(r3);
+  if (l1 == 0.0 || l2 == 0.0 || l3 == 0.0)
+  {
+    return 0.0;
+  }
+  const double num = std::fabs(dot(r1, cross(r2, r3)));
+  const double den = l1 * l2 * l3 + dot(r1, r2) * l3 + dot(r1, r3) * l2 + dot(r2, r3) * l1;
+  double omega = 2.0 * std::atan2(num, den);
+  if (omega < 0.0)
+  {
+    omega += 4.0 * M_PI;
+  }
+  return omega;
+}
+
+bool tetGradient(const std::array<Vec3, 4>& p, const std::array<double, 4>& f, Vec3& grad)
+{
+  // Solve [e1;e2;e3] g = [f1-f0; f2-f0; f3-f0] by Cramer's rule.
+  const Vec3 e1 = sub(p[1], p[0]), e2 = sub(p[2], p[0]), e3 = sub(p[3], p[0]);
+  const Vec3 c23 = cross(e2, e3), c31 = cross(e3, e1), c12 = cross(e1, e2);
+  const double det = dot(e1, c23);
+  const double scaleRef = norm(e1) * norm(e2) * norm(e3);
+  if (det == 0.0 || !std::isfinite(det) || std::fabs(det) <= 1e-14 * scaleRef)
+  {
+    grad = { 0.0, 0.0, 0.0 };
+    return false;
+  }
+  const double d1 = f[1] - f[0], d2 = f[2] - f[0], d3 = f[3] - f[0];
+  // g = (d1 * (e2 x e3) + d2 * (e3 x e1) + d3 * (e1 x e2)) / det
+  for (int k = 0; k < 3; ++k)
+  {
+    grad[k] = (d1 * c23[k] + d2 * c31[k] + d3 * c12[k]) / det;
+  }
+  return true;
+}
+
+double totalVolume(const MeshView& mesh)
+{
+  double v = 0.0;
+  for (Id t = 0; t < mesh.numberOfTets(); ++t)
+  {
+    const auto c = mesh.corners(t);
+    v += signedVolume(c[0], c[1], c[2], c[3]);
+  }
+  return v;
+}
+
+} // namespace tetviz
