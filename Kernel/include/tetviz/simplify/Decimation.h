@@ -1,0 +1,29 @@
+// TetViz kernel: simplification by edge-collapse decimation (thesis 5.4),
+// for any tetrahedral mesh, non-convex included.
+//
+// Vertices are taken from a priority queue by an a priori cost (the difference
+// of the solid-angle-weighted vertex gradients of an edge's ends, thesis 5.4.1;
+// for boundary vertices the distance to the plane fitting their boundary
+// neighbours) and removed by collapsing one edge when the collapse passes the
+// topological tests (link condition, boundary edge and boundary vertex rules)
+// and the geometric test (no tet flips or degenerates, by exact orientation).
+// After each collapse the removed data are relocated into the new tets (points
+// that fall outside are projected on the new boundary faces) and the exact
+// error is updated; the boundary warping is the one-sided Hausdorff distance
+// from the original boundary vertices to the current boundary.
+#pragma once
+#include "tetviz/mesh/MeshView.h"
+#include "tetviz/simplify/Simplification.h"
+
+namespace tetviz
+{
+
+/// Decimates while the accuracy of `options` holds (and on to historyError /
+/// historyWarping when set). The input must be a valid tetrahedral mesh with
+/// one scalar per point. Throws tetviz::Error on bad input (no scalars,
+/// non-finite values, ids out of range, inverted or zero-volume tets,
+/// negative bounds).
+SimplifiedMesh decimateEdgeCollapse(
+  const MeshView& mesh, const SimplifyOptions& options, const Monitor& monitor = silentMonitor());
+
+} // namespace tetviz
