@@ -9,7 +9,9 @@ file(GLOB tetviz_vtk_test_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}
 list(APPEND tetviz_vtk_test_sources "${CMAKE_CURRENT_SOURCE_DIR}/Cxx/tvTestData.h")
 add_executable(tetviz_vtk_tests ${tetviz_vtk_test_sources})
 target_link_libraries(tetviz_vtk_tests PRIVATE ${tetviz_modules} TetViz::Kernel GTest::gtest_main ${TETVIZ_VTK_LIBRARIES})
-target_include_directories(tetviz_vtk_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/Cxx")
+# The private headers of the modules some tests check against VTK itself.
+target_include_directories(tetviz_vtk_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/Cxx"
+  "${CMAKE_SOURCE_DIR}/Filters/Mesh" "${CMAKE_SOURCE_DIR}/Rendering/Volume")
 target_compile_definitions(tetviz_vtk_tests PRIVATE
   TETVIZ_DEFAULT_DATA_DIR="${TETVIZ_DATA_DIR}"
   TETVIZ_EMBEDDED_DATA_DIR="${CMAKE_SOURCE_DIR}/Data"

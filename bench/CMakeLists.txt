@@ -48,9 +48,12 @@ if(TARGET TetViz::FiltersContour)
     TETVIZ_EMBEDDED_DATA_DIR="${tetviz_bench_embedded}")
   vtk_module_autoinit(TARGETS tetviz_bench_contour MODULES TetViz::FiltersContour TetViz::IO VTK::FiltersCore VTK::IOXML)
   if(BUILD_TESTING)
-    add_test(NAME bench.contour.smoke COMMAND tetviz_bench_contour --data c60 --repeat 1 --sweep 3)
-    set_tests_properties(bench.contour.smoke PROPERTIES LABELS "bench" TIMEOUT 300
-      PASS_REGULAR_EXPRESSION "sweep of 3 isovalues: median ratio")
+    # Fails on the bench's exit code (a triangle count off VTK's) too.
+    add_test(NAME bench.contour.smoke COMMAND "${CMAKE_COMMAND}"
+      "-DCMD=$<TARGET_FILE:tetviz_bench_contour> --data c60 --repeat 1 --sweep 3"
+      "-DPASS=sweep of 3 isovalues: median ratio"
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/run_smoke.cmake")
+    set_tests_properties(bench.contour.smoke PROPERTIES LABELS "bench" TIMEOUT 300)
   endif()
 endif()
 
@@ -73,12 +76,13 @@ if(TARGET TetViz::RenderingVolume)
     VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::IOImage VTK::IOXML)
   if(BUILD_TESTING)
     # Every mapper on the embedded C60 at 64x64: TetViz's in-window image must
-    # be within tolerance of the reference, and no row may fail.
-    add_test(NAME bench.render.smoke COMMAND tetviz_bench_render --data c60 --size 64 --repeat 1
-      --out "${CMAKE_BINARY_DIR}/Testing/Temporary/bench-render-smoke")
-    set_tests_properties(bench.render.smoke PROPERTIES LABELS "bench" TIMEOUT 300
-      PASS_REGULAR_EXPRESSION "tvProjectedTetrahedraMapper \\(window\\)[^\n]*within tolerance"
-      FAIL_REGULAR_EXPRESSION "FAILED")
+    # be within tolerance of the reference (else the bench exits 1), and no
+    # row may fail.
+    add_test(NAME bench.render.smoke COMMAND "${CMAKE_COMMAND}"
+      "-DCMD=$<TARGET_FILE:tetviz_bench_render> --data c60 --size 64 --repeat 1 --out ${CMAKE_BINARY_DIR}/Testing/Temporary/bench-render-smoke"
+      "-DPASS=tvProjectedTetrahedraMapper .window."
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/run_smoke.cmake")
+    set_tests_properties(bench.render.smoke PROPERTIES LABELS "bench" TIMEOUT 300 FAIL_REGULAR_EXPRESSION "FAILED")
   endif()
 endif()
 
@@ -94,8 +98,11 @@ if(TARGET TetViz::RenderingVolume)
   vtk_module_autoinit(TARGETS tetviz_bench_split MODULES TetViz::RenderingVolume TetViz::IO
     VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::IOImage VTK::IOXML)
   if(BUILD_TESTING)
-    add_test(NAME bench.split.smoke COMMAND tetviz_bench_split --size 64 --repeat 1 --no-reference)
-    set_tests_properties(bench.split.smoke PROPERTIES LABELS "bench" TIMEOUT 300
-      PASS_REGULAR_EXPRESSION "Table 4.1")
+    # With the reference: the split images must be within RMSE 1/255 of it.
+    add_test(NAME bench.split.smoke COMMAND "${CMAKE_COMMAND}"
+      "-DCMD=$<TARGET_FILE:tetviz_bench_split> --size 64 --repeat 1"
+      "-DPASS=split bench: every check passed"
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/run_smoke.cmake")
+    set_tests_properties(bench.split.smoke PROPERTIES LABELS "bench" TIMEOUT 300)
   endif()
 endif()

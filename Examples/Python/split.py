@@ -13,6 +13,7 @@ isosurface facets are the second output.
 """
 import sys
 
+import numpy as np
 import tetviz
 from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter, vtkXMLUnstructuredGridWriter
@@ -41,6 +42,34 @@ print(f"{tets.GetOutput().GetNumberOfCells()} tetrahedra, {split.GetNumberOfSpli
       f"{split.GetNumberOfNewPoints()} new points, {split.GetNumberOfFacets()} isosurface facets")
 for b in range(len(values) + 1):
     print(f"  block {b}: {(blocks == b).sum()} tetrahedra")
+
+
+# Check the result (this example is also a test): the split is conforming, so
+# it keeps the volume; every tetrahedron of block b has its scalars between
+# the values bounding b; every facet vertex lies on one of the isosurfaces.
+def volume(grid):
+    pts = vtk_to_numpy(grid.GetPoints().GetData()).astype(float)
+    ids = vtk_to_numpy(grid.GetCells().GetConnectivityArray()).reshape(-1, 4)
+    a, b, c, d = (pts[ids[:, k]] for k in range(4))
+    return np.abs(np.einsum("ij,ij->i", b - a, np.cross(c - a, d - a))).sum() / 6.0, ids
+
+
+v_in, _ = volume(tets.GetOutput())
+v_out, ids = volume(split.GetOutput())
+assert abs(v_out - v_in) <= 1e-9 * v_in, f"volume changed by the split: {v_in} -> {v_out}"
+s = vtk_to_numpy(split.GetOutput().GetPointData().GetScalars()).astype(float)
+eps = 1e-9 * (hi - lo)
+bounds = [lo - eps] + values + [hi + eps]
+for b in range(len(values) + 1):
+    sb = s[ids[blocks == b]]
+    if sb.size:
+        assert sb.min() >= bounds[b] - eps and sb.max() <= bounds[b + 1] + eps, \
+            f"block {b}: scalars {sb.min()}..{sb.max()} outside [{bounds[b]}, {bounds[b + 1]}]"
+facets = split.GetOutput(1)
+fs = vtk_to_numpy(facets.GetPointData().GetScalars()).astype(float)
+assert facets.GetNumberOfCells() == split.GetNumberOfFacets() > 0
+assert np.min(np.abs(fs[:, None] - np.array(values)[None, :]), axis=1).max() <= eps, "a facet off the isosurfaces"
+print(f"checked: volume {v_out:.6g} kept, every block within its values, every facet on an isosurface")
 
 w = vtkXMLUnstructuredGridWriter()
 w.SetFileName(out)

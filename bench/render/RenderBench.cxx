@@ -25,8 +25,12 @@
 // opacity node (VTK's integrators only see the first opacity node otherwise),
 // the ray caster runs with AutoAdjustSampleDistances off and
 // ImageSampleDistance 1, pre-integration with IncrementalPreIntegration off;
-// every mapper is rendered once untimed (building its structures), then
-// --repeat times (--slow-repeat for ZSweep), and the median is reported. The
+// every mapper's first frame (which builds its structures) is timed apart
+// ("1st frame"), ZSweep's too, then --repeat more (--slow-repeat for ZSweep)
+// give the median reported as s/frame. "aligned" is the RMSE/max against the
+// reference shifted by the best half pixel (VTK's ray caster and ZSweep
+// sample pixel corners); a VTK mapper counts as within tolerance when either
+// comparison is (RMSE <= 1/255 and max <= 4/255). The
 // error figures compare the 8-bit RGB of the window (over black) with the
 // reference's premultiplied colour rounded to 8 bits, over the pixels that
 // either image covers: RMSE, max error, share of pixels off by more than 2/255.
@@ -208,6 +212,7 @@ struct Errors
   double rmse = 0, maxErr = 0, above2 = 0;
   long long covered = 0;
   double rmseAligned = 0; // RMSE against the reference shifted by the best of (0, 1/2) pixel in x and y
+  double maxAligned = 0;  // max error at that best shift
 };
 
 /// The reference image resampled half a pixel off in x and/or y (bilinear):
@@ -262,7 +267,7 @@ Errors compare(const std::vector<unsigned char>& a, const std::vector<unsigned c
                 r[3 * (static_cast<std::size_t>(y) * w + x) + c] = g[3 * (static_cast<std::size_t>(ys) * w + xs) + c];
             }
         }
-        double sum = 0;
+        double sum = 0, mxs = 0;
         long long cov = 0;
         for (std::size_t p = 0; 3 * p < a.size(); ++p)
         {
@@ -271,10 +276,18 @@ Errors compare(const std::vector<unsigned char>& a, const std::vector<unsigned c
             continue;
           ++cov;
           for (int c = 0; c < 3; ++c)
-            sum += (a[3 * p + c] - r[3 * p + c]) * (a[3 * p + c] - r[3 * p + c]);
+          {
+            const double d = a[3 * p + c] - r[3 * p + c];
+            sum += d * d;
+            mxs = std::max(mxs, std::abs(d));
+          }
         }
-        if (cov)
-          e.rmseAligned = std::min(e.rmseAligned, std::sqrt(sum / (3.0 * cov)) / 255);
+        const double rm = cov ? std::sqrt(sum / (3.0 * cov)) / 255 : 0.0;
+        if (rm < e.rmseAligned)
+        {
+          e.rmseAligned = rm;
+          e.maxAligned = std::round(mxs) / 255; // whole levels, as the unshifted max
+        }
       }
   }
   double sum = 0;
@@ -542,7 +555,8 @@ int main(int argc, char** argv)
     std::ifstream(refJson) >> jr;
     std::printf("%s: %lld tets, reference %.2f s (%lld segments)\n", d.name.c_str(), jr["tets"].get<long long>(),
       jr["seconds"].get<double>(), jr["segments"].get<long long>());
-    std::printf("  %-74s %9s %8s %6s %8s %9s\n", "mapper", "s/frame", "rmse", "max", ">2/255", "aligned");
+    std::printf("  %-74s %9s %8s %6s %8s %9s %9s\n", "mapper", "s/frame", "rmse", "max", ">2/255", "aligned",
+      "1st frame");
     json jd;
     jd["tets"] = jr["tets"];
     jd["reference_seconds"] = jr["seconds"];
@@ -565,6 +579,7 @@ int main(int argc, char** argv)
         frame(camera, b, az, el, zoom);
         std::vector<double> times;
         std::vector<unsigned char> rgb;
+        double firstFrame = 0.0;
         const int n = v.slow ? slowRepeat : repeat;
         if (!v.make)
         {
@@ -575,7 +590,11 @@ int main(int argc, char** argv)
           vol->SetMapper(m);
           vol->SetProperty(property);
           vtkNew<vtkImageData> img;
-          m->RenderToImage(camera, vol, size, size, img);
+          {
+            const double t0 = now();
+            m->RenderToImage(camera, vol, size, size, img);
+            firstFrame = now() - t0;
+          }
           for (int k = 0; k < n; ++k)
           {
             const double t0 = now();
@@ -601,8 +620,13 @@ int main(int argc, char** argv)
           ren->AddVolume(vol);
           ren->GetActiveCamera()->DeepCopy(camera);
           ren->ResetCameraClippingRange();
-          if (!v.slow)
-            win->Render(); // untimed: builds the mapper's structures
+          // The first frame builds the mapper's structures: timed apart, for
+          // every mapper alike (ZSweep included), and not in the median.
+          {
+            const double t0 = now();
+            win->Render();
+            firstFrame = now() - t0;
+          }
           for (int k = 0; k < n; ++k)
           {
             const double t0 = now();
@@ -627,8 +651,14 @@ int main(int argc, char** argv)
         jv["max_error"] = e.maxErr;
         jv["share_above_2_of_255"] = e.above2;
         jv["covered_pixels"] = e.covered;
+        jv["first_frame_seconds"] = firstFrame;
         jv["rmse_best_half_pixel_shift"] = e.rmseAligned;
+        jv["max_error_best_half_pixel_shift"] = e.maxAligned;
         jv["within_tolerance"] = e.rmse <= 1.0 / 255 && e.maxErr <= 4.0 / 255;
+        // VTK's ray caster and ZSweep sample pixel corners: judged on the
+        // half-pixel-aligned comparison as well (the better of the two).
+        jv["within_tolerance_aligned"] =
+          jv["within_tolerance"].get<bool>() || (e.rmseAligned <= 1.0 / 255 && e.maxAligned <= 4.0 / 255);
         std::ofstream(rowJson) << jv.dump();
         return 0;
       });
@@ -645,10 +675,12 @@ int main(int argc, char** argv)
       std::ifstream(rowJson) >> jv;
       const double t = jv["seconds_median"].get<double>();
       const bool within = jv["within_tolerance"].get<bool>();
-      std::printf("  %-74s %9.3f %8.3f %6.0f %7.2f%% %9.3f %s\n", v.label.c_str(), t,
+      const bool withinAligned = jv["within_tolerance_aligned"].get<bool>();
+      std::printf("  %-74s %9.3f %8.3f %6.0f %7.2f%% %5.3f/%-3.0f %9.3f %s\n", v.label.c_str(), t,
         255 * jv["rmse"].get<double>(), 255 * jv["max_error"].get<double>(),
         100 * jv["share_above_2_of_255"].get<double>(), 255 * jv["rmse_best_half_pixel_shift"].get<double>(),
-        within ? "within tolerance" : "");
+        255 * jv["max_error_best_half_pixel_shift"].get<double>(), jv["first_frame_seconds"].get<double>(),
+        within ? "within tolerance" : (withinAligned ? "within tolerance (half-pixel aligned)" : ""));
       std::fflush(stdout);
       jd["mappers"][v.name] = jv;
       if (v.name == "tv-window")
@@ -656,7 +688,7 @@ int main(int argc, char** argv)
         ours = t;
         failed = failed || !within;
       }
-      else if (v.name.rfind("tv-", 0) != 0 && v.cpu && within && t < bestVtk)
+      else if (v.name.rfind("tv-", 0) != 0 && v.cpu && withinAligned && t < bestVtk)
       {
         bestVtk = t;
         bestVtkName = v.label;

@@ -296,6 +296,18 @@ int main(int argc, char** argv)
     "factor", "trivial ms", "correct ms", "trivial x f", "rmse trivial", "rmse split");
   const Frame plain = bench.run({ Config{} })[0];
   json rows = json::array();
+  // What the bench checks (a mismatch prints FAILED and exits 1): every
+  // isosurface has triangles and splits tetrahedra into at least as many
+  // pieces, and with the reference the split (correct) images are within
+  // RMSE 1/255 of it.
+  int failures = 0;
+  auto check = [&failures](bool ok, const std::string& what) {
+    if (!ok)
+    {
+      std::printf("FAILED: %s\n", what.c_str());
+      ++failures;
+    }
+  };
   for (double v : values)
   {
     vtkNew<tvDiscontinuousTransferFunction> dtf;
@@ -312,6 +324,10 @@ int main(int argc, char** argv)
       static_cast<long long>(correct.triangles), static_cast<long long>(rendered), static_cast<long long>(overhead),
       factor, trivial.ms, correct.ms, trivial.ms * factor, trivial.rmse < 0 ? "-" : fmt(trivial.rmse, 3).c_str(),
       correct.rmse < 0 ? "-" : fmt(correct.rmse, 3).c_str());
+    check(correct.triangles > 0 && correct.crossed > 0 && correct.pieces >= correct.crossed,
+      "isosurface at " + fmt(v, 2) + ": " + std::to_string(correct.triangles) + " triangles, " +
+        std::to_string(correct.crossed) + " tetrahedra crossed, " + std::to_string(correct.pieces) + " pieces");
+    check(correct.rmse <= 1.0, "split image at " + fmt(v, 2) + " off the reference: RMSE " + fmt(correct.rmse, 3));
     rows.push_back({ { "threshold", v }, { "isovalue", lo + v * w }, { "isosurface_triangles", correct.triangles },
       { "tets_drawn", correct.drawn }, { "tets_crossed", correct.crossed }, { "pieces", correct.pieces },
       { "tets_rendered", rendered }, { "overhead", overhead }, { "overhead_factor", factor },
@@ -353,6 +369,11 @@ int main(int argc, char** argv)
               "colour error Q > 0 also split at their worst C1 breakpoint: %.1f ms, rmse %s\n",
     vertex.ms, vertex.rmse < 0 ? "-" : fmt(vertex.rmse, 3).c_str(), static_cast<long long>(vertexC1.c1Split),
     vertexC1.ms, vertexC1.rmse < 0 ? "-" : fmt(vertexC1.rmse, 3).c_str());
+  check(dtfSplit.crossed > 0 && dtfSplit.pieces >= dtfSplit.crossed,
+    "DTF: " + std::to_string(dtfSplit.crossed) + " tetrahedra crossed, " + std::to_string(dtfSplit.pieces) + " pieces");
+  check(dtfSplit.rmse <= 1.0, "DTF split image off the reference: RMSE " + fmt(dtfSplit.rmse, 3));
+  check(vertexC1.rmse <= vertex.rmse, "C1 splitting made the vertex-colour image worse: RMSE " +
+      fmt(vertexC1.rmse, 3) + " > " + fmt(vertex.rmse, 3));
   j["dtf"] = { { "tets_drawn", dtfSplit.drawn }, { "tets_crossed", dtfSplit.crossed }, { "pieces", dtfSplit.pieces },
     { "plain_ms", base.ms }, { "trivial_ms", dtfTrivial.ms }, { "split_ms", dtfSplit.ms },
     { "rmse_trivial", dtfTrivial.rmse }, { "rmse_split", dtfSplit.rmse }, { "vertex_colors_ms", vertex.ms },
@@ -362,5 +383,6 @@ int main(int argc, char** argv)
   {
     std::ofstream(jsonFile) << j.dump(2) << "\n";
   }
-  return 0;
+  std::printf("%s\n", failures ? "split bench: FAILED" : "split bench: every check passed");
+  return failures ? 1 : 0;
 }

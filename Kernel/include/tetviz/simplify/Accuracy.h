@@ -35,4 +35,11 @@ AccuracyReport measureAccuracy(const PointsView& points, const ScalarView& scala
   const std::vector<std::array<Id, 4>>& tets, const std::array<Id, 3>& gridDims = { { 0, 0, 0 } },
   const Monitor& monitor = silentMonitor());
 
+/// The same for an approximation with points of its own (e.g. a decimator
+/// that moves vertices, such as vtkUnstructuredGridQuadricDecimation): the
+/// data (`points`, `scalars`) are located in `approximation` (physical space)
+/// and compared with its interpolated scalars.
+AccuracyReport measureAccuracyOf(const MeshView& approximation, const PointsView& points, const ScalarView& scalars,
+  const Monitor& monitor = silentMonitor());
+
 } // namespace tetviz
