@@ -58,17 +58,18 @@ v_in, _ = volume(tets.GetOutput())
 v_out, ids = volume(split.GetOutput())
 assert abs(v_out - v_in) <= 1e-9 * v_in, f"volume changed by the split: {v_in} -> {v_out}"
 s = vtk_to_numpy(split.GetOutput().GetPointData().GetScalars()).astype(float)
-eps = 1e-9 * (hi - lo)
+eps = 1e-6 * (hi - lo)  # the mesh stores float32 scalars
 bounds = [lo - eps] + values + [hi + eps]
 for b in range(len(values) + 1):
     sb = s[ids[blocks == b]]
     if sb.size:
         assert sb.min() >= bounds[b] - eps and sb.max() <= bounds[b + 1] + eps, \
             f"block {b}: scalars {sb.min()}..{sb.max()} outside [{bounds[b]}, {bounds[b + 1]}]"
-facets = split.GetOutput(1)
+facets = split.GetFacetsOutput()
 fs = vtk_to_numpy(facets.GetPointData().GetScalars()).astype(float)
+used = np.unique(vtk_to_numpy(facets.GetPolys().GetConnectivityArray()))  # the facets share the mesh's points
 assert facets.GetNumberOfCells() == split.GetNumberOfFacets() > 0
-assert np.min(np.abs(fs[:, None] - np.array(values)[None, :]), axis=1).max() <= eps, "a facet off the isosurfaces"
+assert np.min(np.abs(fs[used, None] - np.array(values)[None, :]), axis=1).max() <= eps, "a facet off the isosurfaces"
 print(f"checked: volume {v_out:.6g} kept, every block within its values, every facet on an isosurface")
 
 w = vtkXMLUnstructuredGridWriter()

@@ -30,7 +30,9 @@
 #include "vtkUnstructuredGrid.h"
 #include "vtkVolumeProperty.h"
 
+#include <array>
 #include <cmath>
+#include <utility>
 #include <limits>
 #include <string>
 #include <vector>
@@ -66,15 +68,160 @@ struct PropertyConversion
 {
   tetviz::TransferFunction tf;
   double unitDistance = 1.0;
-  /// True when the VTK functions are piecewise linear in RGB (every node
-  /// with midpoint 0.5 and sharpness 0, RGB colour space, no discretization):
-  /// the kernel function is then the same function. Otherwise the nonlinear
-  /// segments are sampled (kSamplesPerSegment per segment) and `note` says so.
+  /// True when the kernel function is VTK's function itself: piecewise
+  /// linear in RGB (every node with midpoint 0.5 and sharpness 0, RGB colour
+  /// space, linear scale) or VTK's Step colour space (exact jumps). Otherwise
+  /// the nonlinear segments are sampled (see sampleSegment) and `note` says so.
   bool exact = true;
   std::string note;
 };
 
-inline constexpr int kSamplesPerSegment = 64;
+/// Dense samples per nonlinear segment, from which the kept nodes are chosen.
+inline constexpr int kSamplesPerSegment = 1024;
+/// Largest difference allowed between the piecewise-linear kernel function
+/// and VTK's at the dense samples: a quarter of an 8-bit level (three
+/// quarters for CIEDE2000, whose colours VTK itself rounds to 8 bits).
+inline constexpr double kSampleTolerance = 0.2 / 255.0; // checked at 7 points per interval: 1/4 level between them
+inline constexpr double kSampleToleranceCIEDE2000 = 0.75 / 255.0;
+
+/// The nonlinear segment [x0, x1] of a VTK function given by dense samples
+/// (x[k], v[k][0..nc-1]), k = 0..n-1 (x[0] = x0, x[n-1] = x1), reduced to the
+/// fewest kept samples such that the polyline through them is within `tol` of
+/// every sample (recursive split at the worst sample). Calls
+/// keep(x, v) for each kept sample after the first, in order.
+template <int NC, class Keep>
+void simplifySegment(const std::vector<double>& x, const std::vector<std::array<double, NC>>& v, double tol, Keep&& keep)
+{
+  std::vector<std::pair<int, int>> stack{ { 0, static_cast<int>(x.size()) - 1 } };
+  std::vector<int> kept;
+  while (!stack.empty())
+  {
+    const auto [a, b] = stack.back();
+    stack.pop_back();
+    int worst = -1;
+    double worstErr = tol;
+    for (int k = a + 1; k < b; ++k)
+    {
+      const double t = (x[k] - x[a]) / (x[b] - x[a]);
+      for (int c = 0; c < NC; ++c)
+      {
+        const double e = std::abs(v[k][c] - (v[a][c] + t * (v[b][c] - v[a][c])));
+        if (e > worstErr)
+        {
+          worstErr = e;
+          worst = k;
+        }
+      }
+    }
+    if (worst < 0)
+    {
+      kept.push_back(b);
+    }
+    else
+    {
+      stack.push_back({ worst, b }); // the left part is processed first
+      stack.push_back({ a, worst });
+    }
+  }
+  for (int k : kept)
+  {
+    keep(x[k], v[k]);
+  }
+}
+
+/// The nonlinear segment (x0, x1] of a VTK function f (f(x, out[NC])) as
+/// kept samples: each interval is split in two while the linear
+/// interpolation of its ends is off f by more than `tol` at any of 7 interior
+/// points (finer near kinks, e.g. at a midpoint with sharpness), down to
+/// 2^-16 of the segment. Calls keep(x, v) for each sample after x0, in order.
+template <int NC, class F, class Keep>
+void bisectSegment(double x0, const std::array<double, NC>& v0, double x1, const std::array<double, NC>& v1, F&& f,
+  double tol, Keep&& keep)
+{
+  struct Item
+  {
+    double xa, xb;
+    std::array<double, NC> va, vb;
+    int depth;
+  };
+  std::vector<Item> stack{ { x0, x1, v0, v1, 0 } };
+  while (!stack.empty())
+  {
+    const Item it = stack.back();
+    stack.pop_back();
+    bool ok = true;
+    if (it.depth < 16)
+    {
+      std::array<double, NC> v;
+      for (int k = 1; k < 8 && ok; ++k)
+      {
+        const double t = k / 8.0;
+        f(it.xa + t * (it.xb - it.xa), v.data());
+        for (int c = 0; c < NC; ++c)
+        {
+          if (std::abs(v[c] - (it.va[c] + t * (it.vb[c] - it.va[c]))) > tol)
+          {
+            ok = false;
+          }
+        }
+      }
+    }
+    if (ok)
+    {
+      keep(it.xb, it.vb);
+      continue;
+    }
+    const double xm = 0.5 * (it.xa + it.xb);
+    std::array<double, NC> vm;
+    f(xm, vm.data());
+    stack.push_back({ xm, it.xb, vm, it.vb, it.depth + 1 }); // the left half is processed first
+    stack.push_back({ it.xa, xm, it.va, vm, it.depth + 1 });
+  }
+}
+
+/// Dense abscissae of [x0, x1].
+inline std::vector<double> denseSamples(double x0, double x1, int n)
+{
+  std::vector<double> x(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k)
+  {
+    x[k] = k == n - 1 ? x1 : x0 + (x1 - x0) * k / (n - 1);
+  }
+  return x;
+}
+
+/// A vtkPiecewiseFunction (opacity or gray) into the kernel's nodes.
+template <class Add>
+bool convertPiecewise(vtkPiecewiseFunction* f, Add&& add)
+{
+  auto linearNode = [](double mid, double sharp) { return mid == 0.5 && sharp == 0.0; };
+  const int n = f->GetSize();
+  bool exact = true;
+  double node[4], next[4];
+  for (int i = 0; i < n; ++i)
+  {
+    f->GetNodeValue(i, node);
+    if (i == 0)
+    {
+      add(node[0], node[1]);
+    }
+    if (i + 1 >= n)
+    {
+      break;
+    }
+    f->GetNodeValue(i + 1, next);
+    if (linearNode(node[2], node[3]))
+    {
+      add(next[0], next[1]);
+      continue;
+    }
+    exact = false;
+    bisectSegment<1>(
+      node[0], { { node[1] } }, next[0], { { next[1] } }, [f](double x, double* v) { v[0] = f->GetValue(x); },
+      kSampleTolerance, [&](double xs, const std::array<double, 1>& vs) { add(xs, vs[0]); });
+  }
+  return exact;
+}
 
 inline PropertyConversion convertProperty(vtkVolumeProperty* p, int component = 0)
 {
@@ -92,53 +239,18 @@ inline PropertyConversion convertProperty(vtkVolumeProperty* p, int component = 
   auto linearNode = [](double mid, double sharp) { return mid == 0.5 && sharp == 0.0; };
 
   // Opacity.
-  {
-    const int n = opacity->GetSize();
-    double node[4], next[4];
-    for (int i = 0; i < n; ++i)
-    {
-      opacity->GetNodeValue(i, node);
-      out.tf.addOpacity(node[0], node[1]);
-      if (i + 1 < n && !linearNode(node[2], node[3]))
-      {
-        opacity->GetNodeValue(i + 1, next);
-        for (int k = 1; k < kSamplesPerSegment; ++k)
-        {
-          const double x = node[0] + (next[0] - node[0]) * k / kSamplesPerSegment;
-          out.tf.addOpacity(x, opacity->GetValue(x));
-        }
-        out.exact = false;
-      }
-    }
-    out.tf.setOpacityClamping(opacity->GetClamping() != 0);
-  }
+  out.exact = convertPiecewise(opacity, [&](double x, double a) { out.tf.addOpacity(x, a); }) && out.exact;
+  out.tf.setOpacityClamping(opacity->GetClamping() != 0);
 
   // Colour: RGB or gray.
   if (p->GetColorChannels(component) == 1)
   {
     vtkPiecewiseFunction* gray = p->GetGrayTransferFunction(component);
-    const int n = gray ? gray->GetSize() : 0;
-    if (n == 0)
+    if (!gray || gray->GetSize() == 0)
     {
       throw tetviz::Error("the volume property's gray transfer function has no node");
     }
-    double node[4], next[4];
-    for (int i = 0; i < n; ++i)
-    {
-      gray->GetNodeValue(i, node);
-      out.tf.addColor(node[0], node[1], node[1], node[1]);
-      if (i + 1 < n && !linearNode(node[2], node[3]))
-      {
-        gray->GetNodeValue(i + 1, next);
-        for (int k = 1; k < kSamplesPerSegment; ++k)
-        {
-          const double x = node[0] + (next[0] - node[0]) * k / kSamplesPerSegment;
-          const double g = gray->GetValue(x);
-          out.tf.addColor(x, g, g, g);
-        }
-        out.exact = false;
-      }
-    }
+    out.exact = convertPiecewise(gray, [&](double x, double g) { out.tf.addColor(x, g, g, g); }) && out.exact;
     out.tf.setColorClamping(gray->GetClamping() != 0);
   }
   else
@@ -149,23 +261,84 @@ inline PropertyConversion convertProperty(vtkVolumeProperty* p, int component = 
     {
       throw tetviz::Error("the volume property's colour transfer function has no node");
     }
-    const bool rgbSpace = ctf->GetColorSpace() == VTK_CTF_RGB;
+    const int space = ctf->GetColorSpace();
+    const bool logScale = ctf->GetScale() == VTK_CTF_LOG10;
     double node[6], next[6];
-    for (int i = 0; i < n; ++i)
+    if (space == VTK_CTF_STEP && !logScale)
     {
-      ctf->GetNodeValue(i, node);
-      out.tf.addColor(node[0], node[1], node[2], node[3]);
-      if (i + 1 < n && (!rgbSpace || !linearNode(node[4], node[5])))
+      // Step: on (x_i, x_{i+1}] the colour of node i+1 (VTK's convention),
+      // at x_0 the colour of node 0: exact jumps one ulp after each node.
+      for (int i = 0; i < n; ++i)
       {
-        ctf->GetNodeValue(i + 1, next);
-        for (int k = 1; k < kSamplesPerSegment; ++k)
+        ctf->GetNodeValue(i, node);
+        if (i > 0)
         {
-          const double x = node[0] + (next[0] - node[0]) * k / kSamplesPerSegment;
+          double prev[6];
+          ctf->GetNodeValue(i - 1, prev);
+          out.tf.addColor(std::nextafter(prev[0], HUGE_VAL), node[1], node[2], node[3]);
+        }
+        out.tf.addColor(node[0], node[1], node[2], node[3]);
+      }
+    }
+    else
+    {
+      const bool ciede = space == VTK_CTF_LAB_CIEDE2000;
+      for (int i = 0; i < n; ++i)
+      {
+        ctf->GetNodeValue(i, node);
+        if (i == 0)
+        {
           double c[3];
-          ctf->GetColor(x, c);
-          out.tf.addColor(x, c[0], c[1], c[2]);
+          ctf->GetColor(node[0], c); // VTK's own value at the node (CIEDE2000 rounds it)
+          out.tf.addColor(node[0], c[0], c[1], c[2]);
+        }
+        if (i + 1 >= n)
+        {
+          break;
+        }
+        ctf->GetNodeValue(i + 1, next);
+        if (space == VTK_CTF_RGB && !logScale && linearNode(node[4], node[5]))
+        {
+          out.tf.addColor(next[0], next[1], next[2], next[3]);
+          continue;
         }
         out.exact = false;
+        auto keep = [&](double xs, const std::array<double, 3>& c) { out.tf.addColor(xs, c[0], c[1], c[2]); };
+        if (!ciede)
+        {
+          std::array<double, 3> c0, c1;
+          ctf->GetColor(node[0], c0.data());
+          ctf->GetColor(next[0], c1.data());
+          bisectSegment<3>(node[0], c0, next[0], c1,
+            [ctf](double x, double* v) { ctf->GetColor(x, v); }, kSampleTolerance, keep);
+          continue;
+        }
+        // CIEDE2000 costs VTK a path search (~0.1 s) per call: one table per
+        // segment, simplified. VTK's path leaves a node with a jump (its
+        // colours are rounded to 8 bits along a discrete path): the value one
+        // ulp after the node is kept as a jump.
+        const std::vector<double> x = denseSamples(node[0], next[0], kSamplesPerSegment / 4);
+        std::vector<std::array<double, 3>> v(x.size());
+        std::vector<double> table(3 * x.size());
+        ctf->GetTable(node[0], next[0], static_cast<int>(x.size()), table.data());
+        for (std::size_t k = 0; k < x.size(); ++k)
+        {
+          v[k] = { table[3 * k], table[3 * k + 1], table[3 * k + 2] };
+        }
+        const double after = std::nextafter(node[0], HUGE_VAL);
+        ctf->GetColor(after, v[0].data());
+        out.tf.addColor(after, v[0][0], v[0][1], v[0][2]);
+        std::vector<double> xs = x;
+        xs[0] = after;
+        simplifySegment<3>(xs, v, kSampleToleranceCIEDE2000, keep);
+        if (i + 2 == n)
+        {
+          // ... and so does the clamped colour after the last node.
+          double c[3];
+          const double beyond = std::nextafter(next[0], HUGE_VAL);
+          ctf->GetColor(beyond, c);
+          out.tf.addColor(beyond, c[0], c[1], c[2]);
+        }
       }
     }
     out.tf.setColorClamping(ctf->GetClamping() != 0);
@@ -177,8 +350,7 @@ inline PropertyConversion convertProperty(vtkVolumeProperty* p, int component = 
   if (!out.exact)
   {
     out.note += "a transfer function is not piecewise linear in RGB (midpoint/sharpness, colour space or "
-                "discretization): its nonlinear segments are sampled " +
-      std::to_string(kSamplesPerSegment) + " times each";
+                "log scale): its nonlinear segments are sampled to within a quarter of an 8-bit level";
   }
   out.tf.compile();
   return out;

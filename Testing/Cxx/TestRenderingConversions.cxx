@@ -21,7 +21,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
+#include <vector>
 
 namespace
 {
@@ -79,23 +81,39 @@ TEST(RenderingConversions, TransferFunctionMatchesVTKInEveryColourSpace)
     const tvVolumeInternal::PropertyConversion conv = tvVolumeInternal::convertProperty(prop);
     EXPECT_EQ(conv.unitDistance, 0.7);
     const bool linear = c.space == VTK_CTF_RGB && !c.midpoints && !c.log10;
-    EXPECT_EQ(conv.exact, linear) << c.name;
-    // Linear functions are the same function; sampled ones are within 1/4 of
-    // an 8-bit level (the images are compared in 8-bit units).
-    const double tol = linear ? 1e-12 : 0.25 / 255;
+    const bool step = c.space == VTK_CTF_STEP;
+    EXPECT_EQ(conv.exact, linear || step) << c.name;
+    // Linear and step functions are the same function; sampled ones are
+    // within 1/4 of an 8-bit level (the images are compared in 8-bit units),
+    // CIEDE2000's within one level (VTK itself rounds those colours to 8 bits
+    // along a discrete path: a staircase).
+    const bool ciede = c.space == VTK_CTF_LAB_CIEDE2000;
+    const double tol = linear || step ? 1e-12 : (ciede ? 1.0 : 0.25) / 255 + 1e-9;
     double worstColor = 0.0, worstOpacity = 0.0, worstAt = 0.0;
-    const int n = 4000;
+    // Evaluation points off the dense sampling grid of the conversion (an
+    // irrational step), past both ends too (clamping).
+    const int n = ciede ? 1500 : 4000;
+    const double step0 = 10.0 * (std::sqrt(2.0) - 0.41) / n;
+    // CIEDE2000 costs VTK a path search (~0.1 s) per GetColor: one GetTable
+    // call (the same function) evaluates it at the n points instead.
+    std::vector<double> table;
+    if (ciede)
+    {
+      table.resize(3 * static_cast<std::size_t>(n + 1));
+      ctf->GetTable(0.5, 0.5 + step0 * n, n + 1, table.data());
+    }
     for (int i = 0; i <= n; ++i)
     {
-      const double s = 0.5 + 10.0 * i / n; // past both ends too (clamping)
-      // Step changes colour at a node: the value at the node itself is a
-      // matter of convention, so the nodes are left out there.
-      if (c.space == VTK_CTF_STEP && (std::abs(s - 3.0) < 1e-9 || std::abs(s - 7.0) < 1e-9 || std::abs(s - 1.0) < 1e-9))
-      {
-        continue;
-      }
+      const double s = 0.5 + step0 * i;
       double v[3];
-      ctf->GetColor(s, v);
+      if (ciede)
+      {
+        std::copy(&table[3 * i], &table[3 * i] + 3, v);
+      }
+      else
+      {
+        ctf->GetColor(s, v);
+      }
       const auto k = conv.tf.color(s);
       for (int ch = 0; ch < 3; ++ch)
       {
@@ -108,7 +126,9 @@ TEST(RenderingConversions, TransferFunctionMatchesVTKInEveryColourSpace)
       worstOpacity = std::max(worstOpacity, std::abs(conv.tf.opacity(s) - op->GetValue(s)));
     }
     EXPECT_LE(worstColor, tol) << c.name << ": colour off VTK's by " << worstColor << " at " << worstAt;
-    EXPECT_LE(worstOpacity, c.midpoints ? 0.25 / 255 : 1e-12) << c.name << ": opacity off VTK's by " << worstOpacity;
+    EXPECT_LE(worstOpacity, c.midpoints ? 0.25 / 255 + 1e-9 : 1e-12) << c.name << ": opacity off VTK's by " << worstOpacity;
+    std::printf("%-20s %5zu colour nodes, %4zu opacity nodes, colour off VTK's by at most %.3f/255\n", c.name.c_str(),
+      conv.tf.colorNodes().size(), conv.tf.opacityNodes().size(), 255 * worstColor);
   }
 }
 
@@ -128,13 +148,13 @@ TEST(RenderingConversions, GrayTransferFunctionMatchesVTK)
   double worst = 0.0;
   for (int i = 0; i <= 2000; ++i)
   {
-    const double s = -0.5 + 6.0 * i / 2000;
+    const double s = -0.5 + 6.0 * (std::sqrt(2.0) - 0.41) * i / 2000;
     const auto k = conv.tf.color(s);
     const double g = gray->GetValue(s);
     worst = std::max({ worst, std::abs(k[0] - g), std::abs(k[1] - g), std::abs(k[2] - g) });
     EXPECT_NEAR(conv.tf.opacity(s), op->GetValue(s), 1e-12);
   }
-  EXPECT_LE(worst, 0.25 / 255);
+  EXPECT_LE(worst, 0.25 / 255 + 1e-9);
 }
 
 namespace
