@@ -1,58 +1,33 @@
 #include "tvDatasetReader.h"
 
-#include "vtkCellData.h"
+#include "tvDatasetReaderInternal.h"
+
+#include "vtkAlgorithm.h"
 #include "vtkCommand.h"
-#include "vtkCompositeDataSet.h"
-#include "vtkDataArray.h"
-#include "vtkDataReader.h"
-#include "vtkDataSetReader.h"
 #include "vtkExecutive.h"
 #include "vtkImageData.h"
-#include "vtkImageReader2.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
-#include "vtkMultiBlockDataSet.h"
-#include "vtkMultiBlockPLOT3DReader.h"
-#include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
-#include "vtkPointSet.h"
-#include "vtkPolyData.h"
-#include "vtkPolyDataReader.h"
 #include "vtkRectilinearGrid.h"
-#include "vtkRectilinearGridReader.h"
-#include "vtkSLCReader.h"
 #include "vtkSmartPointer.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkStructuredGrid.h"
-#include "vtkStructuredGridReader.h"
-#include "vtkStructuredPointsReader.h"
 #include "vtkUnstructuredGrid.h"
-#include "vtkUnstructuredGridReader.h"
-#include "vtkXMLGenericDataObjectReader.h"
-#include "vtkXMLReader.h"
 
 #include <algorithm>
 #include <cctype>
-#include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <stdexcept>
 #include <string>
 #include <system_error>
-#include <vector>
 
 vtkStandardNewMacro(tvDatasetReader);
 
-namespace
+namespace tvDatasetReaderDetail
 {
 namespace fs = std::filesystem;
-
-/// A read failure; the message becomes the reader's error.
-struct ReadFailure : std::runtime_error
-{
-  using std::runtime_error::runtime_error;
-};
 
 std::string lower(std::string s)
 {
@@ -78,143 +53,82 @@ std::uintmax_t fileSize(const std::string& f)
   return ec ? 0 : s;
 }
 
-/// Collects the error and warning events of a VTK object (and of its
-/// executive), which stops VTK from printing them.
-class MessageCatcher : public vtkCommand
+//------------------------------------------------------------------------------
+void MessageCatcher::Execute(vtkObject* caller, unsigned long event, void* callData)
 {
-public:
-  static MessageCatcher* New() { return new MessageCatcher; }
-  void Execute(vtkObject* caller, unsigned long event, void* callData) override
+  std::string text = callData ? static_cast<const char*>(callData) : "";
+  // "ERROR: In file, line N\nvtkClass (0x...): message\n\n" -> "message"
+  const std::size_t p = text.find("): ");
+  if (p != std::string::npos)
   {
-    std::string text = callData ? static_cast<const char*>(callData) : "";
-    // "ERROR: In file, line N\nvtkClass (0x...): message\n\n" -> "message"
-    const std::size_t p = text.find("): ");
-    if (p != std::string::npos)
+    text = text.substr(p + 3);
+  }
+  // Messages may quote file contents: keep them printable and short.
+  for (char& c : text)
+  {
+    const unsigned char u = static_cast<unsigned char>(c);
+    if (u >= 0x80 || (u < 0x20 && c != '\n'))
     {
-      text = text.substr(p + 3);
-    }
-    // Messages may quote file contents: keep them printable and short.
-    for (char& c : text)
-    {
-      const unsigned char u = static_cast<unsigned char>(c);
-      if (u >= 0x80 || (u < 0x20 && c != '\n'))
-      {
-        c = '?';
-      }
-    }
-    if (text.size() > 400)
-    {
-      text = text.substr(0, 400) + "...";
-    }
-    while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back())))
-    {
-      text.pop_back();
-    }
-    const bool isError = event == vtkCommand::ErrorEvent;
-    // The executive's "Algorithm X returned failure for request: <dump>" only
-    // says that the reader failed: count it, do not repeat it.
-    if (isError && vtkExecutive::SafeDownCast(caller) && text.find("returned failure") != std::string::npos)
-    {
-      this->Failed = true;
-      return;
-    }
-    auto& list = isError ? this->Errors : this->Warnings;
-    if (std::find(list.begin(), list.end(), text) == list.end())
-    {
-      list.push_back(text);
+      c = '?';
     }
   }
-  void Watch(vtkAlgorithm* alg)
+  if (text.size() > 400)
   {
-    alg->AddObserver(vtkCommand::ErrorEvent, this);
-    alg->AddObserver(vtkCommand::WarningEvent, this);
-    alg->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, this);
-    alg->GetExecutive()->AddObserver(vtkCommand::WarningEvent, this);
+    text = text.substr(0, 400) + "...";
   }
-  /// Throws ReadFailure with every error message when there was any.
-  void ThrowIfErrors(const std::string& what) const
+  while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back())))
   {
-    if (this->Errors.empty() && !this->Failed)
-    {
-      return;
-    }
-    std::string msg = what;
-    if (this->Errors.empty())
-    {
-      msg += " the reader reported a failure";
-    }
-    for (const auto& e : this->Errors)
-    {
-      msg += "\n  " + e;
-    }
-    throw ReadFailure(msg);
+    text.pop_back();
   }
-  std::vector<std::string> Errors;
-  std::vector<std::string> Warnings;
-  bool Failed = false; // the executive reported a failed request
-};
-
-/// Bytes a legacy binary file needs at least for the arrays read from it.
-std::uintmax_t legacyPayloadLowerBound(vtkDataSet* ds)
-{
-  std::uintmax_t bytes = 0;
-  auto add = [&bytes](vtkAbstractArray* a) {
-    if (!a || !vtkDataArray::SafeDownCast(a))
-    {
-      return;
-    }
-    const std::uintmax_t n = static_cast<std::uintmax_t>(a->GetNumberOfValues());
-    if (a->GetDataType() == VTK_BIT)
-    {
-      bytes += (n + 7) / 8;
-      return;
-    }
-    // 64-bit integers may be stored as 32-bit ones: count 4 bytes.
-    const int size = a->GetDataTypeSize();
-    const bool integral = a->GetDataType() != VTK_FLOAT && a->GetDataType() != VTK_DOUBLE;
-    bytes += n * static_cast<std::uintmax_t>(integral ? std::min(size, 4) : size);
-  };
-  if (auto* ps = vtkPointSet::SafeDownCast(ds))
+  const bool isError = event == vtkCommand::ErrorEvent;
+  // The executive's "Algorithm X returned failure for request: <dump>" only
+  // says that the reader failed: count it, do not repeat it.
+  if (isError && vtkExecutive::SafeDownCast(caller) && text.find("returned failure") != std::string::npos)
   {
-    if (ps->GetPoints())
-    {
-      add(ps->GetPoints()->GetData());
-    }
+    this->Failed = true;
+    return;
   }
-  if (auto* rg = vtkRectilinearGrid::SafeDownCast(ds))
+  auto& list = isError ? this->Errors : this->Warnings;
+  if (std::find(list.begin(), list.end(), text) == list.end())
   {
-    add(rg->GetXCoordinates());
-    add(rg->GetYCoordinates());
-    add(rg->GetZCoordinates());
+    list.push_back(text);
   }
-  for (vtkDataSetAttributes* attrs : { static_cast<vtkDataSetAttributes*>(ds->GetPointData()),
-         static_cast<vtkDataSetAttributes*>(ds->GetCellData()) })
-  {
-    for (int i = 0; i < attrs->GetNumberOfArrays(); ++i)
-    {
-      add(attrs->GetAbstractArray(i));
-    }
-  }
-  if (auto* ug = vtkUnstructuredGrid::SafeDownCast(ds))
-  {
-    bytes += 4u * static_cast<std::uintmax_t>(ug->GetNumberOfCells()); // cell types
-    if (ug->GetCells())
-    {
-      bytes += 4u * static_cast<std::uintmax_t>(ug->GetCells()->GetNumberOfConnectivityIds());
-    }
-  }
-  if (auto* pd = vtkPolyData::SafeDownCast(ds))
-  {
-    for (vtkCellArray* ca : { pd->GetVerts(), pd->GetLines(), pd->GetPolys(), pd->GetStrips() })
-    {
-      if (ca)
-      {
-        bytes += 4u * static_cast<std::uintmax_t>(ca->GetNumberOfConnectivityIds());
-      }
-    }
-  }
-  return bytes;
 }
+
+void MessageCatcher::Watch(vtkAlgorithm* alg)
+{
+  alg->AddObserver(vtkCommand::ErrorEvent, this);
+  alg->AddObserver(vtkCommand::WarningEvent, this);
+  alg->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, this);
+  alg->GetExecutive()->AddObserver(vtkCommand::WarningEvent, this);
+}
+
+void MessageCatcher::ThrowIfErrors(const std::string& what) const
+{
+  if (this->Errors.empty() && !this->Failed)
+  {
+    return;
+  }
+  std::string msg = what;
+  if (this->Errors.empty())
+  {
+    msg += " the reader reported a failure";
+  }
+  for (const auto& e : this->Errors)
+  {
+    msg += "\n  " + e;
+  }
+  throw ReadFailure(msg);
+}
+} // namespace tvDatasetReaderDetail
+
+namespace
+{
+namespace fs = std::filesystem;
+using tvDatasetReaderDetail::extensionOf;
+using tvDatasetReaderDetail::isRegularFile;
+using tvDatasetReaderDetail::lower;
+using tvDatasetReaderDetail::ReadFailure;
 
 std::string pointArrayNames(vtkDataSet* ds)
 {
@@ -230,22 +144,6 @@ std::string pointArrayNames(vtkDataSet* ds)
 } // namespace
 
 //------------------------------------------------------------------------------
-struct tvDatasetReader::Internals
-{
-  vtkSmartPointer<vtkDataSet> Data; // result of the last read (null: failed)
-  std::string Error;                // message of the last failed read
-  bool Valid = false;               // a read was attempted since the last RequestData
-  vtkTimeStamp ReadTime;
-
-  vtkSmartPointer<vtkDataSet> Read(tvDatasetReader* self);
-  vtkSmartPointer<vtkDataSet> ReadPLOT3D(tvDatasetReader* self);
-  vtkSmartPointer<vtkDataSet> ReadLegacy(tvDatasetReader* self);
-  vtkSmartPointer<vtkDataSet> ReadXML(tvDatasetReader* self);
-  vtkSmartPointer<vtkDataSet> ReadSLC(tvDatasetReader* self);
-  vtkSmartPointer<vtkDataSet> ReadRaw(tvDatasetReader* self);
-  static void ForwardWarnings(tvDatasetReader* self, const MessageCatcher& catcher);
-};
-
 void tvDatasetReader::Internals::ForwardWarnings(tvDatasetReader* self, const MessageCatcher& catcher)
 {
   for (const auto& w : catcher.Warnings)
@@ -386,286 +284,6 @@ vtkSmartPointer<vtkDataSet> tvDatasetReader::Internals::Read(tvDatasetReader* se
     data->GetPointData()->SetActiveScalars(self->ScalarArrayName);
   }
   return data;
-}
-
-//------------------------------------------------------------------------------
-vtkSmartPointer<vtkDataSet> tvDatasetReader::Internals::ReadPLOT3D(tvDatasetReader* self)
-{
-  const std::string file = self->FileName;
-  if (extensionOf(self->FileName) == ".q")
-  {
-    throw ReadFailure(file +
-      " is a PLOT3D solution (q) file: set FileName to the grid (xyz) file and QFileName to this one");
-  }
-  std::string q = self->QFileName ? self->QFileName : "";
-  if (!q.empty())
-  {
-    if (!isRegularFile(q))
-    {
-      throw ReadFailure("PLOT3D solution file not found: " + q);
-    }
-  }
-  else
-  {
-    q = DefaultQFileName(file);
-    if (q.empty() || !isRegularFile(q))
-    {
-      vtkWarningWithObjectMacro(self, << "no PLOT3D solution file " << (q.empty() ? "(no 'xyz' in the name)" : q)
-                                      << " for " << file << ": reading the grid only");
-      q.clear();
-    }
-  }
-
-  vtkNew<vtkMultiBlockPLOT3DReader> reader;
-  reader->SetXYZFileName(file.c_str());
-  if (!q.empty())
-  {
-    reader->SetQFileName(q.c_str());
-  }
-  reader->AutoDetectFormatOn();
-  reader->SetScalarFunctionNumber(self->ScalarFunctionNumber);
-  vtkNew<MessageCatcher> catcher;
-  catcher->Watch(reader);
-  reader->Update();
-  catcher->ThrowIfErrors("the PLOT3D reader failed on " + file + (q.empty() ? "" : " + " + q) + ":");
-  ForwardWarnings(self, *catcher);
-
-  vtkMultiBlockDataSet* mb = reader->GetOutput();
-  if (!mb || mb->GetNumberOfBlocks() == 0)
-  {
-    throw ReadFailure("the PLOT3D file " + file + " holds no grid");
-  }
-  if (mb->GetNumberOfBlocks() > 1)
-  {
-    vtkWarningWithObjectMacro(
-      self, << file << " holds " << mb->GetNumberOfBlocks() << " grids: only the first is read");
-  }
-  auto* grid = vtkStructuredGrid::SafeDownCast(mb->GetBlock(0));
-  if (!grid || grid->GetNumberOfPoints() == 0)
-  {
-    throw ReadFailure("the PLOT3D file " + file + " gave an empty first grid");
-  }
-  if (!q.empty() && self->ScalarFunctionNumber >= 0 && !grid->GetPointData()->GetScalars())
-  {
-    throw ReadFailure("the PLOT3D reader computed no scalars for function number " +
-      std::to_string(self->ScalarFunctionNumber) + " on " + q);
-  }
-  vtkSmartPointer<vtkStructuredGrid> out = vtkSmartPointer<vtkStructuredGrid>::New();
-  out->ShallowCopy(grid);
-  return out;
-}
-
-//------------------------------------------------------------------------------
-vtkSmartPointer<vtkDataSet> tvDatasetReader::Internals::ReadLegacy(tvDatasetReader* self)
-{
-  const std::string file = self->FileName;
-  // The type is in the header; vtkDataSetReader's own sub-readers would not
-  // let us see their errors, so the matching reader is created here.
-  vtkNew<vtkDataSetReader> probe;
-  probe->SetFileName(file.c_str());
-  vtkNew<MessageCatcher> probeCatcher;
-  probeCatcher->Watch(probe);
-  const int type = probe->ReadOutputType();
-  probeCatcher->ThrowIfErrors(file + " is not a readable legacy VTK file:");
-  vtkSmartPointer<vtkDataReader> reader;
-  switch (type)
-  {
-    case VTK_POLY_DATA:
-      reader = vtkSmartPointer<vtkPolyDataReader>::New();
-      break;
-    case VTK_STRUCTURED_POINTS:
-    case VTK_IMAGE_DATA:
-      reader = vtkSmartPointer<vtkStructuredPointsReader>::New();
-      break;
-    case VTK_STRUCTURED_GRID:
-      reader = vtkSmartPointer<vtkStructuredGridReader>::New();
-      break;
-    case VTK_RECTILINEAR_GRID:
-      reader = vtkSmartPointer<vtkRectilinearGridReader>::New();
-      break;
-    case VTK_UNSTRUCTURED_GRID:
-      reader = vtkSmartPointer<vtkUnstructuredGridReader>::New();
-      break;
-    default:
-      throw ReadFailure(file + " is not a legacy VTK dataset file (unrecognized or unsupported DATASET type)");
-  }
-  reader->SetFileName(file.c_str());
-  reader->ReadAllScalarsOn();
-  reader->ReadAllVectorsOn();
-  reader->ReadAllNormalsOn();
-  reader->ReadAllTensorsOn();
-  reader->ReadAllColorScalarsOn();
-  reader->ReadAllTCoordsOn();
-  reader->ReadAllFieldsOn();
-  vtkNew<MessageCatcher> catcher;
-  catcher->Watch(reader);
-  reader->Update();
-  catcher->ThrowIfErrors("the legacy VTK reader failed on " + file + ":");
-  ForwardWarnings(self, *catcher);
-  auto* ds = vtkDataSet::SafeDownCast(reader->GetOutputDataObject(0));
-  if (!ds)
-  {
-    throw ReadFailure(file + " gave no dataset");
-  }
-  // Truncated binary data only raise a generic warning inside VTK: compare the
-  // bytes the arrays need with the file size.
-  if (reader->GetFileType() == VTK_BINARY)
-  {
-    const std::uintmax_t need = legacyPayloadLowerBound(ds);
-    const std::uintmax_t have = fileSize(file);
-    if (have < need)
-    {
-      throw ReadFailure(file + " is truncated: its arrays need at least " + std::to_string(need) +
-        " bytes, the file has " + std::to_string(have));
-    }
-  }
-  vtkSmartPointer<vtkDataSet> out;
-  out.TakeReference(ds->NewInstance());
-  out->ShallowCopy(ds);
-  return out;
-}
-
-//------------------------------------------------------------------------------
-vtkSmartPointer<vtkDataSet> tvDatasetReader::Internals::ReadXML(tvDatasetReader* self)
-{
-  const std::string file = self->FileName;
-  // The generic reader finds the type; the actual reader is created here so
-  // that its errors are observed too (the generic one's inner reader is not).
-  vtkNew<vtkXMLGenericDataObjectReader> probe;
-  vtkNew<MessageCatcher> probeCatcher;
-  probeCatcher->Watch(probe);
-  bool parallel = false;
-  const int type = probe->ReadOutputType(file.c_str(), parallel);
-  probeCatcher->ThrowIfErrors(file + " is not a readable VTK XML file:");
-  vtkSmartPointer<vtkXMLReader> reader = vtkXMLGenericDataObjectReader::CreateReader(type, parallel);
-  if (!reader || type < 0)
-  {
-    throw ReadFailure(file + " is not a VTK XML dataset file (unrecognized type)");
-  }
-  reader->SetFileName(file.c_str());
-  vtkNew<MessageCatcher> catcher;
-  catcher->Watch(reader);
-  reader->Update();
-  catcher->ThrowIfErrors("the VTK XML reader failed on " + file + ":");
-  ForwardWarnings(self, *catcher);
-  vtkDataObject* obj = reader->GetOutputDataObject(0);
-  auto* ds = vtkDataSet::SafeDownCast(obj);
-  if (!ds)
-  {
-    throw ReadFailure(file + " holds " + (obj ? obj->GetClassName() : std::string("nothing")) +
-      ", not a single vtkDataSet");
-  }
-  vtkSmartPointer<vtkDataSet> out;
-  out.TakeReference(ds->NewInstance());
-  out->ShallowCopy(ds);
-  return out;
-}
-
-//------------------------------------------------------------------------------
-vtkSmartPointer<vtkDataSet> tvDatasetReader::Internals::ReadSLC(tvDatasetReader* self)
-{
-  const std::string file = self->FileName;
-  vtkNew<vtkSLCReader> reader;
-  reader->SetFileName(file.c_str());
-  vtkNew<MessageCatcher> catcher;
-  catcher->Watch(reader);
-  reader->Update();
-  catcher->ThrowIfErrors("the SLC reader failed on " + file + ":");
-  ForwardWarnings(self, *catcher);
-  auto out = vtkSmartPointer<vtkImageData>::New();
-  out->ShallowCopy(reader->GetOutput());
-  return out;
-}
-
-//------------------------------------------------------------------------------
-vtkSmartPointer<vtkDataSet> tvDatasetReader::Internals::ReadRaw(tvDatasetReader* self)
-{
-  const std::string file = self->FileName;
-  vtkNew<vtkImageData> probe;
-  const int typeSize = vtkDataArray::GetDataTypeSize(self->RawScalarType);
-  if (typeSize <= 0 || self->RawScalarType == VTK_BIT || self->RawScalarType == VTK_STRING ||
-    self->RawScalarType > VTK_UNSIGNED_LONG_LONG)
-  {
-    throw ReadFailure("RawScalarType " + std::to_string(self->RawScalarType) + " is not a numeric VTK type");
-  }
-  const std::uintmax_t voxelBytes = static_cast<std::uintmax_t>(typeSize) * self->RawNumberOfComponents;
-  const std::uintmax_t size = fileSize(file);
-  const std::uintmax_t header = static_cast<std::uintmax_t>(self->RawHeaderSize);
-  if (size <= header)
-  {
-    throw ReadFailure(file + " has " + std::to_string(size) + " bytes: nothing after the " +
-      std::to_string(header) + "-byte header");
-  }
-  int dims[3] = { self->RawDimensions[0], self->RawDimensions[1], self->RawDimensions[2] };
-  if (dims[0] == 0 && dims[1] == 0 && dims[2] == 0)
-  {
-    const std::uintmax_t data = size - header;
-    const std::uintmax_t count = data / voxelBytes;
-    std::uintmax_t n = static_cast<std::uintmax_t>(std::llround(std::cbrt(static_cast<double>(count))));
-    bool cube = false;
-    for (std::uintmax_t c = (n > 0 ? n - 1 : 0); c <= n + 1 && !cube; ++c)
-    {
-      if (c * c * c == count)
-      {
-        n = c;
-        cube = true;
-      }
-    }
-    if (data % voxelBytes != 0 || !cube || n < 1)
-    {
-      throw ReadFailure("cannot infer the dimensions of the raw volume " + file + ": " + std::to_string(data) +
-        " bytes of " + std::to_string(voxelBytes) + "-byte voxels is not a cube n^3 (set RawDimensions)");
-    }
-    dims[0] = dims[1] = dims[2] = static_cast<int>(n);
-  }
-  if (dims[0] < 1 || dims[1] < 1 || dims[2] < 1)
-  {
-    throw ReadFailure("RawDimensions must be positive (or all 0 to infer a cube)");
-  }
-  const std::uintmax_t need =
-    header + voxelBytes * static_cast<std::uintmax_t>(dims[0]) * dims[1] * static_cast<std::uintmax_t>(dims[2]);
-  if (size < need)
-  {
-    throw ReadFailure("the raw volume " + file + " is truncated: " + std::to_string(dims[0]) + "x" +
-      std::to_string(dims[1]) + "x" + std::to_string(dims[2]) + " voxels need " + std::to_string(need) +
-      " bytes, the file has " + std::to_string(size));
-  }
-  if (size > need)
-  {
-    vtkWarningWithObjectMacro(self, << file << " has " << (size - need) << " bytes after the " << dims[0] << "x"
-                                    << dims[1] << "x" << dims[2] << " voxels; they are ignored");
-  }
-
-  vtkNew<vtkImageReader2> reader;
-  reader->SetFileName(file.c_str());
-  reader->SetFileDimensionality(3);
-  reader->SetDataScalarType(self->RawScalarType);
-  reader->SetNumberOfScalarComponents(self->RawNumberOfComponents);
-  reader->SetDataExtent(0, dims[0] - 1, 0, dims[1] - 1, 0, dims[2] - 1);
-  reader->SetHeaderSize(static_cast<unsigned long>(header));
-  reader->SetDataSpacing(self->RawSpacing);
-  reader->SetDataOrigin(self->RawOrigin);
-  if (self->RawBigEndian)
-  {
-    reader->SetDataByteOrderToBigEndian();
-  }
-  else
-  {
-    reader->SetDataByteOrderToLittleEndian();
-  }
-  reader->FileLowerLeftOn();
-  vtkNew<MessageCatcher> catcher;
-  catcher->Watch(reader);
-  reader->Update();
-  catcher->ThrowIfErrors("the raw reader failed on " + file + ":");
-  ForwardWarnings(self, *catcher);
-  auto out = vtkSmartPointer<vtkImageData>::New();
-  out->ShallowCopy(reader->GetOutput());
-  if (vtkDataArray* scalars = out->GetPointData()->GetScalars())
-  {
-    scalars->SetName("scalars"); // vtkImageReader2 calls it "ImageFile"
-  }
-  return out;
 }
 
 //------------------------------------------------------------------------------
