@@ -59,6 +59,8 @@ if(BUILD_TESTING)
   add_executable(tetviz_kernel_tests ${tetviz_kernel_test_sources})
   target_include_directories(tetviz_kernel_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/test")
   target_link_libraries(tetviz_kernel_tests PRIVATE tetviz_kernel GTest::gtest_main CGAL::CGAL TBB::tbb)
+  # Real datasets (tests skip without them; $TETVIZ_DATA overrides).
+  target_compile_definitions(tetviz_kernel_tests PRIVATE TETVIZ_DEFAULT_DATA_DIR="${TETVIZ_DATA_DIR}")
   include(GoogleTest)
   gtest_discover_tests(tetviz_kernel_tests TEST_PREFIX "kernel." DISCOVERY_TIMEOUT 60)
   add_test(NAME kernel.split_tables.regenerate

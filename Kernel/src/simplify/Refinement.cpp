@@ -242,7 +242,8 @@ void scatteredInput(CoreInput& c, const RefinementInput& in)
 
 /// A box [lo, hi] of a grid (indices inclusive); `shared` marks the faces of
 /// the box that other blocks share.
-void gridInput(CoreInput& c, const RefinementInput& in, const std::array<Id, 3>& lo, const std::array<Id, 3>& hi)
+void gridInput(CoreInput& c, const RefinementInput& in, const std::array<Id, 3>& lo, const std::array<Id, 3>& hi,
+  const std::vector<Id>& forced = {})
 {
   const auto& d = in.gridDims;
   const std::size_t m = static_cast<std::size_t>((hi[0] - lo[0] + 1) * (hi[1] - lo[1] + 1) * (hi[2] - lo[2] + 1));
@@ -263,7 +264,7 @@ void gridInput(CoreInput& c, const RefinementInput& in, const std::array<Id, 3>&
           shared = shared || (x[a] == lo[a] && lo[a] > 0) || (x[a] == hi[a] && hi[a] < d[a] - 1);
           corner = corner && (x[a] == lo[a] || x[a] == hi[a]);
         }
-        if (corner)
+        if (corner || (!forced.empty() && std::binary_search(forced.begin(), forced.end(), gridId(d, i, j, k))))
           c.start.push_back(static_cast<int>(c.gid.size()));
         if (blocks)
           c.shared.push_back(shared ? 1 : 0);
@@ -352,10 +353,11 @@ SimplifiedMesh refineDelaunayInBlocks(const RefinementInput& input, const Simpli
   std::atomic<Id> done{ 0 };
   std::atomic<bool> stop{ false };
   ProgressTicker ticker(monitor, "refinement (blocks)", input.points.count, 1);
+  std::vector<Id> forced; // shared data every block holding them starts with
   auto run = [&](int b) {
     CoreInput c;
     const auto& x = boxes[static_cast<std::size_t>(b)];
-    gridInput(c, input, { { x[0], x[1], x[2] } }, { { x[3], x[4], x[5] } });
+    gridInput(c, input, { { x[0], x[1], x[2] } }, { { x[3], x[4], x[5] } }, forced);
     fillCommon(c, input, p, options);
     c.tick = [&](Id) {
       const Id all = done.fetch_add(256) + 256;
@@ -369,13 +371,47 @@ SimplifiedMesh refineDelaunayInBlocks(const RefinementInput& input, const Simpli
     };
     results[static_cast<std::size_t>(b)] = runRefinement(c);
   };
+  // Rounds: an inconsistent tet that only a datum of a shared face could
+  // refine makes that datum a starting vertex of every block holding it (so
+  // the face stays refined the same way on both sides); those blocks run again.
   tbb::task_arena arena(blocks.threads > 0 ? blocks.threads : tbb::task_arena::automatic);
-  arena.execute([&]() {
-    tbb::parallel_for(tbb::blocked_range<int>(0, nb, 1), [&](const tbb::blocked_range<int>& r) {
-      for (int b = r.begin(); b != r.end(); ++b)
-        run(b);
+  std::vector<int> todo(static_cast<std::size_t>(nb));
+  std::iota(todo.begin(), todo.end(), 0);
+  for (int round = 0; round < 8 && !todo.empty(); ++round)
+  {
+    arena.execute([&]() {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, todo.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t b = r.begin(); b != r.end(); ++b)
+          run(todo[b]);
+      });
     });
-  });
+    std::vector<Id> wish;
+    for (const CoreResult& r : results)
+      for (Id g : r.wishes)
+        if (!std::binary_search(forced.begin(), forced.end(), g))
+          wish.push_back(g);
+    std::sort(wish.begin(), wish.end());
+    wish.erase(std::unique(wish.begin(), wish.end()), wish.end());
+    todo.clear();
+    for (int b = 0; b < nb && !wish.empty(); ++b)
+    {
+      const auto& x = boxes[static_cast<std::size_t>(b)];
+      for (Id g : wish)
+      {
+        const Id i = g % d[0], j = (g / d[0]) % d[1], k = g / (d[0] * d[1]);
+        if (i >= x[0] && i <= x[3] && j >= x[1] && j <= x[4] && k >= x[2] && k <= x[5])
+        {
+          todo.push_back(b);
+          break;
+        }
+      }
+    }
+    forced.insert(forced.end(), wish.begin(), wish.end());
+    std::sort(forced.begin(), forced.end());
+    if (!wish.empty())
+      monitor.info("refinement (blocks): " + std::to_string(wish.size()) + " shared data forced, " +
+        std::to_string(todo.size()) + " blocks again");
+  }
   ticker.done();
 
   // join: the blocks' tets, the union of their vertices, the worst accuracy

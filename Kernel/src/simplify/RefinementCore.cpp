@@ -32,8 +32,6 @@
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <iterator>
 #include <limits>
@@ -402,7 +400,7 @@ private:
     if (!this->Bad[static_cast<std::size_t>(s)])
       return n;
     if (bad.d < 0)
-      bad = this->sphereCandidate(s);
+      bad = this->sphereCandidate(s, false);
     if (bad.d < 0)
       return n; // stuck: nothing nearby destroys it; counted at the snapshot
     n.p = kInf;
@@ -412,33 +410,34 @@ private:
     return n;
   }
 
-  /// An empty inconsistent cell: a not-inserted datum of a nearby bucket
-  /// (two rings of neighbours) inside its circumsphere.
-  Node sphereCandidate(int s) const
+  /// An empty inconsistent cell: a not-inserted datum inside its
+  /// circumsphere, from the buckets of the cells met by a breadth-first walk
+  /// (at most kRings rings, kCells cells) from it.
+  Node sphereCandidate(int s, bool anyDatum) const
   {
+    constexpr int kRings = 4, kCells = 256;
     const Cell c = this->CellOf[static_cast<std::size_t>(s)];
     Node best;
-    Cell ring[64];
-    int nr = 0;
-    ring[nr++] = c;
-    for (int level = 0, b = 0; level < 2; ++level)
+    std::vector<Cell>& ring = this->Ring;
+    ring.clear();
+    ring.push_back(c);
+    for (std::size_t level = 0, b = 0; level < kRings; ++level)
     {
-      const int e = nr;
+      const std::size_t e = ring.size();
       for (; b < e; ++b)
-        for (int i = 0; i < 4; ++i)
+        for (int i = 0; i < 4 && ring.size() < kCells; ++i)
         {
           const Cell x = ring[b]->neighbor(i);
-          if (this->Dt.is_infinite(x) || std::find(ring, ring + nr, x) != ring + nr || nr >= 64)
-            continue;
-          ring[nr++] = x;
+          if (!this->Dt.is_infinite(x) && std::find(ring.begin(), ring.end(), x) == ring.end())
+            ring.push_back(x);
         }
     }
-    for (int r = 1; r < nr; ++r)
+    for (std::size_t r = 1; r < ring.size(); ++r)
     {
       for (int d = this->Head[static_cast<std::size_t>(ring[r]->info())]; d >= 0;
            d = this->Next[static_cast<std::size_t>(d)])
       {
-        if (!this->eligibleForBad(d))
+        if (!anyDatum && !this->eligibleForBad(d))
           continue;
         Node x;
         x.p = this->priority(d);
@@ -522,8 +521,6 @@ private:
     }
     for (int s : this->Touched)
       this->Tree.set(s, this->cellNode(s));
-    if (std::getenv("TV_REFINE_DEBUG"))
-      this->debugCheck();
     const Node& after = this->Tree.root();
     step.errorBefore = std::max(0.0, before.e);
     step.warpingBefore = std::max(0.0, before.w);
@@ -534,33 +531,6 @@ private:
       this->Out.history.steps.push_back(std::move(step));
       this->Out.levelBefore.push_back(before.p);
     }
-  }
-
-  void debugCheck()
-  {
-    std::vector<int> seen(this->N, 0);
-    double emax = 0;
-    for (auto c = this->Dt.finite_cells_begin(); c != this->Dt.finite_cells_end(); ++c)
-    {
-      for (int d = this->Head[c->info()]; d >= 0; d = this->Next[d])
-      {
-        ++seen[d];
-        std::array<int, 4> o{};
-        for (int i = 0; i < 4; ++i)
-        {
-          const Point* a[4] = { &c->vertex(0)->point(), &c->vertex(1)->point(), &c->vertex(2)->point(), &c->vertex(3)->point() };
-          a[i] = &this->Pts[d];
-          o[i] = this->Orient(*a[0], *a[1], *a[2], *a[3]);
-          if (o[i] < 0) std::fprintf(stderr, "datum %d not in its cell\n", d);
-        }
-        emax = std::max(emax, this->E[d]);
-      }
-      Node n = this->cellNode(c->info());
-      if (this->Tree.root().e < n.e) std::fprintf(stderr, "root e below a cell\n");
-    }
-    for (int d = 0; d < this->N; ++d)
-      if (this->State[d] == 0 && seen[d] != 1) std::fprintf(stderr, "datum %d seen %d times\n", d, seen[d]);
-    if (emax != this->Tree.root().e) std::fprintf(stderr, "emax %g root %g\n", emax, this->Tree.root().e);
   }
 
   /// Is c a cell of the last insertion's star (incident to its vertex)?
@@ -575,10 +545,23 @@ private:
     r.tets.clear();
     r.tets.reserve(this->Dt.number_of_finite_cells());
     r.inconsistent = 0;
+    r.wishes.clear();
     for (auto c = this->Dt.finite_cells_begin(); c != this->Dt.finite_cells_end(); ++c)
     {
       r.tets.push_back(this->tetOf(c));
-      r.inconsistent += this->Bad[static_cast<std::size_t>(c->info())];
+      const int s = c->info();
+      if (!this->Bad[static_cast<std::size_t>(s)])
+        continue;
+      ++r.inconsistent;
+      // a datum that would refine it, shared ones included (block runs)
+      int w = -1;
+      for (int d = this->Head[static_cast<std::size_t>(s)]; d >= 0; d = this->Next[static_cast<std::size_t>(d)])
+        if (w < 0 || this->priority(d) > this->priority(w))
+          w = d;
+      if (w < 0)
+        w = this->sphereCandidate(s, true).d;
+      if (w >= 0)
+        r.wishes.push_back(this->In.gid[static_cast<std::size_t>(w)]);
     }
     r.vertices.clear();
     for (auto v = this->Dt.finite_vertices_begin(); v != this->Dt.finite_vertices_end(); ++v)
@@ -620,6 +603,7 @@ private:
   std::vector<Cell> Conflicts, Star;
   std::vector<DT::Facet> Boundary;
   std::vector<int> Moved, Touched;
+  mutable std::vector<Cell> Ring;
   CoreResult Out;
 };
 } // namespace

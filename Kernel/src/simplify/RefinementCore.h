@@ -59,6 +59,7 @@ struct CoreResult
   History history;                     ///< input ids; scalarRange/diagonal left to the caller
   std::vector<double> levelBefore;     ///< per step: max priority before it (block merge)
   Id inconsistent = 0;                 ///< tets of the result flat or inverted in physical space
+  std::vector<Id> wishes;              ///< input ids whose insertion would refine them (shared data included)
   Id skipped = 0;
   std::size_t peakBytes = 0;
 };

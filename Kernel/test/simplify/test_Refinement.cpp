@@ -507,11 +507,10 @@ TEST(Refinement, MonitorAborts)
 TEST(Refinement, BluntFinTable)
 {
   std::string dir = std::getenv("TETVIZ_DATA") ? std::getenv("TETVIZ_DATA") : "";
+#ifdef TETVIZ_DEFAULT_DATA_DIR
   if (dir.empty())
-  {
-    dir = __FILE__;
-    dir = dir.substr(0, dir.rfind("/Kernel/")) + "/../shared/data";
-  }
+    dir = TETVIZ_DEFAULT_DATA_DIR;
+#endif
   std::ifstream xyz(dir + "/bluntfinxyz.bin", std::ios::binary), q(dir + "/bluntfinq.bin", std::ios::binary);
   if (!xyz || !q)
     GTEST_SKIP() << "Blunt Fin not found in " << dir;
