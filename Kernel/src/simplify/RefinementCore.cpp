@@ -302,9 +302,9 @@ private:
     for (int i = 0; i < 4; ++i)
       if (o[static_cast<std::size_t>(i)] > 0)
         sup[ns++] = c->vertex(i)->info();
-    std::sort(sup, sup + ns, [this](int a, int b) {
-      return this->In.gid[static_cast<std::size_t>(a)] < this->In.gid[static_cast<std::size_t>(b)];
-    });
+    for (int a = 1; a < ns; ++a) // by input id (insertion sort: at most 4)
+      for (int b = a; b > 0 && this->In.gid[static_cast<std::size_t>(sup[b])] < this->In.gid[static_cast<std::size_t>(sup[b - 1])]; --b)
+        std::swap(sup[b], sup[b - 1]);
     double lam[4] = { 1.0, 0.0, 0.0, 0.0 };
     const Vec3& q = this->In.coord[static_cast<std::size_t>(d)];
     auto X = [this, &sup](int k) -> const Vec3& { return this->In.coord[static_cast<std::size_t>(sup[k])]; };
