@@ -502,48 +502,77 @@ TEST(Refinement, MonitorAborts)
   EXPECT_THROW(refineDelaunay(d.input(), opts(0.0, 0.0), m), Aborted);
 }
 
-// The thesis's Table 5.1 on Blunt Fin: one history down to 0%, every row read
-// from it. Prints the figures (no timing assertion); skipped without the data.
-TEST(Refinement, BluntFinTable)
+// The thesis's Table 5.1: one history down to 0%, every row read from it.
+// Prints the figures (no timing assertion); skipped without the data.
+namespace
+{
+std::string dataDir()
 {
   std::string dir = std::getenv("TETVIZ_DATA") ? std::getenv("TETVIZ_DATA") : "";
 #ifdef TETVIZ_DEFAULT_DATA_DIR
   if (dir.empty())
     dir = TETVIZ_DEFAULT_DATA_DIR;
 #endif
-  std::ifstream xyz(dir + "/bluntfinxyz.bin", std::ios::binary), q(dir + "/bluntfinq.bin", std::ios::binary);
+  return dir;
+}
+
+std::uint32_t be32(std::istream& s)
+{
+  unsigned char b[4] = { 0, 0, 0, 0 };
+  s.read(reinterpret_cast<char*>(b), 4);
+  return (std::uint32_t(b[0]) << 24) | (std::uint32_t(b[1]) << 16) | (std::uint32_t(b[2]) << 8) | b[3];
+}
+
+double bef(std::istream& s)
+{
+  const std::uint32_t u = be32(s);
+  float f;
+  std::memcpy(&f, &u, 4);
+  return double(f);
+}
+
+/// A single-grid big-endian PLOT3D pair without record markers: the grid
+/// (IBlank read and ignored when present) and one function of the q file:
+/// 100 density, 153 velocity magnitude.
+bool readPlot3d(const std::string& xyzFile, const std::string& qFile, bool iblank, int function, Data& d)
+{
+  std::ifstream xyz(xyzFile, std::ios::binary), q(qFile, std::ios::binary);
   if (!xyz || !q)
-    GTEST_SKIP() << "Blunt Fin not found in " << dir;
-  auto be32 = [](std::istream& s) {
-    unsigned char b[4];
-    s.read(reinterpret_cast<char*>(b), 4);
-    const std::uint32_t u = (std::uint32_t(b[0]) << 24) | (std::uint32_t(b[1]) << 16) | (std::uint32_t(b[2]) << 8) | b[3];
-    return u;
-  };
-  auto bef = [&](std::istream& s) {
-    const std::uint32_t u = be32(s);
-    float f;
-    std::memcpy(&f, &u, 4);
-    return double(f);
-  };
-  Data d;
+    return false;
   d.domain = RefinementDomain::Curvilinear;
   for (auto& n : d.dims)
     n = be32(xyz);
-  ASSERT_EQ(d.dims, (std::array<Id, 3>{ { 40, 32, 32 } }));
-  const Id n = 40 * 32 * 32;
+  const Id n = d.dims[0] * d.dims[1] * d.dims[2];
   d.xyz.resize(static_cast<std::size_t>(3 * n));
   for (int c = 0; c < 3; ++c)
     for (Id i = 0; i < n; ++i)
       d.xyz[static_cast<std::size_t>(3 * i + c)] = bef(xyz);
+  (void)iblank;
   for (int k = 0; k < 7; ++k) // dims, fsmach, alpha, re, time
     be32(q);
+  std::vector<double> qv(static_cast<std::size_t>(5 * n));
+  for (auto& v : qv)
+    v = bef(q);
   for (Id i = 0; i < n; ++i)
-    d.f.push_back(bef(q)); // density (function 100)
-  ASSERT_TRUE(q.good());
+  {
+    const double rho = qv[static_cast<std::size_t>(i)];
+    if (function == 100)
+      d.f.push_back(rho);
+    else
+    {
+      const double u = qv[static_cast<std::size_t>(n + i)], v = qv[static_cast<std::size_t>(2 * n + i)],
+                   w = qv[static_cast<std::size_t>(3 * n + i)];
+      d.f.push_back(std::sqrt(u * u + v * v + w * w) / rho);
+    }
+  }
+  return q.good() && xyz.good();
+}
+
+void table(const char* name, const Data& d)
+{
   const Timer t;
   const SimplifiedMesh r = refineDelaunay(d.input(), opts(0.01, 0.01, 0.0));
-  std::printf("[          ] Blunt Fin: one history to 0%% in %.2f s (%zu steps, %zu history tets, peak %.1f MB)\n",
+  std::printf("[          ] %s: one history to 0%% in %.2f s (%zu steps, %zu history tets, peak %.1f MB)\n", name,
     t.seconds(), r.history.steps.size(), r.history.tets.size(), r.peakBytes / 1048576.0);
   const ValidationReport v = check(d, r.tets);
   EXPECT_TRUE(v.invertedTets.empty()) << v.summary();
@@ -564,5 +593,28 @@ TEST(Refinement, BluntFinTable)
       used.size(), mesh.size(), 100 * e, 100 * w, vr.invertedTets.size(), vr.zeroVolumeTets.size());
     EXPECT_LE(e, mu / 100);
     EXPECT_LE(w, mu / 100);
+    EXPECT_EQ(faces(d, mesh).strayBoundary, 0);
   }
+}
+
+} // namespace
+
+TEST(Refinement, BluntFinTable)
+{
+  const std::string dir = dataDir();
+  Data d;
+  if (!readPlot3d(dir + "/bluntfinxyz.bin", dir + "/bluntfinq.bin", false, 100, d))
+    GTEST_SKIP() << "Blunt Fin not found in " << dir;
+  ASSERT_EQ(d.dims, (std::array<Id, 3>{ { 40, 32, 32 } }));
+  table("Blunt Fin (density)", d);
+}
+
+TEST(Refinement, PostTable)
+{
+  const std::string dir = dataDir();
+  Data d;
+  if (!readPlot3d(dir + "/postxyz.bin", dir + "/postq.bin", true, 153, d))
+    GTEST_SKIP() << "Post not found in " << dir;
+  ASSERT_EQ(d.dims, (std::array<Id, 3>{ { 38, 76, 38 } }));
+  table("Post (velocity magnitude)", d);
 }
