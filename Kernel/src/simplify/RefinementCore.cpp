@@ -410,42 +410,60 @@ private:
     return n;
   }
 
-  /// An empty inconsistent cell: a not-inserted datum inside its
-  /// circumsphere, from the buckets of the cells met by a breadth-first walk
-  /// (at most kRings rings, kCells cells) from it.
+  /// An empty inconsistent cell: the best not-inserted datum inside its
+  /// circumsphere (exact test), from the buckets of every cell the ball
+  /// meets (breadth-first across the faces whose bounding box meets it).
   Node sphereCandidate(int s, bool anyDatum) const
   {
-    constexpr int kRings = 4, kCells = 256;
     const Cell c = this->CellOf[static_cast<std::size_t>(s)];
+    const Point o = CGAL::circumcenter(c->vertex(0)->point(), c->vertex(1)->point(), c->vertex(2)->point(),
+      c->vertex(3)->point());
+    const double r = std::sqrt(CGAL::squared_distance(o, c->vertex(0)->point())) * (1 + 1e-9) + 1e-12;
+    auto meets = [&](Cell x, int i) {
+      for (int a = 0; a < 3; ++a)
+      {
+        double lo = kInf, hi = -kInf;
+        for (int k = 1; k < 4; ++k)
+        {
+          const double v = x->vertex((i + k) & 3)->point()[a];
+          lo = std::min(lo, v);
+          hi = std::max(hi, v);
+        }
+        if (o[a] + r < lo || o[a] - r > hi)
+          return false;
+      }
+      return true;
+    };
     Node best;
+    ++this->Stamp;
+    if (this->Seen.size() < this->CellOf.size())
+      this->Seen.resize(this->CellOf.size(), 0);
     std::vector<Cell>& ring = this->Ring;
     ring.clear();
     ring.push_back(c);
-    for (std::size_t level = 0, b = 0; level < kRings; ++level)
+    this->Seen[static_cast<std::size_t>(s)] = this->Stamp;
+    for (std::size_t b = 0; b < ring.size() && ring.size() < 100000; ++b)
     {
-      const std::size_t e = ring.size();
-      for (; b < e; ++b)
-        for (int i = 0; i < 4 && ring.size() < kCells; ++i)
-        {
-          const Cell x = ring[b]->neighbor(i);
-          if (!this->Dt.is_infinite(x) && std::find(ring.begin(), ring.end(), x) == ring.end())
-            ring.push_back(x);
-        }
-    }
-    for (std::size_t r = 1; r < ring.size(); ++r)
-    {
-      for (int d = this->Head[static_cast<std::size_t>(ring[r]->info())]; d >= 0;
-           d = this->Next[static_cast<std::size_t>(d)])
+      const Cell x = ring[b];
+      for (int d = this->Head[static_cast<std::size_t>(x->info())]; d >= 0; d = this->Next[static_cast<std::size_t>(d)])
       {
         if (!anyDatum && !this->eligibleForBad(d))
           continue;
-        Node x;
-        x.p = this->priority(d);
-        x.g = this->In.gid[static_cast<std::size_t>(d)];
-        x.d = d;
-        if (better(x, best) && this->Dt.side_of_sphere(c, this->Pts[static_cast<std::size_t>(d)], true) ==
-            CGAL::ON_BOUNDED_SIDE)
-          best = x;
+        Node y;
+        y.p = this->priority(d);
+        y.g = this->In.gid[static_cast<std::size_t>(d)];
+        y.d = d;
+        if (better(y, best) &&
+          this->Dt.side_of_sphere(c, this->Pts[static_cast<std::size_t>(d)], true) == CGAL::ON_BOUNDED_SIDE)
+          best = y;
+      }
+      for (int i = 0; i < 4; ++i)
+      {
+        const Cell nb = x->neighbor(i);
+        if (this->Dt.is_infinite(nb) || this->Seen[static_cast<std::size_t>(nb->info())] == this->Stamp || !meets(x, i))
+          continue;
+        this->Seen[static_cast<std::size_t>(nb->info())] = this->Stamp;
+        ring.push_back(nb);
       }
     }
     return best;
@@ -604,6 +622,8 @@ private:
   std::vector<DT::Facet> Boundary;
   std::vector<int> Moved, Touched;
   mutable std::vector<Cell> Ring;
+  mutable std::vector<unsigned> Seen;
+  mutable unsigned Stamp = 0;
   CoreResult Out;
 };
 } // namespace

@@ -6,6 +6,7 @@
 // faces matched (conformity, boundary faces on the domain's boundary, volume).
 #include "tetviz/mesh/Geometry.h"
 #include "tetviz/mesh/Validation.h"
+#include "tetviz/simplify/Accuracy.h"
 #include "tetviz/simplify/Refinement.h"
 
 #include <gtest/gtest.h>
@@ -309,6 +310,12 @@ void expectGood(const Data& d, const SimplifiedMesh& r, double eps, double delta
     EXPECT_LE(m.warping, delta * (1 + 1e-9) + 1e-12);
     EXPECT_NEAR(m.warping, r.maxWarping, 1e-9);
   }
+  // the project's accuracy checker agrees
+  const AccuracyReport a = measureAccuracy(PointsView(d.xyz.data(), d.size()), ScalarView(d.f.data(), d.size()),
+    r.tets, d.domain == RefinementDomain::Curvilinear ? d.dims : std::array<Id, 3>{ { 0, 0, 0 } });
+  EXPECT_NEAR(a.maxError, r.maxError, 1e-9);
+  EXPECT_NEAR(a.maxWarping, r.maxWarping, 1e-9);
+  EXPECT_EQ(a.outside, 0);
   // the vertex list is the tets' vertex set
   std::set<Id> used;
   for (const auto& t : r.tets)
