@@ -12,10 +12,12 @@
 
 #include "tetviz/mesh/Geometry.h"
 
+#include <vtkCallbackCommand.h>
 #include <vtkCellArray.h>
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
 #include <vtkFloatArray.h>
+#include <vtkGenericCell.h>
 #include <vtkIdTypeArray.h>
 #include <vtkImageData.h>
 #include <vtkPointData.h>

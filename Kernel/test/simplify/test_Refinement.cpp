@@ -625,3 +625,57 @@ TEST(Refinement, PostTable)
   ASSERT_EQ(d.dims, (std::array<Id, 3>{ { 38, 76, 38 } }));
   table("Post (velocity magnitude)", d);
 }
+
+// A C60-like regular field (Data/generate_data.cxx's, scaled to N^3) refined
+// by blocks: a measurement, run by hand (TETVIZ_C60_N=128
+// --gtest_also_run_disabled_tests --gtest_filter=*C60Blocks*).
+TEST(Refinement, DISABLED_C60Blocks)
+{
+  const int n = std::getenv("TETVIZ_C60_N") ? std::atoi(std::getenv("TETVIZ_C60_N")) : 64;
+  const int nb = std::getenv("TETVIZ_C60_BLOCKS") ? std::atoi(std::getenv("TETVIZ_C60_BLOCKS")) : 4;
+  const double phi = 0.5 * (1.0 + std::sqrt(5.0));
+  std::vector<Vec3> atoms;
+  const Vec3 gen[3] = { { 0.0, 1.0, 3.0 * phi }, { 1.0, 2.0 + phi, 2.0 * phi }, { phi, 2.0, 2.0 * phi + 1.0 } };
+  for (const Vec3& g : gen)
+    for (int s = 0; s < 8; ++s)
+    {
+      Vec3 v;
+      bool dup = false;
+      for (int c = 0; c < 3; ++c)
+      {
+        dup = dup || (((s >> c) & 1) && g[c] == 0.0);
+        v[c] = ((s >> c) & 1) ? -g[c] : g[c];
+      }
+      if (!dup)
+        for (int sh = 0; sh < 3; ++sh)
+          atoms.push_back({ v[sh % 3], v[(sh + 1) % 3], v[(sh + 2) % 3] });
+    }
+  ASSERT_EQ(atoms.size(), 60u);
+  const double f = n / 32.0, centre = 0.5 * (n - 1), scale = 11.0 * f / std::sqrt(9.0 * phi + 10.0);
+  const double k = 1.0 / (2.0 * 1.2 * f * 1.2 * f);
+  for (Vec3& a : atoms)
+    for (int c = 0; c < 3; ++c)
+      a[c] = centre + scale * a[c];
+  Data d = grid(n, n, n, RefinementDomain::Regular, [](double i, double j, double kk) -> Vec3 { return { i, j, kk }; },
+    [&](const Vec3& p) {
+      double v = 0;
+      for (const Vec3& a : atoms)
+        v += std::exp(-k * ((p[0] - a[0]) * (p[0] - a[0]) + (p[1] - a[1]) * (p[1] - a[1]) + (p[2] - a[2]) * (p[2] - a[2])));
+      return double(static_cast<float>(v < 1e-12 ? 0.0 : v));
+    });
+  BlockDecomposition b;
+  b.blocks = { { nb, nb, nb } };
+  b.threads = 2;
+  for (double mu : { 4.0, 1.0 })
+  {
+    SimplifyOptions o = opts(mu / 100, mu / 100);
+    o.recordHistory = false;
+    const Timer t;
+    const SimplifiedMesh r = nb > 1 ? refineDelaunayInBlocks(d.input(), o, b) : refineDelaunay(d.input(), o);
+    std::printf("[          ] C60 %d^3, %d^3 blocks, %.1f%%: %zu vertices (%.1f%%), %zu tets, error %.4f%%, %.2f s, peak %.0f MB\n",
+      n, nb, mu, r.vertices.size(), 100.0 * r.vertices.size() / d.size(), r.tets.size(), 100 * r.maxError, t.seconds(),
+      r.peakBytes / 1048576.0);
+    EXPECT_LE(r.maxError, mu / 100);
+    EXPECT_EQ(faces(d, r.tets).strayBoundary, 0);
+  }
+}
