@@ -83,4 +83,14 @@ struct SimplifiedMesh
   History history; ///< empty when SimplifyOptions::recordHistory is false
 };
 
+/// The mesh after the first `steps` steps of `history` (0: the initial mesh),
+/// as tets over input point ids, in ascending History::tets id order.
+std::vector<std::array<Id, 4>> historyMesh(const History& history, Id steps);
+
+/// How many steps of `history` to replay for accuracy (maxError, maxWarping)
+/// (fractions): decimation, the longest prefix of steps after each of which
+/// the mesh is within it; refinement, the first step after which it is
+/// (all steps when none is).
+Id historyStepsFor(const History& history, double maxError, double maxWarping);
+
 } // namespace tetviz
