@@ -288,7 +288,7 @@ TEST(Decimation, HistoryReplaysToEveryStep)
   const History& h = s.history;
   ASSERT_FALSE(h.steps.empty());
   EXPECT_FALSE(h.refinement);
-  EXPECT_EQ(historyMesh(h, 0), sorted(Tets(h.tets.begin(), h.tets.begin() + g.numberOfTets())));
+  EXPECT_EQ(sorted(historyMesh(h, 0)), sorted(Tets(h.tets.begin(), h.tets.begin() + g.numberOfTets())));
   const Id n = static_cast<Id>(h.steps.size());
   std::set<Id> removedVertices;
   for (Id k = 0; k <= n; k += std::max<Id>(1, n / 12))
@@ -361,7 +361,7 @@ TEST(Decimation, HistoryRunExtractedAtTheRequestedAccuracyEqualsAPlainRun)
     EXPECT_GT(deep.history.steps.size(), plain.history.steps.size());
     const Id k = historyStepsFor(deep.history, eps, eps / 2);
     EXPECT_EQ(k, static_cast<Id>(plain.history.steps.size())) << eps;
-    EXPECT_EQ(historyMesh(deep.history, k), sorted(plain.tets)) << eps;
+    EXPECT_EQ(sorted(historyMesh(deep.history, k)), sorted(plain.tets)) << eps;
     EXPECT_EQ(sorted(deep.tets), sorted(plain.tets)) << eps;
     EXPECT_EQ(deep.maxError, plain.maxError);
     // The coarsest level of the history run is within the history accuracy.
