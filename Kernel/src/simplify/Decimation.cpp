@@ -279,6 +279,10 @@ private:
       }
       if (this->T.maxError <= e && this->T.maxWarping <= d)
       {
+        if (!this->M.linkCondition(v, c.second))
+        {
+          continue;
+        }
         this->apply(errorBefore, warpingBefore);
         return true;
       }

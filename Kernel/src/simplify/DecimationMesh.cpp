@@ -365,10 +365,6 @@ TrialResult Mesh::evaluate(Id v, Id w, Trial& tr)
       return TrialResult::Topology;
     }
   }
-  if (!this->linkCondition(v, w))
-  {
-    return TrialResult::Topology;
-  }
   // Geometric test: every tet that keeps v (moved to w) stays positive.
   for (Id t : this->star[v])
   {

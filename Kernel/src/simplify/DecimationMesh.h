@@ -127,16 +127,20 @@ public:
   /// of the diagonal; 0 for an interior vertex.
   double boundaryPlaneDistance(Id v) const;
 
-  /// Evaluates v -> w: topological tests, geometric test, relocation of the
-  /// data of star(v) (and v) into the new tets, projections on the new
-  /// boundary for data that fall outside.
+  /// Evaluates v -> w: the boundary rules, the geometric test, relocation of
+  /// the data of star(v) (and v) into the new tets, projections on the new
+  /// boundary for data that fall outside. The link condition, the most costly
+  /// test, is left to linkCondition(), called only for a collapse whose error
+  /// is within the bound.
   TrialResult evaluate(Id v, Id w, Trial& trial);
+  /// The link condition Lk(v) n Lk(w) = Lk(vw) on the complex coned over its
+  /// boundary.
+  bool linkCondition(Id v, Id w);
   /// Applies an evaluated trial. Returns the ids of the created tets in
   /// `created`, and the existing tets that received data in `touched`.
   void commit(const Trial& trial, std::vector<Id>& created, std::vector<Id>& touched);
 
 private:
-  bool linkCondition(Id v, Id w);
   // scratch
   std::vector<Id> Lv, Lw, Le;
   std::vector<std::array<Id, 2>> LvE, LwE, LeE, Tmp2;
