@@ -166,11 +166,19 @@ void Mesh::build(const Monitor& monitor)
     this->component[v] = rootComponent[r];
     ++this->componentSize[rootComponent[r]];
   }
+  this->datumError.assign(static_cast<size_t>(np), 0.0);
+  this->datumWarping.assign(static_cast<size_t>(np), 0.0);
+  this->datumOutside.assign(static_cast<size_t>(np), 0);
+  this->boundaryVertex.assign(static_cast<size_t>(np), 0);
+  for (Id v = 0; v < np; ++v)
+  {
+    this->boundaryVertex[v] = this->computeBoundaryVertex(v) ? 1 : 0;
+  }
   this->aliveTets = nt;
   this->aliveVertices = std::count(this->vertexAlive.begin(), this->vertexAlive.end(), std::uint8_t(1));
 }
 
-bool Mesh::isBoundaryVertex(Id v) const
+bool Mesh::computeBoundaryVertex(Id v) const
 {
   for (Id t : this->star[v])
   {
@@ -467,6 +475,73 @@ TrialResult Mesh::evaluate(Id v, Id w, Trial& tr)
       i = j;
     }
   }
+  // Boundary collapses: the region around w after the collapse (every tet
+  // touching a vertex of the new star of w) gives the candidate faces of the
+  // projections, and its outside data are projected again (the closest
+  // boundary face may be a new one).
+  // An interior v whose star has a boundary face (opposite v) also holds
+  // outside data: they are projected the same way.
+  bool project = vBoundary;
+  for (Id t : tr.oldTets)
+  {
+    project = project || this->bflags[t] != 0;
+  }
+  tr.region.clear();
+  tr.regionFlags.clear();
+  if (project)
+  {
+    this->TmpV.clear();
+    for (const Tet& q : tr.newTets)
+    {
+      this->TmpV.insert(this->TmpV.end(), q.begin(), q.end());
+    }
+    for (Id t : this->star[w])
+    {
+      this->TmpV.insert(this->TmpV.end(), this->tets[t].begin(), this->tets[t].end());
+    }
+    sortUnique(this->TmpV);
+    std::vector<Id> dying(tr.oldTets);
+    std::sort(dying.begin(), dying.end());
+    for (Id u : this->TmpV)
+    {
+      if (u == v)
+      {
+        continue;
+      }
+      for (Id t : this->star[u])
+      {
+        if (!std::binary_search(dying.begin(), dying.end(), t))
+        {
+          tr.region.push_back(t);
+        }
+      }
+    }
+    sortUnique(tr.region);
+    for (Id t : tr.region)
+    {
+      auto it = std::lower_bound(tr.existingFlags.begin(), tr.existingFlags.end(), std::make_pair(t, std::uint8_t(0)),
+        [](const std::pair<Id, std::uint8_t>& x, const std::pair<Id, std::uint8_t>& y) { return x.first < y.first; });
+      tr.regionFlags.push_back(
+        it != tr.existingFlags.end() && it->first == t ? it->second : this->bflags[t]);
+    }
+    auto addFlagged = [&](const Tet& q4, std::uint8_t flags, Id ref) {
+      for (int f = 0; f < 4; ++f)
+      {
+        if (flags >> f & 1u)
+        {
+          this->Faces.push_back({ { q4[kTetFace[f][0]], q4[kTetFace[f][1]], q4[kTetFace[f][2]], ref } });
+        }
+      }
+    };
+    for (size_t k = 0; k < tr.newTets.size(); ++k)
+    {
+      addFlagged(tr.newTets[k], tr.newFlags[k], static_cast<Id>(k));
+    }
+    for (size_t i = 0; i < tr.region.size(); ++i)
+    {
+      addFlagged(this->tets[tr.region[i]], tr.regionFlags[i], -tr.region[i] - 1);
+    }
+  }
   // Relocation: the data of the old star, and v itself.
   std::vector<std::array<double, 6>>& box = this->Boxes;
   box.resize(tr.newTets.size());
@@ -498,37 +573,13 @@ TrialResult Mesh::evaluate(Id v, Id w, Trial& tr)
         double l[4] = { 0.25, 0.25, 0.25, 0.25 };
         barycentricCoordinates(this->P[t[0]], this->P[t[1]], this->P[t[2]], this->P[t[3]], q, l);
         const double value = l[0] * this->F[t[0]] + l[1] * this->F[t[1]] + l[2] * this->F[t[2]] + l[3] * this->F[t[3]];
-        tr.placements.push_back({ d, static_cast<Id>(k), std::fabs(value - this->F[d]) * this->invRange, 0.0 });
+        tr.placements.push_back({ d, static_cast<Id>(k), std::fabs(value - this->F[d]) * this->invRange, 0.0, false });
         return true;
       }
     }
-    if (!vBoundary)
+    if (!project || this->Faces.empty())
     {
-      return false; // an interior collapse keeps the region: cannot happen
-    }
-    if (this->Faces.empty())
-    {
-      auto addFlagged = [&](const Tet& q4, std::uint8_t flags, Id ref) {
-        for (int f = 0; f < 4; ++f)
-        {
-          if (flags >> f & 1u)
-          {
-            this->Faces.push_back({ { q4[kTetFace[f][0]], q4[kTetFace[f][1]], q4[kTetFace[f][2]], ref } });
-          }
-        }
-      };
-      for (size_t k = 0; k < tr.newTets.size(); ++k)
-      {
-        addFlagged(tr.newTets[k], tr.newFlags[k], static_cast<Id>(k));
-      }
-      for (const auto& e : tr.existingFlags)
-      {
-        addFlagged(this->tets[e.first], e.second, -e.first - 1);
-      }
-      if (this->Faces.empty())
-      {
-        return false;
-      }
+      return false; // no boundary around: the point cannot be outside
     }
     double best = 1e300, bestValue = 0.0;
     Id bestRef = 0;
@@ -546,7 +597,7 @@ TrialResult Mesh::evaluate(Id v, Id w, Trial& tr)
       }
     }
     tr.placements.push_back(
-      { d, bestRef, std::fabs(bestValue - this->F[d]) * this->invRange, std::sqrt(best) * this->invDiag });
+      { d, bestRef, std::fabs(bestValue - this->F[d]) * this->invRange, std::sqrt(best) * this->invDiag, true });
     return true;
   };
   if (!relocate(v))
@@ -563,16 +614,55 @@ TrialResult Mesh::evaluate(Id v, Id w, Trial& tr)
       }
     }
   }
+  // The outside data of the region, projected again; the region tets' new
+  // maxima are those of their inside data plus what they receive.
+  tr.affected.clear();
+  for (Id t : tr.region)
+  {
+    bool any = false;
+    for (Id d : this->bucket[t])
+    {
+      if (this->datumOutside[d])
+      {
+        any = true;
+        relocate(d);
+      }
+    }
+    if (any)
+    {
+      tr.affected.push_back({ t, { { 0.0, 0.0 } } });
+    }
+  }
+  for (const Placement& p : tr.placements)
+  {
+    if (p.target < 0)
+    {
+      tr.affected.push_back({ -p.target - 1, { { 0.0, 0.0 } } });
+    }
+  }
+  std::sort(tr.affected.begin(), tr.affected.end(),
+    [](const auto& x, const auto& y) { return x.first < y.first; });
+  tr.affected.erase(std::unique(tr.affected.begin(), tr.affected.end(),
+                      [](const auto& x, const auto& y) { return x.first == y.first; }),
+    tr.affected.end());
+  for (auto& a : tr.affected)
+  {
+    for (Id d : this->bucket[a.first])
+    {
+      if (!this->datumOutside[d])
+      {
+        a.second[0] = std::max(a.second[0], this->datumError[d]);
+      }
+    }
+  }
   for (const Placement& p : tr.placements)
   {
     tr.maxError = std::max(tr.maxError, p.error);
     tr.maxWarping = std::max(tr.maxWarping, p.warping);
-    if (p.target < 0)
-    {
-      const Id t = -p.target - 1;
-      tr.maxError = std::max(tr.maxError, this->tetError[t]);
-      tr.maxWarping = std::max(tr.maxWarping, this->tetWarping[t]);
-    }
+  }
+  for (const auto& a : tr.affected)
+  {
+    tr.maxError = std::max(tr.maxError, a.second[0]);
   }
   return TrialResult::Located;
 }
@@ -592,26 +682,24 @@ void Mesh::commit(const Trial& tr, std::vector<Id>& created, std::vector<Id>& to
     this->tetWarping.push_back(0.0);
     created.push_back(base + static_cast<Id>(k));
   }
+  // Affected region tets lose their outside data (all projected again).
+  for (const auto& a : tr.affected)
+  {
+    std::vector<Id>& b = this->bucket[a.first];
+    b.erase(std::remove_if(b.begin(), b.end(), [this](Id d) { return this->datumOutside[d] != 0; }), b.end());
+    touched.push_back(a.first);
+  }
   for (const Placement& p : tr.placements)
   {
-    Id t;
-    if (p.target >= 0)
-    {
-      t = base + p.target;
-    }
-    else
-    {
-      t = -p.target - 1;
-      touched.push_back(t);
-    }
+    const Id t = p.target >= 0 ? base + p.target : -p.target - 1;
     this->bucket[t].push_back(p.datum);
-    this->tetError[t] = std::max(this->tetError[t], p.error);
-    this->tetWarping[t] = std::max(this->tetWarping[t], p.warping);
+    this->datumError[p.datum] = p.error;
+    this->datumWarping[p.datum] = p.warping;
+    this->datumOutside[p.datum] = p.outside ? 1 : 0;
   }
-  sortUnique(touched);
-  for (const auto& e : tr.existingFlags)
+  for (size_t i = 0; i < tr.existingFlags.size(); ++i)
   {
-    this->bflags[e.first] = e.second;
+    this->bflags[tr.existingFlags[i].first] = tr.existingFlags[i].second;
   }
   const bool vBoundary = this->isBoundaryVertex(tr.v);
   for (Id t : tr.oldTets)
@@ -636,18 +724,40 @@ void Mesh::commit(const Trial& tr, std::vector<Id>& created, std::vector<Id>& to
     {
       this->star[u].push_back(t);
     }
-    this->errorMax.push(this->tetError[t], t);
-    this->warpingMax.push(this->tetWarping[t], t);
+  }
+  auto refresh = [this](Id t) {
+    double e = 0.0, w = 0.0;
+    for (Id d : this->bucket[t])
+    {
+      e = std::max(e, this->datumError[d]);
+      w = std::max(w, this->datumWarping[d]);
+    }
+    this->tetError[t] = e;
+    this->tetWarping[t] = w;
+    this->errorMax.push(e, t);
+    this->warpingMax.push(w, t);
+  };
+  for (Id t : created)
+  {
+    refresh(t);
   }
   for (Id t : touched)
   {
-    this->errorMax.push(this->tetError[t], t);
-    this->warpingMax.push(this->tetWarping[t], t);
+    refresh(t);
   }
   std::vector<Id>().swap(this->star[tr.v]);
   this->vertexAlive[tr.v] = 0;
   --this->aliveVertices;
   this->aliveTets += static_cast<Id>(created.size()) - static_cast<Id>(tr.oldTets.size());
+  // Boundary status changes only around w (new tets, re-flagged faces).
+  this->boundaryVertex[tr.v] = 0;
+  for (Id t : this->star[tr.w])
+  {
+    for (Id u : this->tets[t])
+    {
+      this->boundaryVertex[u] = this->computeBoundaryVertex(u) ? 1 : 0;
+    }
+  }
   if (vBoundary && this->component[tr.v] >= 0)
   {
     --this->componentSize[this->component[tr.v]];

@@ -18,8 +18,8 @@ namespace decimation
 
 using Tet = std::array<Id, 4>;
 
-/// Max of values attached to ids that only grow while the id is alive (a tet's
-/// error only grows as data are appended; a dead tet leaves). Lazy deletion.
+/// Max of values attached to ids (a tet's error): every change pushes the new
+/// value; stale entries (dead tet, value changed) are dropped when on top.
 class LazyMax
 {
 public:
@@ -47,6 +47,7 @@ struct Placement
   Id target;
   double error;
   double warping;
+  bool outside; ///< projected on the boundary (not inside the mesh)
 };
 
 /// A collapse v -> w evaluated without changing the mesh.
@@ -62,6 +63,12 @@ struct Trial
   /// (sorted by tet id).
   std::vector<std::pair<Id, std::uint8_t>> existingFlags;
   std::vector<Placement> placements;
+  /// Boundary collapses: the alive tets around w that stay (sorted), their
+  /// boundary flags after the collapse, and those whose data change with
+  /// their new maximum error over the data they keep.
+  std::vector<Id> region;
+  std::vector<std::uint8_t> regionFlags;
+  std::vector<std::pair<Id, std::array<double, 2>>> affected;
   double maxError = 0.0;
   double maxWarping = 0.0;
   void clear()
@@ -72,6 +79,9 @@ struct Trial
     this->newFlags.clear();
     this->existingFlags.clear();
     this->placements.clear();
+    this->region.clear();
+    this->regionFlags.clear();
+    this->affected.clear();
     this->maxError = this->maxWarping = 0.0;
   }
 };
@@ -98,8 +108,13 @@ public:
   std::vector<std::uint8_t> bflags; ///< bit f: face f (opposite local vertex f) is on the boundary
   std::vector<std::vector<Id>> bucket; ///< removed data related to the tet
   std::vector<double> tetError, tetWarping;
+  /// Per datum (input point): its error and warping where it is placed, and
+  /// whether it is outside the mesh (projected on the boundary).
+  std::vector<double> datumError, datumWarping;
+  std::vector<std::uint8_t> datumOutside;
   std::vector<std::vector<Id>> star; ///< alive tets around each vertex
   std::vector<std::uint8_t> vertexAlive;
+  std::vector<std::uint8_t> boundaryVertex; ///< v has a boundary face (kept up to date by commit)
   std::vector<Id> component;      ///< boundary component of a boundary vertex (-1: interior)
   std::vector<Id> componentSize;  ///< vertices left on each boundary component
   LazyMax errorMax, warpingMax;
@@ -118,7 +133,8 @@ public:
     return this->warpingMax.top([this](Id t, double e) { return this->alive[t] && this->tetWarping[t] == e; });
   }
 
-  bool isBoundaryVertex(Id v) const;
+  bool isBoundaryVertex(Id v) const { return this->boundaryVertex[v] != 0; }
+  bool computeBoundaryVertex(Id v) const;
   /// Distinct vertices adjacent to v; `boundaryOnly`: only those joined to v
   /// by a boundary edge.
   void neighbours(Id v, bool boundaryOnly, std::vector<Id>& out) const;
@@ -137,7 +153,7 @@ public:
   /// boundary.
   bool linkCondition(Id v, Id w);
   /// Applies an evaluated trial. Returns the ids of the created tets in
-  /// `created`, and the existing tets that received data in `touched`.
+  /// `created`, and the existing tets whose data changed in `touched`.
   void commit(const Trial& trial, std::vector<Id>& created, std::vector<Id>& touched);
 
 private:

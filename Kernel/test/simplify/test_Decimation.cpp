@@ -8,6 +8,8 @@
 // handful of vertices; bad input throws.
 #include "tetviz/simplify/Decimation.h"
 
+#include "tetviz/simplify/Accuracy.h"
+
 #include "tetviz/mesh/Adjacency.h"
 #include "tetviz/mesh/Geometry.h"
 #include "tetviz/mesh/GridSplit.h"
@@ -503,7 +505,14 @@ TEST(Decimation, DISABLED_BluntFinTable)
       verts.insert(tt.begin(), tt.end());
     const double e = k > 0 ? s.history.steps[k - 1].errorAfter : 0.0;
     const double w = k > 0 ? s.history.steps[k - 1].warpingAfter : 0.0;
-    std::printf("  delta = eps = %.1f%%: %zu vertices, %zu tets (error %.4f%%, warping %.4f%%)\n", pct, verts.size(),
-      mesh.size(), 100 * e, 100 * w);
+    // Measured independently by the accuracy checker (thesis 5.2).
+    const MeshView gv = g.view();
+    const AccuracyReport a = measureAccuracy(gv.points, gv.scalars, mesh);
+    std::printf("  delta = eps = %.1f%%: %zu vertices, %zu tets (recorded error %.4f%%, warping %.4f%%; "
+                "measured %.4f%%, %.4f%%, %lld outside)\n",
+      pct, verts.size(), mesh.size(), 100 * e, 100 * w, 100 * a.maxError, 100 * a.maxWarping,
+      static_cast<long long>(a.outside));
+    EXPECT_LE(a.maxError, pct / 100 + 1e-9);
+    EXPECT_LE(a.maxWarping, pct / 100 + 1e-9);
   }
 }
