@@ -486,6 +486,13 @@ TEST(Decimation, DISABLED_BluntFinTable)
   ro.dropZeroVolume = true;
   RepairReport rr;
   const TetMesh g = repair(raw.view(), ro, rr);
+  // Points of the zero-volume tets: the crack they leave has two coincident
+  // boundary sheets, where the closest face is ambiguous.
+  ValidationOptions vo;
+  vo.checkDuplicatePoints = false;
+  std::set<Id> crack;
+  for (Id t : validate(raw.view(), vo).zeroVolumeTets)
+    crack.insert(raw.tets.begin() + 4 * t, raw.tets.begin() + 4 * t + 4);
   std::printf("Blunt Fin: %lld points, %lld tets (%lld zero-volume dropped, %lld reoriented)\n",
     static_cast<long long>(n), static_cast<long long>(g.numberOfTets()),
     static_cast<long long>(rr.droppedZeroVolume), static_cast<long long>(rr.reoriented));
@@ -509,9 +516,10 @@ TEST(Decimation, DISABLED_BluntFinTable)
     const MeshView gv = g.view();
     const AccuracyReport a = measureAccuracy(gv.points, gv.scalars, mesh);
     std::printf("  delta = eps = %.1f%%: %zu vertices, %zu tets (recorded error %.4f%%, warping %.4f%%; "
-                "measured %.4f%%, %.4f%%, %lld outside)\n",
+                "measured %.4f%%, %.4f%%, %lld outside; worst datum %lld%s)\n",
       pct, verts.size(), mesh.size(), 100 * e, 100 * w, 100 * a.maxError, 100 * a.maxWarping,
-      static_cast<long long>(a.outside));
+      static_cast<long long>(a.outside), static_cast<long long>(a.worstErrorDatum),
+      crack.count(a.worstErrorDatum) ? " on the crack of the dropped tets" : "");
     EXPECT_LE(a.maxError, pct / 100 + 1e-9);
     EXPECT_LE(a.maxWarping, pct / 100 + 1e-9);
   }
