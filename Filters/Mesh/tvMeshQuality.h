@@ -31,7 +31,7 @@
 
 #include <string>
 
-class TVFILTERSCORE_EXPORT tvMeshQuality : public vtkUnstructuredGridAlgorithm
+class TVFILTERSMESH_EXPORT tvMeshQuality : public vtkUnstructuredGridAlgorithm
 {
 public:
   static tvMeshQuality* New();

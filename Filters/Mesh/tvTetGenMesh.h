@@ -38,7 +38,7 @@
 class vtkDataObject;
 class vtkDataSet;
 
-class TVFILTERSCORE_EXPORT tvTetGenMesh : public vtkUnstructuredGridAlgorithm
+class TVFILTERSMESH_EXPORT tvTetGenMesh : public vtkUnstructuredGridAlgorithm
 {
 public:
   static tvTetGenMesh* New();

@@ -61,7 +61,7 @@ class vtkDataSet;
 class vtkPointSet;
 class vtkUnstructuredGrid;
 
-class TVFILTERSCORE_EXPORT tvTetrahedralize : public vtkUnstructuredGridAlgorithm
+class TVFILTERSMESH_EXPORT tvTetrahedralize : public vtkUnstructuredGridAlgorithm
 {
 public:
   static tvTetrahedralize* New();
