@@ -7,5 +7,19 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${TETVIZ_BUILD:-$ROOT/build}"
 bash "$ROOT/scripts/install-deps.sh"
 bash "$ROOT/scripts/build.sh"
+# The ParaView plugin's tree (build-paraview/, scripts/build-paraview.sh):
+# built after the main tree, its pvbatch tests run after the main tests.
+# TETVIZ_NO_PARAVIEW=1 skips it.
+PV_BUILD="${TETVIZ_PV_BUILD:-$ROOT/build-paraview}"
+if [ "${TETVIZ_NO_PARAVIEW:-0}" != 1 ]; then
+  TETVIZ_PV_BUILD="$PV_BUILD" bash "$ROOT/scripts/build-paraview.sh" -DTETVIZ_MAIN_BUILD="$BUILD"
+fi
 cd "$BUILD"
-bash "$ROOT/scripts/xvfb.sh" ctest --output-on-failure -j "${TETVIZ_TEST_JOBS:-2}" --timeout 900
+rc=0
+bash "$ROOT/scripts/xvfb.sh" ctest --output-on-failure -j "${TETVIZ_TEST_JOBS:-2}" --timeout 900 || rc=$?
+if [ "${TETVIZ_NO_PARAVIEW:-0}" != 1 ]; then
+  cd "$PV_BUILD"
+  # one test at a time: the -np 2 tests use both cores
+  bash "$ROOT/scripts/xvfb.sh" ctest --output-on-failure -j 1 --timeout 900 || rc=$?
+fi
+exit $rc

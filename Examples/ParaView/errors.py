@@ -1,0 +1,39 @@
+"""Errors in a ParaView session are one clear message, never a crash:
+a missing file, a file of an unknown type, a missing array. Each case prints
+the VTK error of the TetViz class (on stderr) and an empty output; the script
+goes on and prints "errors handled: N" at the end.
+
+  scripts/pvbatch.sh [-np N] Examples/ParaView/errors.py
+"""
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import tetviz_pv as tv  # noqa: E402
+from paraview import simple  # noqa: E402
+
+tv.load_plugin()
+handled = 0
+
+# 1. a file that does not exist
+r = simple.TetVizReader(FileName="/nonexistent/tetviz-missing.bin")
+r.UpdatePipeline()
+handled += r.GetDataInformation().GetNumberOfPoints() == 0
+
+# 2. a file of an unknown type
+r2 = simple.TetVizReader(FileName=os.path.abspath(__file__))
+r2.UpdatePipeline()
+handled += r2.GetDataInformation().GetNumberOfPoints() == 0
+
+# 3. contouring an array the data does not have
+ok = simple.TetVizReader(FileName=tv.data_file("tetraMesh.vtk"))
+c = simple.TetVizIntervalTreeContour(Input=ok, ContourBy=["POINTS", "NoSuchArray"], Isosurfaces=[1.0])
+c.UpdatePipeline()
+handled += c.GetDataInformation().GetNumberOfCells() == 0
+
+# 4. the same session still works
+good = simple.TetVizIntervalTreeContour(Input=ok, Isosurfaces=[5.0])
+good.UpdatePipeline()
+works = good.GetDataInformation().GetNumberOfCells() > 0
+tv.say("errors handled: %d of 3, session still works: %s" % (handled, works))
+sys.exit(0 if handled == 3 and works else 1)

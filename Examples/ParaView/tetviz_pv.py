@@ -1,0 +1,60 @@
+"""Shared helpers of the TetViz pvpython/pvbatch examples (no TetViz logic).
+
+Loads the plugin, finds the data, reduces per-rank figures, reports a
+failure as one message and exit status 1.
+"""
+import os
+import sys
+
+from paraview import servermanager as sm
+from paraview import simple
+
+
+def load_plugin():
+    """Loads TetViz on the server (pvbatch) from $TETVIZ_PV_PLUGIN or PV_PLUGIN_PATH."""
+    path = os.environ.get("TETVIZ_PV_PLUGIN")
+    if path:
+        simple.LoadPlugin(path, remote=False, ns=globals())
+    else:
+        simple.LoadDistributedPlugin("TetViz", remote=False, ns=globals())
+
+
+def data_file(name):
+    d = os.environ.get("TETVIZ_DATA",
+                       os.path.join(os.path.dirname(__file__), "..", "..", "..", "shared", "data"))
+    f = os.path.join(d, name)
+    if not os.path.exists(f):
+        fail("missing data file %s (set TETVIZ_DATA)" % f)
+    return f
+
+
+def ranks():
+    pm = sm.vtkProcessModule.GetProcessModule()
+    return pm.GetNumberOfLocalPartitions()
+
+
+def rank():
+    pm = sm.vtkProcessModule.GetProcessModule()
+    return pm.GetPartitionId()
+
+
+def say(*args):
+    if rank() == 0:
+        print(*args, flush=True)
+
+
+def fail(msg):
+    if rank() == 0:
+        print("FAIL: " + msg, file=sys.stderr, flush=True)
+    sys.exit(1)
+
+
+def area_of(source):
+    """Total surface area of a polydata pipeline output over all ranks."""
+    integ = simple.IntegrateVariables(Input=source)
+    integ.DivideCellDataByVolume = 0
+    integ.UpdatePipeline()
+    out = sm.Fetch(integ)
+    arr = out.GetCellData().GetArray("Area")
+    simple.Delete(integ)
+    return arr.GetValue(0) if arr is not None and arr.GetNumberOfTuples() > 0 else 0.0

@@ -1,0 +1,241 @@
+<ServerManagerConfiguration>
+  <!-- TetViz filters (thesis chapters 2-4). In paraview.simple each proxy is
+       a function of its label without spaces: TetVizTetrahedralize(...),
+       TetVizIntervalTreeContour(...), ... Property names are the VTK
+       classes' setters (TetsPerHex = SetTetsPerHex), or ParaView's own name
+       where ParaView has the concept (Isosurfaces, ContourBy). -->
+  <ProxyGroup name="filters">
+
+    <!-- ============================================================ tvTetrahedralize -->
+    <SourceProxy name="TetVizTetrahedralize" class="tvTetrahedralize" label="TetViz Tetrahedralize">
+      <Documentation long_help="Splits every cell of a dataset into tetrahedra."
+                     short_help="Any dataset to a tetrahedral complex.">
+        Every dataset becomes a conforming tetrahedral complex: hexahedra of
+        image data and curvilinear grids into 5 or 6 tetrahedra (TetsPerHex),
+        other cells by VTK's triangulation. Point data is kept; the grid index
+        of every point (tvGridIndex) is added for structured input.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups"><Group name="sources"/><Group name="filters"/></ProxyGroupDomain>
+        <DataTypeDomain name="input_type"><DataType value="vtkDataSet"/></DataTypeDomain>
+        <Documentation>The dataset to tetrahedralize.</Documentation>
+      </InputProperty>
+      <IntVectorProperty name="TetsPerHex" command="SetTetsPerHex" number_of_elements="1" default_values="6">
+        <EnumerationDomain name="enum"><Entry value="5" text="5"/><Entry value="6" text="6"/></EnumerationDomain>
+        <Documentation>Tetrahedra per hexahedron: 6 (the thesis's split, default) or 5 (alternating).</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="GenerateGridIndex" command="SetGenerateGridIndex" number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool"/>
+        <Documentation>Store the grid index of every point (tvGridIndex) for structured input (used by the lifting).</Documentation>
+      </IntVectorProperty>
+      <Hints><ShowInMenu category="TetViz"/></Hints>
+    </SourceProxy>
+
+    <!-- ============================================================ tvMeshQuality -->
+    <SourceProxy name="TetVizMeshQuality" class="tvMeshQuality" label="TetViz Mesh Quality">
+      <Documentation long_help="Validates a tetrahedral complex and optionally repairs it."
+                     short_help="Validate and repair a tetrahedral mesh.">
+        Checks a tetrahedral complex (orientation, zero-volume cells, duplicated
+        points, conformity) and reports per-cell quality; with Repair on,
+        negatively oriented tetrahedra are flipped, and with DropZeroVolume on
+        zero-volume tetrahedra are removed.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups"><Group name="sources"/><Group name="filters"/></ProxyGroupDomain>
+        <DataTypeDomain name="input_type"><DataType value="vtkUnstructuredGrid"/></DataTypeDomain>
+        <Documentation>A tetrahedral unstructured grid.</Documentation>
+      </InputProperty>
+      <IntVectorProperty name="Repair" command="SetRepair" number_of_elements="1" default_values="0">
+        <BooleanDomain name="bool"/>
+        <Documentation>Repair what can be repaired (orientation).</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="DropZeroVolume" command="SetDropZeroVolume" number_of_elements="1" default_values="0">
+        <BooleanDomain name="bool"/>
+        <Documentation>Remove the zero-volume tetrahedra.</Documentation>
+      </IntVectorProperty>
+      <Hints><ShowInMenu category="TetViz"/></Hints>
+    </SourceProxy>
+
+    <!-- ============================================================ tvTetGenMesh -->
+    <SourceProxy name="TetVizTetGenMesh" class="tvTetGenMesh" label="TetViz TetGen Mesh">
+      <Documentation long_help="Constrained Delaunay tetrahedralization of a closed surface (TetGen)."
+                     short_help="Mesh a closed surface with TetGen.">
+        Meshes the inside of a closed, non-self-intersecting triangulated
+        surface with TetGen (quality bound RadiusEdgeRatio, volume bound
+        MaxVolume); the optional Source supplies scattered points whose point
+        data is interpolated to the mesh.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection" port_index="0">
+        <ProxyGroupDomain name="groups"><Group name="sources"/><Group name="filters"/></ProxyGroupDomain>
+        <DataTypeDomain name="input_type"><DataType value="vtkPolyData"/></DataTypeDomain>
+        <Documentation>The closed triangulated surface.</Documentation>
+      </InputProperty>
+      <InputProperty name="Source" command="SetSourceConnection" port_index="1">
+        <ProxyGroupDomain name="groups"><Group name="sources"/><Group name="filters"/></ProxyGroupDomain>
+        <DataTypeDomain name="input_type"><DataType value="vtkDataSet"/></DataTypeDomain>
+        <Hints><Optional/></Hints>
+        <Documentation>Optional scattered points (with point data) to mesh with the surface.</Documentation>
+      </InputProperty>
+      <DoubleVectorProperty name="RadiusEdgeRatio" command="SetRadiusEdgeRatio" number_of_elements="1" default_values="2.0">
+        <DoubleRangeDomain name="range" min="0"/>
+        <Documentation>Quality bound (circumradius over shortest edge); 0 = no quality refinement.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="MaxVolume" command="SetMaxVolume" number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0"/>
+        <Documentation>Largest tetrahedron volume; 0 = unbounded.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="MergeTolerance" command="SetMergeTolerance" number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0"/>
+        <Documentation>Points closer than this are merged before meshing.</Documentation>
+      </DoubleVectorProperty>
+      <Hints><ShowInMenu category="TetViz"/></Hints>
+    </SourceProxy>
+
+    <!-- ============================================================ tvIntervalTreeContour -->
+    <SourceProxy name="TetVizIntervalTreeContour" class="tvIntervalTreeContour" label="TetViz Interval Tree Contour">
+      <Documentation long_help="Isosurfaces of a tetrahedral complex: interval tree + marching tetrahedra (thesis 2.2)."
+                     short_help="Isosurfaces on tetrahedra.">
+        The active tetrahedra of each isovalue come from an interval tree and
+        are cut by marching tetrahedra: no zero-area triangles, consistently
+        oriented, shared vertices, normals from the vertex gradients. Any
+        non-tetrahedral input is tetrahedralized first (TetsPerHex) with a
+        warning. Changing only the isovalues reuses the tree. Cell arrays
+        tvSourceCell and tvContourIndex say where each triangle came from.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups"><Group name="sources"/><Group name="filters"/></ProxyGroupDomain>
+        <DataTypeDomain name="input_type"><DataType value="vtkDataSet"/></DataTypeDomain>
+        <InputArrayDomain name="input_array" attribute_type="point" number_of_components="1"/>
+        <Documentation>A tetrahedral complex (or any dataset) with point scalars.</Documentation>
+      </InputProperty>
+      <StringVectorProperty name="SelectInputScalars" label="Contour By" command="SetInputArrayToProcess"
+                            element_types="0 0 0 0 2" number_of_elements="5" animateable="0">
+        <ArrayListDomain name="array_list" attribute_type="Scalars" input_domain_name="input_array">
+          <RequiredProperties><Property name="Input" function="Input"/></RequiredProperties>
+        </ArrayListDomain>
+        <Documentation>The point array to contour.</Documentation>
+      </StringVectorProperty>
+      <DoubleVectorProperty name="ContourValues" label="Isosurfaces" command="SetValue"
+                            number_of_elements="0" number_of_elements_per_command="1" repeat_command="1"
+                            set_number_command="SetNumberOfContours" use_index="1" animateable="1">
+        <ArrayRangeDomain name="scalar_range">
+          <RequiredProperties>
+            <Property name="Input" function="Input"/>
+            <Property name="SelectInputScalars" function="ArraySelection"/>
+          </RequiredProperties>
+        </ArrayRangeDomain>
+        <Documentation>The isovalues.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="ComputeNormals" command="SetComputeNormals" number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool"/>
+        <Documentation>Point normals from the solid-angle-weighted vertex gradients (thesis 2.2.2).</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="InterpolateAttributes" command="SetInterpolateAttributes" number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool"/>
+        <Documentation>Interpolate every input point array onto the isosurface.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="UseIntervalTree" command="SetUseIntervalTree" number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <BooleanDomain name="bool"/>
+        <Documentation>Search the active cells with the interval tree (off: visit every cell).</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="UseAdjacency" command="SetUseAdjacency" number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <BooleanDomain name="bool"/>
+        <Documentation>Use the face adjacency so a facet on a mesh face is produced once.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="ShortestDiagonal" command="SetShortestDiagonal" number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <BooleanDomain name="bool"/>
+        <Documentation>Split the quadrilaterals of marching tetrahedra along their shortest diagonal.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="TetsPerHex" command="SetTetsPerHex" number_of_elements="1" default_values="6" panel_visibility="advanced">
+        <EnumerationDomain name="enum"><Entry value="5" text="5"/><Entry value="6" text="6"/></EnumerationDomain>
+        <Documentation>Tetrahedra per hexahedron when the input must be tetrahedralized first.</Documentation>
+      </IntVectorProperty>
+      <PropertyGroup label="Isosurfaces"><Property name="ContourValues"/></PropertyGroup>
+      <Hints>
+        <Visibility replace_input="2"/>
+        <ShowInMenu category="TetViz"/>
+      </Hints>
+    </SourceProxy>
+
+    <!-- ============================================================ tvTetraSplit -->
+    <SourceProxy name="TetVizTetraSplit" class="tvTetraSplit" label="TetViz Tetra Split">
+      <Documentation long_help="Splits the tetrahedra along isosurfaces: the explicitly split mesh (thesis chapter 4)."
+                     short_help="Split tetrahedra along isosurfaces.">
+        Every tetrahedron crossed by the isovalues is cut into its blocks and
+        every block into tetrahedra from the thesis's tables (a conforming
+        split mesh); output port 1 holds the isosurface facets when
+        GenerateFacets is on. Cell arrays tvSourceCell and tvBlock.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups"><Group name="sources"/><Group name="filters"/></ProxyGroupDomain>
+        <DataTypeDomain name="input_type"><DataType value="vtkUnstructuredGrid"/></DataTypeDomain>
+        <InputArrayDomain name="input_array" attribute_type="point" number_of_components="1"/>
+        <Documentation>A tetrahedral unstructured grid with point scalars.</Documentation>
+      </InputProperty>
+      <StringVectorProperty name="SelectInputScalars" label="Split By" command="SetInputArrayToProcess"
+                            element_types="0 0 0 0 2" number_of_elements="5" animateable="0">
+        <ArrayListDomain name="array_list" attribute_type="Scalars" input_domain_name="input_array">
+          <RequiredProperties><Property name="Input" function="Input"/></RequiredProperties>
+        </ArrayListDomain>
+        <Documentation>The point array whose isosurfaces split the mesh.</Documentation>
+      </StringVectorProperty>
+      <DoubleVectorProperty name="ContourValues" label="Isosurfaces" command="SetValue"
+                            number_of_elements="0" number_of_elements_per_command="1" repeat_command="1"
+                            set_number_command="SetNumberOfContours" use_index="1">
+        <ArrayRangeDomain name="scalar_range">
+          <RequiredProperties>
+            <Property name="Input" function="Input"/>
+            <Property name="SelectInputScalars" function="ArraySelection"/>
+          </RequiredProperties>
+        </ArrayRangeDomain>
+        <Documentation>The isovalues to split along.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="GenerateFacets" command="SetGenerateFacets" number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool"/>
+        <Documentation>Output the isosurface facets on port 1.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="InterpolateAttributes" command="SetInterpolateAttributes" number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool"/>
+        <Documentation>Interpolate every point array to the new points.</Documentation>
+      </IntVectorProperty>
+      <OutputPort name="Split Mesh" index="0"/>
+      <OutputPort name="Isosurface Facets" index="1"/>
+      <PropertyGroup label="Isosurfaces"><Property name="ContourValues"/></PropertyGroup>
+      <Hints><ShowInMenu category="TetViz"/></Hints>
+    </SourceProxy>
+
+    <!-- ============================================================ tvPowerLifting -->
+    <SourceProxy name="TetVizPowerLifting" class="tvPowerLifting" label="TetViz Power Lifting">
+      <Documentation long_help="Lifts a tetrahedral complex and stores its power spheres (thesis 3.3.4)."
+                     short_help="Projectivity proof and power spheres.">
+        Looks for heights that make the lifted complex convex (Delaunay fast
+        path, local repair, or an LP): when they exist the mesh is projective
+        and the cell array PowerSphere sorts it exactly from every viewpoint
+        (field data PowerProjectivity and PowerLiftingMessage say what was
+        found). A mesh that does not lift is passed through with the message.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups"><Group name="sources"/><Group name="filters"/></ProxyGroupDomain>
+        <DataTypeDomain name="input_type"><DataType value="vtkUnstructuredGrid"/></DataTypeDomain>
+        <Documentation>A tetrahedral unstructured grid.</Documentation>
+      </InputProperty>
+      <IntVectorProperty name="NonConvex" command="SetNonConvex" number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool"/>
+        <Documentation>Also lift the boundary of a non-convex mesh into a triangulation of the weighted points, so that occlusions through concavities sort exactly too (default on).</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="TimeLimit" command="SetTimeLimit" number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0"/>
+        <Documentation>Seconds the LP may take (0 = no limit).</Documentation>
+      </DoubleVectorProperty>
+      <Hints><ShowInMenu category="TetViz"/></Hints>
+    </SourceProxy>
+
+    <!-- ============================================================ simplification (to come)
+         tvTetraRefine and tvTetraDecimate (thesis 5.2-5.4) are being written
+         on the simplify-refine and simplify-decimate branches. When they land,
+         add their proxies here as TetVizTetraRefine and TetVizTetraDecimate
+         (property names as their setters), and their modules to
+         TETVIZ_PLUGIN_MODULES in ParaView/Plugin/CMakeLists.txt. -->
+
+  </ProxyGroup>
+</ServerManagerConfiguration>
