@@ -36,4 +36,5 @@ good = simple.TetVizIntervalTreeContour(Input=ok, Isosurfaces=[5.0])
 good.UpdatePipeline()
 works = good.GetDataInformation().GetNumberOfCells() > 0
 tv.say("errors handled: %d of 3, session still works: %s" % (handled, works))
-sys.exit(0 if handled == 3 and works else 1)
+if not (handled == 3 and works):
+    sys.exit(1)

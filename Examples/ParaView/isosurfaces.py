@@ -2,8 +2,9 @@
 
   scripts/pvbatch.sh [-np N] Examples/ParaView/isosurfaces.py [options]
 
-Pipeline: TetVizReader -> (RedistributeDataSet: each rank gets a piece of the
-cells) -> TetVizTetrahedralize(TetsPerHex=6) -> TetVizIntervalTreeContour.
+Pipeline: TetVizReader -> TetVizTetrahedralize(TetsPerHex=6) -> (under MPI:
+RedistributeDataSet, each rank gets a piece of the tetrahedra) ->
+TetVizIntervalTreeContour, each rank contouring its piece.
 Prints the triangle count and area of the combined result over all ranks
 (and the contouring time); with --expect-triangles / --expect-area it checks
 them (exit status 1 on a mismatch), so the serial and the -np 2 runs of the
@@ -25,7 +26,7 @@ ap.add_argument("--array", default="Density", help="the point array to contour")
 ap.add_argument("--value", type=float, action="append", help="isovalue (repeat)")
 ap.add_argument("--expect-triangles", type=int)
 ap.add_argument("--expect-area", type=float)
-ap.add_argument("--area-tolerance", type=float, default=1e-9, help="relative")
+ap.add_argument("--area-tolerance", type=float, default=1e-7, help="relative (the ranks sum in another order)")
 ap.add_argument("--repeat", type=int, default=1, help="contour this many times (timing)")
 ap.add_argument("--output", help="write the surface (.vtp) here")
 args = ap.parse_args()
@@ -34,12 +35,14 @@ values = args.value or [0.5]
 tv.load_plugin()
 fname = args.file if os.path.isabs(args.file) else tv.data_file(args.file)
 reader = simple.TetVizReader(FileName=fname, ScalarFunctionNumber=args.function)
-source = reader
+# The reader is piece 0 (rank 0 reads the file); the structured grid is
+# split into tetrahedra there, and the tetrahedra are spread over the ranks
+# (each to exactly one rank): the same tets as serially, whatever the number
+# of ranks (tetrahedralizing redistributed hexahedra would pick other
+# diagonals, a different but equally valid mesh).
+tets = simple.TetVizTetrahedralize(Input=reader, TetsPerHex=6)
 if tv.ranks() > 1:
-    # The reader has no parallel I/O: rank 0 reads, the cells are spread
-    # over the ranks (each cell to exactly one rank).
-    source = simple.RedistributeDataSet(Input=reader)
-tets = simple.TetVizTetrahedralize(Input=source, TetsPerHex=6)
+    tets = simple.RedistributeDataSet(Input=tets)
 tets.UpdatePipeline()
 ntets = tets.GetDataInformation().GetNumberOfCells()
 if ntets == 0:
@@ -69,4 +72,5 @@ if args.expect_triangles is not None and tri != args.expect_triangles:
 if args.expect_area is not None and abs(area - args.expect_area) > args.area_tolerance * abs(args.expect_area):
     tv.say("FAIL: area %.12g, expected %.12g" % (area, args.expect_area))
     ok = False
-sys.exit(0 if ok else 1)
+if not ok:
+    sys.exit(1)  # (success: pvbatch ends the ranks itself; sys.exit(0) would leave rank 1 waiting)

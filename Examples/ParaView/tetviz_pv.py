@@ -11,7 +11,10 @@ from paraview import simple
 
 
 def load_plugin():
-    """Loads TetViz on the server (pvbatch) from $TETVIZ_PV_PLUGIN or PV_PLUGIN_PATH."""
+    """Loads TetViz unless PV_PLUGIN_PATH already did (pvbatch loads the
+    plugins it finds there at start-up): from $TETVIZ_PV_PLUGIN, else by name."""
+    if hasattr(simple, "TetVizReader"):
+        return
     path = os.environ.get("TETVIZ_PV_PLUGIN")
     if path:
         simple.LoadPlugin(path, remote=False, ns=globals())

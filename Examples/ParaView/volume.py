@@ -30,10 +30,9 @@ args = ap.parse_args()
 
 tv.load_plugin()
 reader = simple.TetVizReader(FileName=tv.data_file(vs.FILE), ScalarFunctionNumber=100)
-source = reader
+tets = simple.TetVizTetrahedralize(Input=reader, TetsPerHex=6)
 if tv.ranks() > 1 or args.redistribute:
-    source = simple.RedistributeDataSet(Input=reader)
-tets = simple.TetVizTetrahedralize(Input=source, TetsPerHex=6)
+    tets = simple.RedistributeDataSet(Input=tets)
 
 view = simple.CreateView("RenderView")
 view.ViewSize = list(vs.SIZE)

@@ -1,7 +1,7 @@
 <ServerManagerConfiguration>
   <ProxyGroup name="sources">
     <!-- ============================================================ tvDatasetReader -->
-    <SourceProxy name="TetVizReader" class="tvDatasetReader" label="TetViz Reader">
+    <SourceProxy name="TetVizReader" class="tvPVDatasetReader" label="TetViz Reader">
       <Documentation long_help="One reader for the datasets TetViz works on (PLOT3D with its q file, SLC, raw volumes, VTK files)."
                      short_help="Read PLOT3D, SLC, raw and VTK datasets.">
         The format is chosen from the file's extension: PLOT3D (.bin, .xyz;

@@ -1,3 +1,3 @@
 vtk_module_add_module(TetViz::PVRepresentation
-  CLASSES tvPVProjectedTetrahedraRepresentation)
+  CLASSES tvPVProjectedTetrahedraRepresentation tvPVDatasetReader)
 vtk_module_compile_features(TetViz::PVRepresentation PUBLIC cxx_std_17)
