@@ -32,7 +32,7 @@ c.UpdatePipeline()
 handled += c.GetDataInformation().GetNumberOfCells() == 0
 
 # 4. the same session still works
-good = simple.TetVizIntervalTreeContour(Input=ok, Isosurfaces=[5.0])
+good = simple.TetVizIntervalTreeContour(Input=ok, ContourBy=["POINTS", "scalars"], Isosurfaces=[2.5])
 good.UpdatePipeline()
 works = good.GetDataInformation().GetNumberOfCells() > 0
 tv.say("errors handled: %d of 3, session still works: %s" % (handled, works))
