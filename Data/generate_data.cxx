@@ -19,6 +19,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -109,7 +110,10 @@ std::vector<Vec3> buckyballAtoms()
 // BuckyBall). density(x) = sum over the 60 atoms of exp(-|x-a|^2 / (2 sigma^2)),
 // atoms on a sphere of radius 11 around the grid centre (15.5,15.5,15.5),
 // sigma = 1.2 voxels (edge length 4.44 voxels); values below 1e-12 are 0.
-bool writeC60(const std::string& dir)
+// --c60-size N writes c60-N.vti: the same molecule on an N^3 grid (radius and
+// sigma scaled by (N-1)/31, so N = 32 is c60.vti itself), for the larger
+// grids of the simplification bench (thesis Table 5.3).
+bool writeC60(const std::string& dir, int n = 32)
 {
   std::vector<Vec3> atoms = buckyballAtoms();
   if (atoms.size() != 60)
@@ -131,10 +135,10 @@ bool writeC60(const std::string& dir)
       return false;
     }
   }
-  const int n = 32;
+  const double f = (n - 1) / 31.0;
   const double centre = 0.5 * (n - 1);
-  const double radius = 11.0;
-  const double sigma = 1.2;
+  const double radius = 11.0 * f;
+  const double sigma = 1.2 * f;
   const double phi = 0.5 * (1.0 + std::sqrt(5.0));
   const double scale = radius / std::sqrt(9.0 * phi + 10.0); // circumradius of edge-2 solid
   for (Vec3& a : atoms)
@@ -171,7 +175,7 @@ bool writeC60(const std::string& dir)
     }
   }
   image->GetPointData()->SetScalars(density);
-  return writeImage(image, dir + "/c60.vti");
+  return writeImage(image, dir + (n == 32 ? std::string("/c60.vti") : "/c60-" + std::to_string(n) + ".vti"));
 }
 
 // A uniform double in [0,1) from 53 random bits: unlike
@@ -287,8 +291,9 @@ bool writeSphereField(const std::string& dir)
 
 void usage()
 {
-  std::printf("usage: tetviz_generate_data [--out DIR] [--only c60|scattered|sphere_field]\n"
-              "Writes c60.vti, scattered.vtp and sphere_field.vti (deterministic) into DIR (default .).\n");
+  std::printf("usage: tetviz_generate_data [--out DIR] [--only c60|scattered|sphere_field] [--c60-size N]\n"
+              "Writes c60.vti, scattered.vtp and sphere_field.vti (deterministic) into DIR (default .);\n"
+              "--c60-size N writes only c60-N.vti, the C60 field on an N^3 grid (N >= 8).\n");
 }
 
 } // namespace
@@ -297,9 +302,20 @@ int main(int argc, char* argv[])
 {
   std::string out = ".";
   std::string only;
+  int c60Size = 0;
   for (int i = 1; i < argc; ++i)
   {
     const std::string a = argv[i];
+    if (a == "--c60-size" && i + 1 < argc)
+    {
+      c60Size = std::atoi(argv[++i]);
+      if (c60Size < 8 || c60Size > 1024)
+      {
+        std::fprintf(stderr, "tetviz_generate_data: --c60-size must be in [8, 1024]\n");
+        return 2;
+      }
+      continue;
+    }
     if (a == "--out" && i + 1 < argc)
     {
       out = argv[++i];
@@ -329,6 +345,10 @@ int main(int argc, char* argv[])
   {
     std::fprintf(stderr, "tetviz_generate_data: cannot create folder %s\n", out.c_str());
     return 1;
+  }
+  if (c60Size > 0)
+  {
+    return writeC60(out, c60Size) ? 0 : 1;
   }
   bool ok = true;
   if (only.empty() || only == "c60")

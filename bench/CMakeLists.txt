@@ -106,3 +106,25 @@ if(TARGET TetViz::RenderingVolume)
     set_tests_properties(bench.split.smoke PROPERTIES LABELS "bench" TIMEOUT 300)
   endif()
 endif()
+
+# Simplification (issue 12): the thesis's Tables 5.1-5.3, refinement and
+# decimation next to vtkUnstructuredGridQuadricDecimation, every row measured.
+if(TARGET TetViz::FiltersSimplify)
+  add_executable(tetviz_bench_simplify simplify/SimplifyBench.cxx)
+  target_include_directories(tetviz_bench_simplify PRIVATE "${CMAKE_SOURCE_DIR}/Filters/Mesh")
+  target_link_libraries(tetviz_bench_simplify PRIVATE TetViz::FiltersMesh TetViz::IO TetViz::Kernel
+    VTK::FiltersCore VTK::CommonExecutionModel CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_compile_definitions(tetviz_bench_simplify PRIVATE
+    TETVIZ_DEFAULT_DATA_DIR="${TETVIZ_DATA_DIR}"
+    TETVIZ_EMBEDDED_DATA_DIR="${tetviz_bench_embedded}")
+  vtk_module_autoinit(TARGETS tetviz_bench_simplify MODULES TetViz::IO VTK::FiltersCore)
+  if(BUILD_TESTING)
+    # Both methods and VTK's decimator on the embedded C60 at two rows; fails
+    # when a measured accuracy is above the requested one (exit code 1).
+    add_test(NAME bench.simplify.smoke COMMAND "${CMAKE_COMMAND}"
+      "-DCMD=$<TARGET_FILE:tetviz_bench_simplify> --data c60 --rows 4,1"
+      "-DPASS=vtkUnstructuredGridQuadricDecimation at the decimation"
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/run_smoke.cmake")
+    set_tests_properties(bench.simplify.smoke PROPERTIES LABELS "bench" TIMEOUT 600)
+  endif()
+endif()

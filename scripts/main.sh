@@ -48,5 +48,14 @@ PYTHONPATH="$BUILD/python" bash "$ROOT/scripts/xvfb.sh" /usr/bin/python3 "$ROOT/
 PYTHONPATH="$BUILD/python" bash "$ROOT/scripts/xvfb.sh" /usr/bin/python3 "$ROOT/Examples/Python/c1_breakpoints.py" \
   "$DATA" "$OUT/c60-vertex-colors-c1-reference.png" | tee "$OUT/c60-c1-breakpoints.txt"
 
+echo "== stage 6: simplification within a guaranteed error (Delaunay refinement and edge-collapse decimation)"
+"$TETVIZ" --quiet simplify "$DATA" --method refine --error 1 --warping 1 -o "$OUT/c60-refined-1pc.vtu" \
+  | tee "$OUT/c60-simplify.txt"
+"$TETVIZ" --json simplify "$DATA" --method refine --error 4 --warping 4 -o "$OUT/c60-refined-4pc.vtu" \
+  > "$OUT/c60-refine-4pc.json"
+"$TETVIZ" --quiet simplify "$DATA" --method decimate --error 1 --warping 1 -o "$OUT/c60-decimated-1pc.vtu" \
+  | tee -a "$OUT/c60-simplify.txt"
+"$TETVIZ" --json simplify "$POINTS" --method refine --error 2 --warping 2 > "$OUT/scattered-refine-2pc.json"
+
 echo "main job done: outputs in $OUT"
 ls -l "$OUT"

@@ -3,6 +3,8 @@
 
 #include "tvKernelBridgeInternal.h"
 
+#include "tetviz/mesh/Geometry.h"
+
 #include "tetviz/simplify/Refinement.h"
 
 #include <vtkDataArray.h>
@@ -157,11 +159,30 @@ int tvTetraRefine::RequestData(vtkInformation*, vtkInformationVector** inputVect
     for (int c = 0; c < 3; ++c)
       xyz[static_cast<std::size_t>(3 * v + c)] = in.points.coord(used[static_cast<std::size_t>(v)], c);
   }
+  // A grid whose physical points coincide (Blunt Fin's grid lines (i,0,0)
+  // and (i,1,0)) gives tets that are flat in physical space once both copies
+  // are vertices; the input's own tets there are flat too. They hold no
+  // volume: RemoveFlatTetrahedra (default on) leaves them out, with a warning.
   std::vector<tetviz::Id> tets;
   tets.reserve(4 * result.tets.size());
+  vtkIdType flat = 0;
   for (const auto& t : result.tets)
+  {
+    if (this->RemoveFlatTetrahedra &&
+      tetviz::orientationExact(in.points[t[0]], in.points[t[1]], in.points[t[2]], in.points[t[3]]) == 0)
+    {
+      ++flat;
+      continue;
+    }
     for (tetviz::Id id : t)
       tets.push_back(newId[static_cast<std::size_t>(id)]);
+  }
+  if (flat > 0)
+  {
+    vtkWarningMacro("tvTetraRefine: " << flat << " tetrahedra of zero volume (on coincident points of the input) "
+                                      << "left out of the output");
+  }
+  this->NumberOfFlatTetrahedraRemoved = flat;
   output->SetPoints(tvKernelBridge::newPoints(xyz));
   tvKernelBridge::setTets(output, tets);
   tvKernelBridge::gatherAttributes(input->GetPointData(), output->GetPointData(), used.data(), nv);
@@ -170,7 +191,7 @@ int tvTetraRefine::RequestData(vtkInformation*, vtkInformationVector** inputVect
   this->AchievedError = result.maxError;
   this->AchievedWarping = result.maxWarping;
   this->NumberOfVertices = nv;
-  this->NumberOfTetrahedra = static_cast<vtkIdType>(result.tets.size());
+  this->NumberOfTetrahedra = static_cast<vtkIdType>(tets.size() / 4);
   this->Seconds = result.seconds;
   vtkFieldData* fd = output->GetFieldData();
   addValue(fd, "tvMaxError", result.maxError);
@@ -178,7 +199,8 @@ int tvTetraRefine::RequestData(vtkInformation*, vtkInformationVector** inputVect
   addValue(fd, "tvMaxErrorPercent", 100.0 * result.maxError);
   addValue(fd, "tvMaxWarpingPercent", 100.0 * result.maxWarping);
   addValue(fd, "tvNumberOfVertices", static_cast<double>(nv));
-  addValue(fd, "tvNumberOfTetrahedra", static_cast<double>(result.tets.size()));
+  addValue(fd, "tvNumberOfTetrahedra", static_cast<double>(tets.size() / 4));
+  addValue(fd, "tvNumberOfFlatTetrahedraRemoved", static_cast<double>(flat));
   addValue(fd, "tvNumberOfInputPoints", static_cast<double>(n));
   addValue(fd, "tvSeconds", result.seconds);
   this->UpdateProgress(1.0);

@@ -71,6 +71,17 @@ public:
 
   ///@{
   /// Figures of the last execution (fractions).
+  /**
+   * Leave out the tetrahedra of zero volume in physical space (default on),
+   * which a grid with coincident points gives (its own tets there are flat
+   * too). The count is GetNumberOfFlatTetrahedraRemoved() and field data
+   * tvNumberOfFlatTetrahedraRemoved.
+   */
+  vtkSetMacro(RemoveFlatTetrahedra, bool);
+  vtkGetMacro(RemoveFlatTetrahedra, bool);
+  vtkBooleanMacro(RemoveFlatTetrahedra, bool);
+  vtkIdType GetNumberOfFlatTetrahedraRemoved() const { return this->NumberOfFlatTetrahedraRemoved; }
+
   double GetAchievedError() const { return this->AchievedError; }
   double GetAchievedWarping() const { return this->AchievedWarping; }
   vtkIdType GetNumberOfVertices() const { return this->NumberOfVertices; }
@@ -92,6 +103,8 @@ protected:
   double AchievedError = 0.0;
   double AchievedWarping = 0.0;
   vtkIdType NumberOfVertices = 0;
+  vtkIdType NumberOfFlatTetrahedraRemoved = 0;
+  bool RemoveFlatTetrahedra = true;
   vtkIdType NumberOfTetrahedra = 0;
   double Seconds = 0.0;
 

@@ -26,3 +26,10 @@ foreach(_c IN ITEMS sort sort-save sort-errors)
   set_tests_properties(cli.${_c} PROPERTIES SKIP_RETURN_CODE 77
     ENVIRONMENT "TETVIZ_DEFAULT_DATA_DIR=${TETVIZ_DATA_DIR};TETVIZ_EMBEDDED_DATA_DIR=${CMAKE_SOURCE_DIR}/Data")
 endforeach()
+
+# tetviz simplify (issue 12)
+foreach(_c IN ITEMS refine decimate bluntfin errors)
+  add_test(NAME cli.simplify.${_c} COMMAND /usr/bin/python3 "${CMAKE_CURRENT_SOURCE_DIR}/test_simplify.py" $<TARGET_FILE:tetviz> ${_c})
+  set_tests_properties(cli.simplify.${_c} PROPERTIES SKIP_RETURN_CODE 77
+    ENVIRONMENT "TETVIZ_DEFAULT_DATA_DIR=${TETVIZ_DATA_DIR};TETVIZ_EMBEDDED_DATA_DIR=${CMAKE_SOURCE_DIR}/Data")
+endforeach()
