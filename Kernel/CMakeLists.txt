@@ -26,11 +26,17 @@ target_compile_options(tetviz_kernel PRIVATE -Wall -Wextra)
 # between the library's own functions (no PLT detour for inline helpers).
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(tetviz_kernel PRIVATE -fopenmp-simd -fno-semantic-interposition)
-  # The projected-tetrahedra renderer: fused multiply-adds where the CPU has
-  # them (its AVX2 clone). Its watertightness needs only that a face's two
-  # tetrahedra evaluate exactly negated expressions, which fma keeps; the
-  # image is the same for any thread count on a given machine.
-  set_source_files_properties(src/render/ProjectedTetrahedra.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=fast")
+  # The projected-tetrahedra renderer (all its files: they share the inline
+  # helpers of src/render/ProjectedTetrahedraInternal.h): fused multiply-adds
+  # where the CPU has them (its AVX2 clone). Its watertightness needs only
+  # that a face's two tetrahedra evaluate exactly negated expressions, which
+  # fma keeps; the image is the same for any thread count on a given machine.
+  set_source_files_properties(
+    src/render/ProjectedTetrahedra.cpp
+    src/render/ProjectedTetrahedraFootprint.cpp
+    src/render/ProjectedTetrahedraLanes.cpp
+    src/render/ProjectedTetrahedraSplit.cpp
+    PROPERTIES COMPILE_OPTIONS "-ffp-contract=fast")
 endif()
 # Generator of the tetrahedron-splitting tables (TetSplit.h). It compiles the
 # Marching Tetrahedra sources it reuses directly, so it never depends on the
