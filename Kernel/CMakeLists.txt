@@ -33,11 +33,11 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   set_source_files_properties(src/render/ProjectedTetrahedra.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=fast")
 endif()
 # Generator of the tetrahedron-splitting tables (TetSplit.h). It compiles the
-# Marching Tetrahedra sources it reuses directly, so it never depends on the
+# Marching Tetrahedra case table it reuses directly, so it never depends on the
 # generated file it writes. The output is checked in (src/split/generated/); the test
 # kernel.split_tables.regenerate rebuilds it and compares byte for byte.
-add_executable(tetviz_generate_split_tables tools/generate_split_tables.cpp
-  src/contour/MarchingTetrahedra.cpp src/mesh/Geometry.cpp src/contour/IntervalTree.cpp src/mesh/MeshView.cpp)
+add_executable(tetviz_generate_split_tables tools/generate_split_tables.cpp tools/split_tables_blocks.cpp
+  tools/split_tables_blocks.h src/contour/MarchingTetrahedraCases.cpp)
 target_include_directories(tetviz_generate_split_tables PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/include")
 target_link_libraries(tetviz_generate_split_tables PRIVATE CGAL::CGAL TBB::tbb Threads::Threads)
 add_custom_target(tetviz_update_split_tables
