@@ -11,6 +11,8 @@
 #include "tetviz/mesh/Geometry.h"
 #include "tetviz/sort/VisibilitySort.h"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
