@@ -73,11 +73,13 @@ elif CASE == "bluntfin":
     print("PASS", j["vertices"])
 elif CASE == "errors":
     c60 = os.path.join(EMBEDDED, "c60.vti")
-    for args, code in (((c60, "--error", "-1"), 2), ((c60, "--method", "nope"), 2), (("missing.vti",), 3),
+    for args, code in (((c60, "--error", "-1"), 2), (("missing.vti",), 3),
                        ((c60, "--method", "decimate", "--blocks", "2,2,2"), 2)):
         c, so, se = run("simplify", *args)
         check(c == code, f"simplify {args} exited {c}, expected {code}: {se.strip()}")
         check(len(se.strip().splitlines()) == 1 and "error" in se, f"not one error line: {se!r}")
+    c, so, se = run("simplify", c60, "--method", "nope")  # refused by the option parser
+    check(c == 2 and "--method" in se, f"--method nope exited {c}: {se.strip()}")
     print("PASS")
 else:
     print("unknown case", CASE)

@@ -300,7 +300,12 @@ json runVtk(const Dataset& d, const std::vector<long long>& targets)
     std::vector<Id> tbuf;
     tvKernelBridge::viewPoints(out->GetPoints(), m.points, pbuf);
     tvKernelBridge::viewTets(out, m.tets, tbuf);
-    vtkDataArray* s = name ? out->GetPointData()->GetArray(name) : out->GetPointData()->GetScalars();
+    // VTK 9.1's decimator writes the decimated field as "scalars".
+    vtkDataArray* s = name ? out->GetPointData()->GetArray(name) : nullptr;
+    if (!s)
+      s = out->GetPointData()->GetArray("scalars");
+    if (!s)
+      s = out->GetPointData()->GetScalars();
     if (!s)
       throw std::runtime_error("vtkUnstructuredGridQuadricDecimation dropped the scalars");
     tvKernelBridge::viewScalars(s, 0, m.scalars, sbuf);
