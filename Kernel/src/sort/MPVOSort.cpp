@@ -1,0 +1,233 @@
+// Visibility ordering, MPVO (Williams 1992): the topological sort of the
+// face-adjacency graph oriented by the eye, with the non-convex extension
+// (roots in decreasing centroid distance) and cycle breaking; the fallback
+// of the power sort for meshes that do not lift. See VisibilitySort.h.
+#include "VisibilitySortInternal.h"
+
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+
+namespace tetviz
+{
+
+using visibility::eyeSide;
+using visibility::normalized;
+
+// ------------------------------------------------------------------ MPVO
+
+void MPVOSort::setMesh(const MeshView& mesh, const FaceAdjacency* adjacency, const Monitor& m)
+{
+  mesh.checkIndices();
+  FaceAdjacency own;
+  if (!adjacency)
+  {
+    own = buildFaceAdjacency(mesh.tets, mesh.numberOfPoints(), m);
+    adjacency = &own;
+  }
+  const Id nt = mesh.numberOfTets();
+  if (adjacency->numberOfTets() != nt)
+    throw Error("MPVO: adjacency of " + std::to_string(adjacency->numberOfTets()) + " tets for " +
+      std::to_string(nt) + " tets");
+  this->NumberOfCells = nt;
+  this->Points.resize(static_cast<size_t>(3 * mesh.numberOfPoints()));
+  for (Id i = 0; i < mesh.numberOfPoints(); ++i)
+  {
+    const Vec3 p = mesh.points[i];
+    for (int c = 0; c < 3; ++c)
+      this->Points[3 * i + c] = p[c];
+  }
+  this->FaceCells.clear();
+  this->FacePlane.clear();
+  this->FacePoints.clear();
+  this->CellFace.assign(static_cast<size_t>(4 * nt), -1);
+  this->BoundaryCells.clear();
+  this->Centroids.clear();
+  for (Id t = 0; t < nt; ++t)
+  {
+    const Id* v = mesh.tets[t];
+    bool boundary = false;
+    for (int f = 0; f < 4; ++f)
+    {
+      const Id u = adjacency->neighbor(t, f);
+      if (u < 0)
+      {
+        boundary = true;
+        continue;
+      }
+      if (u < t)
+        continue;
+      const Vec3 a = mesh.points[v[kTetFace[f][0]]], b = mesh.points[v[kTetFace[f][1]]],
+                 c = mesh.points[v[kTetFace[f][2]]], p = mesh.points[v[f]];
+      Vec3 n = cross(sub(b, a), sub(c, a));
+      if (dot(n, sub(p, a)) > 0)
+        n = scale(n, -1.0); // point from t into u
+      const Id id = static_cast<Id>(this->FaceCells.size() / 2);
+      this->FaceCells.push_back(t);
+      this->FaceCells.push_back(u);
+      this->FacePlane.insert(this->FacePlane.end(), { n[0], n[1], n[2], dot(n, a) });
+      this->FacePoints.insert(this->FacePoints.end(), { v[kTetFace[f][0]], v[kTetFace[f][1]], v[kTetFace[f][2]], v[f] });
+      this->CellFace[4 * t + f] = id;
+      // The neighbour's face index.
+      const Id* w = mesh.tets[u];
+      for (int g = 0; g < 4; ++g)
+      {
+        if (adjacency->neighbor(u, g) != t)
+          continue;
+        bool same = true;
+        for (int k = 0; k < 3 && same; ++k)
+        {
+          const Id q = w[kTetFace[g][k]];
+          same = q == v[kTetFace[f][0]] || q == v[kTetFace[f][1]] || q == v[kTetFace[f][2]];
+        }
+        if (same)
+        {
+          this->CellFace[4 * u + g] = id;
+          break;
+        }
+      }
+    }
+    if (boundary)
+    {
+      this->BoundaryCells.push_back(t);
+      for (int c = 0; c < 3; ++c)
+        this->Centroids.push_back(0.25 * (mesh.points[v[0]][c] + mesh.points[v[1]][c] + mesh.points[v[2]][c] + mesh.points[v[3]][c]));
+    }
+  }
+}
+
+void MPVOSort::sort(const View& view, SortDirection direction, Id* order, Stats* stats)
+{
+  const Id nt = this->NumberOfCells;
+  const Id nf = static_cast<Id>(this->FaceCells.size() / 2);
+  this->Side.resize(static_cast<size_t>(nf));
+  const Vec3 d = normalized(view.direction);
+  auto pt = [&](Id i) { return Vec3{ this->Points[3 * i], this->Points[3 * i + 1], this->Points[3 * i + 2] }; };
+  // Side of the eye for every internal face (+1: eye on the first cell's side).
+  const Id onPlane = tbb::parallel_reduce(
+    tbb::blocked_range<Id>(0, nf, 8192), Id(0),
+    [&](const tbb::blocked_range<Id>& r, Id acc) {
+      for (Id f = r.begin(); f != r.end(); ++f)
+      {
+        const double* P = this->FacePlane.data() + 4 * f;
+        double s, bound;
+        if (!view.parallel)
+        {
+          s = P[0] * view.eye[0] + P[1] * view.eye[1] + P[2] * view.eye[2] - P[3];
+          bound = 1e-12 * (std::fabs(P[0] * view.eye[0]) + std::fabs(P[1] * view.eye[1]) + std::fabs(P[2] * view.eye[2]) +
+                            std::fabs(P[3]));
+        }
+        else
+        {
+          s = -(P[0] * d[0] + P[1] * d[1] + P[2] * d[2]);
+          bound = 1e-12 * (std::fabs(P[0]) + std::fabs(P[1]) + std::fabs(P[2]));
+        }
+        signed char side;
+        if (std::fabs(s) > bound)
+        {
+          side = s < 0 ? 1 : -1;
+        }
+        else
+        {
+          const Id* q = this->FacePoints.data() + 4 * f;
+          side = static_cast<signed char>(eyeSide(pt(q[0]), pt(q[1]), pt(q[2]), pt(q[3]), view));
+        }
+        this->Side[f] = side;
+        acc += side == 0 ? 1 : 0;
+      }
+      return acc;
+    },
+    std::plus<Id>());
+
+  // Roots: boundary cells, farthest centroid first.
+  const Id nb = static_cast<Id>(this->BoundaryCells.size());
+  this->RootOrder.resize(static_cast<size_t>(nb));
+  tbb::parallel_for(tbb::blocked_range<Id>(0, nb, 8192), [&](const tbb::blocked_range<Id>& r) {
+    for (Id i = r.begin(); i != r.end(); ++i)
+    {
+      const double* c = this->Centroids.data() + 3 * i;
+      double key;
+      if (!view.parallel)
+      {
+        const double dx = c[0] - view.eye[0], dy = c[1] - view.eye[1], dz = c[2] - view.eye[2];
+        key = dx * dx + dy * dy + dz * dz;
+      }
+      else
+      {
+        key = c[0] * d[0] + c[1] * d[1] + c[2] * d[2];
+      }
+      this->RootOrder[i] = { -key, this->BoundaryCells[i] };
+    }
+  });
+  std::sort(this->RootOrder.begin(), this->RootOrder.end());
+
+  this->Color.assign(static_cast<size_t>(nt), 0);
+  Id out = 0;
+  Id backEdges = 0;
+  Id roots = 0;
+  auto visit = [&](Id root) {
+    if (this->Color[root])
+      return;
+    ++roots;
+    this->Stack.clear();
+    this->Stack.emplace_back(root, 0);
+    this->Color[root] = 1;
+    while (!this->Stack.empty())
+    {
+      auto& top = this->Stack.back();
+      const Id c = top.first;
+      bool descended = false;
+      while (top.second < 4)
+      {
+        const int f = top.second++;
+        const Id face = this->CellFace[4 * c + f];
+        if (face < 0)
+          continue;
+        const Id first = this->FaceCells[2 * face], second = this->FaceCells[2 * face + 1];
+        const signed char side = this->Side[face];
+        // The neighbour is behind c when the eye is on c's side.
+        Id behind = -1;
+        if (c == first && side > 0)
+          behind = second;
+        else if (c == second && side < 0)
+          behind = first;
+        if (behind < 0)
+          continue;
+        const unsigned char col = this->Color[behind];
+        if (col == 1)
+        {
+          ++backEdges; // a cycle: break it here
+          continue;
+        }
+        if (col == 2)
+          continue;
+        this->Color[behind] = 1;
+        this->Stack.emplace_back(behind, 0);
+        descended = true;
+        break;
+      }
+      if (descended)
+        continue;
+      this->Color[c] = 2;
+      order[out++] = c;
+      this->Stack.pop_back();
+    }
+  };
+  for (const auto& r : this->RootOrder)
+    visit(r.second);
+  for (Id c = 0; c < nt; ++c)
+    visit(c);
+  if (direction == SortDirection::FrontToBack)
+    std::reverse(order, order + nt);
+  if (stats)
+  {
+    stats->cyclesBroken = backEdges;
+    stats->facesOnPlane = onPlane;
+    stats->roots = roots;
+  }
+}
+
+} // namespace tetviz
