@@ -268,7 +268,7 @@ TEST(DatasetReader, PostPLOT3DVelocityMagnitudeWithIBlank)
 TEST(DatasetReader, ExplicitQFileNameAndScalarArrayName)
 {
   std::string f = TV_REQUIRE_DATA("postxyz.bin");
-  const std::string q = tvtest::realData("postq.bin");
+  const std::string q = TV_REQUIRE_DATA("postq.bin");
   auto r = read(f, [](tvDatasetReader* rd) {
     rd->SetScalarFunctionNumber(110); // pressure
     rd->SetScalarArrayName("StagnationEnergy");
@@ -309,15 +309,13 @@ TEST(DatasetReader, FeedsTetrahedralize)
   tets->Update();
   EXPECT_EQ(tets->GetOutput()->GetNumberOfCells(), 31 * 31 * 31 * 6);
   EXPECT_EQ(tets->GetOutput()->GetNumberOfPoints(), 32768);
-  // Changing the file re-reads and the pipeline follows.
-  std::string g = tvtest::realData("neghip.slc");
-  if (!g.empty())
-  {
-    reader->SetFileName(g.c_str());
-    tets->SetTetsPerHex(5);
-    tets->Update();
-    EXPECT_EQ(tets->GetOutput()->GetNumberOfCells(), 65 * 65 * 65 * 5);
-  }
+  // Changing the file re-reads and the pipeline follows (a real dataset:
+  // skipped with a message without it, failed under CI=true).
+  std::string g = TV_REQUIRE_DATA("neghip.slc");
+  reader->SetFileName(g.c_str());
+  tets->SetTetsPerHex(5);
+  tets->Update();
+  EXPECT_EQ(tets->GetOutput()->GetNumberOfCells(), 65 * 65 * 65 * 5);
 }
 
 // ------------------------------------------------------------------ raw volumes written here
@@ -450,7 +448,7 @@ TEST(DatasetReaderErrors, TruncatedRealFiles)
 TEST(DatasetReaderErrors, PLOT3DMisuse)
 {
   std::string xyz = TV_REQUIRE_DATA("postxyz.bin");
-  std::string q = tvtest::realData("postq.bin");
+  std::string q = TV_REQUIRE_DATA("postq.bin");
   // A .q extension is the solution file.
   const std::string qlink = scratch("post.q");
   ::unlink(qlink.c_str());

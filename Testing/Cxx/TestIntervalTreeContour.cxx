@@ -79,6 +79,8 @@ std::vector<Mesh> comparisonMeshes(bool needRealData, bool& skipped)
 TEST(IntervalTreeContour, TreeQueryEqualsBruteForceOnEveryDataset)
 {
   std::string f = TV_REQUIRE_DATA("bluntfinxyz.bin");
+  std::string p = TV_REQUIRE_DATA("postxyz.bin");
+  std::string b = TV_REQUIRE_DATA("Bucky.raw");
   bool skipped = false;
   for (auto& m : comparisonMeshes(true, skipped))
   {
@@ -181,7 +183,11 @@ TEST(IntervalTreeContour, SurfaceEqualsVtkContour3DLinearGrid)
   }
   if (skipped)
   {
+    // c60 ran; the real meshes are required like in every other real-data
+    // test (skipped with a message, failed under CI=true).
     std::string f = TV_REQUIRE_DATA("bluntfinxyz.bin");
+    std::string p = TV_REQUIRE_DATA("postxyz.bin");
+    std::string b = TV_REQUIRE_DATA("Bucky.raw");
   }
 }
 

@@ -233,6 +233,7 @@ TEST(IntervalTreeContour, IsovaluesAtTheFieldMinimumAndMaximum)
   if (bucky.empty() || tm.empty())
   {
     std::string f = TV_REQUIRE_DATA("Bucky.raw");
+    std::string g = TV_REQUIRE_DATA("tetraMesh.vtk");
   }
 }
 
