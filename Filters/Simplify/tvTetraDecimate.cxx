@@ -30,6 +30,7 @@ void tvTetraDecimate::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "MaximumError: " << this->MaximumError << " %\n";
   os << indent << "MaximumWarping: " << this->MaximumWarping << " %\n";
   os << indent << "Component: " << this->Component << "\n";
+  os << indent << "MergeCoincidentPoints: " << (this->MergeCoincidentPoints ? "on" : "off") << "\n";
 }
 
 int tvTetraDecimate::FillInputPortInformation(int, vtkInformation* info)
@@ -55,6 +56,7 @@ int tvTetraDecimate::RequestData(vtkInformation*, vtkInformationVector** inputVe
   vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outputVector, 0);
   this->AchievedError = this->AchievedWarping = 0.0;
   this->NumberOfOutputVertices = this->NumberOfOutputTetrahedra = 0;
+  this->NumberOfMergedPoints = this->NumberOfDroppedTetrahedra = 0;
   if (!input || !output)
   {
     vtkErrorMacro("tvTetraDecimate: no input");
@@ -98,19 +100,28 @@ int tvTetraDecimate::RequestData(vtkInformation*, vtkInformationVector** inputVe
       << "; tetrahedralize it first (tvTetrahedralize)");
     return 0;
   }
-  tetviz::SimplifyOptions options;
+  tetviz::DecimationOptions options;
+  options.mergeCoincidentPoints = this->MergeCoincidentPoints;
+  tetviz::DecimationInputReport repair;
   options.maxError = this->MaximumError / 100.0;
   options.maxWarping = this->MaximumWarping / 100.0;
   options.recordHistory = false;
   tetviz::SimplifiedMesh result;
   const tetviz::Monitor monitor = tvKernelBridge::makeMonitor(this, 0.0, 0.95);
   const auto status = tvKernelBridge::runKernel(
-    this, "tvTetraDecimate", [&]() { result = tetviz::decimateEdgeCollapse(bridge.view, options, monitor); });
+    this, "tvTetraDecimate", [&]() { result = tetviz::decimateEdgeCollapse(bridge.view, options, &repair, monitor); });
   if (status != tvKernelBridge::KernelStatus::Ok)
   {
     return status == tvKernelBridge::KernelStatus::Aborted ? 1 : 0;
   }
 
+  this->NumberOfMergedPoints = repair.mergedPoints;
+  this->NumberOfDroppedTetrahedra = repair.droppedTets;
+  if (repair.droppedTets > 0)
+  {
+    vtkWarningMacro("tvTetraDecimate: " << repair.mergedPoints << " coincident points merged, "
+      << repair.droppedTets << " tetrahedra with a repeated vertex dropped (their data are still measured)");
+  }
   // Output: the kept points (ascending input ids) and their data.
   const tetviz::Id nv = static_cast<tetviz::Id>(result.vertices.size());
   std::vector<tetviz::Id> newId(static_cast<std::size_t>(input->GetNumberOfPoints()), -1);
@@ -144,6 +155,8 @@ int tvTetraDecimate::RequestData(vtkInformation*, vtkInformationVector** inputVe
   addValue(fd, "tvNumberOfTetrahedra", static_cast<double>(result.tets.size()));
   addValue(fd, "tvScalarRange", result.scalarRange);
   addValue(fd, "tvDiagonal", result.diagonal);
+  addValue(fd, "tvMergedPoints", static_cast<double>(repair.mergedPoints));
+  addValue(fd, "tvDroppedTetrahedra", static_cast<double>(repair.droppedTets));
   this->AchievedError = result.maxError;
   this->AchievedWarping = result.maxWarping;
   this->NumberOfOutputVertices = nv;

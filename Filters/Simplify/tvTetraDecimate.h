@@ -12,16 +12,21 @@
  * boundary). Works on any tetrahedral mesh, non-convex ones included.
  *
  * Input: a vtkUnstructuredGrid made only of VTK_TETRA cells (other cells give
- * an error: tetrahedralize first, tvTetrahedralize), consistently oriented,
- * without zero-volume cells (tvMeshQuality can drop them); the scalar field is
- * the point array chosen by SetInputArrayToProcess (default: active scalars).
+ * an error: tetrahedralize first, tvTetrahedralize), consistently oriented;
+ * the scalar field is the point array chosen by SetInputArrayToProcess
+ * (default: active scalars). With MergeCoincidentPoints (default on),
+ * exactly coincident points (e.g. the collapsed grid lines of a curvilinear
+ * grid such as Blunt Fin) are merged first and the tets that then have a
+ * repeated vertex are dropped, with a warning; the merged points are still
+ * data, each located and measured. Zero-volume tets with four distinct
+ * positions are an error (tvMeshQuality can drop them).
  *
  * Output: the simplified mesh, VTK_TETRA cells (positive) over a subset of the
  * input points; every input point array carried on the kept points, plus
  * "tvSourcePoint" (input point id). Field data: tvMaxError and tvMaxWarping
  * (fractions of the range / diagonal, as measured), tvMaxErrorPercent,
  * tvMaxWarpingPercent, tvNumberOfVertices, tvNumberOfTetrahedra,
- * tvScalarRange, tvDiagonal.
+ * tvScalarRange, tvDiagonal, tvMergedPoints, tvDroppedTetrahedra.
  */
 #ifndef tvTetraDecimate_h
 #define tvTetraDecimate_h
@@ -56,12 +61,22 @@ public:
   ///@}
 
   ///@{
+  /// Merge exactly coincident points first and drop the tets that then have
+  /// a repeated vertex (counts in field data, a warning when any). Default on.
+  vtkSetMacro(MergeCoincidentPoints, bool);
+  vtkGetMacro(MergeCoincidentPoints, bool);
+  vtkBooleanMacro(MergeCoincidentPoints, bool);
+  ///@}
+
+  ///@{
   /// Figures of the last execution: the measured accuracy (fractions) and
   /// the output size.
   double GetAchievedError() const { return this->AchievedError; }
   double GetAchievedWarping() const { return this->AchievedWarping; }
   vtkIdType GetNumberOfOutputVertices() const { return this->NumberOfOutputVertices; }
   vtkIdType GetNumberOfOutputTetrahedra() const { return this->NumberOfOutputTetrahedra; }
+  vtkIdType GetNumberOfMergedPoints() const { return this->NumberOfMergedPoints; }
+  vtkIdType GetNumberOfDroppedTetrahedra() const { return this->NumberOfDroppedTetrahedra; }
   ///@}
 
 protected:
@@ -74,6 +89,9 @@ protected:
   double MaximumError = 1.0;
   double MaximumWarping = 1.0;
   int Component = 0;
+  bool MergeCoincidentPoints = true;
+  vtkIdType NumberOfMergedPoints = 0;
+  vtkIdType NumberOfDroppedTetrahedra = 0;
   double AchievedError = 0.0;
   double AchievedWarping = 0.0;
   vtkIdType NumberOfOutputVertices = 0;

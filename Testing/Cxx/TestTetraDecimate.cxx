@@ -4,7 +4,9 @@
 // point array carried on the kept points, the achieved accuracy in field
 // data, and an error measured independently of the kernel (every input point
 // located in the output by VTK's cell locator and interpolated there) within
-// the bound; progress events; clear errors on bad input.
+// the bound; progress events; clear errors on bad input; coincident points
+// (a grid line collapsed to an axis, as in Blunt Fin) merged by default, with
+// every input datum, merged ones included, within the bound.
 #include "tvTestData.h"
 #include "tvTestMeshes.h"
 #include "tvTestMessages.h"
@@ -25,6 +27,7 @@
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkStaticCellLocator.h>
+#include <vtkStructuredGrid.h>
 #include <vtkUnstructuredGrid.h>
 #include <vtkXMLImageDataReader.h>
 
@@ -194,4 +197,86 @@ TEST(TetraDecimate, BadInputGivesOneClearError)
     inverted->GetCells()->ReplaceCellAtId(0, 4, ids);
     run(inverted, 1.0, "inverted");
   }
+}
+
+TEST(TetraDecimate, CoincidentPointsMergedByDefaultAndEveryDatumMeasured)
+{
+  // A half cylinder whose axis (radius 0) is a grid line of coincident points.
+  const int nr = 5, na = 9, nz = 4;
+  vtkNew<vtkStructuredGrid> sg;
+  sg->SetDimensions(nr, na, nz);
+  vtkNew<vtkPoints> pts;
+  vtkNew<vtkDoubleArray> f;
+  f->SetName("f");
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < na; ++j)
+      for (int i = 0; i < nr; ++i)
+      {
+        const double r = 0.25 * i, a = 3.14159265358979 * j / (na - 1), z = 0.3 * k;
+        const double x = r * std::cos(a), y = r * std::sin(a);
+        pts->InsertNextPoint(x, y, z);
+        f->InsertNextValue(std::sin(3 * x) * std::cos(2 * y) + 0.5 * z * z + (i == 0 ? 0.0005 * j : 0.0));
+      }
+  sg->SetPoints(pts);
+  sg->GetPointData()->SetScalars(f);
+  auto input = tvtest::tetrahedralize(sg, 6);
+  double range[2];
+  f->GetRange(range);
+
+  vtkNew<tvTetraDecimate> off;
+  off->SetInputData(input);
+  off->MergeCoincidentPointsOff();
+  vtkNew<tvtest::Messages> offMessages;
+  offMessages->observe(off);
+  off->Update();
+  EXPECT_FALSE(offMessages->Errors.empty()) << "flat tets accepted without the merge";
+
+  vtkNew<tvTetraDecimate> dec;
+  EXPECT_TRUE(dec->GetMergeCoincidentPoints());
+  dec->SetInputData(input);
+  dec->SetMaximumError(2.0);
+  dec->SetMaximumWarping(1.0);
+  vtkNew<tvtest::Messages> messages;
+  messages->observe(dec);
+  dec->Update();
+  ASSERT_TRUE(messages->Errors.empty()) << messages->all();
+  EXPECT_FALSE(messages->Warnings.empty());
+  vtkUnstructuredGrid* out = dec->GetOutput();
+  ASSERT_GT(out->GetNumberOfCells(), 0);
+  EXPECT_EQ(fieldValue(out, "tvMergedPoints"), (na - 1) * nz);
+  EXPECT_GT(fieldValue(out, "tvDroppedTetrahedra"), 0.0);
+  EXPECT_EQ(dec->GetNumberOfDroppedTetrahedra(), fieldValue(out, "tvDroppedTetrahedra"));
+  vtkNew<tvMeshQuality> quality;
+  quality->SetInputData(out);
+  quality->Update();
+  EXPECT_EQ(quality->GetNumberOfInvertedTets(), 0);
+  EXPECT_EQ(quality->GetNumberOfZeroVolumeTets(), 0);
+  // Every input datum (the merged ones included) located by VTK, within the bound.
+  vtkNew<vtkStaticCellLocator> locator;
+  locator->SetDataSet(out);
+  locator->BuildLocator();
+  vtkNew<vtkGenericCell> cell;
+  vtkDataArray* outF = out->GetPointData()->GetArray("f");
+  ASSERT_NE(outF, nullptr);
+  double worst = 0.0;
+  vtkIdType located = 0;
+  for (vtkIdType i = 0; i < input->GetNumberOfPoints(); ++i)
+  {
+    double x[3], pc[3], w[4];
+    input->GetPoint(i, x);
+    const vtkIdType c = locator->FindCell(x, 1e-9, cell, pc, w);
+    if (c < 0)
+      continue; // outside: within the warping, measured by the kernel's checker
+    ++located;
+    const vtkIdType* ids;
+    vtkIdType n;
+    out->GetCellPoints(c, n, ids);
+    double value = 0.0;
+    for (int k = 0; k < 4; ++k)
+      value += w[k] * outF->GetTuple1(ids[k]);
+    worst = std::max(worst, std::fabs(value - input->GetPointData()->GetArray("f")->GetTuple1(i)) / (range[1] - range[0]));
+  }
+  EXPECT_GT(located, input->GetNumberOfPoints() / 2);
+  EXPECT_LE(worst, 0.02 + 1e-6);
+  EXPECT_LE(worst, fieldValue(out, "tvMaxError") + 1e-6);
 }

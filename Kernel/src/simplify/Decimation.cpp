@@ -46,9 +46,14 @@ std::string count(std::size_t n, const char* what)
   return s.str();
 }
 
-/// Validates the input and returns its tets, positively oriented.
-std::vector<Tet> checkedTets(const MeshView& mesh, const SimplifyOptions& options, const Monitor& monitor)
+/// Validates the input and returns its tets, positively oriented. With
+/// options.mergeCoincidentPoints, exactly coincident points are merged into
+/// the lowest id first, the tets with a repeated vertex dropped, and `extra`
+/// receives (merged datum, its vertex) for the merged points the tets used.
+std::vector<Tet> checkedTets(const MeshView& input, const DecimationOptions& options,
+  std::vector<std::pair<Id, Id>>& extra, DecimationInputReport& report, const Monitor& monitor)
 {
+  MeshView mesh = input;
   if (!(options.maxError >= 0.0) || !(options.maxWarping >= 0.0) || !std::isfinite(options.maxError) ||
     !std::isfinite(options.maxWarping))
   {
@@ -66,7 +71,8 @@ std::vector<Tet> checkedTets(const MeshView& mesh, const SimplifyOptions& option
     throw Error("decimation: the mesh has no tetrahedra");
   }
   mesh.checkIndices();
-  for (Id i = 0; i < mesh.numberOfPoints(); ++i)
+  const Id np = mesh.numberOfPoints();
+  for (Id i = 0; i < np; ++i)
   {
     for (int c = 0; c < 3; ++c)
     {
@@ -75,6 +81,51 @@ std::vector<Tet> checkedTets(const MeshView& mesh, const SimplifyOptions& option
         throw Error("decimation: point " + std::to_string(i) + " has a non-finite coordinate");
       }
     }
+  }
+  std::vector<Id> merged; // the remapped tets, 4 ids each
+  if (options.mergeCoincidentPoints)
+  {
+    std::vector<Id> order(static_cast<size_t>(np));
+    for (Id i = 0; i < np; ++i)
+    {
+      order[i] = i;
+    }
+    auto key = [&](Id i) { return mesh.points[i]; };
+    std::sort(order.begin(), order.end(), [&](Id a, Id b) { return key(a) != key(b) ? key(a) < key(b) : a < b; });
+    std::vector<Id> rep(static_cast<size_t>(np));
+    for (size_t k = 0; k < order.size(); ++k)
+    {
+      rep[order[k]] = k > 0 && key(order[k]) == key(order[k - 1]) ? rep[order[k - 1]] : order[k];
+    }
+    std::vector<std::uint8_t> used(static_cast<size_t>(np), 0);
+    for (Id t = 0; t < mesh.numberOfTets(); ++t)
+    {
+      const Id* q = mesh.tets[t];
+      const Id r[4] = { rep[q[0]], rep[q[1]], rep[q[2]], rep[q[3]] };
+      for (int k = 0; k < 4; ++k)
+      {
+        used[q[k]] = 1;
+      }
+      if (r[0] == r[1] || r[0] == r[2] || r[0] == r[3] || r[1] == r[2] || r[1] == r[3] || r[2] == r[3])
+      {
+        ++report.droppedTets;
+        continue;
+      }
+      merged.insert(merged.end(), r, r + 4);
+    }
+    for (Id i = 0; i < np; ++i)
+    {
+      if (used[i] && rep[i] != i)
+      {
+        extra.push_back({ i, rep[i] });
+      }
+    }
+    report.mergedPoints = static_cast<Id>(extra.size());
+    if (merged.empty())
+    {
+      throw Error("decimation: no tetrahedra are left after merging the coincident points");
+    }
+    mesh.tets = TetsView(merged.data(), static_cast<Id>(merged.size() / 4));
   }
   ValidationOptions vo;
   vo.checkDuplicatePoints = false;
@@ -334,9 +385,29 @@ private:
 
 SimplifiedMesh decimateEdgeCollapse(const MeshView& mesh, const SimplifyOptions& options, const Monitor& monitor)
 {
+  DecimationOptions o;
+  static_cast<SimplifyOptions&>(o) = options;
+  return decimateEdgeCollapse(mesh, o, nullptr, monitor);
+}
+
+SimplifiedMesh decimateEdgeCollapse(
+  const MeshView& mesh, const DecimationOptions& options, DecimationInputReport* report, const Monitor& monitor)
+{
   Timer timer;
   decimation::Mesh m;
-  m.tets = checkedTets(mesh, options, monitor);
+  std::vector<std::pair<Id, Id>> extra;
+  DecimationInputReport repair;
+  m.tets = checkedTets(mesh, options, extra, repair, monitor);
+  if (report)
+  {
+    *report = repair;
+  }
+  if (repair.droppedTets > 0)
+  {
+    monitor.info("decimation: " + std::to_string(repair.mergedPoints) + " coincident points merged, " +
+      std::to_string(repair.droppedTets) + " tetrahedra with a repeated vertex dropped");
+  }
+  const Id initialTets = static_cast<Id>(m.tets.size());
   monitor.checkAbort();
   const Id np = mesh.numberOfPoints();
   m.P.resize(static_cast<size_t>(np));
@@ -347,12 +418,18 @@ SimplifiedMesh decimateEdgeCollapse(const MeshView& mesh, const SimplifyOptions&
     m.F[i] = mesh.scalars[i];
   }
   m.build(monitor);
-  // Scalar range and bounding-box diagonal over the points the tets use.
+  // Scalar range and bounding-box diagonal over the data (the points the
+  // tets use, merged ones included).
   double fmin = kInf, fmax = -kInf;
   Vec3 lo{ { kInf, kInf, kInf } }, hi{ { -kInf, -kInf, -kInf } };
+  std::vector<std::uint8_t> isDatum(m.vertexAlive);
+  for (const auto& x : extra)
+  {
+    isDatum[x.first] = 1;
+  }
   for (Id i = 0; i < np; ++i)
   {
-    if (!m.vertexAlive[i])
+    if (!isDatum[i])
     {
       continue;
     }
@@ -385,6 +462,7 @@ SimplifiedMesh decimateEdgeCollapse(const MeshView& mesh, const SimplifyOptions&
     m.errorMax.push(0.0, t);
     m.warpingMax.push(0.0, t);
   }
+  m.setupLocation(extra);
 
   // Phases: the requested accuracy first, then (history runs) coarser bounds
   // in geometric steps up to the history accuracy.
@@ -458,8 +536,8 @@ SimplifiedMesh decimateEdgeCollapse(const MeshView& mesh, const SimplifyOptions&
   if (options.recordHistory)
   {
     result.history.tets = std::move(m.tets);
-    result.history.initial.resize(static_cast<size_t>(mesh.numberOfTets()));
-    for (Id t = 0; t < mesh.numberOfTets(); ++t)
+    result.history.initial.resize(static_cast<size_t>(initialTets));
+    for (Id t = 0; t < initialTets; ++t)
     {
       result.history.initial[t] = t;
     }

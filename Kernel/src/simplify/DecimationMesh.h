@@ -7,8 +7,10 @@
 #include "tetviz/simplify/Simplification.h"
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <queue>
+#include <utility>
 #include <vector>
 
 namespace tetviz
@@ -48,6 +50,55 @@ struct Placement
   double error;
   double warping;
   bool outside; ///< projected on the boundary (not inside the mesh)
+  double dist2 = 0.0; ///< squared distance to the boundary (outside)
+};
+
+/// A uniform grid over the data's bounding box: the boundary faces (lazily
+/// removed: an entry tet * 4 + face is valid while the tet is alive and the
+/// face flagged) and the outside data (valid while outside).
+struct Grid
+{
+  Vec3 lo{ { 0, 0, 0 } };
+  double h = 1.0;
+  std::array<int, 3> n{ { 1, 1, 1 } };
+  std::vector<std::vector<Id>> faces, data;
+  void setup(const Vec3& lo, const Vec3& hi, double cells);
+  int cell(double x, int axis) const
+  {
+    const int c = static_cast<int>(std::floor((x - this->lo[axis]) / this->h));
+    return c < 0 ? 0 : (c >= this->n[axis] ? this->n[axis] - 1 : c);
+  }
+  std::size_t index(int i, int j, int k) const
+  {
+    return (static_cast<std::size_t>(k) * this->n[1] + j) * this->n[0] + i;
+  }
+  /// Calls f(cell index) for every cell overlapping the box [a, b].
+  template <class F>
+  void forBox(const Vec3& a, const Vec3& b, F&& f) const
+  {
+    const int i0 = cell(a[0], 0), i1 = cell(b[0], 0), j0 = cell(a[1], 1), j1 = cell(b[1], 1);
+    const int k0 = cell(a[2], 2), k1 = cell(b[2], 2);
+    for (int k = k0; k <= k1; ++k)
+      for (int j = j0; j <= j1; ++j)
+        for (int i = i0; i <= i1; ++i)
+          f(this->index(i, j, k));
+  }
+};
+
+/// The closest boundary face of a point.
+struct Nearest
+{
+  double dist2 = 1e300;
+  double error = 0.0;
+  Id ref = 0; ///< >= 0 new tet of the trial, < 0 existing tet -(ref + 1)
+  void offer(double d2, double e, Id r)
+  {
+    // Ties (equally close faces) keep the larger error: the measure may pick either.
+    if (d2 < this->dist2 || (d2 == this->dist2 && e > this->error))
+    {
+      this->dist2 = d2, this->error = e, this->ref = r;
+    }
+  }
 };
 
 /// A collapse v -> w evaluated without changing the mesh.
@@ -63,12 +114,12 @@ struct Trial
   /// (sorted by tet id).
   std::vector<std::pair<Id, std::uint8_t>> existingFlags;
   std::vector<Placement> placements;
-  /// Boundary collapses: the alive tets around w that stay (sorted), their
-  /// boundary flags after the collapse, and those whose data change with
-  /// their new maximum error over the data they keep.
-  std::vector<Id> region;
-  std::vector<std::uint8_t> regionFlags;
-  std::vector<std::pair<Id, std::array<double, 2>>> affected;
+  std::vector<Id> dying; ///< oldTets, sorted
+  /// Faces that are on the boundary after the collapse and not before (a, b,
+  /// c, ref; ref >= 0: new tet, < 0: existing tet -(ref + 1)).
+  std::vector<std::array<Id, 4>> freshFaces;
+  /// Existing tets whose data change (lose or gain data), sorted.
+  std::vector<Id> affected;
   double maxError = 0.0;
   double maxWarping = 0.0;
   void clear()
@@ -79,8 +130,8 @@ struct Trial
     this->newFlags.clear();
     this->existingFlags.clear();
     this->placements.clear();
-    this->region.clear();
-    this->regionFlags.clear();
+    this->dying.clear();
+    this->freshFaces.clear();
     this->affected.clear();
     this->maxError = this->maxWarping = 0.0;
   }
@@ -112,6 +163,11 @@ public:
   /// whether it is outside the mesh (projected on the boundary).
   std::vector<double> datumError, datumWarping;
   std::vector<std::uint8_t> datumOutside;
+  std::vector<double> datumDist2; ///< squared distance to the boundary (outside data)
+  std::vector<Id> datumTet;        ///< tet whose bucket holds the datum (-1: a vertex)
+  std::vector<std::uint8_t> datumInGrid;
+  double maxOutsideDist = 0.0; ///< upper bound of the distance of every outside datum
+  Grid grid;
   std::vector<std::vector<Id>> star; ///< alive tets around each vertex
   std::vector<std::uint8_t> vertexAlive;
   std::vector<std::uint8_t> boundaryVertex; ///< v has a boundary face (kept up to date by commit)
@@ -123,6 +179,9 @@ public:
 
   /// Builds stars, boundary flags and boundary components from `tets`.
   void build(const Monitor& monitor);
+  /// After build: the grid of boundary faces, and the data that are not
+  /// vertices (`extra`, e.g. merged coincident points) placed in the mesh.
+  void setupLocation(const std::vector<std::pair<Id, Id>>& extra); ///< (datum, coincident vertex)
 
   double meshError()
   {
@@ -157,12 +216,20 @@ public:
   void commit(const Trial& trial, std::vector<Id>& created, std::vector<Id>& touched);
 
 private:
+  /// The relocation part of evaluate() (DecimationLocate.cpp).
+  TrialResult relocate(Trial& trial, bool vBoundary);
+  /// Closest face of the boundary after the trial (the whole boundary).
+  Nearest nearest(const Vec3& q, double value, const Trial& trial);
+  std::uint8_t trialFlags(Id t, const Trial& trial) const;
+  void addGridFace(Id t, int f);
+  void offerFace(const Vec3& q, double value, const Id* abc, Id ref, Nearest& best) const;
+  std::vector<std::uint32_t> FaceStamp, DatumStamp;
+  std::uint32_t Stamp = 0, TrialStamp = 0;
   // scratch
   std::vector<Id> Lv, Lw, Le;
   std::vector<std::array<Id, 2>> LvE, LwE, LeE, Tmp2;
   std::vector<std::array<Id, 3>> LvT, LwT, Tmp3;
   std::vector<Id> TmpV;
-  std::vector<std::array<Id, 4>> Faces; ///< (a, b, c, target) boundary faces around w after the trial
   std::vector<std::array<double, 6>> Boxes; ///< bounding boxes of the new tets
 };
 

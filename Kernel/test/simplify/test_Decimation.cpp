@@ -459,8 +459,109 @@ bool readBigEndian(std::ifstream& in, void* out, size_t words)
 }
 } // namespace
 
-// Measurement, not a check: Blunt Fin (density), 6 tets per hexahedron, zero-
-// volume tets dropped, every Table 5.1 accuracy from one history. Run with
+namespace
+{
+/// Every `every`-th level of a history measured by measureAccuracy (exact
+/// location; outside data at their projection on the closest face of the
+/// whole boundary): never above what the history recorded.
+void expectHistoryMeasured(const TetMesh& g, const SimplifiedMesh& s, Id every)
+{
+  const Id n = static_cast<Id>(s.history.steps.size());
+  ASSERT_GT(n, 0);
+  // The data: the points the input's tets use.
+  std::vector<Id> index(static_cast<size_t>(g.numberOfPoints()), -1);
+  for (Id v : g.tets)
+    index[v] = 0;
+  TetMesh data;
+  for (Id i = 0; i < g.numberOfPoints(); ++i)
+    if (index[i] == 0)
+    {
+      index[i] = data.numberOfPoints();
+      const Vec3 p = g.view().point(i);
+      data.addPoint(p[0], p[1], p[2]);
+      data.scalars.push_back(g.scalars[i]);
+    }
+  const MeshView gv = data.view();
+  for (Id k = 1; k <= n; k += every)
+  {
+    Tets mesh = historyMesh(s.history, k);
+    for (auto& t : mesh)
+      for (Id& v : t)
+        v = index[v];
+    const AccuracyReport a = measureAccuracy(gv.points, gv.scalars, mesh);
+    const HistoryStep& st = s.history.steps[k - 1];
+    ASSERT_LE(a.maxError, st.errorAfter + 1e-12) << "step " << k << " of " << n << ", datum " << a.worstErrorDatum;
+    ASSERT_LE(a.maxWarping, st.warpingAfter + 1e-12) << "step " << k << " of " << n;
+  }
+}
+} // namespace
+
+// Outside data must be projected on the closest face of the whole current
+// boundary, not only on the faces around the collapse: a comb (prongs with
+// narrow slots, an oscillating field) decimated far, where the boundary moves
+// across the slots.
+TEST(Decimation, RecordedErrorIsTheMeasuredOneAtEveryStepOfANonConvexHistory)
+{
+  const Field wavy = [](double x, double y, double z) { return std::sin(9.0 * x) + 0.4 * std::cos(7.0 * y) + z; };
+  const TetMesh comb = makeGrid({ { 13, 7, 3 } }, wavy, HexSplit::Six,
+    [](Id i, Id j, Id) { return j < 2 || i % 3 != 2; }, { { 1.0, 0.6, 0.15 } });
+  SimplifyOptions o = bounds(0.0, 0.0);
+  o.historyError = 0.3;
+  o.historyWarping = 0.1;
+  const SimplifiedMesh s = decimateEdgeCollapse(comb.view(), o);
+  expectHistoryMeasured(comb, s, 1);
+  const TetMesh l = makeGrid({ { 9, 9, 4 } }, wavy, HexSplit::Five, [](Id i, Id j, Id) { return i < 3 || j < 3; });
+  expectHistoryMeasured(l, decimateEdgeCollapse(l.view(), o), 1);
+}
+
+// A half cylinder whose axis is a grid line of coincident points (as Blunt
+// Fin's): the merge drops the flattened tets, every datum (merged ones too)
+// is measured, and without it the input is refused.
+TEST(Decimation, CoincidentPointsAreMergedAndStillMeasured)
+{
+  const std::array<Id, 3> n{ { 5, 9, 4 } }; // radius, angle, height
+  TetMesh g;
+  for (Id k = 0; k < n[2]; ++k)
+    for (Id j = 0; j < n[1]; ++j)
+      for (Id i = 0; i < n[0]; ++i)
+      {
+        const double r = 0.25 * i, a = 3.14159265358979 * j / (n[1] - 1), z = 0.3 * k;
+        const double x = r * std::cos(a), y = r * std::sin(a);
+        g.addPoint(x, y, z);
+        // The merged points differ from their vertex by up to 0.2% of the range.
+        g.scalars.push_back(smoothField(x, y, z) + (i == 0 ? 0.0005 * j : 0.0));
+      }
+  g.tets = splitStructuredGrid(n, HexSplit::Six);
+  SimplifyOptions plain = bounds(0.02, 0.01);
+  EXPECT_THROW(decimateEdgeCollapse(g.view(), plain), Error);
+  DecimationOptions o;
+  static_cast<SimplifyOptions&>(o) = plain;
+  o.mergeCoincidentPoints = true;
+  o.historyError = 0.1;
+  o.historyWarping = 0.05;
+  DecimationInputReport rep;
+  const SimplifiedMesh s = decimateEdgeCollapse(g.view(), o, &rep);
+  EXPECT_EQ(rep.mergedPoints, (n[1] - 1) * n[2]);
+  EXPECT_GT(rep.droppedTets, 0);
+  const MeshView gv = g.view();
+  const AccuracyReport a = measureAccuracy(gv.points, gv.scalars, s.tets);
+  EXPECT_LE(a.maxError, 0.02 + 1e-12);
+  EXPECT_LE(a.maxError, s.maxError + 1e-12);
+  EXPECT_GT(s.maxError, 0.0); // the merged data differ from their vertex
+  EXPECT_LE(a.maxWarping, s.maxWarping + 1e-12);
+  expectHistoryMeasured(g, s, 1);
+  // The level 0 already holds the merged data's error.
+  const AccuracyReport a0 = measureAccuracy(gv.points, gv.scalars, historyMesh(s.history, 0));
+  EXPECT_GT(a0.maxError, 0.0);
+  // A flat tet over four distinct positions stays an error.
+  TetMesh b = makeGrid({ { 4, 4, 4 } }, smoothField);
+  b.addTet(0, 1, 2, 3);
+  EXPECT_THROW(decimateEdgeCollapse(b.view(), o, nullptr), Error);
+}
+
+// Blunt Fin (density), 6 tets per hexahedron, coincident points merged (the
+// tets they flatten dropped), every Table 5.1 accuracy from one history, each
+// level measured by measureAccuracy over every original datum. Run with
 //   TETVIZ_DATA=/work/shared/data tetviz_kernel_tests
 //     --gtest_also_run_disabled_tests --gtest_filter='*DISABLED_BluntFinTable*'
 TEST(Decimation, DISABLED_BluntFinTable)
@@ -482,25 +583,18 @@ TEST(Decimation, DISABLED_BluntFinTable)
     raw.scalars.push_back(density[i]);
   }
   raw.tets = splitStructuredGrid({ { dims[0], dims[1], dims[2] } }, HexSplit::Six);
-  RepairOptions ro;
-  ro.dropZeroVolume = true;
-  RepairReport rr;
-  const TetMesh g = repair(raw.view(), ro, rr);
-  // Points of the zero-volume tets: the crack they leave has two coincident
-  // boundary sheets, where the closest face is ambiguous.
-  ValidationOptions vo;
-  vo.checkDuplicatePoints = false;
-  std::set<Id> crack;
-  for (Id t : validate(raw.view(), vo).zeroVolumeTets)
-    crack.insert(raw.tets.begin() + 4 * t, raw.tets.begin() + 4 * t + 4);
-  std::printf("Blunt Fin: %lld points, %lld tets (%lld zero-volume dropped, %lld reoriented)\n",
-    static_cast<long long>(n), static_cast<long long>(g.numberOfTets()),
-    static_cast<long long>(rr.droppedZeroVolume), static_cast<long long>(rr.reoriented));
-  SimplifyOptions o = bounds(0.0, 0.0);
+  const TetMesh& g = raw;
+  DecimationOptions o;
+  static_cast<SimplifyOptions&>(o) = bounds(0.0, 0.0);
+  o.mergeCoincidentPoints = true;
   o.historyError = 0.04;
   o.historyWarping = 0.04;
+  DecimationInputReport rr;
   Timer t;
-  const SimplifiedMesh s = decimateEdgeCollapse(g.view(), o);
+  const SimplifiedMesh s = decimateEdgeCollapse(g.view(), o, &rr);
+  std::printf("Blunt Fin: %lld points, %lld tets (%lld coincident points merged, %lld tets dropped)\n",
+    static_cast<long long>(n), static_cast<long long>(g.numberOfTets()), static_cast<long long>(rr.mergedPoints),
+    static_cast<long long>(rr.droppedTets));
   std::printf("one history 0%%..4%%: %.2f s, %zu steps, %zu tets ever, peak %.1f MB\n", t.seconds(),
     s.history.steps.size(), s.history.tets.size(), s.peakBytes / 1048576.0);
   for (double pct : { 4.0, 3.0, 2.0, 1.0, 0.5, 0.2, 0.1, 0.0 })
@@ -516,10 +610,9 @@ TEST(Decimation, DISABLED_BluntFinTable)
     const MeshView gv = g.view();
     const AccuracyReport a = measureAccuracy(gv.points, gv.scalars, mesh);
     std::printf("  delta = eps = %.1f%%: %zu vertices, %zu tets (recorded error %.4f%%, warping %.4f%%; "
-                "measured %.4f%%, %.4f%%, %lld outside; worst datum %lld%s)\n",
+                "measured %.4f%%, %.4f%%, %lld outside; worst datum %lld)\n",
       pct, verts.size(), mesh.size(), 100 * e, 100 * w, 100 * a.maxError, 100 * a.maxWarping,
-      static_cast<long long>(a.outside), static_cast<long long>(a.worstErrorDatum),
-      crack.count(a.worstErrorDatum) ? " on the crack of the dropped tets" : "");
+      static_cast<long long>(a.outside), static_cast<long long>(a.worstErrorDatum));
     EXPECT_LE(a.maxError, pct / 100 + 1e-9);
     EXPECT_LE(a.maxWarping, pct / 100 + 1e-9);
   }

@@ -18,6 +18,23 @@
 namespace tetviz
 {
 
+/// Decimation options: the accuracy (SimplifyOptions) and the input repair.
+struct DecimationOptions : SimplifyOptions
+{
+  /// Merge exactly coincident points first (e.g. the collapsed grid lines of
+  /// a curvilinear grid); tets that then have a repeated vertex are dropped.
+  /// The merged points stay data: each is located and measured like any
+  /// other. Zero-volume tets with four distinct positions stay an error.
+  bool mergeCoincidentPoints = false;
+};
+
+/// What the input repair did.
+struct DecimationInputReport
+{
+  Id mergedPoints = 0; ///< points merged into a coincident one
+  Id droppedTets = 0;  ///< tets dropped for a repeated vertex after the merge
+};
+
 /// Decimates while the accuracy of `options` holds (and on to historyError /
 /// historyWarping when set). The input must be a valid tetrahedral mesh with
 /// one scalar per point. Throws tetviz::Error on bad input (no scalars,
@@ -25,5 +42,9 @@ namespace tetviz
 /// negative bounds).
 SimplifiedMesh decimateEdgeCollapse(
   const MeshView& mesh, const SimplifyOptions& options, const Monitor& monitor = silentMonitor());
+/// The same with the input repair of DecimationOptions; `report` (optional)
+/// receives what it did.
+SimplifiedMesh decimateEdgeCollapse(const MeshView& mesh, const DecimationOptions& options,
+  DecimationInputReport* report, const Monitor& monitor = silentMonitor());
 
 } // namespace tetviz
