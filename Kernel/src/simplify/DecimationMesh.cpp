@@ -398,7 +398,15 @@ TrialResult Mesh::evaluate(Id v, Id w, Trial& tr)
     return TrialResult::Topology;
   }
   tr.existingFlags.clear();
-  if (vBoundary)
+  // The faces through w are re-flagged whenever the star of v touches the
+  // boundary: also for an interior v, a face (w, a, b) opposite v on the
+  // boundary passes to the new tet that had (v, a, b) (it was interior).
+  bool touchesBoundary = vBoundary;
+  for (Id t : tr.oldTets)
+  {
+    touchesBoundary = touchesBoundary || this->bflags[t] != 0;
+  }
+  if (touchesBoundary)
   {
     // Boundary flags of the faces through w after the collapse: a face through
     // w is on the boundary when one tet of the new star of w has it.
