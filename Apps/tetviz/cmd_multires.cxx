@@ -1,0 +1,175 @@
+// tetviz multires build IN -o MODEL.vtu [--method refine|decimate] [--limit E]:
+// the historical multiresolution model (thesis 6.2, tvMultiresBuild): every
+// tetrahedron of a simplification history with its life interval of accuracy,
+// as a .vtu.
+// tetviz multires extract MODEL.vtu --error E [--max-tets N] -o OUT.vtu: the
+// level of detail at accuracy E % (tvMultiresExtract), or the finest within N
+// tets.
+#include "tvCli.h"
+
+#include "tvMultiresBuild.h"
+#include "tvMultiresExtract.h"
+
+#include "tetviz/Core.h"
+
+#include <vtkCellData.h>
+#include <vtkDataArray.h>
+#include <vtkFieldData.h>
+#include <vtkPointData.h>
+#include <vtkUnstructuredGrid.h>
+
+#include <sys/stat.h>
+
+#include <cmath>
+#include <memory>
+#include <sstream>
+
+namespace
+{
+struct BuildOptions
+{
+  tvcli::ReadOptions read;
+  std::string method = "refine";
+  double limit = -1.0;
+  int tetsPerHex = 6;
+  std::string out;
+};
+
+struct ExtractOptions
+{
+  std::string model;
+  double error = 1.0;
+  long long maxTets = 0;
+  std::string out;
+};
+
+long long fileSize(const std::string& f)
+{
+  struct stat s;
+  return ::stat(f.c_str(), &s) == 0 ? static_cast<long long>(s.st_size) : -1;
+}
+
+double fieldValue(vtkDataSet* g, const char* name)
+{
+  vtkDataArray* a = vtkDataArray::SafeDownCast(g->GetFieldData()->GetAbstractArray(name));
+  return a && a->GetNumberOfTuples() > 0 ? a->GetTuple1(0) : NAN;
+}
+
+void runBuild(const BuildOptions& o)
+{
+  if (o.limit > 100.0 || !std::isfinite(o.limit))
+    throw tvcli::Failure{ "--limit must be a percentage in [0, 100]", 2 };
+  if (o.out.empty())
+    throw tvcli::Failure{ "multires build needs -o MODEL.vtu", 2 };
+  vtkSmartPointer<vtkDataSet> ds = tvcli::read(o.read);
+  if (!ds->GetPointData()->GetScalars())
+    throw tvcli::Failure{ o.read.file + " has no point scalars to simplify (choose one with --scalars)", 2 };
+  vtkNew<tvMultiresBuild> b;
+  if (o.method == "refine")
+  {
+    b->SetInputData(ds);
+    b->SetMethodToRefine();
+  }
+  else
+  {
+    b->SetInputData(tvcli::toTets(ds, o.tetsPerHex));
+    b->SetMethodToDecimate();
+  }
+  b->SetLimitError(o.limit);
+  tetviz::Timer timer;
+  tvcli::run(b, o.method == "refine" ? "refine" : "decimate");
+  const double seconds = timer.seconds();
+  vtkUnstructuredGrid* model = b->GetOutput();
+  tvcli::write(model, o.out);
+  tvcli::json j;
+  j["input"] = o.read.file;
+  j["method"] = o.method;
+  j["input_vertices"] = ds->GetNumberOfPoints();
+  j["model_tetrahedra"] = model->GetNumberOfCells();
+  j["steps"] = b->GetNumberOfSteps();
+  j["finest_error"] = fieldValue(model, "tvFinestError");
+  j["coarsest_error"] = fieldValue(model, "tvCoarsestError");
+  j["seconds"] = seconds;
+  j["output"] = o.out;
+  j["model_bytes"] = fileSize(o.out);
+  std::ostringstream s;
+  s << o.read.file << ": multiresolution model by "
+    << (o.method == "refine" ? "Delaunay refinement" : "edge-collapse decimation") << ", "
+    << tvcli::humanCount(model->GetNumberOfCells()) << " tetrahedra ever, " << b->GetNumberOfSteps()
+    << " steps, accuracy " << 100.0 * j["finest_error"].get<double>() << " % .. "
+    << 100.0 * j["coarsest_error"].get<double>() << " %, in " << seconds << " s\n"
+    << "wrote " << o.out << " (" << j["model_bytes"].get<long long>() << " bytes)\n";
+  tvcli::emit(j, s.str());
+}
+
+void runExtract(const ExtractOptions& o)
+{
+  if (!(o.error >= 0.0 && o.error <= 100.0))
+    throw tvcli::Failure{ "--error " + std::to_string(o.error) + " out of range: a percentage in [0, 100]", 2 };
+  if (o.maxTets < 0)
+    throw tvcli::Failure{ "--max-tets must be >= 0", 2 };
+  tvcli::ReadOptions r;
+  r.file = o.model;
+  vtkSmartPointer<vtkDataSet> ds = tvcli::read(r);
+  auto* model = vtkUnstructuredGrid::SafeDownCast(ds);
+  if (!model || !model->GetCellData()->GetArray("tvBorn") || !model->GetCellData()->GetArray("tvDies"))
+    throw tvcli::Failure{ o.model + " is not a multiresolution model (no tvBorn/tvDies cell arrays; make one with "
+                                    "`tetviz multires build`)",
+      2 };
+  vtkNew<tvMultiresExtract> ex;
+  ex->SetInputData(model);
+  ex->SetError(o.error);
+  ex->SetMaximumNumberOfTets(static_cast<vtkIdType>(o.maxTets));
+  tvcli::run(ex, "extract");
+  vtkUnstructuredGrid* out = ex->GetOutput();
+  if (!o.out.empty())
+    tvcli::write(out, o.out);
+  tvcli::json j;
+  j["model"] = o.model;
+  j["requested_error"] = o.error / 100.0;
+  j["max_tets"] = o.maxTets;
+  j["error"] = ex->GetLevelError();
+  j["vertices"] = out->GetNumberOfPoints();
+  j["tetrahedra"] = out->GetNumberOfCells();
+  j["model_tetrahedra"] = model->GetNumberOfCells();
+  j["extract_seconds"] = ex->GetExtractSeconds();
+  std::ostringstream s;
+  s << o.model << ": level of detail at " << 100.0 * ex->GetLevelError() << " %: "
+    << tvcli::humanCount(out->GetNumberOfPoints()) << " vertices, " << tvcli::humanCount(out->GetNumberOfCells())
+    << " tetrahedra (of " << tvcli::humanCount(model->GetNumberOfCells()) << " in the model), extracted in "
+    << ex->GetExtractSeconds() << " s\n";
+  if (!o.out.empty())
+  {
+    j["output"] = o.out;
+    s << "wrote " << o.out << "\n";
+  }
+  tvcli::emit(j, s.str());
+}
+
+void setupMultires(CLI::App& app)
+{
+  app.description("multiresolution (thesis chapter 6): build the historical model, extract levels of detail");
+  app.require_subcommand(1);
+  auto b = std::make_shared<BuildOptions>();
+  CLI::App* build = app.add_subcommand("build", "the historical model of a simplification (tvMultiresBuild)");
+  tvcli::addReadOptions(*build, b->read);
+  build->add_option("--method", b->method, "refine (regular, curvilinear, scattered data) or decimate (any tet mesh)")
+    ->check(CLI::IsMember({ "refine", "decimate" }));
+  build->add_option("--limit", b->limit,
+    "where the history stops, %: refine, the finest accuracy (default 0); decimate, the coarsest (default 4)");
+  build->add_option("--tets-per-hex", b->tetsPerHex, "decimate: 5 or 6 tetrahedra per hexahedron of a grid input")
+    ->check(CLI::IsMember({ 5, 6 }));
+  build->add_option("-o,--output", b->out, "the model (.vtu)")->required();
+  build->callback([b]() { runBuild(*b); });
+
+  auto e = std::make_shared<ExtractOptions>();
+  CLI::App* extract = app.add_subcommand("extract", "a level of detail of a model (tvMultiresExtract)");
+  extract->add_option("model", e->model, "the model (.vtu from `tetviz multires build`)")->required();
+  extract->add_option("--error", e->error, "accuracy, % of the scalar range and of the diagonal (default 1)");
+  extract->add_option("--max-tets", e->maxTets, "the finest level within this many tetrahedra (0: no budget)");
+  extract->add_option("-o,--output", e->out, "output mesh (.vtu or .vtk)");
+  extract->callback([e]() { runExtract(*e); });
+}
+} // namespace
+
+TV_CLI_COMMAND("multires", setupMultires);

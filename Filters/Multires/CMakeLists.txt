@@ -1,0 +1,1 @@
+tetviz_add_module(TetViz::FiltersMultires)

@@ -1,0 +1,258 @@
+// tvMultiresBuild: the historical multiresolution model (see the header).
+#include "tvMultiresBuild.h"
+
+#include "tvKernelBridgeInternal.h"
+
+#include "tetviz/mesh/Geometry.h"
+#include "tetviz/multires/HistoricalModel.h"
+#include "tetviz/simplify/Decimation.h"
+#include "tetviz/simplify/Refinement.h"
+
+#include <vtkCellData.h>
+#include <vtkDataArray.h>
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
+#include <vtkIdTypeArray.h>
+#include <vtkImageData.h>
+#include <vtkInformation.h>
+#include <vtkInformationVector.h>
+#include <vtkObjectFactory.h>
+#include <vtkPointData.h>
+#include <vtkPointSet.h>
+#include <vtkPoints.h>
+#include <vtkRectilinearGrid.h>
+#include <vtkStringArray.h>
+#include <vtkStructuredGrid.h>
+#include <vtkUnstructuredGrid.h>
+
+#include <cfloat>
+#include <cmath>
+#include <vector>
+
+vtkStandardNewMacro(tvMultiresBuild);
+
+tvMultiresBuild::tvMultiresBuild()
+{
+  this->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, vtkDataSetAttributes::SCALARS);
+}
+
+void tvMultiresBuild::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Method: " << (this->Method == REFINE ? "refine" : "decimate") << "\n";
+  os << indent << "LimitError: " << this->LimitError << " %\n";
+}
+
+int tvMultiresBuild::FillInputPortInformation(int, vtkInformation* info)
+{
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkDataSet");
+  return 1;
+}
+
+namespace
+{
+void addValue(vtkFieldData* fd, const char* name, double v)
+{
+  vtkNew<vtkDoubleArray> a;
+  a->SetName(name);
+  a->InsertNextValue(v);
+  fd->AddArray(a);
+}
+void addString(vtkFieldData* fd, const char* name, const char* v)
+{
+  vtkNew<vtkStringArray> a;
+  a->SetName(name);
+  a->InsertNextValue(v);
+  fd->AddArray(a);
+}
+} // namespace
+
+int tvMultiresBuild::RequestData(vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkDataSet* input = vtkDataSet::GetData(inputVector[0]);
+  vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outputVector);
+  this->NumberOfModelTetrahedra = this->NumberOfSteps = 0;
+  this->Seconds = 0.0;
+  if (!input || !output)
+  {
+    vtkErrorMacro("tvMultiresBuild: no input");
+    return 0;
+  }
+  const bool refine = this->Method == REFINE;
+  const double limit = this->LimitError < 0 ? (refine ? 0.0 : 4.0) : this->LimitError;
+  if (!std::isfinite(limit) || limit > 100.0)
+  {
+    vtkErrorMacro("tvMultiresBuild: LimitError " << this->LimitError << " out of range [0, 100] (percent)");
+    return 0;
+  }
+  vtkDataArray* scalars = this->GetInputArrayToProcess(0, inputVector);
+  if (!scalars || scalars->GetNumberOfTuples() != input->GetNumberOfPoints())
+  {
+    vtkErrorMacro("tvMultiresBuild: the input has no point scalars to simplify by (set the active scalars or "
+                  "SetInputArrayToProcess)");
+    return 0;
+  }
+  const vtkIdType n = input->GetNumberOfPoints();
+  tetviz::SimplifyOptions options;
+  options.recordHistory = true;
+  options.maxError = options.maxWarping = limit / 100.0;
+  tetviz::SimplifiedMesh result;
+  tetviz::PointsView points;
+  std::vector<double> pointBuffer;
+  tvKernelBridge::MeshBridge bridge;
+  const tetviz::Monitor monitor = tvKernelBridge::makeMonitor(this, 0.0, 0.9);
+  tvKernelBridge::KernelStatus status;
+  if (refine)
+  {
+    tetviz::RefinementInput in;
+    int dims[3] = { 0, 0, 0 };
+    if (auto* image = vtkImageData::SafeDownCast(input))
+    {
+      in.domain = tetviz::RefinementDomain::Regular;
+      image->GetDimensions(dims);
+    }
+    else if (auto* sg = vtkStructuredGrid::SafeDownCast(input))
+    {
+      in.domain = tetviz::RefinementDomain::Curvilinear;
+      sg->GetDimensions(dims);
+    }
+    else if (auto* rg = vtkRectilinearGrid::SafeDownCast(input))
+    {
+      in.domain = tetviz::RefinementDomain::Curvilinear;
+      rg->GetDimensions(dims);
+    }
+    in.gridDims = { { dims[0], dims[1], dims[2] } };
+    auto* pointSet = vtkPointSet::SafeDownCast(input);
+    if (pointSet && pointSet->GetPoints())
+    {
+      tvKernelBridge::viewPoints(pointSet->GetPoints(), in.points, pointBuffer);
+    }
+    else
+    {
+      pointBuffer.resize(static_cast<std::size_t>(3 * n));
+      for (vtkIdType i = 0; i < n; ++i)
+        input->GetPoint(i, pointBuffer.data() + 3 * i);
+      in.points = tetviz::PointsView(pointBuffer.data(), n);
+    }
+    points = in.points;
+    std::vector<double> scalarBuffer;
+    status = tvKernelBridge::runKernel(this, "tvMultiresBuild", [&]() {
+      tvKernelBridge::viewScalars(scalars, 0, in.scalars, scalarBuffer);
+      result = tetviz::refineDelaunay(in, options, monitor);
+    });
+  }
+  else
+  {
+    auto* grid = vtkUnstructuredGrid::SafeDownCast(input);
+    if (!grid)
+    {
+      vtkErrorMacro("tvMultiresBuild: decimation needs a tetrahedral vtkUnstructuredGrid (got a "
+        << input->GetClassName() << "); tetrahedralize it first (tvTetrahedralize) or refine");
+      return 0;
+    }
+    try
+    {
+      tvKernelBridge::makeMeshView(grid, scalars, 0, bridge);
+    }
+    catch (const tetviz::Error& e)
+    {
+      vtkErrorMacro("tvMultiresBuild: " << e.what());
+      return 0;
+    }
+    if (!bridge.allTets())
+    {
+      vtkErrorMacro("tvMultiresBuild: decimation needs tetrahedra only: "
+        << tvKernelBridge::describeNonTetCells(grid, bridge.nonTetCells)
+        << "; tetrahedralize it first (tvTetrahedralize)");
+      return 0;
+    }
+    points = bridge.view.points;
+    // From the full resolution up, in the decimation's geometric phases of
+    // accuracy (the fine levels are not a prefix of a coarse-bound run).
+    options.maxError = options.maxWarping = 0.0;
+    options.historyError = options.historyWarping = limit / 100.0;
+    status = tvKernelBridge::runKernel(
+      this, "tvMultiresBuild", [&]() { result = tetviz::decimateEdgeCollapse(bridge.view, options, monitor); });
+  }
+  if (status != tvKernelBridge::KernelStatus::Ok)
+  {
+    return status == tvKernelBridge::KernelStatus::Aborted ? 1 : 0;
+  }
+  tetviz::HistoricalModel model;
+  status = tvKernelBridge::runKernel(
+    this, "tvMultiresBuild", [&]() { model = tetviz::buildHistoricalModel(result.history); });
+  if (status != tvKernelBridge::KernelStatus::Ok)
+  {
+    return 0;
+  }
+  this->UpdateProgress(0.9);
+
+  // The model: every input point, every tet of the history but the flat ones.
+  const tetviz::Id nt = model.numberOfTets();
+  std::vector<tetviz::Id> tets;
+  tets.reserve(static_cast<std::size_t>(4 * nt));
+  vtkNew<vtkDoubleArray> born, dies;
+  vtkNew<vtkIdTypeArray> createdBy, destroyedBy;
+  born->SetName("tvBorn");
+  dies->SetName("tvDies");
+  createdBy->SetName("tvCreatedBy");
+  destroyedBy->SetName("tvDestroyedBy");
+  vtkIdType flat = 0;
+  for (tetviz::Id t = 0; t < nt; ++t)
+  {
+    const auto& c = model.tets[t];
+    if (refine && tetviz::orientationExact(points[c[0]], points[c[1]], points[c[2]], points[c[3]]) == 0)
+    {
+      ++flat;
+      continue;
+    }
+    tets.insert(tets.end(), c.begin(), c.end());
+    born->InsertNextValue(model.born[t]);
+    dies->InsertNextValue(std::min(model.dies[t], DBL_MAX));
+    createdBy->InsertNextValue(model.createdBy[t]);
+    destroyedBy->InsertNextValue(model.destroyedBy[t]);
+  }
+  if (flat > 0)
+  {
+    vtkWarningMacro("tvMultiresBuild: " << flat << " tetrahedra of zero volume (on coincident points of the input) "
+                                        << "left out of the model");
+  }
+  output->Initialize();
+  auto* pointSet = vtkPointSet::SafeDownCast(input);
+  if (pointSet && pointSet->GetPoints())
+  {
+    output->SetPoints(pointSet->GetPoints());
+  }
+  else
+  {
+    output->SetPoints(tvKernelBridge::newPoints(pointBuffer));
+  }
+  tvKernelBridge::setTets(output, tets);
+  output->GetPointData()->ShallowCopy(input->GetPointData());
+  output->GetCellData()->AddArray(born);
+  output->GetCellData()->AddArray(dies);
+  output->GetCellData()->AddArray(createdBy);
+  output->GetCellData()->AddArray(destroyedBy);
+  double range[2];
+  scalars->GetRange(range, 0);
+  vtkFieldData* fd = output->GetFieldData();
+  addString(fd, "tvMultiresMethod", refine ? "refine" : "decimate");
+  addString(fd, "tvScalarArray", scalars->GetName() ? scalars->GetName() : "");
+  vtkNew<vtkDoubleArray> sr;
+  sr->SetName("tvScalarRange");
+  sr->InsertNextValue(range[0]);
+  sr->InsertNextValue(range[1]);
+  fd->AddArray(sr);
+  addValue(fd, "tvRange", model.scalarRange);
+  addValue(fd, "tvDiagonal", model.diagonal);
+  addValue(fd, "tvFinestError", model.finest);
+  addValue(fd, "tvCoarsestError", model.coarsest);
+  addValue(fd, "tvNumberOfSteps", static_cast<double>(model.numberOfSteps));
+  addValue(fd, "tvNumberOfInputPoints", static_cast<double>(n));
+  addValue(fd, "tvSeconds", result.seconds);
+  this->NumberOfModelTetrahedra = static_cast<vtkIdType>(tets.size() / 4);
+  this->NumberOfSteps = model.numberOfSteps;
+  this->Seconds = result.seconds;
+  this->UpdateProgress(1.0);
+  return 1;
+}

@@ -1,0 +1,91 @@
+#!/usr/bin/env python3
+"""End-to-end tests of `tetviz multires` (thesis chapter 6, issue 13).
+
+Usage: test_multires.py TETVIZ_EXE CASE   (exit 0 pass, 1 fail, 77 skipped)
+A level of detail extracted from the refinement model at E % has exactly the
+vertex and tet counts of `tetviz simplify --method refine` run to E % (the
+model's uniform levels are the simplification run to their accuracy); finer
+levels are larger; the tet budget is met; bad input gives one error line.
+"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+EXE, CASE = sys.argv[1], sys.argv[2]
+EMBEDDED = os.environ.get("TETVIZ_EMBEDDED_DATA_DIR", "")
+C60 = os.path.join(EMBEDDED, "c60.vti")
+
+
+def run(*args):
+    p = subprocess.run([EXE, *args], capture_output=True, text=True, timeout=900)
+    return p.returncode, p.stdout, p.stderr
+
+
+def check(cond, msg):
+    if not cond:
+        print("FAIL:", msg)
+        sys.exit(1)
+
+
+def jrun(*args):
+    code, so, se = run("--json", *args)
+    check(code == 0, f"{args} exited {code}: {se.strip()}")
+    return json.loads(so)
+
+
+def one_error_line(args, code):
+    c, so, se = run(*args)
+    check(c == code, f"{args} exited {c}, expected {code}: {se.strip()}")
+    check(len(se.strip().splitlines()) == 1 and "error" in se, f"not one error line: {se!r}")
+    return se
+
+
+with tempfile.TemporaryDirectory() as tmp:
+    model = os.path.join(tmp, "model.vtu")
+    if CASE == "refine":
+        b = jrun("multires", "build", C60, "-o", model, "--method", "refine", "--limit", "0.5")
+        check(b["model_tetrahedra"] > 0 and b["steps"] > 0, f"empty model {b}")
+        check(b["model_bytes"] == os.path.getsize(model), "model_bytes is not the file size")
+
+        previous = -1
+        for e in (4, 2, 1, 0.5):
+            out = os.path.join(tmp, f"level{e}.vtu")
+            x = jrun("multires", "extract", model, "--error", str(e), "-o", out)
+            s = jrun("simplify", C60, "--method", "refine", "--error", str(e), "--warping", str(e), "--no-verify")
+            check(x["tetrahedra"] == s["tetrahedra"] and x["vertices"] == s["vertices"],
+                  f"level {e} %: {x['vertices']} vertices / {x['tetrahedra']} tets; simplify: "
+                  f"{s['vertices']} / {s['tetrahedra']}")
+            check(x["error"] == e / 100, f"level error {x['error']} for {e} %")
+            check(x["tetrahedra"] >= previous, f"finer level {e} % has fewer tets")
+            check(os.path.getsize(out) > 0, "no output file")
+            previous = x["tetrahedra"]
+        budget = previous // 2
+        x = jrun("multires", "extract", model, "--error", "0", "--max-tets", str(budget))
+        check(0 < x["tetrahedra"] <= budget, f"budget {budget}: {x['tetrahedra']} tets")
+        print("PASS", b["model_tetrahedra"], b["model_bytes"], previous)
+    elif CASE == "decimate":
+        b = jrun("multires", "build", C60, "-o", model, "--method", "decimate", "--limit", "3")
+        previous = None
+        for e in (0, 1, 3):
+            x = jrun("multires", "extract", model, "--error", str(e))
+            check(previous is None or x["tetrahedra"] <= previous, f"coarser level {e} % has more tets")
+            previous = x["tetrahedra"]
+        check(previous < b["model_tetrahedra"], "the coarsest level is the whole model")
+        print("PASS", b["model_tetrahedra"], previous)
+    elif CASE == "errors":
+        jrun("multires", "build", C60, "-o", model, "--limit", "4")
+        se = one_error_line(("multires", "extract", model, "--error", "101"), 2)
+        check("out of range" in se, se)
+        one_error_line(("multires", "extract", model, "--error", "-1"), 2)
+        se = one_error_line(("multires", "extract", C60, "--error", "1"), 2)
+        check("not a multiresolution model" in se, se)
+        one_error_line(("multires", "extract", os.path.join(tmp, "missing.vtu")), 3)
+        one_error_line(("multires", "build", os.path.join(tmp, "missing.vti"), "-o", model), 3)
+        c, so, se = run("multires", "build", C60, "-o", model, "--method", "nope")  # the option parser
+        check(c == 2 and "--method" in se, f"--method nope exited {c}: {se.strip()}")
+        print("PASS")
+    else:
+        print("unknown case", CASE)
+        sys.exit(1)
