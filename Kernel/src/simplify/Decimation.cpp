@@ -185,6 +185,7 @@ public:
   std::vector<HistoryStep> Steps;
   Id Collapses = 0;
   Id Trials = 0;
+  Id Folds = 0; ///< collapses within the bound refused by the fold test
 
   void seed()
   {
@@ -332,6 +333,13 @@ private:
       {
         if (!this->M.linkCondition(v, c.second))
         {
+          continue;
+        }
+        // A boundary collapse must not fold the boundary over the mesh (the
+        // orientation test of evaluate() suffices for an interior v).
+        if (this->M.isBoundaryVertex(v) && this->M.foldsBoundary(this->T))
+        {
+          ++this->Folds;
           continue;
         }
         this->apply(errorBefore, warpingBefore);
@@ -549,7 +557,7 @@ SimplifiedMesh decimateEdgeCollapse(
   std::ostringstream s;
   s << "decimation: " << result.vertices.size() << " vertices, " << result.tets.size() << " tets, error "
     << result.maxError << ", warping " << result.maxWarping << ", " << dec.Collapses << " collapses of "
-    << dec.Trials << " trials";
+    << dec.Trials << " trials, " << dec.Folds << " refused as folding the boundary";
   monitor.info(s.str());
   result.seconds = timer.seconds();
   return result;

@@ -211,6 +211,11 @@ public:
   /// The link condition Lk(v) n Lk(w) = Lk(vw) on the complex coned over its
   /// boundary.
   bool linkCondition(Id v, Id w);
+  /// For an evaluated collapse of a boundary vertex: whether the mesh after it
+  /// would overlap itself (a moved boundary face meets another boundary face
+  /// other than along shared vertices / edges, or a boundary face through v
+  /// flips its normal); DecimationOverlap.cpp.
+  bool foldsBoundary(const Trial& trial);
   /// Applies an evaluated trial. Returns the ids of the created tets in
   /// `created`, and the existing tets whose data changed in `touched`.
   void commit(const Trial& trial, std::vector<Id>& created, std::vector<Id>& touched);
