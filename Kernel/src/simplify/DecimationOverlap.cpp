@@ -9,7 +9,8 @@
 // through w) that meets another boundary face of the mesh after the collapse
 // other than along their shared vertices / edge (CGAL exact predicates, only
 // the faces of the grid cells its box overlaps), and a boundary face through v
-// whose normal flips when v moves to w.
+// whose normal flips when v moves to w. Called only for a collapse within
+// the bound that passed the link condition.
 #include "DecimationMesh.h"
 
 #include "tetviz/mesh/MeshView.h"
