@@ -21,36 +21,6 @@ namespace tetviz
 {
 using namespace mtdetail;
 
-namespace
-{
-
-/// Sign of det[p1-p0, p2-p0, p3-p0], exactly: the floating-point
-/// determinant decides when it clears Shewchuk's orient3d error bound
-/// (o3derrboundA; the differences are formed against p3 as in his
-/// orient3dfast), otherwise CGAL's exact predicate does.
-inline int orientationSign(const std::array<Vec3, 4>& P)
-{
-  const double adx = P[0][0] - P[3][0], bdx = P[1][0] - P[3][0], cdx = P[2][0] - P[3][0];
-  const double ady = P[0][1] - P[3][1], bdy = P[1][1] - P[3][1], cdy = P[2][1] - P[3][1];
-  const double adz = P[0][2] - P[3][2], bdz = P[1][2] - P[3][2], cdz = P[2][2] - P[3][2];
-  const double bdxcdy = bdx * cdy, cdxbdy = cdx * bdy;
-  const double cdxady = cdx * ady, adxcdy = adx * cdy;
-  const double adxbdy = adx * bdy, bdxady = bdx * ady;
-  // Shewchuk's orient3d(a,b,c,d) is positive when d lies below the plane of
-  // a,b,c seen counter-clockwise from above: it equals -det[b-a, c-a, d-a].
-  const double det = adz * (bdxcdy - cdxbdy) + bdz * (cdxady - adxcdy) + cdz * (adxbdy - bdxady);
-  const double permanent = (std::fabs(bdxcdy) + std::fabs(cdxbdy)) * std::fabs(adz) +
-    (std::fabs(cdxady) + std::fabs(adxcdy)) * std::fabs(bdz) + (std::fabs(adxbdy) + std::fabs(bdxady)) * std::fabs(cdz);
-  constexpr double eps = 1.1102230246251565e-16; // 2^-53
-  const double errbound = (7.0 + 56.0 * eps) * eps * permanent;
-  if (det > errbound)
-    return -1; // orient3d > 0  <=>  det[b-a, c-a, d-a] < 0
-  if (-det > errbound)
-    return 1;
-  return orientationExact(P[0], P[1], P[2], P[3]);
-}
-
-} // namespace
 
 // ---------------------------------------------------------------- extractor
 MarchingTetrahedra::~MarchingTetrahedra() = default;
@@ -288,6 +258,17 @@ Isosurface MarchingTetrahedra::extract(
   Isosurface out;
   VectorSink sink(out, this->Options.computeSources, this->Gradients != nullptr, isovalues.size());
   out.stats = this->extract(isovalues, cells, static_cast<IsosurfaceSink&>(sink), m);
+  out.stats.seconds = timer.seconds();
+  return out;
+}
+
+Isosurface extractDirect(const MeshView& mesh, const std::vector<double>& isovalues,
+  const DirectExtractOptions& options, const Monitor& m)
+{
+  Timer timer;
+  Isosurface out;
+  VectorSink sink(out, options.mt.computeSources, options.normals, isovalues.size());
+  out.stats = extractDirect(mesh, isovalues, static_cast<IsosurfaceSink&>(sink), options, m);
   out.stats.seconds = timer.seconds();
   return out;
 }

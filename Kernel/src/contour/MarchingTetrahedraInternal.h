@@ -9,11 +9,14 @@
 
 #include "tetviz/contour/IntervalTree.h"
 #include "tetviz/contour/MarchingTetrahedra.h"
+#include "tetviz/mesh/Geometry.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -57,6 +60,32 @@ inline int classify(double f, double q)
 inline bool isNaN(double f)
 {
   return f != f;
+}
+
+/// Sign of det[p1-p0, p2-p0, p3-p0], exactly: the floating-point
+/// determinant decides when it clears Shewchuk's orient3d error bound
+/// (o3derrboundA; the differences are formed against p3 as in his
+/// orient3dfast), otherwise CGAL's exact predicate does.
+inline int orientationSign(const std::array<Vec3, 4>& P)
+{
+  const double adx = P[0][0] - P[3][0], bdx = P[1][0] - P[3][0], cdx = P[2][0] - P[3][0];
+  const double ady = P[0][1] - P[3][1], bdy = P[1][1] - P[3][1], cdy = P[2][1] - P[3][1];
+  const double adz = P[0][2] - P[3][2], bdz = P[1][2] - P[3][2], cdz = P[2][2] - P[3][2];
+  const double bdxcdy = bdx * cdy, cdxbdy = cdx * bdy;
+  const double cdxady = cdx * ady, adxcdy = adx * cdy;
+  const double adxbdy = adx * bdy, bdxady = bdx * ady;
+  // Shewchuk's orient3d(a,b,c,d) is positive when d lies below the plane of
+  // a,b,c seen counter-clockwise from above: it equals -det[b-a, c-a, d-a].
+  const double det = adz * (bdxcdy - cdxbdy) + bdz * (cdxady - adxcdy) + cdz * (adxbdy - bdxady);
+  const double permanent = (std::fabs(bdxcdy) + std::fabs(cdxbdy)) * std::fabs(adz) +
+    (std::fabs(cdxady) + std::fabs(adxcdy)) * std::fabs(bdz) + (std::fabs(adxbdy) + std::fabs(bdxady)) * std::fabs(cdz);
+  constexpr double eps = 1.1102230246251565e-16; // 2^-53
+  const double errbound = (7.0 + 56.0 * eps) * eps * permanent;
+  if (det > errbound)
+    return -1; // orient3d > 0  <=>  det[b-a, c-a, d-a] < 0
+  if (-det > errbound)
+    return 1;
+  return orientationExact(P[0], P[1], P[2], P[3]);
 }
 
 // Orientation[] mark of a tet with a point id out of range.
@@ -122,6 +151,14 @@ public:
       std::copy(this->Data.get(), this->Data.get() + this->Size, p.get());
       this->Data = std::move(p);
       this->Capacity = n;
+    }
+  }
+  /// Capacity for n values, growing geometrically (for pushes of unknown total).
+  void ensure(std::size_t n)
+  {
+    if (n > this->Capacity)
+    {
+      this->reserve(std::max<std::size_t>(n, std::max<std::size_t>(2 * this->Capacity, 256)));
     }
   }
   void push_back(const T& v) { this->Data[this->Size++] = v; }

@@ -294,4 +294,34 @@ private:
   mutable std::mutex ScratchMutex;
 };
 
+/// The first-request path: the isosurfaces of a mesh seen for the first time,
+/// with nothing built beforehand (no EdgeTable, FaceAdjacency, IntervalTree,
+/// extractor set-up, nor gradients of the whole mesh). One parallel scan of
+/// the tets per isovalue; exact orientations of the active tets only; the
+/// isosurface vertices shared through a hash of the crossed edges of the
+/// active tets (O(k)); class-5 faces (all three vertices exactly on q) decided
+/// from a local table of the faces lying on the isovalue (rare), with the same
+/// rule as with a FaceAdjacency (boundary, plateau, Figure 2.4, non-manifold);
+/// normals (when asked) from the vertex gradients of the needed points only.
+///
+/// The output is identical to MarchingTetrahedra::extract (full scan or tree,
+/// sortActiveCells on) with the adjacency (options.useAdjacency; off: the
+/// thesis rule, as without adjacency) and tetviz::vertexGradients: the same
+/// triangles in the same order, the same vertex numbering, bitwise the same
+/// points, sources and normals, and the same counters. Point ids must fit in
+/// 31 bits (else Error: use MarchingTetrahedra).
+struct DirectExtractOptions
+{
+  MarchingTetrahedraOptions mt; // useAdjacency, shortestDiagonal, computeSources, grainSize
+  /// Vertex normals: from `gradients` when given (3 per point), else from the
+  /// gradients of the points the isosurface needs (tetviz::vertexGradients's
+  /// values, computed only there).
+  bool normals = false;
+  const std::vector<double>* gradients = nullptr;
+};
+MarchingTetrahedraStats extractDirect(const MeshView& mesh, const std::vector<double>& isovalues,
+  IsosurfaceSink& sink, const DirectExtractOptions& options = {}, const Monitor& m = silentMonitor());
+Isosurface extractDirect(const MeshView& mesh, const std::vector<double>& isovalues,
+  const DirectExtractOptions& options = {}, const Monitor& m = silentMonitor());
+
 } // namespace tetviz

@@ -1,0 +1,782 @@
+// TetViz kernel: Marching Tetrahedra without any set-up, for the first
+// isosurface of a mesh (tetviz::extractDirect, MarchingTetrahedra.h).
+//
+// Per isovalue:
+//  A  parallel scan of every tet in fixed chunks: classification, the exact
+//     orientation of the active tets only (orientationSign), the crossed edges
+//     as occurrences (point pair, interpolation parameter, whether the tet may
+//     own the edge: non-flat), triangles whose corners refer to occurrences or
+//     grey points; faces with three vertices exactly on q recorded (rare);
+//  F  class-5 decisions from those faces (the FaceAdjacency rule, computed
+//     from the tets on the face instead of the adjacency);
+//  B  an open-addressing table of the crossed edges (size 2x the
+//     occurrences), the owner of an edge = its occurrence in the smallest
+//     non-flat tet (an atomic min): MarchingTetrahedra's edge owner;
+//  C  vertex numbering: owners in (tet, local edge) order, then the extras
+//     (grey points, edges of flat tets only) at their first use in triangle
+//     order, exactly as MarchingTetrahedra numbers them;
+//  E  the sink's storage, positions/sources/normals, corners, tets, offsets.
+// Normals without given gradients: tetviz::vertexGradients at the needed
+// points only (the same sums in the same order: ascending tet per point).
+#include "MarchingTetrahedraInternal.h"
+
+#include "tetviz/mesh/Geometry.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+namespace tetviz
+{
+using namespace mtdetail;
+
+namespace
+{
+constexpr std::uint64_t kEmptyKey = ~std::uint64_t(0);
+constexpr std::uint64_t kNoOwner = ~std::uint64_t(0);
+constexpr std::uint64_t kExtraTag = std::uint64_t(1) << 62; // best[] of an edge numbered as an extra
+constexpr std::uint64_t kPointCorner = std::uint64_t(1) << 63;
+
+struct Occurrence
+{
+  std::uint64_t key; // a << 32 | b, a < b
+  Id a, b;
+  double t;
+  std::uint32_t mayOwn;
+  std::uint32_t slot; // in the edge table (pass B)
+};
+
+struct GreyFace
+{
+  Id key[3]; // sorted point ids
+  Id tet;
+  int other; // class of the tet's fourth vertex: 0 black, 1 grey, 2 white, 3 NaN
+  bool operator<(const GreyFace& o) const
+  {
+    if (key[0] != o.key[0])
+      return key[0] < o.key[0];
+    if (key[1] != o.key[1])
+      return key[1] < o.key[1];
+    if (key[2] != o.key[2])
+      return key[2] < o.key[2];
+    return tet < o.tet;
+  }
+};
+
+struct PendingFace
+{
+  Id key[3];
+  Id tet;
+  std::int64_t tri; // triangle index in the chunk, -1: dropped as degenerate
+  bool white;
+};
+
+struct DirectChunk
+{
+  PodBuffer<std::uint64_t> corners; // 3 per triangle: occurrence index, or kPointCorner | point
+  PodBuffer<Id> tets;               // 1 per triangle; -1: class-5 facet not emitted
+  PodBuffer<Occurrence> occ;
+  std::vector<std::uint32_t> extraPos; // corners that may be extras (grey points, flat tets)
+  std::vector<GreyFace> faces;
+  std::vector<PendingFace> pending;
+  MarchingTetrahedraStats stats;
+  bool bad = false;
+  Id triBase = 0, vertexBase = 0, owners = 0;
+};
+
+void addCounters(MarchingTetrahedraStats& s, const MarchingTetrahedraStats& t)
+{
+  s.cellsProcessed += t.cellsProcessed;
+  for (int i = 0; i < 6; ++i)
+    s.cellsPerClass[i] += t.cellsPerClass[i];
+  s.skippedNaN += t.skippedNaN;
+  s.droppedDegenerate += t.droppedDegenerate;
+  s.droppedZeroArea += t.droppedZeroArea;
+  s.faceThesisRule += t.faceThesisRule;
+  s.faceBoundary += t.faceBoundary;
+  s.facePlateau += t.facePlateau;
+  s.faceExtremumEmitted += t.faceExtremumEmitted;
+  s.faceExtremumSkipped += t.faceExtremumSkipped;
+  s.faceNonManifold += t.faceNonManifold;
+  s.faceEmitted += t.faceEmitted;
+}
+
+inline std::uint64_t hashKey(std::uint64_t k)
+{
+  k ^= k >> 33;
+  k *= 0xff51afd7ed558ccdULL;
+  k ^= k >> 33;
+  k *= 0xc4ceb9fe1a85ec53ULL;
+  k ^= k >> 33;
+  return k;
+}
+
+inline void sort3(Id k[3])
+{
+  if (k[0] > k[1])
+    std::swap(k[0], k[1]);
+  if (k[1] > k[2])
+    std::swap(k[1], k[2]);
+  if (k[0] > k[1])
+    std::swap(k[0], k[1]);
+}
+
+// Per-isovalue work of extractDirect.
+struct DirectRun
+{
+  const MeshView& mesh;
+  const DirectExtractOptions& opt;
+  double q;
+  Id grain;
+  Id nChunks;
+  std::vector<DirectChunk> chunks;
+
+  DirectRun(const MeshView& m, const DirectExtractOptions& o, double value)
+    : mesh(m)
+    , opt(o)
+    , q(value)
+  {
+    const Id nt = m.numberOfTets();
+    grain = std::min<Id>(kMaxGrain, std::max<Id>(1024, o.mt.grainSize));
+    nChunks = (nt + grain - 1) / grain;
+    chunks.resize(static_cast<std::size_t>(nChunks));
+  }
+
+  template <class S>
+  void scan(const S* s, int stride, int comp, const Monitor& m);
+  void decideFaces(MarchingTetrahedraStats& stats);
+  template <class S>
+  void output(const S* s, int stride, int comp, std::int32_t j, IsosurfaceSink& sink, MarchingTetrahedraStats& stats,
+    const Monitor& m);
+};
+
+template <class S>
+void DirectRun::scan(const S* s, int stride, int comp, const Monitor& m)
+{
+  const CaseTable& table = caseTable();
+  const Id nt = mesh.numberOfTets();
+  const Id np = mesh.numberOfPoints();
+  const bool faceRule = opt.mt.useAdjacency;
+  const bool shortest = opt.mt.shortestDiagonal;
+  const double q = this->q;
+  auto value = [&](Id p) { return static_cast<double>(s[p * stride + comp]); };
+  auto edgePoint = [&](Id a, Id b) -> Vec3 {
+    const double fa = value(a);
+    const double t = (q - fa) / (value(b) - fa);
+    const Vec3 pa = mesh.points[a];
+    const Vec3 pb = mesh.points[b];
+    return { pa[0] + t * (pb[0] - pa[0]), pa[1] + t * (pb[1] - pa[1]), pa[2] + t * (pb[2] - pa[2]) };
+  };
+  auto processChunk = [&](Id c) {
+    DirectChunk& co = chunks[c];
+    const Id i0 = c * grain, i1 = std::min(nt, i0 + grain);
+    for (Id t = i0; t < i1; ++t)
+    {
+      const Id* v = mesh.tets[t];
+      if (v[0] < 0 || v[1] < 0 || v[2] < 0 || v[3] < 0 || v[0] >= np || v[1] >= np || v[2] >= np || v[3] >= np)
+      {
+        co.bad = true;
+        continue;
+      }
+      double f[4];
+      bool nan = false;
+      int code = 0, grey = 0;
+      for (int k = 0, p3 = 1; k < 4; ++k, p3 *= 3)
+      {
+        f[k] = value(v[k]);
+        nan = nan || isNaN(f[k]);
+        code += classify(f[k], q) * p3;
+        grey += f[k] == q;
+      }
+      ++co.stats.cellsProcessed;
+      if (grey >= 3 && faceRule)
+      {
+        // the faces lying on the isovalue: what the adjacency would tell
+        for (int x = 0; x < 4; ++x)
+        {
+          if (f[(x + 1) & 3] == q && f[(x + 2) & 3] == q && f[(x + 3) & 3] == q)
+          {
+            GreyFace g;
+            g.key[0] = v[(x + 1) & 3], g.key[1] = v[(x + 2) & 3], g.key[2] = v[(x + 3) & 3];
+            sort3(g.key);
+            g.tet = t;
+            g.other = isNaN(f[x]) ? 3 : classify(f[x], q);
+            co.faces.push_back(g);
+          }
+        }
+      }
+      if (nan)
+      {
+        ++co.stats.skippedNaN;
+        continue;
+      }
+      const CaseEntry& e = table.entries[code];
+      ++co.stats.cellsPerClass[e.cls];
+      if (e.size == 0)
+        continue;
+      const std::array<Vec3, 4> P = mesh.corners(t);
+      const int orient = orientationSign(P);
+      PendingFace* pend = nullptr;
+      if (e.cls == 5)
+      {
+        const int x = e.faceVertex;
+        const bool white = f[x] > q;
+        if (!faceRule)
+        {
+          ++co.stats.faceThesisRule;
+          if (!white)
+            continue;
+          ++co.stats.faceEmitted;
+        }
+        else
+        {
+          PendingFace pf;
+          pf.key[0] = v[(x + 1) & 3], pf.key[1] = v[(x + 2) & 3], pf.key[2] = v[(x + 3) & 3];
+          sort3(pf.key);
+          pf.tet = t;
+          pf.tri = -1;
+          pf.white = white;
+          co.pending.push_back(pf);
+          pend = &co.pending.back();
+        }
+      }
+      // crossed edges as occurrences, in local edge order (the owner's order)
+      co.occ.ensure(co.occ.size() + 6);
+      co.corners.ensure(co.corners.size() + 6);
+      co.tets.ensure(co.tets.size() + 2);
+      std::uint32_t occOf[6];
+      for (int lk = 0; lk < 6; ++lk)
+      {
+        const int ia = kTetEdge[lk][0], ib = kTetEdge[lk][1];
+        const double fa = f[ia], fb = f[ib];
+        if ((fa < q && fb > q) || (fa > q && fb < q))
+        {
+          const bool swap = v[ib] < v[ia];
+          const Id a = swap ? v[ib] : v[ia];
+          const Id b = swap ? v[ia] : v[ib];
+          const double ga = swap ? fb : fa, gb = swap ? fa : fb;
+          occOf[lk] = static_cast<std::uint32_t>(co.occ.size());
+          Occurrence o;
+          o.key = (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint64_t>(b);
+          o.a = a, o.b = b;
+          o.t = (q - ga) / (gb - ga);
+          o.mayOwn = orient != 0;
+          o.slot = 0;
+          co.occ.push_back(o);
+        }
+      }
+      std::uint64_t k[4];   // corner identity (degeneracy test)
+      std::uint64_t ref[4]; // corner reference
+      Id ea[4], eb[4];
+      for (int c2 = 0; c2 < e.size; ++c2)
+      {
+        const std::uint8_t pc = e.poly[c2];
+        if (pc >= kGrey)
+        {
+          k[c2] = ref[c2] = kPointCorner | static_cast<std::uint64_t>(v[pc - kGrey]);
+        }
+        else
+        {
+          const Occurrence& o = co.occ[occOf[pc]];
+          k[c2] = o.key;
+          ref[c2] = occOf[pc];
+          ea[c2] = o.a, eb[c2] = o.b;
+        }
+      }
+      const bool flip = orient < 0;
+      Vec3 cp[4];
+      if (orient == 0)
+      {
+        for (int c2 = 0; c2 < e.size; ++c2)
+        {
+          const std::uint8_t pc = e.poly[c2];
+          cp[c2] = pc >= kGrey ? mesh.points[v[pc - kGrey]] : edgePoint(ea[c2], eb[c2]);
+        }
+      }
+      auto emitTri = [&](int ia, int ib, int ic) {
+        if (k[ia] == k[ib] || k[ib] == k[ic] || k[ia] == k[ic])
+        {
+          ++co.stats.droppedDegenerate;
+          return;
+        }
+        if (orient == 0)
+        {
+          const Vec3 n = cross(sub(cp[ib], cp[ia]), sub(cp[ic], cp[ia]));
+          if (n[0] == 0.0 && n[1] == 0.0 && n[2] == 0.0)
+          {
+            ++co.stats.droppedZeroArea;
+            return;
+          }
+        }
+        const int second = flip ? ic : ib, third = flip ? ib : ic;
+        const std::uint32_t pos = static_cast<std::uint32_t>(co.corners.size());
+        const int order[3] = { ia, second, third };
+        for (int r = 0; r < 3; ++r)
+        {
+          co.corners.push_back(ref[order[r]]);
+          if ((ref[order[r]] & kPointCorner) || orient == 0)
+            co.extraPos.push_back(pos + r);
+        }
+        if (pend)
+          pend->tri = static_cast<std::int64_t>(co.tets.size());
+        co.tets.push_back(t);
+      };
+      if (e.size == 3)
+      {
+        emitTri(0, 1, 2);
+      }
+      else
+      {
+        bool diag02 = true;
+        if (shortest)
+        {
+          Vec3 p[4];
+          for (int c2 = 0; c2 < 4; ++c2)
+            p[c2] = edgePoint(ea[c2], eb[c2]);
+          const Vec3 d02 = sub(p[2], p[0]);
+          const Vec3 d13 = sub(p[3], p[1]);
+          diag02 = dot(d02, d02) <= dot(d13, d13);
+        }
+        if (diag02)
+        {
+          emitTri(0, 1, 2);
+          emitTri(0, 2, 3);
+        }
+        else
+        {
+          emitTri(1, 2, 3);
+          emitTri(1, 3, 0);
+        }
+      }
+    }
+  };
+  constexpr Id kChunksPerBlock = 64;
+  for (Id b0 = 0; b0 < nChunks; b0 += kChunksPerBlock)
+  {
+    m.checkAbort();
+    const Id b1 = std::min(nChunks, b0 + kChunksPerBlock);
+    forChunks(b1 - b0, [&](Id c) { processChunk(b0 + c); });
+  }
+}
+
+// Class-5 facets: the FaceAdjacency rule of MarchingTetrahedra, with the tets
+// on each face found among the recorded faces (every tet containing a face
+// whose three vertices are on q recorded it).
+void DirectRun::decideFaces(MarchingTetrahedraStats& stats)
+{
+  std::vector<GreyFace> faces;
+  bool any = false;
+  for (const DirectChunk& co : chunks)
+  {
+    any = any || !co.pending.empty();
+  }
+  if (!any)
+    return;
+  for (const DirectChunk& co : chunks)
+    faces.insert(faces.end(), co.faces.begin(), co.faces.end());
+  std::sort(faces.begin(), faces.end());
+  for (DirectChunk& co : chunks)
+  {
+    for (const PendingFace& pf : co.pending)
+    {
+      GreyFace probe;
+      probe.key[0] = pf.key[0], probe.key[1] = pf.key[1], probe.key[2] = pf.key[2];
+      probe.tet = -1;
+      auto lo = std::lower_bound(faces.begin(), faces.end(), probe);
+      auto hi = lo;
+      while (hi != faces.end() && hi->key[0] == pf.key[0] && hi->key[1] == pf.key[1] && hi->key[2] == pf.key[2])
+        ++hi;
+      const Id onFace = static_cast<Id>(hi - lo); // tets on the face, this one included
+      bool emit = pf.white;
+      if (onFace <= 1)
+      {
+        emit = true;
+        ++stats.faceBoundary;
+      }
+      else if (onFace > 2)
+      {
+        ++stats.faceNonManifold;
+      }
+      else
+      {
+        const GreyFace& n = lo->tet == pf.tet ? *(lo + 1) : *lo;
+        const int mine = pf.white ? 2 : 0;
+        if (n.other == 1 || n.other == 3)
+        {
+          emit = true;
+          ++stats.facePlateau;
+        }
+        else if (n.other == mine)
+        {
+          emit = pf.tet < n.tet;
+          ++(emit ? stats.faceExtremumEmitted : stats.faceExtremumSkipped);
+        }
+        else
+        {
+          ++stats.faceThesisRule;
+        }
+      }
+      if (emit)
+        ++stats.faceEmitted;
+      else if (pf.tri >= 0)
+        co.tets[static_cast<std::size_t>(pf.tri)] = -1;
+    }
+  }
+}
+
+// The vertex gradients (tetviz::vertexGradients, default options) of the
+// marked points only; the same per-tet gradients and solid angles, summed
+// in ascending tet order per point: bitwise the same values.
+void gradientsAt(const MeshView& mesh, const std::vector<std::uint8_t>& marked, const std::vector<Id>& points,
+  std::vector<Id>& index, std::vector<double>& out)
+{
+  const Id nt = mesh.numberOfTets();
+  const Id grain = 8192;
+  const Id nChunks = (nt + grain - 1) / grain;
+  struct Contribution
+  {
+    Id point; // compact index
+    double a;
+    double g[3];
+  };
+  std::vector<std::vector<Contribution>> per(static_cast<std::size_t>(nChunks));
+  tbb::parallel_for(tbb::blocked_range<Id>(0, nChunks, 1), [&](const tbb::blocked_range<Id>& r) {
+    for (Id c = r.begin(); c != r.end(); ++c)
+    {
+      std::vector<Contribution>& out = per[c];
+      const Id t1 = std::min(nt, (c + 1) * grain);
+      for (Id t = c * grain; t < t1; ++t)
+      {
+        const Id* v = mesh.tets[t];
+        if (!(marked[v[0]] | marked[v[1]] | marked[v[2]] | marked[v[3]]))
+          continue;
+        const auto p = mesh.corners(t);
+        const std::array<double, 4> f = { mesh.scalars[v[0]], mesh.scalars[v[1]], mesh.scalars[v[2]],
+          mesh.scalars[v[3]] };
+        Vec3 g;
+        if (!tetGradient(p, f, g))
+          continue;
+        for (int k = 0; k < 4; ++k)
+        {
+          if (!marked[v[k]])
+            continue;
+          bool seen = false; // a repeated vertex: the tet is once in its star
+          for (int i = 0; i < k; ++i)
+            seen = seen || v[i] == v[k];
+          if (seen)
+            continue;
+          int kk = 0; // vertexGradients takes the first corner equal to the point
+          while (v[kk] != v[k])
+            ++kk;
+          Contribution ct;
+          ct.point = index[v[k]];
+          ct.a = solidAngle(p[kk], p[(kk + 1) % 4], p[(kk + 2) % 4], p[(kk + 3) % 4]);
+          ct.g[0] = g[0], ct.g[1] = g[1], ct.g[2] = g[2];
+          out.push_back(ct);
+        }
+      }
+    }
+  });
+  const std::size_t n = points.size();
+  std::vector<double> w(n, 0.0);
+  std::vector<double> acc(3 * n, 0.0);
+  for (const auto& list : per) // chunk order = tet order
+    for (const Contribution& ct : list)
+    {
+      w[ct.point] += ct.a;
+      for (int c = 0; c < 3; ++c)
+        acc[3 * ct.point + c] += ct.a * ct.g[c];
+    }
+  out.assign(3 * n, 0.0);
+  for (std::size_t i = 0; i < n; ++i)
+    if (w[i] > 0)
+      for (int c = 0; c < 3; ++c)
+        out[3 * i + c] = acc[3 * i + c] / w[i];
+}
+
+template <class S>
+void DirectRun::output(const S* s, int stride, int comp, std::int32_t j, IsosurfaceSink& sink,
+  MarchingTetrahedraStats& stats, const Monitor& m)
+{
+  const double q = this->q;
+  auto value = [&](Id p) { return static_cast<double>(s[p * stride + comp]); };
+  (void)value;
+  // ---- B: the table of crossed edges, owners by atomic min
+  Id nOcc = 0;
+  for (DirectChunk& co : chunks)
+  {
+    if (co.bad)
+      throw Error("extractDirect: a point id is out of range");
+    nOcc += static_cast<Id>(co.occ.size());
+  }
+  std::uint64_t cap = 64;
+  while (cap < 2 * static_cast<std::uint64_t>(nOcc) + 1)
+    cap <<= 1;
+  if (cap > (std::uint64_t(1) << 32))
+    throw Error("extractDirect: too many crossed edges");
+  const std::uint64_t mask = cap - 1;
+  std::unique_ptr<std::uint64_t[]> keys(new std::uint64_t[cap]);
+  std::unique_ptr<std::uint64_t[]> best(new std::uint64_t[cap]);
+  std::unique_ptr<Id[]> vid(new Id[cap]);
+  tbb::parallel_for(tbb::blocked_range<std::uint64_t>(0, cap, 1 << 15), [&](const tbb::blocked_range<std::uint64_t>& r) {
+    std::fill(keys.get() + r.begin(), keys.get() + r.end(), kEmptyKey);
+    std::fill(best.get() + r.begin(), best.get() + r.end(), kNoOwner);
+  });
+  std::uint64_t* K = keys.get();
+  std::uint64_t* B = best.get();
+  forChunks(nChunks, [&](Id c) {
+    DirectChunk& co = chunks[c];
+    const std::size_t n = co.occ.size();
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      Occurrence& o = co.occ[i];
+      std::uint64_t h = hashKey(o.key) & mask;
+      for (;;)
+      {
+        std::uint64_t cur = __atomic_load_n(K + h, __ATOMIC_RELAXED);
+        if (cur == kEmptyKey)
+        {
+          if (__atomic_compare_exchange_n(K + h, &cur, o.key, false, __ATOMIC_RELAXED, __ATOMIC_RELAXED))
+            break;
+        }
+        if (cur == o.key)
+          break;
+        h = (h + 1) & mask;
+      }
+      o.slot = static_cast<std::uint32_t>(h);
+      if (o.mayOwn)
+      {
+        const std::uint64_t mine = (static_cast<std::uint64_t>(c) << 32) | i;
+        std::uint64_t cur = __atomic_load_n(B + h, __ATOMIC_RELAXED);
+        while (mine < cur && !__atomic_compare_exchange_n(B + h, &cur, mine, true, __ATOMIC_RELAXED, __ATOMIC_RELAXED))
+        {
+        }
+      }
+    }
+  });
+  // ---- C: owners counted and numbered in chunk order
+  forChunks(nChunks, [&](Id c) {
+    DirectChunk& co = chunks[c];
+    Id n = 0;
+    for (std::size_t i = 0; i < co.occ.size(); ++i)
+      n += co.occ[i].mayOwn && B[co.occ[i].slot] == ((static_cast<std::uint64_t>(c) << 32) | i);
+    co.owners = n;
+  });
+  Id nOwned = 0, nTri = 0;
+  for (DirectChunk& co : chunks)
+  {
+    addCounters(stats, co.stats);
+    co.vertexBase = nOwned;
+    nOwned += co.owners;
+    co.triBase = nTri;
+    for (std::size_t i = 0; i < co.tets.size(); ++i)
+      nTri += co.tets[i] >= 0;
+  }
+  forChunks(nChunks, [&](Id c) {
+    DirectChunk& co = chunks[c];
+    Id next = co.vertexBase;
+    for (std::size_t i = 0; i < co.occ.size(); ++i)
+      if (co.occ[i].mayOwn && B[co.occ[i].slot] == ((static_cast<std::uint64_t>(c) << 32) | i))
+        vid[co.occ[i].slot] = next++;
+  });
+  // extras at their first use, in triangle order (grey points; edges of flat tets only)
+  struct Extra
+  {
+    Id a, b;
+    double t;
+  };
+  std::vector<Extra> extras;
+  std::unordered_map<Id, Id> pointExtra;
+  for (DirectChunk& co : chunks)
+  {
+    for (const std::uint32_t pos : co.extraPos)
+    {
+      if (co.tets[pos / 3] < 0)
+        continue; // class-5 facet not emitted
+      const std::uint64_t r = co.corners[pos];
+      if (r & kPointCorner)
+      {
+        const Id p = static_cast<Id>(r & ~kPointCorner);
+        if (pointExtra.emplace(p, nOwned + static_cast<Id>(extras.size())).second)
+          extras.push_back(Extra{ p, p, 0.0 });
+      }
+      else
+      {
+        const Occurrence& o = co.occ[r];
+        std::uint64_t& b = B[o.slot];
+        if (b == kNoOwner)
+        {
+          b = kExtraTag;
+          vid[o.slot] = nOwned + static_cast<Id>(extras.size());
+          extras.push_back(Extra{ o.a, o.b, o.t });
+        }
+      }
+    }
+  }
+  const Id nV = nOwned + static_cast<Id>(extras.size());
+
+  // ---- normals: the gradients of the needed points (when not given)
+  const bool wantNormals = opt.normals;
+  const double* grad = nullptr;
+  std::vector<double> local;
+  std::vector<Id> index;
+  const bool useIndex = wantNormals && !opt.gradients;
+  if (wantNormals && opt.gradients)
+  {
+    if (static_cast<Id>(opt.gradients->size()) != 3 * mesh.numberOfPoints())
+      throw Error("extractDirect: gradients must have 3 values per point");
+    grad = opt.gradients->data();
+  }
+  else if (useIndex && nV > 0)
+  {
+    const Id np = mesh.numberOfPoints();
+    std::vector<std::uint8_t> marked(static_cast<std::size_t>(np), 0);
+    index.assign(static_cast<std::size_t>(np), -1);
+    std::vector<Id> pts;
+    auto mark = [&](Id p) {
+      if (!marked[p])
+      {
+        marked[p] = 1;
+        index[p] = static_cast<Id>(pts.size());
+        pts.push_back(p);
+      }
+    };
+    for (const DirectChunk& co : chunks)
+      for (std::size_t i = 0; i < co.occ.size(); ++i)
+        mark(co.occ[i].a), mark(co.occ[i].b);
+    for (const Extra& x : extras)
+      mark(x.a), mark(x.b);
+    gradientsAt(mesh, marked, pts, index, local);
+    grad = local.data();
+  }
+  m.checkAbort();
+
+  // ---- E: the caller's storage and the output
+  const IsosurfaceBlock blk = sink.allocate(j, nTri, nV);
+  if ((!blk.points && !blk.pointsFloat && nV > 0) || (!blk.triangles && nTri > 0))
+    throw Error("extractDirect: the sink gave no point or triangle storage");
+  const bool sources = opt.mt.computeSources && blk.sources;
+  const bool normals = grad && (blk.normals || blk.normalsFloat);
+  const Id* gIndex = useIndex ? index.data() : nullptr;
+  auto writeAll = [&](auto* X) {
+    auto writeVertex = [&](Id v, Id a, Id b, double t) {
+      const double pa[3] = { static_cast<double>(X[3 * a]), static_cast<double>(X[3 * a + 1]),
+        static_cast<double>(X[3 * a + 2]) };
+      double x[3];
+      if (a == b)
+      {
+        x[0] = pa[0], x[1] = pa[1], x[2] = pa[2];
+      }
+      else
+      {
+        for (int c = 0; c < 3; ++c)
+          x[c] = pa[c] + t * (static_cast<double>(X[3 * b + c]) - pa[c]);
+      }
+      if (blk.points)
+      {
+        for (int c = 0; c < 3; ++c)
+          blk.points[3 * v + c] = x[c];
+      }
+      else
+      {
+        for (int c = 0; c < 3; ++c)
+          blk.pointsFloat[3 * v + c] = static_cast<float>(x[c]);
+      }
+      if (sources)
+        blk.sources[v] = IsoVertexSource{ a, b, t };
+      if (normals)
+      {
+        const double* ga = grad + 3 * (gIndex ? gIndex[a] : a);
+        const double* gb = grad + 3 * (gIndex ? gIndex[b] : b);
+        double nrm[3];
+        for (int c = 0; c < 3; ++c)
+          nrm[c] = (1.0 - t) * ga[c] + t * gb[c];
+        const double len = std::sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
+        for (int c = 0; c < 3; ++c)
+        {
+          const double o = len > 0 ? nrm[c] / len : 0.0;
+          if (blk.normals)
+            blk.normals[3 * v + c] = o;
+          else
+            blk.normalsFloat[3 * v + c] = static_cast<float>(o);
+        }
+      }
+    };
+    forChunks(nChunks, [&](Id c) {
+      DirectChunk& co = chunks[c];
+      for (std::size_t i = 0; i < co.occ.size(); ++i)
+      {
+        const Occurrence& o = co.occ[i];
+        if (o.mayOwn && B[o.slot] == ((static_cast<std::uint64_t>(c) << 32) | i))
+          writeVertex(vid[o.slot], o.a, o.b, o.t);
+      }
+      Id out = co.triBase;
+      const std::size_t ntc = co.tets.size();
+      for (std::size_t i = 0; i < ntc; ++i)
+      {
+        if (co.tets[i] < 0)
+          continue;
+        for (int r = 0; r < 3; ++r)
+        {
+          const std::uint64_t ref = co.corners[3 * i + r];
+          const Id id = (ref & kPointCorner) ? pointExtra.find(static_cast<Id>(ref & ~kPointCorner))->second
+                                             : vid[co.occ[ref].slot];
+          blk.triangles[3 * out + r] = blk.vertexBase + id;
+        }
+        if (blk.triangleTet)
+          blk.triangleTet[out] = co.tets[i];
+        if (blk.offsets)
+          blk.offsets[out] = blk.offsetBase + 3 * out;
+        ++out;
+      }
+    });
+    for (std::size_t x = 0; x < extras.size(); ++x)
+      writeVertex(nOwned + static_cast<Id>(x), extras[x].a, extras[x].b, extras[x].t);
+  };
+  if (mesh.points.type == ValueType::Float32)
+    writeAll(static_cast<const float*>(mesh.points.data));
+  else
+    writeAll(static_cast<const double*>(mesh.points.data));
+  if (blk.offsets)
+    blk.offsets[nTri] = blk.offsetBase + 3 * nTri;
+  (void)q;
+}
+
+} // namespace
+
+MarchingTetrahedraStats extractDirect(const MeshView& mesh, const std::vector<double>& isovalues,
+  IsosurfaceSink& sink, const DirectExtractOptions& options, const Monitor& m)
+{
+  Timer timer;
+  if (!mesh.hasScalars())
+    throw Error("extractDirect: the mesh has no scalars");
+  if (mesh.scalars.size() < mesh.numberOfPoints())
+    throw Error("extractDirect: fewer scalars than points");
+  if (mesh.numberOfPoints() >= (Id(1) << 31))
+    throw Error("extractDirect: point ids must fit in 31 bits");
+  MarchingTetrahedraStats stats;
+  for (std::size_t j = 0; j < isovalues.size(); ++j)
+  {
+    const double q = isovalues[j];
+    if (isNaN(q))
+      throw Error("MarchingTetrahedra: the isovalue is NaN");
+    m.report(static_cast<double>(j) / static_cast<double>(isovalues.size()), "marching tetrahedra (direct)");
+    DirectRun run(mesh, options, q);
+    mesh.scalars.visit([&](auto* s, int stride, int comp) {
+      run.scan(s, stride, comp, m);
+      run.decideFaces(stats);
+      run.output(s, stride, comp, static_cast<std::int32_t>(j), sink, stats, m);
+    });
+  }
+  m.report(1.0, "marching tetrahedra (direct)");
+  stats.seconds = timer.seconds();
+  return stats;
+}
+
+} // namespace tetviz
