@@ -51,6 +51,12 @@ struct tvIntervalTreeContour::Cache
   bool HaveGradients = false;
   tetviz::IntervalTree Tree;
   bool HaveTree = false;
+  // isovalues extracted by the direct scan so far (lazy build)
+  long long DirectIsovalues = 0;
+  // the tets the edge table and the adjacency were built on (kept for a new field)
+  vtkDataArray* CellsArray = nullptr;
+  vtkMTimeType CellsMTime = 0;
+  vtkMTimeType PointsMTime = 0;
   // the extractor keeps its vertex-numbering scratch between executions
   std::unique_ptr<tetviz::MarchingTetrahedra> Extractor;
   bool ExtractorAdjacency = false;
@@ -87,6 +93,7 @@ void tvIntervalTreeContour::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "UseAdjacency: " << this->UseAdjacency << "\n";
   os << indent << "TetsPerHex: " << this->TetsPerHex << "\n";
   os << indent << "ShortestDiagonal: " << this->ShortestDiagonal << "\n";
+  os << indent << "LazyBuildIsovalues: " << this->LazyBuildIsovalues << "\n";
 }
 
 int tvIntervalTreeContour::FillInputPortInformation(int, vtkInformation* info)
@@ -144,8 +151,22 @@ int tvIntervalTreeContour::RequestData(
     c->ScalarsMTime == inScalars->GetMTime() && c->TetsPerHex == this->TetsPerHex;
   if (!hit)
   {
+    // a new field on the same tets (same connectivity and points, e.g. a new
+    // time step): the edge table and the face adjacency stay valid
+    std::unique_ptr<Cache> old = std::move(this->Cached);
     this->Cached.reset(new Cache);
     c = this->Cached.get();
+    vtkUnstructuredGrid* sameUg = vtkUnstructuredGrid::SafeDownCast(input);
+    if (old && old->Tets.GetPointer() == sameUg && sameUg && sameUg->GetCells() && sameUg->GetPoints() &&
+      old->CellsArray == sameUg->GetCells()->GetConnectivityArray() &&
+      old->CellsMTime == sameUg->GetCells()->GetMTime() && old->PointsMTime == sameUg->GetPoints()->GetMTime())
+    {
+      c->Edges = std::move(old->Edges);
+      c->HaveEdges = old->HaveEdges;
+      c->Adjacency = std::move(old->Adjacency);
+      c->HaveAdjacency = old->HaveAdjacency;
+    }
+    old.reset();
     c->Input = input;
     c->InputMTime = input->GetMTime();
     c->InputScalars = inScalars;
@@ -181,6 +202,12 @@ int tvIntervalTreeContour::RequestData(
         this->Cached.reset();
         return 0;
       }
+    }
+    if (c->Tets->GetCells() && c->Tets->GetPoints())
+    {
+      c->CellsArray = c->Tets->GetCells()->GetConnectivityArray();
+      c->CellsMTime = c->Tets->GetCells()->GetMTime();
+      c->PointsMTime = c->Tets->GetPoints()->GetMTime();
     }
     try
     {
@@ -292,7 +319,26 @@ int tvIntervalTreeContour::RequestData(
   offsets->SetValue(0, 0);
 
   tetviz::MarchingTetrahedraStats stats;
+  // lazy build: the first isovalues of a mesh and field by the direct scan
+  const bool direct = this->UseIntervalTree && !c->HaveTree &&
+    c->DirectIsovalues + numValues <= static_cast<long long>(this->LazyBuildIsovalues);
+  this->LastDirect = direct;
   const auto status = tvKernelBridge::runKernel(this, "isosurface", [&]() {
+    if (direct)
+    {
+      this->LastBuildSeconds = 0.0;
+      const auto tExtract = std::chrono::steady_clock::now();
+      tetviz::DirectExtractOptions o;
+      o.mt.useAdjacency = this->UseAdjacency;
+      o.mt.computeSources = this->InterpolateAttributes;
+      o.mt.shortestDiagonal = this->ShortestDiagonal;
+      o.normals = this->ComputeNormals;
+      o.gradients = c->HaveGradients ? &c->Gradients : nullptr;
+      stats = tetviz::extractDirect(mesh, values, sink, o, monitor);
+      c->DirectIsovalues += numValues;
+      this->LastExtractSeconds = seconds(tExtract);
+      return;
+    }
     if (!c->HaveEdges)
     {
       c->Edges = tetviz::buildEdgeTable(mesh.tets, mesh.numberOfPoints(), monitor);
@@ -312,6 +358,7 @@ int tvIntervalTreeContour::RequestData(
     {
       c->Tree.build(mesh, monitor);
       c->HaveTree = true;
+      ++this->NumberOfSearchBuilds;
       if (c->Tree.stats().skippedIntervals > 0)
       {
         vtkWarningMacro(<< c->Tree.stats().skippedIntervals << " cells have a NaN scalar and are skipped");
@@ -350,7 +397,7 @@ int tvIntervalTreeContour::RequestData(
     return 1;
   }
   this->LastActiveCells = stats.cellsProcessed;
-  if (stats.skippedNaN > 0 && !this->UseIntervalTree)
+  if (stats.skippedNaN > 0 && (!this->UseIntervalTree || direct))
   {
     vtkWarningMacro(<< stats.skippedNaN << " cells have a NaN scalar and are skipped");
   }

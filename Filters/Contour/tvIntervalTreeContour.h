@@ -21,10 +21,14 @@
  * points' precision; the kernel writes them, the connectivity and the source
  * cells straight into the output arrays (tetviz::IsosurfaceSink, no copy).
  *
- * The tree, the edge table, the face adjacency and the gradients are built
- * once per mesh and scalar field and kept between executions: changing only
- * the contour values re-runs the extraction alone (GetNumberOfTreeBuilds()
- * tells).
+ * The first isosurfaces of a mesh and field (LazyBuildIsovalues of them)
+ * come from one direct parallel scan that builds nothing (tetviz::extractDirect,
+ * the same output); after that the tree, the edge table, the face adjacency
+ * and the gradients are built once per mesh and scalar field and kept between
+ * executions: changing only the contour values re-runs the extraction alone
+ * (GetNumberOfTreeBuilds() counts the cache (re)creations,
+ * GetNumberOfSearchBuilds() the actual builds). A new field on the same tets
+ * keeps the edge table and the face adjacency.
  *
  * Input: a vtkUnstructuredGrid of tetrahedra. Any other vtkDataSet (image
  * data, structured or mixed-cell grids) is tetrahedralized first with
@@ -103,6 +107,18 @@ public:
   vtkBooleanMacro(ShortestDiagonal, bool);
   ///@}
 
+  ///@{
+  /// Lazy search structures: the first LazyBuildIsovalues isovalues
+  /// extracted on a mesh and field (counted over executions) are extracted by
+  /// one direct parallel scan that builds nothing beforehand
+  /// (tetviz::extractDirect: the same output); the request that would exceed
+  /// the count builds the edge table, face adjacency, gradients and interval
+  /// tree once, and every later request uses them. 0: build on the first
+  /// request. Default 4. Only with UseIntervalTree on.
+  vtkSetClampMacro(LazyBuildIsovalues, int, 0, VTK_INT_MAX);
+  vtkGetMacro(LazyBuildIsovalues, int);
+  ///@}
+
   /// Tets per hexahedron when the input must be tetrahedralized (5 or 6; default 6).
   vtkSetClampMacro(TetsPerHex, int, 5, 6);
   vtkGetMacro(TetsPerHex, int);
@@ -112,6 +128,11 @@ public:
   /// were (re)built, seconds spent in the last build, in the last active-cell
   /// query + extraction, and the number of active cells found.
   int GetNumberOfTreeBuilds() const { return this->NumberOfTreeBuilds; }
+  /// How many times the search structures (interval tree and the rest) were
+  /// actually built (lazily, see LazyBuildIsovalues); whether the last
+  /// execution used the direct scan.
+  int GetNumberOfSearchBuilds() const { return this->NumberOfSearchBuilds; }
+  bool GetLastExtractionWasDirect() const { return this->LastDirect; }
   double GetLastBuildSeconds() const { return this->LastBuildSeconds; }
   double GetLastExtractSeconds() const { return this->LastExtractSeconds; }
   vtkIdType GetLastNumberOfActiveCells() const { return this->LastActiveCells; }
@@ -140,7 +161,10 @@ protected:
   int TetsPerHex = 6;
   bool ShortestDiagonal = false;
 
+  int LazyBuildIsovalues = 4;
   int NumberOfTreeBuilds = 0;
+  int NumberOfSearchBuilds = 0;
+  bool LastDirect = false;
   double LastBuildSeconds = 0.0;
   double LastExtractSeconds = 0.0;
   vtkIdType LastActiveCells = 0;

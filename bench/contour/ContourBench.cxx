@@ -66,6 +66,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <functional>
 #include <numeric>
 #include <chrono>
 #include <cmath>
@@ -192,11 +193,14 @@ struct Row
   vtkIdType ours = 0, vtkTris = 0;
   double tOurs, tScan, tSpan, tVtkTree;
   double tSpanMerged = 0;
+  double tDirect = 0;
+  vtkIdType directTris = 0;
 };
 
 struct Peers
 {
-  vtkNew<tvIntervalTreeContour> ours;
+  vtkNew<tvIntervalTreeContour> ours;   // steady state: search structures built (LazyBuildIsovalues 0)
+  vtkNew<tvIntervalTreeContour> direct; // never builds: every request by the direct scan
   vtkNew<vtkContour3DLinearGrid> scan;
   vtkNew<vtkContour3DLinearGrid> span;
   vtkNew<vtkContour3DLinearGrid> withTree;
@@ -216,6 +220,8 @@ Row measure(Peers& p, double q, int repeat)
   r.q = q;
   r.tOurs = timeUpdate(p.ours.GetPointer(), q, repeat);
   r.ours = triangles(p.ours->GetOutput());
+  r.tDirect = timeUpdate(p.direct.GetPointer(), q, repeat);
+  r.directTris = triangles(p.direct->GetOutput());
   r.tScan = timeUpdate(p.scan.GetPointer(), q, repeat);
   r.vtkTris = triangles(p.scan->GetOutput());
   r.tSpan = timeUpdate(p.span.GetPointer(), q, repeat);
@@ -348,46 +354,123 @@ int main(int argc, char** argv)
         profileSide.c_str(), profile, sweep, static_cast<long long>(tris), cpu, wall);
       continue;
     }
-    // --- structures and time to the first isosurface (build included)
-    const double q0 = 0.5 * (range[0] + range[1]);
+    // --- the first isosurface of a mesh never seen before: a new
+    //     vtkUnstructuredGrid (deep copy, not timed) and a new filter for
+    //     every run, everything the filter builds included; best of 3.
+    //     One isovalue at 40% of the range.
+    const double q0 = range[0] + 0.4 * (range[1] - range[0]);
+    struct FirstResult
+    {
+      double ms = 1e300;
+      vtkIdType tris = 0;
+    };
+    auto firstIso = [&](const std::function<vtkAlgorithm*(vtkUnstructuredGrid*)>& make) {
+      FirstResult best;
+      for (int run = 0; run < 3; ++run)
+      {
+        auto fresh = vtkSmartPointer<vtkUnstructuredGrid>::New();
+        fresh->DeepCopy(g);
+        vtkAlgorithm* f = make(fresh);
+        const double t0 = now();
+        f->Update();
+        const double ms = 1e3 * (now() - t0);
+        best.ms = std::min(best.ms, ms);
+        best.tris = triangles(f->GetOutputDataObject(0));
+        f->Delete();
+      }
+      return best;
+    };
+    auto makeOurs = [&](int lazy, bool normals) {
+      return [=](vtkUnstructuredGrid* fresh) -> vtkAlgorithm* {
+        tvIntervalTreeContour* f = tvIntervalTreeContour::New();
+        f->SetInputData(fresh);
+        f->SetComputeNormals(normals);
+        f->InterpolateAttributesOff();
+        f->SetLazyBuildIsovalues(lazy);
+        f->SetValue(0, q0);
+        return f;
+      };
+    };
+    auto makeVtk = [&](bool merge, int tree) {
+      return [=](vtkUnstructuredGrid* fresh) -> vtkAlgorithm* {
+        vtkContour3DLinearGrid* f = vtkContour3DLinearGrid::New();
+        f->SetInputData(fresh);
+        f->SetMergePoints(merge);
+        if (tree == 1)
+        {
+          vtkNew<vtkSpanSpace> s;
+          f->UseScalarTreeOn();
+          f->SetScalarTree(s);
+        }
+        else if (tree == 2)
+        {
+          vtkNew<tvIntervalTree> s;
+          f->UseScalarTreeOn();
+          f->SetScalarTree(s);
+        }
+        f->SetValue(0, q0);
+        return f;
+      };
+    };
+    const FirstResult fDirect = firstIso(makeOurs(4, false));
+    const FirstResult fDirectN = firstIso(makeOurs(4, true));
+    const FirstResult fBuild = firstIso(makeOurs(0, false));
+    const FirstResult fVtkMerged = firstIso(makeVtk(true, 0));
+    const FirstResult fVtkScan = firstIso(makeVtk(false, 0));
+    const FirstResult fVtkSpan = firstIso(makeVtk(false, 1));
+    const FirstResult fVtkSpanMerged = firstIso(makeVtk(true, 1));
+    const FirstResult fVtkTvIT = firstIso(makeVtk(false, 2));
+    const double firstOurs = fBuild.ms, firstScan = fVtkScan.ms, firstSpan = fVtkSpan.ms, firstVtkTree = fVtkTvIT.ms;
+    if (fDirect.tris != fBuild.tris || fDirectN.tris != fBuild.tris)
+    {
+      std::printf("FAILED: first isosurface: direct %lld triangles, with the build %lld\n",
+        static_cast<long long>(fDirect.tris), static_cast<long long>(fBuild.tris));
+      status = 1;
+    }
+
+    // steady-state filters (the table and the sweep)
     p.ours->SetInputData(g);
     p.ours->ComputeNormalsOff();
     p.ours->InterpolateAttributesOff();
+    p.ours->SetLazyBuildIsovalues(0);
     p.ours->SetValue(0, q0);
-    double t0 = now();
     p.ours->Update();
-    const double firstOurs = 1e3 * (now() - t0);
+    p.direct->SetInputData(g);
+    p.direct->ComputeNormalsOff();
+    p.direct->InterpolateAttributesOff();
+    p.direct->SetLazyBuildIsovalues(VTK_INT_MAX);
+    p.direct->SetValue(0, q0);
+    p.direct->Update();
     p.scan->SetInputData(g);
     p.scan->SetValue(0, q0);
-    t0 = now();
     p.scan->Update();
-    const double firstScan = 1e3 * (now() - t0);
     p.span->SetInputData(g);
     p.span->UseScalarTreeOn();
     p.span->SetScalarTree(p.spanTree);
     p.span->SetValue(0, q0);
-    t0 = now();
     p.span->Update();
-    const double firstSpan = 1e3 * (now() - t0);
     p.withTree->SetInputData(g);
     p.withTree->UseScalarTreeOn();
     p.withTree->SetScalarTree(p.tvTree);
     p.withTree->SetValue(0, q0);
-    t0 = now();
     p.withTree->Update();
-    const double firstVtkTree = 1e3 * (now() - t0);
     p.spanMerged->SetInputData(g);
     p.spanMerged->MergePointsOn();
     p.spanMerged->UseScalarTreeOn();
     p.spanMerged->SetScalarTree(p.spanMergedTree);
     p.spanMerged->SetValue(0, q0);
     p.spanMerged->Update();
+    // TetViz's one-time cost of the tree path: the first request with every
+    // build (edge table, face adjacency, tree, extractor set-up) minus a
+    // steady request at the same value
+    const double steadyQ0 = timeUpdate(p.ours.GetPointer(), q0, std::max(repeat, 3));
+    const double oursOneTime = std::max(0.0, firstOurs - steadyQ0);
 
     // tree build alone: time and heap growth, each on a fresh tree
     size_t h0 = heapBytes();
     vtkNew<tvIntervalTree> it;
     it->SetDataSet(g);
-    t0 = now();
+    double t0 = now();
     it->BuildTree();
     const double itBuild = 1e3 * (now() - t0);
     const double itMiB = (heapBytes() - h0) / 1048576.0;
@@ -407,39 +490,51 @@ int main(int argc, char** argv)
       static_cast<long long>(it->GetNumberOfNodes()), it->GetDepth(),
       static_cast<long long>(it->GetNumberOfIntervals()), itBuild, itMiB);
     std::printf("vtkSpanSpace: build %.1f ms, %.1f MiB\n", ssBuild, ssMiB);
-    std::printf("first isosurface incl. build: tvIntervalTreeContour %.1f ms (tree, edge table, face adjacency), "
-                "VTK scan %.1f ms, VTK+SpanSpace %.1f ms, VTK+tvIntervalTree %.1f ms\n",
-      firstOurs, firstScan, firstSpan, firstVtkTree);
+    std::printf("first isosurface of a fresh mesh (new vtkUnstructuredGrid and filter each run, everything built "
+                "included, best of 3, isovalue %g = 40%% of the range, %lld triangles), ms:\n"
+                "  TetViz direct (default, lazy build) %.2f, with normals %.2f, TetViz building everything first %.2f\n"
+                "  VTK merged (MergePointsOn) %.2f, VTK fast path (unmerged) %.2f, VTK+SpanSpace %.2f, "
+                "VTK+SpanSpace merged %.2f, VTK+tvIntervalTree %.2f\n"
+                "  TetViz direct / VTK merged %.2f, / VTK fast %.2f\n",
+      q0, static_cast<long long>(fDirect.tris), fDirect.ms, fDirectN.ms, fBuild.ms, fVtkMerged.ms, fVtkScan.ms,
+      fVtkSpan.ms, fVtkSpanMerged.ms, fVtkTvIT.ms, fDirect.ms / fVtkMerged.ms, fDirect.ms / fVtkScan.ms);
+    std::printf("TetViz one-time cost of the tree path (first request with every build - steady request): %.1f ms\n",
+      oursOneTime);
     dj["interval_tree"] = { { "nodes", it->GetNumberOfNodes() }, { "depth", it->GetDepth() },
       { "intervals", it->GetNumberOfIntervals() }, { "build_ms", itBuild }, { "heap_mib", itMiB } };
     dj["span_space"] = { { "build_ms", ssBuild }, { "heap_mib", ssMiB } };
-    dj["first_isosurface_ms"] = { { "tetviz", firstOurs }, { "vtk_scan", firstScan }, { "vtk_spanspace", firstSpan },
-      { "vtk_tvintervaltree", firstVtkTree } };
+    dj["first_isosurface_ms"] = { { "isovalue", q0 }, { "triangles", fDirect.tris }, { "tetviz_direct", fDirect.ms },
+      { "tetviz_direct_normals", fDirectN.ms }, { "tetviz_build_all", fBuild.ms },
+      { "vtk_merged", fVtkMerged.ms }, { "vtk_scan", firstScan }, { "vtk_spanspace", firstSpan },
+      { "vtk_spanspace_merged", fVtkSpanMerged.ms }, { "vtk_tvintervaltree", firstVtkTree } };
+    dj["tetviz_one_time_ms"] = oursOneTime;
 
     // --- table (thesis values where given, else quantile-spread values)
     std::vector<double> qs = d.tableValues;
     if (qs.empty())
       for (double f : { 0.98, 0.9, 0.75, 0.5, 0.3, 0.1 })
         qs.push_back(range[0] + f * (range[1] - range[0]));
-    std::printf("\n%10s %9s %9s | %9s %9s %9s %9s %9s | %7s %7s %7s\n", "isovalue", "tris", "VTK tris", "TetViz",
-      "VTK scan", "VTK+Span", "VTK+tvIT", "Span+mrg", "/scan", "/Span", "/mrg");
+    std::printf("\n%10s %9s %9s | %9s %9s %9s %9s %9s %9s | %7s %7s %7s\n", "isovalue", "tris", "VTK tris", "TetViz",
+      "TV direct", "VTK scan", "VTK+Span", "VTK+tvIT", "Span+mrg", "/scan", "/Span", "/mrg");
     json rows = json::array();
     for (double q : qs)
     {
       const Row r = measure(p, q, repeat);
-      std::printf("%10.4f %9lld %9lld | %9.2f %9.2f %9.2f %9.2f %9.2f | %7.2f %7.2f %7.2f\n", q,
-        static_cast<long long>(r.ours), static_cast<long long>(r.vtkTris), r.tOurs, r.tScan, r.tSpan, r.tVtkTree,
+      std::printf("%10.4f %9lld %9lld | %9.2f %9.2f %9.2f %9.2f %9.2f %9.2f | %7.2f %7.2f %7.2f\n", q,
+        static_cast<long long>(r.ours), static_cast<long long>(r.vtkTris), r.tOurs, r.tDirect, r.tScan, r.tSpan,
+        r.tVtkTree,
         r.tSpanMerged, r.tOurs / r.tScan, r.tOurs / r.tSpan, r.tOurs / r.tSpanMerged);
       rows.push_back({ { "isovalue", q }, { "triangles", r.ours }, { "vtk_triangles", r.vtkTris },
-        { "tetviz_ms", r.tOurs }, { "vtk_scan_ms", r.tScan }, { "vtk_spanspace_ms", r.tSpan },
-        { "vtk_tvintervaltree_ms", r.tVtkTree }, { "vtk_spanspace_merged_ms", r.tSpanMerged } });
+        { "tetviz_ms", r.tOurs }, { "tetviz_direct_ms", r.tDirect }, { "vtk_scan_ms", r.tScan },
+        { "vtk_spanspace_ms", r.tSpan }, { "vtk_tvintervaltree_ms", r.tVtkTree },
+        { "vtk_spanspace_merged_ms", r.tSpanMerged } });
     }
     dj["table"] = rows;
 
     // --- sweep
     if (sweep > 0)
     {
-      std::vector<double> rSpan, rScan, rMerged, gainScan, gainSpan;
+      std::vector<double> rSpan, rScan, rMerged, gainScan, gainSpan, gainDirect, rDirectMerged;
       double worst = 0.0, worstQ = 0.0;
       json sw = json::array();
       for (int i = 1; i <= sweep; ++i)
@@ -454,6 +549,14 @@ int main(int argc, char** argv)
             static_cast<long long>(r.vtkTris));
           status = 1;
         }
+        if (r.directTris != r.ours)
+        {
+          std::printf("FAILED: direct path %lld triangles at %g, tree path %lld\n",
+            static_cast<long long>(r.directTris), q, static_cast<long long>(r.ours));
+          status = 1;
+        }
+        gainDirect.push_back(r.tDirect - r.tOurs);
+        rDirectMerged.push_back(r.tDirect / r.tSpanMerged);
         rSpan.push_back(r.tOurs / r.tSpan);
         rScan.push_back(r.tOurs / r.tScan);
         rMerged.push_back(r.tOurs / r.tSpanMerged);
@@ -465,7 +568,7 @@ int main(int argc, char** argv)
           worstQ = q;
         }
         sw.push_back({ { "isovalue", q }, { "triangles", r.ours }, { "vtk_triangles", r.vtkTris },
-          { "tetviz_ms", r.tOurs }, { "vtk_scan_ms", r.tScan }, { "vtk_spanspace_ms", r.tSpan },
+          { "tetviz_ms", r.tOurs }, { "tetviz_direct_ms", r.tDirect }, { "vtk_scan_ms", r.tScan }, { "vtk_spanspace_ms", r.tSpan },
           { "vtk_tvintervaltree_ms", r.tVtkTree }, { "vtk_spanspace_merged_ms", r.tSpanMerged } });
       }
       const double mSpan = median(rSpan), mScan = median(rScan), mMerged = median(rMerged);
@@ -478,14 +581,23 @@ int main(int argc, char** argv)
       std::printf("like for like (VTK+SpanSpace with MergePointsOn: shared vertices, as TetViz's output): median "
                   "ratio %.3f (%.2fx faster), worst %.3f\n",
         mMerged, 1.0 / mMerged, worstMerged);
-      std::printf("break-even against the VTK scan: interval tree after %.1f isovalues (build %.1f ms, saves %.2f ms "
-                  "each), vtkSpanSpace after %.1f (build %.1f ms, saves %.2f ms each)\n\n",
-        avgGainOurs > 0 ? itBuild / avgGainOurs : INFINITY, itBuild, avgGainOurs,
+      const double avgGainDirect = std::accumulate(gainDirect.begin(), gainDirect.end(), 0.0) / gainDirect.size();
+      std::printf("TetViz direct path (nothing built) over the sweep: median ratio to VTK+SpanSpace merged %.3f\n",
+        median(rDirectMerged));
+      std::printf("break-even, every one-time build counted (TetViz: edge table, face adjacency, tree, extractor "
+                  "set-up = %.1f ms; the tree alone %.1f ms):\n"
+                  "  TetViz tree path against its direct scan after %.1f isovalues (saves %.2f ms each), against "
+                  "the VTK scan after %.1f (saves %.2f ms each); vtkSpanSpace against the VTK scan after %.1f "
+                  "(build %.1f ms, saves %.2f ms each)\n\n",
+        oursOneTime, itBuild, avgGainDirect > 0 ? oursOneTime / avgGainDirect : INFINITY, avgGainDirect,
+        avgGainOurs > 0 ? oursOneTime / avgGainOurs : INFINITY, avgGainOurs,
         avgGainSpan > 0 ? ssBuild / avgGainSpan : INFINITY, ssBuild, avgGainSpan);
       dj["sweep"] = { { "isovalues", sweep }, { "median_ratio_vs_spanspace", mSpan }, { "median_ratio_vs_scan", mScan },
         { "median_ratio_vs_spanspace_merged", mMerged }, { "worst_ratio_vs_spanspace_merged", worstMerged },
         { "worst_ratio_vs_spanspace", worst }, { "worst_isovalue", worstQ },
-        { "breakeven_isovalues_interval_tree", avgGainOurs > 0 ? itBuild / avgGainOurs : -1 },
+        { "breakeven_isovalues_interval_tree", avgGainOurs > 0 ? oursOneTime / avgGainOurs : -1 },
+        { "breakeven_isovalues_vs_direct", avgGainDirect > 0 ? oursOneTime / avgGainDirect : -1 },
+        { "median_ratio_direct_vs_spanspace_merged", median(rDirectMerged) },
         { "breakeven_isovalues_spanspace", avgGainSpan > 0 ? ssBuild / avgGainSpan : -1 }, { "samples", sw } };
     }
     all["datasets"].push_back(dj);
