@@ -9,6 +9,7 @@
 #include "tetviz/mesh/Geometry.h"
 
 #include <vtkCallbackCommand.h>
+#include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkCommand.h>
 #include <vtkIdList.h>
@@ -338,4 +339,73 @@ TEST(IntervalTreeContour, BadInputGivesClearErrors)
   ci->Update();
   EXPECT_EQ(warnings, 1);
   EXPECT_EQ(ci->GetOutput()->GetNumberOfPolys(), tvContour(g, { 0.5 })->GetNumberOfPolys());
+}
+
+TEST(IntervalTreeContour, DirectFirstRequestSameAsTreePath)
+{
+  // the lazy first requests (tetviz::extractDirect, nothing built) against the
+  // tree path (everything built): the same points, triangles, normals and
+  // source cells on c60, with and without normals and attributes
+  auto g = c60Tets();
+  for (bool normals : { false, true })
+  {
+    vtkNew<tvIntervalTreeContour> lazy, built;
+    for (tvIntervalTreeContour* c : { lazy.GetPointer(), built.GetPointer() })
+    {
+      c->SetInputData(g);
+      c->SetComputeNormals(normals);
+      c->SetInterpolateAttributes(normals);
+      c->SetValue(0, 0.3);
+      c->SetValue(1, 0.6);
+    }
+    built->SetLazyBuildIsovalues(0);
+    lazy->Update();
+    built->Update();
+    EXPECT_TRUE(lazy->GetLastExtractionWasDirect());
+    EXPECT_FALSE(built->GetLastExtractionWasDirect());
+    EXPECT_EQ(lazy->GetNumberOfSearchBuilds(), 0);
+    EXPECT_EQ(built->GetNumberOfSearchBuilds(), 1);
+    vtkPolyData* a = lazy->GetOutput();
+    vtkPolyData* b = built->GetOutput();
+    ASSERT_GT(a->GetNumberOfPolys(), 0);
+    ASSERT_EQ(a->GetNumberOfPoints(), b->GetNumberOfPoints());
+    ASSERT_EQ(a->GetNumberOfPolys(), b->GetNumberOfPolys());
+    for (vtkIdType i = 0; i < a->GetNumberOfPoints(); ++i)
+    {
+      double p[3], q[3];
+      a->GetPoint(i, p);
+      b->GetPoint(i, q);
+      ASSERT_TRUE(p[0] == q[0] && p[1] == q[1] && p[2] == q[2]) << "point " << i;
+    }
+    vtkDataArray* ca = a->GetPolys()->GetConnectivityArray();
+    vtkDataArray* cb = b->GetPolys()->GetConnectivityArray();
+    ASSERT_EQ(ca->GetNumberOfTuples(), cb->GetNumberOfTuples());
+    for (vtkIdType i = 0; i < ca->GetNumberOfTuples(); ++i)
+      ASSERT_EQ(ca->GetComponent(i, 0), cb->GetComponent(i, 0));
+    for (const char* name : { "tvSourceCell", "tvContourIndex" })
+    {
+      vtkDataArray* x = a->GetCellData()->GetArray(name);
+      vtkDataArray* y = b->GetCellData()->GetArray(name);
+      ASSERT_TRUE(x && y) << name;
+      for (vtkIdType i = 0; i < x->GetNumberOfTuples(); ++i)
+        ASSERT_EQ(x->GetComponent(i, 0), y->GetComponent(i, 0)) << name;
+    }
+    if (normals)
+    {
+      vtkDataArray* x = a->GetPointData()->GetNormals();
+      vtkDataArray* y = b->GetPointData()->GetNormals();
+      ASSERT_TRUE(x && y);
+      for (vtkIdType i = 0; i < x->GetNumberOfTuples(); ++i)
+        for (int k = 0; k < 3; ++k)
+          ASSERT_EQ(x->GetComponent(i, k), y->GetComponent(i, k));
+    }
+    // past the threshold the lazy filter builds once and keeps the tree
+    for (int k = 0; k < 3; ++k)
+    {
+      lazy->SetValue(0, 0.2 + 0.1 * k);
+      lazy->Update();
+    }
+    EXPECT_FALSE(lazy->GetLastExtractionWasDirect());
+    EXPECT_EQ(lazy->GetNumberOfSearchBuilds(), 1);
+  }
 }
