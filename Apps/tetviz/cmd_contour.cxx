@@ -57,6 +57,9 @@ void runContour(const ContourOptions& o)
     vals.push_back({ { "value", o.values[i] }, { "triangles", perValue[i] } });
   j["values"] = vals;
   j["active_cells"] = c->GetLastNumberOfActiveCells();
+  // The first isovalues of a mesh come from a direct scan (nothing built);
+  // the search structures are built once more values are asked for.
+  j["search"] = c->GetLastExtractionWasDirect() ? "direct scan" : "interval tree";
   j["tree"] = { { "nodes", c->GetNumberOfTreeNodes() }, { "depth", c->GetTreeDepth() },
     { "memory_bytes", c->GetTreeMemorySize() } };
   j["build_seconds"] = c->GetLastBuildSeconds();
@@ -68,10 +71,14 @@ void runContour(const ContourOptions& o)
   s << o.read.file << ": " << tvcli::humanCount(tets->GetNumberOfCells()) << " tetrahedra\n";
   for (size_t i = 0; i < o.values.size(); ++i)
     s << "  value " << o.values[i] << ": " << tvcli::humanCount(perValue[i]) << " triangles\n";
-  s << "  interval tree: " << tvcli::humanCount(c->GetNumberOfTreeNodes()) << " nodes, depth " << c->GetTreeDepth()
-    << ", " << c->GetTreeMemorySize() / 1024 << " KiB\n"
-    << "  search structures (interval tree, edge table, face adjacency, gradients) built in "
-    << 1e3 * c->GetLastBuildSeconds() << " ms\n"
+  if (c->GetLastExtractionWasDirect())
+    s << "  active cells by a direct scan (the interval tree is built when more isovalues are asked for)\n";
+  else
+    s << "  interval tree: " << tvcli::humanCount(c->GetNumberOfTreeNodes()) << " nodes, depth " << c->GetTreeDepth()
+      << ", " << c->GetTreeMemorySize() / 1024 << " KiB\n"
+      << "  search structures (interval tree, edge table, face adjacency, gradients) built in "
+      << 1e3 * c->GetLastBuildSeconds() << " ms\n";
+  s
     << "  query + extraction: " << 1e3 * c->GetLastExtractSeconds() << " ms\n";
   if (!o.out.empty())
     s << "wrote " << o.out << "\n";

@@ -3,6 +3,8 @@
 
 #include "tvKernelBridgeInternal.h"
 
+#include "tetviz/simplify/Accuracy.h"
+
 #include "tetviz/simplify/Decimation.h"
 
 #include <vtkDoubleArray.h>
@@ -114,6 +116,26 @@ int tvTetraDecimate::RequestData(vtkInformation*, vtkInformationVector** inputVe
   {
     return status == tvKernelBridge::KernelStatus::Aborted ? 1 : 0;
   }
+
+  // The accuracy reported is measured, not the kernel's own record: every
+  // datum located in the result (exact predicates; data outside projected on
+  // the closest boundary face). A result above the requested bound is said so.
+  tetviz::AccuracyReport measured;
+  const auto mstatus = tvKernelBridge::runKernel(this, "tvTetraDecimate", [&]() {
+    measured = tetviz::measureAccuracy(bridge.view.points, bridge.view.scalars, result.tets);
+  });
+  if (mstatus != tvKernelBridge::KernelStatus::Ok)
+  {
+    return mstatus == tvKernelBridge::KernelStatus::Aborted ? 1 : 0;
+  }
+  if (measured.maxError > options.maxError + 1e-12 || measured.maxWarping > options.maxWarping + 1e-12)
+  {
+    vtkWarningMacro("tvTetraDecimate: the result misses the requested accuracy: measured error "
+      << 100.0 * measured.maxError << " % (recorded " << 100.0 * result.maxError << " %), warping "
+      << 100.0 * measured.maxWarping << " % (recorded " << 100.0 * result.maxWarping << " %)");
+  }
+  result.maxError = measured.maxError;
+  result.maxWarping = measured.maxWarping;
 
   this->NumberOfMergedPoints = repair.mergedPoints;
   this->NumberOfDroppedTetrahedra = repair.droppedTets;

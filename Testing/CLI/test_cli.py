@@ -134,7 +134,9 @@ def main():
         check(code == 0, f"exit {code}: {err}")
         j = json.loads(o)
         check(j["tets"] == 224874, str(j["tets"]))
-        check(j["tree"]["nodes"] > 0 and j["tree"]["depth"] > 0, str(j["tree"]))
+        # two isovalues of a new mesh: a direct scan, no tree built; with the
+        # tree, it must be a real one
+        check(j["search"] == "direct scan" or (j["tree"]["nodes"] > 0 and j["tree"]["depth"] > 0), str(j))
         check(all(v["triangles"] > 0 for v in j["values"]), str(j["values"]))
     elif CASE == "mesh":
         # a closed sphere surface written with VTK's Python (Debian's python3-vtk9)
