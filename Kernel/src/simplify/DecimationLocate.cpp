@@ -200,7 +200,7 @@ void Mesh::offerFace(const Vec3& q, double value, const Id* abc, Id ref, Nearest
   const Vec3 x = closestPointOnTriangle(q, this->P[abc[0]], this->P[abc[1]], this->P[abc[2]], bary);
   const Vec3 dx = sub(q, x);
   const double d2 = dot(dx, dx);
-  if (d2 > best.dist2)
+  if (d2 > best.dist2 && d2 > best.reach2())
   {
     return;
   }
@@ -210,7 +210,7 @@ void Mesh::offerFace(const Vec3& q, double value, const Id* abc, Id ref, Nearest
 
 Nearest Mesh::nearest(const Vec3& q, double value, const Trial& tr)
 {
-  Nearest best;
+  Nearest best = this->emptyNearest();
   for (const auto& fc : tr.freshFaces)
   {
     this->offerFace(q, value, fc.data(), fc[3], best);
@@ -280,7 +280,8 @@ Nearest Mesh::nearest(const Vec3& q, double value, const Trial& tr)
         bound = std::min(bound, g.lo[c] + (c0[c] + r + 1) * g.h - q[c]);
       }
     }
-    if (all || (bound > 0.0 && best.dist2 <= bound * bound))
+    // (Faces within a tie of the best one too.)
+    if (all || (bound > 0.0 && best.reach2() < bound * bound))
     {
       return best;
     }
@@ -400,7 +401,7 @@ TrialResult Mesh::relocate(Trial& tr, bool vBoundary)
         extendBox(all, this->P[fc[k]]);
       }
     }
-    const double r = this->maxOutsideDist * (1.0 + 1e-9) + 1e-12 * this->grid.h;
+    const double r = this->maxOutsideDist * (1.0 + 1e-9) + 1e-12 * this->grid.h + 2.0 * this->emptyNearest().slack;
     const Vec3 a{ { all[0] - r, all[1] - r, all[2] - r } }, b{ { all[3] + r, all[4] + r, all[5] + r } };
     this->grid.forBox(a, b, [&](std::size_t c) {
       for (Id d : this->grid.data[c])
@@ -414,7 +415,7 @@ TrialResult Mesh::relocate(Trial& tr, bool vBoundary)
         {
           continue;
         }
-        Nearest nb;
+        Nearest nb = this->emptyNearest();
         nb.dist2 = this->datumDist2[d];
         nb.error = this->datumError[d];
         nb.ref = 1 << 30; // sentinel: the current placement

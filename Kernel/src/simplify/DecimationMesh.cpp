@@ -54,6 +54,25 @@ Id findRoot(std::vector<Id>& parent, Id x)
   return x;
 }
 
+/// Smallest det[b-a, c-a, d-a] of a new tet relative to its longest edge
+/// cubed: below it the tet is flat in floating point (e.g. three vertices
+/// collinear but for the rounding of their coordinates), positive only by
+/// the exact sign, and the barycentric coordinates in it are noise.
+constexpr double kFlatTet = 1e-8;
+
+/// Whether the positive tet (a, b, c, d) is numerically flat (see kFlatTet).
+bool numericallyFlat(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d)
+{
+  const Vec3 e[6] = { sub(b, a), sub(c, a), sub(d, a), sub(c, b), sub(d, b), sub(d, c) };
+  double l2 = 0.0;
+  for (const Vec3& x : e)
+  {
+    l2 = std::max(l2, dot(x, x));
+  }
+  const double det = dot(e[0], cross(e[1], e[2]));
+  return !(det > kFlatTet * l2 * std::sqrt(l2));
+}
+
 /// Closed containment of q in the positive tet t, by exact orientation.
 inline bool insideTet(const std::vector<Vec3>& P, const Tet& t, const Vec3& q)
 {
@@ -373,7 +392,8 @@ TrialResult Mesh::evaluate(Id v, Id w, Trial& tr)
       return TrialResult::Topology;
     }
   }
-  // Geometric test: every tet that keeps v (moved to w) stays positive.
+  // Geometric test: every tet that keeps v (moved to w) stays positive, and
+  // not flat in floating point.
   for (Id t : this->star[v])
   {
     tr.oldTets.push_back(t);
@@ -384,7 +404,8 @@ TrialResult Mesh::evaluate(Id v, Id w, Trial& tr)
     }
     const int iv = localIndex(q, v);
     q[iv] = w;
-    if (orientationExact(this->P[q[0]], this->P[q[1]], this->P[q[2]], this->P[q[3]]) <= 0)
+    const Vec3 &a = this->P[q[0]], &b = this->P[q[1]], &c = this->P[q[2]], &d = this->P[q[3]];
+    if (orientationExact(a, b, c, d) <= 0 || numericallyFlat(a, b, c, d))
     {
       return TrialResult::Geometry;
     }

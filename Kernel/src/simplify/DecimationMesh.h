@@ -6,6 +6,7 @@
 #include "tetviz/mesh/Geometry.h"
 #include "tetviz/simplify/Simplification.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -85,16 +86,47 @@ struct Grid
   }
 };
 
-/// The closest boundary face of a point.
+/// The closest boundary face of a point. Faces whose distances differ by no
+/// more than floating-point noise (relative kTie, absolute `slack`) are ties:
+/// the measure (another closest-point computation) may pick any of them, so
+/// the larger error is kept (e.g. a datum in a slot midway between its walls).
 struct Nearest
 {
+  static constexpr double kTie = 1e-12;
   double dist2 = 1e300;
   double error = 0.0;
   Id ref = 0; ///< >= 0 new tet of the trial, < 0 existing tet -(ref + 1)
+  double slack = 0.0; ///< absolute distance below which two distances tie
+  /// The largest squared distance that ties with the best one.
+  double reach2() const
+  {
+    if (this->dist2 >= 1e300)
+    {
+      return 1e300;
+    }
+    const double r = (std::sqrt(this->dist2) + this->slack) / (1.0 - kTie);
+    return r * r;
+  }
+  bool ties(double d2) const
+  {
+    if (this->dist2 >= 1e300)
+    {
+      return false;
+    }
+    const double a = std::sqrt(d2), b = std::sqrt(this->dist2);
+    return std::fabs(a - b) <= kTie * std::max(a, b) + this->slack;
+  }
   void offer(double d2, double e, Id r)
   {
-    // Ties (equally close faces) keep the larger error: the measure may pick either.
-    if (d2 < this->dist2 || (d2 == this->dist2 && e > this->error))
+    if (this->ties(d2))
+    {
+      if (e > this->error)
+      {
+        this->error = e, this->ref = r;
+      }
+      this->dist2 = std::min(this->dist2, d2);
+    }
+    else if (d2 < this->dist2)
     {
       this->dist2 = d2, this->error = e, this->ref = r;
     }
@@ -225,6 +257,13 @@ private:
   TrialResult relocate(Trial& trial, bool vBoundary);
   /// Closest face of the boundary after the trial (the whole boundary).
   Nearest nearest(const Vec3& q, double value, const Trial& trial);
+  /// An empty Nearest with the tie slack of this mesh (1e-14 of the diagonal).
+  Nearest emptyNearest() const
+  {
+    Nearest n;
+    n.slack = 1e-14 / this->invDiag;
+    return n;
+  }
   std::uint8_t trialFlags(Id t, const Trial& trial) const;
   void addGridFace(Id t, int f);
   void offerFace(const Vec3& q, double value, const Id* abc, Id ref, Nearest& best) const;

@@ -152,7 +152,7 @@ void checkModel(const TetMesh& input, const History& h, double volume, double ac
       const AccuracyReport a = measureAccuracy(points, scalars, level);
       if (mu >= accurateFrom)
       {
-        EXPECT_LE(a.maxError, mu + 1e-12) << "mu " << mu;
+        EXPECT_LE(a.maxError, mu + 1e-12) << "mu " << mu << " steps " << steps << " of " << h.steps.size() << " rec " << (steps ? h.steps[steps-1].errorAfter : -1.0) << " datum " << a.worstErrorDatum;
         EXPECT_LE(a.maxWarping, mu + 1e-12) << "mu " << mu;
       }
     }

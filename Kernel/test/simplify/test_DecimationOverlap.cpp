@@ -8,6 +8,8 @@
 
 #include "tetviz/simplify/Accuracy.h"
 
+#include "../../src/simplify/DecimationMesh.h"
+
 #include "tetviz/mesh/Adjacency.h"
 #include "tetviz/mesh/Geometry.h"
 #include "tetviz/mesh/GridSplit.h"
@@ -179,10 +181,41 @@ TEST(DecimationOverlap, BoundaryNeverFoldsOverItselfAcrossNarrowSlots)
   }
 }
 
-// Open: on the 0.02 comb, level 263 of 283 (error above 16%) measures an
-// outside datum at 18.0% where 16.5% is recorded (no overlap there).
-TEST(DecimationOverlap, DISABLED_RecordedErrorOnTheWiderSlotComb)
+// The 0.02 comb, every level measured. It used to fail twice: level 263 of
+// 283 measured an outside datum midway between two slot walls at 18.0% where
+// 16.5% was recorded (its squared distances to the two faces, 0.0014754098360655714
+// and ...731, equal but for rounding: the kernel kept the closer one by an ulp,
+// the measure the other; now such ties keep the larger error), and level 264
+// had a tet positive only by rounding (three vertices collinear up to the
+// rounding of 0.44, 0.54, 0.64), whose barycentric coordinates are noise (a
+// vertex of it measured at 41.7%; such collapses are now refused).
+TEST(DecimationOverlap, RecordedErrorOnTheWiderSlotComb)
 {
   const TetMesh g = comb(0.02);
   expectNeverOverlaps(g, farHistory(g), true);
+}
+
+// The closest-face ties of the outside data: distances equal but for
+// rounding keep the larger error whatever the order (the 0.02 comb's datum
+// 273 at level 263 of its former history); a face closer by more than the
+// noise replaces them; exact search bounds cover the ties.
+TEST(DecimationOverlap, ClosestFaceTiesKeepTheLargerError)
+{
+  const double a = 0.0014754098360655714, b = 0.0014754098360655731;
+  for (bool swap : { false, true })
+  {
+    decimation::Nearest n;
+    n.slack = 1e-14;
+    n.offer(swap ? b : a, swap ? 0.180437 : 0.0451375, 1);
+    n.offer(swap ? a : b, swap ? 0.0451375 : 0.180437, 2);
+    EXPECT_EQ(n.error, 0.180437) << swap;
+    EXPECT_EQ(n.ref, swap ? 1 : 2);
+    EXPECT_EQ(n.dist2, a);
+    EXPECT_GE(n.reach2(), b);
+    n.offer(0.0020000000000000035, 0.9, 3); // the next face, farther
+    EXPECT_EQ(n.error, 0.180437);
+    n.offer(0.99 * a, 0.01, 4); // a face clearly closer
+    EXPECT_EQ(n.error, 0.01);
+    EXPECT_EQ(n.ref, 4);
+  }
 }
