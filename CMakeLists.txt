@@ -43,6 +43,10 @@ set(TETVIZ_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
 
 # ---------------------------------------------------------------- kernel (no VTK)
 add_subdirectory(Kernel)
+# Fuzz harnesses of the kernel's mesh intake (issue 16): corpus replay tests
+# in every build with tests; libFuzzer binaries with -DTETVIZ_FUZZ=ON (clang).
+option(TETVIZ_FUZZ "Build the libFuzzer harnesses (clang; -fsanitize=fuzzer,address,undefined)" OFF)
+add_subdirectory(Testing/Fuzz)
 
 option(TETVIZ_KERNEL_ONLY "Build only the VTK-free kernel and its tests" OFF)
 if(TETVIZ_KERNEL_ONLY)

@@ -427,12 +427,15 @@ void writePng(vtkImageData* img, const RenderOptions& o, const std::string& file
     if (o.alpha)
       q[nc * p + 3] = to8(a);
   }
+  // atomic: a temporary file next to the target, renamed when complete
+  tvcli::AtomicOutput output(file);
   vtkNew<vtkPNGWriter> w;
-  w->SetFileName(file.c_str());
+  w->SetFileName(output.temp().c_str());
   w->SetInputData(out);
   w->Write();
   if (w->GetErrorCode() != 0)
     throw Failure{ "cannot write " + file, 4 };
+  output.commit();
 }
 
 std::string withSuffix(const std::string& file, const std::string& suffix)

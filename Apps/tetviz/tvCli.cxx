@@ -7,6 +7,7 @@
 #include <vtkDataSet.h>
 #include <vtkDataSetWriter.h>
 #include <vtkImageData.h>
+#include <vtkLogger.h>
 #include <vtkObjectFactory.h>
 #include <vtkOutputWindow.h>
 #include <vtkPolyData.h>
@@ -18,6 +19,8 @@
 
 #include "tvDatasetReader.h"
 #include "tvTetrahedralize.h"
+
+#include "tetviz/mesh/InputCheck.h"
 
 #include <cstdio>
 #include <iostream>
@@ -41,21 +44,46 @@ std::vector<Command>& registry()
 
 namespace
 {
-/// Strips VTK's "ERROR: In file, line N\nvtkClass (0x..): " preamble.
+/// One line out of a VTK message: drops VTK's "ERROR: In file, line N"
+/// preamble and the "vtkClass (0x..): " prefix, and joins the remaining lines
+/// (a reader's message and its causes) with "; ".
 std::string lastLine(const std::string& text)
 {
-  std::string s = text;
-  while (!s.empty() && (s.back() == '\n' || s.back() == ' '))
-    s.pop_back();
-  const auto nl = s.rfind('\n');
-  if (nl != std::string::npos)
-    s = s.substr(nl + 1);
-  const auto colon = s.find("): ");
-  if (colon != std::string::npos && s.rfind("vtk", 0) == 0)
-    s = s.substr(colon + 3);
-  else if (colon != std::string::npos && s.rfind("tv", 0) == 0)
-    s = s.substr(colon + 3);
-  return s;
+  std::istringstream in(text);
+  std::string line;
+  std::string out;
+  while (std::getline(in, line))
+  {
+    if (line.rfind("ERROR: In ", 0) == 0 || line.rfind("Warning: In ", 0) == 0 ||
+      line.rfind("Generic Warning: In ", 0) == 0)
+      continue;
+    const auto colon = line.find("): ");
+    if (colon != std::string::npos && (line.rfind("vtk", 0) == 0 || line.rfind("tv", 0) == 0) &&
+      line.find(" (0x") != std::string::npos && line.find(" (0x") < colon)
+      line = line.substr(colon + 3);
+    // collapse white space
+    std::string t;
+    bool space = false;
+    for (char c : line)
+    {
+      const bool ws = c == ' ' || c == '\t' || c == '\r';
+      if (ws)
+      {
+        space = !t.empty();
+        continue;
+      }
+      if (space)
+        t += ' ';
+      space = false;
+      t += c;
+    }
+    if (t.empty())
+      continue;
+    if (!out.empty())
+      out += (out.back() == ':' ? " " : "; ");
+    out += t;
+  }
+  return out;
 }
 
 struct ProgressState
@@ -135,7 +163,9 @@ void run(vtkAlgorithm* algorithm, const std::string& stage)
     std::fprintf(stderr, "\n");
   if (!error.message.empty() || algorithm->GetErrorCode() != 0)
   {
-    throw Failure{ stage + ": " + (error.message.empty() ? std::string("failed") : error.message), 4 };
+    // malformed input reported by the kernel's checks is bad input (2)
+    const bool input = error.message.find("invalid input: ") != std::string::npos;
+    throw Failure{ stage + ": " + (error.message.empty() ? std::string("failed") : error.message), input ? 2 : 4 };
   }
 }
 
@@ -179,10 +209,18 @@ vtkSmartPointer<vtkDataSet> read(const ReadOptions& o)
       throw Failure{ "unknown --raw-type '" + o.rawType + "' (uint8, int8, uint16, int16, uint32, int32, float32, float64)", 2 };
     reader->SetRawScalarType(type);
   }
-  run(reader, "read");
+  try
+  {
+    run(reader, "read");
+  }
+  catch (Failure& f)
+  {
+    f.code = 2; // an unreadable or corrupt file is bad input
+    throw;
+  }
   vtkDataSet* ds = vtkDataSet::SafeDownCast(reader->GetOutputDataObject(0));
   if (!ds)
-    throw Failure{ "read: " + o.file + " holds no dataset", 4 };
+    throw Failure{ "read: " + o.file + " holds no dataset", 2 };
   vtkSmartPointer<vtkDataSet> out;
   out.TakeReference(ds->NewInstance());
   out->ShallowCopy(ds);
@@ -200,9 +238,39 @@ vtkSmartPointer<vtkUnstructuredGrid> toTets(vtkDataSet* ds, int tetsPerHex)
   return out;
 }
 
+AtomicOutput::AtomicOutput(std::string file)
+  : File(std::move(file))
+{
+  const auto slash = this->File.rfind('/');
+  const std::string dir = slash == std::string::npos ? std::string() : this->File.substr(0, slash + 1);
+  const std::string base = slash == std::string::npos ? this->File : this->File.substr(slash + 1);
+  const std::string ext = extension(base);
+  this->Temp = dir + "." + base + ".tmp" + std::to_string(::getpid()) + (ext.empty() ? "" : "." + ext);
+}
+
+AtomicOutput::~AtomicOutput()
+{
+  if (!this->Committed)
+    std::remove(this->Temp.c_str());
+}
+
+void AtomicOutput::commit()
+{
+  if (!exists(this->Temp))
+    throw Failure{ "write " + this->File + ": nothing was written", 4 };
+  if (std::rename(this->Temp.c_str(), this->File.c_str()) != 0)
+    throw Failure{ "write " + this->File + ": cannot rename the temporary file " + this->Temp + " onto it", 4 };
+  this->Committed = true;
+}
+
 void write(vtkDataSet* ds, const std::string& file)
 {
   const std::string ext = extension(file);
+  if (ext != "vtk" && ext != "vtu" && ext != "vtp" && ext != "vti" && ext != "vts" && ext != "vtr")
+  {
+    throw Failure{ "cannot write '" + file + "': use .vtu, .vtp, .vti, .vts or .vtk", 2 };
+  }
+  AtomicOutput output(file);
   ErrorState error;
   vtkNew<vtkCallbackCommand> ec;
   ec->SetCallback(onError);
@@ -211,26 +279,23 @@ void write(vtkDataSet* ds, const std::string& file)
   if (ext == "vtk")
   {
     vtkNew<vtkDataSetWriter> w;
-    w->SetFileName(file.c_str());
+    w->SetFileName(output.temp().c_str());
     w->SetFileTypeToBinary();
-    w->SetInputData(ds);
-    w->AddObserver(vtkCommand::ErrorEvent, ec);
-    ok = w->Write();
-  }
-  else if (ext == "vtu" || ext == "vtp" || ext == "vti" || ext == "vts" || ext == "vtr")
-  {
-    vtkNew<vtkXMLDataSetWriter> w;
-    w->SetFileName(file.c_str());
     w->SetInputData(ds);
     w->AddObserver(vtkCommand::ErrorEvent, ec);
     ok = w->Write();
   }
   else
   {
-    throw Failure{ "cannot write '" + file + "': use .vtu, .vtp, .vti, .vts or .vtk", 2 };
+    vtkNew<vtkXMLDataSetWriter> w;
+    w->SetFileName(output.temp().c_str());
+    w->SetInputData(ds);
+    w->AddObserver(vtkCommand::ErrorEvent, ec);
+    ok = w->Write();
   }
   if (ok != 1 || !error.message.empty())
     throw Failure{ "write " + file + ": " + (error.message.empty() ? "failed" : error.message), 4 };
+  output.commit();
 }
 
 void emit(const json& j, const std::string& text)
@@ -286,6 +351,20 @@ int main(int argc, char** argv)
 {
   vtkNew<tvCliOutputWindow> window;
   vtkOutputWindow::SetInstance(window);
+  // VTK also logs every error through vtkLogger (multi-line pipeline dumps on
+  // stderr): only with -v. The option is looked for before parsing, since the
+  // subcommands run inside app.parse().
+  bool verbose = false;
+  for (int i = 1; i < argc; ++i)
+  {
+    const std::string a = argv[i];
+    if (a == "-v" || a == "--verbose")
+      verbose = true;
+    if (a.size() > 1 && a[0] == '-' && a[1] != '-' && a.find('v') != std::string::npos &&
+      a.find_first_not_of("-qv") == std::string::npos)
+      verbose = true; // -qv, -vq
+  }
+  vtkLogger::SetStderrVerbosity(verbose ? vtkLogger::VERBOSITY_WARNING : vtkLogger::VERBOSITY_OFF);
 
   CLI::App app{ "tetviz: volume visualization on tetrahedral meshes (TetViz " TETVIZ_VERSION ")" };
   app.require_subcommand(1);
@@ -311,12 +390,22 @@ int main(int argc, char** argv)
   }
   catch (const tvcli::Failure& f)
   {
-    std::cerr << "tetviz: error: " << f.what << std::endl;
+    std::cerr << "tetviz: error: " << tvcli::lastLine(f.what) << std::endl;
     return f.code;
+  }
+  catch (const std::bad_alloc&)
+  {
+    std::cerr << "tetviz: error: out of memory" << std::endl;
+    return 4;
+  }
+  catch (const tetviz::InputError& e)
+  {
+    std::cerr << "tetviz: error: " << tvcli::lastLine(e.what()) << std::endl;
+    return 2;
   }
   catch (const std::exception& e)
   {
-    std::cerr << "tetviz: error: " << e.what() << std::endl;
+    std::cerr << "tetviz: error: " << tvcli::lastLine(e.what()) << std::endl;
     return 4;
   }
   return 0;

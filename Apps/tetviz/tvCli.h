@@ -71,7 +71,29 @@ vtkSmartPointer<vtkDataSet> read(const ReadOptions& o);
 /// Tetrahedralizes when the dataset is not already all tets.
 vtkSmartPointer<vtkUnstructuredGrid> toTets(vtkDataSet* ds, int tetsPerHex);
 /// Writes a dataset by extension (.vtu, .vtp, .vtk, .vti); throws Failure.
+/// Atomic: written to a temporary file in the same folder, renamed at the end.
 void write(vtkDataSet* ds, const std::string& file);
+
+/// An output written atomically: write to temp() (a hidden file next to the
+/// target, same extension), then commit() renames it onto the target. A run
+/// that fails (or throws) before commit() leaves the target untouched and the
+/// temporary file removed.
+class AtomicOutput
+{
+public:
+  explicit AtomicOutput(std::string file);
+  ~AtomicOutput();
+  AtomicOutput(const AtomicOutput&) = delete;
+  AtomicOutput& operator=(const AtomicOutput&) = delete;
+  const std::string& temp() const { return this->Temp; }
+  /// Renames the temporary file onto the target; throws Failure (code 4).
+  void commit();
+
+private:
+  std::string File;
+  std::string Temp;
+  bool Committed = false;
+};
 
 /// Prints json when --json, else the text.
 void emit(const json& j, const std::string& text);

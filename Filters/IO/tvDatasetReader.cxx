@@ -2,6 +2,9 @@
 
 #include "tvDatasetReaderInternal.h"
 
+// header-only private bridge of TetViz::FiltersMesh (VTK and kernel headers only)
+#include "../Mesh/tvKernelBridgeInternal.h"
+
 #include "vtkAlgorithm.h"
 #include "vtkCommand.h"
 #include "vtkExecutive.h"
@@ -273,6 +276,16 @@ vtkSmartPointer<vtkDataSet> tvDatasetReader::Internals::Read(tvDatasetReader* se
   {
     throw ReadFailure(file + " gave an empty dataset (no points): the file is corrupt or not a " +
       GetFormatName(GetFormatFromFileName(self->FileName)) + " dataset");
+  }
+  // What VTK's readers accept is not always safe to index: check cell arrays,
+  // ids, coordinates and array sizes before any filter sees them (issue 16).
+  try
+  {
+    tvKernelBridge::checkDataSet(data);
+  }
+  catch (const tetviz::Error& e)
+  {
+    throw ReadFailure(file + " is corrupt: " + e.what());
   }
   if (self->ScalarArrayName && *self->ScalarArrayName)
   {

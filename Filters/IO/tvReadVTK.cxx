@@ -27,8 +27,15 @@
 #include "vtkXMLReader.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <iterator>
 #include <string>
+#include <vector>
 
 using tvDatasetReaderDetail::fileSize;
 using tvDatasetReaderDetail::ReadFailure;
@@ -96,12 +103,116 @@ std::uintmax_t legacyPayloadLowerBound(vtkDataSet* ds)
   }
   return bytes;
 }
+
+/// Legacy files before version 5 store a cell array as one int array
+/// "npts id id ... npts id ..." of the size the section header gives, and
+/// VTK walks it (vtkCellArray::AppendLegacyFormat) trusting every npts: a
+/// damaged count makes it read and write past its buffers. This walks each
+/// CELLS / VERTICES / LINES / POLYGONS / TRIANGLE_STRIPS section first, with
+/// bounds (issue 16). Version 5 files (OFFSETS / CONNECTIVITY) are checked
+/// after the read (tvKernelBridge::checkDataSet).
+void checkLegacyCellSections(const std::string& file)
+{
+  std::ifstream in(file, std::ios::binary);
+  const std::string b((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  int major = 0;
+  if (std::sscanf(b.c_str(), "# vtk DataFile Version %d", &major) != 1 || major >= 5)
+  {
+    return; // VTK reports a bad header itself; version 5 is checked after the read
+  }
+  // third line: ASCII or BINARY
+  std::size_t l1 = b.find('\n');
+  std::size_t l2 = l1 == std::string::npos ? l1 : b.find('\n', l1 + 1);
+  if (l2 == std::string::npos)
+  {
+    return;
+  }
+  std::size_t l3 = b.find('\n', l2 + 1);
+  std::string mode = b.substr(l2 + 1, (l3 == std::string::npos ? b.size() : l3) - l2 - 1);
+  mode = tvDatasetReaderDetail::lower(mode);
+  const bool binary = mode.find("binary") != std::string::npos;
+  static const char* const keys[] = { "CELLS ", "VERTICES ", "LINES ", "POLYGONS ", "TRIANGLE_STRIPS " };
+  for (const char* key : keys)
+  {
+    const std::string k = std::string("\n") + key;
+    for (std::size_t at = b.find(k); at != std::string::npos; at = b.find(k, at + 1))
+    {
+      long long n = -1, size = -1;
+      if (std::sscanf(b.c_str() + at + k.size(), "%lld %lld", &n, &size) != 2)
+      {
+        continue;
+      }
+      const std::string section = std::string(key).substr(0, std::strlen(key) - 1);
+      if (n < 0 || size < 0 || size < n)
+      {
+        throw ReadFailure(file + " is corrupt: " + section + " " + std::to_string(n) + " " + std::to_string(size));
+      }
+      const std::size_t eol = b.find('\n', at + 1);
+      if (eol == std::string::npos)
+      {
+        throw ReadFailure(file + " is truncated in its " + section + " section");
+      }
+      std::vector<long long> v;
+      v.reserve(static_cast<std::size_t>(std::min<long long>(size, 1 << 24)));
+      if (binary)
+      {
+        if (static_cast<long double>(b.size() - eol - 1) < 4.0L * size)
+        {
+          throw ReadFailure(file + " is truncated: its " + section + " section needs " + std::to_string(4 * size) +
+            " bytes, " + std::to_string(b.size() - eol - 1) + " are left");
+        }
+        const auto* q = reinterpret_cast<const unsigned char*>(b.data() + eol + 1);
+        for (long long i = 0; i < size; ++i, q += 4)
+        {
+          v.push_back(static_cast<std::int32_t>((std::uint32_t(q[0]) << 24) | (std::uint32_t(q[1]) << 16) |
+            (std::uint32_t(q[2]) << 8) | std::uint32_t(q[3])));
+        }
+      }
+      else
+      {
+        const char* q = b.c_str() + eol + 1;
+        const char* end = b.c_str() + b.size();
+        for (long long i = 0; i < size; ++i)
+        {
+          while (q < end && std::isspace(static_cast<unsigned char>(*q)))
+            ++q;
+          char* stop = nullptr;
+          const long long x = std::strtoll(q, &stop, 10);
+          if (stop == q)
+          {
+            throw ReadFailure(file + " is corrupt: its " + section + " section has " + std::to_string(i) +
+              " integers, " + std::to_string(size) + " announced");
+          }
+          v.push_back(x);
+          q = stop;
+        }
+      }
+      long long pos = 0;
+      for (long long c = 0; c < n; ++c)
+      {
+        if (pos >= size || v[pos] < 0 || v[pos] > size - pos - 1)
+        {
+          throw ReadFailure(file + " is corrupt: " + section + " cell " + std::to_string(c) + " has " +
+            (pos < size ? std::to_string(v[pos]) : std::string("no")) + " point count past the section's " +
+            std::to_string(size) + " values");
+        }
+        pos += 1 + v[pos];
+      }
+      if (pos != size)
+      {
+        throw ReadFailure(file + " is corrupt: the " + std::to_string(n) + " cells of its " + section +
+          " section hold " + std::to_string(pos) + " values, " + std::to_string(size) + " announced");
+      }
+    }
+  }
+}
 } // namespace
 
 //------------------------------------------------------------------------------
 vtkSmartPointer<vtkDataSet> tvDatasetReader::Internals::ReadLegacy(tvDatasetReader* self)
 {
   const std::string file = self->FileName;
+  checkLegacyCellSections(file);
   // The type is in the header; vtkDataSetReader's own sub-readers would not
   // let us see their errors, so the matching reader is created here.
   vtkNew<vtkDataSetReader> probe;

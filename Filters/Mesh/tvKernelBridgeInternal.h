@@ -29,6 +29,7 @@
 
 #include "tetviz/mesh/Adjacency.h"
 #include "tetviz/Core.h"
+#include "tetviz/mesh/InputCheck.h"
 #include "tetviz/mesh/MeshView.h"
 
 #include "vtkAOSDataArrayTemplate.h"
@@ -42,6 +43,10 @@
 #include "vtkDataSetAttributes.h"
 #include "vtkDoubleArray.h"
 #include "vtkIdTypeArray.h"
+#include "vtkImageData.h"
+#include "vtkPolyData.h"
+#include "vtkRectilinearGrid.h"
+#include "vtkStructuredGrid.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkSMPTools.h"
@@ -125,6 +130,57 @@ inline bool viewPoints(vtkPoints* points, tetviz::PointsView& view, std::vector<
   return false;
 }
 
+// ------------------------------------------------------------------ checks
+
+/// Throws tetviz::Error unless `cells` is well formed for `numberOfPoints`
+/// points (offsets from 0, never decreasing, ending at the connectivity size;
+/// ids in range; `what` names the cells). One parallel pass (issue 16).
+inline void checkCells(vtkCellArray* cells, Id numberOfPoints, const char* what = "cell")
+{
+  if (!cells || cells->GetNumberOfCells() == 0)
+  {
+    return;
+  }
+  if (cells->IsStorage64Bit())
+  {
+    tetviz::checkCellArray(asKernelIds(cells->GetOffsetsArray64()->GetPointer(0)), cells->GetNumberOfCells(),
+      asKernelIds(cells->GetConnectivityArray64()->GetPointer(0)), cells->GetNumberOfConnectivityIds(),
+      numberOfPoints, what);
+  }
+  else
+  {
+    tetviz::checkCellArray(cells->GetOffsetsArray32()->GetPointer(0), cells->GetNumberOfCells(),
+      cells->GetConnectivityArray32()->GetPointer(0), cells->GetNumberOfConnectivityIds(), numberOfPoints, what);
+  }
+}
+
+/// Throws tetviz::Error unless the grid's cell structure can be indexed
+/// safely: a cell type per cell and a well-formed cell array.
+inline void checkGridCells(vtkUnstructuredGrid* grid)
+{
+  if (!grid || grid->GetNumberOfCells() == 0)
+  {
+    return;
+  }
+  vtkUnsignedCharArray* types = grid->GetCellTypesArray();
+  if (!types || types->GetNumberOfValues() != grid->GetNumberOfCells())
+  {
+    throw tetviz::InputError("the grid has " + std::to_string(grid->GetNumberOfCells()) + " cells but " +
+      std::to_string(types ? types->GetNumberOfValues() : 0) + " cell types");
+  }
+  checkCells(grid->GetCells(), grid->GetNumberOfPoints());
+}
+
+/// Throws tetviz::Error naming the offending array, cell or point unless
+/// `ds` can be indexed safely by VTK's filters and the kernel: point arrays
+/// with one tuple per point, cell arrays with one per cell, finite point
+/// coordinates (point sets), finite origin/spacing (images), coordinate
+/// arrays matching the dimensions (rectilinear and structured grids), and
+/// well-formed cell arrays with ids in range (unstructured grids, polydata).
+/// One pass over each array; what reaches the kernel from a file, Python or
+/// ParaView goes through it (tvDatasetReader, tvTetrahedralize).
+inline void checkDataSet(vtkDataSet* ds);
+
 // ------------------------------------------------------------------ tets
 
 /// Views the tetrahedra of `grid`.
@@ -158,6 +214,7 @@ inline bool viewTets(vtkUnstructuredGrid* grid, tetviz::TetsView& view, std::vec
   {
     return true;
   }
+  checkGridCells(grid); // offsets and ids are trusted below
   const unsigned char* type = types->GetPointer(0);
 
   // Fast path: all tets, 64-bit storage, offsets 0,4,8,...
@@ -309,9 +366,14 @@ struct MeshBridge
 /// Fills `bridge` with a view of `grid` (its tets), its points and one
 /// component of `scalars` (may be null: no scalars; component < 0: magnitude).
 /// Non-tet cells are left out and listed in bridge.nonTetCells: the caller
-/// decides whether that is an error. Throws tetviz::Error when the scalars
-/// do not have one tuple per point or the component is out of range.
-inline void makeMeshView(vtkUnstructuredGrid* grid, vtkDataArray* scalars, int component, MeshBridge& bridge)
+/// decides whether that is an error. Throws tetviz::Error (naming the cell,
+/// point or array) when the cell array is malformed, an id is out of range, a
+/// coordinate is not finite, the scalars do not have one tuple per point, a
+/// scalar is NaN or infinite or the component is out of range. With
+/// forValidation, out-of-range tet ids and non-finite scalars are let through
+/// for tetviz::validate() to report (it skips such tets).
+inline void makeMeshView(vtkUnstructuredGrid* grid, vtkDataArray* scalars, int component, MeshBridge& bridge,
+  bool forValidation = false)
 {
   bridge = MeshBridge();
   if (!grid)
@@ -325,12 +387,24 @@ inline void makeMeshView(vtkUnstructuredGrid* grid, vtkDataArray* scalars, int c
   {
     if (scalars->GetNumberOfTuples() != grid->GetNumberOfPoints())
     {
-      throw tetviz::Error(std::string("scalar array '") + (scalars->GetName() ? scalars->GetName() : "") +
+      throw tetviz::InputError(std::string("scalar array '") + (scalars->GetName() ? scalars->GetName() : "") +
         "' has " + std::to_string(scalars->GetNumberOfTuples()) + " tuples for " +
         std::to_string(grid->GetNumberOfPoints()) + " points (point data expected)");
     }
     bridge.zeroCopyScalars = viewScalars(scalars, component, bridge.view.scalars, bridge.scalarBuffer);
   }
+  // Everything the kernel will index with: finite points, tet ids in range,
+  // one finite scalar per point (issue 16).
+  // forValidation: tetviz::validate() reports (and skips) out-of-range ids and
+  // NaN scalars itself; the cell array structure and the points still must be sound.
+  if (forValidation)
+  {
+    tetviz::checkFinitePoints(bridge.view.points);
+    return;
+  }
+  tetviz::InputCheckOptions check;
+  check.scalarName = scalars && scalars->GetName() ? scalars->GetName() : "";
+  tetviz::checkMeshInput(bridge.view, check);
 }
 
 /// A human-readable list of the first non-tet cells, for error messages.
@@ -347,6 +421,105 @@ inline std::string describeNonTetCells(vtkUnstructuredGrid* grid, const std::vec
     s += ", ...";
   }
   return s + ")";
+}
+
+// ------------------------------------------------------------------ dataset check
+
+inline void checkDataSet(vtkDataSet* ds)
+{
+  if (!ds)
+  {
+    return;
+  }
+  const vtkIdType np = ds->GetNumberOfPoints();
+  const vtkIdType nc = ds->GetNumberOfCells();
+  auto name = [](vtkAbstractArray* a) { return std::string(a && a->GetName() ? a->GetName() : "(unnamed)"); };
+  if (auto* img = vtkImageData::SafeDownCast(ds))
+  {
+    const double* o = img->GetOrigin();
+    const double* sp = img->GetSpacing();
+    for (int c = 0; c < 3; ++c)
+    {
+      if (!std::isfinite(o[c]) || !std::isfinite(sp[c]))
+      {
+        throw tetviz::InputError("the image origin or spacing is not finite");
+      }
+    }
+  }
+  else if (auto* rg = vtkRectilinearGrid::SafeDownCast(ds))
+  {
+    int d[3];
+    rg->GetDimensions(d);
+    vtkDataArray* xyz[3] = { rg->GetXCoordinates(), rg->GetYCoordinates(), rg->GetZCoordinates() };
+    for (int c = 0; c < 3; ++c)
+    {
+      if (!xyz[c] || xyz[c]->GetNumberOfTuples() != d[c])
+      {
+        throw tetviz::InputError(std::string("the ") + "xyz"[c] + " coordinates of the rectilinear grid have " +
+          std::to_string(xyz[c] ? xyz[c]->GetNumberOfTuples() : 0) + " values for dimension " + std::to_string(d[c]));
+      }
+      for (vtkIdType i = 0; i < d[c]; ++i)
+      {
+        if (!std::isfinite(xyz[c]->GetComponent(i, 0)))
+        {
+          throw tetviz::InputError(std::string("the ") + "xyz"[c] + " coordinate " + std::to_string(i) +
+            " of the rectilinear grid is not finite");
+        }
+      }
+    }
+  }
+  else if (auto* ps = vtkPointSet::SafeDownCast(ds))
+  {
+    if (auto* sg = vtkStructuredGrid::SafeDownCast(ds))
+    {
+      int d[3];
+      sg->GetDimensions(d);
+      if (static_cast<vtkIdType>(d[0]) * d[1] * d[2] != np)
+      {
+        throw tetviz::InputError("the structured grid has " + std::to_string(np) + " points for dimensions " +
+          std::to_string(d[0]) + "x" + std::to_string(d[1]) + "x" + std::to_string(d[2]));
+      }
+    }
+    if (ps->GetPoints() && ps->GetPoints()->GetData() &&
+      ps->GetPoints()->GetData()->GetNumberOfComponents() != 3)
+    {
+      throw tetviz::InputError("the points have " + std::to_string(ps->GetPoints()->GetData()->GetNumberOfComponents()) +
+        " components, not 3");
+    }
+    tetviz::PointsView pv;
+    std::vector<double> buffer;
+    viewPoints(ps->GetPoints(), pv, buffer);
+    tetviz::checkFinitePoints(pv);
+    if (auto* ug = vtkUnstructuredGrid::SafeDownCast(ds))
+    {
+      checkGridCells(ug);
+    }
+    else if (auto* pd = vtkPolyData::SafeDownCast(ds))
+    {
+      checkCells(pd->GetVerts(), np, "vertex cell");
+      checkCells(pd->GetLines(), np, "line");
+      checkCells(pd->GetPolys(), np, "polygon");
+      checkCells(pd->GetStrips(), np, "triangle strip");
+    }
+  }
+  for (int i = 0; i < ds->GetPointData()->GetNumberOfArrays(); ++i)
+  {
+    vtkAbstractArray* a = ds->GetPointData()->GetAbstractArray(i);
+    if (a && a->GetNumberOfTuples() != np)
+    {
+      throw tetviz::InputError("point array '" + name(a) + "' has " + std::to_string(a->GetNumberOfTuples()) +
+        " tuples for " + std::to_string(np) + " points");
+    }
+  }
+  for (int i = 0; i < ds->GetCellData()->GetNumberOfArrays(); ++i)
+  {
+    vtkAbstractArray* a = ds->GetCellData()->GetAbstractArray(i);
+    if (a && a->GetNumberOfTuples() != nc)
+    {
+      throw tetviz::InputError("cell array '" + name(a) + "' has " + std::to_string(a->GetNumberOfTuples()) +
+        " tuples for " + std::to_string(nc) + " cells");
+    }
+  }
 }
 
 // ------------------------------------------------------------------ kernel -> VTK
@@ -589,6 +762,11 @@ KernelStatus runKernel(vtkAlgorithm* alg, const char* context, F&& f)
   catch (const tetviz::Aborted&)
   {
     return KernelStatus::Aborted;
+  }
+  catch (const tetviz::InputError& e)
+  {
+    vtkErrorWithObjectMacro(alg, << context << ": invalid input: " << e.what());
+    return KernelStatus::Failed;
   }
   catch (const std::bad_alloc&)
   {

@@ -57,7 +57,8 @@ int tvMeshQuality::RequestData(vtkInformation*, vtkInformationVector** inputVect
   try
   {
     tvKernelBridge::MeshBridge view;
-    tvKernelBridge::makeMeshView(input, input->GetPointData()->GetScalars(), 0, view);
+    // bad ids and NaN scalars are findings of the validation, not errors
+    tvKernelBridge::makeMeshView(input, input->GetPointData()->GetScalars(), 0, view, true);
     const tetviz::Monitor monitor = tvKernelBridge::makeMonitor(this);
     tetviz::ValidationReport r = tetviz::validate(view.view, {}, monitor);
     for (vtkIdType c : view.nonTetCells)

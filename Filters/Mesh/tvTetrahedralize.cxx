@@ -241,6 +241,12 @@ int tvTetrahedralize::RequestData(
   {
     return 1;
   }
+  // Cell arrays, ids, coordinates and array sizes are trusted below (issue 16).
+  if (bridge::runKernel(this, "tetrahedralization", [input] { bridge::checkDataSet(input); }) !=
+    bridge::KernelStatus::Ok)
+  {
+    return 0;
+  }
 
   if (vtkImageData::SafeDownCast(input) || vtkRectilinearGrid::SafeDownCast(input) ||
     vtkStructuredGrid::SafeDownCast(input))

@@ -33,3 +33,15 @@ foreach(_c IN ITEMS refine decimate bluntfin errors)
   set_tests_properties(cli.simplify.${_c} PROPERTIES SKIP_RETURN_CODE 77
     ENVIRONMENT "TETVIZ_DEFAULT_DATA_DIR=${TETVIZ_DATA_DIR};TETVIZ_EMBEDDED_DATA_DIR=${CMAKE_SOURCE_DIR}/Data")
 endforeach()
+
+# reliability (issue 16): corrupt meshes through every command, atomic outputs,
+# damaged copies of ordinary files (no crash, no hang, one line per error)
+foreach(_c IN ITEMS valid id-too-large id-negative nan-point inf-point short-scalars offsets-decreasing
+    offsets-past-end nan-scalars atomic)
+  add_test(NAME cli.corrupt.${_c} COMMAND /usr/bin/python3 "${CMAKE_CURRENT_SOURCE_DIR}/test_corrupt_mesh.py" $<TARGET_FILE:tetviz> ${_c})
+  set_tests_properties(cli.corrupt.${_c} PROPERTIES LABELS "reliability")
+endforeach()
+add_test(NAME cli.damaged COMMAND /usr/bin/python3 "${CMAKE_CURRENT_SOURCE_DIR}/test_damaged.py" $<TARGET_FILE:tetviz>
+  --count 150 --seed 16 --timeout 120)
+set_tests_properties(cli.damaged PROPERTIES LABELS "reliability" TIMEOUT 3000
+  ENVIRONMENT "TETVIZ_DEFAULT_DATA_DIR=${TETVIZ_DATA_DIR};TETVIZ_EMBEDDED_DATA_DIR=${CMAKE_SOURCE_DIR}/Data")
