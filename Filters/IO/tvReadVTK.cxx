@@ -206,6 +206,137 @@ void checkLegacyCellSections(const std::string& file)
     }
   }
 }
+/// VTK XML files with appended data (raw or base64): VTK trusts each array's header
+/// (block count and sizes of compressed data, byte count otherwise) and a
+/// damaged count makes it allocate and loop for billions of blocks (a hang)
+/// or read past the file. Each appended array's header is checked against
+/// the bytes actually present first (issue 16).
+void checkXMLAppendedHeaders(const std::string& file)
+{
+  std::ifstream in(file, std::ios::binary);
+  const std::string b((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t app = b.find("<AppendedData");
+  if (app == std::string::npos)
+  {
+    return;
+  }
+  const std::size_t tagEnd = b.find('>', app);
+  if (tagEnd == std::string::npos)
+  {
+    throw ReadFailure(file + " is corrupt: unterminated AppendedData element");
+  }
+  const bool base64 = b.substr(app, tagEnd - app).find("\"base64\"") != std::string::npos;
+  const std::size_t underscore = b.find('_', tagEnd);
+  if (underscore == std::string::npos)
+  {
+    throw ReadFailure(file + " is corrupt: no start of the appended data");
+  }
+  const std::size_t start = underscore + 1;
+  std::size_t end = b.rfind("</AppendedData>");
+  if (end == std::string::npos || end < start)
+  {
+    end = b.size(); // cut short: the arrays must fit in what is left
+  }
+  const std::string head = b.substr(0, app);
+  const std::size_t vtkFile = head.find("<VTKFile");
+  const std::string fileTag =
+    vtkFile == std::string::npos ? std::string() : head.substr(vtkFile, head.find('>', vtkFile) - vtkFile);
+  const bool compressed = fileTag.find("compressor=") != std::string::npos;
+  const std::size_t hsize = fileTag.find("header_type=\"UInt64\"") != std::string::npos ? 8 : 4;
+  // bytes -> characters in the file (base64: 4 characters per 3 bytes)
+  auto chars = [base64](unsigned long long bytes) { return base64 ? (bytes + 2) / 3 * 4 : bytes; };
+  // word i of a header that starts at character `at` (the caller checked it is in the file)
+  auto word = [&](std::size_t at, unsigned long long i) -> unsigned long long {
+    unsigned char w[8] = { 0 };
+    if (!base64)
+    {
+      for (std::size_t k = 0; k < hsize; ++k)
+        w[k] = static_cast<unsigned char>(b[at + i * hsize + k]);
+    }
+    else
+    {
+      auto val = [](char c) -> int {
+        if (c >= 'A' && c <= 'Z') return c - 'A';
+        if (c >= 'a' && c <= 'z') return c - 'a' + 26;
+        if (c >= '0' && c <= '9') return c - '0' + 52;
+        return c == '+' ? 62 : c == '/' ? 63 : 0;
+      };
+      for (std::size_t k = 0; k < hsize; ++k)
+      {
+        const unsigned long long byte = i * hsize + k; // byte index in the decoded header
+        const std::size_t q = at + static_cast<std::size_t>(byte / 3 * 4);
+        const unsigned long triple = (static_cast<unsigned long>(val(b[q])) << 18) |
+          (static_cast<unsigned long>(val(b[q + 1])) << 12) | (static_cast<unsigned long>(val(b[q + 2])) << 6) |
+          static_cast<unsigned long>(val(b[q + 3]));
+        w[k] = static_cast<unsigned char>((triple >> (16 - 8 * (byte % 3))) & 0xff);
+      }
+    }
+    unsigned long long v = 0;
+    for (std::size_t k = 0; k < hsize; ++k)
+      v |= static_cast<unsigned long long>(w[k]) << (8 * k); // little endian
+    return v;
+  };
+  if (fileTag.find("BigEndian") != std::string::npos)
+  {
+    return; // not written on this machine's byte order; left to VTK
+  }
+  for (std::size_t at = head.find("<DataArray"); at != std::string::npos; at = head.find("<DataArray", at + 1))
+  {
+    const std::size_t close = head.find('>', at);
+    const std::string tag = head.substr(at, close == std::string::npos ? std::string::npos : close - at);
+    if (tag.find("format=\"appended\"") == std::string::npos)
+    {
+      continue;
+    }
+    const std::size_t o = tag.find("offset=\"");
+    if (o == std::string::npos)
+    {
+      continue;
+    }
+    const unsigned long long offset = std::strtoull(tag.c_str() + o + 8, nullptr, 10);
+    std::string name = "?";
+    const std::size_t n = tag.find("Name=\"");
+    if (n != std::string::npos)
+    {
+      name = tag.substr(n + 6, tag.find('"', n + 6) - n - 6);
+    }
+    const std::string where = file + " is corrupt: the appended data of array '" + name + "'";
+    const unsigned long long left = offset < end - start ? end - start - offset : 0; // characters
+    if (left < chars(hsize))
+    {
+      throw ReadFailure(where + " start past the end of the data");
+    }
+    const std::size_t p = start + static_cast<std::size_t>(offset);
+    if (!compressed)
+    {
+      const unsigned long long bytes = word(p, 0);
+      if (chars(bytes) > left)
+      {
+        throw ReadFailure(where + " announce " + std::to_string(bytes) + " bytes, more than the file holds");
+      }
+      continue;
+    }
+    if (left < chars(3 * hsize))
+    {
+      throw ReadFailure(where + " have no compression header");
+    }
+    const unsigned long long blocks = word(p, 0);
+    if (blocks > left / hsize || chars((3 + blocks) * hsize) > left)
+    {
+      throw ReadFailure(where + " announce " + std::to_string(blocks) + " compressed blocks, more than the file holds");
+    }
+    const unsigned long long headerChars = chars((3 + blocks) * hsize);
+    unsigned long long total = 0;
+    for (unsigned long long k = 0; k < blocks; ++k)
+    {
+      total += word(p, 3 + k);
+    }
+    if (total > left || chars(total) > left - headerChars)
+    {
+      throw ReadFailure(where + " announce " + std::to_string(total) + " compressed bytes, more than the file holds");
+    }
+  }
+}
 } // namespace
 
 //------------------------------------------------------------------------------
@@ -283,6 +414,7 @@ vtkSmartPointer<vtkDataSet> tvDatasetReader::Internals::ReadLegacy(tvDatasetRead
 vtkSmartPointer<vtkDataSet> tvDatasetReader::Internals::ReadXML(tvDatasetReader* self)
 {
   const std::string file = self->FileName;
+  checkXMLAppendedHeaders(file);
   // The generic reader finds the type; the actual reader is created here so
   // that its errors are observed too (the generic one's inner reader is not).
   vtkNew<vtkXMLGenericDataObjectReader> probe;

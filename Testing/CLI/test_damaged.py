@@ -20,6 +20,7 @@ and a closing "N passed, N failed" line.
 """
 import argparse
 import collections
+import concurrent.futures
 import os
 import random
 import shutil
@@ -133,6 +134,7 @@ def main():
     ap.add_argument("--count", type=int, default=150)
     ap.add_argument("--seed", type=int, default=16)
     ap.add_argument("--timeout", type=float, default=60)
+    ap.add_argument("--jobs", type=int, default=2, help="files checked at once")
     ap.add_argument("--keep", help="keep the damaged files (and a list of the crashes) in this folder")
     a = ap.parse_args()
 
@@ -143,44 +145,55 @@ def main():
         rng = random.Random(a.seed)
         stats = collections.defaultdict(lambda: collections.Counter())
         passed = failed = 0
+        jobs = []
         for i in range(a.count):
             src = srcs[i % len(srcs)]
             ext = os.path.splitext(src)[1]
-            label = os.path.basename(src)
             with open(src, "rb") as f:
                 data = f.read()
             bad, what = damage(data, rng)
             path = os.path.join(work, f"damaged_{i:03d}{ext}")
             with open(path, "wb") as f:
                 f.write(bad)
+            jobs.append((path, os.path.basename(src), what))
+
+        def check(job):
+            path, label, what = job
+            results = []
             for cmd in (["info", path], ["contour", path, "--value", "0.5", "-o", path + ".out.vtp"]):
                 code, err = run(a.exe, cmd, a.timeout)
-                lines = [l for l in err.splitlines() if l.strip()]
-                problem = None
-                if code is None:
-                    problem = "hang (timeout)"
-                    stats[label]["hang"] += 1
-                elif code < 0:
-                    problem = f"crash: signal {signal.Signals(-code).name}"
-                    stats[label]["crash"] += 1
-                elif code == 0:
-                    stats[label]["ok"] += 1
-                elif code not in (2, 3, 4):
-                    problem = f"exit code {code}"
-                    stats[label]["bad exit"] += 1
-                elif len(lines) != 1 or not lines[0].startswith("tetviz: error:"):
-                    problem = f"{len(lines)} stderr lines"
-                    stats[label]["not one line"] += 1
-                else:
-                    stats[label]["error"] += 1
-                if problem:
-                    failed += 1
-                    tail = " | ".join(lines[-3:])[:300]
-                    print(f"FAIL {path} ({label}, {what}) tetviz {cmd[0]}: {problem}: {tail}")
-                else:
-                    passed += 1
+                results.append((cmd[0], code, err))
             if os.path.exists(path + ".out.vtp") and not a.keep:
                 os.remove(path + ".out.vtp")
+            return job, results
+
+        with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, a.jobs)) as pool:
+            for (path, label, what), results in pool.map(check, jobs):
+                for name, code, err in results:
+                    lines = [l for l in err.splitlines() if l.strip()]
+                    problem = None
+                    if code is None:
+                        problem = "hang (timeout)"
+                        stats[label]["hang"] += 1
+                    elif code < 0:
+                        problem = f"crash: signal {signal.Signals(-code).name}"
+                        stats[label]["crash"] += 1
+                    elif code == 0:
+                        stats[label]["ok"] += 1
+                    elif code not in (2, 3, 4):
+                        problem = f"exit code {code}"
+                        stats[label]["bad exit"] += 1
+                    elif len(lines) != 1 or not lines[0].startswith("tetviz: error:"):
+                        problem = f"{len(lines)} stderr lines"
+                        stats[label]["not one line"] += 1
+                    else:
+                        stats[label]["error"] += 1
+                    if problem:
+                        failed += 1
+                        tail = " | ".join(lines[-3:])[:300]
+                        print(f"FAIL {path} ({label}, {what}) tetviz {name}: {problem}: {tail}", flush=True)
+                    else:
+                        passed += 1
         total = collections.Counter()
         for label in sorted(stats):
             print(f"{label:22s} " + " ".join(f"{k}={v}" for k, v in sorted(stats[label].items())))
