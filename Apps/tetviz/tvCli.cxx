@@ -164,7 +164,7 @@ void run(vtkAlgorithm* algorithm, const std::string& stage)
   if (!error.message.empty() || algorithm->GetErrorCode() != 0)
   {
     // malformed input reported by the kernel's checks is bad input (2)
-    const bool input = error.message.find("invalid input: ") != std::string::npos;
+    const bool input = error.message.find(tetviz::kInputErrorPrefix) != std::string::npos;
     throw Failure{ stage + ": " + (error.message.empty() ? std::string("failed") : error.message), input ? 2 : 4 };
   }
 }

@@ -283,9 +283,11 @@ vtkSmartPointer<vtkDataSet> tvDatasetReader::Internals::Read(tvDatasetReader* se
   {
     tvKernelBridge::checkDataSet(data);
   }
-  catch (const tetviz::Error& e)
+  catch (const tetviz::InputError& e)
   {
-    throw ReadFailure(file + " is corrupt: " + e.what());
+    const std::string what = e.what();
+    const std::size_t n = std::strlen(tetviz::kInputErrorPrefix);
+    throw ReadFailure(file + " is corrupt: " + (what.rfind(tetviz::kInputErrorPrefix, 0) == 0 ? what.substr(n) : what));
   }
   if (self->ScalarArrayName && *self->ScalarArrayName)
   {

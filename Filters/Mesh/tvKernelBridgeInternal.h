@@ -763,11 +763,6 @@ KernelStatus runKernel(vtkAlgorithm* alg, const char* context, F&& f)
   {
     return KernelStatus::Aborted;
   }
-  catch (const tetviz::InputError& e)
-  {
-    vtkErrorWithObjectMacro(alg, << context << ": invalid input: " << e.what());
-    return KernelStatus::Failed;
-  }
   catch (const std::bad_alloc&)
   {
     vtkErrorWithObjectMacro(alg, << context << ": out of memory");

@@ -17,12 +17,18 @@ namespace tetviz
 {
 
 /// The input is malformed (an id out of range, a NaN coordinate, an array of
-/// the wrong size): thrown by the checks below. The VTK layer reports it as
-/// "<context>: invalid input: <what>", the CLI exits with code 2.
+/// the wrong size): thrown by the checks below. Its message starts with
+/// "invalid input: " (kInputErrorPrefix), which survives every layer that
+/// passes messages on as text (vtkErrorMacro, filters' own catch blocks):
+/// the CLI exits with code 2 on it.
+inline constexpr const char* kInputErrorPrefix = "invalid input: ";
 class InputError : public Error
 {
 public:
-  using Error::Error;
+  explicit InputError(const std::string& what)
+    : Error(kInputErrorPrefix + what)
+  {
+  }
 };
 
 /// A cell array in VTK's layout: cell c holds connectivity[offsets[c] ..
