@@ -27,8 +27,15 @@
 #include "vtkXMLReader.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <iterator>
 #include <string>
+#include <vector>
 
 using tvDatasetReaderDetail::fileSize;
 using tvDatasetReaderDetail::ReadFailure;
@@ -96,12 +103,247 @@ std::uintmax_t legacyPayloadLowerBound(vtkDataSet* ds)
   }
   return bytes;
 }
+
+/// Legacy files before version 5 store a cell array as one int array
+/// "npts id id ... npts id ..." of the size the section header gives, and
+/// VTK walks it (vtkCellArray::AppendLegacyFormat) trusting every npts: a
+/// damaged count makes it read and write past its buffers. This walks each
+/// CELLS / VERTICES / LINES / POLYGONS / TRIANGLE_STRIPS section first, with
+/// bounds (issue 16). Version 5 files (OFFSETS / CONNECTIVITY) are checked
+/// after the read (tvKernelBridge::checkDataSet).
+void checkLegacyCellSections(const std::string& file)
+{
+  std::ifstream in(file, std::ios::binary);
+  const std::string b((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  int major = 0;
+  if (std::sscanf(b.c_str(), "# vtk DataFile Version %d", &major) != 1 || major >= 5)
+  {
+    return; // VTK reports a bad header itself; version 5 is checked after the read
+  }
+  // third line: ASCII or BINARY
+  std::size_t l1 = b.find('\n');
+  std::size_t l2 = l1 == std::string::npos ? l1 : b.find('\n', l1 + 1);
+  if (l2 == std::string::npos)
+  {
+    return;
+  }
+  std::size_t l3 = b.find('\n', l2 + 1);
+  std::string mode = b.substr(l2 + 1, (l3 == std::string::npos ? b.size() : l3) - l2 - 1);
+  mode = tvDatasetReaderDetail::lower(mode);
+  const bool binary = mode.find("binary") != std::string::npos;
+  static const char* const keys[] = { "CELLS ", "VERTICES ", "LINES ", "POLYGONS ", "TRIANGLE_STRIPS " };
+  for (const char* key : keys)
+  {
+    const std::string k = std::string("\n") + key;
+    for (std::size_t at = b.find(k); at != std::string::npos; at = b.find(k, at + 1))
+    {
+      long long n = -1, size = -1;
+      if (std::sscanf(b.c_str() + at + k.size(), "%lld %lld", &n, &size) != 2)
+      {
+        continue;
+      }
+      const std::string section = std::string(key).substr(0, std::strlen(key) - 1);
+      if (n < 0 || size < 0 || size < n)
+      {
+        throw ReadFailure(file + " is corrupt: " + section + " " + std::to_string(n) + " " + std::to_string(size));
+      }
+      const std::size_t eol = b.find('\n', at + 1);
+      if (eol == std::string::npos)
+      {
+        throw ReadFailure(file + " is truncated in its " + section + " section");
+      }
+      std::vector<long long> v;
+      v.reserve(static_cast<std::size_t>(std::min<long long>(size, 1 << 24)));
+      if (binary)
+      {
+        if (static_cast<long double>(b.size() - eol - 1) < 4.0L * size)
+        {
+          throw ReadFailure(file + " is truncated: its " + section + " section needs " + std::to_string(4 * size) +
+            " bytes, " + std::to_string(b.size() - eol - 1) + " are left");
+        }
+        const auto* q = reinterpret_cast<const unsigned char*>(b.data() + eol + 1);
+        for (long long i = 0; i < size; ++i, q += 4)
+        {
+          v.push_back(static_cast<std::int32_t>((std::uint32_t(q[0]) << 24) | (std::uint32_t(q[1]) << 16) |
+            (std::uint32_t(q[2]) << 8) | std::uint32_t(q[3])));
+        }
+      }
+      else
+      {
+        const char* q = b.c_str() + eol + 1;
+        const char* end = b.c_str() + b.size();
+        for (long long i = 0; i < size; ++i)
+        {
+          while (q < end && std::isspace(static_cast<unsigned char>(*q)))
+            ++q;
+          char* stop = nullptr;
+          const long long x = std::strtoll(q, &stop, 10);
+          if (stop == q)
+          {
+            throw ReadFailure(file + " is corrupt: its " + section + " section has " + std::to_string(i) +
+              " integers, " + std::to_string(size) + " announced");
+          }
+          v.push_back(x);
+          q = stop;
+        }
+      }
+      long long pos = 0;
+      for (long long c = 0; c < n; ++c)
+      {
+        if (pos >= size || v[pos] < 0 || v[pos] > size - pos - 1)
+        {
+          throw ReadFailure(file + " is corrupt: " + section + " cell " + std::to_string(c) + " has " +
+            (pos < size ? std::to_string(v[pos]) : std::string("no")) + " point count past the section's " +
+            std::to_string(size) + " values");
+        }
+        pos += 1 + v[pos];
+      }
+      if (pos != size)
+      {
+        throw ReadFailure(file + " is corrupt: the " + std::to_string(n) + " cells of its " + section +
+          " section hold " + std::to_string(pos) + " values, " + std::to_string(size) + " announced");
+      }
+    }
+  }
+}
+/// VTK XML files with appended data (raw or base64): VTK trusts each array's header
+/// (block count and sizes of compressed data, byte count otherwise) and a
+/// damaged count makes it allocate and loop for billions of blocks (a hang)
+/// or read past the file. Each appended array's header is checked against
+/// the bytes actually present first (issue 16).
+void checkXMLAppendedHeaders(const std::string& file)
+{
+  std::ifstream in(file, std::ios::binary);
+  const std::string b((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t app = b.find("<AppendedData");
+  if (app == std::string::npos)
+  {
+    return;
+  }
+  const std::size_t tagEnd = b.find('>', app);
+  if (tagEnd == std::string::npos)
+  {
+    throw ReadFailure(file + " is corrupt: unterminated AppendedData element");
+  }
+  const bool base64 = b.substr(app, tagEnd - app).find("\"base64\"") != std::string::npos;
+  const std::size_t underscore = b.find('_', tagEnd);
+  if (underscore == std::string::npos)
+  {
+    throw ReadFailure(file + " is corrupt: no start of the appended data");
+  }
+  const std::size_t start = underscore + 1;
+  std::size_t end = b.rfind("</AppendedData>");
+  if (end == std::string::npos || end < start)
+  {
+    end = b.size(); // cut short: the arrays must fit in what is left
+  }
+  const std::string head = b.substr(0, app);
+  const std::size_t vtkFile = head.find("<VTKFile");
+  const std::string fileTag =
+    vtkFile == std::string::npos ? std::string() : head.substr(vtkFile, head.find('>', vtkFile) - vtkFile);
+  const bool compressed = fileTag.find("compressor=") != std::string::npos;
+  const std::size_t hsize = fileTag.find("header_type=\"UInt64\"") != std::string::npos ? 8 : 4;
+  // bytes -> characters in the file (base64: 4 characters per 3 bytes)
+  auto chars = [base64](unsigned long long bytes) { return base64 ? (bytes + 2) / 3 * 4 : bytes; };
+  // word i of a header that starts at character `at` (the caller checked it is in the file)
+  auto word = [&](std::size_t at, unsigned long long i) -> unsigned long long {
+    unsigned char w[8] = { 0 };
+    if (!base64)
+    {
+      for (std::size_t k = 0; k < hsize; ++k)
+        w[k] = static_cast<unsigned char>(b[at + i * hsize + k]);
+    }
+    else
+    {
+      auto val = [](char c) -> int {
+        if (c >= 'A' && c <= 'Z') return c - 'A';
+        if (c >= 'a' && c <= 'z') return c - 'a' + 26;
+        if (c >= '0' && c <= '9') return c - '0' + 52;
+        return c == '+' ? 62 : c == '/' ? 63 : 0;
+      };
+      for (std::size_t k = 0; k < hsize; ++k)
+      {
+        const unsigned long long byte = i * hsize + k; // byte index in the decoded header
+        const std::size_t q = at + static_cast<std::size_t>(byte / 3 * 4);
+        const unsigned long triple = (static_cast<unsigned long>(val(b[q])) << 18) |
+          (static_cast<unsigned long>(val(b[q + 1])) << 12) | (static_cast<unsigned long>(val(b[q + 2])) << 6) |
+          static_cast<unsigned long>(val(b[q + 3]));
+        w[k] = static_cast<unsigned char>((triple >> (16 - 8 * (byte % 3))) & 0xff);
+      }
+    }
+    unsigned long long v = 0;
+    for (std::size_t k = 0; k < hsize; ++k)
+      v |= static_cast<unsigned long long>(w[k]) << (8 * k); // little endian
+    return v;
+  };
+  if (fileTag.find("BigEndian") != std::string::npos)
+  {
+    return; // not written on this machine's byte order; left to VTK
+  }
+  for (std::size_t at = head.find("<DataArray"); at != std::string::npos; at = head.find("<DataArray", at + 1))
+  {
+    const std::size_t close = head.find('>', at);
+    const std::string tag = head.substr(at, close == std::string::npos ? std::string::npos : close - at);
+    if (tag.find("format=\"appended\"") == std::string::npos)
+    {
+      continue;
+    }
+    const std::size_t o = tag.find("offset=\"");
+    if (o == std::string::npos)
+    {
+      continue;
+    }
+    const unsigned long long offset = std::strtoull(tag.c_str() + o + 8, nullptr, 10);
+    std::string name = "?";
+    const std::size_t n = tag.find("Name=\"");
+    if (n != std::string::npos)
+    {
+      name = tag.substr(n + 6, tag.find('"', n + 6) - n - 6);
+    }
+    const std::string where = file + " is corrupt: the appended data of array '" + name + "'";
+    const unsigned long long left = offset < end - start ? end - start - offset : 0; // characters
+    if (left < chars(hsize))
+    {
+      throw ReadFailure(where + " start past the end of the data");
+    }
+    const std::size_t p = start + static_cast<std::size_t>(offset);
+    if (!compressed)
+    {
+      const unsigned long long bytes = word(p, 0);
+      if (chars(bytes) > left)
+      {
+        throw ReadFailure(where + " announce " + std::to_string(bytes) + " bytes, more than the file holds");
+      }
+      continue;
+    }
+    if (left < chars(3 * hsize))
+    {
+      throw ReadFailure(where + " have no compression header");
+    }
+    const unsigned long long blocks = word(p, 0);
+    if (blocks > left / hsize || chars((3 + blocks) * hsize) > left)
+    {
+      throw ReadFailure(where + " announce " + std::to_string(blocks) + " compressed blocks, more than the file holds");
+    }
+    const unsigned long long headerChars = chars((3 + blocks) * hsize);
+    unsigned long long total = 0;
+    for (unsigned long long k = 0; k < blocks; ++k)
+    {
+      total += word(p, 3 + k);
+    }
+    if (total > left || chars(total) > left - headerChars)
+    {
+      throw ReadFailure(where + " announce " + std::to_string(total) + " compressed bytes, more than the file holds");
+    }
+  }
+}
 } // namespace
 
 //------------------------------------------------------------------------------
 vtkSmartPointer<vtkDataSet> tvDatasetReader::Internals::ReadLegacy(tvDatasetReader* self)
 {
   const std::string file = self->FileName;
+  checkLegacyCellSections(file);
   // The type is in the header; vtkDataSetReader's own sub-readers would not
   // let us see their errors, so the matching reader is created here.
   vtkNew<vtkDataSetReader> probe;
@@ -172,6 +414,7 @@ vtkSmartPointer<vtkDataSet> tvDatasetReader::Internals::ReadLegacy(tvDatasetRead
 vtkSmartPointer<vtkDataSet> tvDatasetReader::Internals::ReadXML(tvDatasetReader* self)
 {
   const std::string file = self->FileName;
+  checkXMLAppendedHeaders(file);
   // The generic reader finds the type; the actual reader is created here so
   // that its errors are observed too (the generic one's inner reader is not).
   vtkNew<vtkXMLGenericDataObjectReader> probe;
