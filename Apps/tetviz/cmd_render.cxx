@@ -1,4 +1,4 @@
-// tetviz render IN --tf TF.json --size 512x512 [--azimuth a --elevation e
+// tetviz render IN [--tf TF.json] --size 512x512 [--azimuth a --elevation e
 // --zoom z] -o out.png [--json]: direct volume rendering of a dataset
 // (tetrahedralized first if needed) with tvProjectedTetrahedraMapper, without
 // a window; --reference renders with tvReferenceVolumeRenderer instead and
@@ -59,6 +59,7 @@ struct RenderOptions
   int orderRepair = 4;
   std::string sort = "default";
   double tolerance = 1e-6;
+  std::string opacityModel; // empty: the file's, else accumulated
   // Isosurfaces and discontinuous transfer functions (issue 6).
   std::vector<std::string> iso;
   std::string isoScale = "absolute";
@@ -200,6 +201,13 @@ vtkSmartPointer<vtkVolumeProperty> loadTransferFunction(
       unit = j["unit_distance_fraction"].get<double>() * diagonal;
     info["format"] = "tetviz";
     info["scale"] = relative ? "relative" : "absolute";
+    if (j.contains("opacity_model"))
+    {
+      const std::string m = j["opacity_model"].is_string() ? j["opacity_model"].get<std::string>() : "";
+      if (m != "accumulated" && m != "attenuation")
+        throw Failure{ o.tf + ": \"opacity_model\" must be \"accumulated\" or \"attenuation\"", 2 };
+      info["opacity_model"] = m;
+    }
   }
   else
   {
@@ -216,6 +224,45 @@ vtkSmartPointer<vtkVolumeProperty> loadTransferFunction(
   info["color_nodes"] = color->GetSize();
   info["opacity_nodes"] = opacity->GetSize();
   info["unit_distance"] = unit;
+  return property;
+}
+
+/// The transfer function used without --tf: ParaView's default colour map
+/// ("Cool to Warm", diverging colour space) over the data's range, a linear
+/// opacity ramp from 0 at the minimum to 1 at the maximum, and the unit
+/// distance of the preset path (bounding-box diagonal / 50; --unit-distance
+/// overrides it). `info` says so ("format": "default").
+vtkSmartPointer<vtkVolumeProperty> defaultTransferFunction(
+  const RenderOptions& o, const double range[2], double diagonal, json& info)
+{
+  // ParaView's "Cool to Warm" (Moreland's diverging map), as its presets list it.
+  static const double kCoolToWarm[3][4] = { { 0.0, 0.23137254902, 0.298039215686, 0.752941176471 },
+    { 0.5, 0.865, 0.865, 0.865 }, { 1.0, 0.705882352941, 0.0156862745098, 0.149019607843 } };
+  const double lo = range[0], hi = range[1] > range[0] ? range[1] : range[0] + 1.0;
+  vtkNew<vtkColorTransferFunction> color;
+  for (const auto& n : kCoolToWarm)
+    color->AddRGBPoint(lo + n[0] * (hi - lo), n[1], n[2], n[3]);
+  color->SetColorSpaceToDiverging();
+  vtkNew<vtkPiecewiseFunction> opacity;
+  opacity->AddPoint(lo, 0.0);
+  opacity->AddPoint(hi, 1.0);
+  double unit = o.unitDistance > 0 ? o.unitDistance : diagonal / 50.0;
+  if (!(unit > 0))
+    unit = 1.0;
+  auto property = vtkSmartPointer<vtkVolumeProperty>::New();
+  property->SetColor(color);
+  property->SetScalarOpacity(opacity);
+  property->SetScalarOpacityUnitDistance(unit);
+  property->SetInterpolationTypeToLinear();
+  info["format"] = "default";
+  info["name"] = "Cool to Warm";
+  info["color_space"] = "diverging";
+  info["opacity"] = "linear ramp 0..1 over the scalar range";
+  info["range"] = { lo, hi };
+  info["color_nodes"] = color->GetSize();
+  info["opacity_nodes"] = opacity->GetSize();
+  info["unit_distance"] = unit;
+  info["unit_distance_rule"] = o.unitDistance > 0 ? "--unit-distance" : "bounding-box diagonal / 50";
   return property;
 }
 
@@ -467,6 +514,7 @@ void runRender(const RenderOptions& o)
   const double diag =
     std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) + (b[5] - b[4]) * (b[5] - b[4]));
   json tfInfo, dtfInfo;
+  // (the opacity model is decided below, once the files are read)
   vtkSmartPointer<tvDiscontinuousTransferFunction> dtf;
   vtkSmartPointer<vtkVolumeProperty> property;
   if (!o.dtf.empty() || !o.iso.empty())
@@ -483,11 +531,16 @@ void runRender(const RenderOptions& o)
   }
   else
   {
-    if (o.tf.empty())
-      throw Failure{ "--tf is required (or --dtf with a base)", 2 };
-    property = loadTransferFunction(o, range, diag, tfInfo);
+    property = o.tf.empty() ? defaultTransferFunction(o, range, diag, tfInfo)
+                            : loadTransferFunction(o, range, diag, tfInfo);
   }
   const double readSeconds = seconds(t0);
+  // Optical model: --opacity-model, else the --tf file's "opacity_model", else accumulated.
+  const std::string model = !o.opacityModel.empty() ? o.opacityModel
+    : tfInfo.contains("opacity_model")             ? tfInfo["opacity_model"].get<std::string>()
+                                                   : std::string("accumulated");
+  const bool attenuation = model == "attenuation";
+  tfInfo["opacity_model"] = model;
 
   // Camera: VTK's default view (down -z, y up) fitted to the bounding
   // sphere, then azimuth, elevation and zoom as vtkCamera applies them.
@@ -523,11 +576,18 @@ void runRender(const RenderOptions& o)
 
   vtkSmartPointer<vtkImageData> ptImage, refImage;
   std::ostringstream text;
+  if (tfInfo.value("format", std::string()) == "default")
+    text << "transfer function: default (no --tf): ParaView's \"Cool to Warm\" over the scalar range ["
+         << tfInfo["range"][0].get<double>() << ", " << tfInfo["range"][1].get<double>()
+         << "], linear opacity ramp 0..1, unit distance " << tfInfo["unit_distance"].get<double>() << " ("
+         << tfInfo["unit_distance_rule"].get<std::string>() << ")\n";
   if (!o.reference || o.compare)
   {
     vtkNew<tvProjectedTetrahedraMapper> mapper;
     mapper->SetInputData(grid);
     mapper->SetOrderRepair(o.orderRepair);
+    mapper->SetOpacityModel(attenuation ? tvProjectedTetrahedraMapper::ATTENUATION
+                                        : tvProjectedTetrahedraMapper::ACCUMULATED);
     if (o.sort == "centroid")
     {
       vtkNew<vtkCellCenterDepthSort> sort;
@@ -560,6 +620,8 @@ void runRender(const RenderOptions& o)
     json r;
     r["renderer"] = "tvProjectedTetrahedraMapper";
     r["visibility_sort"] = mapper->GetVisibilitySort()->GetClassName();
+    r["sort_method"] = mapper->GetLastSortMethodName();
+    r["opacity_model"] = model;
     r["seconds_sort"] = mapper->GetLastSortTime();
     r["seconds_render"] = mapper->GetLastRenderTime();
     r["fragments"] = mapper->GetLastNumberOfFragments();
@@ -616,6 +678,7 @@ void runRender(const RenderOptions& o)
     ref->SetDiscontinuousTransferFunction(dtf);
     ref->SetSize(width, height);
     ref->SetTolerance(o.tolerance);
+    ref->SetOpacityModel(attenuation ? tvReferenceVolumeRenderer::ATTENUATION : tvReferenceVolumeRenderer::ACCUMULATED);
     tvcli::run(ref, "reference render");
     refImage = vtkSmartPointer<vtkImageData>::New();
     refImage->ShallowCopy(ref->GetOutput());
@@ -684,8 +747,9 @@ void setupRender(CLI::App& app)
   app.description("direct volume rendering into a PNG (exact projected tetrahedra; --reference: the reference "
                   "ray tracer). Transfer-function files: see Apps/tetviz/transfer-function.md");
   tvcli::addReadOptions(app, o->read);
-  app.add_option("--tf", o->tf, "transfer function (TetViz JSON or a ParaView colour-map preset); optional with a "
-                                "--dtf file that has its own base");
+  app.add_option("--tf", o->tf, "transfer function (TetViz JSON or a ParaView colour-map preset); without it "
+                                "ParaView's default \"Cool to Warm\" over the scalar range with a linear opacity "
+                                "ramp (unit distance: bounding-box diagonal / 50), or the base of a --dtf file");
   app.add_option("--tf-name", o->tfName, "preset name in a ParaView preset list (default: the first)");
   app.add_option("--size", o->size, "image size WIDTHxHEIGHT (default 512x512)");
   app.add_option("-o,--output", o->out, "output PNG")->required();
@@ -705,6 +769,11 @@ void setupRender(CLI::App& app)
     ->check(CLI::Range(0, 64));
   app.add_option("--sort", o->sort, "visibility sort: default (power diagram when built, else centroid) or centroid");
   app.add_option("--tolerance", o->tolerance, "reference quadrature tolerance (default 1e-6)");
+  app.add_option("--opacity-model", o->opacityModel,
+       "accumulated (default: the opacity accumulated over one unit distance, as vtkVolumeProperty documents it) "
+       "or attenuation (an attenuation per unit distance, as VTK's unstructured-grid integrators); overrides "
+       "the --tf file's \"opacity_model\"")
+    ->check(CLI::IsMember({ "accumulated", "attenuation" }));
   app.add_option("--iso", o->iso,
     "isosurface inside the volume: VALUE or VALUE:r,g,b,a (colour and opacity in [0,1], default 1,1,1,0.5); "
     "repeatable");

@@ -13,10 +13,34 @@
 #include <vtkUnstructuredGrid.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
 #include <cstring>
+#include <mutex>
 #include <numeric>
+#include <thread>
 
 vtkStandardNewMacro(tvPowerDiagramSort);
+
+namespace
+{
+/// A lifting on a thread of its own, on a copy of the mesh. Shared with the
+/// thread (it holds a reference), so nothing it touches can dangle.
+struct BackgroundLifting
+{
+  tetviz::TetMesh mesh;
+  tetviz::LiftingOptions options;
+  std::atomic<bool> cancel{ false };
+  std::mutex mutex;
+  std::condition_variable finished;
+  bool done = false;     // guarded by mutex
+  bool aborted = false;  // guarded by mutex
+  std::string error;     // guarded by mutex
+  std::vector<std::string> warnings; // guarded by mutex
+  tetviz::LiftingResult result;      // guarded by mutex
+};
+} // namespace
 
 struct tvPowerDiagramSort::Internals
 {
@@ -49,8 +73,64 @@ struct tvPowerDiagramSort::Internals
   vtkIdType Position = 0;
   vtkNew<vtkIdTypeArray> Cells;
 
+  std::shared_ptr<BackgroundLifting> Background;
+  std::thread Thread;
+  bool JustStarted = false; // the traversal that started it stays MPVO
+
+  /// Stops (Monitor abort) and joins the background lifting, if any.
+  void stopBackground()
+  {
+    if (this->Background)
+      this->Background->cancel = true;
+    if (this->Thread.joinable())
+      this->Thread.join();
+    this->Background = nullptr;
+  }
+
+  void start(std::shared_ptr<BackgroundLifting> bg)
+  {
+    this->Background = bg;
+    this->Thread = std::thread([bg]() {
+      tetviz::Monitor monitor;
+      monitor.abort = [bg]() { return bg->cancel.load(); };
+      monitor.log = [bg](tetviz::LogLevel level, const std::string& text) {
+        if (level >= tetviz::LogLevel::Warning)
+        {
+          std::lock_guard<std::mutex> lock(bg->mutex);
+          bg->warnings.push_back(text);
+        }
+      };
+      tetviz::LiftingResult L;
+      std::string error;
+      bool aborted = false;
+      try
+      {
+        L = tetviz::computeLifting(bg->mesh.view(), bg->options, monitor);
+      }
+      catch (const tetviz::Aborted&)
+      {
+        aborted = true;
+      }
+      catch (const std::exception& e)
+      {
+        error = e.what();
+      }
+      {
+        std::lock_guard<std::mutex> lock(bg->mutex);
+        bg->result = std::move(L);
+        bg->error = error;
+        bg->aborted = aborted;
+        bg->done = true;
+      }
+      bg->finished.notify_all();
+    });
+  }
+
+  ~Internals() { this->stopBackground(); }
+
   void reset()
   {
+    this->stopBackground();
     this->Ok = false;
     this->HavePower = this->HaveMPVO = false;
     this->Power = tetviz::PowerSort();
@@ -141,6 +221,28 @@ bool tvPowerDiagramSort::Prepare()
           I.Message = "stored spheres (" + sphereName + ")";
         }
       }
+      else if (this->Method == AUTO && this->BackgroundLifting)
+      {
+        // MPVO now, the lifting on its own thread (taken by InitTraversal).
+        auto bg = std::make_shared<BackgroundLifting>();
+        bg->options.nonConvex = this->NonConvex;
+        bg->options.timeLimit = this->TimeLimit;
+        tvSort::gridOrigin(grid, bg->options.grid);
+        const tetviz::MeshView& v = bridge.view;
+        bg->mesh.points.resize(static_cast<size_t>(3 * v.numberOfPoints()));
+        for (tetviz::Id p = 0; p < v.numberOfPoints(); ++p)
+        {
+          const std::array<double, 3> x = v.point(p);
+          std::copy(x.begin(), x.end(), bg->mesh.points.begin() + 3 * p);
+        }
+        bg->mesh.tets.resize(static_cast<size_t>(4 * v.numberOfTets()));
+        for (tetviz::Id t = 0; t < v.numberOfTets(); ++t)
+          std::copy(v.tets[t], v.tets[t] + 4, bg->mesh.tets.begin() + 4 * t);
+        I.start(bg);
+        I.JustStarted = true;
+        I.Message = "lifting in the background; MPVO until it is certified";
+        needMPVO = true;
+      }
       else
       {
         tetviz::LiftingOptions o;
@@ -197,7 +299,13 @@ void tvPowerDiagramSort::InitTraversal()
   I.OrderIds.clear();
   I.Cycles = 0;
   const vtkIdType n = this->Input ? this->Input->GetNumberOfCells() : 0;
-  if (!this->Prepare() || !this->Camera)
+  const bool prepared = this->Prepare();
+  // The traversal that started a background lifting is MPVO's whatever the
+  // thread's progress (deterministic first frame); later ones take it.
+  if (prepared && !I.JustStarted)
+    this->AdoptBackgroundLifting();
+  I.JustStarted = false;
+  if (!prepared || !this->Camera)
   {
     if (this->Input && !this->Camera)
     {
@@ -266,6 +374,89 @@ vtkIdTypeArray* tvPowerDiagramSort::GetNextCells()
   return I.Cells;
 }
 
+bool tvPowerDiagramSort::AdoptBackgroundLifting()
+{
+  Internals& I = *this->Internal;
+  std::shared_ptr<BackgroundLifting> bg = I.Background;
+  if (!bg)
+    return false;
+  tetviz::LiftingResult L;
+  std::string error;
+  std::vector<std::string> warnings;
+  bool aborted = false;
+  {
+    std::lock_guard<std::mutex> lock(bg->mutex);
+    if (!bg->done)
+      return false;
+    L = std::move(bg->result);
+    error = bg->error;
+    aborted = bg->aborted;
+    warnings.swap(bg->warnings);
+  }
+  if (I.Thread.joinable())
+    I.Thread.join(); // it has finished: returns at once
+  I.Background = nullptr;
+  for (const std::string& w : warnings)
+  {
+    vtkWarningMacro(<< w);
+  }
+  if (!error.empty())
+  {
+    vtkWarningMacro(<< "background lifting: " << error << "; MPVO is kept");
+    I.Message = "background lifting failed (" + error + "); MPVO";
+    return true;
+  }
+  if (aborted)
+  {
+    I.Message = "background lifting stopped; MPVO";
+    return true;
+  }
+  I.Projectivity = tvSort::code(L.projectivity);
+  I.Global = tvSort::code(L.global);
+  I.Certified = L.certified;
+  I.Delaunay = L.delaunay;
+  I.LiftingSeconds = L.stats.secondsTotal;
+  if (L.projectivity != tetviz::Projectivity::Projective || L.spheres.empty())
+  {
+    I.Message = L.message + "; MPVO is kept";
+    return true;
+  }
+  I.Message = L.message + " (lifted in the background)";
+  I.Spheres = L.spheres;
+  I.SphereArray = nullptr;
+  I.Power.setSpheres(I.Spheres);
+  I.HavePower = true;
+  // Keep the lifting for the next run: as the input's arrays (the cache
+  // follows the modification).
+  vtkUnstructuredGrid* grid = vtkUnstructuredGrid::SafeDownCast(this->Input);
+  if (this->StoreLifting && grid && grid == I.Input && static_cast<size_t>(grid->GetNumberOfCells()) * 4 == L.spheres.size())
+  {
+    tvSort::storeLifting(grid, L);
+    I.InputTime = grid->GetMTime();
+  }
+  return true;
+}
+
+bool tvPowerDiagramSort::GetLiftingPending()
+{
+  this->AdoptBackgroundLifting();
+  return this->Internal->Background != nullptr;
+}
+
+bool tvPowerDiagramSort::WaitForLifting(double seconds)
+{
+  std::shared_ptr<BackgroundLifting> bg = this->Internal->Background;
+  if (bg)
+  {
+    std::unique_lock<std::mutex> lock(bg->mutex);
+    if (seconds < 0)
+      bg->finished.wait(lock, [&bg]() { return bg->done; });
+    else
+      bg->finished.wait_for(lock, std::chrono::duration<double>(seconds), [&bg]() { return bg->done; });
+  }
+  return !this->GetLiftingPending();
+}
+
 int tvPowerDiagramSort::GetProjectivity() const { return this->Internal->Projectivity; }
 int tvPowerDiagramSort::GetGlobalProjectivity() const { return this->Internal->Global; }
 bool tvPowerDiagramSort::GetCertified() const { return this->Internal->Certified; }
@@ -301,6 +492,9 @@ void tvPowerDiagramSort::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "SphereArrayName: " << (this->SphereArrayName ? this->SphereArrayName : "(none)") << "\n";
   os << indent << "NonConvex: " << this->NonConvex << "\n";
   os << indent << "TimeLimit: " << this->TimeLimit << "\n";
+  os << indent << "BackgroundLifting: " << this->BackgroundLifting << " (pending "
+     << (this->Internal->Background != nullptr) << ")\n";
+  os << indent << "StoreLifting: " << this->StoreLifting << "\n";
   os << indent << "Projectivity: " << this->Internal->Projectivity << " (global " << this->Internal->Global
      << ", certified " << this->Internal->Certified << ")\n";
   os << indent << "LiftingMessage: " << this->Internal->Message << "\n";

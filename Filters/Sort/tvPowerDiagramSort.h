@@ -36,6 +36,20 @@
  * The lifting (or MPVO's face planes) is computed once and cached on the
  * input's modification time. Input: a vtkUnstructuredGrid of tetrahedra.
  *
+ * Background lifting (BackgroundLifting on; tvProjectedTetrahedraMapper's
+ * default sort has it on): with Method AUTO and no stored spheres, Prepare
+ * does not wait for the lifting. It builds MPVO at once (so the first
+ * traversal is MPVO's order) and starts the lifting on a thread of its own,
+ * on a copy of the mesh. Every InitTraversal checks, without waiting, whether
+ * it has finished: when the result is projective (AUTO's rule) the power
+ * sort is used from that traversal on, and, with StoreLifting on, the
+ * lifting is added to the input as its arrays (PowerSphere, PowerWeight,
+ * PowerProjectivity, PowerLiftingMessage) so that a later run, another sort
+ * or a saved file uses the spheres without solving. The thread is stopped
+ * (Monitor abort) and joined when the input changes, when the sort's
+ * settings change, and when the sort is deleted: no thread outlives it.
+ * GetLiftingPending() says whether one is running; WaitForLifting() waits.
+ *
  * @sa tvPowerLifting vtkCellCenterDepthSort vtkProjectedTetrahedraMapper
  */
 #ifndef tvPowerDiagramSort_h
@@ -96,6 +110,28 @@ public:
   vtkGetMacro(TimeLimit, double);
   ///@}
 
+  ///@{
+  /// Lift in the background (see the class comment). Default off; on in
+  /// tvProjectedTetrahedraMapper's default sort.
+  vtkSetMacro(BackgroundLifting, bool);
+  vtkGetMacro(BackgroundLifting, bool);
+  vtkBooleanMacro(BackgroundLifting, bool);
+  ///@}
+
+  ///@{
+  /// Add a lifting finished in the background to the input's arrays (the
+  /// input is modified once, the sort's cache follows it). Default on.
+  vtkSetMacro(StoreLifting, bool);
+  vtkGetMacro(StoreLifting, bool);
+  vtkBooleanMacro(StoreLifting, bool);
+  ///@}
+
+  /// Whether a background lifting is running (its result not yet taken).
+  bool GetLiftingPending();
+  /// Waits for the background lifting (at most `seconds`; < 0: no limit)
+  /// and takes its result. Returns true when none is pending any more.
+  bool WaitForLifting(double seconds = -1.0);
+
   /// Prepares the sort for the current input now (lifting or MPVO planes);
   /// InitTraversal does it when needed. Returns false on error.
   bool Prepare();
@@ -146,6 +182,8 @@ protected:
   char* SphereArrayName = nullptr;
   bool NonConvex = true;
   double TimeLimit = 60.0;
+  bool BackgroundLifting = false;
+  bool StoreLifting = true;
 
 private:
   tvPowerDiagramSort(const tvPowerDiagramSort&) = delete;
@@ -153,6 +191,8 @@ private:
 
   struct Internals;
   std::unique_ptr<Internals> Internal;
+  /// Takes a finished background lifting (no waiting); true when taken.
+  bool AdoptBackgroundLifting();
 };
 
 #endif

@@ -350,7 +350,7 @@ int tvDiscontinuousTransferFunction::ConvertToVTK(vtkColorTransferFunction* colo
 }
 
 tetviz::DiscontinuousTransferFunction tvDiscontinuousTransferFunction::GetKernelFunction(
-  const tetviz::TransferFunction* fallbackBase) const
+  const tetviz::TransferFunction* fallbackBase, tetviz::OpacityModel model) const
 {
   tetviz::DiscontinuousTransferFunction f = this->Internal->f;
   const auto& b = f.base();
@@ -358,6 +358,7 @@ tetviz::DiscontinuousTransferFunction tvDiscontinuousTransferFunction::GetKernel
   {
     f.setBase(*fallbackBase);
   }
+  f.base().setOpacityModel(model);
   f.compile();
   return f;
 }

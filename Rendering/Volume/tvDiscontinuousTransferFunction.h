@@ -122,7 +122,9 @@ public:
 #ifndef __VTK_WRAP__
   /// The kernel function, compiled, with `fallbackBase` as its base when it
   /// has none of its own. Throws tetviz::Error when it cannot be compiled.
-  tetviz::DiscontinuousTransferFunction GetKernelFunction(const tetviz::TransferFunction* fallbackBase) const;
+  /// `model`: the optical model of the blocks' opacity (the renderer's).
+  tetviz::DiscontinuousTransferFunction GetKernelFunction(const tetviz::TransferFunction* fallbackBase,
+    tetviz::OpacityModel model = tetviz::OpacityModel::Accumulated) const;
   tetviz::SurfaceShading GetKernelShading() const;
 #endif
 

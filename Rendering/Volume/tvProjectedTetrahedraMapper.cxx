@@ -41,6 +41,7 @@ struct tvProjectedTetrahedraMapper::Internals
   vtkMTimeType rendererBuild = 0;
   vtkVolumeProperty* property = nullptr;
   vtkMTimeType propertyTime = 0;
+  int model = -1;
   tvVolumeInternal::PropertyConversion conversion;
   std::vector<tetviz::Id> order;
   tetviz::VolumeImage image;
@@ -68,10 +69,12 @@ tvProjectedTetrahedraMapper::tvProjectedTetrahedraMapper()
   : Internal(new Internals)
 {
 #ifdef TV_HAVE_POWER_DIAGRAM_SORT
-  // Power sort when the mesh lifts within 10 s, else MPVO (AUTO): a first
-  // frame never waits minutes for a lifting; store one with tvPowerLifting.
+  // MPVO at once and the lifting in the background (AUTO): a first frame
+  // never waits for a lifting; the power sort takes over once it is
+  // certified (within 10 s), and its spheres are kept on the input.
   tvPowerDiagramSort* sort = tvPowerDiagramSort::New();
   sort->SetTimeLimit(10.0);
+  sort->BackgroundLiftingOn();
   this->VisibilitySort = sort;
 #else
   this->VisibilitySort = vtkCellCenterDepthSort::New();
@@ -99,6 +102,7 @@ void tvProjectedTetrahedraMapper::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "VisibilitySort: " << (this->VisibilitySort ? this->VisibilitySort->GetClassName() : "(none)")
      << "\n";
+  os << indent << "OpacityModel: " << (this->OpacityModel == ATTENUATION ? "ATTENUATION" : "ACCUMULATED") << "\n";
   os << indent << "OrderRepair: " << this->OrderRepair << "\n";
   os << indent << "SkipOrderRepairWhenExact: " << this->SkipOrderRepairWhenExact << "\n";
   os << indent << "LastOrderRepair: " << this->LastOrderRepair << "\n";
@@ -110,9 +114,19 @@ void tvProjectedTetrahedraMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "LastRenderTime: " << this->LastRenderTime << "\n";
   os << indent << "LastNumberOfFragments: " << this->LastNumberOfFragments << "\n";
   os << indent << "LastNumberOfOrderViolations: " << this->LastNumberOfOrderViolations << "\n";
+  os << indent << "LastSortMethod: " << this->GetLastSortMethodName() << "\n";
   os << indent << "DiscontinuousTransferFunction: " << this->Internal->dtf.GetPointer() << "\n";
   os << indent << "DiscontinuityRendering: " << this->DiscontinuityRendering << "\n";
   os << indent << "C1Threshold: " << this->C1Threshold << ", C1Budget: " << this->C1Budget << "\n";
+}
+
+const char* tvProjectedTetrahedraMapper::GetLastSortMethodName()
+{
+  if (this->LastSortMethod == POWER_SORT)
+    return "power";
+  if (this->LastSortMethod == MPVO_SORT)
+    return "MPVO";
+  return this->VisibilitySort ? this->VisibilitySort->GetClassName() : "none";
 }
 
 void tvProjectedTetrahedraMapper::ReleaseGraphicsResources(vtkWindow*)
@@ -205,9 +219,12 @@ bool tvProjectedTetrahedraMapper::RenderFrame(
       vtkErrorMacro("the volume has no property");
       return false;
     }
-    if (property != in.property || property->GetMTime() != in.propertyTime)
+    const tetviz::OpacityModel model =
+      this->OpacityModel == ATTENUATION ? tetviz::OpacityModel::Attenuation : tetviz::OpacityModel::Accumulated;
+    if (property != in.property || property->GetMTime() != in.propertyTime || in.model != this->OpacityModel)
     {
-      in.conversion = tvVolumeInternal::convertProperty(property, 0);
+      in.conversion = tvVolumeInternal::convertProperty(property, 0, model);
+      in.model = this->OpacityModel;
       in.property = property;
       in.propertyTime = property->GetMTime();
       if (!in.conversion.note.empty())
@@ -233,7 +250,7 @@ bool tvProjectedTetrahedraMapper::RenderFrame(
     tetviz::DiscontinuousTransferFunction dtf;
     if (in.dtf)
     {
-      dtf = in.dtf->GetKernelFunction(&in.conversion.tf);
+      dtf = in.dtf->GetKernelFunction(&in.conversion.tf, model);
       s.dtf = &dtf;
       s.shading = in.dtf->GetKernelShading();
       if (s.shading.enabled && dtf.hasSurfaces())
@@ -258,7 +275,15 @@ bool tvProjectedTetrahedraMapper::RenderFrame(
     sort->SetModelTransform(matrix);
     sort->SetDirectionToBackToFront();
     sort->SetMaxCellsReturned(1 << 20);
+    const vtkMTimeType gridTime = in.mesh.grid->GetMTime();
     sort->InitTraversal();
+    // A sort that stored its lifting on the grid (tvPowerDiagramSort's
+    // background lifting) changed only its arrays: the mesh cache stays.
+    if (in.mesh.grid->GetMTime() != gridTime && in.mesh.input == in.mesh.grid.GetPointer() &&
+      in.mesh.inputTime == gridTime)
+    {
+      in.mesh.inputTime = in.mesh.grid->GetMTime();
+    }
     in.order.clear();
     in.order.reserve(static_cast<std::size_t>(in.mesh.grid->GetNumberOfCells()));
     while (vtkIdTypeArray* cells = sort->GetNextCells())
@@ -281,10 +306,12 @@ bool tvProjectedTetrahedraMapper::RenderFrame(
     in.renderer.setModelMatrix(identity ? nullptr : m16);
     // An order the sort proves exact needs no repair.
     bool exactOrder = false;
+    this->LastSortMethod = OTHER_SORT;
 #ifdef TV_HAVE_POWER_DIAGRAM_SORT
     if (auto* power = tvPowerDiagramSort::SafeDownCast(sort))
     {
       exactOrder = power->GetLastOrderIsExact();
+      this->LastSortMethod = power->GetLastMethod() == tvPowerDiagramSort::POWER ? POWER_SORT : MPVO_SORT;
     }
 #endif
     this->LastOrderRepair = exactOrder && this->SkipOrderRepairWhenExact ? 0 : this->OrderRepair;

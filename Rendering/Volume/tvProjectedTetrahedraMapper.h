@@ -10,8 +10,13 @@
  * depths and the scalar at both ends are exact, and the emission-absorption
  * integral of the linear scalar through the piecewise-linear colour and
  * opacity functions of the vtkVolumeProperty is computed in closed form
- * (every node of both functions honoured, double precision, opacity per
- * ScalarOpacityUnitDistance as VTK's unstructured-grid integrators). The
+ * (every node of both functions honoured, double precision). Optical model
+ * (OpacityModel): ACCUMULATED (default), the rule vtkVolumeProperty documents
+ * for ScalarOpacityUnitDistance (the opacity a is accumulated over one unit
+ * distance u: extinction -ln(1 - a)/u, converted to a piecewise-linear
+ * extinction within a stated bound, see tetviz/render/TransferFunction.h),
+ * as VTK's image ray casters; or ATTENUATION (extinction a/u), as VTK's
+ * unstructured-grid integrators. The
  * kernel is tetviz::ProjectedTetrahedraRenderer (see
  * Kernel/include/tetviz/render/ProjectedTetrahedra.h for the method, its error
  * bounds and the order-repair k-buffer).
@@ -36,8 +41,12 @@
  * errors.
  *
  * The default visibility sort is tvPowerDiagramSort (Method AUTO, TimeLimit
- * 10 s: the exact power sort when the mesh lifts in that time or carries
- * stored spheres, else MPVO) when TetViz was built with it, else
+ * 10 s, BackgroundLifting on: a first frame never waits for a lifting. A
+ * mesh with stored spheres is power sorted at once; otherwise the first
+ * frames are sorted by MPVO while the lifting runs on a thread of its own,
+ * and once it is certified the exact power sort takes over and the spheres
+ * are kept on the input as its PowerSphere array for the next run) when
+ * TetViz was built with it, else
  * vtkCellCenterDepthSort (approximate; the k-buffer repairs most of its local
  * errors and the statistics report the rest).
  */
@@ -70,6 +79,20 @@ public:
   /// The visibility sort giving the back-to-front order of the cells.
   virtual void SetVisibilitySort(vtkVisibilitySort* sort);
   vtkGetObjectMacro(VisibilitySort, vtkVisibilitySort);
+  ///@}
+
+  /// Optical model of the opacity function (see the class comment).
+  enum
+  {
+    ACCUMULATED = 0,
+    ATTENUATION = 1
+  };
+  ///@{
+  /// Default ACCUMULATED.
+  vtkSetClampMacro(OpacityModel, int, ACCUMULATED, ATTENUATION);
+  vtkGetMacro(OpacityModel, int);
+  void SetOpacityModelToAccumulated() { this->SetOpacityModel(ACCUMULATED); }
+  void SetOpacityModelToAttenuation() { this->SetOpacityModel(ATTENUATION); }
   ///@}
 
   ///@{
@@ -227,6 +250,19 @@ public:
   vtkGetMacro(LastNumberOfTetrahedraClipped, vtkIdType);
   ///@}
 
+  /// Which order the last frame was composited in: POWER_SORT or MPVO_SORT
+  /// (tvPowerDiagramSort's method of that traversal), or OTHER_SORT (another
+  /// vtkVisibilitySort); GetLastSortMethodName() as text ("power", "MPVO",
+  /// or the sort's class name).
+  enum
+  {
+    OTHER_SORT = 0,
+    POWER_SORT = 1,
+    MPVO_SORT = 2
+  };
+  vtkGetMacro(LastSortMethod, int);
+  const char* GetLastSortMethodName();
+
   void ReleaseGraphicsResources(vtkWindow* win) override;
 
 protected:
@@ -236,6 +272,7 @@ protected:
   void ReportReferences(vtkGarbageCollector* collector) override;
 
   vtkVisibilitySort* VisibilitySort = nullptr;
+  int OpacityModel = ACCUMULATED;
   int OrderRepair = 4;
   vtkTypeBool SkipOrderRepairWhenExact = 1;
   int LastOrderRepair = 0;
@@ -251,6 +288,7 @@ protected:
   vtkIdType LastNumberOfPixelsWithViolations = 0;
   vtkIdType LastNumberOfTetrahedraDrawn = 0;
   vtkIdType LastNumberOfTetrahedraClipped = 0;
+  int LastSortMethod = OTHER_SORT;
 
   int DiscontinuityRendering = SPLIT;
   double C1Threshold = -1.0;

@@ -73,6 +73,7 @@ void tvReferenceVolumeRenderer::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "VolumeProperty: " << this->VolumeProperty << "\n";
   os << indent << "Size: " << this->Size[0] << " x " << this->Size[1] << "\n";
   os << indent << "Tolerance: " << this->Tolerance << "\n";
+  os << indent << "OpacityModel: " << (this->OpacityModel == ATTENUATION ? "ATTENUATION" : "ACCUMULATED") << "\n";
   os << indent << "AutoClippingRange: " << this->AutoClippingRange << "\n";
   os << indent << "TetrahedralizeNonTetCells: " << this->TetrahedralizeNonTetCells << "\n";
   os << indent << "LastRenderTime: " << this->LastRenderTime << "\n";
@@ -135,7 +136,9 @@ int tvReferenceVolumeRenderer::RequestData(
       in.renderer.setMesh(in.mesh.bridge.view, monitor);
       in.rendererBuild = in.mesh.buildTime;
     }
-    tvVolumeInternal::PropertyConversion conv = tvVolumeInternal::convertProperty(this->VolumeProperty, 0);
+    const tetviz::OpacityModel model =
+      this->OpacityModel == ATTENUATION ? tetviz::OpacityModel::Attenuation : tetviz::OpacityModel::Accumulated;
+    tvVolumeInternal::PropertyConversion conv = tvVolumeInternal::convertProperty(this->VolumeProperty, 0, model);
     if (!conv.note.empty())
     {
       vtkWarningMacro(<< conv.note);
@@ -155,7 +158,7 @@ int tvReferenceVolumeRenderer::RequestData(
     tetviz::DiscontinuousTransferFunction dtf;
     if (this->DiscontinuousTransferFunction)
     {
-      dtf = this->DiscontinuousTransferFunction->GetKernelFunction(&conv.tf);
+      dtf = this->DiscontinuousTransferFunction->GetKernelFunction(&conv.tf, model);
       s.dtf = &dtf;
       s.shading = this->DiscontinuousTransferFunction->GetKernelShading();
       if (s.shading.enabled && dtf.hasSurfaces())

@@ -11,7 +11,11 @@
  * intervals, degenerate and zero-volume tetrahedra, duplicated points and
  * non-convex boundaries handled), sorts the segments by depth and integrates
  * the emission-absorption model on each by adaptive Gauss-Kronrod
- * quadrature to Tolerance (default 1e-6 per colour channel and pixel). Slow by
+ * quadrature to Tolerance (default 1e-6 per colour channel and pixel), the
+ * extinction being the exact one of OpacityModel (ACCUMULATED, default:
+ * -ln(1 - a)/u as vtkVolumeProperty documents it, with the optical depth in
+ * closed form; ATTENUATION: a/u), evaluated from the opacity nodes, not from
+ * the mapper's piecewise-linear conversion. Slow by
  * design; it is what tvProjectedTetrahedraMapper is measured against.
  *
  * Output point arrays: "RGBA" (float, premultiplied colour and alpha over
@@ -73,6 +77,20 @@ public:
   vtkGetVector2Macro(Size, int);
   ///@}
 
+  /// Optical model (as tvProjectedTetrahedraMapper's).
+  enum
+  {
+    ACCUMULATED = 0,
+    ATTENUATION = 1
+  };
+  ///@{
+  /// Default ACCUMULATED.
+  vtkSetClampMacro(OpacityModel, int, ACCUMULATED, ATTENUATION);
+  vtkGetMacro(OpacityModel, int);
+  void SetOpacityModelToAccumulated() { this->SetOpacityModel(ACCUMULATED); }
+  void SetOpacityModelToAttenuation() { this->SetOpacityModel(ATTENUATION); }
+  ///@}
+
   ///@{
   /// Quadrature tolerance per colour channel and pixel (default 1e-6).
   vtkSetClampMacro(Tolerance, double, 1e-14, 1.0);
@@ -117,6 +135,7 @@ protected:
   tvDiscontinuousTransferFunction* DiscontinuousTransferFunction = nullptr;
   int Size[2] = { 256, 256 };
   double Tolerance = 1e-6;
+  int OpacityModel = ACCUMULATED;
   vtkTypeBool AutoClippingRange = 1;
   vtkTypeBool TetrahedralizeNonTetCells = 1;
 

@@ -223,9 +223,13 @@ bool convertPiecewise(vtkPiecewiseFunction* f, Add&& add)
   return exact;
 }
 
-inline PropertyConversion convertProperty(vtkVolumeProperty* p, int component = 0)
+/// `model`: the optical model the kernel function reads the opacity with
+/// (vtkVolumeProperty's documented rule by default).
+inline PropertyConversion convertProperty(vtkVolumeProperty* p, int component = 0,
+  tetviz::OpacityModel model = tetviz::OpacityModel::Accumulated)
 {
   PropertyConversion out;
+  out.tf.setOpacityModel(model);
   if (!p)
   {
     throw tetviz::Error("no vtkVolumeProperty");

@@ -7,6 +7,8 @@ Cases:
   paraview      a ParaView colour-map preset as the transfer function
   bluntfin      real Blunt Fin (skipped without the data): RMSE <= 1/255, max <= 4/255
   badtf         a malformed transfer function: exit code 2, one-line message
+  defaulttf     no --tf (issue 15): ParaView's "Cool to Warm" over the data range, linear opacity ramp,
+                unit distance diagonal/50, said in JSON and text; the same image as that TF written as a file
   iso           --iso values inside the volume (issue 6): split == reference, trivial worse, figures in JSON
   dtf           a DTF file with two jumps and its own base (no --tf): split == reference, trivial worse;
                 bad --iso / DTF input gives exit code 2
@@ -88,6 +90,37 @@ with tempfile.TemporaryDirectory() as tmp:
         check(j["tets"] == 224874, f"tets {j['tets']}")
         c = j["compare"]
         check(c["rmse"] <= 1 / 255 and c["max_error"] <= 4 / 255, f"mapper vs reference {c}")
+    elif CASE == "defaulttf":
+        c60 = os.path.join(EMBEDDED, "c60.vti")
+        code, so, se = run("--json", "render", c60, "--size", "64x56", "--azimuth", "25", "--compare", "-o", out)
+        check(code == 0, f"exit {code}: {se}")
+        j = json.loads(so)
+        tf = j["transfer_function"]
+        check(tf["format"] == "default" and tf["name"] == "Cool to Warm", f"default named: {tf}")
+        check(tf["color_space"] == "diverging" and tf["opacity_nodes"] == 2 and tf["color_nodes"] == 3, f"{tf}")
+        lo, hi = j["scalar_range"]
+        check(tf["range"] == [lo, hi], f"range {tf['range']} vs {j['scalar_range']}")
+        # c60.vti: 32^3 points, spacing 1 -> diagonal 31*sqrt(3)
+        check(abs(tf["unit_distance"] - 31 * 3 ** 0.5 / 50) < 1e-9, f"unit distance {tf['unit_distance']}")
+        check(png_size(out) == (64, 56), "image size")
+        c = j["compare"]
+        check(c["covered_pixels"] > 500 and c["max_error"] <= 4 / 255, f"mapper vs reference {c}")
+        # The same transfer function spelt out as a TetViz file gives the same image.
+        spelt = os.path.join(tmp, "cool-to-warm.json")
+        with open(spelt, "w") as fh:
+            json.dump({"color": [[lo, 0.23137254902, 0.298039215686, 0.752941176471],
+                                 [0.5 * (lo + hi), 0.865, 0.865, 0.865],
+                                 [hi, 0.705882352941, 0.0156862745098, 0.149019607843]],
+                       "opacity": [[lo, 0], [hi, 1]], "color_space": "diverging",
+                       "unit_distance": tf["unit_distance"]}, fh)
+        out2 = os.path.join(tmp, "out2.png")
+        code, so2, se = run("--json", "render", c60, "--tf", spelt, "--size", "64x56", "--azimuth", "25", "-o", out2)
+        check(code == 0, f"exit {code}: {se}")
+        with open(out, "rb") as a, open(out2, "rb") as b:
+            check(a.read() == b.read(), "default TF and the same TF as a file give the same PNG")
+        # Text mode says which one was used.
+        code, so, se = run("render", c60, "--size", "32x32", "-o", out)
+        check(code == 0 and "default" in so and "Cool to Warm" in so, f"text: {so!r}")
     elif CASE == "badtf":
         bad = os.path.join(tmp, "bad.json")
         with open(bad, "w") as fh:

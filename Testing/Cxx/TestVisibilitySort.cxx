@@ -25,6 +25,7 @@
 #include <vtkCellCenterDepthSort.h>
 #include <vtkCellData.h>
 #include <vtkDoubleArray.h>
+#include <vtkFloatArray.h>
 #include <vtkIdTypeArray.h>
 #include <vtkMatrix4x4.h>
 #include <vtkNew.h>
@@ -364,6 +365,14 @@ TEST(VisibilitySort, DefaultSortOfTheVolumeMapperIsExact)
   vtkNew<vtkVolume> volume;
   volume->SetMapper(mapper);
   volume->SetProperty(property);
+  {
+    // The first frame is MPVO's (the lifting runs in the background): wait
+    // for it, so that the frames below are the power sort's.
+    vtkNew<vtkImageData> img;
+    ASSERT_EQ(mapper->RenderToImage(cameras(g, 1, 7)[0], volume, 32, 32, img), 1);
+    EXPECT_EQ(mapper->GetLastSortMethod(), tvProjectedTetrahedraMapper::MPVO_SORT);
+    ASSERT_TRUE(power->WaitForLifting());
+  }
   vtkIdType powerViolations = 0, centroidViolations = 0, fragments = 0;
   for (const auto& cam : cameras(g, 10, 29))
   {
@@ -411,6 +420,126 @@ TEST(VisibilitySort, DefaultSortOfTheVolumeMapperIsExact)
     EXPECT_EQ(mapper->GetLastOrderRepair(), 4);
   }
   EXPECT_EQ(compared, 4);
+}
+
+// The mapper's first frame never waits for a lifting (issue 15, section 3):
+// a mesh without grid index or stored spheres is sorted by MPVO at once while
+// the lifting runs in the background; once it is certified, a later frame uses
+// the power sort, with the same image (both orders are exact on this convex,
+// acyclic mesh), and the spheres are kept on the input for the next run.
+TEST(VisibilitySort, VolumeMapperFirstFrameDoesNotWaitForTheLifting)
+{
+  auto g = kuhnGrid(7);
+  ASSERT_EQ(g->GetPointData()->GetArray(tvTetrahedralize::GridIndexArrayName()), nullptr);
+  vtkNew<vtkDoubleArray> f;
+  f->SetName("f");
+  f->SetNumberOfTuples(g->GetNumberOfPoints());
+  for (vtkIdType p = 0; p < g->GetNumberOfPoints(); ++p)
+  {
+    double x[3];
+    g->GetPoint(p, x);
+    f->SetValue(p, x[0] - 0.5 * x[1] + 0.3 * x[2] * x[0]);
+  }
+  g->GetPointData()->SetScalars(f);
+  vtkNew<vtkPiecewiseFunction> opacity;
+  opacity->AddPoint(-4.0, 0.02);
+  opacity->AddPoint(20.0, 0.4);
+  vtkNew<vtkColorTransferFunction> color;
+  color->AddRGBPoint(-4.0, 0.1, 0.3, 1.0);
+  color->AddRGBPoint(20.0, 1.0, 0.7, 0.1);
+  vtkNew<vtkVolumeProperty> property;
+  property->SetScalarOpacity(opacity);
+  property->SetColor(color);
+  property->SetScalarOpacityUnitDistance(3.0);
+
+  vtkNew<tvProjectedTetrahedraMapper> mapper;
+  auto* sort = tvPowerDiagramSort::SafeDownCast(mapper->GetVisibilitySort());
+  ASSERT_NE(sort, nullptr);
+  EXPECT_TRUE(sort->GetBackgroundLifting());
+  mapper->SetInputData(g);
+  vtkNew<vtkVolume> volume;
+  volume->SetMapper(mapper);
+  volume->SetProperty(property);
+  auto cam = cameras(g, 1, 41)[0];
+
+  vtkNew<vtkImageData> first, later;
+  ASSERT_EQ(mapper->RenderToImage(cam, volume, 80, 80, first), 1);
+  EXPECT_EQ(mapper->GetLastSortMethod(), tvProjectedTetrahedraMapper::MPVO_SORT);
+  EXPECT_STREQ(mapper->GetLastSortMethodName(), "MPVO");
+  EXPECT_EQ(sort->GetLastMethod(), tvPowerDiagramSort::MPVO);
+  EXPECT_EQ(sort->GetCyclesBroken(), 0);
+  EXPECT_EQ(mapper->GetLastNumberOfOrderViolations(), 0);
+
+  ASSERT_TRUE(sort->WaitForLifting());
+  EXPECT_FALSE(sort->GetLiftingPending());
+  EXPECT_EQ(sort->GetProjectivity(), 1) << sort->GetLiftingMessage();
+  EXPECT_TRUE(sort->GetCertified());
+  ASSERT_EQ(mapper->RenderToImage(cam, volume, 80, 80, later), 1);
+  EXPECT_EQ(mapper->GetLastSortMethod(), tvProjectedTetrahedraMapper::POWER_SORT);
+  EXPECT_STREQ(mapper->GetLastSortMethodName(), "power");
+  EXPECT_TRUE(sort->GetLastOrderIsExact());
+  EXPECT_EQ(mapper->GetLastNumberOfOrderViolations(), 0);
+
+  auto* a = vtkFloatArray::SafeDownCast(first->GetPointData()->GetArray("RGBA"));
+  auto* b = vtkFloatArray::SafeDownCast(later->GetPointData()->GetArray("RGBA"));
+  ASSERT_TRUE(a && b);
+  ASSERT_EQ(a->GetNumberOfValues(), b->GetNumberOfValues());
+  double maxDiff = 0, maxAlpha = 0;
+  for (vtkIdType k = 0; k < a->GetNumberOfValues(); ++k)
+  {
+    maxDiff = std::max(maxDiff, std::abs(double(a->GetValue(k)) - b->GetValue(k)));
+    if (k % 4 == 3)
+      maxAlpha = std::max(maxAlpha, double(a->GetValue(k)));
+  }
+  EXPECT_GT(maxAlpha, 0.1); // something was drawn
+  EXPECT_LT(maxDiff, 1e-5);
+
+  // The spheres were kept on the input: another mapper power sorts its first
+  // frame from them without lifting.
+  vtkDataArray* spheres = g->GetCellData()->GetArray("PowerSphere");
+  ASSERT_NE(spheres, nullptr);
+  EXPECT_EQ(spheres->GetNumberOfTuples(), g->GetNumberOfCells());
+  vtkNew<tvProjectedTetrahedraMapper> next;
+  next->SetInputData(g);
+  vtkNew<vtkVolume> volume2;
+  volume2->SetMapper(next);
+  volume2->SetProperty(property);
+  vtkNew<vtkImageData> again;
+  ASSERT_EQ(next->RenderToImage(cam, volume2, 80, 80, again), 1);
+  EXPECT_EQ(next->GetLastSortMethod(), tvProjectedTetrahedraMapper::POWER_SORT);
+  EXPECT_TRUE(tvPowerDiagramSort::SafeDownCast(next->GetVisibilitySort())->GetUsedStoredSpheres());
+}
+
+// A background lifting is stopped and joined when the input changes and when
+// the sort goes away (no thread outlives it); the new input gets its own.
+TEST(VisibilitySort, BackgroundLiftingStopsWithItsInput)
+{
+  auto big = kuhnGrid(18);
+  auto small = kuhnGrid(3);
+  vtkNew<vtkCamera> cam;
+  cam->SetPosition(-20, -30, -40);
+  cam->SetFocalPoint(9, 9, 9);
+  {
+    vtkNew<tvPowerDiagramSort> sort;
+    sort->BackgroundLiftingOn();
+    sort->SetCamera(cam);
+    sort->SetInput(big);
+    sort->InitTraversal();
+    EXPECT_EQ(sort->GetLastMethod(), tvPowerDiagramSort::MPVO);
+    EXPECT_EQ(sort->GetOrderSize(), big->GetNumberOfCells());
+    sort->SetInput(small); // stops the big one
+    sort->InitTraversal();
+    EXPECT_EQ(sort->GetLastMethod(), tvPowerDiagramSort::MPVO);
+    EXPECT_EQ(sort->GetOrderSize(), small->GetNumberOfCells());
+    ASSERT_TRUE(sort->WaitForLifting());
+    sort->InitTraversal();
+    EXPECT_EQ(sort->GetLastMethod(), tvPowerDiagramSort::POWER);
+    EXPECT_EQ(sort->GetOrderSize(), small->GetNumberOfCells());
+    EXPECT_EQ(big->GetCellData()->GetArray("PowerSphere"), nullptr); // the stopped one stored nothing
+    sort->SetInput(big);
+    sort->InitTraversal(); // a new lifting starts, and the sort is deleted while it runs
+  }
+  SUCCEED();
 }
 
 TEST(VisibilitySort, RejectsNonTetrahedra)

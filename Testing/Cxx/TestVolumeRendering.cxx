@@ -148,6 +148,7 @@ struct Scene
   vtkSmartPointer<vtkUnstructuredGrid> grid;
   vtkSmartPointer<vtkVolumeProperty> property;
   vtkSmartPointer<vtkCamera> camera;
+  bool attenuation = false; // OpacityModel ATTENUATION (tau = a / u) on both renderers
 };
 
 /// Renders with the mapper (offscreen) and the reference; returns the
@@ -159,6 +160,7 @@ Diff renderBoth(const std::string& name, const Scene& s, int size, tvProjectedTe
   if (!m)
     m = vtkSmartPointer<tvProjectedTetrahedraMapper>::New();
   m->SetInputData(s.grid);
+  m->SetOpacityModel(s.attenuation ? tvProjectedTetrahedraMapper::ATTENUATION : tvProjectedTetrahedraMapper::ACCUMULATED);
   vtkNew<vtkVolume> vol;
   vol->SetMapper(m);
   vol->SetProperty(s.property);
@@ -168,6 +170,7 @@ Diff renderBoth(const std::string& name, const Scene& s, int size, tvProjectedTe
   ref->SetInputData(s.grid);
   ref->SetCamera(s.camera);
   ref->SetVolumeProperty(s.property);
+  ref->SetOpacityModel(s.attenuation ? tvReferenceVolumeRenderer::ATTENUATION : tvReferenceVolumeRenderer::ACCUMULATED);
   ref->SetSize(size, size);
   ref->Update();
   writeImages(name, pt, ref->GetOutput());
@@ -397,6 +400,7 @@ TEST(VolumeRendering, LowOpacityLongPath)
     f->SetValue(k, 1.0);
   img->GetPointData()->SetScalars(f);
   Scene s;
+  s.attenuation = true; // the closed form below is tau = a / u's
   s.grid = tvtest::tetrahedralize(img, 6);
   s.property = vtkSmartPointer<vtkVolumeProperty>::New();
   vtkNew<vtkColorTransferFunction> c;

@@ -260,26 +260,66 @@ constexpr double kWg[4] = { 0.129484966168869693270611432679082, 0.2797053914892
 
 /// The emission integrand on one piece [0, len]: scalar linear from sa to sb,
 /// transfer function evaluated from the node lists.
+/// Accumulated model: optical depth (per unit distance, times the length)
+/// of -ln(1 - a) with a linear from aA to aB over [0, len], integrated in
+/// closed form from 0 to t: with b = 1 - a, int -ln b = -t * (mean of ln b
+/// over [b(t), b(0)]) and F(y) = y ln y - y an antiderivative of ln y.
+double accumulatedDepth(double aA, double aB, double len, double t)
+{
+  const double b0 = 1.0 - std::min(std::max(aA, 0.0), 1.0);
+  const double b1 = 1.0 - std::min(std::max(aB, 0.0), 1.0);
+  const double bt = b0 + (b1 - b0) * (t / len);
+  const double hi = std::max(b0, bt), lo = std::min(b0, bt);
+  if (!(hi > 0.0))
+  {
+    return t > 0.0 ? HUGE_VAL : 0.0;
+  }
+  auto F = [](double y) { return y > 0.0 ? y * std::log(y) - y : 0.0; };
+  double meanLog;
+  if (hi - lo <= 1e-6 * hi)
+  {
+    meanLog = std::log(0.5 * (hi + lo));
+  }
+  else
+  {
+    meanLog = (F(hi) - F(lo)) / (hi - lo);
+  }
+  return -t * meanLog;
+}
+
 struct PieceIntegrand
 {
   const TransferFunction* tf;
   double sa, sb, len, invUnit;
-  double tauA, tauB; // attenuation at both ends (linear in between)
+  double tauA, tauB; // attenuation at both ends (linear in between; Attenuation)
+  double aA = 0, aB = 0; // opacity at both ends (linear in between; Accumulated)
+  bool accumulated = false;
   long long* evals;
+
+  double depthAt(double t) const
+  {
+    if (accumulated)
+    {
+      return accumulatedDepth(aA, aB, len, t) * invUnit;
+    }
+    // Optical depth from the piece's front: integral of the linear
+    // attenuation tauA + (tauB - tauA) t / len.
+    return t * (tauA + 0.5 * (tauB - tauA) * (t / len));
+  }
 
   void operator()(double t, double out[3]) const
   {
     const double w = t / len;
     const double s = sa + w * (sb - sa);
     const auto c = tf->color(s);
-    const double tau = std::max(tf->opacity(s), 0.0) * invUnit;
-    // Optical depth from the piece's front: integral of the linear
-    // attenuation tauA + (tauB - tauA) t / len.
-    const double depth = t * (tauA + 0.5 * (tauB - tauA) * w);
+    // The exact extinction of the model, from the node list.
+    const double tau = std::max(tf->extinction(s), 0.0) * invUnit;
+    const double depth = this->depthAt(t);
     const double f = tau * std::exp(-depth);
-    out[0] = c[0] * f;
-    out[1] = c[1] * f;
-    out[2] = c[2] * f;
+    const double fs = std::isfinite(f) ? f : 0.0; // a = 1 at an isolated point
+    out[0] = c[0] * fs;
+    out[1] = c[1] * fs;
+    out[2] = c[2] * fs;
     if (evals)
     {
       ++*evals;
@@ -412,12 +452,27 @@ SegmentColor integrateSegmentAdaptive(const TransferFunction& tf, double s0, dou
       }
       return va + (s - qa) * (vb - va) / (qb - qa);
     };
-    f.tauA = std::max(inside(f.sa), 0.0) * invUnitDistance;
-    f.tauB = std::max(inside(f.sb), 0.0) * invUnitDistance;
+    f.accumulated = tf.opacityModel() == OpacityModel::Accumulated;
+    f.aA = inside(f.sa);
+    f.aB = inside(f.sb);
+    f.tauA = std::max(f.aA, 0.0) * invUnitDistance;
+    f.tauB = std::max(f.aB, 0.0) * invUnitDistance;
     f.evals = evaluations;
+    if (f.accumulated && f.aA >= 1.0 && f.aB >= 1.0)
+    {
+      // Opaque piece (a = 1 over a positive length): its front colour.
+      const auto c = tf.color(mid);
+      for (int j = 0; j < 3; ++j)
+      {
+        acc.rgb[j] += acc.transmittance * c[j];
+      }
+      acc.transmittance = 0.0;
+      ++acc.pieces;
+      break;
+    }
     double res[3] = { 0, 0, 0 };
     adaptive(f, 0.0, len, tolerance / static_cast<double>(us.size() - 1), 0, res);
-    const double T = std::exp(-0.5 * (f.tauA + f.tauB) * len);
+    const double T = std::exp(-f.depthAt(len));
     for (int j = 0; j < 3; ++j)
     {
       acc.rgb[j] += acc.transmittance * res[j];

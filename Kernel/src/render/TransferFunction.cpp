@@ -34,6 +34,112 @@ std::size_t segmentOf(const std::vector<N>& v, double s)
 }
 } // namespace
 
+double accumulatedExtinction(double a)
+{
+  if (!(a > 0.0))
+  {
+    return 0.0;
+  }
+  if (a >= 1.0)
+  {
+    return HUGE_VAL;
+  }
+  return -std::log1p(-a);
+}
+
+namespace
+{
+/// The extinction per unit distance the table uses for opacity a.
+double tableExtinction(double a)
+{
+  return std::min(accumulatedExtinction(a), kOpaqueExtinction);
+}
+
+/// Largest error of the chord of the convex g(a) = -ln(1 - a) over [a0, a1]
+/// (a linear along s, so the chord in s is the chord in a), and g at the
+/// point where it is reached.
+double chordError(double a0, double a1, double& gAt)
+{
+  const double lo = std::min(a0, a1), hi = std::max(a0, a1);
+  const double glo = tableExtinction(lo), ghi = tableExtinction(hi);
+  gAt = ghi;
+  if (!(hi > lo))
+  {
+    return 0.0;
+  }
+  const double m = (ghi - glo) / (hi - lo);
+  // g'(a) = 1 / (1 - a) = m at the farthest point from the chord.
+  double a = m > 0.0 ? 1.0 - 1.0 / m : lo;
+  a = std::min(std::max(a, lo), hi);
+  gAt = tableExtinction(a);
+  return glo + m * (a - lo) - gAt;
+}
+
+void refine(double x0, double a0, double x1, double a1, double rel, double abs, int depth,
+  std::vector<TransferFunction::OpacityNode>& out)
+{
+  double g;
+  const double err = chordError(a0, a1, g);
+  const bool sliver = std::min(1.0 - a0, 1.0 - a1) <= 1e-9 && std::fabs(a1 - a0) <= 1e-9;
+  // 0.99: margin for the rounding of the chord's evaluation.
+  if (err <= 0.99 * (rel * g + abs) || sliver || depth >= 64)
+  {
+    return;
+  }
+  const double xm = 0.5 * (x0 + x1), am = 0.5 * (a0 + a1);
+  if (!(xm > x0 && xm < x1))
+  {
+    return;
+  }
+  refine(x0, a0, xm, am, rel, abs, depth + 1, out);
+  out.push_back({ xm, tableExtinction(am) });
+  refine(xm, am, x1, a1, rel, abs, depth + 1, out);
+}
+} // namespace
+
+void TransferFunction::setOpacityModel(OpacityModel m)
+{
+  this->Model = m;
+  this->Compiled = false;
+}
+
+void TransferFunction::setExtinctionTolerance(double relative, double absolute)
+{
+  if (!(relative >= 0.0) || !(absolute >= 0.0) || !(relative + absolute > 0.0))
+  {
+    throw Error("transfer function: the extinction tolerances must be non-negative, not both zero");
+  }
+  this->TolRel = relative;
+  this->TolAbs = absolute;
+  this->Compiled = false;
+}
+
+double TransferFunction::extinction(double s) const
+{
+  const double a = this->opacity(s);
+  return this->Model == OpacityModel::Attenuation ? a : accumulatedExtinction(a);
+}
+
+double TransferFunction::extinctionNodes(double s) const
+{
+  const auto& o = this->Ext;
+  if (s < o.front().x || s > o.back().x)
+  {
+    if (!this->ClampOpacity)
+    {
+      return 0.0;
+    }
+    return s < o.front().x ? o.front().a : o.back().a;
+  }
+  if (o.size() == 1)
+  {
+    return o[0].a;
+  }
+  const std::size_t i = segmentOf(o, s);
+  const double w = (s - o[i].x) / (o[i + 1].x - o[i].x);
+  return o[i].a + w * (o[i + 1].a - o[i].a);
+}
+
 void TransferFunction::addColor(double x, double r, double g, double b)
 {
   insertNode(this->Colors, ColorNode{ x, r, g, b });
@@ -165,12 +271,35 @@ void TransferFunction::compile()
     }
   }
 
+  // The extinction nodes.
+  this->Ext.clear();
+  this->ExtAdded = 0;
+  if (this->Model == OpacityModel::Attenuation)
+  {
+    this->Ext = this->Opacities;
+  }
+  else
+  {
+    const auto& o = this->Opacities;
+    for (std::size_t i = 0; i < o.size(); ++i)
+    {
+      if (i > 0)
+      {
+        const std::size_t before = this->Ext.size();
+        refine(o[i - 1].x, std::min(o[i - 1].a, 1.0), o[i].x, std::min(o[i].a, 1.0), this->TolRel, this->TolAbs, 0,
+          this->Ext);
+        this->ExtAdded += this->Ext.size() - before;
+      }
+      this->Ext.push_back({ o[i].x, tableExtinction(o[i].a) });
+    }
+  }
+
   this->X.clear();
   for (const auto& n : this->Colors)
   {
     this->X.push_back(n.x);
   }
-  for (const auto& n : this->Opacities)
+  for (const auto& n : this->Ext)
   {
     this->X.push_back(n.x);
   }
@@ -206,7 +335,7 @@ void TransferFunction::compile()
     out[2] = v[2];
   };
   auto opacityOn = [&](double mid, double x) {
-    const auto& o = this->Opacities;
+    const auto& o = this->Ext;
     if (mid < o.front().x || mid > o.back().x)
     {
       if (!this->ClampOpacity)
@@ -215,7 +344,7 @@ void TransferFunction::compile()
       }
       return mid < o.front().x ? o.front().a : o.back().a;
     }
-    return this->opacity(x);
+    return this->extinctionNodes(x);
   };
 
   for (std::size_t p = 0; p <= m; ++p)

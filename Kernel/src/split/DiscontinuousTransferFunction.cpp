@@ -154,6 +154,8 @@ void DiscontinuousTransferFunction::compile()
     TransferFunction& tf = this->Blocks[b];
     tf.setColorClamping(this->Base.colorClamping());
     tf.setOpacityClamping(this->Base.opacityClamping());
+    tf.setOpacityModel(this->Base.opacityModel());
+    tf.setExtinctionTolerance(this->Base.extinctionRelativeTolerance(), this->Base.extinctionAbsoluteTolerance());
     const double lo = b == 0 ? -HUGE_VAL : this->X[b - 1];
     const double hi = b == k ? HUGE_VAL : this->X[b];
     if (b > 0)

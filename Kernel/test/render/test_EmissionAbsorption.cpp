@@ -120,6 +120,7 @@ TEST(TransferFunction, MergedTableMatchesDirectEvaluation)
   {
     TransferFunction tf;
     tf.setClamping(clamp);
+    tf.setOpacityModel(OpacityModel::Attenuation); // written for tau = a / u
     tf.addColor(0.0, 1, 0, 0);
     tf.addColor(0.7, 0, 1, 0);
     tf.addColor(2.0, 0, 0, 1);
@@ -149,6 +150,7 @@ TEST(TransferFunction, MergedTableMatchesDirectEvaluation)
   TransferFunction empty;
   EXPECT_THROW(empty.compile(), Error);
   TransferFunction neg;
+  neg.setOpacityModel(OpacityModel::Attenuation); // written for tau = a / u
   neg.addColor(0, 1, 1, 1);
   neg.addOpacity(0, -0.1);
   EXPECT_THROW(neg.compile(), Error);
@@ -157,6 +159,7 @@ TEST(TransferFunction, MergedTableMatchesDirectEvaluation)
 TEST(EmissionAbsorption, SegmentOfConstantTransferFunction)
 {
   TransferFunction tf;
+  tf.setOpacityModel(OpacityModel::Attenuation); // written for tau = a / u
   tf.addColor(0.0, 0.9, 0.5, 0.1);
   tf.addOpacity(0.0, 0.3);
   tf.compile();
@@ -181,6 +184,7 @@ TEST(EmissionAbsorption, OpacityPeakBetweenColourNodesIsHonoured)
   // opacity here (the image is black). The exact answer: the opacity averages
   // 0.5 over s in [0,1], so T = exp(-0.5 L), and the colour is the peak's.
   TransferFunction tf;
+  tf.setOpacityModel(OpacityModel::Attenuation); // written for tau = a / u
   tf.addColor(0.0, 1, 0, 0);
   tf.addColor(1.0, 0, 0, 1);
   tf.addOpacity(0.0, 0.0);
@@ -220,8 +224,10 @@ TEST(EmissionAbsorption, ExactAndAdaptiveAgreeOnRandomSegments)
     TransferFunction tf;
     tf.setClamping(trial % 3 != 0);
     const int nc = 1 + trial % 5, no = 1 + (trial / 5) % 6;
+    tf.setOpacityModel(OpacityModel::Attenuation); // written for tau = a / u
     for (int k = 0; k < nc; ++k)
       tf.addColor(4 * u01(rng) - 2, u01(rng), u01(rng), u01(rng));
+    tf.setOpacityModel(OpacityModel::Attenuation); // written for tau = a / u
     for (int k = 0; k < no; ++k)
       tf.addOpacity(4 * u01(rng) - 2, (trial % 7 == 0) ? 1e-4 * u01(rng) : 3 * u01(rng));
     tf.compile();
@@ -242,6 +248,7 @@ TEST(EmissionAbsorption, LowOpacityLongPathKeepsFullPrecision)
   // Opacity 1e-4 per unit length (0.026/255: zero in 8 bits) over a path of
   // 1000 units cut into 10^4 segments: alpha = 1 - e^-0.1 = 0.095 (24/255).
   TransferFunction tf;
+  tf.setOpacityModel(OpacityModel::Attenuation); // written for tau = a / u
   tf.addColor(0.0, 1, 1, 1);
   tf.addOpacity(0.0, 1e-4);
   tf.addOpacity(1.0, 1e-4);

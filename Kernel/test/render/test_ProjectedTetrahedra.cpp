@@ -77,6 +77,7 @@ VolumeRenderSettings richSettings()
   s.width = 64;
   s.height = 56;
   TransferFunction& tf = s.transferFunction;
+  tf.setOpacityModel(OpacityModel::Attenuation); // written for tau = a / u
   tf.addColor(-1.0, 0.1, 0.2, 1.0);
   tf.addColor(0.4, 0.1, 1.0, 0.3);
   tf.addColor(1.6, 1.0, 0.4, 0.0);
@@ -152,6 +153,7 @@ TEST(ProjectedTetrahedra, ViewAlongAnEdgeAndAFaceGivesDegenerateClasses)
   s.camera.nearClip = 0.1;
   s.camera.farClip = 10;
   s.width = s.height = 16;
+  s.transferFunction.setOpacityModel(OpacityModel::Attenuation); // written for tau = a / u
   s.transferFunction.addColor(0, 1, 1, 1);
   s.transferFunction.addOpacity(0, 1);
   ProjectedTetrahedraStats st;
@@ -175,6 +177,7 @@ TEST(ProjectedTetrahedra, SingleTetrahedronClosedForm)
   s.width = s.height = 48;
   s.unitDistance = 0.5;
   const double a0 = 0.4, a1 = 2.0;
+  s.transferFunction.setOpacityModel(OpacityModel::Attenuation); // written for tau = a / u
   s.transferFunction.addColor(0.0, 1.0, 0.5, 0.25);
   s.transferFunction.addOpacity(0.0, a0);
   s.transferFunction.addOpacity(1.0, a0 + a1);
@@ -228,8 +231,10 @@ TEST(ProjectedTetrahedra, EveryPixelOfATetMatchesTheReference)
   s.height = 93;
   // 14 opacity and 6 colour nodes on [0, 1]: 19 pieces.
   TransferFunction& tf = s.transferFunction;
+  tf.setOpacityModel(OpacityModel::Attenuation); // written for tau = a / u
   for (int k = 0; k <= 5; ++k)
     tf.addColor(0.2 * k, 0.5 + 0.5 * std::sin(3.0 * k), 0.5 + 0.5 * std::cos(2.0 * k), 0.1 * k);
+  tf.setOpacityModel(OpacityModel::Attenuation); // written for tau = a / u
   for (int k = 0; k <= 13; ++k)
     tf.addOpacity(k / 13.0 + (k % 3 == 1 ? 0.013 : 0.0) * (k < 13), (k % 2 ? 1.6 : 0.25) + 0.05 * k);
   struct Case
@@ -291,6 +296,7 @@ TEST(ProjectedTetrahedra, SlabOfConstantExtinctionInPerspective)
   s.camera.farClip = 10;
   s.width = 64;
   s.height = 48;
+  s.transferFunction.setOpacityModel(OpacityModel::Attenuation); // written for tau = a / u
   s.transferFunction.addColor(0.0, 0.2, 0.6, 1.0);
   s.transferFunction.addOpacity(0.0, 1.5);
   const VolumeImage img = renderPT(m, s, tvtest::mpvoOrder(m.view(), s.camera));
@@ -362,6 +368,7 @@ TEST(ProjectedTetrahedra, TransparentTetsAreSkippedExactly)
   VolumeRenderSettings s = richSettings();
   TransferFunction& tf = s.transferFunction;
   tf.clear();
+  tf.setOpacityModel(OpacityModel::Attenuation); // written for tau = a / u
   tf.addColor(-1.0, 0.1, 0.2, 1.0);
   tf.addColor(1.6, 1.0, 0.4, 0.0);
   tf.addOpacity(0.4, 0.0);
@@ -405,6 +412,7 @@ TEST(ProjectedTetrahedra, CameraInsideTheMeshClipsAtTheNearPlane)
   TetMesh c = tvtest::boxMesh(lo, hi, n, [](double, double, double) { return 0.0; });
   VolumeRenderSettings k = s;
   k.transferFunction.clear();
+  k.transferFunction.setOpacityModel(OpacityModel::Attenuation); // written for tau = a / u
   k.transferFunction.addColor(0, 1, 1, 1);
   k.transferFunction.addOpacity(0, 0.7);
   k.unitDistance = 1;
@@ -437,6 +445,7 @@ TEST(ProjectedTetrahedra, OpaqueDepthClipsSegments)
   VolumeRenderSettings s;
   s.camera = topCamera();
   s.width = s.height = 32;
+  s.transferFunction.setOpacityModel(OpacityModel::Attenuation); // written for tau = a / u
   s.transferFunction.addColor(0.0, 1, 1, 1);
   s.transferFunction.addOpacity(0.0, 2.0);
   std::vector<float> depth(static_cast<std::size_t>(s.width) * s.height, HUGE_VALF);
@@ -476,6 +485,7 @@ TEST(ProjectedTetrahedra, LowOpacityLongPath)
   s.camera.nearClip = 1;
   s.camera.farClip = 100;
   s.width = s.height = 24;
+  s.transferFunction.setOpacityModel(OpacityModel::Attenuation); // written for tau = a / u
   s.transferFunction.addColor(0.0, 1, 0.5, 0);
   s.transferFunction.addColor(1.0, 1, 0.5, 0);
   s.transferFunction.addOpacity(0.0, 3e-4);
@@ -582,6 +592,7 @@ TEST(ProjectedTetrahedra, BadInputIsAnError)
   pt.setMesh(m.view());
   VolumeRenderSettings s;
   s.camera = topCamera();
+  s.transferFunction.setOpacityModel(OpacityModel::Attenuation); // written for tau = a / u
   s.transferFunction.addColor(0, 1, 1, 1);
   s.transferFunction.addOpacity(0, 1);
   const Id dupl[2] = { 0, 0 };

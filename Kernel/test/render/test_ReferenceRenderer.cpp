@@ -53,6 +53,7 @@ TEST(ReferenceRenderer, SingleTetrahedronClosedForm)
   s.width = s.height = 48;
   s.unitDistance = 0.5;
   const double a0 = 0.4, a1 = 2.0; // opacity a(s) = a0 + a1 s
+  s.transferFunction.setOpacityModel(OpacityModel::Attenuation); // written for tau = a / u
   s.transferFunction.addColor(0.0, 1.0, 0.5, 0.25);
   s.transferFunction.addOpacity(0.0, a0);
   s.transferFunction.addOpacity(1.0, a0 + a1);
@@ -102,6 +103,7 @@ TEST(ReferenceRenderer, SlabOfConstantExtinctionInPerspective)
   s.camera.farClip = 10;
   s.width = 64;
   s.height = 48;
+  s.transferFunction.setOpacityModel(OpacityModel::Attenuation); // written for tau = a / u
   s.transferFunction.addColor(0.0, 0.2, 0.6, 1.0);
   s.transferFunction.addOpacity(0.0, 1.5);
   const VolumeImage img = r.render(s);
@@ -147,6 +149,7 @@ TEST(ReferenceRenderer, CameraInsideTheMesh)
   s.camera.nearClip = 0.05;
   s.camera.farClip = 100;
   s.width = s.height = 40;
+  s.transferFunction.setOpacityModel(OpacityModel::Attenuation); // written for tau = a / u
   s.transferFunction.addColor(0.0, 1, 1, 1);
   s.transferFunction.addOpacity(0.0, 0.7);
   const VolumeImage img = r.render(s);
@@ -208,6 +211,7 @@ TEST(ReferenceRenderer, NonConvexMeshDegenerateTetsAndDuplicatePoints)
   VolumeRenderSettings s;
   s.camera = topCamera();
   s.width = s.height = 32;
+  s.transferFunction.setOpacityModel(OpacityModel::Attenuation); // written for tau = a / u
   s.transferFunction.addColor(0.0, 1, 1, 1);
   s.transferFunction.addOpacity(0.0, 0.0);
   s.transferFunction.addOpacity(10.0, 5.0); // a(2) = 1
@@ -238,6 +242,7 @@ TEST(ReferenceRenderer, SameBytesWithOneAndTwoThreads)
   s.camera.nearClip = 0.1;
   s.camera.farClip = 20;
   s.width = s.height = 40;
+  s.transferFunction.setOpacityModel(OpacityModel::Attenuation); // written for tau = a / u
   s.transferFunction.addColor(-1, 0, 0, 1);
   s.transferFunction.addColor(0.5, 0, 1, 0);
   s.transferFunction.addColor(2, 1, 0, 0);
@@ -273,6 +278,7 @@ TEST(ReferenceRenderer, BadInputIsAnError)
   VolumeRenderSettings s;
   s.camera = topCamera();
   EXPECT_THROW(r.render(s), Error); // empty transfer function
+  s.transferFunction.setOpacityModel(OpacityModel::Attenuation); // written for tau = a / u
   s.transferFunction.addColor(0, 1, 1, 1);
   s.transferFunction.addOpacity(0, 1);
   s.camera.focalPoint = s.camera.position;

@@ -21,6 +21,7 @@ namespace
 TransferFunction ramp()
 {
   TransferFunction tf;
+  tf.setOpacityModel(OpacityModel::Attenuation); // written for tau = a / u
   tf.addColor(0.0, 0.0, 0.0, 1.0);
   tf.addColor(1.0, 1.0, 0.0, 0.0);
   tf.addOpacity(0.0, 0.0);
@@ -86,6 +87,7 @@ TEST(DiscontinuousTransferFunction, LimitsPointValuesAndBlocks)
   EXPECT_THROW(bad.compile(), Error);
   // Only surfaces.
   TransferFunction zero;
+  zero.setOpacityModel(OpacityModel::Attenuation); // written for tau = a / u
   zero.addColor(0, 1, 1, 1);
   zero.addOpacity(0, 0);
   DiscontinuousTransferFunction iso;
@@ -167,6 +169,7 @@ TEST(DiscontinuousTransferFunction, ReferenceRendererSlabClosedForm)
   const double c1[3] = { 0.9, 0.3, 0.1 }, c2[3] = { 0.1, 0.5, 0.8 }, cs[3] = { 0.2, 0.9, 0.4 };
   const double a1 = 1.7, a2 = 0.6, as = 0.45;
   TransferFunction base;
+  base.setOpacityModel(OpacityModel::Attenuation); // written for tau = a / u
   base.addColor(5.0, 0.5, 0.5, 0.5); // beyond the data: the blocks inside are the limits only
   base.addOpacity(5.0, 0.0);
   DiscontinuousTransferFunction f;
@@ -249,6 +252,7 @@ DtfScene dtfScene(bool parallel)
   });
   sc.gradients = vertexGradients(sc.mesh.view());
   TransferFunction base;
+  base.setOpacityModel(OpacityModel::Attenuation); // written for tau = a / u
   base.addColor(-1.0, 0.1, 0.2, 0.9);
   base.addColor(0.5, 0.2, 0.9, 0.5);
   base.addColor(2.0, 0.9, 0.2, 0.1);
@@ -337,6 +341,7 @@ TEST(DtfRendering, VertexColorsLoseTheKinksUnlessSplitAtThem)
   {
     DtfScene sc = dtfScene(parallel != 0);
     TransferFunction base;
+    base.setOpacityModel(OpacityModel::Attenuation); // written for tau = a / u
     base.addColor(-1.0, 0.1, 0.2, 0.9);
     base.addColor(0.5, 1.0, 0.9, 0.1);
     base.addColor(2.0, 0.2, 0.3, 0.4);
@@ -484,6 +489,7 @@ TEST(DtfRendering, SurfacesOnlyMatchTheReference)
   // facets of every tet in the +/- order.
   DtfScene sc = dtfScene(false);
   TransferFunction none;
+  none.setOpacityModel(OpacityModel::Attenuation); // written for tau = a / u
   none.addColor(0.0, 1, 1, 1);
   none.addOpacity(0.0, 0.0);
   DiscontinuousTransferFunction iso;

@@ -8,11 +8,30 @@
 // values are kept (clamping, VTK's default) or, with clamping off, colour and
 // opacity are zero (VTK's behaviour with ClampingOff).
 //
-// Optical model (the one of VTK's unstructured-grid volume integrators, e.g.
-// vtkUnstructuredGridLinearRayIntegrator): the opacity value is an
-// attenuation (extinction) coefficient per ScalarOpacityUnitDistance,
-//     tau(s) = a(s) / unitDistance,
-// and the medium glows with intensity C(s) tau(s) (thesis 2.3.1, "absorbing
+// Optical models (opacityModel()):
+// - Accumulated (default; the one vtkVolumeProperty documents for
+//   ScalarOpacityUnitDistance, and VTK's image ray casters follow): a(s) is
+//   the opacity accumulated over one unit distance, so a constant a over a
+//   length L gives 1 - (1 - a)^(L/u): the extinction is
+//     tau(s) = -ln(1 - a(s)) / unitDistance   (a >= 1: opaque).
+//   -ln(1 - a(s)) is not linear between the opacity nodes: compile() replaces
+//   it by a piecewise-linear extinction with adaptive breakpoints (the chord
+//   of a convex function, bisected until its exact largest error is at most
+//   extinctionRelativeTolerance() * tau + extinctionAbsoluteTolerance() per
+//   unit distance; defaults 1e-3 and 1e-5), so the renderers' exact
+//   piecewise-linear integration applies. The chord lies above the curve;
+//   the transmittance error of a ray is then at most 1e-3 / e + 1e-5 L / u.
+//   Where a > 1 - 1e-9 (a sliver next to a node of opacity 1) the extinction
+//   is capped at kOpaqueExtinction per unit distance (exp(-40) after u/250).
+//   extinction(s) evaluates the exact -ln(1 - a(s)) from the node list (the
+//   reference renderer's integrand).
+// - Attenuation (VTK's unstructured-grid integrators, e.g.
+//   vtkUnstructuredGridLinearRayIntegrator): the opacity value is an
+//   attenuation coefficient per ScalarOpacityUnitDistance,
+//     tau(s) = a(s) / unitDistance.
+// The compiled table (evalPiece, eval, pieceLine, maxOpacityOver) holds the
+// extinction per unit distance, u tau(s), in its "opacity" channel. In both
+// models the medium glows with intensity C(s) tau(s) (thesis 2.3.1, "absorbing
 // and emitting medium" with g = C tau). Along a ray, with T(t) = exp(-int_0^t
 // tau), the colour is int C tau T dt and the opacity is 1 - T(end). Because
 // tau is linear in a, tau stays piecewise linear in s, so along a segment of a
@@ -28,6 +47,20 @@
 
 namespace tetviz
 {
+
+/// How the opacity function is read (see the top of this file).
+enum class OpacityModel
+{
+  Accumulated, // tau = -ln(1 - a) / u (vtkVolumeProperty's documentation; default)
+  Attenuation  // tau = a / u (VTK's unstructured-grid integrators)
+};
+
+/// Extinction per unit distance used for an opacity of 1 (Accumulated).
+inline constexpr double kOpaqueExtinction = 1e4;
+
+/// -ln(1 - a), the extinction per unit distance of an accumulated opacity a
+/// (a >= 1: +inf; a <= 0: 0).
+double accumulatedExtinction(double a);
 
 class TransferFunction
 {
@@ -57,6 +90,19 @@ public:
   void setColorClamping(bool on);
   void setOpacityClamping(bool on);
   bool colorClamping() const { return this->ClampColor; }
+  /// The optical model (default Accumulated).
+  void setOpacityModel(OpacityModel m);
+  OpacityModel opacityModel() const { return this->Model; }
+  /// Accumulated model: bound of the piecewise-linear extinction's error,
+  /// relative (to tau) and absolute (per unit distance).
+  void setExtinctionTolerance(double relative, double absolute);
+  double extinctionRelativeTolerance() const { return this->TolRel; }
+  double extinctionAbsoluteTolerance() const { return this->TolAbs; }
+  /// Exact extinction per unit distance at s (u tau(s)) from the node list:
+  /// a(s) (Attenuation) or -ln(1 - a(s)) (Accumulated; +inf where a >= 1).
+  double extinction(double s) const;
+  /// Accumulated model: the opacity nodes compile() added (0 otherwise).
+  std::size_t extinctionNodesAdded() const { return this->ExtAdded; }
   bool opacityClamping() const { return this->ClampOpacity; }
 
   const std::vector<ColorNode>& colorNodes() const { return this->Colors; }
@@ -144,8 +190,15 @@ private:
   std::vector<OpacityNode> Opacities; // sorted by x, distinct x
   bool ClampColor = true;
   bool ClampOpacity = true;
+  OpacityModel Model = OpacityModel::Accumulated;
+  double TolRel = 1e-3, TolAbs = 1e-5;
 
   bool Compiled = false;
+  // The extinction nodes (x, u tau) the table interpolates: the opacity
+  // nodes (Attenuation) or their adaptive conversion (Accumulated).
+  std::vector<OpacityNode> Ext;
+  std::size_t ExtAdded = 0;
+  double extinctionNodes(double s) const;
   std::vector<double> X; // merged breakpoints
   // Per piece p (0..m): r,g,b,a of the piece's affine function at its left
   // and right ends (8 values). Outside pieces are constant; with clamping
