@@ -27,7 +27,7 @@ namespace
 {
 /// A lifting on a thread of its own, on a copy of the mesh. Shared with the
 /// thread (it holds a reference), so nothing it touches can dangle.
-struct BackgroundLifting
+struct LiftingJob
 {
   tetviz::TetMesh mesh;
   tetviz::LiftingOptions options;
@@ -73,7 +73,7 @@ struct tvPowerDiagramSort::Internals
   vtkIdType Position = 0;
   vtkNew<vtkIdTypeArray> Cells;
 
-  std::shared_ptr<BackgroundLifting> Background;
+  std::shared_ptr<LiftingJob> Background;
   std::thread Thread;
   bool JustStarted = false; // the traversal that started it stays MPVO
 
@@ -87,7 +87,7 @@ struct tvPowerDiagramSort::Internals
     this->Background = nullptr;
   }
 
-  void start(std::shared_ptr<BackgroundLifting> bg)
+  void start(std::shared_ptr<LiftingJob> bg)
   {
     this->Background = bg;
     this->Thread = std::thread([bg]() {
@@ -224,7 +224,7 @@ bool tvPowerDiagramSort::Prepare()
       else if (this->Method == AUTO && this->BackgroundLifting)
       {
         // MPVO now, the lifting on its own thread (taken by InitTraversal).
-        auto bg = std::make_shared<BackgroundLifting>();
+        auto bg = std::make_shared<LiftingJob>();
         bg->options.nonConvex = this->NonConvex;
         bg->options.timeLimit = this->TimeLimit;
         tvSort::gridOrigin(grid, bg->options.grid);
@@ -377,7 +377,7 @@ vtkIdTypeArray* tvPowerDiagramSort::GetNextCells()
 bool tvPowerDiagramSort::AdoptBackgroundLifting()
 {
   Internals& I = *this->Internal;
-  std::shared_ptr<BackgroundLifting> bg = I.Background;
+  std::shared_ptr<LiftingJob> bg = I.Background;
   if (!bg)
     return false;
   tetviz::LiftingResult L;
@@ -445,7 +445,7 @@ bool tvPowerDiagramSort::GetLiftingPending()
 
 bool tvPowerDiagramSort::WaitForLifting(double seconds)
 {
-  std::shared_ptr<BackgroundLifting> bg = this->Internal->Background;
+  std::shared_ptr<LiftingJob> bg = this->Internal->Background;
   if (bg)
   {
     std::unique_lock<std::mutex> lock(bg->mutex);
