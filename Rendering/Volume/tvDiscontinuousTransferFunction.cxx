@@ -186,7 +186,7 @@ int tvDiscontinuousTransferFunction::GetValue(double x, double out[4])
 {
   try
   {
-    put(this->GetKernelFunction(nullptr).value(x), out);
+    put(this->GetKernelFunction(nullptr, tetviz::OpacityModel::Attenuation).value(x), out);
   }
   catch (const std::exception& e)
   {
@@ -200,7 +200,7 @@ int tvDiscontinuousTransferFunction::GetLeftLimit(double x, double out[4])
 {
   try
   {
-    put(this->GetKernelFunction(nullptr).leftLimit(x), out);
+    put(this->GetKernelFunction(nullptr, tetviz::OpacityModel::Attenuation).leftLimit(x), out);
   }
   catch (const std::exception& e)
   {
@@ -214,7 +214,7 @@ int tvDiscontinuousTransferFunction::GetRightLimit(double x, double out[4])
 {
   try
   {
-    put(this->GetKernelFunction(nullptr).rightLimit(x), out);
+    put(this->GetKernelFunction(nullptr, tetviz::OpacityModel::Attenuation).rightLimit(x), out);
   }
   catch (const std::exception& e)
   {
@@ -314,7 +314,7 @@ int tvDiscontinuousTransferFunction::ConvertToVTK(vtkColorTransferFunction* colo
   }
   try
   {
-    const tetviz::DiscontinuousTransferFunction f = this->GetKernelFunction(nullptr);
+    const tetviz::DiscontinuousTransferFunction f = this->GetKernelFunction(nullptr, tetviz::OpacityModel::Attenuation);
     const double w = 0.5 * this->JumpWidth;
     auto nearJump = [&](double x) {
       for (const auto& d : f.discontinuities())

@@ -104,6 +104,7 @@ vtkSmartPointer<tvReferenceVolumeRenderer> reference(vtkUnstructuredGrid* grid, 
 {
   auto ref = vtkSmartPointer<tvReferenceVolumeRenderer>::New();
   ref->SetInputData(grid);
+  ref->SetOpacityModelToAttenuation(); // this file's functions are attenuations (values up to 3)
   ref->SetCamera(camera);
   ref->SetVolumeProperty(property);
   ref->SetDiscontinuousTransferFunction(dtf);
@@ -134,6 +135,7 @@ Result renderCase(const std::string& name, vtkUnstructuredGrid* grid, vtkVolumeP
   auto ref = reference(grid, property, camera, dtf, size, name);
   vtkNew<tvProjectedTetrahedraMapper> mapper;
   mapper->SetInputData(grid);
+  mapper->SetOpacityModelToAttenuation();
   mapper->SetDiscontinuousTransferFunction(dtf);
   // The centroid sort (the k-buffer repairs its local errors): fast to set
   // up on every mesh; the splitting is independent of the global sort.
@@ -327,6 +329,7 @@ TEST(IsosurfaceVolume, VertexColorsWithC1Splitting)
   auto ref = reference(grid, property, cam, dtf, size);
   vtkNew<tvProjectedTetrahedraMapper> mapper;
   mapper->SetInputData(grid);
+  mapper->SetOpacityModelToAttenuation();
   mapper->SetDiscontinuousTransferFunction(dtf);
   vtkNew<vtkCellCenterDepthSort> sort;
   mapper->SetVisibilitySort(sort);
@@ -414,6 +417,7 @@ TEST(IsosurfaceVolume, OnTheFlySplitEqualsTheExplicitlySplitMesh)
 
   auto render = [&](vtkUnstructuredGrid* g, vtkImageData* img, tvProjectedTetrahedraMapper* m) {
     m->SetInputData(g);
+    m->SetOpacityModelToAttenuation();
     m->SetDiscontinuousTransferFunction(dtf);
     vtkNew<vtkCellCenterDepthSort> sort;
     m->SetVisibilitySort(sort);

@@ -277,6 +277,7 @@ TEST(VolumeRendering, BuckyBallMatchesReference)
 {
   std::string f = TV_REQUIRE_DATA("Bucky.raw");
   Scene s;
+  s.attenuation = true; // written for tau = a / u (a node of 1.0)
   s.grid = tvtest::tetMesh(f, 6);
   ASSERT_TRUE(s.grid);
   expectMatchesReference("bucky", s, 30, { { 0.0, 0.0 }, { 0.25, 0.0 }, { 0.4, 0.3 }, { 0.5, 0.02 }, { 0.7, 0.7 }, { 1.0, 1.0 } }, -25, 30, 1.3);
@@ -400,6 +401,7 @@ TEST(VolumeRendering, LowOpacityLongPath)
     f->SetValue(k, 1.0);
   img->GetPointData()->SetScalars(f);
   Scene s;
+  s.attenuation = true; // opacities 2.0 and 1.5: attenuations
   s.attenuation = true; // the closed form below is tau = a / u's
   s.grid = tvtest::tetrahedralize(img, 6);
   s.property = vtkSmartPointer<vtkVolumeProperty>::New();

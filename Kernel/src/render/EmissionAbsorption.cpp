@@ -389,11 +389,22 @@ void scanBreakpoints(const TransferFunction& tf, double lo, double hi, std::vect
       out.push_back(n.x);
     }
   }
-  for (const auto& n : tf.opacityNodes())
+  const auto& on = tf.opacityNodes();
+  for (std::size_t i = 0; i < on.size(); ++i)
   {
+    const auto& n = on[i];
     if (n.x > lo && n.x < hi)
     {
       out.push_back(n.x);
+    }
+    // Accumulated: where a crosses 1 (opaque on one side).
+    if (i > 0 && tf.opacityModel() == OpacityModel::Accumulated && (on[i - 1].a < 1.0) != (n.a < 1.0))
+    {
+      const double xc = on[i - 1].x + (1.0 - on[i - 1].a) / (n.a - on[i - 1].a) * (n.x - on[i - 1].x);
+      if (xc > lo && xc < hi)
+      {
+        out.push_back(xc);
+      }
     }
   }
   std::sort(out.begin(), out.end());

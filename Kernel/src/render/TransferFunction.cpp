@@ -286,8 +286,28 @@ void TransferFunction::compile()
       if (i > 0)
       {
         const std::size_t before = this->Ext.size();
-        refine(o[i - 1].x, std::min(o[i - 1].a, 1.0), o[i].x, std::min(o[i].a, 1.0), this->TolRel, this->TolAbs, 0,
-          this->Ext);
+        const double x0 = o[i - 1].x, a0 = o[i - 1].a, x1 = o[i].x, a1 = o[i].a;
+        // a crosses 1 inside the segment: a breakpoint there (opaque beyond).
+        const double xc = (a0 < 1.0) != (a1 < 1.0) ? x0 + (1.0 - a0) / (a1 - a0) * (x1 - x0) : x0;
+        if (xc > x0 && xc < x1)
+        {
+          {
+            if (a0 < 1.0)
+            {
+              refine(x0, a0, xc, 1.0, this->TolRel, this->TolAbs, 0, this->Ext);
+              this->Ext.push_back({ xc, kOpaqueExtinction });
+            }
+            else
+            {
+              this->Ext.push_back({ xc, kOpaqueExtinction });
+              refine(xc, 1.0, x1, a1, this->TolRel, this->TolAbs, 0, this->Ext);
+            }
+          }
+        }
+        else if (a0 < 1.0 || a1 < 1.0)
+        {
+          refine(x0, std::min(a0, 1.0), x1, std::min(a1, 1.0), this->TolRel, this->TolAbs, 0, this->Ext);
+        }
         this->ExtAdded += this->Ext.size() - before;
       }
       this->Ext.push_back({ o[i].x, tableExtinction(o[i].a) });
