@@ -362,6 +362,7 @@ TEST(VolumeRendering, OpacityPeakBetweenColourNodes)
   // Colour nodes only at the ends of the range, opacity peaks between them
   // (VTK's integrators ignore these: their images are black).
   Scene s = analyticScene();
+  s.attenuation = true; // opacities 2.0 and 1.5: attenuations
   double range[2];
   s.grid->GetPointData()->GetScalars()->GetRange(range);
   s.property = vtkSmartPointer<vtkVolumeProperty>::New();
@@ -401,7 +402,6 @@ TEST(VolumeRendering, LowOpacityLongPath)
     f->SetValue(k, 1.0);
   img->GetPointData()->SetScalars(f);
   Scene s;
-  s.attenuation = true; // opacities 2.0 and 1.5: attenuations
   s.attenuation = true; // the closed form below is tau = a / u's
   s.grid = tvtest::tetrahedralize(img, 6);
   s.property = vtkSmartPointer<vtkVolumeProperty>::New();
