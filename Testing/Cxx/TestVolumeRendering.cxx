@@ -148,6 +148,7 @@ struct Scene
   vtkSmartPointer<vtkUnstructuredGrid> grid;
   vtkSmartPointer<vtkVolumeProperty> property;
   vtkSmartPointer<vtkCamera> camera;
+  bool attenuation = false; // OpacityModel ATTENUATION (tau = a / u) on both renderers
 };
 
 /// Renders with the mapper (offscreen) and the reference; returns the
@@ -159,6 +160,7 @@ Diff renderBoth(const std::string& name, const Scene& s, int size, tvProjectedTe
   if (!m)
     m = vtkSmartPointer<tvProjectedTetrahedraMapper>::New();
   m->SetInputData(s.grid);
+  m->SetOpacityModel(s.attenuation ? tvProjectedTetrahedraMapper::ATTENUATION : tvProjectedTetrahedraMapper::ACCUMULATED);
   vtkNew<vtkVolume> vol;
   vol->SetMapper(m);
   vol->SetProperty(s.property);
@@ -168,6 +170,7 @@ Diff renderBoth(const std::string& name, const Scene& s, int size, tvProjectedTe
   ref->SetInputData(s.grid);
   ref->SetCamera(s.camera);
   ref->SetVolumeProperty(s.property);
+  ref->SetOpacityModel(s.attenuation ? tvReferenceVolumeRenderer::ATTENUATION : tvReferenceVolumeRenderer::ACCUMULATED);
   ref->SetSize(size, size);
   ref->Update();
   writeImages(name, pt, ref->GetOutput());
@@ -274,6 +277,7 @@ TEST(VolumeRendering, BuckyBallMatchesReference)
 {
   std::string f = TV_REQUIRE_DATA("Bucky.raw");
   Scene s;
+  s.attenuation = true; // written for tau = a / u (a node of 1.0)
   s.grid = tvtest::tetMesh(f, 6);
   ASSERT_TRUE(s.grid);
   expectMatchesReference("bucky", s, 30, { { 0.0, 0.0 }, { 0.25, 0.0 }, { 0.4, 0.3 }, { 0.5, 0.02 }, { 0.7, 0.7 }, { 1.0, 1.0 } }, -25, 30, 1.3);
@@ -358,6 +362,7 @@ TEST(VolumeRendering, OpacityPeakBetweenColourNodes)
   // Colour nodes only at the ends of the range, opacity peaks between them
   // (VTK's integrators ignore these: their images are black).
   Scene s = analyticScene();
+  s.attenuation = true; // opacities 2.0 and 1.5: attenuations
   double range[2];
   s.grid->GetPointData()->GetScalars()->GetRange(range);
   s.property = vtkSmartPointer<vtkVolumeProperty>::New();
@@ -397,6 +402,7 @@ TEST(VolumeRendering, LowOpacityLongPath)
     f->SetValue(k, 1.0);
   img->GetPointData()->SetScalars(f);
   Scene s;
+  s.attenuation = true; // the closed form below is tau = a / u's
   s.grid = tvtest::tetrahedralize(img, 6);
   s.property = vtkSmartPointer<vtkVolumeProperty>::New();
   vtkNew<vtkColorTransferFunction> c;
