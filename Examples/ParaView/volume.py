@@ -65,6 +65,14 @@ view.ResetCameraClippingRange() if hasattr(view, "ResetCameraClippingRange") els
 simple.SaveScreenshot(args.output, view, ImageResolution=list(vs.SIZE), TransparentBackground=0)
 tv.say("ranks %d tets %d image %s" % (tv.ranks(), tets.GetDataInformation().GetNumberOfCells(), args.output))
 
+if tv.rank() == 0:
+    # The volume must show: Blunt Fin covers a fifth or more of this view.
+    c = vs.coverage(args.output)
+    print("covered pixels %.1f%%" % (100 * c), flush=True)
+    if not (c > 0.05):
+        print("FAIL: the image is (nearly) empty", flush=True)
+        sys.exit(1)
+
 if args.reference and tv.rank() == 0:
     e = vs.rmse(args.output, args.reference)
     print("RMSE %.6f (%.3f/255) against %s" % (e, e * 255, args.reference), flush=True)

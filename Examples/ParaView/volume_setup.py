@@ -13,6 +13,19 @@ CAMERA = {"position": (3.27, -18.0, 14.0), "focal_point": (3.27, 4.16, 2.86),
           "view_up": (0.0, 0.45, 0.89), "view_angle": 30.0}
 
 
+def coverage(png):
+    """Share of the pixels with any colour (over the black background)."""
+    import numpy as np
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    from vtkmodules.vtkIOImage import vtkPNGReader
+
+    r = vtkPNGReader()
+    r.SetFileName(png)
+    r.Update()
+    a = vtk_to_numpy(r.GetOutput().GetPointData().GetScalars())[:, :3]
+    return float((a.sum(axis=1) > 0).mean())
+
+
 def rmse(a_png, b_png):
     """Root mean square error of two PNG images' RGB in [0, 1]."""
     import numpy as np

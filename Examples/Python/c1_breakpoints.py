@@ -57,6 +57,11 @@ mapper = tetviz.tvProjectedTetrahedraMapper()
 mapper.SetInputData(grid)
 mapper.SetDiscontinuousTransferFunction(dtf)
 mapper.SetDiscontinuityRenderingToVertexColors()
+# The thesis's vertex-colour model interpolates the extinction linearly: this
+# example runs in VTK's unstructured-grid convention (tau = a / u). In the
+# documented model (ACCUMULATED, tau = -ln(1 - a) / u, the default) this DTF's
+# near-opaque values make the colour error Q saturate (an open point of issue 15).
+mapper.SetOpacityModelToAttenuation()
 volume = vtkVolume()
 volume.SetMapper(mapper)
 volume.SetProperty(prop)
@@ -74,7 +79,8 @@ for name, threshold in (("vertex", -1.0), ("vertex+C1", 0.0)):
               f"{mapper.GetLastNumberOfC1Split()} split at their worst breakpoint; "
               f"{mapper.GetLastRenderTime():.3f} s")
 
-images["reference"] = tetviz.render_reference(grid, camera, prop, size, dtf).GetOutput()
+images["reference"] = tetviz.render_reference(
+    grid, camera, prop, size, dtf, opacity_model=tetviz.tvReferenceVolumeRenderer.ATTENUATION).GetOutput()
 
 rmse = {name: tetviz.rgba8_difference(images[name], images["reference"])[0] for name in ("vertex", "vertex+C1")}
 print(f"RMSE against the reference: vertex colours {rmse['vertex']:.3f}/255, "

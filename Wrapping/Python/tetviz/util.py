@@ -76,13 +76,16 @@ def frame_camera(camera, dataset, azimuth=0.0, elevation=0.0, zoom=1.0):
     return camera
 
 
-def render_reference(grid, camera, volume_property, size, dtf=None):
+def render_reference(grid, camera, volume_property, size, dtf=None, opacity_model=None):
     """Renders grid with the reference ray tracer (tvReferenceVolumeRenderer)
-    at size x size, with the optional discontinuous transfer function dtf;
-    returns the renderer, updated (GetOutput(), GetLastRenderTime())."""
+    at size x size, with the optional discontinuous transfer function dtf and
+    opacity model (tvReferenceVolumeRenderer.ACCUMULATED, the default, or
+    ATTENUATION); returns the renderer, updated (GetOutput(), GetLastRenderTime())."""
     import tetviz
 
     reference = tetviz.tvReferenceVolumeRenderer()
+    if opacity_model is not None:
+        reference.SetOpacityModel(opacity_model)
     reference.SetInputData(grid)
     reference.SetCamera(camera)
     reference.SetVolumeProperty(volume_property)
