@@ -42,6 +42,8 @@
 #include "vtkDataArrayRange.h"
 #include "vtkDataSetAttributes.h"
 #include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
+#include "vtkNew.h"
 #include "vtkIdTypeArray.h"
 #include "vtkImageData.h"
 #include "vtkPolyData.h"
@@ -577,6 +579,16 @@ inline void setTets(vtkUnstructuredGrid* grid, const std::vector<Id>& tets)
 }
 
 /// A named double array holding a copy of `values` (numComponents per tuple).
+/// Adds a one-value double array `name` to field data (the figures a filter
+/// reports: achieved error, counts, seconds).
+inline void addFieldValue(vtkFieldData* fd, const char* name, double value)
+{
+  vtkNew<vtkDoubleArray> a;
+  a->SetName(name);
+  a->InsertNextValue(value);
+  fd->AddArray(a);
+}
+
 inline vtkSmartPointer<vtkDoubleArray> newDoubleArray(const char* name, const std::vector<double>& values, int numComponents = 1)
 {
   auto a = vtkSmartPointer<vtkDoubleArray>::New();

@@ -51,13 +51,6 @@ int tvMultiresBuild::FillInputPortInformation(int, vtkInformation* info)
 
 namespace
 {
-void addValue(vtkFieldData* fd, const char* name, double v)
-{
-  vtkNew<vtkDoubleArray> a;
-  a->SetName(name);
-  a->InsertNextValue(v);
-  fd->AddArray(a);
-}
 void addString(vtkFieldData* fd, const char* name, const char* v)
 {
   vtkNew<vtkStringArray> a;
@@ -243,13 +236,13 @@ int tvMultiresBuild::RequestData(vtkInformation*, vtkInformationVector** inputVe
   sr->InsertNextValue(range[0]);
   sr->InsertNextValue(range[1]);
   fd->AddArray(sr);
-  addValue(fd, "tvRange", model.scalarRange);
-  addValue(fd, "tvDiagonal", model.diagonal);
-  addValue(fd, "tvFinestError", model.finest);
-  addValue(fd, "tvCoarsestError", model.coarsest);
-  addValue(fd, "tvNumberOfSteps", static_cast<double>(model.numberOfSteps));
-  addValue(fd, "tvNumberOfInputPoints", static_cast<double>(n));
-  addValue(fd, "tvSeconds", result.seconds);
+  tvKernelBridge::addFieldValue(fd, "tvRange", model.scalarRange);
+  tvKernelBridge::addFieldValue(fd, "tvDiagonal", model.diagonal);
+  tvKernelBridge::addFieldValue(fd, "tvFinestError", model.finest);
+  tvKernelBridge::addFieldValue(fd, "tvCoarsestError", model.coarsest);
+  tvKernelBridge::addFieldValue(fd, "tvNumberOfSteps", static_cast<double>(model.numberOfSteps));
+  tvKernelBridge::addFieldValue(fd, "tvNumberOfInputPoints", static_cast<double>(n));
+  tvKernelBridge::addFieldValue(fd, "tvSeconds", result.seconds);
   this->NumberOfModelTetrahedra = static_cast<vtkIdType>(tets.size() / 4);
   this->NumberOfSteps = model.numberOfSteps;
   this->Seconds = result.seconds;

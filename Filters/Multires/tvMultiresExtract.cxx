@@ -56,13 +56,6 @@ int tvMultiresExtract::FillInputPortInformation(int, vtkInformation* info)
 
 namespace
 {
-void addValue(vtkFieldData* fd, const char* name, double v)
-{
-  vtkNew<vtkDoubleArray> a;
-  a->SetName(name);
-  a->InsertNextValue(v);
-  fd->AddArray(a);
-}
 } // namespace
 
 int tvMultiresExtract::RequestData(
@@ -189,10 +182,10 @@ int tvMultiresExtract::RequestData(
   output->GetPointData()->AddArray(tvKernelBridge::newIdArray("tvModelPoint", c.used.data(), nu));
   this->ExtractSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   vtkFieldData* fd = output->GetFieldData();
-  addValue(fd, "tvError", mu);
-  addValue(fd, "tvErrorPercent", 100.0 * mu);
-  addValue(fd, "tvNumberOfVertices", static_cast<double>(nu));
-  addValue(fd, "tvNumberOfTetrahedra", static_cast<double>(k));
+  tvKernelBridge::addFieldValue(fd, "tvError", mu);
+  tvKernelBridge::addFieldValue(fd, "tvErrorPercent", 100.0 * mu);
+  tvKernelBridge::addFieldValue(fd, "tvNumberOfVertices", static_cast<double>(nu));
+  tvKernelBridge::addFieldValue(fd, "tvNumberOfTetrahedra", static_cast<double>(k));
   this->LevelError = mu;
   this->NumberOfOutputTetrahedra = static_cast<vtkIdType>(k);
   this->NumberOfOutputVertices = nu;

@@ -43,13 +43,6 @@ int tvTetraDecimate::FillInputPortInformation(int, vtkInformation* info)
 
 namespace
 {
-void addValue(vtkFieldData* fd, const char* name, double value)
-{
-  vtkNew<vtkDoubleArray> a;
-  a->SetName(name);
-  a->InsertNextValue(value);
-  fd->AddArray(a);
-}
 } // namespace
 
 int tvTetraDecimate::RequestData(vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
@@ -169,16 +162,16 @@ int tvTetraDecimate::RequestData(vtkInformation*, vtkInformationVector** inputVe
   tvKernelBridge::gatherAttributes(input->GetPointData(), output->GetPointData(), result.vertices.data(), nv);
   output->GetPointData()->AddArray(tvKernelBridge::newIdArray("tvSourcePoint", result.vertices));
   vtkFieldData* fd = output->GetFieldData();
-  addValue(fd, "tvMaxError", result.maxError);
-  addValue(fd, "tvMaxWarping", result.maxWarping);
-  addValue(fd, "tvMaxErrorPercent", 100.0 * result.maxError);
-  addValue(fd, "tvMaxWarpingPercent", 100.0 * result.maxWarping);
-  addValue(fd, "tvNumberOfVertices", static_cast<double>(nv));
-  addValue(fd, "tvNumberOfTetrahedra", static_cast<double>(result.tets.size()));
-  addValue(fd, "tvScalarRange", result.scalarRange);
-  addValue(fd, "tvDiagonal", result.diagonal);
-  addValue(fd, "tvMergedPoints", static_cast<double>(repair.mergedPoints));
-  addValue(fd, "tvDroppedTetrahedra", static_cast<double>(repair.droppedTets));
+  tvKernelBridge::addFieldValue(fd, "tvMaxError", result.maxError);
+  tvKernelBridge::addFieldValue(fd, "tvMaxWarping", result.maxWarping);
+  tvKernelBridge::addFieldValue(fd, "tvMaxErrorPercent", 100.0 * result.maxError);
+  tvKernelBridge::addFieldValue(fd, "tvMaxWarpingPercent", 100.0 * result.maxWarping);
+  tvKernelBridge::addFieldValue(fd, "tvNumberOfVertices", static_cast<double>(nv));
+  tvKernelBridge::addFieldValue(fd, "tvNumberOfTetrahedra", static_cast<double>(result.tets.size()));
+  tvKernelBridge::addFieldValue(fd, "tvScalarRange", result.scalarRange);
+  tvKernelBridge::addFieldValue(fd, "tvDiagonal", result.diagonal);
+  tvKernelBridge::addFieldValue(fd, "tvMergedPoints", static_cast<double>(repair.mergedPoints));
+  tvKernelBridge::addFieldValue(fd, "tvDroppedTetrahedra", static_cast<double>(repair.droppedTets));
   this->AchievedError = result.maxError;
   this->AchievedWarping = result.maxWarping;
   this->NumberOfOutputVertices = nv;

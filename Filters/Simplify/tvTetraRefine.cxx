@@ -49,14 +49,6 @@ int tvTetraRefine::FillInputPortInformation(int, vtkInformation* info)
 
 namespace
 {
-void addValue(vtkFieldData* fd, const char* name, double v)
-{
-  vtkNew<vtkDoubleArray> a;
-  a->SetName(name);
-  a->SetNumberOfValues(1);
-  a->SetValue(0, v);
-  fd->AddArray(a);
-}
 } // namespace
 
 int tvTetraRefine::RequestData(vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
@@ -194,15 +186,15 @@ int tvTetraRefine::RequestData(vtkInformation*, vtkInformationVector** inputVect
   this->NumberOfTetrahedra = static_cast<vtkIdType>(tets.size() / 4);
   this->Seconds = result.seconds;
   vtkFieldData* fd = output->GetFieldData();
-  addValue(fd, "tvMaxError", result.maxError);
-  addValue(fd, "tvMaxWarping", result.maxWarping);
-  addValue(fd, "tvMaxErrorPercent", 100.0 * result.maxError);
-  addValue(fd, "tvMaxWarpingPercent", 100.0 * result.maxWarping);
-  addValue(fd, "tvNumberOfVertices", static_cast<double>(nv));
-  addValue(fd, "tvNumberOfTetrahedra", static_cast<double>(tets.size() / 4));
-  addValue(fd, "tvNumberOfFlatTetrahedraRemoved", static_cast<double>(flat));
-  addValue(fd, "tvNumberOfInputPoints", static_cast<double>(n));
-  addValue(fd, "tvSeconds", result.seconds);
+  tvKernelBridge::addFieldValue(fd, "tvMaxError", result.maxError);
+  tvKernelBridge::addFieldValue(fd, "tvMaxWarping", result.maxWarping);
+  tvKernelBridge::addFieldValue(fd, "tvMaxErrorPercent", 100.0 * result.maxError);
+  tvKernelBridge::addFieldValue(fd, "tvMaxWarpingPercent", 100.0 * result.maxWarping);
+  tvKernelBridge::addFieldValue(fd, "tvNumberOfVertices", static_cast<double>(nv));
+  tvKernelBridge::addFieldValue(fd, "tvNumberOfTetrahedra", static_cast<double>(tets.size() / 4));
+  tvKernelBridge::addFieldValue(fd, "tvNumberOfFlatTetrahedraRemoved", static_cast<double>(flat));
+  tvKernelBridge::addFieldValue(fd, "tvNumberOfInputPoints", static_cast<double>(n));
+  tvKernelBridge::addFieldValue(fd, "tvSeconds", result.seconds);
   this->UpdateProgress(1.0);
   return 1;
 }

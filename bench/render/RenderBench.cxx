@@ -34,6 +34,7 @@
 // error figures compare the 8-bit RGB of the window (over black) with the
 // reference's premultiplied colour rounded to 8 bits, over the pixels that
 // either image covers: RMSE, max error, share of pixels off by more than 2/255.
+#include "../ChildProcess.h"
 #include "tvDatasetReader.h"
 #include "tvProjectedTetrahedraMapper.h"
 #include "tvReferenceVolumeRenderer.h"
@@ -330,34 +331,7 @@ void writePng(const std::vector<unsigned char>& rgb, int w, int h, const std::st
 }
 
 /// Runs f in a forked child; empty on success, else what went wrong.
-std::string runChild(const std::function<int()>& f)
-{
-  std::fflush(stdout);
-  const pid_t pid = fork();
-  if (pid < 0)
-    return "fork failed";
-  if (pid == 0)
-  {
-    int rc = 1;
-    try
-    {
-      rc = f();
-    }
-    catch (const std::exception& e)
-    {
-      std::fprintf(stderr, "%s\n", e.what());
-    }
-    std::fflush(stdout);
-    _exit(rc);
-  }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  if (WIFSIGNALED(status))
-    return std::string("crashed (") + strsignal(WTERMSIG(status)) + ")";
-  if (WIFEXITED(status) && WEXITSTATUS(status) != 0)
-    return "exit code " + std::to_string(WEXITSTATUS(status));
-  return {};
-}
+using tvbench::runChild;
 
 std::vector<unsigned char> readPng(const std::string& file)
 {

@@ -18,6 +18,7 @@
 // of each decimation row and measures its error the same way.
 // A row whose measured accuracy is above the requested one prints FAILED and
 // the bench exits 1.
+#include "../ChildProcess.h"
 #include "tvDatasetReader.h"
 #include "tvKernelBridgeInternal.h"
 #include "tvTetrahedralize.h"
@@ -152,34 +153,7 @@ long rssKiB(const char* key)
   return -1;
 }
 
-std::string runChild(const std::function<int()>& f)
-{
-  std::fflush(stdout);
-  const pid_t pid = fork();
-  if (pid < 0)
-    return "fork failed";
-  if (pid == 0)
-  {
-    int rc = 1;
-    try
-    {
-      rc = f();
-    }
-    catch (const std::exception& e)
-    {
-      std::fprintf(stderr, "%s\n", e.what());
-    }
-    std::fflush(stdout);
-    _exit(rc);
-  }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  if (WIFSIGNALED(status))
-    return std::string("crashed (") + strsignal(WTERMSIG(status)) + ")";
-  if (WIFEXITED(status) && WEXITSTATUS(status) != 0)
-    return "exit code " + std::to_string(WEXITSTATUS(status));
-  return {};
-}
+using tvbench::runChild;
 
 std::vector<Id> usedVertices(const std::vector<std::array<Id, 4>>& tets)
 {
