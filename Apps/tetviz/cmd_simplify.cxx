@@ -151,9 +151,20 @@ void runSimplify(const SimplifyOptions& o)
     << seconds << " s\n"
     << "  error " << 100.0 * j["max_error"].get<double>() << " % of the range (asked " << o.error << " %), warping "
     << 100.0 * j["max_warping"].get<double>() << " % of the diagonal (asked " << o.warping << " %)\n";
-  if (o.verify)
+  // tvTetraDecimate measures its own result at every datum (tvMaxError is
+  // that measure): only the refinement is measured here.
+  const bool measuredByFilter = o.method == "decimate";
+  if (o.verify || measuredByFilter)
   {
-    const tetviz::AccuracyReport r = verify(reference, reference->GetPointData()->GetScalars(), out, curvilinear);
+    tetviz::AccuracyReport r;
+    if (measuredByFilter)
+    {
+      r.maxError = j["max_error"].get<double>();
+      r.maxWarping = j["max_warping"].get<double>();
+      r.outside = static_cast<tetviz::Id>(fieldValue(out, "tvDataOutside"));
+    }
+    else
+      r = verify(reference, reference->GetPointData()->GetScalars(), out, curvilinear);
     j["measured_error"] = r.maxError;
     j["measured_warping"] = r.maxWarping;
     j["data_outside"] = r.outside;
@@ -192,7 +203,7 @@ void setupSimplify(CLI::App& app)
   app.add_option("--tets-per-hex", o->tetsPerHex, "decimate: 5 or 6 tetrahedra per hexahedron of a grid input")
     ->check(CLI::IsMember({ 5, 6 }));
   app.add_option("-o,--output", o->out, "output mesh (.vtu or .vtk)");
-  app.add_flag("!--no-verify", o->verify, "skip measuring the result at every input datum");
+  app.add_flag("!--no-verify", o->verify, "refine: skip measuring the result at every input datum (the decimation always measures its own)");
   app.callback([o]() { runSimplify(*o); });
 }
 } // namespace

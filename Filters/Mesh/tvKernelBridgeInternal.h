@@ -41,6 +41,7 @@
 #include "vtkDataArray.h"
 #include "vtkDataArrayRange.h"
 #include "vtkDataSetAttributes.h"
+#include "vtkDataSet.h"
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
 #include "vtkNew.h"
@@ -50,6 +51,7 @@
 #include "vtkRectilinearGrid.h"
 #include "vtkStructuredGrid.h"
 #include "vtkPointData.h"
+#include "vtkPointSet.h"
 #include "vtkPoints.h"
 #include "vtkSMPTools.h"
 #include "vtkSetGet.h"
@@ -184,6 +186,25 @@ inline void checkGridCells(vtkUnstructuredGrid* grid)
 inline void checkDataSet(vtkDataSet* ds);
 
 // ------------------------------------------------------------------ tets
+
+/// Views the point coordinates of any dataset: zero-copy through viewPoints
+/// for a vtkPointSet, else (image, rectilinear grid) computed into `buffer`.
+inline void viewDataSetPoints(vtkDataSet* ds, tetviz::PointsView& view, std::vector<double>& buffer)
+{
+  auto* pointSet = vtkPointSet::SafeDownCast(ds);
+  if (pointSet && pointSet->GetPoints())
+  {
+    viewPoints(pointSet->GetPoints(), view, buffer);
+    return;
+  }
+  const vtkIdType n = ds->GetNumberOfPoints();
+  buffer.resize(static_cast<std::size_t>(3 * n));
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    ds->GetPoint(i, buffer.data() + 3 * i);
+  }
+  view = tetviz::PointsView(buffer.data(), n);
+}
 
 /// Views the tetrahedra of `grid`.
 /// Zero-copy (returns true) when every cell is a VTK_TETRA of 4 points and the

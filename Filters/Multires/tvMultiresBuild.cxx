@@ -115,18 +115,7 @@ int tvMultiresBuild::RequestData(vtkInformation*, vtkInformationVector** inputVe
       rg->GetDimensions(dims);
     }
     in.gridDims = { { dims[0], dims[1], dims[2] } };
-    auto* pointSet = vtkPointSet::SafeDownCast(input);
-    if (pointSet && pointSet->GetPoints())
-    {
-      tvKernelBridge::viewPoints(pointSet->GetPoints(), in.points, pointBuffer);
-    }
-    else
-    {
-      pointBuffer.resize(static_cast<std::size_t>(3 * n));
-      for (vtkIdType i = 0; i < n; ++i)
-        input->GetPoint(i, pointBuffer.data() + 3 * i);
-      in.points = tetviz::PointsView(pointBuffer.data(), n);
-    }
+    tvKernelBridge::viewDataSetPoints(input, in.points, pointBuffer);
     points = in.points;
     std::vector<double> scalarBuffer;
     status = tvKernelBridge::runKernel(this, "tvMultiresBuild", [&]() {

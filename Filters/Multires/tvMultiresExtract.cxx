@@ -54,10 +54,6 @@ int tvMultiresExtract::FillInputPortInformation(int, vtkInformation* info)
   return 1;
 }
 
-namespace
-{
-} // namespace
-
 int tvMultiresExtract::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {

@@ -41,10 +41,6 @@ int tvTetraDecimate::FillInputPortInformation(int, vtkInformation* info)
   return 1;
 }
 
-namespace
-{
-} // namespace
-
 int tvTetraDecimate::RequestData(vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
   vtkUnstructuredGrid* input = vtkUnstructuredGrid::GetData(inputVector[0]);
@@ -170,6 +166,7 @@ int tvTetraDecimate::RequestData(vtkInformation*, vtkInformationVector** inputVe
   tvKernelBridge::addFieldValue(fd, "tvNumberOfTetrahedra", static_cast<double>(result.tets.size()));
   tvKernelBridge::addFieldValue(fd, "tvScalarRange", result.scalarRange);
   tvKernelBridge::addFieldValue(fd, "tvDiagonal", result.diagonal);
+  tvKernelBridge::addFieldValue(fd, "tvDataOutside", static_cast<double>(measured.outside));
   tvKernelBridge::addFieldValue(fd, "tvMergedPoints", static_cast<double>(repair.mergedPoints));
   tvKernelBridge::addFieldValue(fd, "tvDroppedTetrahedra", static_cast<double>(repair.droppedTets));
   this->AchievedError = result.maxError;

@@ -47,10 +47,6 @@ int tvTetraRefine::FillInputPortInformation(int, vtkInformation* info)
   return 1;
 }
 
-namespace
-{
-} // namespace
-
 int tvTetraRefine::RequestData(vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
   vtkDataSet* input = vtkDataSet::GetData(inputVector[0]);
@@ -101,18 +97,7 @@ int tvTetraRefine::RequestData(vtkInformation*, vtkInformationVector** inputVect
     in.domain = tetviz::RefinementDomain::Scattered;
   }
   in.gridDims = { { dims[0], dims[1], dims[2] } };
-  auto* pointSet = vtkPointSet::SafeDownCast(input);
-  if (pointSet && pointSet->GetPoints())
-  {
-    tvKernelBridge::viewPoints(pointSet->GetPoints(), in.points, pointBuffer);
-  }
-  else
-  {
-    pointBuffer.resize(static_cast<std::size_t>(3 * n));
-    for (vtkIdType i = 0; i < n; ++i)
-      input->GetPoint(i, pointBuffer.data() + 3 * i);
-    in.points = tetviz::PointsView(pointBuffer.data(), n);
-  }
+  tvKernelBridge::viewDataSetPoints(input, in.points, pointBuffer);
   std::vector<double> scalarBuffer;
   tetviz::SimplifyOptions options;
   options.maxError = this->MaximumError / 100.0;

@@ -19,29 +19,6 @@ namespace tetviz
 {
 using namespace mtdetail;
 
-namespace
-{
-
-void addStats(MarchingTetrahedraStats& s, const MarchingTetrahedraStats& t)
-{
-  s.cellsProcessed += t.cellsProcessed;
-  for (int i = 0; i < 6; ++i)
-  {
-    s.cellsPerClass[i] += t.cellsPerClass[i];
-  }
-  s.skippedNaN += t.skippedNaN;
-  s.droppedDegenerate += t.droppedDegenerate;
-  s.faceThesisRule += t.faceThesisRule;
-  s.faceBoundary += t.faceBoundary;
-  s.facePlateau += t.facePlateau;
-  s.faceExtremumEmitted += t.faceExtremumEmitted;
-  s.faceExtremumSkipped += t.faceExtremumSkipped;
-  s.faceNonManifold += t.faceNonManifold;
-  s.faceEmitted += t.faceEmitted;
-}
-
-} // namespace
-
 void MarchingTetrahedra::Scratch::assemble(const MarchingTetrahedra& mt, double q, std::int32_t j, double f0,
   double fspan, Id nChunks, bool complete, IsosurfaceSink& sink, MarchingTetrahedraStats& stats, const Monitor& m)
 {

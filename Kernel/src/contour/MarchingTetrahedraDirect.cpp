@@ -90,23 +90,6 @@ struct DirectChunk
   Id triBase = 0, vertexBase = 0, owners = 0;
 };
 
-void addCounters(MarchingTetrahedraStats& s, const MarchingTetrahedraStats& t)
-{
-  s.cellsProcessed += t.cellsProcessed;
-  for (int i = 0; i < 6; ++i)
-    s.cellsPerClass[i] += t.cellsPerClass[i];
-  s.skippedNaN += t.skippedNaN;
-  s.droppedDegenerate += t.droppedDegenerate;
-  s.droppedZeroArea += t.droppedZeroArea;
-  s.faceThesisRule += t.faceThesisRule;
-  s.faceBoundary += t.faceBoundary;
-  s.facePlateau += t.facePlateau;
-  s.faceExtremumEmitted += t.faceExtremumEmitted;
-  s.faceExtremumSkipped += t.faceExtremumSkipped;
-  s.faceNonManifold += t.faceNonManifold;
-  s.faceEmitted += t.faceEmitted;
-}
-
 inline std::uint64_t hashKey(std::uint64_t k)
 {
   k ^= k >> 33;
@@ -333,26 +316,7 @@ void DirectRun::scan(const S* s, int stride, int comp, const Monitor& m)
       }
       else
       {
-        bool diag02 = true;
-        if (shortest)
-        {
-          Vec3 p[4];
-          for (int c2 = 0; c2 < 4; ++c2)
-            p[c2] = edgePoint(ea[c2], eb[c2]);
-          const Vec3 d02 = sub(p[2], p[0]);
-          const Vec3 d13 = sub(p[3], p[1]);
-          diag02 = dot(d02, d02) <= dot(d13, d13);
-        }
-        if (diag02)
-        {
-          emitTri(0, 1, 2);
-          emitTri(0, 2, 3);
-        }
-        else
-        {
-          emitTri(1, 2, 3);
-          emitTri(1, 3, 0);
-        }
+        emitQuad(shortest, [&](int c2) { return edgePoint(ea[c2], eb[c2]); }, emitTri);
       }
     }
   };
@@ -571,7 +535,7 @@ void DirectRun::output(const S* s, int stride, int comp, std::int32_t j, Isosurf
   Id nOwned = 0, nTri = 0;
   for (DirectChunk& co : chunks)
   {
-    addCounters(stats, co.stats);
+    addStats(stats, co.stats);
     co.vertexBase = nOwned;
     nOwned += co.owners;
     co.triBase = nTri;

@@ -351,28 +351,7 @@ void MarchingTetrahedra::extractOne(double q, std::int32_t j, std::size_t nValue
         }
         else
         {
-          bool diag02 = true;
-          if (shortest)
-          {
-            Vec3 p[4];
-            for (int c2 = 0; c2 < 4; ++c2)
-            {
-              p[c2] = edgePoint(te[e.poly[c2]]);
-            }
-            const Vec3 d02 = sub(p[2], p[0]);
-            const Vec3 d13 = sub(p[3], p[1]);
-            diag02 = dot(d02, d02) <= dot(d13, d13);
-          }
-          if (diag02)
-          {
-            emitTri(0, 1, 2);
-            emitTri(0, 2, 3);
-          }
-          else
-          {
-            emitTri(1, 2, 3);
-            emitTri(1, 3, 0);
-          }
+          emitQuad(shortest, [&](int c2) { return edgePoint(te[e.poly[c2]]); }, emitTri);
         }
       }
     };

@@ -222,6 +222,57 @@ void forChunks(Id n, F&& f)
   });
 }
 
+/// Adds the counters of one chunk to the totals (both extraction paths).
+inline void addStats(MarchingTetrahedraStats& s, const MarchingTetrahedraStats& t)
+{
+  s.cellsProcessed += t.cellsProcessed;
+  for (int i = 0; i < 6; ++i)
+  {
+    s.cellsPerClass[i] += t.cellsPerClass[i];
+  }
+  s.skippedNaN += t.skippedNaN;
+  s.droppedDegenerate += t.droppedDegenerate;
+  s.droppedZeroArea += t.droppedZeroArea;
+  s.faceThesisRule += t.faceThesisRule;
+  s.faceBoundary += t.faceBoundary;
+  s.facePlateau += t.facePlateau;
+  s.faceExtremumEmitted += t.faceExtremumEmitted;
+  s.faceExtremumSkipped += t.faceExtremumSkipped;
+  s.faceNonManifold += t.faceNonManifold;
+  s.faceEmitted += t.faceEmitted;
+}
+
+/// A four-vertex cut (class 3 of thesis Figure 2.3) as two triangles: along
+/// the shorter diagonal when `shortest` (point(c) gives the position of the
+/// polygon's vertex c), else along 0-2. emitTri(a, b, c) takes polygon
+/// vertex indices.
+template <class Point, class Emit>
+inline void emitQuad(bool shortest, Point&& point, Emit&& emitTri)
+{
+  bool diag02 = true;
+  if (shortest)
+  {
+    Vec3 p[4];
+    for (int c = 0; c < 4; ++c)
+    {
+      p[c] = point(c);
+    }
+    const Vec3 d02 = sub(p[2], p[0]);
+    const Vec3 d13 = sub(p[3], p[1]);
+    diag02 = dot(d02, d02) <= dot(d13, d13);
+  }
+  if (diag02)
+  {
+    emitTri(0, 1, 2);
+    emitTri(0, 2, 3);
+  }
+  else
+  {
+    emitTri(1, 2, 3);
+    emitTri(1, 3, 0);
+  }
+}
+
 } // namespace mtdetail
 
 // ---------------------------------------------------------------- extractor scratch
