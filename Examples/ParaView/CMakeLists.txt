@@ -32,22 +32,53 @@ tetviz_pv_test(isosurfaces.post ARGS "${_ex}/isosurfaces.py" --file postxyz.bin
 # Errors: one message each, no crash.
 tetviz_pv_test(errors ARGS "${_ex}/errors.py")
 
-# Volume rendering (thesis 2.3): the "TetViz Volume" representation serially,
-# and with -np 2 (ordered compositing of the ranks' images) against the serial
-# image (RMSE <= 1/255). The comparison with the same scene rendered by plain
-# VTK (volume_reference.py) is not a test yet: in the first CI-style run the
-# ParaView image was off the plain-VTK one by RMSE 36/255 (it covers 23% of the
-# pixels against 64%), a difference of scene set-up still to be found (issue 14).
+# Simplification (thesis chapter 5) and multiresolution (chapter 6) on the
+# project's C60 (Data/c60.vti): counts as the VTK build gives them
+# (Examples/Python/simplify.py), the error measured by the script against the
+# input with VTK's point location and within the bound; the levels of detail
+# equal the refinement run to their accuracy.
+set(_c60 "${TETVIZ_SOURCE_ROOT}/Data/c60.vti")
+tetviz_pv_test(simplify.c60 ARGS "${_ex}/simplify.py" --file "${_c60}" --error 1.0
+  --expect-refine-tets ${TETVIZ_C60_REFINE_TETS} --expect-decimate-tets ${TETVIZ_C60_DECIMATE_TETS})
+tetviz_pv_test(multires.c60 ARGS "${_ex}/multires.py" --file "${_c60}" --level 4 --level 2 --level 1
+  --expect-tets ${TETVIZ_C60_LEVEL4_TETS} --expect-tets ${TETVIZ_C60_LEVEL2_TETS}
+  --expect-tets ${TETVIZ_C60_LEVEL1_TETS})
+
+# Volume rendering (thesis 2.3) with the "TetViz Volume" representation: the
+# image of Blunt Fin against the same scene rendered by plain VTK with the
+# main build's tvProjectedTetrahedraMapper (volume_reference.py), RMSE <=
+# 1/255, serially and with -np 2 (ordered compositing of the ranks' images;
+# also against the serial image). The split with a DTF (thesis chapter 4):
+# the mesh split along density 2.0 (TetVizTetraSplit, each rank its own
+# tets) rendered with the DTF isosurface 2.0, its tet count that of the VTK
+# build, no tet crossed by the isovalue, the volume kept, and the image
+# against plain VTK's of the same split mesh and DTF.
 if(EXISTS "${TETVIZ_MAIN_BUILD}/python/tetviz")
-  add_test(NAME pv.volume.np1 COMMAND ${_pvbatch} -np 1 "${_ex}/volume.py" --output "${_out}/pv_volume_np1.png")
-  set_tests_properties(pv.volume.np1 PROPERTIES ENVIRONMENT "${_env}"
-    FIXTURES_SETUP pv_volume_serial LABELS "paraview" TIMEOUT 900
-    FAIL_REGULAR_EXPRESSION "Segmentation fault|Traceback|signal [0-9]+")
-  add_test(NAME pv.volume.np2 COMMAND ${_pvbatch} -np 2 "${_ex}/volume.py"
-    --output "${_out}/pv_volume_np2.png" --reference "${_out}/pv_volume_np1.png")
-  set_tests_properties(pv.volume.np2 PROPERTIES ENVIRONMENT "${_env}"
-    FIXTURES_REQUIRED pv_volume_serial LABELS "paraview" TIMEOUT 900
-    FAIL_REGULAR_EXPRESSION "Segmentation fault|Traceback|signal [0-9]+")
+  foreach(_case volume split_dtf)
+    set(_args)
+    if(_case STREQUAL "split_dtf")
+      set(_args --split 2.0 --isosurface 2.0)
+    endif()
+    add_test(NAME pv.${_case}.reference
+      COMMAND /usr/bin/python3 "${_ex}/volume_reference.py" "${_out}/pv_${_case}_reference.png" ${_args})
+    set_tests_properties(pv.${_case}.reference PROPERTIES
+      ENVIRONMENT "PYTHONPATH=${TETVIZ_MAIN_BUILD}/python;TETVIZ_DATA=${TETVIZ_DATA_DIR}"
+      FIXTURES_SETUP pv_${_case}_reference LABELS "paraview" TIMEOUT 900)
+    if(_case STREQUAL "split_dtf")
+      list(APPEND _args --expect-tets ${TETVIZ_BLUNTFIN_SPLIT_TETS})
+    endif()
+    add_test(NAME pv.${_case}.np1 COMMAND ${_pvbatch} -np 1 "${_ex}/volume.py" ${_args}
+      --output "${_out}/pv_${_case}_np1.png" --reference "${_out}/pv_${_case}_reference.png")
+    set_tests_properties(pv.${_case}.np1 PROPERTIES ENVIRONMENT "${_env}"
+      FIXTURES_SETUP pv_${_case}_serial FIXTURES_REQUIRED pv_${_case}_reference LABELS "paraview" TIMEOUT 900
+      FAIL_REGULAR_EXPRESSION "Segmentation fault|Traceback|signal [0-9]+")
+    add_test(NAME pv.${_case}.np2 COMMAND ${_pvbatch} -np 2 "${_ex}/volume.py" ${_args}
+      --output "${_out}/pv_${_case}_np2.png" --reference "${_out}/pv_${_case}_reference.png"
+      --reference "${_out}/pv_${_case}_np1.png")
+    set_tests_properties(pv.${_case}.np2 PROPERTIES ENVIRONMENT "${_env}"
+      FIXTURES_REQUIRED "pv_${_case}_reference;pv_${_case}_serial" LABELS "paraview" TIMEOUT 900
+      FAIL_REGULAR_EXPRESSION "Segmentation fault|Traceback|signal [0-9]+")
+  endforeach()
 else()
   message(STATUS "TetViz ParaView: no ${TETVIZ_MAIN_BUILD}/python/tetviz: the volume tests are left out")
 endif()

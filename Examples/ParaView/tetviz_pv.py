@@ -61,3 +61,14 @@ def area_of(source):
     arr = out.GetCellData().GetArray("Area")
     simple.Delete(integ)
     return arr.GetValue(0) if arr is not None and arr.GetNumberOfTuples() > 0 else 0.0
+
+
+def volume_of(source):
+    """Total volume of a dataset pipeline output over all ranks."""
+    integ = simple.IntegrateVariables(Input=source)
+    integ.DivideCellDataByVolume = 0
+    integ.UpdatePipeline()
+    out = sm.Fetch(integ)
+    arr = out.GetCellData().GetArray("Volume")
+    simple.Delete(integ)
+    return arr.GetValue(0) if arr is not None and arr.GetNumberOfTuples() > 0 else 0.0

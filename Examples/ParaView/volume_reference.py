@@ -1,7 +1,7 @@
 """The reference image of volume.py rendered by plain VTK 9.1 with the TetViz
 VTK build (tvProjectedTetrahedraMapper; PYTHONPATH=<build>/python):
 
-  /usr/bin/python3 Examples/ParaView/volume_reference.py OUT.png [--isosurface V]
+  /usr/bin/python3 Examples/ParaView/volume_reference.py OUT.png [--isosurface V] [--split V]
 
 Same data, maps, camera and size as volume.py (volume_setup.py): the ParaView
 representation must render what the mapper renders.
@@ -15,6 +15,7 @@ import volume_setup as vs  # noqa: E402
 import tetviz  # noqa: E402,F401
 from tetviz.tvIO import tvDatasetReader  # noqa: E402
 from tetviz.tvFiltersMesh import tvTetrahedralize  # noqa: E402
+from tetviz.tvFiltersSplit import tvTetraSplit  # noqa: E402
 from tetviz.tvRenderingVolume import tvProjectedTetrahedraMapper, tvDiscontinuousTransferFunction  # noqa: E402
 from vtkmodules.vtkRenderingCore import (vtkColorTransferFunction, vtkRenderer, vtkRenderWindow,  # noqa: E402
                                          vtkVolume, vtkVolumeProperty, vtkWindowToImageFilter)
@@ -25,6 +26,7 @@ import vtkmodules.vtkRenderingOpenGL2  # noqa: E402,F401
 ap = argparse.ArgumentParser()
 ap.add_argument("output")
 ap.add_argument("--isosurface", type=float, action="append", default=[])
+ap.add_argument("--split", type=float, action="append", default=[])
 args = ap.parse_args()
 
 data = os.environ.get("TETVIZ_DATA", os.path.join(os.path.dirname(__file__), "..", "..", "..", "shared", "data"))
@@ -34,6 +36,13 @@ reader.SetScalarFunctionNumber(100)
 tets = tvTetrahedralize()
 tets.SetInputConnection(reader.GetOutputPort())
 tets.SetTetsPerHex(6)
+if args.split:
+    split = tvTetraSplit()
+    split.SetInputConnection(tets.GetOutputPort())
+    split.SetInputArrayToProcess(0, 0, 0, 0, vs.ARRAY)
+    for i, v in enumerate(args.split):
+        split.SetValue(i, v)
+    tets = split
 mapper = tvProjectedTetrahedraMapper()
 mapper.SetInputConnection(tets.GetOutputPort())
 mapper.SetScalarModeToUsePointFieldData()
@@ -51,8 +60,9 @@ prop.SetScalarOpacityUnitDistance(vs.UNIT_DISTANCE)
 prop.SetInterpolationTypeToLinear()
 if args.isosurface:
     dtf = tvDiscontinuousTransferFunction()
+    dtf.SetShading(vs.DTF_SHADING)
     for v in args.isosurface:
-        dtf.AddIsosurface(v, 1.0, 1.0, 1.0, 0.6)
+        dtf.AddIsosurface(v, *vs.DTF_RGBA)
     mapper.SetDiscontinuousTransferFunction(dtf)
 vol = vtkVolume()
 vol.SetMapper(mapper)
@@ -79,4 +89,4 @@ png = vtkPNGWriter()
 png.SetFileName(args.output)
 png.SetInputConnection(w2i.GetOutputPort())
 png.Write()
-print("reference", args.output, "tets", tets.GetOutput().GetNumberOfCells())
+print("reference", args.output, "tets", tets.GetOutputDataObject(0).GetNumberOfCells())

@@ -9,6 +9,22 @@ COLORS = [(0.19, 0.0, 0.0, 1.0), (1.0, 0.0, 1.0, 1.0), (2.0, 0.0, 1.0, 0.0),
           (3.0, 1.0, 1.0, 0.0), (4.98, 1.0, 0.0, 0.0)]
 OPACITIES = [(0.19, 0.0), (0.9, 0.02), (1.6, 0.25), (4.98, 0.6)]
 UNIT_DISTANCE = 1.0
+# DTF isosurfaces (--isosurface V): colour and opacity, shaded by a headlight
+DTF_RGBA = (1.0, 1.0, 1.0, 0.6)
+DTF_SHADING = 1
+
+
+def unit_colors():
+    """COLORS over [0, 1] (the same map over another scalar range)."""
+    lo, hi = COLORS[0][0], COLORS[-1][0]
+    return [((v - lo) / (hi - lo), r, g, b) for v, r, g, b in COLORS]
+
+
+def unit_opacities():
+    lo, hi = OPACITIES[0][0], OPACITIES[-1][0]
+    return [((v - lo) / (hi - lo), a) for v, a in OPACITIES]
+
+
 CAMERA = {"position": (3.27, -18.0, 14.0), "focal_point": (3.27, 4.16, 2.86),
           "view_up": (0.0, 0.45, 0.89), "view_angle": 30.0}
 

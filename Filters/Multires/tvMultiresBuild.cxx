@@ -78,6 +78,12 @@ int tvMultiresBuild::RequestData(vtkInformation*, vtkInformationVector** inputVe
     vtkErrorMacro("tvMultiresBuild: LimitError " << this->LimitError << " out of range [0, 100] (percent)");
     return 0;
   }
+  if (input->GetNumberOfPoints() == 0 && input->GetNumberOfCells() == 0)
+  {
+    // An empty piece (a rank without data under MPI, e.g. every rank but the
+    // reader's): an empty output, no error.
+    return 1;
+  }
   vtkDataArray* scalars = this->GetInputArrayToProcess(0, inputVector);
   if (!scalars || scalars->GetNumberOfTuples() != input->GetNumberOfPoints())
   {

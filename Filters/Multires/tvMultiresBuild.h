@@ -26,6 +26,9 @@
  * Refinement of a grid with coincident points (Blunt Fin) gives tets of zero
  * physical volume; they are left out of the model (with a warning), as
  * tvTetraRefine does.
+ *
+ * An empty input (no points, no cells: a rank without data in a distributed
+ * pipeline) gives an empty output without an error.
  */
 #ifndef tvMultiresBuild_h
 #define tvMultiresBuild_h

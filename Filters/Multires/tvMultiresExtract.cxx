@@ -76,6 +76,11 @@ int tvMultiresExtract::RequestData(
     vtkErrorMacro("tvMultiresExtract: MaximumNumberOfTets " << this->MaximumNumberOfTets << " < 0");
     return 0;
   }
+  if (input->GetNumberOfPoints() == 0 && input->GetNumberOfCells() == 0)
+  {
+    // An empty piece (a rank without data under MPI): an empty output, no error.
+    return 1;
+  }
   Cache& c = *this->State;
   vtkDataArray* born = input->GetCellData()->GetArray("tvBorn");
   vtkDataArray* dies = input->GetCellData()->GetArray("tvDies");

@@ -19,6 +19,9 @@
  *
  * Field data of the output: tvError (the accuracy of the level, fraction),
  * tvErrorPercent, tvNumberOfVertices, tvNumberOfTetrahedra.
+ *
+ * An empty input (no points, no cells: a rank without data in a distributed
+ * pipeline) gives an empty output without an error.
  */
 #ifndef tvMultiresExtract_h
 #define tvMultiresExtract_h

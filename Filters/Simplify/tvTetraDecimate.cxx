@@ -60,6 +60,12 @@ int tvTetraDecimate::RequestData(vtkInformation*, vtkInformationVector** inputVe
       << this->MaximumError << ", " << this->MaximumWarping << ")");
     return 0;
   }
+  if (input->GetNumberOfPoints() == 0 && input->GetNumberOfCells() == 0)
+  {
+    // An empty piece (a rank without data under MPI, e.g. every rank but the
+    // reader's): an empty output, no error.
+    return 1;
+  }
   vtkDataArray* scalars = this->GetInputArrayToProcess(0, inputVector);
   if (!scalars)
   {

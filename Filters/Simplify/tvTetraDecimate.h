@@ -27,6 +27,9 @@
  * (fractions of the range / diagonal, as measured), tvMaxErrorPercent,
  * tvMaxWarpingPercent, tvNumberOfVertices, tvNumberOfTetrahedra,
  * tvScalarRange, tvDiagonal, tvMergedPoints, tvDroppedTetrahedra.
+ *
+ * An empty input (no points, no cells: a rank without data in a distributed
+ * pipeline) gives an empty output without an error.
  */
 #ifndef tvTetraDecimate_h
 #define tvTetraDecimate_h

@@ -29,6 +29,9 @@
  * Bad input (no scalars, NaN or infinite values, negative bounds, blocks of
  * scattered points, fewer than 4 independent points) gives one vtkErrorMacro
  * and an empty output.
+ *
+ * An empty input (no points, no cells: a rank without data in a distributed
+ * pipeline) gives an empty output without an error.
  */
 #ifndef tvTetraRefine_h
 #define tvTetraRefine_h

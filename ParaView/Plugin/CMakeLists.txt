@@ -8,13 +8,14 @@ set(TETVIZ_PLUGIN_MODULE_FILES
   "${_root}/Filters/Contour/vtk.module"
   "${_root}/Filters/Sort/vtk.module"
   "${_root}/Filters/Split/vtk.module"
+  "${_root}/Filters/Simplify/vtk.module"
+  "${_root}/Filters/Multires/vtk.module"
   "${_root}/Rendering/Volume/vtk.module"
   "${CMAKE_CURRENT_SOURCE_DIR}/../Representation/vtk.module")
 set(TETVIZ_PLUGIN_MODULES
   TetViz::FiltersMesh TetViz::IO TetViz::FiltersContour TetViz::FiltersSort
-  TetViz::FiltersSplit TetViz::RenderingVolume TetViz::PVRepresentation)
-# Simplification (tvTetraRefine, tvTetraDecimate; simplify-* branches): add
-# their vtk.module here and their proxies to TetVizFilters.xml when they land.
+  TetViz::FiltersSplit TetViz::FiltersSimplify TetViz::FiltersMultires
+  TetViz::RenderingVolume TetViz::PVRepresentation)
 
 paraview_add_plugin(TetViz
   REQUIRED_ON_SERVER

@@ -230,12 +230,160 @@
       <Hints><ShowInMenu category="TetViz"/></Hints>
     </SourceProxy>
 
-    <!-- ============================================================ simplification (to come)
-         tvTetraRefine and tvTetraDecimate (thesis 5.2-5.4) are being written
-         on the simplify-refine and simplify-decimate branches. When they land,
-         add their proxies here as TetVizTetraRefine and TetVizTetraDecimate
-         (property names as their setters), and their modules to
-         TETVIZ_PLUGIN_MODULES in ParaView/Plugin/CMakeLists.txt. -->
+    <!-- ============================================================ tvTetraRefine -->
+    <SourceProxy name="TetVizTetraRefine" class="tvTetraRefine" label="TetViz Tetra Refine">
+      <Documentation long_help="Simplification by Delaunay refinement within a field error and a warping bound (thesis 5.3)."
+                     short_help="Simplify by refinement, error guaranteed.">
+        Starting from the corners of the domain, the datum of largest error is
+        inserted into a Delaunay mesh until every input point is within
+        MaximumError (percent of the scalar range) of the linear interpolant
+        and, for curvilinear grids, within MaximumWarping (percent of the
+        bounding-box diagonal) of its position. Input: image data and
+        curvilinear grids (refined in their (i,j,k) space) or scattered points.
+        Output: tetrahedra on a subset of the input points, with their point
+        data and tvInputPointId; field data tvMaxErrorPercent and
+        tvMaxWarpingPercent give the accuracy reached. Under MPI the filter works where the data is (the TetViz reader gives the whole dataset to rank 0; an empty piece gives an empty output): the error bound is global, so the mesh is not cut into pieces.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups"><Group name="sources"/><Group name="filters"/></ProxyGroupDomain>
+        <DataTypeDomain name="input_type"><DataType value="vtkDataSet"/></DataTypeDomain>
+        <InputArrayDomain name="input_array" attribute_type="point" number_of_components="1"/>
+        <Documentation>A grid or point set with point scalars.</Documentation>
+      </InputProperty>
+      <StringVectorProperty name="SelectInputScalars" label="Scalars" command="SetInputArrayToProcess"
+                            element_types="0 0 0 0 2" number_of_elements="5" animateable="0">
+        <ArrayListDomain name="array_list" attribute_type="Scalars" input_domain_name="input_array">
+          <RequiredProperties><Property name="Input" function="Input"/></RequiredProperties>
+        </ArrayListDomain>
+        <Documentation>The point array whose error is bounded (first component).</Documentation>
+      </StringVectorProperty>
+      <DoubleVectorProperty name="MaximumError" command="SetMaximumError" number_of_elements="1" default_values="1.0">
+        <DoubleRangeDomain name="range" min="0" max="100"/>
+        <Documentation>Largest field error, percent of the scalar range (epsilon).</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="MaximumWarping" command="SetMaximumWarping" number_of_elements="1" default_values="1.0">
+        <DoubleRangeDomain name="range" min="0" max="100"/>
+        <Documentation>Largest warping of a curvilinear grid, percent of the bounding-box diagonal (delta).</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="Blocks" command="SetBlocks" number_of_elements="3" default_values="1 1 1" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="1 1 1"/>
+        <Documentation>Blocks per axis refined in parallel and joined conformingly (thesis 5.3.1; grids only). 1 1 1: the whole grid at once.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="NumberOfThreads" command="SetNumberOfThreads" number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="0" max="1024"/>
+        <Documentation>Threads for the blocks (0: TBB's default).</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="RemoveFlatTetrahedra" command="SetRemoveFlatTetrahedra" number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <BooleanDomain name="bool"/>
+        <Documentation>Leave out the tetrahedra of zero physical volume that a grid with coincident points gives.</Documentation>
+      </IntVectorProperty>
+      <Hints><ShowInMenu category="TetViz"/></Hints>
+    </SourceProxy>
+
+    <!-- ============================================================ tvTetraDecimate -->
+    <SourceProxy name="TetVizTetraDecimate" class="tvTetraDecimate" label="TetViz Tetra Decimate">
+      <Documentation long_help="Edge-collapse decimation of a tetrahedral mesh within a field error and a warping bound (thesis 5.4)."
+                     short_help="Simplify by decimation, error guaranteed.">
+        Collapses edges while every original datum stays within MaximumError
+        (percent of the scalar range) of the simplified field and the boundary
+        within MaximumWarping (percent of the bounding-box diagonal); the error
+        is measured by locating every datum in the new tetrahedra. Input: a
+        tetrahedral unstructured grid (TetViz Tetrahedralize first). Output:
+        tetrahedra on a subset of the input points, with their point data and
+        tvSourcePoint; field data tvMaxErrorPercent, tvMaxWarpingPercent. Under MPI the filter works where the data is (the TetViz reader gives the whole dataset to rank 0; an empty piece gives an empty output): the error bound is global, so the mesh is not cut into pieces.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups"><Group name="sources"/><Group name="filters"/></ProxyGroupDomain>
+        <DataTypeDomain name="input_type"><DataType value="vtkUnstructuredGrid"/></DataTypeDomain>
+        <InputArrayDomain name="input_array" attribute_type="point"/>
+        <Documentation>A tetrahedral unstructured grid with point scalars.</Documentation>
+      </InputProperty>
+      <StringVectorProperty name="SelectInputScalars" label="Scalars" command="SetInputArrayToProcess"
+                            element_types="0 0 0 0 2" number_of_elements="5" animateable="0">
+        <ArrayListDomain name="array_list" attribute_type="Scalars" input_domain_name="input_array">
+          <RequiredProperties><Property name="Input" function="Input"/></RequiredProperties>
+        </ArrayListDomain>
+        <Documentation>The point array whose error is bounded (Component chooses its component).</Documentation>
+      </StringVectorProperty>
+      <DoubleVectorProperty name="MaximumError" command="SetMaximumError" number_of_elements="1" default_values="1.0">
+        <DoubleRangeDomain name="range" min="0" max="100"/>
+        <Documentation>Largest field error, percent of the scalar range (epsilon).</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="MaximumWarping" command="SetMaximumWarping" number_of_elements="1" default_values="1.0">
+        <DoubleRangeDomain name="range" min="0" max="100"/>
+        <Documentation>Largest boundary warping, percent of the bounding-box diagonal (delta).</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="Component" command="SetComponent" number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="-1"/>
+        <Documentation>Component of the scalar array (-1: the magnitude).</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="MergeCoincidentPoints" command="SetMergeCoincidentPoints" number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool"/>
+        <Documentation>Merge exactly coincident points first (the collapsed grid lines of Blunt Fin) and drop the tetrahedra that then have a repeated vertex.</Documentation>
+      </IntVectorProperty>
+      <Hints><ShowInMenu category="TetViz"/></Hints>
+    </SourceProxy>
+
+    <!-- ============================================================ tvMultiresBuild -->
+    <SourceProxy name="TetVizMultiresBuild" class="tvMultiresBuild" label="TetViz Multires Build">
+      <Documentation long_help="The historical multiresolution model of a dataset (thesis 6.2)."
+                     short_help="Build a multiresolution model.">
+        Simplifies the input with a recorded history, by refinement (coarse to
+        fine, any grid or point set) or by decimation (fine to coarse, a
+        tetrahedral unstructured grid), and outputs every tetrahedron that ever
+        existed with its life interval of accuracy (cell arrays tvBorn, tvDies,
+        fractions). TetViz Multires Extract takes levels of detail from it. Under MPI the filter works where the data is (the TetViz reader gives the whole dataset to rank 0; an empty piece gives an empty output): the error bound is global, so the mesh is not cut into pieces.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups"><Group name="sources"/><Group name="filters"/></ProxyGroupDomain>
+        <DataTypeDomain name="input_type"><DataType value="vtkDataSet"/></DataTypeDomain>
+        <InputArrayDomain name="input_array" attribute_type="point" number_of_components="1"/>
+        <Documentation>A grid or point set (refinement) or a tetrahedral grid (decimation) with point scalars.</Documentation>
+      </InputProperty>
+      <StringVectorProperty name="SelectInputScalars" label="Scalars" command="SetInputArrayToProcess"
+                            element_types="0 0 0 0 2" number_of_elements="5" animateable="0">
+        <ArrayListDomain name="array_list" attribute_type="Scalars" input_domain_name="input_array">
+          <RequiredProperties><Property name="Input" function="Input"/></RequiredProperties>
+        </ArrayListDomain>
+        <Documentation>The point array the simplification bounds the error of.</Documentation>
+      </StringVectorProperty>
+      <IntVectorProperty name="Method" command="SetMethod" number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum"><Entry value="0" text="Refine"/><Entry value="1" text="Decimate"/></EnumerationDomain>
+        <Documentation>Refine (Delaunay refinement, coarse to fine) or Decimate (edge collapses, fine to coarse).</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="LimitError" command="SetLimitError" number_of_elements="1" default_values="-1">
+        <DoubleRangeDomain name="range" min="-1" max="100"/>
+        <Documentation>Where the history stops, percent: refinement, the finest accuracy; decimation, the coarsest. Negative: 0 for refinement (full resolution), 4 for decimation.</Documentation>
+      </DoubleVectorProperty>
+      <Hints><ShowInMenu category="TetViz"/></Hints>
+    </SourceProxy>
+
+    <!-- ============================================================ tvMultiresExtract -->
+    <SourceProxy name="TetVizMultiresExtract" class="tvMultiresExtract" label="TetViz Multires Extract">
+      <Documentation long_help="A level of detail of a multiresolution model (thesis 6.2)."
+                     short_help="Extract a level of detail.">
+        The tetrahedra alive at accuracy Error (tvBorn &lt;= Error &lt; tvDies)
+        of a model made by TetViz Multires Build (or read from its .vtu): a
+        conforming mesh whose field error and warping are within Error. The
+        search structure is kept, so changing Error costs only the query.
+        With MaximumNumberOfTets &gt; 0, the finest level within that many
+        tetrahedra (not finer than Error).
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups"><Group name="sources"/><Group name="filters"/></ProxyGroupDomain>
+        <DataTypeDomain name="input_type"><DataType value="vtkUnstructuredGrid"/></DataTypeDomain>
+        <Documentation>A multiresolution model (cell arrays tvBorn, tvDies).</Documentation>
+      </InputProperty>
+      <DoubleVectorProperty name="Error" command="SetError" number_of_elements="1" default_values="1.0" animateable="1">
+        <DoubleRangeDomain name="range" min="0" max="100"/>
+        <Documentation>Accuracy of the level of detail, percent of the scalar range (field error) and of the bounding-box diagonal (warping).</Documentation>
+      </DoubleVectorProperty>
+      <IdTypeVectorProperty name="MaximumNumberOfTets" command="SetMaximumNumberOfTets" number_of_elements="1" default_values="0">
+        <IntRangeDomain name="range" min="0"/>
+        <Documentation>Tetrahedra budget (0: none).</Documentation>
+      </IdTypeVectorProperty>
+      <Hints><ShowInMenu category="TetViz"/></Hints>
+    </SourceProxy>
 
   </ProxyGroup>
 </ServerManagerConfiguration>
