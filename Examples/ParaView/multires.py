@@ -11,8 +11,8 @@ once). Under MPI the model is built where the data is (rank 0, as the
 reader gives it), so any number of ranks gives the serial levels.
 
 Checks (exit status 1 on a failure): every level's error, measured here
-against the input with VTK's point location (simplify_check.py), is within e
-and agrees with the level's own report (tvErrorPercent); a finer level has
+against the input with VTK's point location (simplify_check.py), is within e,
+as is the level's own report (tvErrorPercent); a finer level has
 more tetrahedra; with Method Refine the level at e is the refinement run to
 e: the same tetrahedron count as TetVizTetraRefine(MaximumError=e); with
 --expect-tets N (one per level) the counts must be those.
@@ -28,7 +28,7 @@ from paraview import servermanager as sm  # noqa: E402
 from paraview import simple  # noqa: E402
 
 ap = argparse.ArgumentParser()
-ap.add_argument("--file", default="c60.vti", help="dataset (in $TETVIZ_DATA unless a path)")
+ap.add_argument("--file", default="c60.vti", help="dataset (a path, or a name in $TETVIZ_DATA)")
 ap.add_argument("--array", default="density")
 ap.add_argument("--method", choices=["Refine", "Decimate"], default="Refine")
 ap.add_argument("--level", type=float, action="append", help="accuracy of a level, percent (repeat)")
@@ -37,7 +37,7 @@ args = ap.parse_args()
 levels = sorted(args.level or [4.0, 2.0, 1.0], reverse=True)  # coarse to fine
 
 tv.load_plugin()
-fname = args.file if os.path.isabs(args.file) else tv.data_file(args.file)
+fname = os.path.abspath(args.file) if os.path.exists(args.file) else tv.data_file(args.file)
 reader = simple.TetVizReader(FileName=fname)
 scalars = ["POINTS", args.array]
 source = reader

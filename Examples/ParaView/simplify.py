@@ -30,7 +30,7 @@ from paraview import servermanager as sm  # noqa: E402
 from paraview import simple  # noqa: E402
 
 ap = argparse.ArgumentParser()
-ap.add_argument("--file", default="c60.vti", help="dataset (in $TETVIZ_DATA unless a path)")
+ap.add_argument("--file", default="c60.vti", help="dataset (a path, or a name in $TETVIZ_DATA)")
 ap.add_argument("--function", type=int, default=100, help="PLOT3D scalar function")
 ap.add_argument("--array", default="density", help="the point array whose error is bounded")
 ap.add_argument("--error", type=float, default=1.0, help="MaximumError and MaximumWarping, percent")
@@ -39,7 +39,7 @@ ap.add_argument("--expect-decimate-tets", type=int)
 args = ap.parse_args()
 
 tv.load_plugin()
-fname = args.file if os.path.isabs(args.file) else tv.data_file(args.file)
+fname = os.path.abspath(args.file) if os.path.exists(args.file) else tv.data_file(args.file)
 reader = simple.TetVizReader(FileName=fname, ScalarFunctionNumber=args.function)
 scalars = ["POINTS", args.array]
 refine = simple.TetVizTetraRefine(Input=reader, Scalars=scalars, MaximumError=args.error,
