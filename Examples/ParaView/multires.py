@@ -24,7 +24,6 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import tetviz_pv as tv  # noqa: E402
 import simplify_check as sc  # noqa: E402
-from paraview import servermanager as sm  # noqa: E402
 from paraview import simple  # noqa: E402
 
 ap = argparse.ArgumentParser()
@@ -55,7 +54,7 @@ for k, e in enumerate(levels):
     extract.Error = e
     extract.UpdatePipeline()
     ntets = extract.GetDataInformation().GetNumberOfCells()
-    out = sm.Fetch(extract)
+    out = tv.fetch_all(extract)
     same = None
     if args.method == "Refine":
         refine = simple.TetVizTetraRefine(Input=reader, Scalars=scalars, MaximumError=e, MaximumWarping=e)

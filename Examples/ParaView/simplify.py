@@ -26,7 +26,6 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import tetviz_pv as tv  # noqa: E402
 import simplify_check as sc  # noqa: E402
-from paraview import servermanager as sm  # noqa: E402
 from paraview import simple  # noqa: E402
 
 ap = argparse.ArgumentParser()
@@ -55,7 +54,7 @@ for name, alg, expect in (("refine", refine, args.expect_refine_tets),
     alg.UpdatePipeline()
     info = alg.GetDataInformation()
     ntets, npts = info.GetNumberOfCells(), info.GetNumberOfPoints()
-    out = sm.Fetch(alg)  # all ranks' pieces, on rank 0
+    out = tv.fetch_all(alg)  # all ranks' pieces, on rank 0
     if tv.rank() != 0:
         continue
     m = sc.measure(original, out)

@@ -72,3 +72,16 @@ def volume_of(source):
     arr = out.GetCellData().GetArray("Volume")
     simple.Delete(integ)
     return arr.GetValue(0) if arr is not None and arr.GetNumberOfTuples() > 0 else 0.0
+
+
+def fetch_all(source):
+    """Every rank's piece of a dataset output, appended on rank 0 (vtkAppendFilter).
+    (servermanager.Fetch(source) alone chooses its append filter from the
+    data information, and for some outputs none: it then gives rank 0's
+    piece only.)"""
+    red = sm.filters.ReductionFilter(Input=source)
+    red.PostGatherHelperName = "vtkAppendFilter"
+    red.UpdatePipeline()
+    out = sm.Fetch(red, 0)
+    simple.Delete(red)
+    return out

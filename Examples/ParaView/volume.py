@@ -117,15 +117,15 @@ if args.repeat > 0:
     tv.say("ranks %d frames %d median_seconds %.3f best_seconds %.3f"
            % (tv.ranks(), len(seconds), seconds[len(seconds) // 2], seconds[0]))
 
+failed = False
 if tv.rank() == 0:
     # The volume must show: Blunt Fin covers a fifth or more of this view.
+    # (No exit before the collective steps below: the other ranks would wait.)
     c = vs.coverage(args.output)
     print("covered pixels %.1f%%" % (100 * c), flush=True)
     if not (c > 0.05):
         print("FAIL: the image is (nearly) empty", flush=True)
-        sys.exit(1)
-
-failed = False
+        failed = True
 ntets = tets.GetDataInformation().GetNumberOfCells()
 if args.expect_tets is not None and ntets != args.expect_tets:
     tv.say("FAIL: %d tetrahedra, expected %d" % (ntets, args.expect_tets))
@@ -135,9 +135,8 @@ if args.split:
     # one side: its vertex values are all >= v or all <= v), and the split
     # keeps the volume.
     import numpy as np
-    from paraview import servermanager as sm
     from vtkmodules.util.numpy_support import vtk_to_numpy
-    whole = sm.Fetch(tets)
+    whole = tv.fetch_all(tets)
     vol_in = tv.volume_of(tets.Input)
     vol_out = tv.volume_of(tets)
     if tv.rank() == 0:
@@ -149,7 +148,7 @@ if args.split:
         crossed = sum(int(np.count_nonzero((lo < v - tol) & (hi > v + tol))) for v in args.split)
         print("split: %d tets, %d crossed by an isovalue; volume %.10g -> %.10g"
               % (whole.GetNumberOfCells(), crossed, vol_in, vol_out), flush=True)
-        if crossed or not abs(vol_out - vol_in) <= 1e-9 * abs(vol_in):
+        if whole.GetNumberOfCells() != ntets or crossed or not abs(vol_out - vol_in) <= 1e-9 * abs(vol_in):
             print("FAIL: the split mesh is not split along the isovalues or lost volume", flush=True)
             failed = True
 for ref in args.reference if tv.rank() == 0 else []:
