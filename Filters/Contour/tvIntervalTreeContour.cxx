@@ -25,6 +25,7 @@
 #include <vtkSmartPointer.h>
 #include <vtkUnstructuredGrid.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -109,11 +110,11 @@ bool allTets(vtkUnstructuredGrid* ug)
   if (!ug || ug->GetNumberOfCells() == 0)
     return ug != nullptr;
   vtkUnsignedCharArray* types = ug->GetCellTypesArray();
+  const vtkIdType n = ug->GetNumberOfCells();
+  if (!types || types->GetNumberOfValues() != n)
+    return false; // tvTetrahedralize's checks name the problem
   const unsigned char* t = types->GetPointer(0);
-  for (vtkIdType c = 0; c < ug->GetNumberOfCells(); ++c)
-    if (t[c] != VTK_TETRA)
-      return false;
-  return true;
+  return std::all_of(t, t + n, [](unsigned char x) { return x == VTK_TETRA; });
 }
 
 double seconds(std::chrono::steady_clock::time_point a)

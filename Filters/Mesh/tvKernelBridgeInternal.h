@@ -61,6 +61,7 @@
 #include "vtkUnsignedCharArray.h"
 #include "vtkUnstructuredGrid.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <exception>
@@ -237,29 +238,38 @@ inline bool viewTets(vtkUnstructuredGrid* grid, tetviz::TetsView& view, std::vec
   {
     return true;
   }
-  checkGridCells(grid); // offsets and ids are trusted below
+  if (types->GetNumberOfValues() != nCells)
+  {
+    checkGridCells(grid); // throws, naming the mismatch
+  }
   const unsigned char* type = types->GetPointer(0);
 
-  // Fast path: all tets, 64-bit storage, offsets 0,4,8,...
-  bool allTets = true;
-  for (vtkIdType c = 0; c < nCells && allTets; ++c)
-  {
-    allTets = type[c] == VTK_TETRA;
-  }
-  if (allTets && cells->IsStorage64Bit() && cells->GetNumberOfConnectivityIds() == 4 * nCells)
+  // Fast path: all tets, 64-bit storage, offsets 0,4,8,... (well formed by
+  // construction: only the ids remain to be checked)
+  const bool allTets = std::all_of(type, type + nCells, [](unsigned char t) { return t == VTK_TETRA; });
+  if (allTets && cells->IsStorage64Bit() && cells->GetNumberOfConnectivityIds() == 4 * nCells &&
+    cells->GetOffsetsArray64()->GetNumberOfValues() == nCells + 1)
   {
     const VtkInt64* off = cells->GetOffsetsArray64()->GetPointer(0);
     bool regular = true;
-    for (vtkIdType c = 0; c <= nCells && regular; ++c)
+    for (vtkIdType c0 = 0; c0 <= nCells && regular; c0 += 4096) // blocks without an early exit: vectorized
     {
-      regular = off[c] == 4 * c;
+      const vtkIdType c1 = std::min<vtkIdType>(nCells + 1, c0 + 4096);
+      bool ok = true;
+      for (vtkIdType c = c0; c < c1; ++c)
+      {
+        ok &= off[c] == 4 * c;
+      }
+      regular = ok;
     }
     if (regular)
     {
       view = tetviz::TetsView(asKernelIds(cells->GetConnectivityArray64()->GetPointer(0)), nCells);
+      tetviz::checkTetIds(view, grid->GetNumberOfPoints());
       return true;
     }
   }
+  checkGridCells(grid); // offsets and ids are trusted below
 
   // Copy path.
   buffer.clear();
@@ -427,6 +437,7 @@ inline void makeMeshView(vtkUnstructuredGrid* grid, vtkDataArray* scalars, int c
   }
   tetviz::InputCheckOptions check;
   check.scalarName = scalars && scalars->GetName() ? scalars->GetName() : "";
+  check.tetIdsChecked = true; // viewTets checked the cell array (checkGridCells)
   tetviz::checkMeshInput(bridge.view, check);
 }
 

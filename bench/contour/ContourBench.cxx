@@ -245,6 +245,10 @@ int main(int argc, char** argv)
   int profile = 0;
   std::string profileSide = "tetviz";
   app.add_option("--profile-side", profileSide, "with --profile: tetviz (default), span (VTK+SpanSpace) or scan");
+  int profileFirst = 0;
+  app.add_option("--profile-first", profileFirst,
+    "run only the first isosurface of a fresh filter (40% of the range) this many times, the mesh marked modified "
+    "before each (for a profiler); --profile-side tetviz, tetviz-normals or merged (VTK MergePointsOn)");
   app.add_option("--profile", profile,
     "run only tvIntervalTreeContour over the sweep this many times (for a profiler), print its total time");
   int threads = 0;
@@ -315,6 +319,48 @@ int main(int argc, char** argv)
     dj["points"] = g->GetNumberOfPoints();
 
     Peers p;
+    if (profileFirst > 0)
+    {
+      const double q = range[0] + 0.4 * (range[1] - range[0]);
+      const double t0 = now();
+      double best = 1e300, cpuTotal = 0.0;
+      vtkIdType tris = 0;
+      for (int k = 0; k < profileFirst; ++k)
+      {
+        g->Modified();
+        g->GetPointData()->GetScalars()->Modified();
+        vtkSmartPointer<vtkAlgorithm> f;
+        if (profileSide == "merged")
+        {
+          vtkNew<vtkContour3DLinearGrid> c;
+          c->SetMergePoints(true);
+          c->SetValue(0, q);
+          f = c.GetPointer();
+        }
+        else
+        {
+          vtkNew<tvIntervalTreeContour> c;
+          c->SetComputeNormals(profileSide == "tetviz-normals");
+          c->InterpolateAttributesOff();
+          c->SetValue(0, q);
+          f = c.GetPointer();
+        }
+        f->SetInputDataObject(0, g);
+        timespec c0, c1;
+        clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c0);
+        const double t1 = now();
+        f->Update();
+        best = std::min(best, now() - t1);
+        clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c1);
+        cpuTotal += 1e3 * (c1.tv_sec - c0.tv_sec) + 1e-6 * (c1.tv_nsec - c0.tv_nsec);
+        tris = triangles(f->GetOutputDataObject(0));
+      }
+      std::printf("%s, first isosurface, %s: %d runs, %lld triangles, best %.2f ms, total %.1f ms, "
+                  "process cpu per run %.2f ms\n",
+        d.name.c_str(), profileSide.c_str(), profileFirst, static_cast<long long>(tris), 1e3 * best,
+        1e3 * (now() - t0), cpuTotal / profileFirst);
+      continue;
+    }
     if (profile > 0)
     {
       p.ours->SetInputData(g);

@@ -10,15 +10,20 @@
 //  F  class-5 decisions from those faces (the FaceAdjacency rule, computed
 //     from the tets on the face instead of the adjacency);
 //  B  an open-addressing table of the crossed edges (size 2x the
-//     occurrences), the owner of an edge = its occurrence in the smallest
-//     non-flat tet (an atomic min): MarchingTetrahedra's edge owner;
+//     occurrences, 16 bytes a slot), the owner of an edge = its occurrence
+//     in the smallest non-flat tet (an atomic min on the global occurrence
+//     index): MarchingTetrahedra's edge owner;
 //  C  vertex numbering: owners in (tet, local edge) order, then the extras
 //     (grey points, edges of flat tets only) at their first use in triangle
 //     order, exactly as MarchingTetrahedra numbers them;
 //  E  the sink's storage, positions/sources/normals, corners, tets, offsets.
 // Normals without given gradients: tetviz::vertexGradients at the needed
 // points only (the same sums in the same order: ascending tet per point).
-#include "MarchingTetrahedraInternal.h"
+// Tets with all four values on one side of q are rejected before any other
+// work. The chunk buffers and the edge table are the calling thread's
+// scratch, kept between calls (MarchingTetrahedraDirectInternal.h): fresh
+// pages cost more than the scan itself on this machine kind.
+#include "MarchingTetrahedraDirectInternal.h"
 
 #include "tetviz/mesh/Geometry.h"
 
@@ -35,80 +40,10 @@
 namespace tetviz
 {
 using namespace mtdetail;
+using namespace mtdirect;
 
 namespace
 {
-constexpr std::uint64_t kEmptyKey = ~std::uint64_t(0);
-constexpr std::uint64_t kNoOwner = ~std::uint64_t(0);
-constexpr std::uint64_t kExtraTag = std::uint64_t(1) << 62; // best[] of an edge numbered as an extra
-constexpr std::uint64_t kPointCorner = std::uint64_t(1) << 63;
-
-struct Occurrence
-{
-  std::uint64_t key; // a << 32 | b, a < b
-  Id a, b;
-  double t;
-  std::uint32_t mayOwn;
-  std::uint32_t slot; // in the edge table (pass B)
-};
-
-struct GreyFace
-{
-  Id key[3]; // sorted point ids
-  Id tet;
-  int other; // class of the tet's fourth vertex: 0 black, 1 grey, 2 white, 3 NaN
-  bool operator<(const GreyFace& o) const
-  {
-    if (key[0] != o.key[0])
-      return key[0] < o.key[0];
-    if (key[1] != o.key[1])
-      return key[1] < o.key[1];
-    if (key[2] != o.key[2])
-      return key[2] < o.key[2];
-    return tet < o.tet;
-  }
-};
-
-struct PendingFace
-{
-  Id key[3];
-  Id tet;
-  std::int64_t tri; // triangle index in the chunk, -1: dropped as degenerate
-  bool white;
-};
-
-struct DirectChunk
-{
-  PodBuffer<std::uint64_t> corners; // 3 per triangle: occurrence index, or kPointCorner | point
-  PodBuffer<Id> tets;               // 1 per triangle; -1: class-5 facet not emitted
-  PodBuffer<Occurrence> occ;
-  std::vector<std::uint32_t> extraPos; // corners that may be extras (grey points, flat tets)
-  std::vector<GreyFace> faces;
-  std::vector<PendingFace> pending;
-  MarchingTetrahedraStats stats;
-  bool bad = false;
-  Id triBase = 0, vertexBase = 0, owners = 0;
-};
-
-inline std::uint64_t hashKey(std::uint64_t k)
-{
-  k ^= k >> 33;
-  k *= 0xff51afd7ed558ccdULL;
-  k ^= k >> 33;
-  k *= 0xc4ceb9fe1a85ec53ULL;
-  k ^= k >> 33;
-  return k;
-}
-
-inline void sort3(Id k[3])
-{
-  if (k[0] > k[1])
-    std::swap(k[0], k[1]);
-  if (k[1] > k[2])
-    std::swap(k[1], k[2]);
-  if (k[0] > k[1])
-    std::swap(k[0], k[1]);
-}
 
 // Per-isovalue work of extractDirect.
 struct DirectRun
@@ -118,17 +53,21 @@ struct DirectRun
   double q;
   Id grain;
   Id nChunks;
-  std::vector<DirectChunk> chunks;
+  DirectScratch& scratch;
+  ChunkSpan chunks;
 
-  DirectRun(const MeshView& m, const DirectExtractOptions& o, double value)
+  DirectRun(const MeshView& m, const DirectExtractOptions& o, double value, DirectScratch& sc)
     : mesh(m)
     , opt(o)
     , q(value)
+    , scratch(sc)
   {
     const Id nt = m.numberOfTets();
     grain = std::min<Id>(kMaxGrain, std::max<Id>(1024, o.mt.grainSize));
     nChunks = (nt + grain - 1) / grain;
-    chunks.resize(static_cast<std::size_t>(nChunks));
+    if (sc.chunks.size() < static_cast<std::size_t>(nChunks))
+      sc.chunks.resize(static_cast<std::size_t>(nChunks));
+    chunks = ChunkSpan{ sc.chunks.data(), static_cast<std::size_t>(nChunks) };
   }
 
   template <class S>
@@ -156,16 +95,32 @@ void DirectRun::scan(const S* s, int stride, int comp, const Monitor& m)
     const Vec3 pb = mesh.points[b];
     return { pa[0] + t * (pb[0] - pa[0]), pa[1] + t * (pb[1] - pa[1]), pa[2] + t * (pb[2] - pa[2]) };
   };
+  const std::uint64_t unp = static_cast<std::uint64_t>(np);
+  const int clsBlack = table.entries[0].cls, clsWhite = table.entries[80].cls;
   auto processChunk = [&](Id c) {
     DirectChunk& co = chunks[c];
+    co.clear();
     const Id i0 = c * grain, i1 = std::min(nt, i0 + grain);
+    Id nBlack = 0, nWhite = 0; // cheap rejection: all four values on one side of q
     for (Id t = i0; t < i1; ++t)
     {
       const Id* v = mesh.tets[t];
-      if (v[0] < 0 || v[1] < 0 || v[2] < 0 || v[3] < 0 || v[0] >= np || v[1] >= np || v[2] >= np || v[3] >= np)
+      if ((static_cast<std::uint64_t>(v[0]) >= unp) | (static_cast<std::uint64_t>(v[1]) >= unp) |
+        (static_cast<std::uint64_t>(v[2]) >= unp) | (static_cast<std::uint64_t>(v[3]) >= unp))
       {
         co.bad = true;
         continue;
+      }
+      {
+        const double f0 = value(v[0]), f1 = value(v[1]), f2 = value(v[2]), f3 = value(v[3]);
+        const int below = (f0 < q) + (f1 < q) + (f2 < q) + (f3 < q);
+        const int above = (f0 > q) + (f1 > q) + (f2 > q) + (f3 > q);
+        if (below == 4 || above == 4) // no NaN, no value on q
+        {
+          nBlack += below == 4;
+          nWhite += above == 4;
+          continue;
+        }
       }
       double f[4];
       bool nan = false;
@@ -249,7 +204,7 @@ void DirectRun::scan(const S* s, int stride, int comp, const Monitor& m)
           o.key = (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint64_t>(b);
           o.a = a, o.b = b;
           o.t = (q - ga) / (gb - ga);
-          o.mayOwn = orient != 0;
+          o.flags = orient != 0 ? kMayOwn : 0;
           o.slot = 0;
           co.occ.push_back(o);
         }
@@ -319,6 +274,9 @@ void DirectRun::scan(const S* s, int stride, int comp, const Monitor& m)
         emitQuad(shortest, [&](int c2) { return edgePoint(ea[c2], eb[c2]); }, emitTri);
       }
     }
+    co.stats.cellsProcessed += nBlack + nWhite;
+    co.stats.cellsPerClass[clsBlack] += nBlack;
+    co.stats.cellsPerClass[clsWhite] += nWhite;
   };
   constexpr Id kChunksPerBlock = 64;
   for (Id b0 = 0; b0 < nChunks; b0 += kChunksPerBlock)
@@ -394,75 +352,6 @@ void DirectRun::decideFaces(MarchingTetrahedraStats& stats)
   }
 }
 
-// The vertex gradients (tetviz::vertexGradients, default options) of the
-// marked points only; the same per-tet gradients and solid angles, summed
-// in ascending tet order per point: bitwise the same values.
-void gradientsAt(const MeshView& mesh, const std::vector<std::uint8_t>& marked, const std::vector<Id>& points,
-  std::vector<Id>& index, std::vector<double>& out)
-{
-  const Id nt = mesh.numberOfTets();
-  const Id grain = 8192;
-  const Id nChunks = (nt + grain - 1) / grain;
-  struct Contribution
-  {
-    Id point; // compact index
-    double a;
-    double g[3];
-  };
-  std::vector<std::vector<Contribution>> per(static_cast<std::size_t>(nChunks));
-  tbb::parallel_for(tbb::blocked_range<Id>(0, nChunks, 1), [&](const tbb::blocked_range<Id>& r) {
-    for (Id c = r.begin(); c != r.end(); ++c)
-    {
-      std::vector<Contribution>& out = per[c];
-      const Id t1 = std::min(nt, (c + 1) * grain);
-      for (Id t = c * grain; t < t1; ++t)
-      {
-        const Id* v = mesh.tets[t];
-        if (!(marked[v[0]] | marked[v[1]] | marked[v[2]] | marked[v[3]]))
-          continue;
-        const auto p = mesh.corners(t);
-        const std::array<double, 4> f = { mesh.scalars[v[0]], mesh.scalars[v[1]], mesh.scalars[v[2]],
-          mesh.scalars[v[3]] };
-        Vec3 g;
-        if (!tetGradient(p, f, g))
-          continue;
-        for (int k = 0; k < 4; ++k)
-        {
-          if (!marked[v[k]])
-            continue;
-          bool seen = false; // a repeated vertex: the tet is once in its star
-          for (int i = 0; i < k; ++i)
-            seen = seen || v[i] == v[k];
-          if (seen)
-            continue;
-          int kk = 0; // vertexGradients takes the first corner equal to the point
-          while (v[kk] != v[k])
-            ++kk;
-          Contribution ct;
-          ct.point = index[v[k]];
-          ct.a = solidAngle(p[kk], p[(kk + 1) % 4], p[(kk + 2) % 4], p[(kk + 3) % 4]);
-          ct.g[0] = g[0], ct.g[1] = g[1], ct.g[2] = g[2];
-          out.push_back(ct);
-        }
-      }
-    }
-  });
-  const std::size_t n = points.size();
-  std::vector<double> w(n, 0.0);
-  std::vector<double> acc(3 * n, 0.0);
-  for (const auto& list : per) // chunk order = tet order
-    for (const Contribution& ct : list)
-    {
-      w[ct.point] += ct.a;
-      for (int c = 0; c < 3; ++c)
-        acc[3 * ct.point + c] += ct.a * ct.g[c];
-    }
-  out.assign(3 * n, 0.0);
-  for (std::size_t i = 0; i < n; ++i)
-    if (w[i] > 0)
-      for (int c = 0; c < 3; ++c)
-        out[3 * i + c] = acc[3 * i + c] / w[i];
-}
 
 template <class S>
 void DirectRun::output(const S* s, int stride, int comp, std::int32_t j, IsosurfaceSink& sink,
@@ -477,23 +366,29 @@ void DirectRun::output(const S* s, int stride, int comp, std::int32_t j, Isosurf
   {
     if (co.bad)
       throw Error("extractDirect: a point id is out of range");
+    co.occBase = static_cast<std::uint32_t>(nOcc); // checked below
     nOcc += static_cast<Id>(co.occ.size());
   }
   std::uint64_t cap = 64;
   while (cap < 2 * static_cast<std::uint64_t>(nOcc) + 1)
     cap <<= 1;
-  if (cap > (std::uint64_t(1) << 32))
+  if (cap > (std::uint64_t(1) << 32) || static_cast<std::uint64_t>(nOcc) >= kExtraTag)
     throw Error("extractDirect: too many crossed edges");
   const std::uint64_t mask = cap - 1;
-  std::unique_ptr<std::uint64_t[]> keys(new std::uint64_t[cap]);
-  std::unique_ptr<std::uint64_t[]> best(new std::uint64_t[cap]);
-  std::unique_ptr<Id[]> vid(new Id[cap]);
+  if (scratch.slotCapacity < cap)
+  {
+    scratch.slots.reset(); // before the new one: no two tables at once
+    scratch.slots.reset(new EdgeSlot[cap]);
+    scratch.slotCapacity = cap;
+  }
+  EdgeSlot* T = scratch.slots.get();
   tbb::parallel_for(tbb::blocked_range<std::uint64_t>(0, cap, 1 << 15), [&](const tbb::blocked_range<std::uint64_t>& r) {
-    std::fill(keys.get() + r.begin(), keys.get() + r.end(), kEmptyKey);
-    std::fill(best.get() + r.begin(), best.get() + r.end(), kNoOwner);
+    for (std::uint64_t h = r.begin(); h != r.end(); ++h)
+    {
+      T[h].key = kEmptyKey;
+      T[h].best = kNoOwner;
+    }
   });
-  std::uint64_t* K = keys.get();
-  std::uint64_t* B = best.get();
   forChunks(nChunks, [&](Id c) {
     DirectChunk& co = chunks[c];
     const std::size_t n = co.occ.size();
@@ -503,10 +398,10 @@ void DirectRun::output(const S* s, int stride, int comp, std::int32_t j, Isosurf
       std::uint64_t h = hashKey(o.key) & mask;
       for (;;)
       {
-        std::uint64_t cur = __atomic_load_n(K + h, __ATOMIC_RELAXED);
+        std::uint64_t cur = __atomic_load_n(&T[h].key, __ATOMIC_RELAXED);
         if (cur == kEmptyKey)
         {
-          if (__atomic_compare_exchange_n(K + h, &cur, o.key, false, __ATOMIC_RELAXED, __ATOMIC_RELAXED))
+          if (__atomic_compare_exchange_n(&T[h].key, &cur, o.key, false, __ATOMIC_RELAXED, __ATOMIC_RELAXED))
             break;
         }
         if (cur == o.key)
@@ -514,22 +409,30 @@ void DirectRun::output(const S* s, int stride, int comp, std::int32_t j, Isosurf
         h = (h + 1) & mask;
       }
       o.slot = static_cast<std::uint32_t>(h);
-      if (o.mayOwn)
+      if (o.flags & kMayOwn)
       {
-        const std::uint64_t mine = (static_cast<std::uint64_t>(c) << 32) | i;
-        std::uint64_t cur = __atomic_load_n(B + h, __ATOMIC_RELAXED);
-        while (mine < cur && !__atomic_compare_exchange_n(B + h, &cur, mine, true, __ATOMIC_RELAXED, __ATOMIC_RELAXED))
+        const std::uint32_t mine = co.occBase + static_cast<std::uint32_t>(i);
+        std::uint32_t cur = __atomic_load_n(&T[h].best, __ATOMIC_RELAXED);
+        while (mine < cur &&
+          !__atomic_compare_exchange_n(&T[h].best, &cur, mine, true, __ATOMIC_RELAXED, __ATOMIC_RELAXED))
         {
         }
       }
     }
   });
-  // ---- C: owners counted and numbered in chunk order
+  // ---- C: owners marked, counted and numbered in chunk order
   forChunks(nChunks, [&](Id c) {
     DirectChunk& co = chunks[c];
     Id n = 0;
     for (std::size_t i = 0; i < co.occ.size(); ++i)
-      n += co.occ[i].mayOwn && B[co.occ[i].slot] == ((static_cast<std::uint64_t>(c) << 32) | i);
+    {
+      Occurrence& o = co.occ[i];
+      if ((o.flags & kMayOwn) && T[o.slot].best == co.occBase + static_cast<std::uint32_t>(i))
+      {
+        o.flags |= kOwner;
+        ++n;
+      }
+    }
     co.owners = n;
   });
   Id nOwned = 0, nTri = 0;
@@ -546,8 +449,8 @@ void DirectRun::output(const S* s, int stride, int comp, std::int32_t j, Isosurf
     DirectChunk& co = chunks[c];
     Id next = co.vertexBase;
     for (std::size_t i = 0; i < co.occ.size(); ++i)
-      if (co.occ[i].mayOwn && B[co.occ[i].slot] == ((static_cast<std::uint64_t>(c) << 32) | i))
-        vid[co.occ[i].slot] = next++;
+      if (co.occ[i].flags & kOwner)
+        T[co.occ[i].slot].vid = static_cast<std::uint32_t>(next++);
   });
   // extras at their first use, in triangle order (grey points; edges of flat tets only)
   struct Extra
@@ -573,11 +476,13 @@ void DirectRun::output(const S* s, int stride, int comp, std::int32_t j, Isosurf
       else
       {
         const Occurrence& o = co.occ[r];
-        std::uint64_t& b = B[o.slot];
-        if (b == kNoOwner)
+        EdgeSlot& e = T[o.slot];
+        if (e.best == kNoOwner)
         {
-          b = kExtraTag;
-          vid[o.slot] = nOwned + static_cast<Id>(extras.size());
+          if (nOwned + static_cast<Id>(extras.size()) >= static_cast<Id>(kExtraTag))
+            throw Error("extractDirect: too many isosurface vertices");
+          e.best = kExtraTag;
+          e.vid = static_cast<std::uint32_t>(nOwned + static_cast<Id>(extras.size()));
           extras.push_back(Extra{ o.a, o.b, o.t });
         }
       }
@@ -588,8 +493,7 @@ void DirectRun::output(const S* s, int stride, int comp, std::int32_t j, Isosurf
   // ---- normals: the gradients of the needed points (when not given)
   const bool wantNormals = opt.normals;
   const double* grad = nullptr;
-  std::vector<double> local;
-  std::vector<Id> index;
+  GradientScratch& gs = scratch.gradients;
   const bool useIndex = wantNormals && !opt.gradients;
   if (wantNormals && opt.gradients)
   {
@@ -599,10 +503,19 @@ void DirectRun::output(const S* s, int stride, int comp, std::int32_t j, Isosurf
   }
   else if (useIndex && nV > 0)
   {
-    const Id np = mesh.numberOfPoints();
-    std::vector<std::uint8_t> marked(static_cast<std::size_t>(np), 0);
-    index.assign(static_cast<std::size_t>(np), -1);
-    std::vector<Id> pts;
+    const std::size_t np = static_cast<std::size_t>(mesh.numberOfPoints());
+    std::vector<std::uint8_t>& marked = gs.marked;
+    if (gs.dirty || marked.size() < np)
+    {
+      marked.assign(std::max(np, marked.size()), 0);
+      gs.dirty = false;
+    }
+    if (gs.index.size() < np)
+      gs.index.resize(np);
+    Id* index = gs.index.data();
+    std::vector<Id>& pts = gs.points;
+    pts.clear();
+    gs.dirty = true; // until the marks are taken back
     auto mark = [&](Id p) {
       if (!marked[p])
       {
@@ -616,8 +529,11 @@ void DirectRun::output(const S* s, int stride, int comp, std::int32_t j, Isosurf
         mark(co.occ[i].a), mark(co.occ[i].b);
     for (const Extra& x : extras)
       mark(x.a), mark(x.b);
-    gradientsAt(mesh, marked, pts, index, local);
-    grad = local.data();
+    gradientsAt(mesh, gs);
+    for (const Id p : pts)
+      marked[p] = 0;
+    gs.dirty = false;
+    grad = gs.grad.data();
   }
   m.checkAbort();
 
@@ -627,7 +543,7 @@ void DirectRun::output(const S* s, int stride, int comp, std::int32_t j, Isosurf
     throw Error("extractDirect: the sink gave no point or triangle storage");
   const bool sources = opt.mt.computeSources && blk.sources;
   const bool normals = grad && (blk.normals || blk.normalsFloat);
-  const Id* gIndex = useIndex ? index.data() : nullptr;
+  const Id* gIndex = useIndex ? gs.index.data() : nullptr;
   auto writeAll = [&](auto* X) {
     auto writeVertex = [&](Id v, Id a, Id b, double t) {
       const double pa[3] = { static_cast<double>(X[3 * a]), static_cast<double>(X[3 * a + 1]),
@@ -677,8 +593,8 @@ void DirectRun::output(const S* s, int stride, int comp, std::int32_t j, Isosurf
       for (std::size_t i = 0; i < co.occ.size(); ++i)
       {
         const Occurrence& o = co.occ[i];
-        if (o.mayOwn && B[o.slot] == ((static_cast<std::uint64_t>(c) << 32) | i))
-          writeVertex(vid[o.slot], o.a, o.b, o.t);
+        if (o.flags & kOwner)
+          writeVertex(T[o.slot].vid, o.a, o.b, o.t);
       }
       Id out = co.triBase;
       const std::size_t ntc = co.tets.size();
@@ -690,7 +606,7 @@ void DirectRun::output(const S* s, int stride, int comp, std::int32_t j, Isosurf
         {
           const std::uint64_t ref = co.corners[3 * i + r];
           const Id id = (ref & kPointCorner) ? pointExtra.find(static_cast<Id>(ref & ~kPointCorner))->second
-                                             : vid[co.occ[ref].slot];
+                                             : static_cast<Id>(T[co.occ[ref].slot].vid);
           blk.triangles[3 * out + r] = blk.vertexBase + id;
         }
         if (blk.triangleTet)
@@ -731,7 +647,8 @@ MarchingTetrahedraStats extractDirect(const MeshView& mesh, const std::vector<do
     if (isNaN(q))
       throw Error("MarchingTetrahedra: the isovalue is NaN");
     m.report(static_cast<double>(j) / static_cast<double>(isovalues.size()), "marching tetrahedra (direct)");
-    DirectRun run(mesh, options, q);
+    ScratchLease lease;
+    DirectRun run(mesh, options, q, lease.get());
     mesh.scalars.visit([&](auto* s, int stride, int comp) {
       run.scan(s, stride, comp, m);
       run.decideFaces(stats);

@@ -164,6 +164,7 @@ public:
   void push_back(const T& v) { this->Data[this->Size++] = v; }
   void clear() { this->Size = 0; }
   std::size_t size() const { return this->Size; }
+  std::size_t capacity() const { return this->Capacity; }
   T* data() { return this->Data.get(); }
   const T* data() const { return this->Data.get(); }
   T& operator[](std::size_t i) { return this->Data[i]; }

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <sstream>
 
@@ -29,11 +30,26 @@ Id firstBad(Id n, Id grain, Bad&& bad)
       {
         return acc;
       }
-      for (Id i = r.begin(); i < r.end(); ++i)
+      // blocks without an early exit (the compiler vectorizes them), then
+      // the first bad one of a block that has one
+      constexpr Id kBlock = 1024;
+      for (Id i = r.begin(); i < r.end(); i += kBlock)
       {
-        if (bad(i))
+        const Id e = std::min(r.end(), i + kBlock);
+        bool any = false;
+        for (Id k = i; k < e; ++k)
         {
-          return std::min(acc, i);
+          any |= bad(k);
+        }
+        if (any)
+        {
+          for (Id k = i; k < e; ++k)
+          {
+            if (bad(k))
+            {
+              return std::min(acc, k);
+            }
+          }
         }
       }
       return acc;
@@ -69,7 +85,7 @@ void checkCells(const T* off, Id nc, const T* conn, Id connSize, Id np, const ch
     throw InputError(s.str());
   }
   const Id badOffset = firstBad(nc, 4096, [off, connSize](Id c) {
-    return off[c + 1] < off[c] || static_cast<Id>(off[c + 1]) > connSize;
+    return (off[c + 1] < off[c]) | (static_cast<Id>(off[c + 1]) > connSize);
   });
   if (badOffset != kNone)
   {
@@ -82,7 +98,9 @@ void checkCells(const T* off, Id nc, const T* conn, Id connSize, Id np, const ch
   {
     throw InputError(std::string(what) + " array has offsets but no connectivity");
   }
-  const Id badId = firstBad(connSize, 16384, [conn, np](Id i) { return conn[i] < 0 || static_cast<Id>(conn[i]) >= np; });
+  const Id badId = firstBad(connSize, 16384, [conn, np](Id i) {
+    return static_cast<std::uint64_t>(static_cast<Id>(conn[i])) >= static_cast<std::uint64_t>(np);
+  });
   if (badId != kNone)
   {
     // the cell holding connectivity entry badId
@@ -118,7 +136,8 @@ void checkTetIds(const TetsView& tets, Id n)
     throw InputError("mesh has tetrahedra but no connectivity array");
   }
   const Id* v = tets.data;
-  const Id bad = firstBad(4 * tets.count, 16384, [v, n](Id i) { return v[i] < 0 || v[i] >= n; });
+  const Id bad = firstBad(4 * tets.count, 16384,
+    [v, n](Id i) { return static_cast<std::uint64_t>(v[i]) >= static_cast<std::uint64_t>(n); });
   if (bad != kNone)
   {
     std::ostringstream s;
@@ -167,7 +186,10 @@ void checkFiniteScalars(const ScalarView& scalars, const std::string& name)
 void checkMeshInput(const MeshView& mesh, const InputCheckOptions& options)
 {
   checkFinitePoints(mesh.points);
-  checkTetIds(mesh.tets, mesh.points.count);
+  if (!options.tetIdsChecked)
+  {
+    checkTetIds(mesh.tets, mesh.points.count);
+  }
   if (mesh.hasScalars())
   {
     if (mesh.scalars.count != mesh.points.count)

@@ -5,9 +5,14 @@
 // its own: watertight, class-5 faces once, each crossed edge one vertex.
 #include "MarchingTetrahedraTestUtil.h"
 
+#include <tbb/parallel_for.h>
+
+#include <atomic>
+#include <cmath>
 #include <cstring>
 #include <numeric>
 #include <random>
+#include <thread>
 
 using namespace mttest;
 
@@ -247,4 +252,53 @@ TEST(MarchingTetrahedraDirect, NaNAndBadInput)
   EXPECT_THROW(extractDirect(bad.mesh.view(), { 0.5 }), Error);
   const Isosurface none = extractDirect(s.mesh.view(), {});
   EXPECT_EQ(none.numberOfTriangles(), 0);
+}
+
+// The chunk buffers, edge table and gradient marks are the calling thread's
+// scratch, kept between calls: meshes of other sizes one after the other, a
+// call that fails half-way, two threads at once and calls nested in TBB
+// tasks (a waiting thread may start another extraction) must each give what
+// MarchingTetrahedra gives (same triangles, bitwise points and normals).
+TEST(MarchingTetrahedraDirect, ScratchReusedAcrossMeshesThreadsAndNesting)
+{
+  std::vector<MtCase> cases;
+  cases.push_back(kuhnGrid(14, -1.0, 1.0, [](double x, double y, double z) { return x * x + y * y + z * z; }));
+  cases.push_back(twoTets(1, 1));
+  cases.push_back(kuhnGrid(6, 0.0, 1.0, [](double x, double y, double z) { return x + 2 * y * y - z; }));
+  cases.push_back(kuhnGrid(20, -1.0, 1.0, [](double x, double y, double z) { return std::sin(3 * x) + y * z; }));
+  const std::vector<double> values = { 0.0, 0.3 };
+  std::vector<Isosurface> ref;
+  for (const MtCase& s : cases)
+    ref.push_back(s.run(values));
+  auto check = [&](std::size_t k) {
+    DirectExtractOptions o;
+    o.normals = true;
+    const Isosurface d = extractDirect(cases[k].mesh.view(), values, o);
+    const Isosurface& r = ref[k];
+    return d.triangles == r.triangles && d.points.size() == r.points.size() &&
+      std::memcmp(d.points.data(), r.points.data(), d.points.size() * sizeof(double)) == 0 &&
+      d.normals.size() == r.normals.size() &&
+      std::memcmp(d.normals.data(), r.normals.data(), d.normals.size() * sizeof(double)) == 0;
+  };
+  for (std::size_t k : { 3, 1, 0, 2, 3, 0, 1 })
+    EXPECT_TRUE(check(k)) << "sequential, case " << k;
+  // a call that throws after its scan (an id out of range), then a normal one
+  MtCase bad = kuhnGrid(9, 0.0, 1.0, [](double x, double, double) { return x; });
+  bad.mesh.tets[40] = 100000;
+  EXPECT_THROW(extractDirect(bad.mesh.view(), values), Error);
+  EXPECT_TRUE(check(3)) << "after a failed call";
+  std::atomic<int> wrong{ 0 };
+  std::thread a([&] {
+    for (int i = 0; i < 6; ++i)
+      wrong += !check(static_cast<std::size_t>(i % 2 ? 3 : 0));
+  });
+  std::thread b([&] {
+    for (int i = 0; i < 6; ++i)
+      wrong += !check(static_cast<std::size_t>(i % 2 ? 2 : 3));
+  });
+  a.join();
+  b.join();
+  EXPECT_EQ(wrong.load(), 0) << "two threads at once";
+  tbb::parallel_for(0, 16, [&](int i) { wrong += !check(static_cast<std::size_t>(i % 4)); });
+  EXPECT_EQ(wrong.load(), 0) << "nested in TBB tasks";
 }

@@ -53,6 +53,7 @@ void checkFiniteScalars(const ScalarView& scalars, const std::string& arrayName)
 struct InputCheckOptions
 {
   bool finiteScalars = true; // false: NaN scalars are allowed (validation reports them)
+  bool tetIdsChecked = false; // true: the caller has checked the ids already (skips that pass)
   std::string scalarName;    // for messages
 };
 
