@@ -26,6 +26,7 @@
 #include <vtkUnstructuredGrid.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 
@@ -54,6 +55,7 @@ struct tvIntervalTreeContour::Cache
   bool HaveTree = false;
   // isovalues extracted by the direct scan so far (lazy build)
   long long DirectIsovalues = 0;
+  double DirectSeconds = 0.0;
   // the tets the edge table and the adjacency were built on (kept for a new field)
   vtkDataArray* CellsArray = nullptr;
   vtkMTimeType CellsMTime = 0;
@@ -95,6 +97,7 @@ void tvIntervalTreeContour::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "TetsPerHex: " << this->TetsPerHex << "\n";
   os << indent << "ShortestDiagonal: " << this->ShortestDiagonal << "\n";
   os << indent << "LazyBuildIsovalues: " << this->LazyBuildIsovalues << "\n";
+  os << indent << "BuildSecondsPerTet: " << this->BuildSecondsPerTet << "\n";
 }
 
 int tvIntervalTreeContour::FillInputPortInformation(int, vtkInformation* info)
@@ -117,11 +120,19 @@ bool allTets(vtkUnstructuredGrid* ug)
   return std::all_of(t, t + n, [](unsigned char x) { return x == VTK_TETRA; });
 }
 
+// the automatic lazy-build rule's prediction: the last full build's rate
+std::atomic<double> MeasuredBuildSecondsPerTet{ 0.6e-6 };
+
 double seconds(std::chrono::steady_clock::time_point a)
 {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
 }
 } // namespace
+
+double tvIntervalTreeContour::GetDirectScanSeconds() const
+{
+  return this->Cached ? this->Cached->DirectSeconds : 0.0;
+}
 
 int tvIntervalTreeContour::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
@@ -321,8 +332,18 @@ int tvIntervalTreeContour::RequestData(
 
   tetviz::MarchingTetrahedraStats stats;
   // lazy build: the first isovalues of a mesh and field by the direct scan
-  const bool direct = this->UseIntervalTree && !c->HaveTree &&
-    c->DirectIsovalues + numValues <= static_cast<long long>(this->LazyBuildIsovalues);
+  bool direct = this->UseIntervalTree && !c->HaveTree;
+  if (direct && this->LazyBuildIsovalues >= 0)
+  {
+    direct = c->DirectIsovalues + numValues <= static_cast<long long>(this->LazyBuildIsovalues);
+  }
+  else if (direct)
+  {
+    // ski rental: keep scanning while the scans so far cost less than a build
+    const double perTet =
+      this->BuildSecondsPerTet >= 0 ? this->BuildSecondsPerTet : MeasuredBuildSecondsPerTet.load();
+    direct = c->DirectSeconds < perTet * static_cast<double>(mesh.numberOfTets());
+  }
   this->LastDirect = direct;
   const auto status = tvKernelBridge::runKernel(this, "isosurface", [&]() {
     if (direct)
@@ -338,8 +359,12 @@ int tvIntervalTreeContour::RequestData(
       stats = tetviz::extractDirect(mesh, values, sink, o, monitor);
       c->DirectIsovalues += numValues;
       this->LastExtractSeconds = seconds(tExtract);
+      c->DirectSeconds += this->LastExtractSeconds;
       return;
     }
+    const auto tBuilds = std::chrono::steady_clock::now();
+    const bool fullBuild = !c->HaveEdges && (!this->UseAdjacency || !c->HaveAdjacency) && this->UseIntervalTree &&
+      !c->HaveTree;
     if (!c->HaveEdges)
     {
       c->Edges = tetviz::buildEdgeTable(mesh.tets, mesh.numberOfPoints(), monitor);
@@ -366,6 +391,10 @@ int tvIntervalTreeContour::RequestData(
       }
     }
     this->LastBuildSeconds = seconds(tBuild);
+    if (fullBuild && mesh.numberOfTets() > 0)
+    {
+      MeasuredBuildSecondsPerTet = seconds(tBuilds) / static_cast<double>(mesh.numberOfTets());
+    }
     if (c->HaveTree)
     {
       this->TreeNodes = c->Tree.numberOfNodes();

@@ -108,16 +108,32 @@ public:
   ///@}
 
   ///@{
-  /// Lazy search structures: the first LazyBuildIsovalues isovalues
-  /// extracted on a mesh and field (counted over executions) are extracted by
-  /// one direct parallel scan that builds nothing beforehand
-  /// (tetviz::extractDirect: the same output); the request that would exceed
-  /// the count builds the edge table, face adjacency, gradients and interval
-  /// tree once, and every later request uses them. 0: build on the first
-  /// request. Default 4. Only with UseIntervalTree on.
-  vtkSetClampMacro(LazyBuildIsovalues, int, 0, VTK_INT_MAX);
+  /// Lazy search structures. Requests on a mesh and field are served by one
+  /// direct parallel scan that builds nothing beforehand
+  /// (tetviz::extractDirect: the same output) until the search structures
+  /// pay off; then the edge table, face adjacency, gradients and interval
+  /// tree are built once, and every later request uses them.
+  /// -1 (default, automatic): build when the time already spent in direct
+  /// scans of this mesh and field reaches the predicted build time
+  /// (BuildSecondsPerTet x tets): the ski-rental rule, never more than twice
+  /// the total time of the better choice made in hindsight.
+  /// N >= 0: the first N isovalues (counted over executions) by the direct
+  /// scan, then build; 0: build on the first request.
+  /// Only with UseIntervalTree on.
+  vtkSetClampMacro(LazyBuildIsovalues, int, -1, VTK_INT_MAX);
   vtkGetMacro(LazyBuildIsovalues, int);
   ///@}
+
+  ///@{
+  /// The build-time prediction of the automatic rule, in seconds per tet.
+  /// Negative (default): the rate measured by the last build of any
+  /// tvIntervalTreeContour in this process (before the first build 0.6 us
+  /// per tet, about what this machine kind measures on Blunt Fin and Post).
+  vtkSetMacro(BuildSecondsPerTet, double);
+  vtkGetMacro(BuildSecondsPerTet, double);
+  ///@}
+  /// Seconds spent in direct scans of the current mesh and field.
+  double GetDirectScanSeconds() const;
 
   /// Tets per hexahedron when the input must be tetrahedralized (5 or 6; default 6).
   vtkSetClampMacro(TetsPerHex, int, 5, 6);
@@ -161,7 +177,8 @@ protected:
   int TetsPerHex = 6;
   bool ShortestDiagonal = false;
 
-  int LazyBuildIsovalues = 4;
+  int LazyBuildIsovalues = -1;
+  double BuildSecondsPerTet = -1.0;
   int NumberOfTreeBuilds = 0;
   int NumberOfSearchBuilds = 0;
   bool LastDirect = false;

@@ -360,6 +360,7 @@ TEST(IntervalTreeContour, DirectFirstRequestSameAsTreePath)
       c->SetValue(1, 0.6);
     }
     built->SetLazyBuildIsovalues(0);
+    lazy->SetLazyBuildIsovalues(4);
     lazy->Update();
     built->Update();
     EXPECT_TRUE(lazy->GetLastExtractionWasDirect());
@@ -409,4 +410,42 @@ TEST(IntervalTreeContour, DirectFirstRequestSameAsTreePath)
     EXPECT_FALSE(lazy->GetLastExtractionWasDirect());
     EXPECT_EQ(lazy->GetNumberOfSearchBuilds(), 1);
   }
+}
+
+TEST(IntervalTreeContour, AutomaticLazyBuildIsSkiRental)
+{
+  // the default rule: direct scans while their total time is below the
+  // predicted build time (BuildSecondsPerTet x tets), then one build
+  auto g = c60Tets();
+  vtkNew<tvIntervalTreeContour> never, first, now;
+  EXPECT_EQ(never->GetLazyBuildIsovalues(), -1);
+  never->SetBuildSecondsPerTet(1e6); // a build predicted to cost ages: never pays off here
+  first->SetBuildSecondsPerTet(0.0); // free: built on the first request
+  for (tvIntervalTreeContour* c : { never.GetPointer(), first.GetPointer() })
+  {
+    c->SetInputData(g);
+    for (int k = 0; k < 12; ++k)
+    {
+      c->SetValue(0, 0.1 + 0.05 * k);
+      c->Update();
+      ASSERT_GT(c->GetOutput()->GetNumberOfPolys(), 0);
+    }
+  }
+  EXPECT_EQ(never->GetNumberOfSearchBuilds(), 0);
+  EXPECT_TRUE(never->GetLastExtractionWasDirect());
+  EXPECT_GT(never->GetDirectScanSeconds(), 0.0);
+  EXPECT_EQ(first->GetNumberOfSearchBuilds(), 1);
+  EXPECT_FALSE(first->GetLastExtractionWasDirect());
+  EXPECT_EQ(first->GetDirectScanSeconds(), 0.0);
+  // with a prediction of what the scans already cost, the next request builds
+  now->SetInputData(g);
+  now->SetBuildSecondsPerTet(1e6);
+  now->SetValue(0, 0.4);
+  now->Update();
+  EXPECT_TRUE(now->GetLastExtractionWasDirect());
+  now->SetBuildSecondsPerTet(now->GetDirectScanSeconds() / g->GetNumberOfCells());
+  now->SetValue(0, 0.5);
+  now->Update();
+  EXPECT_FALSE(now->GetLastExtractionWasDirect());
+  EXPECT_EQ(now->GetNumberOfSearchBuilds(), 1);
 }

@@ -458,14 +458,44 @@ int main(int argc, char** argv)
         return f;
       };
     };
-    const FirstResult fDirect = firstIso(makeOurs(4, false));
-    const FirstResult fDirectN = firstIso(makeOurs(4, true));
+    const FirstResult fDirect = firstIso(makeOurs(-1, false)); // the default (automatic) lazy build
+    const FirstResult fDirectN = firstIso(makeOurs(-1, true));
     const FirstResult fBuild = firstIso(makeOurs(0, false));
     const FirstResult fVtkMerged = firstIso(makeVtk(true, 0));
     const FirstResult fVtkScan = firstIso(makeVtk(false, 0));
     const FirstResult fVtkSpan = firstIso(makeVtk(false, 1));
     const FirstResult fVtkSpanMerged = firstIso(makeVtk(true, 1));
     const FirstResult fVtkTvIT = firstIso(makeVtk(false, 2));
+    // --- a new field on a known mesh (a new time step): the filter has
+    //     contoured the mesh's field once; the grid then gets a new point
+    //     array as its active scalars (the old values x 1.001 + 1e-4 of the
+    //     range), best of 3; VTK's filter the same way
+    auto timeStep = [&](const std::function<vtkAlgorithm*(vtkUnstructuredGrid*)>& make) {
+      FirstResult best;
+      for (int run = 0; run < 3; ++run)
+      {
+        auto fresh = vtkSmartPointer<vtkUnstructuredGrid>::New();
+        fresh->DeepCopy(g);
+        vtkAlgorithm* f = make(fresh);
+        f->Update();
+        vtkDataArray* old = fresh->GetPointData()->GetScalars();
+        vtkSmartPointer<vtkDataArray> next;
+        next.TakeReference(old->NewInstance());
+        next->DeepCopy(old);
+        next->SetName("next time step");
+        for (vtkIdType i = 0; i < next->GetNumberOfTuples(); ++i)
+          next->SetComponent(i, 0, 1.001 * old->GetComponent(i, 0) + 1e-4 * (range[1] - range[0]));
+        fresh->GetPointData()->SetScalars(next);
+        const double t0 = now();
+        f->Update();
+        best.ms = std::min(best.ms, 1e3 * (now() - t0));
+        best.tris = triangles(f->GetOutputDataObject(0));
+        f->Delete();
+      }
+      return best;
+    };
+    const FirstResult stepOurs = timeStep(makeOurs(-1, false));
+    const FirstResult stepVtk = timeStep(makeVtk(true, 0));
     const double firstOurs = fBuild.ms, firstScan = fVtkScan.ms, firstSpan = fVtkSpan.ms, firstVtkTree = fVtkTvIT.ms;
     if (fDirect.tris != fBuild.tris || fDirectN.tris != fBuild.tris)
     {
@@ -544,6 +574,10 @@ int main(int argc, char** argv)
                 "  TetViz direct / VTK merged %.2f, / VTK fast %.2f\n",
       q0, static_cast<long long>(fDirect.tris), fDirect.ms, fDirectN.ms, fBuild.ms, fVtkMerged.ms, fVtkScan.ms,
       fVtkSpan.ms, fVtkSpanMerged.ms, fVtkTvIT.ms, fDirect.ms / fVtkMerged.ms, fDirect.ms / fVtkScan.ms);
+    std::printf("a new field on a known mesh (a time step, the filter kept; best of 3): TetViz direct %.2f ms "
+                "(%lld triangles), VTK merged %.2f ms (%lld triangles), TetViz / VTK merged %.2f\n",
+      stepOurs.ms, static_cast<long long>(stepOurs.tris), stepVtk.ms, static_cast<long long>(stepVtk.tris),
+      stepOurs.ms / stepVtk.ms);
     std::printf("TetViz one-time cost of the tree path (first request with every build - steady request): %.1f ms\n",
       oursOneTime);
     dj["interval_tree"] = { { "nodes", it->GetNumberOfNodes() }, { "depth", it->GetDepth() },
@@ -553,6 +587,8 @@ int main(int argc, char** argv)
       { "tetviz_direct_normals", fDirectN.ms }, { "tetviz_build_all", fBuild.ms },
       { "vtk_merged", fVtkMerged.ms }, { "vtk_scan", firstScan }, { "vtk_spanspace", firstSpan },
       { "vtk_spanspace_merged", fVtkSpanMerged.ms }, { "vtk_tvintervaltree", firstVtkTree } };
+    dj["new_field_ms"] = { { "tetviz_direct", stepOurs.ms }, { "vtk_merged", stepVtk.ms },
+      { "triangles", stepOurs.tris }, { "vtk_triangles", stepVtk.tris } };
     dj["tetviz_one_time_ms"] = oursOneTime;
 
     // --- table (thesis values where given, else quantile-spread values)
