@@ -93,6 +93,7 @@ HistoricalModel buildHistoricalModel(const History& history)
     }
     m.coarsest = A[0];
     m.finest = A[n];
+    m.stepAccuracy.assign(1, A[0]);
   }
   else
   {
@@ -102,6 +103,11 @@ HistoricalModel buildHistoricalModel(const History& history)
     }
     m.finest = 0.0;
     m.coarsest = A[n];
+    m.stepAccuracy.assign(1, 0.0);
+  }
+  for (Id k = 0; k < n; ++k)
+  {
+    m.stepAccuracy.push_back(stepAccuracy(history.steps[k]));
   }
   auto after = [&](Id k) { return A[static_cast<std::size_t>(k + 1)]; }; // k >= -1
   m.born.resize(static_cast<std::size_t>(nt));
@@ -122,6 +128,52 @@ HistoricalModel buildHistoricalModel(const History& history)
     }
   }
   return m;
+}
+
+History historyOfModel(const std::vector<std::array<Id, 4>>& tets, const Id* createdBy, const Id* destroyedBy,
+  const std::vector<double>& stepAccuracy, bool refinement, double scalarRange, double diagonal)
+{
+  if (stepAccuracy.empty())
+  {
+    throw Error("multires: no step accuracies (a model needs at least the accuracy of its initial mesh)");
+  }
+  History h;
+  const Id n = static_cast<Id>(stepAccuracy.size()) - 1;
+  const Id nt = static_cast<Id>(tets.size());
+  h.tets = tets;
+  h.refinement = refinement;
+  h.scalarRange = scalarRange;
+  h.diagonal = diagonal;
+  h.steps.resize(static_cast<std::size_t>(n));
+  for (Id k = 0; k < n; ++k)
+  {
+    h.steps[k].errorBefore = stepAccuracy[k];
+    h.steps[k].errorAfter = stepAccuracy[k + 1];
+  }
+  for (Id t = 0; t < nt; ++t)
+  {
+    const Id c = createdBy[t], r = destroyedBy[t];
+    if (c < -1 || c >= n || r < -1 || r >= n || (r >= 0 && r <= c))
+    {
+      std::ostringstream e;
+      e << "multires: tet " << t << " created by step " << c << " and destroyed by step " << r
+        << " (the model has " << n << " steps)";
+      throw Error(e.str());
+    }
+    if (c < 0)
+    {
+      h.initial.push_back(t);
+    }
+    else
+    {
+      h.steps[c].created.push_back(t);
+    }
+    if (r >= 0)
+    {
+      h.steps[r].removed.push_back(t);
+    }
+  }
+  return h;
 }
 
 void LevelOfDetail::checkAccuracy(double mu)

@@ -109,7 +109,7 @@ namespace
 /// mesh's points are the data's, located in (i,j,k) space.
 AccuracyReport measure(const PointsView& points, const ScalarView& scalars, const PointsView& mpoints,
   const ScalarView& mscalars, const std::vector<std::array<Id, 4>>& tets, const std::array<Id, 3>& gridDims,
-  const Monitor& monitor)
+  const Monitor& monitor, std::vector<double>* errors = nullptr, std::vector<double>* warpings = nullptr)
 {
   const Id n = points.size();
   const Id nm = mpoints.size();
@@ -244,6 +244,14 @@ AccuracyReport measure(const PointsView& points, const ScalarView& scalars, cons
   monitor.report(0.2, "accuracy");
   monitor.checkAbort();
 
+  if (errors)
+  {
+    errors->assign(static_cast<std::size_t>(n), 0.0);
+  }
+  if (warpings)
+  {
+    warpings->assign(static_cast<std::size_t>(n), 0.0);
+  }
   tbb::enumerable_thread_specific<Worst> local;
   tbb::parallel_for(tbb::blocked_range<Id>(0, n, 4096), [&](const tbb::blocked_range<Id>& r) {
     Worst& w = local.local();
@@ -310,6 +318,14 @@ AccuracyReport measure(const PointsView& points, const ScalarView& scalars, cons
         warp = norm(sub(p, x)) / diag;
         ++w.outside;
       }
+      if (errors)
+      {
+        (*errors)[static_cast<std::size_t>(i)] = err;
+      }
+      if (warpings)
+      {
+        (*warpings)[static_cast<std::size_t>(i)] = warp;
+      }
       if (err > w.error || (err == w.error && w.errorDatum < 0))
       {
         w.error = err;
@@ -346,6 +362,13 @@ AccuracyReport measureAccuracy(const PointsView& points, const ScalarView& scala
   const std::vector<std::array<Id, 4>>& tets, const std::array<Id, 3>& gridDims, const Monitor& monitor)
 {
   return measure(points, scalars, points, scalars, tets, gridDims, monitor);
+}
+
+AccuracyReport measureAccuracyPerDatum(const PointsView& points, const ScalarView& scalars,
+  const std::vector<std::array<Id, 4>>& tets, std::vector<double>& errors, std::vector<double>& warpings,
+  const std::array<Id, 3>& gridDims, const Monitor& monitor)
+{
+  return measure(points, scalars, points, scalars, tets, gridDims, monitor, &errors, &warpings);
 }
 
 AccuracyReport measureAccuracyOf(

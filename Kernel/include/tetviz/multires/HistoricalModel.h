@@ -54,12 +54,24 @@ struct HistoricalModel
   double finest = 0.0;
   double coarsest = 0.0;
   Id numberOfSteps = 0;
+  /// Measured accuracy of the history's meshes, as recorded (max of the
+  /// error and the warping, not made monotone): [0] before step 0 (0 for a
+  /// decimation), [k + 1] after step k.
+  std::vector<double> stepAccuracy;
   Id numberOfTets() const { return static_cast<Id>(this->tets.size()); }
 };
 
 /// The historical model of `history`. Throws tetviz::Error on an
 /// inconsistent history (a tet created or removed twice, ids out of range).
 HistoricalModel buildHistoricalModel(const History& history);
+
+/// The history a model was built from, back from its per-tet arrays (the
+/// tets, createdBy, destroyedBy) and its stepAccuracy: steps with their
+/// removed/created tets and errorBefore/errorAfter = the step accuracies
+/// (warping 0, the accuracies already hold it). buildHistoricalModel of it
+/// gives the same intervals. Throws tetviz::Error on inconsistent arrays.
+History historyOfModel(const std::vector<std::array<Id, 4>>& tets, const Id* createdBy, const Id* destroyedBy,
+  const std::vector<double>& stepAccuracy, bool refinement, double scalarRange = 0.0, double diagonal = 0.0);
 
 /// Uniform level-of-detail extraction over life intervals: built once, then
 /// every query costs O(log h + k). Queries are read-only (concurrent-safe).

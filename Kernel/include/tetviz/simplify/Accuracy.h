@@ -35,6 +35,12 @@ AccuracyReport measureAccuracy(const PointsView& points, const ScalarView& scala
   const std::vector<std::array<Id, 4>>& tets, const std::array<Id, 3>& gridDims = { { 0, 0, 0 } },
   const Monitor& monitor = silentMonitor());
 
+/// measureAccuracy, also giving each datum's error and warping (fractions,
+/// index = datum id): for checks that differ by region.
+AccuracyReport measureAccuracyPerDatum(const PointsView& points, const ScalarView& scalars,
+  const std::vector<std::array<Id, 4>>& tets, std::vector<double>& errors, std::vector<double>& warpings,
+  const std::array<Id, 3>& gridDims = { { 0, 0, 0 } }, const Monitor& monitor = silentMonitor());
+
 /// The same for an approximation with points of its own (e.g. a decimator
 /// that moves vertices, such as vtkUnstructuredGridQuadricDecimation): the
 /// data (`points`, `scalars`) are located in `approximation` (physical space)
