@@ -2,9 +2,10 @@
 // the historical multiresolution model (thesis 6.2, tvMultiresBuild): every
 // tetrahedron of a simplification history with its life interval of accuracy,
 // as a .vtu.
-// tetviz multires extract MODEL.vtu --error E [--max-tets N] -o OUT.vtu: the
-// level of detail at accuracy E % (tvMultiresExtract), or the finest within N
-// tets.
+// tetviz multires extract MODEL.vtu --error E [--focus x,y,z,r --focus-error
+// E2] [--max-tets N] -o OUT.vtu: the level of detail at accuracy E %
+// (tvMultiresExtract), E2 % inside the focus sphere (variable resolution), or
+// the finest within N tets.
 #include "tvCli.h"
 
 #include "tvMultiresBuild.h"
@@ -23,6 +24,7 @@
 #include <cmath>
 #include <memory>
 #include <sstream>
+#include <vector>
 
 namespace
 {
@@ -40,6 +42,8 @@ struct ExtractOptions
   std::string model;
   double error = 1.0;
   long long maxTets = 0;
+  std::vector<double> focus;
+  double focusError = 0.1;
   std::string out;
 };
 
@@ -108,6 +112,19 @@ void runExtract(const ExtractOptions& o)
     throw tvcli::Failure{ "--error " + std::to_string(o.error) + " out of range: a percentage in [0, 100]", 2 };
   if (o.maxTets < 0)
     throw tvcli::Failure{ "--max-tets must be >= 0", 2 };
+  if (!o.focus.empty())
+  {
+    if (o.focus.size() != 4)
+      throw tvcli::Failure{ "--focus takes x,y,z,r (4 numbers)", 2 };
+    for (double v : o.focus)
+      if (!std::isfinite(v))
+        throw tvcli::Failure{ "--focus values must be finite", 2 };
+    if (!(o.focus[3] > 0.0))
+      throw tvcli::Failure{ "--focus radius " + std::to_string(o.focus[3]) + " must be > 0", 2 };
+    if (!(o.focusError >= 0.0 && o.focusError <= 100.0))
+      throw tvcli::Failure{
+        "--focus-error " + std::to_string(o.focusError) + " out of range: a percentage in [0, 100]", 2 };
+  }
   tvcli::ReadOptions r;
   r.file = o.model;
   vtkSmartPointer<vtkDataSet> ds = tvcli::read(r);
@@ -120,6 +137,12 @@ void runExtract(const ExtractOptions& o)
   ex->SetInputData(model);
   ex->SetError(o.error);
   ex->SetMaximumNumberOfTets(static_cast<vtkIdType>(o.maxTets));
+  if (!o.focus.empty())
+  {
+    ex->SetFocusCenter(o.focus[0], o.focus[1], o.focus[2]);
+    ex->SetFocusRadius(o.focus[3]);
+    ex->SetFocusError(o.focusError);
+  }
   tvcli::run(ex, "extract");
   vtkUnstructuredGrid* out = ex->GetOutput();
   if (!o.out.empty())
@@ -134,7 +157,17 @@ void runExtract(const ExtractOptions& o)
   j["model_tetrahedra"] = model->GetNumberOfCells();
   j["extract_seconds"] = ex->GetExtractSeconds();
   std::ostringstream s;
-  s << o.model << ": level of detail at " << 100.0 * ex->GetLevelError() << " %: "
+  s << o.model << ": level of detail at " << 100.0 * ex->GetLevelError() << " %";
+  if (!o.focus.empty())
+  {
+    j["focus"] = o.focus;
+    j["requested_focus_error"] = o.focusError / 100.0;
+    j["focus_error"] = ex->GetFocusLevelError();
+    j["applied_fragments"] = ex->GetNumberOfAppliedFragments();
+    s << ", " << 100.0 * ex->GetFocusLevelError() << " % within " << o.focus[3] << " of (" << o.focus[0] << ", "
+      << o.focus[1] << ", " << o.focus[2] << ")";
+  }
+  s << ": "
     << tvcli::humanCount(out->GetNumberOfPoints()) << " vertices, " << tvcli::humanCount(out->GetNumberOfCells())
     << " tetrahedra (of " << tvcli::humanCount(model->GetNumberOfCells()) << " in the model), extracted in "
     << ex->GetExtractSeconds() << " s\n";
@@ -167,6 +200,10 @@ void setupMultires(CLI::App& app)
   extract->add_option("model", e->model, "the model (.vtu from `tetviz multires build`)")->required();
   extract->add_option("--error", e->error, "accuracy, % of the scalar range and of the diagonal (default 1)");
   extract->add_option("--max-tets", e->maxTets, "the finest level within this many tetrahedra (0: no budget)");
+  extract->add_option("--focus", e->focus, "focus sphere x,y,z,r: accuracy --focus-error inside it (variable resolution)")
+    ->delimiter(',')
+    ->expected(4);
+  extract->add_option("--focus-error", e->focusError, "accuracy inside the focus sphere, % (default 0.1)");
   extract->add_option("-o,--output", e->out, "output mesh (.vtu or .vtk)");
   extract->callback([e]() { runExtract(*e); });
 }

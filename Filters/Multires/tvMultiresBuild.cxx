@@ -230,6 +230,14 @@ int tvMultiresBuild::RequestData(vtkInformation*, vtkInformationVector** inputVe
   tvKernelBridge::addFieldValue(fd, "tvFinestError", model.finest);
   tvKernelBridge::addFieldValue(fd, "tvCoarsestError", model.coarsest);
   tvKernelBridge::addFieldValue(fd, "tvNumberOfSteps", static_cast<double>(model.numberOfSteps));
+  vtkNew<vtkDoubleArray> stepAccuracy;
+  stepAccuracy->SetName("tvStepAccuracy");
+  stepAccuracy->SetNumberOfTuples(static_cast<vtkIdType>(model.stepAccuracy.size()));
+  for (std::size_t k = 0; k < model.stepAccuracy.size(); ++k)
+  {
+    stepAccuracy->SetValue(static_cast<vtkIdType>(k), model.stepAccuracy[k]);
+  }
+  fd->AddArray(stepAccuracy);
   tvKernelBridge::addFieldValue(fd, "tvNumberOfInputPoints", static_cast<double>(n));
   tvKernelBridge::addFieldValue(fd, "tvSeconds", result.seconds);
   this->NumberOfModelTetrahedra = static_cast<vtkIdType>(tets.size() / 4);

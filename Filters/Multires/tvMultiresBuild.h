@@ -22,7 +22,10 @@
  *   scalar array's name), tvScalarRange (min, max of the scalars), tvRange
  *   (their difference, what the fractions refer to), tvDiagonal,
  *   tvFinestError, tvCoarsestError (fractions), tvNumberOfSteps,
- *   tvNumberOfInputPoints, tvSeconds.
+ *   tvNumberOfInputPoints, tvSeconds, tvStepAccuracy (numberOfSteps + 1
+ *   values: the measured accuracy before the first step, 0 for a decimation,
+ *   then after each step; what the variable-resolution extraction of
+ *   tvMultiresExtract bounds each tet's error by).
  * Refinement of a grid with coincident points (Blunt Fin) gives tets of zero
  * physical volume; they are left out of the model (with a warning), as
  * tvTetraRefine does.

@@ -4,6 +4,7 @@
 #include "tvKernelBridgeInternal.h"
 
 #include "tetviz/multires/HistoricalModel.h"
+#include "tetviz/multires/SelectiveRefinement.h"
 
 #include <vtkCellData.h>
 #include <vtkDataArray.h>
@@ -14,6 +15,7 @@
 #include <vtkObjectFactory.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
+#include <vtkStringArray.h>
 #include <vtkUnstructuredGrid.h>
 
 #include <chrono>
@@ -32,7 +34,64 @@ struct tvMultiresExtract::Cache
   tetviz::LevelOfDetail lod;
   std::vector<tetviz::Id> newId; // -1, or the output id of a model point (reset after each use)
   std::vector<tetviz::Id> ids, used, tets;
+  // variable resolution, built on the first focus request
+  std::unique_ptr<tetviz::FragmentDag> dag;
+  std::unique_ptr<tetviz::SelectiveRefinement> selective;
 };
+
+namespace
+{
+std::vector<tetviz::Id> idValues(vtkDataArray* a)
+{
+  std::vector<tetviz::Id> v(static_cast<std::size_t>(a->GetNumberOfTuples()));
+  for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i)
+  {
+    v[i] = static_cast<tetviz::Id>(a->GetComponent(i, 0));
+  }
+  return v;
+}
+
+/// The focus acceptance: fine for a tet inside the sphere, coarse for one
+/// outside it (the tet's box misses the sphere), the smaller of the two for
+/// the others.
+struct FocusThreshold
+{
+  const tetviz::PointsView* points;
+  const tetviz::TetsView* tets;
+  double c[3];
+  double r2;
+  double fine, coarse, crossing;
+  double operator()(tetviz::Id t) const
+  {
+    const tetviz::Id* v = (*tets)[t];
+    bool inside = true;
+    double lo[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL }, hi[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
+    for (int k = 0; k < 4; ++k)
+    {
+      const auto p = (*points)[v[k]];
+      double d2 = 0.0;
+      for (int j = 0; j < 3; ++j)
+      {
+        d2 += (p[j] - c[j]) * (p[j] - c[j]);
+        lo[j] = std::min(lo[j], p[j]);
+        hi[j] = std::max(hi[j], p[j]);
+      }
+      inside = inside && d2 <= r2;
+    }
+    if (inside)
+    {
+      return fine;
+    }
+    double d2 = 0.0;
+    for (int j = 0; j < 3; ++j)
+    {
+      const double d = std::max(std::max(lo[j] - c[j], c[j] - hi[j]), 0.0);
+      d2 += d * d;
+    }
+    return d2 > r2 ? coarse : crossing;
+  }
+};
+} // namespace
 
 tvMultiresExtract::tvMultiresExtract()
   : State(new Cache)
@@ -46,6 +105,19 @@ void tvMultiresExtract::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Error: " << this->Error << " %\n";
   os << indent << "MaximumNumberOfTets: " << this->MaximumNumberOfTets << "\n";
+  os << indent << "Focus: " << (this->Focus ? "on" : "off") << " center (" << this->FocusCenter[0] << ", "
+     << this->FocusCenter[1] << ", " << this->FocusCenter[2] << ") radius " << this->FocusRadius << " error "
+     << this->FocusError << " %\n";
+}
+
+void tvMultiresExtract::SetFocusRadius(double r)
+{
+  if (this->FocusRadius != r || !this->Focus)
+  {
+    this->FocusRadius = r;
+    this->Focus = 1;
+    this->Modified();
+  }
 }
 
 int tvMultiresExtract::FillInputPortInformation(int, vtkInformation* info)
@@ -59,7 +131,8 @@ int tvMultiresExtract::RequestData(
 {
   vtkUnstructuredGrid* input = vtkUnstructuredGrid::GetData(inputVector[0]);
   vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outputVector);
-  this->LevelError = this->ExtractSeconds = 0.0;
+  this->LevelError = this->FocusLevelError = this->ExtractSeconds = 0.0;
+  this->NumberOfAppliedFragments = 0;
   this->NumberOfOutputTetrahedra = this->NumberOfOutputVertices = 0;
   if (!input || !output)
   {
@@ -76,6 +149,25 @@ int tvMultiresExtract::RequestData(
     vtkErrorMacro("tvMultiresExtract: MaximumNumberOfTets " << this->MaximumNumberOfTets << " < 0");
     return 0;
   }
+  if (this->Focus)
+  {
+    if (!(this->FocusRadius > 0.0) || !std::isfinite(this->FocusRadius))
+    {
+      vtkErrorMacro("tvMultiresExtract: focus radius " << this->FocusRadius << " must be > 0");
+      return 0;
+    }
+    if (!(this->FocusError >= 0.0 && this->FocusError <= 100.0))
+    {
+      vtkErrorMacro("tvMultiresExtract: focus accuracy " << this->FocusError << " % out of range [0, 100]");
+      return 0;
+    }
+    if (!std::isfinite(this->FocusCenter[0]) || !std::isfinite(this->FocusCenter[1]) ||
+      !std::isfinite(this->FocusCenter[2]))
+    {
+      vtkErrorMacro("tvMultiresExtract: focus center is not finite");
+      return 0;
+    }
+  }
   Cache& c = *this->State;
   vtkDataArray* born = input->GetCellData()->GetArray("tvBorn");
   vtkDataArray* dies = input->GetCellData()->GetArray("tvDies");
@@ -85,6 +177,8 @@ int tvMultiresExtract::RequestData(
   {
     c.input = nullptr;
     c.lod.clear();
+    c.selective.reset();
+    c.dag.reset();
     if (!born || !dies || born->GetNumberOfTuples() != input->GetNumberOfCells() ||
       dies->GetNumberOfTuples() != input->GetNumberOfCells())
     {
@@ -130,22 +224,89 @@ int tvMultiresExtract::RequestData(
     ++this->NumberOfSearchStructureBuilds;
   }
 
+  if (this->Focus && !c.dag)
+  {
+    vtkDataArray* createdBy = input->GetCellData()->GetArray("tvCreatedBy");
+    vtkDataArray* destroyedBy = input->GetCellData()->GetArray("tvDestroyedBy");
+    vtkDataArray* steps = vtkDataArray::SafeDownCast(input->GetFieldData()->GetAbstractArray("tvStepAccuracy"));
+    auto* method = vtkStringArray::SafeDownCast(input->GetFieldData()->GetAbstractArray("tvMultiresMethod"));
+    if (!createdBy || !destroyedBy || !steps || !method || method->GetNumberOfValues() < 1 ||
+      createdBy->GetNumberOfTuples() != input->GetNumberOfCells() ||
+      destroyedBy->GetNumberOfTuples() != input->GetNumberOfCells())
+    {
+      vtkErrorMacro("tvMultiresExtract: a focus extraction needs the model's history (tvCreatedBy, tvDestroyedBy cell "
+                    "arrays, tvStepAccuracy and tvMultiresMethod field data); rebuild the model with tvMultiresBuild");
+      return 0;
+    }
+    const std::string how = method->GetValue(0);
+    if (how != "refine" && how != "decimate")
+    {
+      vtkErrorMacro("tvMultiresExtract: unknown tvMultiresMethod '" << how << "'");
+      return 0;
+    }
+    std::vector<double> acc(static_cast<std::size_t>(steps->GetNumberOfTuples()));
+    for (vtkIdType k = 0; k < steps->GetNumberOfTuples(); ++k)
+    {
+      acc[k] = steps->GetComponent(k, 0);
+    }
+    const std::vector<tetviz::Id> cb = idValues(createdBy), db = idValues(destroyedBy);
+    const auto status = tvKernelBridge::runKernel(this, "tvMultiresExtract", [&]() {
+      c.dag.reset(new tetviz::FragmentDag(
+        tetviz::buildFragmentDag(cb.data(), db.data(), static_cast<tetviz::Id>(cb.size()), acc, how == "refine")));
+      c.selective.reset(new tetviz::SelectiveRefinement(*c.dag));
+    });
+    if (status != tvKernelBridge::KernelStatus::Ok)
+    {
+      c.dag.reset();
+      return 0;
+    }
+    ++this->NumberOfSearchStructureBuilds;
+  }
+
   const auto start = std::chrono::steady_clock::now();
   double mu = this->Error / 100.0;
-  if (this->MaximumNumberOfTets > 0)
+  double focusMu = this->FocusError / 100.0;
+  if (this->Focus)
   {
-    double budget = 0.0;
-    const auto status = tvKernelBridge::runKernel(
-      this, "tvMultiresExtract", [&]() { budget = c.lod.finestWithin(this->MaximumNumberOfTets); });
+    FocusThreshold thr{ &c.bridge.view.points, &c.bridge.view.tets,
+      { this->FocusCenter[0], this->FocusCenter[1], this->FocusCenter[2] }, this->FocusRadius * this->FocusRadius,
+      focusMu, mu, std::min(focusMu, mu) };
+    double raise = 0.0;
+    const auto status = tvKernelBridge::runKernel(this, "tvMultiresExtract", [&]() {
+      if (this->MaximumNumberOfTets > 0)
+      {
+        raise = c.selective->extractWithin(thr, this->MaximumNumberOfTets, c.ids);
+      }
+      else
+      {
+        c.selective->extract(thr, c.ids);
+      }
+    });
     if (status != tvKernelBridge::KernelStatus::Ok)
     {
       return 0;
     }
-    mu = std::max(mu, budget);
+    mu = std::max(mu, raise);
+    focusMu = std::max(focusMu, raise);
+    this->NumberOfAppliedFragments = c.selective->appliedFragments();
+  }
+  else
+  {
+    if (this->MaximumNumberOfTets > 0)
+    {
+      double budget = 0.0;
+      const auto status = tvKernelBridge::runKernel(
+        this, "tvMultiresExtract", [&]() { budget = c.lod.finestWithin(this->MaximumNumberOfTets); });
+      if (status != tvKernelBridge::KernelStatus::Ok)
+      {
+        return 0;
+      }
+      mu = std::max(mu, budget);
+    }
+    c.ids.clear();
+    c.lod.visit(mu, [&c](const tetviz::Id* ids, tetviz::Id k) { c.ids.insert(c.ids.end(), ids, ids + k); });
   }
   const tetviz::TetsView& modelTets = c.bridge.view.tets;
-  c.ids.clear();
-  c.lod.visit(mu, [&c](const tetviz::Id* ids, tetviz::Id k) { c.ids.insert(c.ids.end(), ids, ids + k); });
   const std::size_t k = c.ids.size();
   c.tets.resize(4 * k);
   c.used.clear();
@@ -180,9 +341,14 @@ int tvMultiresExtract::RequestData(
   vtkFieldData* fd = output->GetFieldData();
   tvKernelBridge::addFieldValue(fd, "tvError", mu);
   tvKernelBridge::addFieldValue(fd, "tvErrorPercent", 100.0 * mu);
+  if (this->Focus)
+  {
+    tvKernelBridge::addFieldValue(fd, "tvFocusError", focusMu);
+  }
   tvKernelBridge::addFieldValue(fd, "tvNumberOfVertices", static_cast<double>(nu));
   tvKernelBridge::addFieldValue(fd, "tvNumberOfTetrahedra", static_cast<double>(k));
   this->LevelError = mu;
+  this->FocusLevelError = this->Focus ? focusMu : 0.0;
   this->NumberOfOutputTetrahedra = static_cast<vtkIdType>(k);
   this->NumberOfOutputVertices = nu;
   this->UpdateProgress(1.0);

@@ -17,8 +17,23 @@
  * The output's point array tvModelPoint is the model point (= input point of
  * the build) of each output point.
  *
- * Field data of the output: tvError (the accuracy of the level, fraction),
- * tvErrorPercent, tvNumberOfVertices, tvNumberOfTetrahedra.
+ * Variable resolution (thesis 6.3): with a focus sphere (SetFocusCenter,
+ * SetFocusRadius, SetFocusError) the output is the selective refinement of
+ * the model's fragment DAG (tetviz::SelectiveRefinement): from the coarsest
+ * mesh, every tet whose error bound exceeds its threshold has the fragment
+ * that refines it applied, with the fragments that one depends on, so the
+ * mesh is always conforming. Threshold of a tet: FocusError inside the
+ * sphere, Error outside it, the smaller one for a tet crossing the sphere's
+ * surface; so every datum inside the sphere is within FocusError and every
+ * other within Error (a tet's error bound: the smallest measured accuracy
+ * of the history's meshes that contain it, from the model's tvStepAccuracy).
+ * The DAG is built on the first focus request and kept, as the interval
+ * tree is. A focus extraction needs the model's tvCreatedBy, tvDestroyedBy
+ * and tvStepAccuracy arrays (tvMultiresBuild writes them).
+ *
+ * Field data of the output: tvError (the accuracy of the level, fraction;
+ * outside the focus for a focus extraction), tvErrorPercent, tvFocusError
+ * (focus extractions), tvNumberOfVertices, tvNumberOfTetrahedra.
  */
 #ifndef tvMultiresExtract_h
 #define tvMultiresExtract_h
@@ -45,9 +60,28 @@ public:
 
   ///@{
   /// Tet budget: when > 0, the level is the finest one within that many
-  /// tets (and not finer than Error). Default 0: no budget.
+  /// tets (and not finer than Error). With a focus: both accuracies are
+  /// raised to at least m, the smallest of the model's step accuracies for
+  /// which the selective refinement fits (a binary search; the next smaller
+  /// one does not fit). Default 0: no budget.
   vtkSetMacro(MaximumNumberOfTets, vtkIdType);
   vtkGetMacro(MaximumNumberOfTets, vtkIdType);
+  ///@}
+
+  ///@{
+  /// Focus sphere (variable resolution): center, radius (> 0, model
+  /// coordinates) and the accuracy inside it (percent, [0, 100], default
+  /// 0.1). Setting the radius turns the focus on (FocusOff: uniform levels
+  /// again).
+  vtkSetVector3Macro(FocusCenter, double);
+  vtkGetVector3Macro(FocusCenter, double);
+  virtual void SetFocusRadius(double r);
+  vtkGetMacro(FocusRadius, double);
+  vtkSetMacro(FocusError, double);
+  vtkGetMacro(FocusError, double);
+  vtkSetMacro(Focus, vtkTypeBool);
+  vtkGetMacro(Focus, vtkTypeBool);
+  vtkBooleanMacro(Focus, vtkTypeBool);
   ///@}
 
   ///@{
@@ -55,6 +89,8 @@ public:
   /// size, the seconds of the query + copy, and how many times the search
   /// structure was built so far.
   double GetLevelError() const { return this->LevelError; }
+  double GetFocusLevelError() const { return this->FocusLevelError; }
+  vtkIdType GetNumberOfAppliedFragments() const { return this->NumberOfAppliedFragments; }
   vtkIdType GetNumberOfOutputTetrahedra() const { return this->NumberOfOutputTetrahedra; }
   vtkIdType GetNumberOfOutputVertices() const { return this->NumberOfOutputVertices; }
   double GetExtractSeconds() const { return this->ExtractSeconds; }
@@ -70,7 +106,13 @@ protected:
 
   double Error = 1.0;
   vtkIdType MaximumNumberOfTets = 0;
+  double FocusCenter[3] = { 0.0, 0.0, 0.0 };
+  double FocusRadius = 0.0;
+  double FocusError = 0.1;
+  vtkTypeBool Focus = 0;
   double LevelError = 0.0;
+  double FocusLevelError = 0.0;
+  vtkIdType NumberOfAppliedFragments = 0;
   vtkIdType NumberOfOutputTetrahedra = 0;
   vtkIdType NumberOfOutputVertices = 0;
   double ExtractSeconds = 0.0;

@@ -74,6 +74,28 @@ with tempfile.TemporaryDirectory() as tmp:
             previous = x["tetrahedra"]
         check(previous < b["model_tetrahedra"], "the coarsest level is the whole model")
         print("PASS", b["model_tetrahedra"], previous)
+    elif CASE == "focus":
+        jrun("multires", "build", C60, "-o", model, "--limit", "0.5")
+        fine = jrun("multires", "extract", model, "--error", "0.5")["tetrahedra"]
+        coarse = jrun("multires", "extract", model, "--error", "4")["tetrahedra"]
+        out = os.path.join(tmp, "focus.vtu")
+        x = jrun("multires", "extract", model, "--error", "4", "--focus", "15,15,15,6", "--focus-error", "0.5",
+                 "-o", out)
+        check(coarse < x["tetrahedra"] < fine, f"focus {x['tetrahedra']} tets, uniform 4 %: {coarse}, 0.5 %: {fine}")
+        check(x["focus_error"] == 0.005 and x["error"] == 0.04, f"accuracies {x}")
+        check(x["applied_fragments"] > 0 and os.path.getsize(out) > 0, f"{x}")
+        budget = (x["tetrahedra"] + coarse) // 2
+        y = jrun("multires", "extract", model, "--error", "4", "--focus", "15,15,15,6", "--focus-error", "0.5",
+                 "--max-tets", str(budget))
+        check(0 < y["tetrahedra"] <= budget and y["focus_error"] > 0.005, f"budget {budget}: {y}")
+        se = one_error_line(("multires", "extract", model, "--focus", "15,15,15,0"), 2)
+        check("radius" in se, se)
+        one_error_line(("multires", "extract", model, "--focus", "15,15,15,-2"), 2)
+        se = one_error_line(("multires", "extract", model, "--focus", "15,15,15,6", "--focus-error", "101"), 2)
+        check("out of range" in se, se)
+        c, so, se = run("multires", "extract", model, "--focus", "15,15,6")  # the option parser
+        check(c == 2 and "--focus" in se, f"--focus with 3 numbers exited {c}: {se.strip()}")
+        print("PASS", coarse, x["tetrahedra"], fine, y["tetrahedra"])
     elif CASE == "errors":
         jrun("multires", "build", C60, "-o", model, "--limit", "4")
         se = one_error_line(("multires", "extract", model, "--error", "101"), 2)

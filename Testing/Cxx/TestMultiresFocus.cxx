@@ -1,0 +1,310 @@
+// tvMultiresExtract's variable resolution (thesis 6.3) on a synthetic 13^3
+// image (refinement model) and its tetrahedralization (decimation model),
+// written to .vtu and read back: a focus extraction is conforming (every
+// face in at most two tets, every boundary edge in exactly two boundary
+// faces, positive tets filling the domain's volume for refinement), every
+// datum inside the sphere is within the focus accuracy and every other within
+// the uniform one (measured at every datum, tetviz::measureAccuracyPerDatum),
+// it has fewer tets than the uniform fine level and more than the coarse one;
+// with a budget the output fits; the DAG is built once across calls; a focus
+// radius <= 0, a focus accuracy out of range and a model without its history
+// arrays are one clear error each.
+#include "tvTestData.h"
+#include "tvTestMeshes.h"
+#include "tvTestMessages.h"
+
+#include "tvMultiresBuild.h"
+#include "tvMultiresExtract.h"
+
+#include <vtkCellData.h>
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
+#include <vtkImageData.h>
+#include <vtkPointData.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkXMLUnstructuredGridReader.h>
+#include <vtkXMLUnstructuredGridWriter.h>
+
+#include "tetviz/simplify/Accuracy.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+#include <vector>
+
+namespace
+{
+vtkSmartPointer<vtkImageData> image(int n)
+{
+  auto img = vtkSmartPointer<vtkImageData>::New();
+  img->SetDimensions(n, n, n);
+  img->SetSpacing(1.0 / (n - 1), 1.0 / (n - 1), 1.0 / (n - 1));
+  vtkNew<vtkDoubleArray> f;
+  f->SetName("f");
+  for (vtkIdType i = 0; i < img->GetNumberOfPoints(); ++i)
+  {
+    double p[3];
+    img->GetPoint(i, p);
+    f->InsertNextValue(std::sin(3.0 * p[0]) * std::cos(2.0 * p[1]) + 0.5 * p[2] * p[2] + 0.3 * p[0] * p[1]);
+  }
+  img->GetPointData()->SetScalars(f);
+  return img;
+}
+
+vtkSmartPointer<vtkUnstructuredGrid> throughFile(vtkUnstructuredGrid* g, const std::string& name)
+{
+  const std::string file = tvtest::outputDir() + "/" + name;
+  vtkNew<vtkXMLUnstructuredGridWriter> w;
+  w->SetInputData(g);
+  w->SetFileName(file.c_str());
+  EXPECT_EQ(w->Write(), 1);
+  vtkNew<vtkXMLUnstructuredGridReader> r;
+  r->SetFileName(file.c_str());
+  r->Update();
+  auto out = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  out->ShallowCopy(r->GetOutput());
+  return out;
+}
+
+using Tets = std::vector<std::array<tetviz::Id, 4>>;
+
+/// The output's tets over model (= input) point ids.
+Tets modelTets(vtkUnstructuredGrid* level)
+{
+  vtkDataArray* ids = level->GetPointData()->GetArray("tvModelPoint");
+  EXPECT_NE(ids, nullptr);
+  Tets tets;
+  if (!ids)
+    return tets;
+  for (vtkIdType c = 0; c < level->GetNumberOfCells(); ++c)
+  {
+    vtkIdType n;
+    const vtkIdType* p;
+    level->GetCellPoints(c, n, p);
+    EXPECT_EQ(n, 4);
+    std::array<tetviz::Id, 4> t;
+    for (int k = 0; k < 4; ++k)
+      t[k] = static_cast<tetviz::Id>(ids->GetTuple1(p[k]));
+    tets.push_back(t);
+  }
+  return tets;
+}
+
+/// Conforming: positive tets; each face in one or two tets; the boundary
+/// faces closed (each of their edges in exactly two); volume (when > 0).
+void expectConforming(const Tets& tets, const std::vector<double>& xyz, double volume)
+{
+  std::map<std::array<tetviz::Id, 3>, int> faces;
+  double total = 0;
+  for (const auto& t : tets)
+  {
+    const double* a = &xyz[3 * t[0]];
+    double e[3][3];
+    for (int k = 0; k < 3; ++k)
+      for (int j = 0; j < 3; ++j)
+        e[k][j] = xyz[3 * t[k + 1] + j] - a[j];
+    const double det = e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) -
+      e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0]) + e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0]);
+    EXPECT_GT(det, 0.0);
+    total += det / 6.0;
+    static const int F[4][3] = { { 1, 2, 3 }, { 0, 3, 2 }, { 0, 1, 3 }, { 0, 2, 1 } };
+    for (const auto& f : F)
+    {
+      std::array<tetviz::Id, 3> key{ t[f[0]], t[f[1]], t[f[2]] };
+      std::sort(key.begin(), key.end());
+      ++faces[key];
+    }
+  }
+  std::map<std::pair<tetviz::Id, tetviz::Id>, int> edges;
+  for (const auto& f : faces)
+  {
+    EXPECT_LE(f.second, 2) << "face in more than two tets";
+    if (f.second == 1)
+      for (int k = 0; k < 3; ++k)
+      {
+        const tetviz::Id a = f.first[k], b = f.first[(k + 1) % 3];
+        ++edges[{ std::min(a, b), std::max(a, b) }];
+      }
+  }
+  EXPECT_FALSE(edges.empty());
+  for (const auto& e : edges)
+    EXPECT_EQ(e.second, 2) << "boundary edge " << e.first.first << "-" << e.first.second;
+  if (volume > 0)
+    EXPECT_NEAR(total, volume, 1e-9);
+}
+
+struct Data
+{
+  std::vector<double> xyz, f;
+};
+
+Data dataOf(vtkDataSet* d)
+{
+  Data out;
+  out.xyz.resize(3 * d->GetNumberOfPoints());
+  out.f.resize(d->GetNumberOfPoints());
+  for (vtkIdType i = 0; i < d->GetNumberOfPoints(); ++i)
+  {
+    d->GetPoint(i, out.xyz.data() + 3 * i);
+    out.f[i] = d->GetPointData()->GetScalars()->GetTuple1(i);
+  }
+  return out;
+}
+
+/// Worst error/warping at the data inside and outside the sphere.
+void worst(const Data& d, const Tets& tets, const double c[3], double r, double& in, double& out)
+{
+  const tetviz::Id n = static_cast<tetviz::Id>(d.f.size());
+  std::vector<double> err, warp;
+  tetviz::measureAccuracyPerDatum(
+    tetviz::PointsView(d.xyz.data(), n), tetviz::ScalarView(d.f.data(), n), tets, err, warp);
+  in = out = 0;
+  for (tetviz::Id i = 0; i < n; ++i)
+  {
+    const double* p = &d.xyz[3 * i];
+    const double d2 = (p[0] - c[0]) * (p[0] - c[0]) + (p[1] - c[1]) * (p[1] - c[1]) + (p[2] - c[2]) * (p[2] - c[2]);
+    double& w = d2 <= r * r ? in : out;
+    w = std::max({ w, err[i], warp[i] });
+  }
+}
+
+/// The filter's own errors (not the executive's "returned failure").
+int ownErrors(const tvtest::Messages& log)
+{
+  return static_cast<int>(std::count_if(log.Errors.begin(), log.Errors.end(),
+    [](const std::string& e) { return e.find("returned failure") == std::string::npos; }));
+}
+
+void checkFocus(vtkUnstructuredGrid* model, const Data& data, double volume, double fine, double coarse)
+{
+  vtkNew<tvMultiresExtract> ex;
+  ex->SetInputData(model);
+  const double c[3] = { 0.3, 0.4, 0.5 };
+  const double r = 0.3;
+  ex->SetError(100 * fine);
+  ex->Update();
+  const vtkIdType uniformFine = ex->GetNumberOfOutputTetrahedra();
+  ex->SetError(100 * coarse);
+  ex->Update();
+  const vtkIdType uniformCoarse = ex->GetNumberOfOutputTetrahedra();
+  double coarseIn, coarseOut;
+  worst(data, modelTets(ex->GetOutput()), c, r, coarseIn, coarseOut);
+  EXPECT_GT(coarseIn, fine) << "the coarse level is already fine inside: the test would prove nothing";
+
+  ex->SetFocusCenter(c[0], c[1], c[2]);
+  ex->SetFocusRadius(r);
+  ex->SetFocusError(100 * fine);
+  ex->Update();
+  vtkUnstructuredGrid* level = ex->GetOutput();
+  const Tets tets = modelTets(level);
+  ASSERT_FALSE(tets.empty());
+  expectConforming(tets, data.xyz, volume);
+  double in, out;
+  worst(data, tets, c, r, in, out);
+  EXPECT_LE(in, fine + 1e-12);
+  EXPECT_LE(out, coarse + 1e-12);
+  const vtkIdType k = ex->GetNumberOfOutputTetrahedra();
+  EXPECT_LT(k, uniformFine);
+  EXPECT_GT(k, uniformCoarse);
+  EXPECT_GT(ex->GetNumberOfAppliedFragments(), 0);
+  EXPECT_EQ(ex->GetFocusLevelError(), fine);
+  EXPECT_NE(level->GetFieldData()->GetArray("tvFocusError"), nullptr);
+  std::printf("focus extraction: %lld tets (uniform %g %%: %lld, %g %%: %lld), worst inside %g, outside %g\n",
+    static_cast<long long>(k), 100 * fine, static_cast<long long>(uniformFine), 100 * coarse,
+    static_cast<long long>(uniformCoarse), in, out);
+
+  // the center moves: the DAG is kept (one build for the tree, one for the DAG)
+  ex->SetFocusCenter(0.7, 0.6, 0.5);
+  ex->Update();
+  expectConforming(modelTets(ex->GetOutput()), data.xyz, volume);
+  EXPECT_EQ(ex->GetNumberOfSearchStructureBuilds(), 2);
+
+  // budget: fits, and coarsens (a raised accuracy) only when it must
+  ex->SetFocusCenter(c[0], c[1], c[2]);
+  for (vtkIdType n : { (k + uniformCoarse) / 2, k })
+  {
+    ex->SetMaximumNumberOfTets(n);
+    ex->Update();
+    EXPECT_LE(ex->GetNumberOfOutputTetrahedra(), n);
+    EXPECT_GT(ex->GetNumberOfOutputTetrahedra(), 0);
+    expectConforming(modelTets(ex->GetOutput()), data.xyz, volume);
+    if (n == k)
+      EXPECT_EQ(ex->GetNumberOfOutputTetrahedra(), k);
+    else
+      EXPECT_GT(ex->GetFocusLevelError(), fine);
+  }
+}
+} // namespace
+
+TEST(MultiresFocus, RefinementModelFocusIsConformingAndWithinBothBounds)
+{
+  auto img = image(13);
+  vtkNew<tvMultiresBuild> build;
+  build->SetInputData(img);
+  build->Update();
+  auto model = throughFile(build->GetOutput(), "multires_focus_refine.vtu");
+  ASSERT_NE(model->GetFieldData()->GetArray("tvStepAccuracy"), nullptr);
+  checkFocus(model, dataOf(img), 1.0, 0.003, 0.06);
+}
+
+TEST(MultiresFocus, DecimationModelFocusIsConformingAndWithinBothBounds)
+{
+  auto mesh = tvtest::tetrahedralize(image(9), 6);
+  vtkNew<tvMultiresBuild> build;
+  build->SetInputData(mesh);
+  build->SetMethodToDecimate();
+  build->SetLimitError(10.0);
+  build->Update();
+  auto model = throughFile(build->GetOutput(), "multires_focus_decimate.vtu");
+  checkFocus(model, dataOf(mesh), -1.0, 0.003, 0.06);
+}
+
+TEST(MultiresFocus, BadFocusIsAnError)
+{
+  auto img = image(7);
+  vtkNew<tvMultiresBuild> build;
+  build->SetInputData(img);
+  build->Update();
+  auto model = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  model->DeepCopy(build->GetOutput());
+  vtkNew<tvMultiresExtract> ex;
+  ex->SetInputData(model);
+  tvtest::Messages* log = tvtest::Messages::New();
+  log->observe(ex);
+  ex->SetFocusCenter(0.5, 0.5, 0.5);
+  for (double r : { 0.0, -1.0 })
+  {
+    ex->SetFocusRadius(r);
+    ex->Update();
+    EXPECT_TRUE(log->hasError("focus radius")) << log->all();
+    EXPECT_EQ(ownErrors(*log), 1) << log->all();
+    log->Errors.clear();
+  }
+  ex->SetFocusRadius(0.2);
+  for (double e : { -0.5, 101.0 })
+  {
+    ex->SetFocusError(e);
+    ex->Update();
+    EXPECT_TRUE(log->hasError("focus accuracy")) << log->all();
+    EXPECT_EQ(ownErrors(*log), 1) << log->all();
+    log->Errors.clear();
+  }
+  ex->SetFocusError(0.5);
+  ex->Update();
+  EXPECT_TRUE(log->Errors.empty()) << log->all();
+  EXPECT_GT(ex->GetNumberOfOutputTetrahedra(), 0);
+  // a model without its history arrays: a uniform level still works, a focus does not
+  model->GetFieldData()->RemoveArray("tvStepAccuracy");
+  model->Modified();
+  ex->FocusOff();
+  ex->Update();
+  EXPECT_TRUE(log->Errors.empty()) << log->all();
+  ex->FocusOn();
+  ex->Update();
+  EXPECT_TRUE(log->hasError("needs the model's history")) << log->all();
+  EXPECT_EQ(ownErrors(*log), 1) << log->all();
+  log->Delete();
+}
