@@ -10,6 +10,8 @@
 
 #include "tvMultiresBuild.h"
 #include "tvMultiresExtract.h"
+#include "tvMultiresModelReader.h"
+#include "tvMultiresModelWriter.h"
 
 #include "tetviz/Core.h"
 
@@ -53,6 +55,23 @@ long long fileSize(const std::string& f)
   return ::stat(f.c_str(), &s) == 0 ? static_cast<long long>(s.st_size) : -1;
 }
 
+bool isStream(const std::string& f)
+{
+  const std::string ext = ".tvstream";
+  return f.size() >= ext.size() && f.compare(f.size() - ext.size(), ext.size(), ext) == 0;
+}
+
+/// A model written as a progressive stream (docs/MULTIRES_STREAM.md), atomically.
+long long writeStream(vtkUnstructuredGrid* model, const std::string& file)
+{
+  vtkNew<tvMultiresModelWriter> w;
+  w->SetInputData(model);
+  w->SetFileName(file.c_str());
+  if (w->Write() != 1 || w->GetBytesWritten() == 0)
+    throw tvcli::Failure{ "cannot write the stream " + file, 4 };
+  return static_cast<long long>(w->GetBytesWritten());
+}
+
 double fieldValue(vtkDataSet* g, const char* name)
 {
   vtkDataArray* a = vtkDataArray::SafeDownCast(g->GetFieldData()->GetAbstractArray(name));
@@ -84,7 +103,10 @@ void runBuild(const BuildOptions& o)
   tvcli::run(b, o.method == "refine" ? "refine" : "decimate");
   const double seconds = timer.seconds();
   vtkUnstructuredGrid* model = b->GetOutput();
-  tvcli::write(model, o.out);
+  if (isStream(o.out))
+    writeStream(model, o.out);
+  else
+    tvcli::write(model, o.out);
   tvcli::json j;
   j["input"] = o.read.file;
   j["method"] = o.method;
@@ -125,9 +147,27 @@ void runExtract(const ExtractOptions& o)
       throw tvcli::Failure{
         "--focus-error " + std::to_string(o.focusError) + " out of range: a percentage in [0, 100]", 2 };
   }
-  tvcli::ReadOptions r;
-  r.file = o.model;
-  vtkSmartPointer<vtkDataSet> ds = tvcli::read(r);
+  vtkSmartPointer<vtkDataSet> ds;
+  bool complete = true;
+  long long fragments = -1;
+  if (isStream(o.model))
+  {
+    struct stat st;
+    if (::stat(o.model.c_str(), &st) != 0)
+      throw tvcli::Failure{ "cannot open " + o.model, 3 };
+    vtkNew<tvMultiresModelReader> reader;
+    reader->SetFileName(o.model.c_str());
+    tvcli::run(reader, "read");
+    ds = reader->GetOutput();
+    complete = reader->GetComplete();
+    fragments = reader->GetNumberOfFragmentsRead();
+  }
+  else
+  {
+    tvcli::ReadOptions r;
+    r.file = o.model;
+    ds = tvcli::read(r);
+  }
   auto* model = vtkUnstructuredGrid::SafeDownCast(ds);
   if (!model || !model->GetCellData()->GetArray("tvBorn") || !model->GetCellData()->GetArray("tvDies"))
     throw tvcli::Failure{ o.model + " is not a multiresolution model (no tvBorn/tvDies cell arrays; make one with "
@@ -156,6 +196,11 @@ void runExtract(const ExtractOptions& o)
   j["tetrahedra"] = out->GetNumberOfCells();
   j["model_tetrahedra"] = model->GetNumberOfCells();
   j["extract_seconds"] = ex->GetExtractSeconds();
+  if (fragments >= 0)
+  {
+    j["stream_complete"] = complete;
+    j["stream_fragments"] = fragments;
+  }
   std::ostringstream s;
   s << o.model << ": level of detail at " << 100.0 * ex->GetLevelError() << " %";
   if (!o.focus.empty())
@@ -192,12 +237,12 @@ void setupMultires(CLI::App& app)
     "where the history stops, %: refine, the finest accuracy (default 0); decimate, the coarsest (default 4)");
   build->add_option("--tets-per-hex", b->tetsPerHex, "decimate: 5 or 6 tetrahedra per hexahedron of a grid input")
     ->check(CLI::IsMember({ 5, 6 }));
-  build->add_option("-o,--output", b->out, "the model (.vtu)")->required();
+  build->add_option("-o,--output", b->out, "the model (.vtu; .tvstream: the progressive stream)")->required();
   build->callback([b]() { runBuild(*b); });
 
   auto e = std::make_shared<ExtractOptions>();
   CLI::App* extract = app.add_subcommand("extract", "a level of detail of a model (tvMultiresExtract)");
-  extract->add_option("model", e->model, "the model (.vtu from `tetviz multires build`)")->required();
+  extract->add_option("model", e->model, "the model (.vtu or .tvstream from `tetviz multires build`)")->required();
   extract->add_option("--error", e->error, "accuracy, % of the scalar range and of the diagonal (default 1)");
   extract->add_option("--max-tets", e->maxTets, "the finest level within this many tetrahedra (0: no budget)");
   extract->add_option("--focus", e->focus, "focus sphere x,y,z,r: accuracy --focus-error inside it (variable resolution)")

@@ -2,6 +2,7 @@
 #include "tvMultiresBuild.h"
 
 #include "tvKernelBridgeInternal.h"
+#include "tvMultiresModelInternal.h"
 
 #include "tetviz/mesh/Geometry.h"
 #include "tetviz/multires/HistoricalModel.h"
@@ -49,16 +50,6 @@ int tvMultiresBuild::FillInputPortInformation(int, vtkInformation* info)
   return 1;
 }
 
-namespace
-{
-void addString(vtkFieldData* fd, const char* name, const char* v)
-{
-  vtkNew<vtkStringArray> a;
-  a->SetName(name);
-  a->InsertNextValue(v);
-  fd->AddArray(a);
-}
-} // namespace
 
 int tvMultiresBuild::RequestData(vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
@@ -171,28 +162,16 @@ int tvMultiresBuild::RequestData(vtkInformation*, vtkInformationVector** inputVe
 
   // The model: every input point, every tet of the history but the flat ones.
   const tetviz::Id nt = model.numberOfTets();
-  std::vector<tetviz::Id> tets;
-  tets.reserve(static_cast<std::size_t>(4 * nt));
-  vtkNew<vtkDoubleArray> born, dies;
-  vtkNew<vtkIdTypeArray> createdBy, destroyedBy;
-  born->SetName("tvBorn");
-  dies->SetName("tvDies");
-  createdBy->SetName("tvCreatedBy");
-  destroyedBy->SetName("tvDestroyedBy");
+  std::vector<char> keep(static_cast<std::size_t>(nt), 1);
   vtkIdType flat = 0;
-  for (tetviz::Id t = 0; t < nt; ++t)
+  for (tetviz::Id t = 0; t < nt && refine; ++t)
   {
     const auto& c = model.tets[t];
-    if (refine && tetviz::orientationExact(points[c[0]], points[c[1]], points[c[2]], points[c[3]]) == 0)
+    if (tetviz::orientationExact(points[c[0]], points[c[1]], points[c[2]], points[c[3]]) == 0)
     {
+      keep[t] = 0;
       ++flat;
-      continue;
     }
-    tets.insert(tets.end(), c.begin(), c.end());
-    born->InsertNextValue(model.born[t]);
-    dies->InsertNextValue(std::min(model.dies[t], DBL_MAX));
-    createdBy->InsertNextValue(model.createdBy[t]);
-    destroyedBy->InsertNextValue(model.destroyedBy[t]);
   }
   if (flat > 0)
   {
@@ -209,38 +188,13 @@ int tvMultiresBuild::RequestData(vtkInformation*, vtkInformationVector** inputVe
   {
     output->SetPoints(tvKernelBridge::newPoints(pointBuffer));
   }
-  tvKernelBridge::setTets(output, tets);
   output->GetPointData()->ShallowCopy(input->GetPointData());
-  output->GetCellData()->AddArray(born);
-  output->GetCellData()->AddArray(dies);
-  output->GetCellData()->AddArray(createdBy);
-  output->GetCellData()->AddArray(destroyedBy);
   double range[2];
   scalars->GetRange(range, 0);
-  vtkFieldData* fd = output->GetFieldData();
-  addString(fd, "tvMultiresMethod", refine ? "refine" : "decimate");
-  addString(fd, "tvScalarArray", scalars->GetName() ? scalars->GetName() : "");
-  vtkNew<vtkDoubleArray> sr;
-  sr->SetName("tvScalarRange");
-  sr->InsertNextValue(range[0]);
-  sr->InsertNextValue(range[1]);
-  fd->AddArray(sr);
-  tvKernelBridge::addFieldValue(fd, "tvRange", model.scalarRange);
-  tvKernelBridge::addFieldValue(fd, "tvDiagonal", model.diagonal);
-  tvKernelBridge::addFieldValue(fd, "tvFinestError", model.finest);
-  tvKernelBridge::addFieldValue(fd, "tvCoarsestError", model.coarsest);
-  tvKernelBridge::addFieldValue(fd, "tvNumberOfSteps", static_cast<double>(model.numberOfSteps));
-  vtkNew<vtkDoubleArray> stepAccuracy;
-  stepAccuracy->SetName("tvStepAccuracy");
-  stepAccuracy->SetNumberOfTuples(static_cast<vtkIdType>(model.stepAccuracy.size()));
-  for (std::size_t k = 0; k < model.stepAccuracy.size(); ++k)
-  {
-    stepAccuracy->SetValue(static_cast<vtkIdType>(k), model.stepAccuracy[k]);
-  }
-  fd->AddArray(stepAccuracy);
-  tvKernelBridge::addFieldValue(fd, "tvNumberOfInputPoints", static_cast<double>(n));
-  tvKernelBridge::addFieldValue(fd, "tvSeconds", result.seconds);
-  this->NumberOfModelTetrahedra = static_cast<vtkIdType>(tets.size() / 4);
+  const vtkIdType written = tvMultiresModel::setModel(
+    output, model, keep, scalars->GetName() ? scalars->GetName() : "", range[0], range[1], n);
+  tvKernelBridge::addFieldValue(output->GetFieldData(), "tvSeconds", result.seconds);
+  this->NumberOfModelTetrahedra = written;
   this->NumberOfSteps = model.numberOfSteps;
   this->Seconds = result.seconds;
   this->UpdateProgress(1.0);

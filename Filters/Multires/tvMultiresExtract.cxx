@@ -2,6 +2,7 @@
 #include "tvMultiresExtract.h"
 
 #include "tvKernelBridgeInternal.h"
+#include "tvMultiresModelInternal.h"
 
 #include "tetviz/multires/HistoricalModel.h"
 #include "tetviz/multires/SelectiveRefinement.h"
@@ -41,16 +42,6 @@ struct tvMultiresExtract::Cache
 
 namespace
 {
-std::vector<tetviz::Id> idValues(vtkDataArray* a)
-{
-  std::vector<tetviz::Id> v(static_cast<std::size_t>(a->GetNumberOfTuples()));
-  for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i)
-  {
-    v[i] = static_cast<tetviz::Id>(a->GetComponent(i, 0));
-  }
-  return v;
-}
-
 /// The focus acceptance: fine for a tet inside the sphere, coarse for one
 /// outside it (the tet's box misses the sphere), the smaller of the two for
 /// the others.
@@ -226,33 +217,17 @@ int tvMultiresExtract::RequestData(
 
   if (this->Focus && !c.dag)
   {
-    vtkDataArray* createdBy = input->GetCellData()->GetArray("tvCreatedBy");
-    vtkDataArray* destroyedBy = input->GetCellData()->GetArray("tvDestroyedBy");
-    vtkDataArray* steps = vtkDataArray::SafeDownCast(input->GetFieldData()->GetAbstractArray("tvStepAccuracy"));
-    auto* method = vtkStringArray::SafeDownCast(input->GetFieldData()->GetAbstractArray("tvMultiresMethod"));
-    if (!createdBy || !destroyedBy || !steps || !method || method->GetNumberOfValues() < 1 ||
-      createdBy->GetNumberOfTuples() != input->GetNumberOfCells() ||
-      destroyedBy->GetNumberOfTuples() != input->GetNumberOfCells())
+    tvMultiresModel::History h;
+    const std::string missing = tvMultiresModel::readHistory(input, h);
+    if (!missing.empty())
     {
-      vtkErrorMacro("tvMultiresExtract: a focus extraction needs the model's history (tvCreatedBy, tvDestroyedBy cell "
-                    "arrays, tvStepAccuracy and tvMultiresMethod field data); rebuild the model with tvMultiresBuild");
+      vtkErrorMacro("tvMultiresExtract: a focus extraction needs the model's history: " << missing);
       return 0;
     }
-    const std::string how = method->GetValue(0);
-    if (how != "refine" && how != "decimate")
-    {
-      vtkErrorMacro("tvMultiresExtract: unknown tvMultiresMethod '" << how << "'");
-      return 0;
-    }
-    std::vector<double> acc(static_cast<std::size_t>(steps->GetNumberOfTuples()));
-    for (vtkIdType k = 0; k < steps->GetNumberOfTuples(); ++k)
-    {
-      acc[k] = steps->GetComponent(k, 0);
-    }
-    const std::vector<tetviz::Id> cb = idValues(createdBy), db = idValues(destroyedBy);
     const auto status = tvKernelBridge::runKernel(this, "tvMultiresExtract", [&]() {
       c.dag.reset(new tetviz::FragmentDag(
-        tetviz::buildFragmentDag(cb.data(), db.data(), static_cast<tetviz::Id>(cb.size()), acc, how == "refine")));
+        tetviz::buildFragmentDag(h.createdBy.data(), h.destroyedBy.data(), static_cast<tetviz::Id>(h.createdBy.size()),
+          h.stepAccuracy, h.refinement)));
       c.selective.reset(new tetviz::SelectiveRefinement(*c.dag));
     });
     if (status != tvKernelBridge::KernelStatus::Ok)

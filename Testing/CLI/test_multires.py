@@ -96,6 +96,28 @@ with tempfile.TemporaryDirectory() as tmp:
         c, so, se = run("multires", "extract", model, "--focus", "15,15,6")  # the option parser
         check(c == 2 and "--focus" in se, f"--focus with 3 numbers exited {c}: {se.strip()}")
         print("PASS", coarse, x["tetrahedra"], fine, y["tetrahedra"])
+    elif CASE == "stream":
+        stream = os.path.join(tmp, "model.tvstream")
+        jrun("multires", "build", C60, "-o", model, "--limit", "0.5")
+        b = jrun("multires", "build", C60, "-o", stream, "--limit", "0.5")
+        check(b["model_bytes"] == os.path.getsize(stream), "model_bytes is not the stream's size")
+        for e in (4, 1, 0.5):
+            x = jrun("multires", "extract", model, "--error", str(e))
+            y = jrun("multires", "extract", stream, "--error", str(e))
+            check(y["stream_complete"] and (x["tetrahedra"], x["vertices"]) == (y["tetrahedra"], y["vertices"]),
+                  f"level {e} %: model {x['tetrahedra']} tets, stream {y}")
+        data = open(stream, "rb").read()
+        half = os.path.join(tmp, "half.tvstream")
+        open(half, "wb").write(data[: len(data) // 2])
+        h = jrun("multires", "extract", half, "--error", "0", "--focus", "15,15,15,6", "--focus-error", "0")
+        check(not h["stream_complete"] and 0 < h["stream_fragments"] and h["tetrahedra"] > 0, f"half: {h}")
+        bad = bytearray(data)
+        bad[len(data) // 2] ^= 0x21
+        damaged = os.path.join(tmp, "damaged.tvstream")
+        open(damaged, "wb").write(bytes(bad))
+        se = one_error_line(("multires", "extract", damaged), 2)
+        check("damaged record at byte" in se, se)
+        print("PASS", len(data), h["stream_fragments"])
     elif CASE == "errors":
         jrun("multires", "build", C60, "-o", model, "--limit", "4")
         se = one_error_line(("multires", "extract", model, "--error", "101"), 2)

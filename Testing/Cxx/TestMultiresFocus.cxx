@@ -15,6 +15,8 @@
 
 #include "tvMultiresBuild.h"
 #include "tvMultiresExtract.h"
+#include "tvMultiresModelReader.h"
+#include "tvMultiresModelWriter.h"
 
 #include <vtkCellData.h>
 #include <vtkDoubleArray.h>
@@ -32,6 +34,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <vector>
 
@@ -71,10 +75,13 @@ vtkSmartPointer<vtkUnstructuredGrid> throughFile(vtkUnstructuredGrid* g, const s
 
 using Tets = std::vector<std::array<tetviz::Id, 4>>;
 
-/// The output's tets over model (= input) point ids.
+/// The output's tets over input point ids (tvInputPoint for a model read
+/// from a stream, else the model point = the input point).
 Tets modelTets(vtkUnstructuredGrid* level)
 {
-  vtkDataArray* ids = level->GetPointData()->GetArray("tvModelPoint");
+  vtkDataArray* ids = level->GetPointData()->GetArray("tvInputPoint");
+  if (!ids)
+    ids = level->GetPointData()->GetArray("tvModelPoint");
   EXPECT_NE(ids, nullptr);
   Tets tets;
   if (!ids)
@@ -307,4 +314,160 @@ TEST(MultiresFocus, BadFocusIsAnError)
   EXPECT_TRUE(log->hasError("needs the model's history")) << log->all();
   EXPECT_EQ(ownErrors(*log), 1) << log->all();
   log->Delete();
+}
+
+namespace
+{
+std::string bytesOf(const std::string& file)
+{
+  std::ifstream in(file, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+void putBytes(const std::string& file, const std::string& bytes)
+{
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
+void checkStream(vtkUnstructuredGrid* model, const Data& data, double volume, const std::string& name)
+{
+  const std::string file = tvtest::outputDir() + "/" + name;
+  vtkNew<tvMultiresModelWriter> w;
+  w->SetInputData(model);
+  w->SetFileName(file.c_str());
+  ASSERT_EQ(w->Write(), 1);
+  const std::string bytes = bytesOf(file);
+  ASSERT_EQ(static_cast<vtkIdType>(bytes.size()), w->GetBytesWritten());
+  std::printf("%s: model .vtu of %lld tets, stream %zu bytes, %lld fragments\n", name.c_str(),
+    static_cast<long long>(model->GetNumberOfCells()), bytes.size(), static_cast<long long>(w->GetNumberOfFragments()));
+
+  // the whole stream: the same uniform levels
+  vtkNew<tvMultiresModelReader> r;
+  r->SetFileName(file.c_str());
+  r->Update();
+  EXPECT_TRUE(r->GetComplete());
+  EXPECT_EQ(r->GetNumberOfFragmentsRead(), w->GetNumberOfFragments());
+  vtkNew<tvMultiresExtract> a, b;
+  a->SetInputData(model);
+  b->SetInputConnection(r->GetOutputPort());
+  for (double e : { 0.0, 0.5, 2.0, 6.0 })
+  {
+    a->SetError(e);
+    b->SetError(e);
+    a->Update();
+    b->Update();
+    Tets ta = modelTets(a->GetOutput()), tb = modelTets(b->GetOutput());
+    for (Tets* t : { &ta, &tb })
+    {
+      for (auto& c : *t)
+        std::sort(c.begin(), c.end());
+      std::sort(t->begin(), t->end());
+    }
+    EXPECT_EQ(ta, tb) << "level " << e << " %";
+  }
+
+  // prefixes
+  const std::string cut = tvtest::outputDir() + "/cut_" + name;
+  int loaded = 0;
+  vtkIdType lastFragments = -1;
+  for (int k = 1; k <= 15; ++k)
+  {
+    putBytes(cut, bytes.substr(0, bytes.size() * k / 16));
+    vtkNew<tvMultiresModelReader> pr;
+    tvtest::Messages* log = tvtest::Messages::New();
+    log->observe(pr);
+    pr->SetFileName(cut.c_str());
+    pr->Update();
+    if (!log->Errors.empty())
+    {
+      EXPECT_EQ(loaded, 0) << "a cut after a loaded prefix is an error: " << log->all();
+      EXPECT_EQ(ownErrors(*log), 1) << log->all();
+      log->Delete();
+      continue;
+    }
+    log->Delete();
+    ++loaded;
+    EXPECT_FALSE(pr->GetComplete());
+    EXPECT_GE(pr->GetNumberOfFragmentsRead(), lastFragments);
+    lastFragments = pr->GetNumberOfFragmentsRead();
+    vtkNew<tvMultiresExtract> ex;
+    ex->SetInputConnection(pr->GetOutputPort());
+    SCOPED_TRACE("cut at " + std::to_string(k) + "/16, " + std::to_string(lastFragments) + " fragments");
+    for (double e : { 0.0, 2.0 })
+    {
+      ex->SetError(e);
+      ex->Update();
+      ASSERT_GT(ex->GetNumberOfOutputTetrahedra(), 0);
+      expectConforming(modelTets(ex->GetOutput()), data.xyz, volume);
+    }
+    ex->SetFocusCenter(0.3, 0.4, 0.5);
+    ex->SetFocusRadius(0.3);
+    ex->SetFocusError(0.3);
+    ex->SetError(6.0);
+    ex->Update();
+    ASSERT_GT(ex->GetNumberOfOutputTetrahedra(), 0);
+    expectConforming(modelTets(ex->GetOutput()), data.xyz, volume);
+  }
+  EXPECT_GE(loaded, 12);
+
+  // a damaged record
+  std::string bad = bytes;
+  bad[bytes.size() / 2] ^= 0x21;
+  putBytes(cut, bad);
+  vtkNew<tvMultiresModelReader> dr;
+  tvtest::Messages* log = tvtest::Messages::New();
+  log->observe(dr);
+  dr->SetFileName(cut.c_str());
+  dr->Update();
+  EXPECT_TRUE(log->hasError("damaged record at byte")) << log->all();
+  EXPECT_EQ(ownErrors(*log), 1) << log->all();
+  EXPECT_EQ(dr->GetOutput()->GetNumberOfCells(), 0);
+  log->Delete();
+}
+} // namespace
+
+TEST(MultiresStream, RefinementStreamPrefixesLoadAndExtract)
+{
+  auto img = image(11);
+  vtkNew<tvMultiresBuild> build;
+  build->SetInputData(img);
+  build->Update();
+  checkStream(build->GetOutput(), dataOf(img), 1.0, "multires_refine.tvstream");
+}
+
+TEST(MultiresStream, DecimationStreamPrefixesLoadAndExtract)
+{
+  auto mesh = tvtest::tetrahedralize(image(8), 6);
+  vtkNew<tvMultiresBuild> build;
+  build->SetInputData(mesh);
+  build->SetMethodToDecimate();
+  build->SetLimitError(10.0);
+  build->Update();
+  checkStream(build->GetOutput(), dataOf(mesh), -1.0, "multires_decimate.tvstream");
+}
+
+TEST(MultiresStream, MissingFileAndNotAModelAreErrors)
+{
+  vtkNew<tvMultiresModelReader> r;
+  tvtest::Messages* log = tvtest::Messages::New();
+  log->observe(r);
+  r->SetFileName((tvtest::outputDir() + "/no_such.tvstream").c_str());
+  r->Update();
+  EXPECT_TRUE(log->hasError("cannot open")) << log->all();
+  log->Errors.clear();
+  const std::string junk = tvtest::outputDir() + "/junk.tvstream";
+  putBytes(junk, std::string(100, 'x'));
+  r->SetFileName(junk.c_str());
+  r->Update();
+  EXPECT_TRUE(log->hasError("not a TetViz model stream")) << log->all();
+  log->Delete();
+  vtkNew<tvMultiresModelWriter> w;
+  tvtest::Messages* wlog = tvtest::Messages::New();
+  w->AddObserver(vtkCommand::ErrorEvent, wlog);
+  w->SetInputData(tvtest::tetrahedralize(image(4), 6));
+  w->SetFileName(junk.c_str());
+  w->Write();
+  EXPECT_TRUE(wlog->hasError("not a multiresolution model")) << wlog->all();
+  wlog->Delete();
 }

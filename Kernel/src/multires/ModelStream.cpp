@@ -2,6 +2,8 @@
 // format in docs/MULTIRES_STREAM.md).
 #include "tetviz/multires/ModelStream.h"
 
+#include "tetviz/mesh/InputCheck.h"
+
 #include <cstdint>
 #include <cstring>
 #include <istream>
@@ -44,7 +46,7 @@ struct Payload
   }
   void putVertex(Id inputId, const std::array<double, 3>& p, double s)
   {
-    this->put<std::int64_t>(inputId);
+    this->put<std::uint32_t>(static_cast<std::uint32_t>(inputId));
     this->put(p[0]);
     this->put(p[1]);
     this->put(p[2]);
@@ -90,7 +92,7 @@ struct Cursor
   {
     std::ostringstream e;
     e << "multires stream: damaged record at byte " << this->offset << ": " << what;
-    throw Error(e.str());
+    throw InputError(e.str());
   }
 };
 
@@ -101,8 +103,9 @@ enum class ReadStatus
   Truncated // the data end inside the record (or before it)
 };
 
-/// Reads one record at the stream's position into `payload`.
-ReadStatus readRecord(std::istream& in, std::string& payload, std::size_t offset)
+/// Reads one record at the stream's position (byte `offset` of a stream of
+/// `size` bytes) into `payload`.
+ReadStatus readRecord(std::istream& in, std::string& payload, std::size_t offset, std::size_t size)
 {
   std::uint32_t n = 0;
   in.read(reinterpret_cast<char*>(&n), 4);
@@ -118,7 +121,11 @@ ReadStatus readRecord(std::istream& in, std::string& payload, std::size_t offset
   {
     std::ostringstream e;
     e << "multires stream: damaged record at byte " << offset << ": length " << n;
-    throw Error(e.str());
+    throw InputError(e.str());
+  }
+  if (offset + 8 + static_cast<std::size_t>(n) > size)
+  {
+    return ReadStatus::Truncated; // or a damaged length: the data end first either way
   }
   payload.resize(n);
   in.read(&payload[0], static_cast<std::streamsize>(n));
@@ -136,7 +143,7 @@ ReadStatus readRecord(std::istream& in, std::string& payload, std::size_t offset
   {
     std::ostringstream e;
     e << "multires stream: damaged record at byte " << offset << " (checksum mismatch)";
-    throw Error(e.str());
+    throw InputError(e.str());
   }
   return ReadStatus::Ok;
 }
@@ -149,6 +156,20 @@ std::size_t writeModelStream(std::ostream& out, const PointsView& points, const 
   const Id np = points.size();
   const Id nt = tets.size();
   const Id nf = dag.numberOfFragments();
+  if (np > static_cast<Id>(kEnd) || nt > static_cast<Id>(kEnd))
+  {
+    throw Error("multires stream: more than 2^32 points or tets");
+  }
+  if (inputIds)
+  {
+    for (Id i = 0; i < np; ++i)
+    {
+      if (inputIds[i] < 0 || inputIds[i] > static_cast<Id>(kEnd))
+      {
+        throw Error("multires stream: input point id " + std::to_string(inputIds[i]) + " out of range");
+      }
+    }
+  }
   if (scalars.size() != np || dag.numberOfTets != nt || static_cast<Id>(stepAccuracy.size()) != nf + 1 ||
     dag.refinement != info.refinement)
   {
@@ -162,8 +183,9 @@ std::size_t writeModelStream(std::ostream& out, const PointsView& points, const 
   std::int64_t streamed = 0;
   std::size_t written = 0;
 
+  out.write(kMagic, 8);
+  written += 8;
   Payload header;
-  header.bytes.append(kMagic, 8);
   header.put(kVersion);
   header.put<std::uint32_t>(info.refinement ? 0u : 1u);
   header.put(info.scalarRange);
@@ -189,7 +211,7 @@ std::size_t writeModelStream(std::ostream& out, const PointsView& points, const 
         verts.putVertex(inputIds ? inputIds[v[k]] : v[k], points[v[k]], scalars[v[k]]);
         ++newVerts;
       }
-      corners.put<std::int64_t>(vertexIndex[v[k]]);
+      corners.put<std::uint32_t>(static_cast<std::uint32_t>(vertexIndex[v[k]]));
     }
     tetIndex[t] = streamed++;
   };
@@ -210,7 +232,7 @@ std::size_t writeModelStream(std::ostream& out, const PointsView& points, const 
       {
         throw Error("multires stream: a fragment removes a tet not streamed yet (the DAG is not in history order)");
       }
-      p.put<std::int64_t>(tetIndex[removed[i]]);
+      p.put<std::uint32_t>(static_cast<std::uint32_t>(tetIndex[removed[i]]));
     }
     p.put<std::uint32_t>(static_cast<std::uint32_t>(nCreated));
     p.bytes += corners.bytes;
@@ -237,18 +259,32 @@ StreamedModel readModelStream(std::istream& in)
 {
   StreamedModel s;
   std::string payload;
-  std::size_t offset = 0;
-  if (readRecord(in, payload, 0) != ReadStatus::Ok || payload.size() < 8 ||
-    std::memcmp(payload.data(), kMagic, 8) != 0)
+  const std::streampos start = in.tellg();
+  in.seekg(0, std::ios::end);
+  const std::streampos end = in.tellg();
+  in.seekg(start);
+  if (start < 0 || end < start || !in)
   {
-    throw Error("multires stream: not a TetViz model stream (no intact header)");
+    throw InputError("multires stream: the input is not seekable");
+  }
+  const std::size_t size = static_cast<std::size_t>(end - start);
+  char magic[8] = { 0 };
+  in.read(magic, 8);
+  if (in.gcount() != 8 || std::memcmp(magic, kMagic, 8) != 0)
+  {
+    throw InputError("multires stream: not a TetViz model stream (no magic number)");
+  }
+  std::size_t offset = 8;
+  if (readRecord(in, payload, offset, size) != ReadStatus::Ok)
+  {
+    throw InputError("multires stream: the file ends inside its header");
   }
   {
-    Cursor c{ payload, 8, 0 };
+    Cursor c{ payload, 0, offset };
     const std::uint32_t version = c.get<std::uint32_t>();
     if (version != kVersion)
     {
-      throw Error("multires stream: version " + std::to_string(version) + " (this reader knows " +
+      throw InputError("multires stream: version " + std::to_string(version) + " (this reader knows " +
         std::to_string(kVersion) + ")");
     }
     const std::uint32_t flags = c.get<std::uint32_t>();
@@ -274,7 +310,7 @@ StreamedModel readModelStream(std::istream& in)
   Id records = 0;
   for (;; ++records)
   {
-    const ReadStatus status = readRecord(in, payload, offset);
+    const ReadStatus status = readRecord(in, payload, offset, size);
     if (status == ReadStatus::End)
     {
       s.complete = true;
@@ -285,7 +321,7 @@ StreamedModel readModelStream(std::istream& in)
     {
       if (records == 0)
       {
-        throw Error("multires stream: the file ends before its coarsest mesh is whole");
+        throw InputError("multires stream: the file ends before its coarsest mesh is whole");
       }
       break;
     }
@@ -298,7 +334,7 @@ StreamedModel readModelStream(std::istream& in)
     const std::uint32_t nv = c.get<std::uint32_t>();
     for (std::uint32_t i = 0; i < nv; ++i)
     {
-      s.inputIds.push_back(c.get<std::int64_t>());
+      s.inputIds.push_back(c.get<std::uint32_t>());
       for (int k = 0; k < 3; ++k)
       {
         s.points.push_back(c.get<double>());
@@ -313,7 +349,7 @@ StreamedModel readModelStream(std::istream& in)
     const Id fragment = records - 1;
     for (std::uint32_t i = 0; i < nr; ++i)
     {
-      const std::int64_t t = c.get<std::int64_t>();
+      const std::int64_t t = c.get<std::uint32_t>();
       if (t < 0 || t >= static_cast<std::int64_t>(tets.size()) || consumer[t] != -1)
       {
         c.fail("removes tet " + std::to_string(t) + ", which is not in the mesh");
@@ -327,7 +363,7 @@ StreamedModel readModelStream(std::istream& in)
       std::array<Id, 4> t;
       for (int k = 0; k < 4; ++k)
       {
-        const std::int64_t v = c.get<std::int64_t>();
+        const std::int64_t v = c.get<std::uint32_t>();
         if (v < 0 || v >= nverts)
         {
           c.fail("vertex " + std::to_string(v) + " out of range");
@@ -349,7 +385,7 @@ StreamedModel readModelStream(std::istream& in)
   s.fragmentsRead = records - 1;
   if (s.complete && s.fragmentsRead != s.fragmentsInFile)
   {
-    throw Error("multires stream: " + std::to_string(s.fragmentsRead) + " fragments, the header announces " +
+    throw InputError("multires stream: " + std::to_string(s.fragmentsRead) + " fragments, the header announces " +
       std::to_string(s.fragmentsInFile));
   }
 

@@ -178,11 +178,11 @@ void checkStream(const TetMesh& g, const History& h, double volume)
     std::memcpy(&len, bytes.data() + at, 4);
     return at + 8 + len;
   };
-  const std::size_t base = recordEnd(recordEnd(0));
+  const std::size_t base = recordEnd(recordEnd(8)); // after the 8-byte magic
   EXPECT_LE(base, baseEnd);
   EXPECT_EQ(readString(bytes.substr(0, base)).fragmentsRead, 0);
   EXPECT_THROW(readString(bytes.substr(0, base - 1)), Error);
-  EXPECT_THROW(readString(bytes.substr(0, recordEnd(0))), Error);
+  EXPECT_THROW(readString(bytes.substr(0, recordEnd(8))), Error);
   EXPECT_THROW(readString(bytes.substr(0, 10)), Error);
 }
 } // namespace

@@ -1,0 +1,139 @@
+// Private to Filters/Multires: the model's layout (cells, cell arrays, field
+// data) shared by tvMultiresBuild and tvMultiresModelReader, and its reading
+// back for tvMultiresExtract and tvMultiresModelWriter.
+#ifndef tvMultiresModelInternal_h
+#define tvMultiresModelInternal_h
+
+#include "tvKernelBridgeInternal.h"
+
+#include "tetviz/multires/HistoricalModel.h"
+
+#include <vtkCellData.h>
+#include <vtkDataArray.h>
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
+#include <vtkIdTypeArray.h>
+#include <vtkStringArray.h>
+#include <vtkUnstructuredGrid.h>
+
+#include <cfloat>
+#include <string>
+#include <vector>
+
+namespace tvMultiresModel
+{
+inline void addString(vtkFieldData* fd, const char* name, const std::string& v)
+{
+  vtkNew<vtkStringArray> a;
+  a->SetName(name);
+  a->InsertNextValue(v);
+  fd->AddArray(a);
+}
+
+/// The model's tets (those with keep[t], all when keep is empty) and their
+/// arrays into `output` (points and point data are the caller's), with the
+/// field data every model has. Returns the tets written.
+inline vtkIdType setModel(vtkUnstructuredGrid* output, const tetviz::HistoricalModel& model,
+  const std::vector<char>& keep, const std::string& scalarName, double scalarMin, double scalarMax,
+  tetviz::Id numberOfInputPoints)
+{
+  const tetviz::Id nt = model.numberOfTets();
+  std::vector<tetviz::Id> tets;
+  tets.reserve(static_cast<std::size_t>(4 * nt));
+  vtkNew<vtkDoubleArray> born, dies;
+  vtkNew<vtkIdTypeArray> createdBy, destroyedBy;
+  born->SetName("tvBorn");
+  dies->SetName("tvDies");
+  createdBy->SetName("tvCreatedBy");
+  destroyedBy->SetName("tvDestroyedBy");
+  for (tetviz::Id t = 0; t < nt; ++t)
+  {
+    if (!keep.empty() && !keep[t])
+    {
+      continue;
+    }
+    const auto& c = model.tets[t];
+    tets.insert(tets.end(), c.begin(), c.end());
+    born->InsertNextValue(model.born[t]);
+    dies->InsertNextValue(std::min(model.dies[t], DBL_MAX));
+    createdBy->InsertNextValue(model.createdBy[t]);
+    destroyedBy->InsertNextValue(model.destroyedBy[t]);
+  }
+  tvKernelBridge::setTets(output, tets);
+  output->GetCellData()->AddArray(born);
+  output->GetCellData()->AddArray(dies);
+  output->GetCellData()->AddArray(createdBy);
+  output->GetCellData()->AddArray(destroyedBy);
+  vtkFieldData* fd = output->GetFieldData();
+  addString(fd, "tvMultiresMethod", model.refinement ? "refine" : "decimate");
+  addString(fd, "tvScalarArray", scalarName);
+  vtkNew<vtkDoubleArray> sr;
+  sr->SetName("tvScalarRange");
+  sr->InsertNextValue(scalarMin);
+  sr->InsertNextValue(scalarMax);
+  fd->AddArray(sr);
+  tvKernelBridge::addFieldValue(fd, "tvRange", model.scalarRange);
+  tvKernelBridge::addFieldValue(fd, "tvDiagonal", model.diagonal);
+  tvKernelBridge::addFieldValue(fd, "tvFinestError", model.finest);
+  tvKernelBridge::addFieldValue(fd, "tvCoarsestError", model.coarsest);
+  tvKernelBridge::addFieldValue(fd, "tvNumberOfSteps", static_cast<double>(model.numberOfSteps));
+  tvKernelBridge::addFieldValue(fd, "tvNumberOfInputPoints", static_cast<double>(numberOfInputPoints));
+  fd->AddArray(tvKernelBridge::newDoubleArray("tvStepAccuracy", model.stepAccuracy));
+  return static_cast<vtkIdType>(tets.size() / 4);
+}
+
+inline std::vector<tetviz::Id> idValues(vtkDataArray* a)
+{
+  std::vector<tetviz::Id> v(static_cast<std::size_t>(a->GetNumberOfTuples()));
+  for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i)
+  {
+    v[i] = static_cast<tetviz::Id>(a->GetComponent(i, 0));
+  }
+  return v;
+}
+
+/// The history arrays of a model (empty message: found; else what is missing).
+struct History
+{
+  std::vector<tetviz::Id> createdBy, destroyedBy;
+  std::vector<double> stepAccuracy;
+  bool refinement = true;
+};
+
+inline std::string readHistory(vtkUnstructuredGrid* input, History& h)
+{
+  vtkDataArray* createdBy = input->GetCellData()->GetArray("tvCreatedBy");
+  vtkDataArray* destroyedBy = input->GetCellData()->GetArray("tvDestroyedBy");
+  vtkDataArray* steps = vtkDataArray::SafeDownCast(input->GetFieldData()->GetAbstractArray("tvStepAccuracy"));
+  auto* method = vtkStringArray::SafeDownCast(input->GetFieldData()->GetAbstractArray("tvMultiresMethod"));
+  if (!createdBy || !destroyedBy || !steps || !method || method->GetNumberOfValues() < 1 ||
+    createdBy->GetNumberOfTuples() != input->GetNumberOfCells() ||
+    destroyedBy->GetNumberOfTuples() != input->GetNumberOfCells())
+  {
+    return "the model's history (tvCreatedBy, tvDestroyedBy cell arrays, tvStepAccuracy and tvMultiresMethod field "
+           "data) is missing; rebuild the model with tvMultiresBuild";
+  }
+  const std::string how = method->GetValue(0);
+  if (how != "refine" && how != "decimate")
+  {
+    return "unknown tvMultiresMethod '" + how + "'";
+  }
+  h.refinement = how == "refine";
+  h.stepAccuracy.resize(static_cast<std::size_t>(steps->GetNumberOfTuples()));
+  for (vtkIdType k = 0; k < steps->GetNumberOfTuples(); ++k)
+  {
+    h.stepAccuracy[k] = steps->GetComponent(k, 0);
+  }
+  h.createdBy = idValues(createdBy);
+  h.destroyedBy = idValues(destroyedBy);
+  return std::string();
+}
+
+inline double fieldValue(vtkUnstructuredGrid* g, const char* name, double fallback)
+{
+  vtkDataArray* a = vtkDataArray::SafeDownCast(g->GetFieldData()->GetAbstractArray(name));
+  return a && a->GetNumberOfTuples() > 0 ? a->GetComponent(0, 0) : fallback;
+}
+} // namespace tvMultiresModel
+
+#endif
