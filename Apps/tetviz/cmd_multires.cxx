@@ -46,6 +46,7 @@ struct ExtractOptions
   long long maxTets = 0;
   std::vector<double> focus;
   double focusError = 0.1;
+  bool adjacency = false;
   std::string out;
 };
 
@@ -183,6 +184,7 @@ void runExtract(const ExtractOptions& o)
     ex->SetFocusRadius(o.focus[3]);
     ex->SetFocusError(o.focusError);
   }
+  ex->SetComputeFaceAdjacency(o.adjacency);
   tvcli::run(ex, "extract");
   vtkUnstructuredGrid* out = ex->GetOutput();
   if (!o.out.empty())
@@ -196,6 +198,8 @@ void runExtract(const ExtractOptions& o)
   j["tetrahedra"] = out->GetNumberOfCells();
   j["model_tetrahedra"] = model->GetNumberOfCells();
   j["extract_seconds"] = ex->GetExtractSeconds();
+  if (o.adjacency)
+    j["adjacency_seconds"] = ex->GetAdjacencySeconds();
   if (fragments >= 0)
   {
     j["stream_complete"] = complete;
@@ -249,6 +253,8 @@ void setupMultires(CLI::App& app)
     ->delimiter(',')
     ->expected(4);
   extract->add_option("--focus-error", e->focusError, "accuracy inside the focus sphere, % (default 0.1)");
+  extract->add_flag("--adjacency", e->adjacency,
+    "add the face adjacency (cell array tvNeighbors, read off the model's face rings, thesis 6.4)");
   extract->add_option("-o,--output", e->out, "output mesh (.vtu or .vtk)");
   extract->callback([e]() { runExtract(*e); });
 }

@@ -5,12 +5,14 @@
 #include "tvMultiresModelInternal.h"
 
 #include "tetviz/multires/HistoricalModel.h"
+#include "tetviz/multires/ModelAdjacency.h"
 #include "tetviz/multires/SelectiveRefinement.h"
 
 #include <vtkCellData.h>
 #include <vtkDataArray.h>
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
+#include <vtkIdTypeArray.h>
 #include <vtkInformation.h>
 #include <vtkInformationVector.h>
 #include <vtkObjectFactory.h>
@@ -38,6 +40,9 @@ struct tvMultiresExtract::Cache
   // variable resolution, built on the first focus request
   std::unique_ptr<tetviz::FragmentDag> dag;
   std::unique_ptr<tetviz::SelectiveRefinement> selective;
+  // face rings, built on the first adjacency request
+  std::unique_ptr<tetviz::ModelFaces> faces;
+  std::vector<tetviz::Id> mark, neighbors;
 };
 
 namespace
@@ -122,7 +127,7 @@ int tvMultiresExtract::RequestData(
 {
   vtkUnstructuredGrid* input = vtkUnstructuredGrid::GetData(inputVector[0]);
   vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outputVector);
-  this->LevelError = this->FocusLevelError = this->ExtractSeconds = 0.0;
+  this->LevelError = this->FocusLevelError = this->ExtractSeconds = this->AdjacencySeconds = 0.0;
   this->NumberOfAppliedFragments = 0;
   this->NumberOfOutputTetrahedra = this->NumberOfOutputVertices = 0;
   if (!input || !output)
@@ -170,6 +175,7 @@ int tvMultiresExtract::RequestData(
     c.lod.clear();
     c.selective.reset();
     c.dag.reset();
+    c.faces.reset();
     if (!born || !dies || born->GetNumberOfTuples() != input->GetNumberOfCells() ||
       dies->GetNumberOfTuples() != input->GetNumberOfCells())
     {
@@ -235,6 +241,20 @@ int tvMultiresExtract::RequestData(
       c.dag.reset();
       return 0;
     }
+    ++this->NumberOfSearchStructureBuilds;
+  }
+
+  if (this->ComputeFaceAdjacency && !c.faces)
+  {
+    const auto status = tvKernelBridge::runKernel(this, "tvMultiresExtract", [&]() {
+      c.faces.reset(new tetviz::ModelFaces(tetviz::buildModelFaces(c.bridge.view.tets, c.bridge.view.numberOfPoints())));
+    });
+    if (status != tvKernelBridge::KernelStatus::Ok)
+    {
+      c.faces.reset();
+      return 0;
+    }
+    c.mark.assign(static_cast<std::size_t>(input->GetNumberOfCells()), -1);
     ++this->NumberOfSearchStructureBuilds;
   }
 
@@ -312,6 +332,19 @@ int tvMultiresExtract::RequestData(
   tvKernelBridge::setTets(output, c.tets);
   tvKernelBridge::gatherAttributes(input->GetPointData(), output->GetPointData(), c.used.data(), nu);
   output->GetPointData()->AddArray(tvKernelBridge::newIdArray("tvModelPoint", c.used.data(), nu));
+  if (this->ComputeFaceAdjacency)
+  {
+    const auto adjacencyStart = std::chrono::steady_clock::now();
+    tetviz::extractedFaceAdjacency(*c.faces, c.ids.data(), static_cast<tetviz::Id>(k), c.neighbors, c.mark);
+    vtkNew<vtkIdTypeArray> nb;
+    nb->SetName("tvNeighbors");
+    nb->SetNumberOfComponents(4);
+    nb->SetNumberOfTuples(static_cast<vtkIdType>(k));
+    std::copy(c.neighbors.begin(), c.neighbors.end(), nb->GetPointer(0));
+    output->GetCellData()->AddArray(nb);
+    this->AdjacencySeconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - adjacencyStart).count();
+  }
   this->ExtractSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   vtkFieldData* fd = output->GetFieldData();
   tvKernelBridge::addFieldValue(fd, "tvError", mu);

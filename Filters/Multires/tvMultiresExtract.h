@@ -31,6 +31,13 @@
  * tree is. A focus extraction needs the model's tvCreatedBy, tvDestroyedBy
  * and tvStepAccuracy arrays (tvMultiresBuild writes them).
  *
+ * Face adjacency (thesis 6.4): with ComputeFaceAdjacency on, the output has
+ * the cell array tvNeighbors (4 components, vtkIdType): across face f of
+ * cell c (the face opposite its point f), the output cell sharing it, or -1
+ * on the boundary. It is read off the model's face rings
+ * (tetviz::ModelFaces, the HySC's Up/Down/Other links: built once per model
+ * and kept), not rebuilt from the output's faces.
+ *
  * Field data of the output: tvError (the accuracy of the level, fraction;
  * outside the focus for a focus extraction), tvErrorPercent, tvFocusError
  * (focus extractions), tvNumberOfVertices, tvNumberOfTetrahedra.
@@ -85,6 +92,13 @@ public:
   ///@}
 
   ///@{
+  /// Output the face adjacency (tvNeighbors). Default off.
+  vtkSetMacro(ComputeFaceAdjacency, vtkTypeBool);
+  vtkGetMacro(ComputeFaceAdjacency, vtkTypeBool);
+  vtkBooleanMacro(ComputeFaceAdjacency, vtkTypeBool);
+  ///@}
+
+  ///@{
   /// Figures of the last execution: the accuracy used (fraction), the output
   /// size, the seconds of the query + copy, and how many times the search
   /// structure was built so far.
@@ -94,6 +108,8 @@ public:
   vtkIdType GetNumberOfOutputTetrahedra() const { return this->NumberOfOutputTetrahedra; }
   vtkIdType GetNumberOfOutputVertices() const { return this->NumberOfOutputVertices; }
   double GetExtractSeconds() const { return this->ExtractSeconds; }
+  /// Seconds of the face adjacency (part of ExtractSeconds).
+  double GetAdjacencySeconds() const { return this->AdjacencySeconds; }
   int GetNumberOfSearchStructureBuilds() const { return this->NumberOfSearchStructureBuilds; }
   ///@}
 
@@ -116,6 +132,8 @@ protected:
   vtkIdType NumberOfOutputTetrahedra = 0;
   vtkIdType NumberOfOutputVertices = 0;
   double ExtractSeconds = 0.0;
+  double AdjacencySeconds = 0.0;
+  vtkTypeBool ComputeFaceAdjacency = 0;
   int NumberOfSearchStructureBuilds = 0;
 
 private:

@@ -21,6 +21,7 @@
 #include <vtkCellData.h>
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
+#include <vtkIdList.h>
 #include <vtkImageData.h>
 #include <vtkPointData.h>
 #include <vtkUnstructuredGrid.h>
@@ -470,4 +471,63 @@ TEST(MultiresStream, MissingFileAndNotAModelAreErrors)
   w->Write();
   EXPECT_TRUE(wlog->hasError("not a multiresolution model")) << wlog->all();
   wlog->Delete();
+}
+
+namespace
+{
+/// tvNeighbors against VTK's own GetCellNeighbors on the output.
+void expectNeighborsAsVtk(vtkUnstructuredGrid* level)
+{
+  vtkDataArray* nb = level->GetCellData()->GetArray("tvNeighbors");
+  ASSERT_NE(nb, nullptr);
+  ASSERT_EQ(nb->GetNumberOfComponents(), 4);
+  ASSERT_EQ(nb->GetNumberOfTuples(), level->GetNumberOfCells());
+  level->BuildLinks();
+  vtkNew<vtkIdList> facePts, cells;
+  vtkIdType boundary = 0;
+  for (vtkIdType c = 0; c < level->GetNumberOfCells(); ++c)
+  {
+    vtkIdType n;
+    const vtkIdType* p;
+    level->GetCellPoints(c, n, p);
+    for (int f = 0; f < 4; ++f)
+    {
+      facePts->Reset();
+      for (int k = 0; k < 4; ++k)
+        if (k != f)
+          facePts->InsertNextId(p[k]);
+      level->GetCellNeighbors(c, facePts, cells);
+      ASSERT_LE(cells->GetNumberOfIds(), 1);
+      const vtkIdType expected = cells->GetNumberOfIds() == 1 ? cells->GetId(0) : -1;
+      ASSERT_EQ(static_cast<vtkIdType>(nb->GetComponent(c, f)), expected) << "cell " << c << " face " << f;
+      boundary += expected < 0;
+    }
+  }
+  EXPECT_GT(boundary, 0);
+}
+} // namespace
+
+TEST(MultiresAdjacency, NeighborsFromTheModelAreVtksCellNeighbors)
+{
+  auto img = image(11);
+  vtkNew<tvMultiresBuild> build;
+  build->SetInputData(img);
+  build->Update();
+  vtkNew<tvMultiresExtract> ex;
+  ex->SetInputConnection(build->GetOutputPort());
+  ex->ComputeFaceAdjacencyOn();
+  for (double e : { 0.0, 1.0, 5.0 })
+  {
+    ex->SetError(e);
+    ex->Update();
+    SCOPED_TRACE("uniform " + std::to_string(e));
+    expectNeighborsAsVtk(ex->GetOutput());
+  }
+  ex->SetFocusCenter(0.2, 0.3, 0.4);
+  ex->SetFocusRadius(0.3);
+  ex->SetFocusError(0.2);
+  ex->Update();
+  SCOPED_TRACE("focus");
+  expectNeighborsAsVtk(ex->GetOutput());
+  EXPECT_EQ(ex->GetNumberOfSearchStructureBuilds(), 3); // tree, rings, DAG: once each
 }
