@@ -36,6 +36,7 @@ struct BuildOptions
   std::string method = "refine";
   double limit = -1.0;
   int tetsPerHex = 6;
+  bool compact = false;
   std::string out;
 };
 
@@ -100,6 +101,7 @@ void runBuild(const BuildOptions& o)
     b->SetMethodToDecimate();
   }
   b->SetLimitError(o.limit);
+  b->SetCompactModel(o.compact);
   tetviz::Timer timer;
   tvcli::run(b, o.method == "refine" ? "refine" : "decimate");
   const double seconds = timer.seconds();
@@ -107,7 +109,7 @@ void runBuild(const BuildOptions& o)
   if (isStream(o.out))
     writeStream(model, o.out);
   else
-    tvcli::write(model, o.out);
+    tvcli::write(model, o.out, o.compact);
   tvcli::json j;
   j["input"] = o.read.file;
   j["method"] = o.method;
@@ -119,6 +121,7 @@ void runBuild(const BuildOptions& o)
   j["seconds"] = seconds;
   j["output"] = o.out;
   j["model_bytes"] = fileSize(o.out);
+  j["compact"] = o.compact;
   std::ostringstream s;
   s << o.read.file << ": multiresolution model by "
     << (o.method == "refine" ? "Delaunay refinement" : "edge-collapse decimation") << ", "
@@ -170,8 +173,11 @@ void runExtract(const ExtractOptions& o)
     ds = tvcli::read(r);
   }
   auto* model = vtkUnstructuredGrid::SafeDownCast(ds);
-  if (!model || !model->GetCellData()->GetArray("tvBorn") || !model->GetCellData()->GetArray("tvDies"))
-    throw tvcli::Failure{ o.model + " is not a multiresolution model (no tvBorn/tvDies cell arrays; make one with "
+  const bool intervals = model && model->GetCellData()->GetArray("tvBorn") && model->GetCellData()->GetArray("tvDies");
+  const bool history = model && model->GetCellData()->GetArray("tvCreatedBy") &&
+    model->GetCellData()->GetArray("tvDestroyedBy") && model->GetFieldData()->GetAbstractArray("tvStepAccuracy");
+  if (!intervals && !history)
+    throw tvcli::Failure{ o.model + " is not a multiresolution model (no tvBorn/tvDies nor history cell arrays; make one with "
                                     "`tetviz multires build`)",
       2 };
   vtkNew<tvMultiresExtract> ex;
@@ -241,6 +247,8 @@ void setupMultires(CLI::App& app)
     "where the history stops, %: refine, the finest accuracy (default 0); decimate, the coarsest (default 4)");
   build->add_option("--tets-per-hex", b->tetsPerHex, "decimate: 5 or 6 tetrahedra per hexahedron of a grid input")
     ->check(CLI::IsMember({ 5, 6 }));
+  build->add_flag("--compact", b->compact,
+    "compact model: no tvBorn/tvDies (recomputed on extraction), 32-bit ids, LZMA compression");
   build->add_option("-o,--output", b->out, "the model (.vtu; .tvstream: the progressive stream)")->required();
   build->callback([b]() { runBuild(*b); });
 

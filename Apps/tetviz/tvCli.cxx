@@ -263,7 +263,7 @@ void AtomicOutput::commit()
   this->Committed = true;
 }
 
-void write(vtkDataSet* ds, const std::string& file)
+void write(vtkDataSet* ds, const std::string& file, bool compact)
 {
   const std::string ext = extension(file);
   if (ext != "vtk" && ext != "vtu" && ext != "vtp" && ext != "vti" && ext != "vts" && ext != "vtr")
@@ -290,6 +290,12 @@ void write(vtkDataSet* ds, const std::string& file)
     vtkNew<vtkXMLDataSetWriter> w;
     w->SetFileName(output.temp().c_str());
     w->SetInputData(ds);
+    if (compact)
+    {
+      w->SetCompressorTypeToLZMA();
+      if (ds->GetNumberOfPoints() < VTK_INT_MAX && ds->GetNumberOfCells() < VTK_INT_MAX / 8)
+        w->SetIdTypeToInt32();
+    }
     w->AddObserver(vtkCommand::ErrorEvent, ec);
     ok = w->Write();
   }

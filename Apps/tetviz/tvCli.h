@@ -72,7 +72,8 @@ vtkSmartPointer<vtkDataSet> read(const ReadOptions& o);
 vtkSmartPointer<vtkUnstructuredGrid> toTets(vtkDataSet* ds, int tetsPerHex);
 /// Writes a dataset by extension (.vtu, .vtp, .vtk, .vti); throws Failure.
 /// Atomic: written to a temporary file in the same folder, renamed at the end.
-void write(vtkDataSet* ds, const std::string& file);
+/// compact (XML formats): LZMA compression and 32-bit ids when they fit.
+void write(vtkDataSet* ds, const std::string& file, bool compact = false);
 
 /// An output written atomically: write to temp() (a hidden file next to the
 /// target, same extension), then commit() renames it onto the target. A run

@@ -192,7 +192,7 @@ int tvMultiresBuild::RequestData(vtkInformation*, vtkInformationVector** inputVe
   double range[2];
   scalars->GetRange(range, 0);
   const vtkIdType written = tvMultiresModel::setModel(
-    output, model, keep, scalars->GetName() ? scalars->GetName() : "", range[0], range[1], n);
+    output, model, keep, scalars->GetName() ? scalars->GetName() : "", range[0], range[1], n, this->CompactModel != 0);
   tvKernelBridge::addFieldValue(output->GetFieldData(), "tvSeconds", result.seconds);
   this->NumberOfModelTetrahedra = written;
   this->NumberOfSteps = model.numberOfSteps;

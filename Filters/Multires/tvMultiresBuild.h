@@ -66,6 +66,16 @@ public:
   ///@}
 
   ///@{
+  /// Compact model: the life intervals (tvBorn, tvDies) left out, tvCreatedBy
+  /// and tvDestroyedBy as 32-bit ints; tvMultiresExtract recomputes the
+  /// intervals from them and tvStepAccuracy (the same values, exactly).
+  /// Default off.
+  vtkSetMacro(CompactModel, vtkTypeBool);
+  vtkGetMacro(CompactModel, vtkTypeBool);
+  vtkBooleanMacro(CompactModel, vtkTypeBool);
+  ///@}
+
+  ///@{
   /// Figures of the last execution.
   vtkIdType GetNumberOfModelTetrahedra() const { return this->NumberOfModelTetrahedra; }
   vtkIdType GetNumberOfSteps() const { return this->NumberOfSteps; }
@@ -81,6 +91,7 @@ protected:
 
   int Method = REFINE;
   double LimitError = -1.0;
+  vtkTypeBool CompactModel = 0;
   vtkIdType NumberOfModelTetrahedra = 0;
   vtkIdType NumberOfSteps = 0;
   double Seconds = 0.0;

@@ -176,12 +176,36 @@ int tvMultiresExtract::RequestData(
     c.selective.reset();
     c.dag.reset();
     c.faces.reset();
-    if (!born || !dies || born->GetNumberOfTuples() != input->GetNumberOfCells() ||
-      dies->GetNumberOfTuples() != input->GetNumberOfCells())
+    const vtkIdType nc = input->GetNumberOfCells();
+    std::vector<double> b(static_cast<std::size_t>(nc)), d(static_cast<std::size_t>(nc));
+    if (born && dies && born->GetNumberOfTuples() == nc && dies->GetNumberOfTuples() == nc)
     {
-      vtkErrorMacro("tvMultiresExtract: the input is not a multiresolution model (no tvBorn/tvDies cell arrays; "
-                    "build one with tvMultiresBuild or `tetviz multires build`)");
-      return 0;
+      for (vtkIdType i = 0; i < nc; ++i)
+      {
+        b[i] = born->GetComponent(i, 0);
+        d[i] = dies->GetComponent(i, 0);
+        if (d[i] >= VTK_DOUBLE_MAX)
+          d[i] = std::numeric_limits<double>::infinity();
+      }
+    }
+    else
+    {
+      // a compact model: the intervals from the history arrays
+      tvMultiresModel::History h;
+      if (!tvMultiresModel::readHistory(input, h).empty())
+      {
+        vtkErrorMacro("tvMultiresExtract: the input is not a multiresolution model (no tvBorn/tvDies cell arrays "
+                      "nor the history arrays; build one with tvMultiresBuild or `tetviz multires build`)");
+        return 0;
+      }
+      const auto status = tvKernelBridge::runKernel(this, "tvMultiresExtract", [&]() {
+        tetviz::intervalsFromHistory(h.createdBy.data(), h.destroyedBy.data(), static_cast<tetviz::Id>(nc),
+          h.stepAccuracy, h.refinement, b.data(), d.data());
+      });
+      if (status != tvKernelBridge::KernelStatus::Ok)
+      {
+        return 0;
+      }
     }
     try
     {
@@ -198,15 +222,6 @@ int tvMultiresExtract::RequestData(
                     "tetrahedra: "
         << tvKernelBridge::describeNonTetCells(input, c.bridge.nonTetCells) << ")");
       return 0;
-    }
-    const vtkIdType nc = input->GetNumberOfCells();
-    std::vector<double> b(static_cast<std::size_t>(nc)), d(static_cast<std::size_t>(nc));
-    for (vtkIdType i = 0; i < nc; ++i)
-    {
-      b[i] = born->GetComponent(i, 0);
-      d[i] = dies->GetComponent(i, 0);
-      if (d[i] >= VTK_DOUBLE_MAX)
-        d[i] = std::numeric_limits<double>::infinity();
     }
     const auto status = tvKernelBridge::runKernel(this, "tvMultiresExtract", [&]() {
       c.lod.build(b.data(), d.data(), nc, tvKernelBridge::makeMonitor(this, 0.0, 0.5));

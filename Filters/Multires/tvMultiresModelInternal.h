@@ -13,6 +13,7 @@
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
 #include <vtkIdTypeArray.h>
+#include <vtkIntArray.h>
 #include <vtkStringArray.h>
 #include <vtkUnstructuredGrid.h>
 
@@ -33,15 +34,30 @@ inline void addString(vtkFieldData* fd, const char* name, const std::string& v)
 /// The model's tets (those with keep[t], all when keep is empty) and their
 /// arrays into `output` (points and point data are the caller's), with the
 /// field data every model has. Returns the tets written.
+/// compact: no tvBorn/tvDies (tvMultiresExtract has them back from the
+/// history arrays, tetviz::intervalsFromHistory) and 32-bit step ids.
 inline vtkIdType setModel(vtkUnstructuredGrid* output, const tetviz::HistoricalModel& model,
   const std::vector<char>& keep, const std::string& scalarName, double scalarMin, double scalarMax,
-  tetviz::Id numberOfInputPoints)
+  tetviz::Id numberOfInputPoints, bool compact = false)
 {
   const tetviz::Id nt = model.numberOfTets();
   std::vector<tetviz::Id> tets;
   tets.reserve(static_cast<std::size_t>(4 * nt));
   vtkNew<vtkDoubleArray> born, dies;
-  vtkNew<vtkIdTypeArray> createdBy, destroyedBy;
+  compact = compact && model.numberOfSteps < VTK_INT_MAX;
+  vtkSmartPointer<vtkDataArray> createdBy, destroyedBy;
+  if (compact)
+  {
+    createdBy = vtkSmartPointer<vtkIntArray>::New();
+    destroyedBy = vtkSmartPointer<vtkIntArray>::New();
+  }
+  else
+  {
+    createdBy = vtkSmartPointer<vtkIdTypeArray>::New();
+    destroyedBy = vtkSmartPointer<vtkIdTypeArray>::New();
+  }
+  createdBy->Allocate(static_cast<vtkIdType>(nt));
+  destroyedBy->Allocate(static_cast<vtkIdType>(nt));
   born->SetName("tvBorn");
   dies->SetName("tvDies");
   createdBy->SetName("tvCreatedBy");
@@ -54,14 +70,20 @@ inline vtkIdType setModel(vtkUnstructuredGrid* output, const tetviz::HistoricalM
     }
     const auto& c = model.tets[t];
     tets.insert(tets.end(), c.begin(), c.end());
-    born->InsertNextValue(model.born[t]);
-    dies->InsertNextValue(std::min(model.dies[t], DBL_MAX));
-    createdBy->InsertNextValue(model.createdBy[t]);
-    destroyedBy->InsertNextValue(model.destroyedBy[t]);
+    if (!compact)
+    {
+      born->InsertNextValue(model.born[t]);
+      dies->InsertNextValue(std::min(model.dies[t], DBL_MAX));
+    }
+    createdBy->InsertNextTuple1(static_cast<double>(model.createdBy[t]));
+    destroyedBy->InsertNextTuple1(static_cast<double>(model.destroyedBy[t]));
   }
   tvKernelBridge::setTets(output, tets);
-  output->GetCellData()->AddArray(born);
-  output->GetCellData()->AddArray(dies);
+  if (!compact)
+  {
+    output->GetCellData()->AddArray(born);
+    output->GetCellData()->AddArray(dies);
+  }
   output->GetCellData()->AddArray(createdBy);
   output->GetCellData()->AddArray(destroyedBy);
   vtkFieldData* fd = output->GetFieldData();

@@ -2,7 +2,8 @@
 """End-to-end tests of `tetviz multires` (thesis chapter 6, issue 13).
 
 Usage: test_multires.py TETVIZ_EXE CASE   (exit 0 pass, 1 fail, 77 skipped)
-A level of detail extracted from the refinement model at E % has exactly the
+A level of detail extracted from the refinement model (and from its compact
+and streamed forms) at E % has exactly the
 vertex and tet counts of `tetviz simplify --method refine` run to E % (the
 model's uniform levels are the simplification run to their accuracy); finer
 levels are larger; the tet budget is met; bad input gives one error line.
@@ -101,8 +102,13 @@ with tempfile.TemporaryDirectory() as tmp:
         jrun("multires", "build", C60, "-o", model, "--limit", "0.5")
         b = jrun("multires", "build", C60, "-o", stream, "--limit", "0.5")
         check(b["model_bytes"] == os.path.getsize(stream), "model_bytes is not the stream's size")
+        compact = os.path.join(tmp, "compact.vtu")
+        cb = jrun("multires", "build", C60, "-o", compact, "--limit", "0.5", "--compact")
+        check(cb["compact"] and cb["model_bytes"] < os.path.getsize(model), f"compact {cb['model_bytes']} bytes")
         for e in (4, 1, 0.5):
             x = jrun("multires", "extract", model, "--error", str(e))
+            z = jrun("multires", "extract", compact, "--error", str(e))
+            check((x["tetrahedra"], x["vertices"]) == (z["tetrahedra"], z["vertices"]), f"compact level {e} %: {z}")
             y = jrun("multires", "extract", stream, "--error", str(e))
             check(y["stream_complete"] and (x["tetrahedra"], x["vertices"]) == (y["tetrahedra"], y["vertices"]),
                   f"level {e} %: model {x['tetrahedra']} tets, stream {y}")

@@ -531,3 +531,57 @@ TEST(MultiresAdjacency, NeighborsFromTheModelAreVtksCellNeighbors)
   expectNeighborsAsVtk(ex->GetOutput());
   EXPECT_EQ(ex->GetNumberOfSearchStructureBuilds(), 3); // tree, rings, DAG: once each
 }
+
+TEST(MultiresCompact, CompactModelGivesTheSameLevels)
+{
+  auto img = image(11);
+  vtkNew<tvMultiresBuild> full, compact;
+  full->SetInputData(img);
+  compact->SetInputData(img);
+  compact->CompactModelOn();
+  full->Update();
+  compact->Update();
+  vtkUnstructuredGrid* c = compact->GetOutput();
+  EXPECT_EQ(c->GetCellData()->GetArray("tvBorn"), nullptr);
+  EXPECT_EQ(c->GetCellData()->GetArray("tvDies"), nullptr);
+  ASSERT_NE(c->GetCellData()->GetArray("tvCreatedBy"), nullptr);
+  EXPECT_EQ(c->GetCellData()->GetArray("tvCreatedBy")->GetDataTypeSize(), 4);
+  // through an LZMA-compressed .vtu with 32-bit ids
+  const std::string file = tvtest::outputDir() + "/multires_compact.vtu";
+  vtkNew<vtkXMLUnstructuredGridWriter> w;
+  w->SetInputData(c);
+  w->SetFileName(file.c_str());
+  w->SetCompressorTypeToLZMA();
+  w->SetIdTypeToInt32();
+  ASSERT_EQ(w->Write(), 1);
+  vtkNew<vtkXMLUnstructuredGridReader> r;
+  r->SetFileName(file.c_str());
+  r->Update();
+  vtkNew<tvMultiresExtract> a, b;
+  a->SetInputConnection(full->GetOutputPort());
+  b->SetInputConnection(r->GetOutputPort());
+  auto canonical = [](vtkUnstructuredGrid* g) {
+    Tets t = modelTets(g);
+    for (auto& x : t)
+      std::sort(x.begin(), x.end());
+    std::sort(t.begin(), t.end());
+    return t;
+  };
+  for (double e : { 0.0, 0.3, 1.0, 4.0, 20.0 })
+  {
+    a->SetError(e);
+    b->SetError(e);
+    a->Update();
+    b->Update();
+    EXPECT_GT(a->GetOutput()->GetNumberOfCells(), 0);
+    EXPECT_EQ(canonical(a->GetOutput()), canonical(b->GetOutput())) << e;
+  }
+  for (tvMultiresExtract* x : { a.Get(), b.Get() })
+  {
+    x->SetFocusCenter(0.5, 0.5, 0.5);
+    x->SetFocusRadius(0.25);
+    x->SetFocusError(0.1);
+    x->Update();
+  }
+  EXPECT_EQ(canonical(a->GetOutput()), canonical(b->GetOutput()));
+}

@@ -82,52 +82,73 @@ HistoricalModel buildHistoricalModel(const History& history)
       throw Error("multires: history tet " + std::to_string(t) + " is never created");
     }
   }
-  // A[k + 1] = monotone accuracy after step k; A[0] = before step 0.
-  std::vector<double> A(static_cast<std::size_t>(n + 1), 0.0);
   if (history.refinement)
   {
-    A[0] = n > 0 ? std::max(history.steps[0].errorBefore, history.steps[0].warpingBefore) : 0.0;
-    for (Id k = 0; k < n; ++k)
-    {
-      A[k + 1] = std::min(A[k], stepAccuracy(history.steps[k]));
-    }
-    m.coarsest = A[0];
-    m.finest = A[n];
-    m.stepAccuracy.assign(1, A[0]);
+    m.stepAccuracy.assign(1, n > 0 ? std::max(history.steps[0].errorBefore, history.steps[0].warpingBefore) : 0.0);
   }
   else
   {
-    for (Id k = 0; k < n; ++k)
-    {
-      A[k + 1] = std::max(A[k], stepAccuracy(history.steps[k]));
-    }
-    m.finest = 0.0;
-    m.coarsest = A[n];
     m.stepAccuracy.assign(1, 0.0);
   }
   for (Id k = 0; k < n; ++k)
   {
     m.stepAccuracy.push_back(stepAccuracy(history.steps[k]));
   }
-  auto after = [&](Id k) { return A[static_cast<std::size_t>(k + 1)]; }; // k >= -1
+  // the monotone level accuracies: coarsest and finest
+  double lo = m.stepAccuracy[0], hi = m.stepAccuracy[0];
+  for (Id k = 1; k <= n; ++k)
+  {
+    lo = history.refinement ? std::min(lo, m.stepAccuracy[k]) : lo;
+    hi = history.refinement ? hi : std::max(hi, m.stepAccuracy[k]);
+  }
+  m.coarsest = history.refinement ? m.stepAccuracy[0] : hi;
+  m.finest = history.refinement ? lo : 0.0;
   m.born.resize(static_cast<std::size_t>(nt));
   m.dies.resize(static_cast<std::size_t>(nt));
-  for (Id t = 0; t < nt; ++t)
+  intervalsFromHistory(
+    m.createdBy.data(), m.destroyedBy.data(), nt, m.stepAccuracy, history.refinement, m.born.data(), m.dies.data());
+  return m;
+}
+
+void intervalsFromHistory(const Id* createdBy, const Id* destroyedBy, Id count, const std::vector<double>& stepAccuracy,
+  bool refinement, double* born, double* dies)
+{
+  if (stepAccuracy.empty())
   {
-    const Id c = m.createdBy[t];
-    const Id r = m.destroyedBy[t] < 0 ? n : m.destroyedBy[t];
-    if (history.refinement)
+    throw Error("multires: no step accuracies (a model needs at least the accuracy of its initial mesh)");
+  }
+  const Id n = static_cast<Id>(stepAccuracy.size()) - 1;
+  // A[k + 1] = monotone accuracy after step k; A[0] = before step 0 (running
+  // minimum for a refinement, running maximum for a decimation from 0).
+  std::vector<double> A(static_cast<std::size_t>(n + 1));
+  A[0] = refinement ? stepAccuracy[0] : 0.0;
+  for (Id k = 0; k < n; ++k)
+  {
+    A[k + 1] = refinement ? std::min(A[k], stepAccuracy[k + 1]) : std::max(A[k], stepAccuracy[k + 1]);
+  }
+  auto after = [&](Id k) { return A[static_cast<std::size_t>(k + 1)]; }; // k >= -1
+  for (Id t = 0; t < count; ++t)
+  {
+    const Id c = createdBy[t];
+    const Id r = destroyedBy[t] < 0 ? n : destroyedBy[t];
+    if (c < -1 || c >= n || r <= c || r > n)
     {
-      m.born[t] = r == n ? 0.0 : after(r - 1);
-      m.dies[t] = c < 0 ? kInf : after(c - 1);
+      std::ostringstream e;
+      e << "multires: tet " << t << " created by step " << c << " and destroyed by step " << destroyedBy[t]
+        << " (the model has " << n << " steps)";
+      throw Error(e.str());
+    }
+    if (refinement)
+    {
+      born[t] = r == n ? 0.0 : after(r - 1);
+      dies[t] = c < 0 ? kInf : after(c - 1);
     }
     else
     {
-      m.born[t] = c < 0 ? 0.0 : after(c);
-      m.dies[t] = r == n ? kInf : after(r);
+      born[t] = c < 0 ? 0.0 : after(c);
+      dies[t] = r == n ? kInf : after(r);
     }
   }
-  return m;
 }
 
 History historyOfModel(const std::vector<std::array<Id, 4>>& tets, const Id* createdBy, const Id* destroyedBy,

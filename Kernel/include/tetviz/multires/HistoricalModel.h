@@ -65,6 +65,13 @@ struct HistoricalModel
 /// inconsistent history (a tet created or removed twice, ids out of range).
 HistoricalModel buildHistoricalModel(const History& history);
 
+/// The life intervals from the per-tet history arrays and the step
+/// accuracies alone (what buildHistoricalModel computes; a model file can
+/// leave tvBorn/tvDies out and have them back from this). born/dies: count
+/// values each. Throws tetviz::Error on a step out of range.
+void intervalsFromHistory(const Id* createdBy, const Id* destroyedBy, Id count, const std::vector<double>& stepAccuracy,
+  bool refinement, double* born, double* dies);
+
 /// The history a model was built from, back from its per-tet arrays (the
 /// tets, createdBy, destroyedBy) and its stepAccuracy: steps with their
 /// removed/created tets and errorBefore/errorAfter = the step accuracies
