@@ -2,13 +2,16 @@
 // the historical multiresolution model (thesis 6.2, tvMultiresBuild): every
 // tetrahedron of a simplification history with its life interval of accuracy,
 // as a .vtu.
-// tetviz multires extract MODEL.vtu --error E [--max-tets N] -o OUT.vtu: the
-// level of detail at accuracy E % (tvMultiresExtract), or the finest within N
-// tets.
+// tetviz multires extract MODEL.vtu --error E [--focus x,y,z,r --focus-error
+// E2] [--max-tets N] -o OUT.vtu: the level of detail at accuracy E %
+// (tvMultiresExtract), E2 % inside the focus sphere (variable resolution), or
+// the finest within N tets.
 #include "tvCli.h"
 
 #include "tvMultiresBuild.h"
 #include "tvMultiresExtract.h"
+#include "tvMultiresModelReader.h"
+#include "tvMultiresModelWriter.h"
 
 #include "tetviz/Core.h"
 
@@ -23,6 +26,7 @@
 #include <cmath>
 #include <memory>
 #include <sstream>
+#include <vector>
 
 namespace
 {
@@ -32,6 +36,7 @@ struct BuildOptions
   std::string method = "refine";
   double limit = -1.0;
   int tetsPerHex = 6;
+  bool compact = false;
   std::string out;
 };
 
@@ -40,6 +45,9 @@ struct ExtractOptions
   std::string model;
   double error = 1.0;
   long long maxTets = 0;
+  std::vector<double> focus;
+  double focusError = 0.1;
+  bool adjacency = false;
   std::string out;
 };
 
@@ -47,6 +55,23 @@ long long fileSize(const std::string& f)
 {
   struct stat s;
   return ::stat(f.c_str(), &s) == 0 ? static_cast<long long>(s.st_size) : -1;
+}
+
+bool isStream(const std::string& f)
+{
+  const std::string ext = ".tvstream";
+  return f.size() >= ext.size() && f.compare(f.size() - ext.size(), ext.size(), ext) == 0;
+}
+
+/// A model written as a progressive stream (docs/MULTIRES_STREAM.md), atomically.
+long long writeStream(vtkUnstructuredGrid* model, const std::string& file)
+{
+  vtkNew<tvMultiresModelWriter> w;
+  w->SetInputData(model);
+  w->SetFileName(file.c_str());
+  if (w->Write() != 1 || w->GetBytesWritten() == 0)
+    throw tvcli::Failure{ "cannot write the stream " + file, 4 };
+  return static_cast<long long>(w->GetBytesWritten());
 }
 
 double fieldValue(vtkDataSet* g, const char* name)
@@ -76,11 +101,15 @@ void runBuild(const BuildOptions& o)
     b->SetMethodToDecimate();
   }
   b->SetLimitError(o.limit);
+  b->SetCompactModel(o.compact);
   tetviz::Timer timer;
   tvcli::run(b, o.method == "refine" ? "refine" : "decimate");
   const double seconds = timer.seconds();
   vtkUnstructuredGrid* model = b->GetOutput();
-  tvcli::write(model, o.out);
+  if (isStream(o.out))
+    writeStream(model, o.out);
+  else
+    tvcli::write(model, o.out, o.compact);
   tvcli::json j;
   j["input"] = o.read.file;
   j["method"] = o.method;
@@ -92,6 +121,7 @@ void runBuild(const BuildOptions& o)
   j["seconds"] = seconds;
   j["output"] = o.out;
   j["model_bytes"] = fileSize(o.out);
+  j["compact"] = o.compact;
   std::ostringstream s;
   s << o.read.file << ": multiresolution model by "
     << (o.method == "refine" ? "Delaunay refinement" : "edge-collapse decimation") << ", "
@@ -108,18 +138,59 @@ void runExtract(const ExtractOptions& o)
     throw tvcli::Failure{ "--error " + std::to_string(o.error) + " out of range: a percentage in [0, 100]", 2 };
   if (o.maxTets < 0)
     throw tvcli::Failure{ "--max-tets must be >= 0", 2 };
-  tvcli::ReadOptions r;
-  r.file = o.model;
-  vtkSmartPointer<vtkDataSet> ds = tvcli::read(r);
+  if (!o.focus.empty())
+  {
+    if (o.focus.size() != 4)
+      throw tvcli::Failure{ "--focus takes x,y,z,r (4 numbers)", 2 };
+    for (double v : o.focus)
+      if (!std::isfinite(v))
+        throw tvcli::Failure{ "--focus values must be finite", 2 };
+    if (!(o.focus[3] > 0.0))
+      throw tvcli::Failure{ "--focus radius " + std::to_string(o.focus[3]) + " must be > 0", 2 };
+    if (!(o.focusError >= 0.0 && o.focusError <= 100.0))
+      throw tvcli::Failure{
+        "--focus-error " + std::to_string(o.focusError) + " out of range: a percentage in [0, 100]", 2 };
+  }
+  vtkSmartPointer<vtkDataSet> ds;
+  bool complete = true;
+  long long fragments = -1;
+  if (isStream(o.model))
+  {
+    struct stat st;
+    if (::stat(o.model.c_str(), &st) != 0)
+      throw tvcli::Failure{ "cannot open " + o.model, 3 };
+    vtkNew<tvMultiresModelReader> reader;
+    reader->SetFileName(o.model.c_str());
+    tvcli::run(reader, "read");
+    ds = reader->GetOutput();
+    complete = reader->GetComplete();
+    fragments = reader->GetNumberOfFragmentsRead();
+  }
+  else
+  {
+    tvcli::ReadOptions r;
+    r.file = o.model;
+    ds = tvcli::read(r);
+  }
   auto* model = vtkUnstructuredGrid::SafeDownCast(ds);
-  if (!model || !model->GetCellData()->GetArray("tvBorn") || !model->GetCellData()->GetArray("tvDies"))
-    throw tvcli::Failure{ o.model + " is not a multiresolution model (no tvBorn/tvDies cell arrays; make one with "
+  const bool intervals = model && model->GetCellData()->GetArray("tvBorn") && model->GetCellData()->GetArray("tvDies");
+  const bool history = model && model->GetCellData()->GetArray("tvCreatedBy") &&
+    model->GetCellData()->GetArray("tvDestroyedBy") && model->GetFieldData()->GetAbstractArray("tvStepAccuracy");
+  if (!intervals && !history)
+    throw tvcli::Failure{ o.model + " is not a multiresolution model (no tvBorn/tvDies nor history cell arrays; make one with "
                                     "`tetviz multires build`)",
       2 };
   vtkNew<tvMultiresExtract> ex;
   ex->SetInputData(model);
   ex->SetError(o.error);
   ex->SetMaximumNumberOfTets(static_cast<vtkIdType>(o.maxTets));
+  if (!o.focus.empty())
+  {
+    ex->SetFocusCenter(o.focus[0], o.focus[1], o.focus[2]);
+    ex->SetFocusRadius(o.focus[3]);
+    ex->SetFocusError(o.focusError);
+  }
+  ex->SetComputeFaceAdjacency(o.adjacency);
   tvcli::run(ex, "extract");
   vtkUnstructuredGrid* out = ex->GetOutput();
   if (!o.out.empty())
@@ -133,8 +204,25 @@ void runExtract(const ExtractOptions& o)
   j["tetrahedra"] = out->GetNumberOfCells();
   j["model_tetrahedra"] = model->GetNumberOfCells();
   j["extract_seconds"] = ex->GetExtractSeconds();
+  if (o.adjacency)
+    j["adjacency_seconds"] = ex->GetAdjacencySeconds();
+  if (fragments >= 0)
+  {
+    j["stream_complete"] = complete;
+    j["stream_fragments"] = fragments;
+  }
   std::ostringstream s;
-  s << o.model << ": level of detail at " << 100.0 * ex->GetLevelError() << " %: "
+  s << o.model << ": level of detail at " << 100.0 * ex->GetLevelError() << " %";
+  if (!o.focus.empty())
+  {
+    j["focus"] = o.focus;
+    j["requested_focus_error"] = o.focusError / 100.0;
+    j["focus_error"] = ex->GetFocusLevelError();
+    j["applied_fragments"] = ex->GetNumberOfAppliedFragments();
+    s << ", " << 100.0 * ex->GetFocusLevelError() << " % within " << o.focus[3] << " of (" << o.focus[0] << ", "
+      << o.focus[1] << ", " << o.focus[2] << ")";
+  }
+  s << ": "
     << tvcli::humanCount(out->GetNumberOfPoints()) << " vertices, " << tvcli::humanCount(out->GetNumberOfCells())
     << " tetrahedra (of " << tvcli::humanCount(model->GetNumberOfCells()) << " in the model), extracted in "
     << ex->GetExtractSeconds() << " s\n";
@@ -159,14 +247,22 @@ void setupMultires(CLI::App& app)
     "where the history stops, %: refine, the finest accuracy (default 0); decimate, the coarsest (default 4)");
   build->add_option("--tets-per-hex", b->tetsPerHex, "decimate: 5 or 6 tetrahedra per hexahedron of a grid input")
     ->check(CLI::IsMember({ 5, 6 }));
-  build->add_option("-o,--output", b->out, "the model (.vtu)")->required();
+  build->add_flag("--compact", b->compact,
+    "compact model: no tvBorn/tvDies (recomputed on extraction), 32-bit ids, LZMA compression");
+  build->add_option("-o,--output", b->out, "the model (.vtu; .tvstream: the progressive stream)")->required();
   build->callback([b]() { runBuild(*b); });
 
   auto e = std::make_shared<ExtractOptions>();
   CLI::App* extract = app.add_subcommand("extract", "a level of detail of a model (tvMultiresExtract)");
-  extract->add_option("model", e->model, "the model (.vtu from `tetviz multires build`)")->required();
+  extract->add_option("model", e->model, "the model (.vtu or .tvstream from `tetviz multires build`)")->required();
   extract->add_option("--error", e->error, "accuracy, % of the scalar range and of the diagonal (default 1)");
   extract->add_option("--max-tets", e->maxTets, "the finest level within this many tetrahedra (0: no budget)");
+  extract->add_option("--focus", e->focus, "focus sphere x,y,z,r: accuracy --focus-error inside it (variable resolution)")
+    ->delimiter(',')
+    ->expected(4);
+  extract->add_option("--focus-error", e->focusError, "accuracy inside the focus sphere, % (default 0.1)");
+  extract->add_flag("--adjacency", e->adjacency,
+    "add the face adjacency (cell array tvNeighbors, read off the model's face rings, thesis 6.4)");
   extract->add_option("-o,--output", e->out, "output mesh (.vtu or .vtk)");
   extract->callback([e]() { runExtract(*e); });
 }

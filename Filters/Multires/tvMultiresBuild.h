@@ -22,7 +22,10 @@
  *   scalar array's name), tvScalarRange (min, max of the scalars), tvRange
  *   (their difference, what the fractions refer to), tvDiagonal,
  *   tvFinestError, tvCoarsestError (fractions), tvNumberOfSteps,
- *   tvNumberOfInputPoints, tvSeconds.
+ *   tvNumberOfInputPoints, tvSeconds, tvStepAccuracy (numberOfSteps + 1
+ *   values: the measured accuracy before the first step, 0 for a decimation,
+ *   then after each step; what the variable-resolution extraction of
+ *   tvMultiresExtract bounds each tet's error by).
  * Refinement of a grid with coincident points (Blunt Fin) gives tets of zero
  * physical volume; they are left out of the model (with a warning), as
  * tvTetraRefine does.
@@ -66,6 +69,16 @@ public:
   ///@}
 
   ///@{
+  /// Compact model: the life intervals (tvBorn, tvDies) left out, tvCreatedBy
+  /// and tvDestroyedBy as 32-bit ints; tvMultiresExtract recomputes the
+  /// intervals from them and tvStepAccuracy (the same values, exactly).
+  /// Default off.
+  vtkSetMacro(CompactModel, vtkTypeBool);
+  vtkGetMacro(CompactModel, vtkTypeBool);
+  vtkBooleanMacro(CompactModel, vtkTypeBool);
+  ///@}
+
+  ///@{
   /// Figures of the last execution.
   vtkIdType GetNumberOfModelTetrahedra() const { return this->NumberOfModelTetrahedra; }
   vtkIdType GetNumberOfSteps() const { return this->NumberOfSteps; }
@@ -81,6 +94,7 @@ protected:
 
   int Method = REFINE;
   double LimitError = -1.0;
+  vtkTypeBool CompactModel = 0;
   vtkIdType NumberOfModelTetrahedra = 0;
   vtkIdType NumberOfSteps = 0;
   double Seconds = 0.0;

@@ -2,18 +2,23 @@
 #include "tvMultiresExtract.h"
 
 #include "tvKernelBridgeInternal.h"
+#include "tvMultiresModelInternal.h"
 
 #include "tetviz/multires/HistoricalModel.h"
+#include "tetviz/multires/ModelAdjacency.h"
+#include "tetviz/multires/SelectiveRefinement.h"
 
 #include <vtkCellData.h>
 #include <vtkDataArray.h>
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
+#include <vtkIdTypeArray.h>
 #include <vtkInformation.h>
 #include <vtkInformationVector.h>
 #include <vtkObjectFactory.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
+#include <vtkStringArray.h>
 #include <vtkUnstructuredGrid.h>
 
 #include <chrono>
@@ -32,7 +37,57 @@ struct tvMultiresExtract::Cache
   tetviz::LevelOfDetail lod;
   std::vector<tetviz::Id> newId; // -1, or the output id of a model point (reset after each use)
   std::vector<tetviz::Id> ids, used, tets;
+  // variable resolution, built on the first focus request
+  std::unique_ptr<tetviz::FragmentDag> dag;
+  std::unique_ptr<tetviz::SelectiveRefinement> selective;
+  // face rings, built on the first adjacency request
+  std::unique_ptr<tetviz::ModelFaces> faces;
+  std::vector<tetviz::Id> mark, neighbors;
 };
+
+namespace
+{
+/// The focus acceptance: fine for a tet inside the sphere, coarse for one
+/// outside it (the tet's box misses the sphere), the smaller of the two for
+/// the others.
+struct FocusThreshold
+{
+  const tetviz::PointsView* points;
+  const tetviz::TetsView* tets;
+  double c[3];
+  double r2;
+  double fine, coarse, crossing;
+  double operator()(tetviz::Id t) const
+  {
+    const tetviz::Id* v = (*tets)[t];
+    bool inside = true;
+    double lo[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL }, hi[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
+    for (int k = 0; k < 4; ++k)
+    {
+      const auto p = (*points)[v[k]];
+      double d2 = 0.0;
+      for (int j = 0; j < 3; ++j)
+      {
+        d2 += (p[j] - c[j]) * (p[j] - c[j]);
+        lo[j] = std::min(lo[j], p[j]);
+        hi[j] = std::max(hi[j], p[j]);
+      }
+      inside = inside && d2 <= r2;
+    }
+    if (inside)
+    {
+      return fine;
+    }
+    double d2 = 0.0;
+    for (int j = 0; j < 3; ++j)
+    {
+      const double d = std::max(std::max(lo[j] - c[j], c[j] - hi[j]), 0.0);
+      d2 += d * d;
+    }
+    return d2 > r2 ? coarse : crossing;
+  }
+};
+} // namespace
 
 tvMultiresExtract::tvMultiresExtract()
   : State(new Cache)
@@ -46,6 +101,19 @@ void tvMultiresExtract::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Error: " << this->Error << " %\n";
   os << indent << "MaximumNumberOfTets: " << this->MaximumNumberOfTets << "\n";
+  os << indent << "Focus: " << (this->Focus ? "on" : "off") << " center (" << this->FocusCenter[0] << ", "
+     << this->FocusCenter[1] << ", " << this->FocusCenter[2] << ") radius " << this->FocusRadius << " error "
+     << this->FocusError << " %\n";
+}
+
+void tvMultiresExtract::SetFocusRadius(double r)
+{
+  if (this->FocusRadius != r || !this->Focus)
+  {
+    this->FocusRadius = r;
+    this->Focus = 1;
+    this->Modified();
+  }
 }
 
 int tvMultiresExtract::FillInputPortInformation(int, vtkInformation* info)
@@ -59,7 +127,8 @@ int tvMultiresExtract::RequestData(
 {
   vtkUnstructuredGrid* input = vtkUnstructuredGrid::GetData(inputVector[0]);
   vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outputVector);
-  this->LevelError = this->ExtractSeconds = 0.0;
+  this->LevelError = this->FocusLevelError = this->ExtractSeconds = this->AdjacencySeconds = 0.0;
+  this->NumberOfAppliedFragments = 0;
   this->NumberOfOutputTetrahedra = this->NumberOfOutputVertices = 0;
   if (!input || !output)
   {
@@ -76,6 +145,25 @@ int tvMultiresExtract::RequestData(
     vtkErrorMacro("tvMultiresExtract: MaximumNumberOfTets " << this->MaximumNumberOfTets << " < 0");
     return 0;
   }
+  if (this->Focus)
+  {
+    if (!(this->FocusRadius > 0.0) || !std::isfinite(this->FocusRadius))
+    {
+      vtkErrorMacro("tvMultiresExtract: focus radius " << this->FocusRadius << " must be > 0");
+      return 0;
+    }
+    if (!(this->FocusError >= 0.0 && this->FocusError <= 100.0))
+    {
+      vtkErrorMacro("tvMultiresExtract: focus accuracy " << this->FocusError << " % out of range [0, 100]");
+      return 0;
+    }
+    if (!std::isfinite(this->FocusCenter[0]) || !std::isfinite(this->FocusCenter[1]) ||
+      !std::isfinite(this->FocusCenter[2]))
+    {
+      vtkErrorMacro("tvMultiresExtract: focus center is not finite");
+      return 0;
+    }
+  }
   if (input->GetNumberOfPoints() == 0 && input->GetNumberOfCells() == 0)
   {
     // An empty piece (a rank without data under MPI): an empty output, no error.
@@ -90,12 +178,39 @@ int tvMultiresExtract::RequestData(
   {
     c.input = nullptr;
     c.lod.clear();
-    if (!born || !dies || born->GetNumberOfTuples() != input->GetNumberOfCells() ||
-      dies->GetNumberOfTuples() != input->GetNumberOfCells())
+    c.selective.reset();
+    c.dag.reset();
+    c.faces.reset();
+    const vtkIdType nc = input->GetNumberOfCells();
+    std::vector<double> b(static_cast<std::size_t>(nc)), d(static_cast<std::size_t>(nc));
+    if (born && dies && born->GetNumberOfTuples() == nc && dies->GetNumberOfTuples() == nc)
     {
-      vtkErrorMacro("tvMultiresExtract: the input is not a multiresolution model (no tvBorn/tvDies cell arrays; "
-                    "build one with tvMultiresBuild or `tetviz multires build`)");
-      return 0;
+      for (vtkIdType i = 0; i < nc; ++i)
+      {
+        b[i] = born->GetComponent(i, 0);
+        d[i] = dies->GetComponent(i, 0);
+        if (d[i] >= VTK_DOUBLE_MAX)
+          d[i] = std::numeric_limits<double>::infinity();
+      }
+    }
+    else
+    {
+      // a compact model: the intervals from the history arrays
+      tvMultiresModel::History h;
+      if (!tvMultiresModel::readHistory(input, h).empty())
+      {
+        vtkErrorMacro("tvMultiresExtract: the input is not a multiresolution model (no tvBorn/tvDies cell arrays "
+                      "nor the history arrays; build one with tvMultiresBuild or `tetviz multires build`)");
+        return 0;
+      }
+      const auto status = tvKernelBridge::runKernel(this, "tvMultiresExtract", [&]() {
+        tetviz::intervalsFromHistory(h.createdBy.data(), h.destroyedBy.data(), static_cast<tetviz::Id>(nc),
+          h.stepAccuracy, h.refinement, b.data(), d.data());
+      });
+      if (status != tvKernelBridge::KernelStatus::Ok)
+      {
+        return 0;
+      }
     }
     try
     {
@@ -113,15 +228,6 @@ int tvMultiresExtract::RequestData(
         << tvKernelBridge::describeNonTetCells(input, c.bridge.nonTetCells) << ")");
       return 0;
     }
-    const vtkIdType nc = input->GetNumberOfCells();
-    std::vector<double> b(static_cast<std::size_t>(nc)), d(static_cast<std::size_t>(nc));
-    for (vtkIdType i = 0; i < nc; ++i)
-    {
-      b[i] = born->GetComponent(i, 0);
-      d[i] = dies->GetComponent(i, 0);
-      if (d[i] >= VTK_DOUBLE_MAX)
-        d[i] = std::numeric_limits<double>::infinity();
-    }
     const auto status = tvKernelBridge::runKernel(this, "tvMultiresExtract", [&]() {
       c.lod.build(b.data(), d.data(), nc, tvKernelBridge::makeMonitor(this, 0.0, 0.5));
     });
@@ -135,22 +241,87 @@ int tvMultiresExtract::RequestData(
     ++this->NumberOfSearchStructureBuilds;
   }
 
+  if (this->Focus && !c.dag)
+  {
+    tvMultiresModel::History h;
+    const std::string missing = tvMultiresModel::readHistory(input, h);
+    if (!missing.empty())
+    {
+      vtkErrorMacro("tvMultiresExtract: a focus extraction needs the model's history: " << missing);
+      return 0;
+    }
+    const auto status = tvKernelBridge::runKernel(this, "tvMultiresExtract", [&]() {
+      c.dag.reset(new tetviz::FragmentDag(
+        tetviz::buildFragmentDag(h.createdBy.data(), h.destroyedBy.data(), static_cast<tetviz::Id>(h.createdBy.size()),
+          h.stepAccuracy, h.refinement)));
+      c.selective.reset(new tetviz::SelectiveRefinement(*c.dag));
+    });
+    if (status != tvKernelBridge::KernelStatus::Ok)
+    {
+      c.dag.reset();
+      return 0;
+    }
+    ++this->NumberOfSearchStructureBuilds;
+  }
+
+  if (this->ComputeFaceAdjacency && !c.faces)
+  {
+    const auto status = tvKernelBridge::runKernel(this, "tvMultiresExtract", [&]() {
+      c.faces.reset(new tetviz::ModelFaces(tetviz::buildModelFaces(c.bridge.view.tets, c.bridge.view.numberOfPoints())));
+    });
+    if (status != tvKernelBridge::KernelStatus::Ok)
+    {
+      c.faces.reset();
+      return 0;
+    }
+    c.mark.assign(static_cast<std::size_t>(input->GetNumberOfCells()), -1);
+    ++this->NumberOfSearchStructureBuilds;
+  }
+
   const auto start = std::chrono::steady_clock::now();
   double mu = this->Error / 100.0;
-  if (this->MaximumNumberOfTets > 0)
+  double focusMu = this->FocusError / 100.0;
+  if (this->Focus)
   {
-    double budget = 0.0;
-    const auto status = tvKernelBridge::runKernel(
-      this, "tvMultiresExtract", [&]() { budget = c.lod.finestWithin(this->MaximumNumberOfTets); });
+    FocusThreshold thr{ &c.bridge.view.points, &c.bridge.view.tets,
+      { this->FocusCenter[0], this->FocusCenter[1], this->FocusCenter[2] }, this->FocusRadius * this->FocusRadius,
+      focusMu, mu, std::min(focusMu, mu) };
+    double raise = 0.0;
+    const auto status = tvKernelBridge::runKernel(this, "tvMultiresExtract", [&]() {
+      if (this->MaximumNumberOfTets > 0)
+      {
+        raise = c.selective->extractWithin(thr, this->MaximumNumberOfTets, c.ids);
+      }
+      else
+      {
+        c.selective->extract(thr, c.ids);
+      }
+    });
     if (status != tvKernelBridge::KernelStatus::Ok)
     {
       return 0;
     }
-    mu = std::max(mu, budget);
+    mu = std::max(mu, raise);
+    focusMu = std::max(focusMu, raise);
+    this->NumberOfAppliedFragments = c.selective->appliedFragments();
+  }
+  else
+  {
+    if (this->MaximumNumberOfTets > 0)
+    {
+      double budget = 0.0;
+      const auto status = tvKernelBridge::runKernel(
+        this, "tvMultiresExtract", [&]() { budget = c.lod.finestWithin(this->MaximumNumberOfTets); });
+      if (status != tvKernelBridge::KernelStatus::Ok)
+      {
+        return 0;
+      }
+      mu = std::max(mu, budget);
+    }
+    c.ids.clear();
+    c.lod.visit(mu, [&c](const tetviz::Id* ids, tetviz::Id k) { c.ids.insert(c.ids.end(), ids, ids + k); });
   }
   const tetviz::TetsView& modelTets = c.bridge.view.tets;
-  c.ids.clear();
-  c.lod.visit(mu, [&c](const tetviz::Id* ids, tetviz::Id k) { c.ids.insert(c.ids.end(), ids, ids + k); });
   const std::size_t k = c.ids.size();
   c.tets.resize(4 * k);
   c.used.clear();
@@ -181,13 +352,31 @@ int tvMultiresExtract::RequestData(
   tvKernelBridge::setTets(output, c.tets);
   tvKernelBridge::gatherAttributes(input->GetPointData(), output->GetPointData(), c.used.data(), nu);
   output->GetPointData()->AddArray(tvKernelBridge::newIdArray("tvModelPoint", c.used.data(), nu));
+  if (this->ComputeFaceAdjacency)
+  {
+    const auto adjacencyStart = std::chrono::steady_clock::now();
+    tetviz::extractedFaceAdjacency(*c.faces, c.ids.data(), static_cast<tetviz::Id>(k), c.neighbors, c.mark);
+    vtkNew<vtkIdTypeArray> nb;
+    nb->SetName("tvNeighbors");
+    nb->SetNumberOfComponents(4);
+    nb->SetNumberOfTuples(static_cast<vtkIdType>(k));
+    std::copy(c.neighbors.begin(), c.neighbors.end(), nb->GetPointer(0));
+    output->GetCellData()->AddArray(nb);
+    this->AdjacencySeconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - adjacencyStart).count();
+  }
   this->ExtractSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   vtkFieldData* fd = output->GetFieldData();
   tvKernelBridge::addFieldValue(fd, "tvError", mu);
   tvKernelBridge::addFieldValue(fd, "tvErrorPercent", 100.0 * mu);
+  if (this->Focus)
+  {
+    tvKernelBridge::addFieldValue(fd, "tvFocusError", focusMu);
+  }
   tvKernelBridge::addFieldValue(fd, "tvNumberOfVertices", static_cast<double>(nu));
   tvKernelBridge::addFieldValue(fd, "tvNumberOfTetrahedra", static_cast<double>(k));
   this->LevelError = mu;
+  this->FocusLevelError = this->Focus ? focusMu : 0.0;
   this->NumberOfOutputTetrahedra = static_cast<vtkIdType>(k);
   this->NumberOfOutputVertices = nu;
   this->UpdateProgress(1.0);

@@ -2,7 +2,8 @@
 """End-to-end tests of `tetviz multires` (thesis chapter 6, issue 13).
 
 Usage: test_multires.py TETVIZ_EXE CASE   (exit 0 pass, 1 fail, 77 skipped)
-A level of detail extracted from the refinement model at E % has exactly the
+A level of detail extracted from the refinement model (and from its compact
+and streamed forms) at E % has exactly the
 vertex and tet counts of `tetviz simplify --method refine` run to E % (the
 model's uniform levels are the simplification run to their accuracy); finer
 levels are larger; the tet budget is met; bad input gives one error line.
@@ -74,6 +75,55 @@ with tempfile.TemporaryDirectory() as tmp:
             previous = x["tetrahedra"]
         check(previous < b["model_tetrahedra"], "the coarsest level is the whole model")
         print("PASS", b["model_tetrahedra"], previous)
+    elif CASE == "focus":
+        jrun("multires", "build", C60, "-o", model, "--limit", "0.5")
+        fine = jrun("multires", "extract", model, "--error", "0.5")["tetrahedra"]
+        coarse = jrun("multires", "extract", model, "--error", "4")["tetrahedra"]
+        out = os.path.join(tmp, "focus.vtu")
+        x = jrun("multires", "extract", model, "--error", "4", "--focus", "15,15,15,6", "--focus-error", "0.5",
+                 "-o", out)
+        check(coarse < x["tetrahedra"] < fine, f"focus {x['tetrahedra']} tets, uniform 4 %: {coarse}, 0.5 %: {fine}")
+        check(x["focus_error"] == 0.005 and x["error"] == 0.04, f"accuracies {x}")
+        check(x["applied_fragments"] > 0 and os.path.getsize(out) > 0, f"{x}")
+        budget = (x["tetrahedra"] + coarse) // 2
+        y = jrun("multires", "extract", model, "--error", "4", "--focus", "15,15,15,6", "--focus-error", "0.5",
+                 "--max-tets", str(budget))
+        check(0 < y["tetrahedra"] <= budget and y["focus_error"] > 0.005, f"budget {budget}: {y}")
+        se = one_error_line(("multires", "extract", model, "--focus", "15,15,15,0"), 2)
+        check("radius" in se, se)
+        one_error_line(("multires", "extract", model, "--focus", "15,15,15,-2"), 2)
+        se = one_error_line(("multires", "extract", model, "--focus", "15,15,15,6", "--focus-error", "101"), 2)
+        check("out of range" in se, se)
+        c, so, se = run("multires", "extract", model, "--focus", "15,15,6")  # the option parser
+        check(c == 2 and "--focus" in se, f"--focus with 3 numbers exited {c}: {se.strip()}")
+        print("PASS", coarse, x["tetrahedra"], fine, y["tetrahedra"])
+    elif CASE == "stream":
+        stream = os.path.join(tmp, "model.tvstream")
+        jrun("multires", "build", C60, "-o", model, "--limit", "0.5")
+        b = jrun("multires", "build", C60, "-o", stream, "--limit", "0.5")
+        check(b["model_bytes"] == os.path.getsize(stream), "model_bytes is not the stream's size")
+        compact = os.path.join(tmp, "compact.vtu")
+        cb = jrun("multires", "build", C60, "-o", compact, "--limit", "0.5", "--compact")
+        check(cb["compact"] and cb["model_bytes"] < os.path.getsize(model), f"compact {cb['model_bytes']} bytes")
+        for e in (4, 1, 0.5):
+            x = jrun("multires", "extract", model, "--error", str(e))
+            z = jrun("multires", "extract", compact, "--error", str(e))
+            check((x["tetrahedra"], x["vertices"]) == (z["tetrahedra"], z["vertices"]), f"compact level {e} %: {z}")
+            y = jrun("multires", "extract", stream, "--error", str(e))
+            check(y["stream_complete"] and (x["tetrahedra"], x["vertices"]) == (y["tetrahedra"], y["vertices"]),
+                  f"level {e} %: model {x['tetrahedra']} tets, stream {y}")
+        data = open(stream, "rb").read()
+        half = os.path.join(tmp, "half.tvstream")
+        open(half, "wb").write(data[: len(data) // 2])
+        h = jrun("multires", "extract", half, "--error", "0", "--focus", "15,15,15,6", "--focus-error", "0")
+        check(not h["stream_complete"] and 0 < h["stream_fragments"] and h["tetrahedra"] > 0, f"half: {h}")
+        bad = bytearray(data)
+        bad[len(data) // 2] ^= 0x21
+        damaged = os.path.join(tmp, "damaged.tvstream")
+        open(damaged, "wb").write(bytes(bad))
+        se = one_error_line(("multires", "extract", damaged), 2)
+        check("damaged record at byte" in se, se)
+        print("PASS", len(data), h["stream_fragments"])
     elif CASE == "errors":
         jrun("multires", "build", C60, "-o", model, "--limit", "4")
         se = one_error_line(("multires", "extract", model, "--error", "101"), 2)
