@@ -58,9 +58,15 @@ mapper.SetInputData(grid)
 mapper.SetDiscontinuousTransferFunction(dtf)
 mapper.SetDiscontinuityRenderingToVertexColors()
 # The thesis's vertex-colour model interpolates the extinction linearly: this
-# example runs in VTK's unstructured-grid convention (tau = a / u). In the
-# documented model (ACCUMULATED, tau = -ln(1 - a) / u, the default) this DTF's
-# near-opaque values make the colour error Q saturate (an open point of issue 15).
+# example runs in VTK's unstructured-grid convention (tau = a / u), where the
+# extinction has kinks only at the nodes. In the documented model (ACCUMULATED,
+# tau = -ln(1 - a) / u, the default; opacities 2.0 and 1.5 are opaque there)
+# -ln(1 - a) is curved between the nodes: the mapper's table cuts it into
+# hundreds of linear pieces, Q is largest at one of them and a single split per
+# tetrahedron removes little of the error (measured on c60 with the peak at
+# 0.95: RMSE 13.2/255 vertex colours, 11.7/255 with C1 splitting). Mapper and
+# reference agree in both models (tetviz render --compare); what is left open
+# is the C1 split for a curved extinction (issue 15).
 mapper.SetOpacityModelToAttenuation()
 volume = vtkVolume()
 volume.SetMapper(mapper)

@@ -4,19 +4,103 @@
 #include "tvVolumeRenderingInternal.h"
 
 #include "tetviz/mesh/Gradient.h"
+#include "tetviz/render/PointTransferFunction.h"
 #include "tetviz/render/ReferenceRenderer.h"
 
 #include "vtkCamera.h"
+#include "vtkColorTransferFunction.h"
 #include "vtkDataObject.h"
 #include "vtkDataSet.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
 #include "vtkObjectFactory.h"
+#include "vtkPiecewiseFunction.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkVolumeProperty.h"
 
 #include <algorithm>
+
+namespace
+{
+/// The volume property's functions (component 0) as VTK evaluates them:
+/// what the reference integrates, independent of convertProperty().
+/// GetColor / GetValue only read the functions (safe from several threads).
+class VtkPropertyFunction final : public tetviz::PointTransferFunction
+{
+public:
+  VtkPropertyFunction(vtkVolumeProperty* p, tetviz::OpacityModel model)
+    : Model(model)
+  {
+    this->Opacity = p->GetScalarOpacity(0);
+    if (!this->Opacity || this->Opacity->GetSize() == 0)
+    {
+      throw tetviz::Error("the volume property's scalar opacity function has no node");
+    }
+    if (p->GetColorChannels(0) == 1)
+    {
+      this->Gray = p->GetGrayTransferFunction(0);
+      if (!this->Gray || this->Gray->GetSize() == 0)
+      {
+        throw tetviz::Error("the volume property's gray transfer function has no node");
+      }
+    }
+    else
+    {
+      this->Color = p->GetRGBTransferFunction(0);
+      if (!this->Color || this->Color->GetSize() == 0)
+      {
+        throw tetviz::Error("the volume property's colour transfer function has no node");
+      }
+    }
+    auto nodes = [this](vtkPiecewiseFunction* f) {
+      double v[4];
+      for (int i = 0; i < f->GetSize(); ++i)
+      {
+        f->GetNodeValue(i, v);
+        this->Kinks.push_back(v[0]);
+      }
+    };
+    nodes(this->Opacity);
+    if (this->Gray)
+    {
+      nodes(this->Gray);
+    }
+    else
+    {
+      double v[6];
+      for (int i = 0; i < this->Color->GetSize(); ++i)
+      {
+        this->Color->GetNodeValue(i, v);
+        this->Kinks.push_back(v[0]);
+      }
+    }
+    std::sort(this->Kinks.begin(), this->Kinks.end());
+    this->Kinks.erase(std::unique(this->Kinks.begin(), this->Kinks.end()), this->Kinks.end());
+  }
+  void evaluate(double s, double rgb[3], double& a) const override
+  {
+    if (this->Gray)
+    {
+      rgb[0] = rgb[1] = rgb[2] = this->Gray->GetValue(s);
+    }
+    else
+    {
+      this->Color->GetColor(s, rgb);
+    }
+    a = this->Opacity->GetValue(s);
+  }
+  const std::vector<double>& kinks() const override { return this->Kinks; }
+  tetviz::OpacityModel opacityModel() const override { return this->Model; }
+
+private:
+  vtkPiecewiseFunction* Opacity = nullptr;
+  vtkPiecewiseFunction* Gray = nullptr;
+  vtkColorTransferFunction* Color = nullptr;
+  tetviz::OpacityModel Model;
+  std::vector<double> Kinks;
+};
+} // namespace
 
 vtkStandardNewMacro(tvReferenceVolumeRenderer);
 vtkCxxSetObjectMacro(tvReferenceVolumeRenderer, Camera, vtkCamera);
@@ -138,11 +222,6 @@ int tvReferenceVolumeRenderer::RequestData(
     }
     const tetviz::OpacityModel model =
       this->OpacityModel == ATTENUATION ? tetviz::OpacityModel::Attenuation : tetviz::OpacityModel::Accumulated;
-    tvVolumeInternal::PropertyConversion conv = tvVolumeInternal::convertProperty(this->VolumeProperty, 0, model);
-    if (!conv.note.empty())
-    {
-      vtkWarningMacro(<< conv.note);
-    }
     tetviz::VolumeRenderSettings s;
     s.camera = tvVolumeInternal::toKernelCamera(this->Camera);
     if (this->AutoClippingRange)
@@ -153,11 +232,20 @@ int tvReferenceVolumeRenderer::RequestData(
     }
     s.width = this->Size[0];
     s.height = this->Size[1];
-    s.transferFunction = conv.tf;
-    s.unitDistance = conv.unitDistance;
+    s.unitDistance = this->VolumeProperty->GetScalarOpacityUnitDistance(0);
+    // Without a DTF the kernel integrates VTK's own functions.
+    const VtkPropertyFunction vtkFunctions(this->VolumeProperty, model);
+    s.pointFunction = &vtkFunctions;
     tetviz::DiscontinuousTransferFunction dtf;
     if (this->DiscontinuousTransferFunction)
     {
+      // The DTF's base (where it has none of its own) is the property's
+      // functions, converted as the mapper converts them.
+      tvVolumeInternal::PropertyConversion conv = tvVolumeInternal::convertProperty(this->VolumeProperty, 0, model);
+      if (!conv.note.empty())
+      {
+        vtkWarningMacro(<< conv.note);
+      }
       dtf = this->DiscontinuousTransferFunction->GetKernelFunction(&conv.tf, model);
       s.dtf = &dtf;
       s.shading = this->DiscontinuousTransferFunction->GetKernelShading();

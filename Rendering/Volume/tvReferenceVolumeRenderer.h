@@ -11,12 +11,18 @@
  * intervals, degenerate and zero-volume tetrahedra, duplicated points and
  * non-convex boundaries handled), sorts the segments by depth and integrates
  * the emission-absorption model on each by adaptive Gauss-Kronrod
- * quadrature to Tolerance (default 1e-6 per colour channel and pixel), the
- * extinction being the exact one of OpacityModel (ACCUMULATED, default:
- * -ln(1 - a)/u as vtkVolumeProperty documents it, with the optical depth in
- * closed form; ATTENUATION: a/u), evaluated from the opacity nodes, not from
- * the mapper's piecewise-linear conversion. Slow by
- * design; it is what tvProjectedTetrahedraMapper is measured against.
+ * quadrature (emission and optical depth) to Tolerance (default 1e-6 per
+ * colour channel and pixel). Colour and opacity come from VTK itself, along
+ * every ray: vtkColorTransferFunction::GetColor (or the gray function's
+ * GetValue) and vtkPiecewiseFunction::GetValue, so any colour space, scale,
+ * midpoint, sharpness and clamping are VTK's; nothing is shared with the
+ * mapper's conversion of the property. The extinction is the one of
+ * OpacityModel, computed at each point: ACCUMULATED (default) -ln(1 - a)/u as
+ * vtkVolumeProperty documents it, opaque where a >= 1 - 1e-6 (the ray stops
+ * there with the colour where it enters); ATTENUATION a/u. With a
+ * DiscontinuousTransferFunction its block functions are integrated instead
+ * (from their node lists). Slow by design; it is what
+ * tvProjectedTetrahedraMapper is measured against.
  *
  * Output point arrays: "RGBA" (float, premultiplied colour and alpha over
  * transparent black, the active scalars), "RGBA8" (unsigned char, the same

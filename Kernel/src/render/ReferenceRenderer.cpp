@@ -2,6 +2,7 @@
 
 #include "tetviz/split/DiscontinuousTransferFunction.h"
 #include "tetviz/render/EmissionAbsorption.h"
+#include "tetviz/render/PointTransferFunction.h"
 #include "tetviz/mesh/Geometry.h"
 
 #include <tbb/blocked_range.h>
@@ -260,7 +261,7 @@ VolumeImage ReferenceRenderer::render(const VolumeRenderSettings& s, const Monit
   Timer timer;
   const PixelRays rays(s.camera, s.width, s.height);
   const TransferFunction& tf = s.transferFunction;
-  if (!s.dtf && (tf.colorNodes().empty() || tf.opacityNodes().empty()))
+  if (!s.dtf && !s.pointFunction && (tf.colorNodes().empty() || tf.opacityNodes().empty()))
   {
     throw Error("transfer function: both the colour and the opacity function need a node");
   }
@@ -283,6 +284,10 @@ VolumeImage ReferenceRenderer::render(const VolumeRenderSettings& s, const Monit
   {
     throw Error("shaded isosurfaces need the vertex gradients (VolumeRenderSettings::gradients)");
   }
+  // The function the segments integrate (without a DTF): the given point
+  // function, or the node lists of transferFunction.
+  const NodeListFunction nodeLists(tf);
+  const PointTransferFunction& pf = s.pointFunction ? *s.pointFunction : nodeLists;
   VolumeImage img;
   img.resize(s.width, s.height);
 
@@ -364,7 +369,7 @@ VolumeImage ReferenceRenderer::render(const VolumeRenderSettings& s, const Monit
               integrateDtfSegment(*dtf, s.shading, g, d, len, invUnit, tol, rgb, T, st.evaluations);
               continue;
             }
-            const SegmentColor c = integrateSegmentAdaptive(tf, g.s0, g.s1, len, invUnit, tol, &st.evaluations);
+            const SegmentColor c = integrateSegmentAdaptive(pf, g.s0, g.s1, len, invUnit, tol, &st.evaluations);
             for (int k = 0; k < 3; ++k)
             {
               rgb[k] += T * c.rgb[k];

@@ -40,7 +40,7 @@ double accumulatedExtinction(double a)
   {
     return 0.0;
   }
-  if (a >= 1.0)
+  if (opaqueOpacity(a))
   {
     return HUGE_VAL;
   }
@@ -49,10 +49,11 @@ double accumulatedExtinction(double a)
 
 namespace
 {
-/// The extinction per unit distance the table uses for opacity a.
+/// The extinction per unit distance the table interpolates for opacity a
+/// (a below kOpaqueOpacity: finite, at most kMaxFiniteExtinction).
 double tableExtinction(double a)
 {
-  return std::min(accumulatedExtinction(a), kOpaqueExtinction);
+  return std::min(a > 0.0 ? -std::log1p(-std::min(a, kOpaqueOpacity)) : 0.0, kMaxFiniteExtinction);
 }
 
 /// Largest error of the chord of the convex g(a) = -ln(1 - a) over [a0, a1]
@@ -80,9 +81,8 @@ void refine(double x0, double a0, double x1, double a1, double rel, double abs, 
 {
   double g;
   const double err = chordError(a0, a1, g);
-  const bool sliver = std::min(1.0 - a0, 1.0 - a1) <= 1e-9 && std::fabs(a1 - a0) <= 1e-9;
   // 0.99: margin for the rounding of the chord's evaluation.
-  if (err <= 0.99 * (rel * g + abs) || sliver || depth >= 64)
+  if (err <= 0.99 * (rel * g + abs) || depth >= 64)
   {
     return;
   }
@@ -280,6 +280,9 @@ void TransferFunction::compile()
   }
   else
   {
+    // Stretches where a >= kOpaqueOpacity are opaque: a breakpoint where a
+    // crosses it; their nodes only mark breakpoints (an opaque piece's value
+    // is kOpaqueExtinction: opacityOn() below).
     const auto& o = this->Opacities;
     for (std::size_t i = 0; i < o.size(); ++i)
     {
@@ -287,26 +290,31 @@ void TransferFunction::compile()
       {
         const std::size_t before = this->Ext.size();
         const double x0 = o[i - 1].x, a0 = o[i - 1].a, x1 = o[i].x, a1 = o[i].a;
-        // a crosses 1 inside the segment: a breakpoint there (opaque beyond).
-        const double xc = (a0 < 1.0) != (a1 < 1.0) ? x0 + (1.0 - a0) / (a1 - a0) * (x1 - x0) : x0;
-        if (xc > x0 && xc < x1)
+        const bool op0 = opaqueOpacity(a0), op1 = opaqueOpacity(a1);
+        if (op0 != op1)
         {
+          const double xc = x0 + (kOpaqueOpacity - a0) / (a1 - a0) * (x1 - x0);
+          if (xc > x0 && xc < x1)
           {
-            if (a0 < 1.0)
+            if (!op0)
             {
-              refine(x0, a0, xc, 1.0, this->TolRel, this->TolAbs, 0, this->Ext);
-              this->Ext.push_back({ xc, kOpaqueExtinction });
+              refine(x0, a0, xc, kOpaqueOpacity, this->TolRel, this->TolAbs, 0, this->Ext);
             }
-            else
+            this->Ext.push_back({ xc, kMaxFiniteExtinction });
+            if (op0)
             {
-              this->Ext.push_back({ xc, kOpaqueExtinction });
-              refine(xc, 1.0, x1, a1, this->TolRel, this->TolAbs, 0, this->Ext);
+              refine(xc, kOpaqueOpacity, x1, a1, this->TolRel, this->TolAbs, 0, this->Ext);
             }
           }
+          else
+          {
+            refine(x0, std::min(a0, kOpaqueOpacity), x1, std::min(a1, kOpaqueOpacity), this->TolRel, this->TolAbs,
+              0, this->Ext);
+          }
         }
-        else if (a0 < 1.0 || a1 < 1.0)
+        else if (!op0)
         {
-          refine(x0, std::min(a0, 1.0), x1, std::min(a1, 1.0), this->TolRel, this->TolAbs, 0, this->Ext);
+          refine(x0, a0, x1, a1, this->TolRel, this->TolAbs, 0, this->Ext);
         }
         this->ExtAdded += this->Ext.size() - before;
       }
@@ -354,7 +362,12 @@ void TransferFunction::compile()
     out[1] = v[1];
     out[2] = v[2];
   };
+  const bool accumulated = this->Model == OpacityModel::Accumulated;
   auto opacityOn = [&](double mid, double x) {
+    if (accumulated && opaqueOpacity(this->opacity(mid)))
+    {
+      return kOpaqueExtinction; // an opaque piece
+    }
     const auto& o = this->Ext;
     if (mid < o.front().x || mid > o.back().x)
     {

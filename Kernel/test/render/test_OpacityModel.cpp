@@ -9,7 +9,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 using namespace tetviz;
@@ -80,10 +82,13 @@ TEST(OpacityModel, PiecewiseLinearExtinctionWithinItsBound)
     {
       const double s = k / 200000.0;
       const double a = aMax * s;
-      if (a > 1.0 - 1e-9)
-        continue;
       double rgb[3], e;
       tf.eval(s, rgb, e);
+      if (opaqueOpacity(a))
+      {
+        ASSERT_EQ(e, kOpaqueExtinction) << "s " << s << " aMax " << aMax;
+        continue;
+      }
       const double exact = -std::log1p(-a);
       ASSERT_GE(e, exact - 1e-12 * (1 + exact)) << "s " << s << " aMax " << aMax;
       const double bound = tf.extinctionRelativeTolerance() * exact + tf.extinctionAbsoluteTolerance();
@@ -192,6 +197,88 @@ TEST(OpacityModel, LinearScalarThroughARampAgainstGaussLegendre)
       // And the models differ here (the test can tell them apart).
       const TransferFunction att = ramp(OpacityModel::Attenuation, aMax);
       EXPECT_GT(std::fabs(integrateSegment(att, s0, s1, L, 1.0 / u).transmittance - T), 1e-3);
+    }
+  }
+}
+
+// Opacity nodes at 1 and near 1 (issue 15): a >= kOpaqueOpacity = 1 - 1e-6 is
+// opaque (the ray stops there with the colour where it enters), below it the
+// extinction is -ln(1 - a) / u. An opacity peak of height `top` at s = 0.5
+// (nodes (0, 0), (0.5, top), (1, 0.2)), the colour linear in s; a segment with
+// s linear from s0 to s1 across the peak. a is linear in t on both sides of
+// the peak, so the optical depth D(t) has a closed form, and integration by
+// parts gives the exact colour: reaching the opaque point at t_c,
+//   I = C(0) + C' int_0^tc T dt,
+// else I = C(0) - C(L) T(L) + C' int_0^L T dt (T = exp(-D)), int T dt by
+// 200-point Gauss-Legendre rules on both sides of the peak. The mapper's
+// closed form on its table (within the chord bound 1e-3 / e + 1e-5 L / u),
+// the reference's adaptive quadrature (to 1e-8) and this value agree: a
+// node at 1 between lower ones is the case that was off by 12.3/255.
+TEST(OpacityModel, OpacityNodesAtAndNearOne)
+{
+  std::vector<double> gx, gw;
+  gauss(200, gx, gw);
+  const double C0[3] = { 0.2, 0.6, 1.0 }, C1[3] = { 1.0, 0.4, 0.1 }, u = 0.5;
+  for (double top : { 1.0, 0.9999995, 0.999998, 0.999, 0.9999 })
+  {
+    TransferFunction tf;
+    tf.addColor(0.0, C0[0], C0[1], C0[2]);
+    tf.addColor(1.0, C1[0], C1[1], C1[2]);
+    tf.addOpacity(0.0, 0.0);
+    tf.addOpacity(0.5, top);
+    tf.addOpacity(1.0, 0.2);
+    tf.compile();
+    const bool opaque = opaqueOpacity(top);
+    EXPECT_EQ(opaque, top >= 1.0 - 1e-6);
+    for (double L : { 0.05, 0.5, 3.0 })
+    {
+      for (bool down : { false, true })
+      {
+        const double s0 = down ? 0.95 : 0.05, s1 = down ? 0.05 : 0.95;
+        const double ds = (s1 - s0) / L; // ds/dt
+        const double tp = (0.5 - s0) / ds; // the peak
+        const double a0 = tf.opacity(s0), a1 = tf.opacity(s1);
+        const double k1 = (top - a0) / tp, k2 = (a1 - top) / (L - tp); // da/dt on both sides
+        auto G = [&](double aStart, double k, double tau) {
+          auto F = [](double y) { return y * std::log(y) - y; };
+          const double b0 = 1 - aStart;
+          return (F(b0 - k * tau) - F(b0)) / k / u; // int_0^tau -ln(1 - a) / u
+        };
+        auto depth = [&](double t) { return t <= tp ? G(a0, k1, t) : G(a0, k1, tp) + G(top, k2, t - tp); };
+        const double tc = opaque ? (kOpaqueOpacity - a0) / k1 : L;
+        double intT = 0.0;
+        const double e1 = std::min(tc, tp);
+        for (int i = 0; i < 200; ++i)
+        {
+          intT += gw[i] * e1 * std::exp(-depth(gx[i] * e1));
+          if (!opaque)
+            intT += gw[i] * (L - tp) * std::exp(-depth(tp + gx[i] * (L - tp)));
+        }
+        const double T = opaque ? 0.0 : std::exp(-depth(L));
+        double I[3];
+        for (int j = 0; j < 3; ++j)
+        {
+          const double c0 = C0[j] + (C1[j] - C0[j]) * s0, cd = (C1[j] - C0[j]) * ds;
+          I[j] = c0 + cd * intT - (opaque ? 0.0 : (c0 + cd * L) * T);
+        }
+        const SegmentColor a = integrateSegment(tf, s0, s1, L, 1.0 / u);
+        const SegmentColor b = integrateSegmentAdaptive(tf, s0, s1, L, 1.0 / u, 1e-12);
+        const double bound = 1e-3 / std::exp(1.0) + 1e-5 * L / u;
+        const std::string what =
+          "top " + std::to_string(top) + " L " + std::to_string(L) + (down ? " down" : " up");
+        EXPECT_NEAR(b.transmittance, T, 1e-9) << what;
+        EXPECT_NEAR(a.transmittance, T, bound) << what;
+        if (opaque)
+        {
+          EXPECT_EQ(b.transmittance, 0.0) << what;
+          EXPECT_LT(a.transmittance, 1e-30) << what;
+        }
+        for (int j = 0; j < 3; ++j)
+        {
+          EXPECT_NEAR(b.rgb[j], I[j], 1e-8) << what;
+          EXPECT_NEAR(a.rgb[j], I[j], 2 * bound) << what;
+        }
+      }
     }
   }
 }

@@ -36,9 +36,11 @@
 //   Kernel/test/render/test_EmissionAbsorption.cpp). Breakpoints come from the
 //   transfer function's compiled merged table.
 // - integrateSegmentAdaptive(): the reference renderer's, adaptive
-//   Gauss-Kronrod (7/15) quadrature of int C tau exp(-int tau) dt on each
-//   piece to an absolute tolerance, with the transfer function evaluated
-//   from its node lists and the breakpoints found by a plain scan of them.
+//   Gauss-Kronrod (7/15) quadrature of int C tau exp(-int tau) dt and of the
+//   optical depth on each piece to an absolute tolerance, with the transfer
+//   function evaluated point by point (PointTransferFunction.h: VTK's own
+//   functions in tvReferenceVolumeRenderer, the node lists here) and the
+//   extinction of the optical model computed there, not from the table.
 #pragma once
 
 #include "tetviz/render/TransferFunction.h"
@@ -78,10 +80,11 @@ SegmentColor integrateSegment(
   const TransferFunction& tf, double s0, double s1, double length, double invUnitDistance);
 
 /// Reference: the same integral by adaptive Gauss-Kronrod quadrature with
-/// an absolute error target `tolerance` on each colour channel of the
-/// segment (the transmittance is exact: the optical depth of a linear
-/// attenuation is a quadratic). `evaluations` (optional) is incremented by
-/// the number of integrand evaluations.
+/// an absolute error target `tolerance` on each colour channel and the
+/// transmittance of the segment, the transfer function evaluated from its
+/// node lists (PointTransferFunction.h's NodeListFunction; the overload there
+/// takes any point-wise function). `evaluations` (optional) is incremented
+/// by the number of evaluations.
 SegmentColor integrateSegmentAdaptive(const TransferFunction& tf, double s0, double s1, double length,
   double invUnitDistance, double tolerance, long long* evaluations = nullptr);
 

@@ -13,7 +13,7 @@
 //   ScalarOpacityUnitDistance, and VTK's image ray casters follow): a(s) is
 //   the opacity accumulated over one unit distance, so a constant a over a
 //   length L gives 1 - (1 - a)^(L/u): the extinction is
-//     tau(s) = -ln(1 - a(s)) / unitDistance   (a >= 1: opaque).
+//     tau(s) = -ln(1 - a(s)) / unitDistance   (a >= kOpaqueOpacity: opaque).
 //   -ln(1 - a(s)) is not linear between the opacity nodes: compile() replaces
 //   it by a piecewise-linear extinction with adaptive breakpoints (the chord
 //   of a convex function, bisected until its exact largest error is at most
@@ -21,10 +21,15 @@
 //   unit distance; defaults 1e-3 and 1e-5), so the renderers' exact
 //   piecewise-linear integration applies. The chord lies above the curve;
 //   the transmittance error of a ray is then at most 1e-3 / e + 1e-5 L / u.
-//   Where a > 1 - 1e-9 (a sliver next to a node of opacity 1) the extinction
-//   is capped at kOpaqueExtinction per unit distance (exp(-40) after u/250).
-//   extinction(s) evaluates the exact -ln(1 - a(s)) from the node list (the
-//   reference renderer's integrand).
+//   Opaque: -ln(1 - a) is infinite at a = 1, so the model is stated with a
+//   bound: an opacity a >= kOpaqueOpacity = 1 - 1e-6 is opaque (infinite
+//   extinction: a ray stops there, with the colour where it enters), below it
+//   tau = -ln(1 - a) / u <= -ln(1e-6) / u = 13.8 / u. compile() puts a
+//   breakpoint where a crosses kOpaqueOpacity; the table's extinction on an
+//   opaque piece is kOpaqueExtinction = 1e12 per unit distance (a length l
+//   there transmits exp(-1e12 l / u): below exp(-40) for l > 4e-11 u; the
+//   reference renderer stops the ray exactly). extinction(s) evaluates the
+//   exact model from the node list (+inf where opaque).
 // - Attenuation (VTK's unstructured-grid integrators, e.g.
 //   vtkUnstructuredGridLinearRayIntegrator): the opacity value is an
 //   attenuation coefficient per ScalarOpacityUnitDistance,
@@ -55,12 +60,19 @@ enum class OpacityModel
   Attenuation  // tau = a / u (VTK's unstructured-grid integrators)
 };
 
-/// Extinction per unit distance used for an opacity of 1 (Accumulated).
-inline constexpr double kOpaqueExtinction = 1e4;
+/// Accumulated model: an opacity at or above this value is opaque (a_max).
+inline constexpr double kOpaqueOpacity = 1.0 - 1e-6;
+/// Accumulated model: the largest finite extinction per unit distance,
+/// -ln(1 - kOpaqueOpacity) (13.8).
+inline constexpr double kMaxFiniteExtinction = 13.815510557964274;
+/// Extinction per unit distance of the compiled table's opaque pieces.
+inline constexpr double kOpaqueExtinction = 1e12;
 
 /// -ln(1 - a), the extinction per unit distance of an accumulated opacity a
-/// (a >= 1: +inf; a <= 0: 0).
+/// (a >= kOpaqueOpacity: +inf, opaque; a <= 0: 0).
 double accumulatedExtinction(double a);
+/// Whether the accumulated opacity a is opaque (a >= kOpaqueOpacity).
+inline bool opaqueOpacity(double a) { return a >= kOpaqueOpacity; }
 
 class TransferFunction
 {
@@ -99,7 +111,8 @@ public:
   double extinctionRelativeTolerance() const { return this->TolRel; }
   double extinctionAbsoluteTolerance() const { return this->TolAbs; }
   /// Exact extinction per unit distance at s (u tau(s)) from the node list:
-  /// a(s) (Attenuation) or -ln(1 - a(s)) (Accumulated; +inf where a >= 1).
+  /// a(s) (Attenuation) or -ln(1 - a(s)) (Accumulated; +inf where
+  /// a >= kOpaqueOpacity).
   double extinction(double s) const;
   /// Accumulated model: the opacity nodes compile() added (0 otherwise).
   std::size_t extinctionNodesAdded() const { return this->ExtAdded; }

@@ -19,6 +19,7 @@
 
 namespace tetviz
 {
+class PointTransferFunction;
 
 struct VolumeRenderSettings
 {
@@ -26,9 +27,13 @@ struct VolumeRenderSettings
   int width = 256;
   int height = 256;
   TransferFunction transferFunction;
-  /// vtkVolumeProperty::ScalarOpacityUnitDistance: attenuation = opacity /
-  /// unitDistance (the semantics of VTK's unstructured-grid integrators).
+  /// vtkVolumeProperty::ScalarOpacityUnitDistance u: the extinction is
+  /// -ln(1 - a) / u or a / u (TransferFunction.h's optical models).
   double unitDistance = 1.0;
+  /// Reference renderer only (optional, not owned): the transfer function
+  /// point by point (PointTransferFunction.h), integrated instead of
+  /// transferFunction when there is no dtf.
+  const PointTransferFunction* pointFunction = nullptr;
   /// Optional opaque geometry: width*height depths along the view direction
   /// (the ray parameter of PixelRays: eye depth, same units as the clipping
   /// range), row 0 at the bottom. Segments are clipped at that depth; +inf
