@@ -63,7 +63,7 @@ if(TARGET TetViz::RenderingVolume)
   add_executable(tetviz_bench_render render/RenderBench.cxx)
   target_link_libraries(tetviz_bench_render PRIVATE TetViz::RenderingVolume TetViz::FiltersMesh TetViz::IO
     VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingVolume VTK::RenderingVolumeOpenGL2 VTK::IOImage
-    VTK::IOXML CLI11::CLI11 nlohmann_json::nlohmann_json)
+    VTK::IOXML VTK::FiltersCore VTK::FiltersGeneral CLI11::CLI11 nlohmann_json::nlohmann_json)
   foreach(_m IN ITEMS TetViz::FiltersSort)
     if(TARGET ${_m})
       target_link_libraries(tetviz_bench_render PRIVATE ${_m})

@@ -9,9 +9,20 @@
 //
 // Needs an X display (Debian's VTK renders through X only): run it under
 // scripts/xvfb.sh. Rows per dataset:
-//   tvProjectedTetrahedraMapper   in a render window (Render), default sort
+//   tvProjectedTetrahedraMapper   in a render window (Render), default sort,
+//                                 ACCUMULATED (vtkVolumeProperty's rule)
+//   tvProjectedTetrahedraMapper   the same, ATTENUATION (tau = a/u, VTK's
+//                                 unstructured-grid convention)
 //   tvProjectedTetrahedraMapper   RenderToImage (no window: the kernel alone)
-//   vtkProjectedTetrahedraMapper  vtkCellCenterDepthSort
+//   vtkProjectedTetrahedraMapper  its default sort (vtkCellCenterDepthSort):
+//                                 the comparator of the speed-up line
+//   vtkResampleToImage (128^3) + vtkFixedPointVolumeRayCastMapper: what a
+//                                 ParaView user picks for speed on a CPU
+//                                 ("Resample To Image"); the resample is
+//                                 timed apart; the mapper as
+//                                 vtkSmartVolumeMapper sets it up
+//                                 (LockSampleDistanceToInputSpacing), with
+//                                 AutoAdjustSampleDistances off
 //   vtkProjectedTetrahedraMapper  tvPowerDiagramSort (when built)
 //   vtkUnstructuredGridVolumeRayCastMapper  default integrator
 //                                 (vtkUnstructuredGridPreIntegration, incremental off)
@@ -21,6 +32,15 @@
 //   vtkUnstructuredGridVolumeRayCastMapper  vtkUnstructuredGridPartialPreIntegration
 //   vtkUnstructuredGridVolumeZSweepMapper   default integrator, and with
 //                                 vtkUnstructuredGridLinearRayIntegrator
+// Opacity models: every row's image is compared with the reference of the
+// model it follows ("model" column): TetViz's rows as set, VTK's
+// unstructured-grid mappers (projected tetrahedra, ray caster, ZSweep)
+// ATTENUATION, the image ray caster ACCUMULATED. The datasets: bluntfin and
+// post split by tvTetrahedralize (6 tets per hexahedron, with a grid index);
+// bluntfin-vtk is VTK's own 6-tet split (vtkAppendFilter then
+// vtkDataSetTriangleFilter: no grid index, so the default sort starts by
+// MPVO while the lifting runs in the background; its "1st frame" column is
+// the first-frame time of issue 15).
 // Fairness (vtk-peers.md): the transfer function has a colour node at every
 // opacity node (VTK's integrators only see the first opacity node otherwise),
 // the ray caster runs with AutoAdjustSampleDistances off and
@@ -45,7 +65,11 @@
 #define TVBENCH_HAVE_POWER_SORT 1
 #endif
 
+#include <vtkAppendFilter.h>
 #include <vtkCamera.h>
+#include <vtkDataSetTriangleFilter.h>
+#include <vtkFixedPointVolumeRayCastMapper.h>
+#include <vtkResampleToImage.h>
 #include <vtkCellCenterDepthSort.h>
 #include <vtkColorTransferFunction.h>
 #include <vtkDataArray.h>
@@ -112,6 +136,7 @@ struct Dataset
 {
   std::string name, file;
   int function = -1;
+  bool vtkSplit = false; // VTK's own split (vtkAppendFilter + vtkDataSetTriangleFilter)
   vtkSmartPointer<vtkUnstructuredGrid> grid;
 };
 
@@ -122,12 +147,24 @@ bool load(Dataset& d)
   if (d.function >= 0)
     r->SetScalarFunctionNumber(d.function);
   r->Update();
-  vtkNew<tvTetrahedralize> t;
-  t->SetInputConnection(r->GetOutputPort());
-  t->SetTetsPerHex(6);
-  t->Update();
   d.grid = vtkSmartPointer<vtkUnstructuredGrid>::New();
-  d.grid->ShallowCopy(t->GetOutput());
+  if (d.vtkSplit)
+  {
+    vtkNew<vtkAppendFilter> a;
+    a->SetInputConnection(r->GetOutputPort());
+    vtkNew<vtkDataSetTriangleFilter> t;
+    t->SetInputConnection(a->GetOutputPort());
+    t->Update();
+    d.grid->ShallowCopy(t->GetOutput());
+  }
+  else
+  {
+    vtkNew<tvTetrahedralize> t;
+    t->SetInputConnection(r->GetOutputPort());
+    t->SetTetsPerHex(6);
+    t->Update();
+    d.grid->ShallowCopy(t->GetOutput());
+  }
   return d.grid->GetNumberOfCells() > 0 && d.grid->GetPointData()->GetScalars();
 }
 
@@ -376,6 +413,8 @@ struct Variant
   bool slow = false;
   bool cpu = true; // a CPU mapper (vtkProjectedTetrahedraMapper draws with OpenGL; llvmpipe here)
   std::function<vtkSmartPointer<vtkAbstractVolumeMapper>()> make;
+  bool attenuation = true; // the optical model the row follows (the reference it is compared with)
+  bool resample = false;   // vtkResampleToImage first (the mapper takes its image)
 };
 } // namespace
 
@@ -387,14 +426,14 @@ int main(int argc, char** argv)
   std::string out = "bench-render", jsonFile;
   std::vector<std::string> skip;
   double az = 30, el = 20, zoom = 1.2;
-  app.add_option("--data", names, "datasets: bluntfin, post, bucky, c60")->delimiter(',');
+  app.add_option("--data", names, "datasets: bluntfin, post, bluntfin-vtk, bucky, c60")->delimiter(',');
   app.add_option("--size", size, "image width and height (default 512)");
   app.add_option("--repeat", repeat, "timed frames per mapper (default 3; the median is reported)");
   app.add_option("--slow-repeat", slowRepeat, "timed frames of ZSweep (default 1)");
   app.add_option("--out", out, "folder for the images (default bench-render)");
   app.add_option("--json", jsonFile, "write every figure as JSON");
-  app.add_option("--skip", skip, "variants to skip: tv-window, tv-image, vtk-pt-centroid, vtk-pt-power, "
-                                 "raycast-preint, raycast-linear, raycast-partial, zsweep, zsweep-linear")
+  app.add_option("--skip", skip, "variants to skip: tv-window, tv-window-attenuation, tv-image, vtk-pt-centroid, "
+                                 "vtk-pt-power, resample-fixedpoint, raycast-preint, raycast-linear, raycast-partial, zsweep, zsweep-linear")
     ->delimiter(',');
   app.add_option("--azimuth", az);
   app.add_option("--elevation", el);
@@ -418,6 +457,12 @@ int main(int argc, char** argv)
       d.file = real + "/postxyz.bin";
       d.function = 153;
     }
+    else if (n == "bluntfin-vtk")
+    {
+      d.file = real + "/bluntfinxyz.bin";
+      d.function = 100;
+      d.vtkSplit = true;
+    }
     else if (n == "bucky")
       d.file = real + "/Bucky.raw";
     else if (n == "c60")
@@ -434,10 +479,17 @@ int main(int argc, char** argv)
   }
 
   std::vector<Variant> variants;
-  variants.push_back({ "tv-window", "tvProjectedTetrahedraMapper (window)", false, true,
-    [] { return vtkSmartPointer<tvProjectedTetrahedraMapper>::New(); } });
-  variants.push_back({ "tv-image", "tvProjectedTetrahedraMapper (RenderToImage)", false, true, nullptr });
-  variants.push_back({ "vtk-pt-centroid", "vtkProjectedTetrahedraMapper + vtkCellCenterDepthSort", false, false, [] {
+  variants.push_back({ "tv-window", "tvProjectedTetrahedraMapper (window, ACCUMULATED)", false, true,
+    [] { return vtkSmartPointer<tvProjectedTetrahedraMapper>::New(); }, false });
+  variants.push_back({ "tv-window-attenuation", "tvProjectedTetrahedraMapper (window, ATTENUATION)", false, true, [] {
+                        auto m = vtkSmartPointer<tvProjectedTetrahedraMapper>::New();
+                        m->SetOpacityModelToAttenuation();
+                        return vtkSmartPointer<vtkAbstractVolumeMapper>(m);
+                      } });
+  variants.push_back({ "tv-image", "tvProjectedTetrahedraMapper (RenderToImage, ACCUMULATED)", false, true, nullptr,
+    false });
+  variants.push_back({ "vtk-pt-centroid", "vtkProjectedTetrahedraMapper (default: vtkCellCenterDepthSort)", false,
+    false, [] {
                         auto m = vtkSmartPointer<vtkProjectedTetrahedraMapper>::New();
                         vtkNew<vtkCellCenterDepthSort> s;
                         m->SetVisibilitySort(s);
@@ -470,6 +522,16 @@ int main(int argc, char** argv)
     unstructured<vtkUnstructuredGridVolumeRayCastMapper>(linear) });
   variants.push_back({ "raycast-partial", "vtkUnstructuredGridVolumeRayCastMapper (PartialPreIntegration)", false,
     true, unstructured<vtkUnstructuredGridVolumeRayCastMapper>(partial) });
+  variants.push_back({ "resample-fixedpoint", "vtkResampleToImage 128^3 + vtkFixedPointVolumeRayCastMapper", false,
+    true,
+    [] {
+      auto m = vtkSmartPointer<vtkFixedPointVolumeRayCastMapper>::New();
+      m->LockSampleDistanceToInputSpacingOn();
+      m->AutoAdjustSampleDistancesOff();
+      m->SetImageSampleDistance(1.0f);
+      return vtkSmartPointer<vtkAbstractVolumeMapper>(m);
+    },
+    false, true });
   variants.push_back({ "zsweep", "vtkUnstructuredGridVolumeZSweepMapper", true, true,
     unstructured<vtkUnstructuredGridVolumeZSweepMapper>(nullptr) });
   variants.push_back({ "zsweep-linear", "vtkUnstructuredGridVolumeZSweepMapper (LinearRayIntegrator)", true, true,
@@ -495,46 +557,64 @@ int main(int argc, char** argv)
     // Every renderer runs in its own forked process (the orchestrator runs
     // no VTK or TBB code, so each child starts TBB fresh; a crash fails one
     // row only). The children exchange images and figures through files.
-    const std::string refPng = out + "/" + d.name + "-reference.png";
-    const std::string refJson = out + "/" + d.name + "-reference.json";
-    std::string crash = runChild([&]() {
-      if (!load(d))
-        return 3;
-      auto property = makeProperty(d.grid);
-      vtkNew<vtkCamera> camera;
-      double b[6];
-      d.grid->GetBounds(b);
-      frame(camera, b, az, el, zoom);
-      vtkNew<tvReferenceVolumeRenderer> ref;
-      ref->SetInputData(d.grid);
-      ref->SetCamera(camera);
-      ref->SetVolumeProperty(property);
-      ref->SetSize(size, size);
-      ref->Update();
-      writePng(rgbOf(ref->GetOutput()), size, size, refPng);
-      json j;
-      j["tets"] = d.grid->GetNumberOfCells();
-      j["seconds"] = ref->GetLastRenderTime();
-      j["segments"] = ref->GetLastNumberOfSegments();
-      std::ofstream(refJson) << j.dump();
-      return 0;
-    });
-    if (!crash.empty())
+    // One reference per optical model.
+    auto refPngOf = [&](bool att) { return out + "/" + d.name + (att ? "-reference-attenuation.png" : "-reference.png"); };
+    json jr;
+    bool refFailed = false;
+    for (bool att : { false, true })
     {
-      std::printf("%s: reference failed (%s), skipped\n", d.name.c_str(), crash.c_str());
+      const std::string refJson = out + "/" + d.name + (att ? "-reference-attenuation.json" : "-reference.json");
+      std::string crash = runChild([&]() {
+        if (!load(d))
+          return 3;
+        auto property = makeProperty(d.grid);
+        vtkNew<vtkCamera> camera;
+        double b[6];
+        d.grid->GetBounds(b);
+        frame(camera, b, az, el, zoom);
+        vtkNew<tvReferenceVolumeRenderer> ref;
+        ref->SetInputData(d.grid);
+        ref->SetCamera(camera);
+        ref->SetVolumeProperty(property);
+        ref->SetSize(size, size);
+        if (att)
+          ref->SetOpacityModelToAttenuation();
+        ref->Update();
+        writePng(rgbOf(ref->GetOutput()), size, size, refPngOf(att));
+        json j;
+        j["tets"] = d.grid->GetNumberOfCells();
+        j["seconds"] = ref->GetLastRenderTime();
+        j["segments"] = ref->GetLastNumberOfSegments();
+        std::ofstream(refJson) << j.dump();
+        return 0;
+      });
+      if (!crash.empty())
+      {
+        std::printf("%s: reference (%s) failed (%s), skipped\n", d.name.c_str(), att ? "attenuation" : "accumulated",
+          crash.c_str());
+        refFailed = true;
+        break;
+      }
+      json j;
+      std::ifstream(refJson) >> j;
+      jr[att ? "attenuation" : "accumulated"] = j;
+    }
+    if (refFailed)
+    {
       failed = true;
       continue;
     }
-    json jr;
-    std::ifstream(refJson) >> jr;
-    std::printf("%s: %lld tets, reference %.2f s (%lld segments)\n", d.name.c_str(), jr["tets"].get<long long>(),
-      jr["seconds"].get<double>(), jr["segments"].get<long long>());
-    std::printf("  %-74s %9s %8s %6s %8s %9s %9s\n", "mapper", "s/frame", "rmse", "max", ">2/255", "aligned",
-      "1st frame");
+    std::string crash;
+    std::printf("%s: %lld tets, reference %.2f s ACCUMULATED, %.2f s ATTENUATION (%lld segments)\n", d.name.c_str(),
+      jr["accumulated"]["tets"].get<long long>(), jr["accumulated"]["seconds"].get<double>(),
+      jr["attenuation"]["seconds"].get<double>(), jr["accumulated"]["segments"].get<long long>());
+    std::printf("  %-64s %5s %9s %8s %6s %8s %9s %9s %9s\n", "mapper", "model", "s/frame", "rmse", "max", ">2/255",
+      "aligned", "1st frame", "resample");
     json jd;
-    jd["tets"] = jr["tets"];
-    jd["reference_seconds"] = jr["seconds"];
-    double bestVtk = HUGE_VAL, ours = HUGE_VAL;
+    jd["tets"] = jr["accumulated"]["tets"];
+    jd["reference_seconds"] = jr["accumulated"]["seconds"];
+    jd["reference_seconds_attenuation"] = jr["attenuation"]["seconds"];
+    double bestVtk = HUGE_VAL, ours = HUGE_VAL, vtkPt = HUGE_VAL;
     std::string bestVtkName;
 
     for (const auto& v : variants)
@@ -553,7 +633,8 @@ int main(int argc, char** argv)
         frame(camera, b, az, el, zoom);
         std::vector<double> times;
         std::vector<unsigned char> rgb;
-        double firstFrame = 0.0;
+        double firstFrame = 0.0, resampleSeconds = 0.0;
+        vtkSmartPointer<vtkImageData> resampled;
         const int n = v.slow ? slowRepeat : repeat;
         if (!v.make)
         {
@@ -587,7 +668,23 @@ int main(int argc, char** argv)
           ren->SetBackground(0, 0, 0);
           win->AddRenderer(ren);
           auto mapper = v.make();
-          mapper->SetInputDataObject(d.grid);
+          if (v.resample)
+          {
+            // Resample To Image at 128^3, timed apart (done once per data).
+            const double t0 = now();
+            vtkNew<vtkResampleToImage> rs;
+            rs->SetInputDataObject(d.grid);
+            rs->SetSamplingDimensions(128, 128, 128);
+            rs->Update();
+            resampleSeconds = now() - t0;
+            resampled = vtkSmartPointer<vtkImageData>::New();
+            resampled->ShallowCopy(rs->GetOutput());
+            const char* name = d.grid->GetPointData()->GetScalars()->GetName();
+            resampled->GetPointData()->SetActiveScalars(name ? name : "");
+            mapper->SetInputDataObject(resampled);
+          }
+          else
+            mapper->SetInputDataObject(d.grid);
           vtkNew<vtkVolume> vol;
           vol->SetMapper(mapper);
           vol->SetProperty(property);
@@ -615,7 +712,7 @@ int main(int argc, char** argv)
           rgb = rgbOf(w2i->GetOutput());
         }
         writePng(rgb, size, size, out + "/" + d.name + "-" + v.name + ".png");
-        const std::vector<unsigned char> refRgb = readPng(refPng);
+        const std::vector<unsigned char> refRgb = readPng(refPngOf(v.attenuation));
         const Errors e = compare(rgb, refRgb, size, size);
         json jv;
         jv["label"] = v.label;
@@ -626,6 +723,9 @@ int main(int argc, char** argv)
         jv["share_above_2_of_255"] = e.above2;
         jv["covered_pixels"] = e.covered;
         jv["first_frame_seconds"] = firstFrame;
+        jv["model"] = v.attenuation ? "attenuation" : "accumulated";
+        if (v.resample)
+          jv["resample_seconds"] = resampleSeconds;
         jv["rmse_best_half_pixel_shift"] = e.rmseAligned;
         jv["max_error_best_half_pixel_shift"] = e.maxAligned;
         jv["within_tolerance"] = e.rmse <= 1.0 / 255 && e.maxErr <= 4.0 / 255;
@@ -638,7 +738,7 @@ int main(int argc, char** argv)
       });
       if (!crash.empty())
       {
-        std::printf("  %-74s %s\n", v.label.c_str(), ("FAILED: " + crash).c_str());
+        std::printf("  %-64s %s\n", v.label.c_str(), ("FAILED: " + crash).c_str());
         std::fflush(stdout);
         jd["mappers"][v.name] = { { "label", v.label }, { "failed", crash } };
         if (v.name == "tv-window")
@@ -650,23 +750,36 @@ int main(int argc, char** argv)
       const double t = jv["seconds_median"].get<double>();
       const bool within = jv["within_tolerance"].get<bool>();
       const bool withinAligned = jv["within_tolerance_aligned"].get<bool>();
-      std::printf("  %-74s %9.3f %8.3f %6.0f %7.2f%% %5.3f/%-3.0f %9.3f %s\n", v.label.c_str(), t,
-        255 * jv["rmse"].get<double>(), 255 * jv["max_error"].get<double>(),
+      const std::string rs = jv.contains("resample_seconds")
+        ? std::to_string(jv["resample_seconds"].get<double>()).substr(0, 6)
+        : std::string("-");
+      std::printf("  %-64s %5s %9.3f %8.3f %6.0f %7.2f%% %5.3f/%-3.0f %9.3f %9s %s\n", v.label.c_str(),
+        v.attenuation ? "att" : "acc", t, 255 * jv["rmse"].get<double>(), 255 * jv["max_error"].get<double>(),
         100 * jv["share_above_2_of_255"].get<double>(), 255 * jv["rmse_best_half_pixel_shift"].get<double>(),
-        255 * jv["max_error_best_half_pixel_shift"].get<double>(), jv["first_frame_seconds"].get<double>(),
+        255 * jv["max_error_best_half_pixel_shift"].get<double>(), jv["first_frame_seconds"].get<double>(), rs.c_str(),
         within ? "within tolerance" : (withinAligned ? "within tolerance (half-pixel aligned)" : ""));
       std::fflush(stdout);
       jd["mappers"][v.name] = jv;
-      if (v.name == "tv-window")
+      if (v.name == "tv-window" || v.name == "tv-window-attenuation")
       {
-        ours = t;
+        if (v.name == "tv-window")
+          ours = t;
         failed = failed || !within;
       }
+      if (v.name == "vtk-pt-centroid")
+        vtkPt = t;
       else if (v.name.rfind("tv-", 0) != 0 && v.cpu && withinAligned && t < bestVtk)
       {
         bestVtk = t;
         bestVtkName = v.label;
       }
+    }
+    if (vtkPt < HUGE_VAL && ours < HUGE_VAL)
+    {
+      std::printf("  vtkProjectedTetrahedraMapper as VTK ships it (default sort, SetMultiSamples(0)) %.3f s, "
+                  "tvProjectedTetrahedraMapper %.3f s: %.2fx\n",
+        vtkPt, ours, vtkPt / ours);
+      jd["speedup_vs_vtk_projected_tetrahedra"] = vtkPt / ours;
     }
     if (bestVtk < HUGE_VAL && ours < HUGE_VAL)
     {
