@@ -73,6 +73,18 @@ with tempfile.TemporaryDirectory() as tmp:
         c = j["compare"]
         check(c["rmse"] <= 1 / 255 and c["max_error"] <= 4 / 255, f"mapper vs reference {c}")
         check(c["covered_pixels"] > 1000, "covered pixels")
+    elif CASE == "accumulated":
+        # Issue 15: opacity nodes 2.0 and 1.5 read in the ACCUMULATED model
+        # (opaque where a >= 1 - 1e-6): mapper and reference (VTK's own
+        # functions) must agree; they were 12.3/255 RMSE apart.
+        code, so, se = run("--json", "render", os.path.join(EMBEDDED, "c60.vti"), "--tf",
+                           os.path.join(TF, "relative-peaks.json"), "--opacity-model", "accumulated", "--size",
+                           "96x80", "--azimuth", "30", "--elevation", "20", "--compare", "-o", out)
+        check(code == 0, f"exit {code}: {se}")
+        j = json.loads(so)
+        c = j["compare"]
+        check(c["covered_pixels"] > 1000, "covered pixels")
+        check(c["rmse"] <= 1 / 255 and c["max_error"] <= 4 / 255, f"mapper vs reference {c}")
     elif CASE == "paraview":
         code, so, se = run("--json", "render", os.path.join(EMBEDDED, "c60.vti"), "--tf",
                            os.path.join(TF, "paraview-cool-to-warm.json"), "--size", "64x64", "--alpha", "-o", out)
