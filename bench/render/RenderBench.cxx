@@ -14,6 +14,10 @@
 //   tvProjectedTetrahedraMapper   the same, ATTENUATION (tau = a/u, VTK's
 //                                 unstructured-grid convention)
 //   tvProjectedTetrahedraMapper   RenderToImage (no window: the kernel alone)
+//                                 (TetViz's rows: after the first frame the bench
+//                                 waits for the background lifting of the
+//                                 default sort before the timed frames, and
+//                                 prints the wait and the sort they used)
 //   vtkProjectedTetrahedraMapper  its default sort (vtkCellCenterDepthSort):
 //                                 the comparator of the speed-up line
 //   vtkResampleToImage (128^3) + vtkFixedPointVolumeRayCastMapper: what a
@@ -633,13 +637,30 @@ int main(int argc, char** argv)
         frame(camera, b, az, el, zoom);
         std::vector<double> times;
         std::vector<unsigned char> rgb;
-        double firstFrame = 0.0, resampleSeconds = 0.0;
+        double firstFrame = 0.0, resampleSeconds = 0.0, liftingWait = -1.0;
+        // TetViz's default sort lifts in the background after the first
+        // frame (MPVO meanwhile): the timed frames start once it is done, so
+        // that they do not share the cores with it (and use its result).
+        auto waitLifting = [&](tvProjectedTetrahedraMapper* tm) {
+#ifdef TVBENCH_HAVE_POWER_SORT
+          if (auto* ps = tm ? tvPowerDiagramSort::SafeDownCast(tm->GetVisibilitySort()) : nullptr)
+          {
+            const double t0 = now();
+            ps->WaitForLifting(600.0);
+            liftingWait = now() - t0;
+          }
+#else
+          (void)tm;
+#endif
+        };
         vtkSmartPointer<vtkImageData> resampled;
+        vtkSmartPointer<vtkAbstractVolumeMapper> lastMapper;
         const int n = v.slow ? slowRepeat : repeat;
         if (!v.make)
         {
           // The kernel alone, through RenderToImage.
           vtkNew<tvProjectedTetrahedraMapper> m;
+          lastMapper = m.Get();
           m->SetInputData(d.grid);
           vtkNew<vtkVolume> vol;
           vol->SetMapper(m);
@@ -650,6 +671,7 @@ int main(int argc, char** argv)
             m->RenderToImage(camera, vol, size, size, img);
             firstFrame = now() - t0;
           }
+          waitLifting(m);
           for (int k = 0; k < n; ++k)
           {
             const double t0 = now();
@@ -668,6 +690,7 @@ int main(int argc, char** argv)
           ren->SetBackground(0, 0, 0);
           win->AddRenderer(ren);
           auto mapper = v.make();
+          lastMapper = mapper;
           if (v.resample)
           {
             // Resample To Image at 128^3, timed apart (done once per data).
@@ -698,6 +721,7 @@ int main(int argc, char** argv)
             win->Render();
             firstFrame = now() - t0;
           }
+          waitLifting(tvProjectedTetrahedraMapper::SafeDownCast(mapper));
           for (int k = 0; k < n; ++k)
           {
             const double t0 = now();
@@ -724,6 +748,10 @@ int main(int argc, char** argv)
         jv["covered_pixels"] = e.covered;
         jv["first_frame_seconds"] = firstFrame;
         jv["model"] = v.attenuation ? "attenuation" : "accumulated";
+        if (liftingWait >= 0.0)
+          jv["background_lifting_wait_seconds"] = liftingWait;
+        if (auto* tm = tvProjectedTetrahedraMapper::SafeDownCast(lastMapper))
+          jv["sort_of_timed_frames"] = tm->GetLastSortMethodName();
         if (v.resample)
           jv["resample_seconds"] = resampleSeconds;
         jv["rmse_best_half_pixel_shift"] = e.rmseAligned;
@@ -758,6 +786,11 @@ int main(int argc, char** argv)
         100 * jv["share_above_2_of_255"].get<double>(), 255 * jv["rmse_best_half_pixel_shift"].get<double>(),
         255 * jv["max_error_best_half_pixel_shift"].get<double>(), jv["first_frame_seconds"].get<double>(), rs.c_str(),
         within ? "within tolerance" : (withinAligned ? "within tolerance (half-pixel aligned)" : ""));
+      if (jv.contains("background_lifting_wait_seconds"))
+        std::printf("  %-64s after the first frame, waited %.3f s for the background lifting; timed frames "
+                    "sorted by %s\n",
+          "", jv["background_lifting_wait_seconds"].get<double>(),
+          jv.value("sort_of_timed_frames", std::string("?")).c_str());
       std::fflush(stdout);
       jd["mappers"][v.name] = jv;
       if (v.name == "tv-window" || v.name == "tv-window-attenuation")
