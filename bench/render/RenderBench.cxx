@@ -9,9 +9,24 @@
 //
 // Needs an X display (Debian's VTK renders through X only): run it under
 // scripts/xvfb.sh. Rows per dataset:
-//   tvProjectedTetrahedraMapper   in a render window (Render), default sort
+//   tvProjectedTetrahedraMapper   in a render window (Render), default sort,
+//                                 ACCUMULATED (vtkVolumeProperty's rule)
+//   tvProjectedTetrahedraMapper   the same, ATTENUATION (tau = a/u, VTK's
+//                                 unstructured-grid convention)
 //   tvProjectedTetrahedraMapper   RenderToImage (no window: the kernel alone)
-//   vtkProjectedTetrahedraMapper  vtkCellCenterDepthSort
+//                                 (TetViz's rows: after the first frame the bench
+//                                 waits for the background lifting of the
+//                                 default sort before the timed frames, and
+//                                 prints the wait and the sort they used)
+//   vtkProjectedTetrahedraMapper  its default sort (vtkCellCenterDepthSort):
+//                                 the comparator of the speed-up line
+//   vtkResampleToImage (128^3) + vtkFixedPointVolumeRayCastMapper: what a
+//                                 ParaView user picks for speed on a CPU
+//                                 ("Resample To Image"); the resample is
+//                                 timed apart; the mapper as
+//                                 vtkSmartVolumeMapper sets it up
+//                                 (LockSampleDistanceToInputSpacing), with
+//                                 AutoAdjustSampleDistances off
 //   vtkProjectedTetrahedraMapper  tvPowerDiagramSort (when built)
 //   vtkUnstructuredGridVolumeRayCastMapper  default integrator
 //                                 (vtkUnstructuredGridPreIntegration, incremental off)
@@ -21,6 +36,15 @@
 //   vtkUnstructuredGridVolumeRayCastMapper  vtkUnstructuredGridPartialPreIntegration
 //   vtkUnstructuredGridVolumeZSweepMapper   default integrator, and with
 //                                 vtkUnstructuredGridLinearRayIntegrator
+// Opacity models: every row's image is compared with the reference of the
+// model it follows ("model" column): TetViz's rows as set, VTK's
+// unstructured-grid mappers (projected tetrahedra, ray caster, ZSweep)
+// ATTENUATION, the image ray caster ACCUMULATED. The datasets: bluntfin and
+// post split by tvTetrahedralize (6 tets per hexahedron, with a grid index);
+// bluntfin-vtk is VTK's own 6-tet split (vtkAppendFilter then
+// vtkDataSetTriangleFilter: no grid index, so the default sort starts by
+// MPVO while the lifting runs in the background; its "1st frame" column is
+// the first-frame time of issue 15).
 // Fairness (vtk-peers.md): the transfer function has a colour node at every
 // opacity node (VTK's integrators only see the first opacity node otherwise),
 // the ray caster runs with AutoAdjustSampleDistances off and
@@ -35,6 +59,7 @@
 // reference's premultiplied colour rounded to 8 bits, over the pixels that
 // either image covers: RMSE, max error, share of pixels off by more than 2/255.
 #include "../ChildProcess.h"
+#include "RenderBenchImages.h"
 #include "tvDatasetReader.h"
 #include "tvProjectedTetrahedraMapper.h"
 #include "tvReferenceVolumeRenderer.h"
@@ -45,7 +70,11 @@
 #define TVBENCH_HAVE_POWER_SORT 1
 #endif
 
+#include <vtkAppendFilter.h>
 #include <vtkCamera.h>
+#include <vtkDataSetTriangleFilter.h>
+#include <vtkFixedPointVolumeRayCastMapper.h>
+#include <vtkResampleToImage.h>
 #include <vtkCellCenterDepthSort.h>
 #include <vtkColorTransferFunction.h>
 #include <vtkDataArray.h>
@@ -112,6 +141,7 @@ struct Dataset
 {
   std::string name, file;
   int function = -1;
+  bool vtkSplit = false; // VTK's own split (vtkAppendFilter + vtkDataSetTriangleFilter)
   vtkSmartPointer<vtkUnstructuredGrid> grid;
 };
 
@@ -122,12 +152,24 @@ bool load(Dataset& d)
   if (d.function >= 0)
     r->SetScalarFunctionNumber(d.function);
   r->Update();
-  vtkNew<tvTetrahedralize> t;
-  t->SetInputConnection(r->GetOutputPort());
-  t->SetTetsPerHex(6);
-  t->Update();
   d.grid = vtkSmartPointer<vtkUnstructuredGrid>::New();
-  d.grid->ShallowCopy(t->GetOutput());
+  if (d.vtkSplit)
+  {
+    vtkNew<vtkAppendFilter> a;
+    a->SetInputConnection(r->GetOutputPort());
+    vtkNew<vtkDataSetTriangleFilter> t;
+    t->SetInputConnection(a->GetOutputPort());
+    t->Update();
+    d.grid->ShallowCopy(t->GetOutput());
+  }
+  else
+  {
+    vtkNew<tvTetrahedralize> t;
+    t->SetInputConnection(r->GetOutputPort());
+    t->SetTetsPerHex(6);
+    t->Update();
+    d.grid->ShallowCopy(t->GetOutput());
+  }
   return d.grid->GetNumberOfCells() > 0 && d.grid->GetPointData()->GetScalars();
 }
 
@@ -208,115 +250,8 @@ std::vector<unsigned char> rgbOf(vtkImageData* img)
   return out;
 }
 
-struct Errors
-{
-  double rmse = 0, maxErr = 0, above2 = 0;
-  long long covered = 0;
-  double rmseAligned = 0; // RMSE against the reference shifted by the best of (0, 1/2) pixel in x and y
-  double maxAligned = 0;  // max error at that best shift
-};
-
-/// The reference image resampled half a pixel off in x and/or y (bilinear):
-/// VTK's ray caster samples its rays half a pixel away from the pixel
-/// centres, so its images are also compared after that shift.
-std::vector<double> shifted(const std::vector<unsigned char>& ref, int w, int h, double dx, double dy)
-{
-  std::vector<double> out(ref.size());
-  auto at = [&](int x, int y, int c) {
-    x = std::min(std::max(x, 0), w - 1);
-    y = std::min(std::max(y, 0), h - 1);
-    return double(ref[3 * (static_cast<std::size_t>(y) * w + x) + c]);
-  };
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      for (int c = 0; c < 3; ++c)
-        out[3 * (static_cast<std::size_t>(y) * w + x) + c] = (1 - dx) * (1 - dy) * at(x, y, c) +
-          dx * (1 - dy) * at(x + 1, y, c) + (1 - dx) * dy * at(x, y + 1, c) + dx * dy * at(x + 1, y + 1, c);
-  return out;
-}
-
-Errors compare(const std::vector<unsigned char>& a, const std::vector<unsigned char>& ref, int w, int h)
-{
-  Errors e;
-  e.rmseAligned = HUGE_VAL;
-  {
-    // Shifts of +-1/2 pixel: resample at (x + dx, y + dy).
-    for (int sx = -1; sx <= 1; ++sx)
-      for (int sy = -1; sy <= 1; ++sy)
-      {
-        std::vector<double> r;
-        if (sx >= 0 && sy >= 0)
-          r = shifted(ref, w, h, 0.5 * sx, 0.5 * sy);
-        else
-        {
-          // Negative shifts: flip, shift, flip back.
-          std::vector<unsigned char> f(ref.size());
-          for (int y = 0; y < h; ++y)
-            for (int x = 0; x < w; ++x)
-            {
-              const int xs = sx < 0 ? w - 1 - x : x, ys = sy < 0 ? h - 1 - y : y;
-              for (int c = 0; c < 3; ++c)
-                f[3 * (static_cast<std::size_t>(ys) * w + xs) + c] = ref[3 * (static_cast<std::size_t>(y) * w + x) + c];
-            }
-          const auto g = shifted(f, w, h, 0.5 * std::abs(sx), 0.5 * std::abs(sy));
-          r.resize(g.size());
-          for (int y = 0; y < h; ++y)
-            for (int x = 0; x < w; ++x)
-            {
-              const int xs = sx < 0 ? w - 1 - x : x, ys = sy < 0 ? h - 1 - y : y;
-              for (int c = 0; c < 3; ++c)
-                r[3 * (static_cast<std::size_t>(y) * w + x) + c] = g[3 * (static_cast<std::size_t>(ys) * w + xs) + c];
-            }
-        }
-        double sum = 0, mxs = 0;
-        long long cov = 0;
-        for (std::size_t p = 0; 3 * p < a.size(); ++p)
-        {
-          const bool c0 = a[3 * p] || a[3 * p + 1] || a[3 * p + 2] || r[3 * p] > 0 || r[3 * p + 1] > 0 || r[3 * p + 2] > 0;
-          if (!c0)
-            continue;
-          ++cov;
-          for (int c = 0; c < 3; ++c)
-          {
-            const double d = a[3 * p + c] - r[3 * p + c];
-            sum += d * d;
-            mxs = std::max(mxs, std::abs(d));
-          }
-        }
-        const double rm = cov ? std::sqrt(sum / (3.0 * cov)) / 255 : 0.0;
-        if (rm < e.rmseAligned)
-        {
-          e.rmseAligned = rm;
-          e.maxAligned = std::round(mxs) / 255; // whole levels, as the unshifted max
-        }
-      }
-  }
-  double sum = 0;
-  long long above = 0;
-  int mx = 0;
-  for (std::size_t p = 0; 3 * p < a.size(); ++p)
-  {
-    bool cov = false;
-    int pm = 0;
-    for (int c = 0; c < 3; ++c)
-    {
-      cov = cov || a[3 * p + c] || ref[3 * p + c];
-      const int d = std::abs(int(a[3 * p + c]) - int(ref[3 * p + c]));
-      pm = std::max(pm, d);
-      sum += double(d) * d;
-    }
-    if (cov)
-    {
-      ++e.covered;
-      above += pm > 2;
-    }
-    mx = std::max(mx, pm);
-  }
-  e.rmse = e.covered ? std::sqrt(sum / (3.0 * e.covered)) / 255 : 0;
-  e.maxErr = mx / 255.0;
-  e.above2 = e.covered ? double(above) / e.covered : 0;
-  return e;
-}
+using tvbench::Errors;
+using tvbench::compare;
 
 void writePng(const std::vector<unsigned char>& rgb, int w, int h, const std::string& file)
 {
@@ -376,6 +311,8 @@ struct Variant
   bool slow = false;
   bool cpu = true; // a CPU mapper (vtkProjectedTetrahedraMapper draws with OpenGL; llvmpipe here)
   std::function<vtkSmartPointer<vtkAbstractVolumeMapper>()> make;
+  bool attenuation = true; // the optical model the row follows (the reference it is compared with)
+  bool resample = false;   // vtkResampleToImage first (the mapper takes its image)
 };
 } // namespace
 
@@ -387,14 +324,14 @@ int main(int argc, char** argv)
   std::string out = "bench-render", jsonFile;
   std::vector<std::string> skip;
   double az = 30, el = 20, zoom = 1.2;
-  app.add_option("--data", names, "datasets: bluntfin, post, bucky, c60")->delimiter(',');
+  app.add_option("--data", names, "datasets: bluntfin, post, bluntfin-vtk, bucky, c60")->delimiter(',');
   app.add_option("--size", size, "image width and height (default 512)");
   app.add_option("--repeat", repeat, "timed frames per mapper (default 3; the median is reported)");
   app.add_option("--slow-repeat", slowRepeat, "timed frames of ZSweep (default 1)");
   app.add_option("--out", out, "folder for the images (default bench-render)");
   app.add_option("--json", jsonFile, "write every figure as JSON");
-  app.add_option("--skip", skip, "variants to skip: tv-window, tv-image, vtk-pt-centroid, vtk-pt-power, "
-                                 "raycast-preint, raycast-linear, raycast-partial, zsweep, zsweep-linear")
+  app.add_option("--skip", skip, "variants to skip: tv-window, tv-window-attenuation, tv-image, vtk-pt-centroid, "
+                                 "vtk-pt-power, resample-fixedpoint, raycast-preint, raycast-linear, raycast-partial, zsweep, zsweep-linear")
     ->delimiter(',');
   app.add_option("--azimuth", az);
   app.add_option("--elevation", el);
@@ -418,6 +355,12 @@ int main(int argc, char** argv)
       d.file = real + "/postxyz.bin";
       d.function = 153;
     }
+    else if (n == "bluntfin-vtk")
+    {
+      d.file = real + "/bluntfinxyz.bin";
+      d.function = 100;
+      d.vtkSplit = true;
+    }
     else if (n == "bucky")
       d.file = real + "/Bucky.raw";
     else if (n == "c60")
@@ -434,10 +377,17 @@ int main(int argc, char** argv)
   }
 
   std::vector<Variant> variants;
-  variants.push_back({ "tv-window", "tvProjectedTetrahedraMapper (window)", false, true,
-    [] { return vtkSmartPointer<tvProjectedTetrahedraMapper>::New(); } });
-  variants.push_back({ "tv-image", "tvProjectedTetrahedraMapper (RenderToImage)", false, true, nullptr });
-  variants.push_back({ "vtk-pt-centroid", "vtkProjectedTetrahedraMapper + vtkCellCenterDepthSort", false, false, [] {
+  variants.push_back({ "tv-window", "tvProjectedTetrahedraMapper (window, ACCUMULATED)", false, true,
+    [] { return vtkSmartPointer<tvProjectedTetrahedraMapper>::New(); }, false });
+  variants.push_back({ "tv-window-attenuation", "tvProjectedTetrahedraMapper (window, ATTENUATION)", false, true, [] {
+                        auto m = vtkSmartPointer<tvProjectedTetrahedraMapper>::New();
+                        m->SetOpacityModelToAttenuation();
+                        return vtkSmartPointer<vtkAbstractVolumeMapper>(m);
+                      } });
+  variants.push_back({ "tv-image", "tvProjectedTetrahedraMapper (RenderToImage, ACCUMULATED)", false, true, nullptr,
+    false });
+  variants.push_back({ "vtk-pt-centroid", "vtkProjectedTetrahedraMapper (default: vtkCellCenterDepthSort)", false,
+    false, [] {
                         auto m = vtkSmartPointer<vtkProjectedTetrahedraMapper>::New();
                         vtkNew<vtkCellCenterDepthSort> s;
                         m->SetVisibilitySort(s);
@@ -470,6 +420,16 @@ int main(int argc, char** argv)
     unstructured<vtkUnstructuredGridVolumeRayCastMapper>(linear) });
   variants.push_back({ "raycast-partial", "vtkUnstructuredGridVolumeRayCastMapper (PartialPreIntegration)", false,
     true, unstructured<vtkUnstructuredGridVolumeRayCastMapper>(partial) });
+  variants.push_back({ "resample-fixedpoint", "vtkResampleToImage 128^3 + vtkFixedPointVolumeRayCastMapper", false,
+    true,
+    [] {
+      auto m = vtkSmartPointer<vtkFixedPointVolumeRayCastMapper>::New();
+      m->LockSampleDistanceToInputSpacingOn();
+      m->AutoAdjustSampleDistancesOff();
+      m->SetImageSampleDistance(1.0f);
+      return vtkSmartPointer<vtkAbstractVolumeMapper>(m);
+    },
+    false, true });
   variants.push_back({ "zsweep", "vtkUnstructuredGridVolumeZSweepMapper", true, true,
     unstructured<vtkUnstructuredGridVolumeZSweepMapper>(nullptr) });
   variants.push_back({ "zsweep-linear", "vtkUnstructuredGridVolumeZSweepMapper (LinearRayIntegrator)", true, true,
@@ -495,46 +455,64 @@ int main(int argc, char** argv)
     // Every renderer runs in its own forked process (the orchestrator runs
     // no VTK or TBB code, so each child starts TBB fresh; a crash fails one
     // row only). The children exchange images and figures through files.
-    const std::string refPng = out + "/" + d.name + "-reference.png";
-    const std::string refJson = out + "/" + d.name + "-reference.json";
-    std::string crash = runChild([&]() {
-      if (!load(d))
-        return 3;
-      auto property = makeProperty(d.grid);
-      vtkNew<vtkCamera> camera;
-      double b[6];
-      d.grid->GetBounds(b);
-      frame(camera, b, az, el, zoom);
-      vtkNew<tvReferenceVolumeRenderer> ref;
-      ref->SetInputData(d.grid);
-      ref->SetCamera(camera);
-      ref->SetVolumeProperty(property);
-      ref->SetSize(size, size);
-      ref->Update();
-      writePng(rgbOf(ref->GetOutput()), size, size, refPng);
-      json j;
-      j["tets"] = d.grid->GetNumberOfCells();
-      j["seconds"] = ref->GetLastRenderTime();
-      j["segments"] = ref->GetLastNumberOfSegments();
-      std::ofstream(refJson) << j.dump();
-      return 0;
-    });
-    if (!crash.empty())
+    // One reference per optical model.
+    auto refPngOf = [&](bool att) { return out + "/" + d.name + (att ? "-reference-attenuation.png" : "-reference.png"); };
+    json jr;
+    bool refFailed = false;
+    for (bool att : { false, true })
     {
-      std::printf("%s: reference failed (%s), skipped\n", d.name.c_str(), crash.c_str());
+      const std::string refJson = out + "/" + d.name + (att ? "-reference-attenuation.json" : "-reference.json");
+      std::string crash = runChild([&]() {
+        if (!load(d))
+          return 3;
+        auto property = makeProperty(d.grid);
+        vtkNew<vtkCamera> camera;
+        double b[6];
+        d.grid->GetBounds(b);
+        frame(camera, b, az, el, zoom);
+        vtkNew<tvReferenceVolumeRenderer> ref;
+        ref->SetInputData(d.grid);
+        ref->SetCamera(camera);
+        ref->SetVolumeProperty(property);
+        ref->SetSize(size, size);
+        if (att)
+          ref->SetOpacityModelToAttenuation();
+        ref->Update();
+        writePng(rgbOf(ref->GetOutput()), size, size, refPngOf(att));
+        json j;
+        j["tets"] = d.grid->GetNumberOfCells();
+        j["seconds"] = ref->GetLastRenderTime();
+        j["segments"] = ref->GetLastNumberOfSegments();
+        std::ofstream(refJson) << j.dump();
+        return 0;
+      });
+      if (!crash.empty())
+      {
+        std::printf("%s: reference (%s) failed (%s), skipped\n", d.name.c_str(), att ? "attenuation" : "accumulated",
+          crash.c_str());
+        refFailed = true;
+        break;
+      }
+      json j;
+      std::ifstream(refJson) >> j;
+      jr[att ? "attenuation" : "accumulated"] = j;
+    }
+    if (refFailed)
+    {
       failed = true;
       continue;
     }
-    json jr;
-    std::ifstream(refJson) >> jr;
-    std::printf("%s: %lld tets, reference %.2f s (%lld segments)\n", d.name.c_str(), jr["tets"].get<long long>(),
-      jr["seconds"].get<double>(), jr["segments"].get<long long>());
-    std::printf("  %-74s %9s %8s %6s %8s %9s %9s\n", "mapper", "s/frame", "rmse", "max", ">2/255", "aligned",
-      "1st frame");
+    std::string crash;
+    std::printf("%s: %lld tets, reference %.2f s ACCUMULATED, %.2f s ATTENUATION (%lld segments)\n", d.name.c_str(),
+      jr["accumulated"]["tets"].get<long long>(), jr["accumulated"]["seconds"].get<double>(),
+      jr["attenuation"]["seconds"].get<double>(), jr["accumulated"]["segments"].get<long long>());
+    std::printf("  %-64s %5s %9s %8s %6s %8s %9s %9s %9s\n", "mapper", "model", "s/frame", "rmse", "max", ">2/255",
+      "aligned", "1st frame", "resample");
     json jd;
-    jd["tets"] = jr["tets"];
-    jd["reference_seconds"] = jr["seconds"];
-    double bestVtk = HUGE_VAL, ours = HUGE_VAL;
+    jd["tets"] = jr["accumulated"]["tets"];
+    jd["reference_seconds"] = jr["accumulated"]["seconds"];
+    jd["reference_seconds_attenuation"] = jr["attenuation"]["seconds"];
+    double bestVtk = HUGE_VAL, ours = HUGE_VAL, vtkPt = HUGE_VAL;
     std::string bestVtkName;
 
     for (const auto& v : variants)
@@ -553,12 +531,30 @@ int main(int argc, char** argv)
         frame(camera, b, az, el, zoom);
         std::vector<double> times;
         std::vector<unsigned char> rgb;
-        double firstFrame = 0.0;
+        double firstFrame = 0.0, resampleSeconds = 0.0, liftingWait = -1.0;
+        // TetViz's default sort lifts in the background after the first
+        // frame (MPVO meanwhile): the timed frames start once it is done, so
+        // that they do not share the cores with it (and use its result).
+        auto waitLifting = [&](tvProjectedTetrahedraMapper* tm) {
+#ifdef TVBENCH_HAVE_POWER_SORT
+          if (auto* ps = tm ? tvPowerDiagramSort::SafeDownCast(tm->GetVisibilitySort()) : nullptr)
+          {
+            const double t0 = now();
+            ps->WaitForLifting(600.0);
+            liftingWait = now() - t0;
+          }
+#else
+          (void)tm;
+#endif
+        };
+        vtkSmartPointer<vtkImageData> resampled;
+        vtkSmartPointer<vtkAbstractVolumeMapper> lastMapper;
         const int n = v.slow ? slowRepeat : repeat;
         if (!v.make)
         {
           // The kernel alone, through RenderToImage.
           vtkNew<tvProjectedTetrahedraMapper> m;
+          lastMapper = m.Get();
           m->SetInputData(d.grid);
           vtkNew<vtkVolume> vol;
           vol->SetMapper(m);
@@ -569,6 +565,7 @@ int main(int argc, char** argv)
             m->RenderToImage(camera, vol, size, size, img);
             firstFrame = now() - t0;
           }
+          waitLifting(m);
           for (int k = 0; k < n; ++k)
           {
             const double t0 = now();
@@ -587,7 +584,24 @@ int main(int argc, char** argv)
           ren->SetBackground(0, 0, 0);
           win->AddRenderer(ren);
           auto mapper = v.make();
-          mapper->SetInputDataObject(d.grid);
+          lastMapper = mapper;
+          if (v.resample)
+          {
+            // Resample To Image at 128^3, timed apart (done once per data).
+            const double t0 = now();
+            vtkNew<vtkResampleToImage> rs;
+            rs->SetInputDataObject(d.grid);
+            rs->SetSamplingDimensions(128, 128, 128);
+            rs->Update();
+            resampleSeconds = now() - t0;
+            resampled = vtkSmartPointer<vtkImageData>::New();
+            resampled->ShallowCopy(rs->GetOutput());
+            const char* name = d.grid->GetPointData()->GetScalars()->GetName();
+            resampled->GetPointData()->SetActiveScalars(name ? name : "");
+            mapper->SetInputDataObject(resampled);
+          }
+          else
+            mapper->SetInputDataObject(d.grid);
           vtkNew<vtkVolume> vol;
           vol->SetMapper(mapper);
           vol->SetProperty(property);
@@ -601,6 +615,7 @@ int main(int argc, char** argv)
             win->Render();
             firstFrame = now() - t0;
           }
+          waitLifting(tvProjectedTetrahedraMapper::SafeDownCast(mapper));
           for (int k = 0; k < n; ++k)
           {
             const double t0 = now();
@@ -615,7 +630,7 @@ int main(int argc, char** argv)
           rgb = rgbOf(w2i->GetOutput());
         }
         writePng(rgb, size, size, out + "/" + d.name + "-" + v.name + ".png");
-        const std::vector<unsigned char> refRgb = readPng(refPng);
+        const std::vector<unsigned char> refRgb = readPng(refPngOf(v.attenuation));
         const Errors e = compare(rgb, refRgb, size, size);
         json jv;
         jv["label"] = v.label;
@@ -626,6 +641,13 @@ int main(int argc, char** argv)
         jv["share_above_2_of_255"] = e.above2;
         jv["covered_pixels"] = e.covered;
         jv["first_frame_seconds"] = firstFrame;
+        jv["model"] = v.attenuation ? "attenuation" : "accumulated";
+        if (liftingWait >= 0.0)
+          jv["background_lifting_wait_seconds"] = liftingWait;
+        if (auto* tm = tvProjectedTetrahedraMapper::SafeDownCast(lastMapper))
+          jv["sort_of_timed_frames"] = tm->GetLastSortMethodName();
+        if (v.resample)
+          jv["resample_seconds"] = resampleSeconds;
         jv["rmse_best_half_pixel_shift"] = e.rmseAligned;
         jv["max_error_best_half_pixel_shift"] = e.maxAligned;
         jv["within_tolerance"] = e.rmse <= 1.0 / 255 && e.maxErr <= 4.0 / 255;
@@ -638,7 +660,7 @@ int main(int argc, char** argv)
       });
       if (!crash.empty())
       {
-        std::printf("  %-74s %s\n", v.label.c_str(), ("FAILED: " + crash).c_str());
+        std::printf("  %-64s %s\n", v.label.c_str(), ("FAILED: " + crash).c_str());
         std::fflush(stdout);
         jd["mappers"][v.name] = { { "label", v.label }, { "failed", crash } };
         if (v.name == "tv-window")
@@ -650,23 +672,41 @@ int main(int argc, char** argv)
       const double t = jv["seconds_median"].get<double>();
       const bool within = jv["within_tolerance"].get<bool>();
       const bool withinAligned = jv["within_tolerance_aligned"].get<bool>();
-      std::printf("  %-74s %9.3f %8.3f %6.0f %7.2f%% %5.3f/%-3.0f %9.3f %s\n", v.label.c_str(), t,
-        255 * jv["rmse"].get<double>(), 255 * jv["max_error"].get<double>(),
+      const std::string rs = jv.contains("resample_seconds")
+        ? std::to_string(jv["resample_seconds"].get<double>()).substr(0, 6)
+        : std::string("-");
+      std::printf("  %-64s %5s %9.3f %8.3f %6.0f %7.2f%% %5.3f/%-3.0f %9.3f %9s %s\n", v.label.c_str(),
+        v.attenuation ? "att" : "acc", t, 255 * jv["rmse"].get<double>(), 255 * jv["max_error"].get<double>(),
         100 * jv["share_above_2_of_255"].get<double>(), 255 * jv["rmse_best_half_pixel_shift"].get<double>(),
-        255 * jv["max_error_best_half_pixel_shift"].get<double>(), jv["first_frame_seconds"].get<double>(),
+        255 * jv["max_error_best_half_pixel_shift"].get<double>(), jv["first_frame_seconds"].get<double>(), rs.c_str(),
         within ? "within tolerance" : (withinAligned ? "within tolerance (half-pixel aligned)" : ""));
+      if (jv.contains("background_lifting_wait_seconds"))
+        std::printf("  %-64s after the first frame, waited %.3f s for the background lifting; timed frames "
+                    "sorted by %s\n",
+          "", jv["background_lifting_wait_seconds"].get<double>(),
+          jv.value("sort_of_timed_frames", std::string("?")).c_str());
       std::fflush(stdout);
       jd["mappers"][v.name] = jv;
-      if (v.name == "tv-window")
+      if (v.name == "tv-window" || v.name == "tv-window-attenuation")
       {
-        ours = t;
+        if (v.name == "tv-window")
+          ours = t;
         failed = failed || !within;
       }
+      if (v.name == "vtk-pt-centroid")
+        vtkPt = t;
       else if (v.name.rfind("tv-", 0) != 0 && v.cpu && withinAligned && t < bestVtk)
       {
         bestVtk = t;
         bestVtkName = v.label;
       }
+    }
+    if (vtkPt < HUGE_VAL && ours < HUGE_VAL)
+    {
+      std::printf("  vtkProjectedTetrahedraMapper as VTK ships it (default sort, SetMultiSamples(0)) %.3f s, "
+                  "tvProjectedTetrahedraMapper %.3f s: %.2fx\n",
+        vtkPt, ours, vtkPt / ours);
+      jd["speedup_vs_vtk_projected_tetrahedra"] = vtkPt / ours;
     }
     if (bestVtk < HUGE_VAL && ours < HUGE_VAL)
     {
