@@ -22,6 +22,11 @@ using decimation::Tet;
 namespace
 {
 constexpr double kInf = std::numeric_limits<double>::infinity();
+/// A refusal by the error at v, with v on a face of the new tet that holds
+/// it, is reused only when that error is above the bound by more than this
+/// (fraction of the range): another new tet through that face (as a new
+/// evaluation may find first) interpolates the same value but for rounding.
+constexpr double kFaceMargin = 1e-6;
 /// Ratio between the bounds of two successive phases of a history run.
 constexpr double kPhaseRatio = 1.05;
 /// The finest phase of a history run, relative to the coarsest.
@@ -180,12 +185,14 @@ public:
     this->Needs.assign(np, {});
     this->ErrCost.assign(np, kInf);
     this->WarpCost.assign(np, 0.0);
+    this->Cache.assign(np, {});
   }
 
   std::vector<HistoryStep> Steps;
   Id Collapses = 0;
   Id Trials = 0;
   Id Folds = 0; ///< collapses within the bound refused by the fold test
+  Id Cached = 0; ///< attempts answered by the star cache (not evaluated again)
 
   void seed()
   {
@@ -265,7 +272,27 @@ private:
   std::vector<double> ErrCost, WarpCost;
   decimation::Trial T;
   std::vector<Id> Nbr, Created, Touched, Changed;
-  std::vector<std::pair<double, Id>> Candidates;
+  /// An attempt v -> x refused for a reason that holds while the tet
+  /// `witness` of star(v) is alive: the geometric test (that tet flips or
+  /// goes flat when v moves to x; error kInf) or the error at v itself (v
+  /// inside that tet moved; the error, less `margin`). Evaluating it again
+  /// would give the same answer.
+  struct Refusal
+  {
+    Id x;
+    Id witness;
+    double error;
+    double margin; ///< 0, or kFaceMargin when v is on the witness's boundary
+  };
+  /// Per vertex v: its candidates (neighbours by ascending edge cost), valid
+  /// while Mesh::starVersion[v] is `version`, and its refusals.
+  struct StarCache
+  {
+    std::uint32_t version = ~0u;
+    std::vector<std::pair<double, Id>> candidates;
+    std::vector<Refusal> refused;
+  };
+  std::vector<StarCache> Cache;
   Id Ticks = 0;
 
   /// Expected error of collapsing v onto x (thesis 5.4.1): the difference of
@@ -275,22 +302,31 @@ private:
     return norm(sub(this->Grad[v], this->Grad[x])) * norm(sub(this->M.P[v], this->M.P[x])) * this->M.invRange;
   }
 
-  void candidates(Id v)
+  StarCache& cache(Id v)
   {
-    this->M.neighbours(v, this->M.isBoundaryVertex(v), this->Nbr);
-    this->Candidates.clear();
-    for (Id x : this->Nbr)
+    StarCache& c = this->Cache[v];
+    if (c.version != this->M.starVersion[v])
     {
-      this->Candidates.push_back({ this->edgeCost(v, x), x });
+      c.version = this->M.starVersion[v];
+      c.refused.erase(std::remove_if(c.refused.begin(), c.refused.end(),
+                        [this](const Refusal& r) { return !this->M.alive[r.witness]; }),
+        c.refused.end());
+      this->M.neighbours(v, this->M.isBoundaryVertex(v), this->Nbr);
+      c.candidates.clear();
+      for (Id x : this->Nbr)
+      {
+        c.candidates.push_back({ this->edgeCost(v, x), x });
+      }
+      std::sort(c.candidates.begin(), c.candidates.end());
     }
-    std::sort(this->Candidates.begin(), this->Candidates.end());
+    return c;
   }
 
   /// Recomputes v's costs and queues it (its neighbourhood changed).
   void update(Id v)
   {
-    this->candidates(v);
-    this->ErrCost[v] = this->Candidates.empty() ? kInf : this->Candidates.front().first;
+    const StarCache& c = this->cache(v);
+    this->ErrCost[v] = c.candidates.empty() ? kInf : c.candidates.front().first;
     this->WarpCost[v] = this->M.isBoundaryVertex(v) ? this->M.boundaryPlaneDistance(v) : 0.0;
     this->enqueue(v);
   }
@@ -320,18 +356,47 @@ private:
 
   bool tryVertex(Id v, double e, double d, double errorBefore, double warpingBefore)
   {
-    this->candidates(v);
+    StarCache& sc = this->cache(v);
     this->Needs[v].clear();
-    for (const auto& c : this->Candidates)
+    for (size_t i = 0; i < sc.candidates.size(); ++i)
     {
+      const Id x = sc.candidates[i].second;
+      auto known = std::find_if(sc.refused.begin(), sc.refused.end(),
+        [this, x](const Refusal& r) { return r.x == x && this->M.alive[r.witness]; });
+      if (known != sc.refused.end() && known->error > e + known->margin)
+      {
+        ++this->Cached;
+        if (known->error < kInf)
+        {
+          this->Needs[v].push_back({ known->error - known->margin, 0.0 });
+        }
+        continue;
+      }
       ++this->Trials;
-      if (this->M.evaluate(v, c.second, this->T) != decimation::TrialResult::Located)
+      const decimation::TrialResult result = this->M.evaluate(v, x, this->T, e, d);
+      if (result == decimation::TrialResult::Geometry)
+      {
+        sc.refused.push_back({ x, this->T.witness, kInf, 0.0 });
+      }
+      if (result == decimation::TrialResult::Exceeded)
+      {
+        // Lower bounds of this attempt's accuracy: unblock() retries it for
+        // any bounds they fit (possibly in vain, never too late).
+        this->Needs[v].push_back({ this->T.maxError, this->T.maxWarping });
+        const auto& p = this->T.placements;
+        if (known == sc.refused.end() && p.size() == 1 && p[0].datum == v && this->T.witness >= 0)
+        {
+          sc.refused.push_back({ x, this->T.witness, p[0].error, this->T.witnessStrict ? 0.0 : kFaceMargin });
+        }
+        continue;
+      }
+      if (result != decimation::TrialResult::Located)
       {
         continue;
       }
       if (this->T.maxError <= e && this->T.maxWarping <= d)
       {
-        if (!this->M.linkCondition(v, c.second))
+        if (!this->M.linkCondition(v, x))
         {
           continue;
         }
@@ -357,6 +422,8 @@ private:
   {
     const Id v = this->T.v, w = this->T.w;
     this->M.commit(this->T, this->Created, this->Touched);
+    StarCache().candidates.swap(this->Cache[v].candidates);
+    StarCache().refused.swap(this->Cache[v].refused);
     ++this->Collapses;
     if (this->Record)
     {
@@ -557,7 +624,8 @@ SimplifiedMesh decimateEdgeCollapse(
   std::ostringstream s;
   s << "decimation: " << result.vertices.size() << " vertices, " << result.tets.size() << " tets, error "
     << result.maxError << ", warping " << result.maxWarping << ", " << dec.Collapses << " collapses of "
-    << dec.Trials << " trials, " << dec.Folds << " refused as folding the boundary";
+    << dec.Trials << " trials (" << dec.Cached << " more answered by the star cache), " << dec.Folds
+    << " refused as folding the boundary";
   monitor.info(s.str());
   result.seconds = timer.seconds();
   return result;

@@ -288,8 +288,43 @@ Nearest Mesh::nearest(const Vec3& q, double value, const Trial& tr)
   }
 }
 
+double Mesh::vertexError(Trial& tr) const
+{
+  const Vec3& q = this->P[tr.v];
+  for (size_t k = 0; k < tr.newTets.size(); ++k)
+  {
+    const Tet& t = tr.newTets[k];
+    bool inBox = true;
+    for (int c = 0; c < 3 && inBox; ++c)
+    {
+      const double a = this->P[t[0]][c], b = this->P[t[1]][c], d = this->P[t[2]][c], e = this->P[t[3]][c];
+      inBox = !(q[c] < std::min(std::min(a, b), std::min(d, e)) || q[c] > std::max(std::max(a, b), std::max(d, e)));
+    }
+    if (!inBox)
+    {
+      continue;
+    }
+    const Vec3 &a = this->P[t[0]], &b = this->P[t[1]], &c = this->P[t[2]], &d = this->P[t[3]];
+    int o[4];
+    if ((o[0] = orientationExact(q, b, c, d)) >= 0 && (o[1] = orientationExact(a, q, c, d)) >= 0 &&
+      (o[2] = orientationExact(a, b, q, d)) >= 0 && (o[3] = orientationExact(a, b, c, q)) >= 0)
+    {
+      const double error = std::fabs(interpolate(this->P, this->F, t, q) - this->F[tr.v]) * this->invRange;
+      tr.placements.clear();
+      tr.placements.push_back({ tr.v, static_cast<Id>(k), error, 0.0, false });
+      tr.maxError = error;
+      tr.witness = tr.newFrom[k];
+      tr.witnessStrict = o[0] > 0 && o[1] > 0 && o[2] > 0 && o[3] > 0;
+      return error;
+    }
+  }
+  return -1.0;
+}
+
 TrialResult Mesh::relocate(Trial& tr, bool vBoundary)
 {
+  tr.placements.clear();
+  tr.maxError = tr.maxWarping = 0.0;
   tr.dying = tr.oldTets;
   std::sort(tr.dying.begin(), tr.dying.end());
   if (++this->TrialStamp == 0)
@@ -334,6 +369,14 @@ TrialResult Mesh::relocate(Trial& tr, bool vBoundary)
       extendBox(all, this->P[u]);
     }
   }
+  // The placements so far, against the limits of the trial.
+  bool exceeded = false;
+  auto push = [&](const Placement& p) {
+    tr.placements.push_back(p);
+    tr.maxError = std::max(tr.maxError, p.error);
+    tr.maxWarping = std::max(tr.maxWarping, p.warping);
+    exceeded = exceeded || p.error > tr.limitError || p.warping > tr.limitWarping;
+  };
   auto inNew = [&](Id d) -> bool {
     const Vec3& q = this->P[d];
     for (size_t k = 0; k < tr.newTets.size(); ++k)
@@ -341,7 +384,7 @@ TrialResult Mesh::relocate(Trial& tr, bool vBoundary)
       if (inBox(box[k], q) && insideTet(this->P, tr.newTets[k], q))
       {
         const double value = interpolate(this->P, this->F, tr.newTets[k], q);
-        tr.placements.push_back({ d, static_cast<Id>(k), std::fabs(value - this->F[d]) * this->invRange, 0.0, false });
+        push({ d, static_cast<Id>(k), std::fabs(value - this->F[d]) * this->invRange, 0.0, false });
         return true;
       }
     }
@@ -360,25 +403,30 @@ TrialResult Mesh::relocate(Trial& tr, bool vBoundary)
       if (!std::binary_search(tr.dying.begin(), tr.dying.end(), t) && insideTet(this->P, this->tets[t], q))
       {
         const double value = interpolate(this->P, this->F, this->tets[t], q);
-        tr.placements.push_back({ d, -t - 1, std::fabs(value - this->F[d]) * this->invRange, 0.0, false });
+        push({ d, -t - 1, std::fabs(value - this->F[d]) * this->invRange, 0.0, false });
         return;
       }
     }
     const Nearest nb = this->nearest(q, this->F[d], tr);
-    tr.placements.push_back({ d, nb.ref, nb.error, std::sqrt(nb.dist2) * this->invDiag, true, nb.dist2 });
+    push({ d, nb.ref, nb.error, std::sqrt(nb.dist2) * this->invDiag, true, nb.dist2 });
   };
   // (a) The data of star(v), and v.
   place(tr.v);
-  for (Id t : tr.oldTets)
+  for (size_t i = 0; i < tr.oldTets.size() && !exceeded; ++i)
   {
-    for (Id d : this->bucket[t])
+    for (Id d : this->bucket[tr.oldTets[i]])
     {
       place(d);
+      if (exceeded)
+      {
+        break;
+      }
     }
   }
   // (b) The outside data of the tets whose boundary faces change.
-  for (const auto& ef : tr.existingFlags)
+  for (size_t i = 0; i < tr.existingFlags.size() && !exceeded; ++i)
   {
+    const auto& ef = tr.existingFlags[i];
     if (ef.second == this->bflags[ef.first])
     {
       continue;
@@ -388,11 +436,15 @@ TrialResult Mesh::relocate(Trial& tr, bool vBoundary)
       if (this->datumOutside[d] && this->DatumStamp[d] != this->TrialStamp)
       {
         place(d);
+        if (exceeded)
+        {
+          break;
+        }
       }
     }
   }
   // (c) Outside data that the new tets cover or new faces come closer to.
-  if (vBoundary && this->maxOutsideDist > 0.0)
+  if (!exceeded && vBoundary && this->maxOutsideDist > 0.0)
   {
     for (const auto& fc : tr.freshFaces)
     {
@@ -406,6 +458,10 @@ TrialResult Mesh::relocate(Trial& tr, bool vBoundary)
     this->grid.forBox(a, b, [&](std::size_t c) {
       for (Id d : this->grid.data[c])
       {
+        if (exceeded)
+        {
+          return;
+        }
         if (!this->datumOutside[d] || this->DatumStamp[d] == this->TrialStamp)
         {
           continue;
@@ -426,12 +482,17 @@ TrialResult Mesh::relocate(Trial& tr, bool vBoundary)
         }
         if (nb.ref != (1 << 30))
         {
-          tr.placements.push_back({ d, nb.ref, nb.error, std::sqrt(nb.dist2) * this->invDiag, true, nb.dist2 });
+          push({ d, nb.ref, nb.error, std::sqrt(nb.dist2) * this->invDiag, true, nb.dist2 });
         }
       }
     });
   }
+  if (exceeded)
+  {
+    return TrialResult::Exceeded;
+  }
   // Existing tets whose data change.
+  tr.maxError = tr.maxWarping = 0.0;
   for (const Placement& p : tr.placements)
   {
     if (p.target < 0)
@@ -501,6 +562,13 @@ void Mesh::commit(const Trial& tr, std::vector<Id>& created, std::vector<Id>& to
   for (const auto& ef : tr.existingFlags)
   {
     const std::uint8_t gained = ef.second & ~this->bflags[ef.first];
+    if (ef.second != this->bflags[ef.first])
+    {
+      for (Id u : this->tets[ef.first])
+      {
+        ++this->starVersion[u];
+      }
+    }
     this->bflags[ef.first] = ef.second;
     for (int f = 0; f < 4; ++f)
     {
@@ -544,6 +612,20 @@ void Mesh::commit(const Trial& tr, std::vector<Id>& created, std::vector<Id>& to
       this->star[u].push_back(t);
     }
   }
+  for (Id t : tr.oldTets)
+  {
+    for (Id u : this->tets[t])
+    {
+      ++this->starVersion[u];
+    }
+  }
+  for (Id t : created)
+  {
+    for (Id u : this->tets[t])
+    {
+      ++this->starVersion[u];
+    }
+  }
   auto refresh = [this](Id t) {
     double e = 0.0, w = 0.0;
     for (Id d : this->bucket[t])
@@ -571,12 +653,16 @@ void Mesh::commit(const Trial& tr, std::vector<Id>& created, std::vector<Id>& to
   this->aliveTets += static_cast<Id>(created.size()) - static_cast<Id>(tr.oldTets.size());
   // Boundary status changes only around w (new tets, re-flagged faces).
   this->boundaryVertex[tr.v] = 0;
+  this->TmpV.clear();
   for (Id t : this->star[tr.w])
   {
-    for (Id u : this->tets[t])
-    {
-      this->boundaryVertex[u] = this->computeBoundaryVertex(u) ? 1 : 0;
-    }
+    this->TmpV.insert(this->TmpV.end(), this->tets[t].begin(), this->tets[t].end());
+  }
+  std::sort(this->TmpV.begin(), this->TmpV.end());
+  this->TmpV.erase(std::unique(this->TmpV.begin(), this->TmpV.end()), this->TmpV.end());
+  for (Id u : this->TmpV)
+  {
+    this->boundaryVertex[u] = this->computeBoundaryVertex(u) ? 1 : 0;
   }
   if (vBoundary && this->component[tr.v] >= 0)
   {

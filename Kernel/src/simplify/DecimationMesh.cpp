@@ -189,6 +189,7 @@ void Mesh::build(const Monitor& monitor)
   this->datumWarping.assign(static_cast<size_t>(np), 0.0);
   this->datumOutside.assign(static_cast<size_t>(np), 0);
   this->boundaryVertex.assign(static_cast<size_t>(np), 0);
+  this->starVersion.assign(static_cast<size_t>(np), 0);
   for (Id v = 0; v < np; ++v)
   {
     this->boundaryVertex[v] = this->computeBoundaryVertex(v) ? 1 : 0;
@@ -377,11 +378,13 @@ bool Mesh::linkCondition(Id v, Id w)
   return this->Tmp3.empty();
 }
 
-TrialResult Mesh::evaluate(Id v, Id w, Trial& tr)
+TrialResult Mesh::evaluate(Id v, Id w, Trial& tr, double limitError, double limitWarping)
 {
   tr.clear();
   tr.v = v;
   tr.w = w;
+  tr.limitError = limitError;
+  tr.limitWarping = limitWarping;
   const bool vBoundary = this->isBoundaryVertex(v);
   if (vBoundary)
   {
@@ -407,6 +410,7 @@ TrialResult Mesh::evaluate(Id v, Id w, Trial& tr)
     const Vec3 &a = this->P[q[0]], &b = this->P[q[1]], &c = this->P[q[2]], &d = this->P[q[3]];
     if (orientationExact(a, b, c, d) <= 0 || numericallyFlat(a, b, c, d))
     {
+      tr.witness = t;
       return TrialResult::Geometry;
     }
     tr.newTets.push_back(q);
@@ -417,6 +421,12 @@ TrialResult Mesh::evaluate(Id v, Id w, Trial& tr)
   if (tr.newTets.empty())
   {
     return TrialResult::Topology;
+  }
+  // Cheap rejection: the error at v itself, when v lies in a new tet (the
+  // first one, as relocate() finds it), before the boundary flags.
+  if (this->vertexError(tr) > tr.limitError)
+  {
+    return TrialResult::Exceeded;
   }
   tr.existingFlags.clear();
   // The faces through w are re-flagged whenever the star of v touches the

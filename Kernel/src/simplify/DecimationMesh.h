@@ -154,6 +154,17 @@ struct Trial
   std::vector<Id> affected;
   double maxError = 0.0;
   double maxWarping = 0.0;
+  /// The bounds of the evaluation: the relocation stops at the first datum
+  /// above one of them (maxError / maxWarping are then lower bounds).
+  double limitError = 1e300;
+  double limitWarping = 1e300;
+  /// Geometry: the tet of star(v) that would flip or go flat (the refusal
+  /// holds while it is alive). Exceeded by the error at v alone (one
+  /// placement): the tet of star(v) whose moved copy holds v (that error is
+  /// the same while it is alive: exactly when v is strictly inside, up to
+  /// rounding when v is on its boundary, see witnessStrict).
+  Id witness = -1;
+  bool witnessStrict = false;
   void clear()
   {
     this->oldTets.clear();
@@ -166,6 +177,8 @@ struct Trial
     this->freshFaces.clear();
     this->affected.clear();
     this->maxError = this->maxWarping = 0.0;
+    this->witness = -1;
+    this->witnessStrict = false;
   }
 };
 
@@ -173,7 +186,8 @@ enum class TrialResult
 {
   Topology,  ///< refused by the link condition or a boundary rule
   Geometry,  ///< a tet would flip or degenerate
-  Located,   ///< valid; data relocated, maxError / maxWarping filled
+  Located,   ///< valid; data relocated, maxError / maxWarping filled (within the limits)
+  Exceeded,  ///< a relocated datum is above a limit; maxError / maxWarping are lower bounds
 };
 
 class Mesh
@@ -203,6 +217,11 @@ public:
   std::vector<std::vector<Id>> star; ///< alive tets around each vertex
   std::vector<std::uint8_t> vertexAlive;
   std::vector<std::uint8_t> boundaryVertex; ///< v has a boundary face (kept up to date by commit)
+  /// Bumped by commit whenever the tets of star(v), their order or their
+  /// boundary flags change: what depends on star(v) only (its neighbours,
+  /// the geometric test of a collapse of v, the error at v itself) is still
+  /// valid while it stays the same.
+  std::vector<std::uint32_t> starVersion;
   std::vector<Id> component;      ///< boundary component of a boundary vertex (-1: interior)
   std::vector<Id> componentSize;  ///< vertices left on each boundary component
   LazyMax errorMax, warpingMax;
@@ -239,7 +258,9 @@ public:
   /// boundary for data that fall outside. The link condition, the most costly
   /// test, is left to linkCondition(), called only for a collapse whose error
   /// is within the bound.
-  TrialResult evaluate(Id v, Id w, Trial& trial);
+  /// The relocation stops at the first datum whose error or warping is above
+  /// limitError / limitWarping (TrialResult::Exceeded).
+  TrialResult evaluate(Id v, Id w, Trial& trial, double limitError = 1e300, double limitWarping = 1e300);
   /// The link condition Lk(v) n Lk(w) = Lk(vw) on the complex coned over its
   /// boundary.
   bool linkCondition(Id v, Id w);
@@ -253,6 +274,10 @@ public:
   void commit(const Trial& trial, std::vector<Id>& created, std::vector<Id>& touched);
 
 private:
+  /// The error at v after the trial when v lies in a new tet (the first new
+  /// tet that contains it, as relocate() places it; then also its placement
+  /// in trial.placements, maxError set); -1 when v lies in none.
+  double vertexError(Trial& trial) const;
   /// The relocation part of evaluate() (DecimationLocate.cpp).
   TrialResult relocate(Trial& trial, bool vBoundary);
   /// Closest face of the boundary after the trial (the whole boundary).
