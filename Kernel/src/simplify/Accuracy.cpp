@@ -93,9 +93,20 @@ bool contains(const std::array<Vec3, 4>& c, const Vec3& q, double lambda[4])
   {
     return false;
   }
+  // Inside by the exact test: clamp the rounding, and renormalise so that the
+  // weights still sum to 1 (a constant field then interpolates to itself).
+  double sum = 0.0;
   for (int k = 0; k < 4; ++k)
   {
-    lambda[k] = std::min(1.0, std::max(0.0, lambda[k])); // inside by the exact test: clamp rounding
+    lambda[k] = std::min(1.0, std::max(0.0, lambda[k]));
+    sum += lambda[k];
+  }
+  if (sum > 0.0)
+  {
+    for (int k = 0; k < 4; ++k)
+    {
+      lambda[k] /= sum;
+    }
   }
   return true;
 }

@@ -291,7 +291,19 @@ private:
     std::uint32_t version = ~0u;
     std::vector<std::pair<double, Id>> candidates;
     std::vector<Refusal> refused;
+    /// Attempts v -> x refused by the fold test at this version of star(v):
+    /// x, starVersion[x] then, and Mesh::foldWitness.
+    std::vector<std::array<Id, 3>> folds;
   };
+  bool foldStillRefused(const std::array<Id, 3>& f) const
+  {
+    if (static_cast<Id>(this->M.starVersion[f[0]]) != f[1])
+    {
+      return false;
+    }
+    const Id g = f[2];
+    return g < 0 || (this->M.alive[g >> 2] && (this->M.bflags[g >> 2] >> (g & 3) & 1u));
+  }
   std::vector<StarCache> Cache;
   Id Ticks = 0;
 
@@ -308,6 +320,7 @@ private:
     if (c.version != this->M.starVersion[v])
     {
       c.version = this->M.starVersion[v];
+      c.folds.clear();
       c.refused.erase(std::remove_if(c.refused.begin(), c.refused.end(),
                         [this](const Refusal& r) { return !this->M.alive[r.witness]; }),
         c.refused.end());
@@ -372,6 +385,12 @@ private:
         }
         continue;
       }
+      if (std::any_of(sc.folds.begin(), sc.folds.end(),
+            [this, x](const std::array<Id, 3>& f) { return f[0] == x && this->foldStillRefused(f); }))
+      {
+        ++this->Cached;
+        continue;
+      }
       ++this->Trials;
       const decimation::TrialResult result = this->M.evaluate(v, x, this->T, e, d);
       if (result == decimation::TrialResult::Geometry)
@@ -405,6 +424,7 @@ private:
         if (this->M.isBoundaryVertex(v) && this->M.foldsBoundary(this->T))
         {
           ++this->Folds;
+          sc.folds.push_back({ { x, static_cast<Id>(this->M.starVersion[x]), this->M.foldWitness } });
           continue;
         }
         this->apply(errorBefore, warpingBefore);
@@ -424,6 +444,7 @@ private:
     this->M.commit(this->T, this->Created, this->Touched);
     StarCache().candidates.swap(this->Cache[v].candidates);
     StarCache().refused.swap(this->Cache[v].refused);
+    StarCache().folds.swap(this->Cache[v].folds);
     ++this->Collapses;
     if (this->Record)
     {

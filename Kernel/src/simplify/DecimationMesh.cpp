@@ -214,6 +214,22 @@ bool Mesh::computeBoundaryVertex(Id v) const
 void Mesh::neighbours(Id v, bool boundaryOnly, std::vector<Id>& out) const
 {
   out.clear();
+  if (this->NbrStamp.size() != this->P.size())
+  {
+    this->NbrStamp.assign(this->P.size(), 0);
+  }
+  if (++this->NbrTick == 0)
+  {
+    std::fill(this->NbrStamp.begin(), this->NbrStamp.end(), 0u);
+    this->NbrTick = 1;
+  }
+  auto add = [&](Id u) {
+    if (this->NbrStamp[u] != this->NbrTick)
+    {
+      this->NbrStamp[u] = this->NbrTick;
+      out.push_back(u);
+    }
+  };
   for (Id t : this->star[v])
   {
     const Tet& q = this->tets[t];
@@ -224,7 +240,7 @@ void Mesh::neighbours(Id v, bool boundaryOnly, std::vector<Id>& out) const
       {
         if (k != iv)
         {
-          out.push_back(q[k]);
+          add(q[k]);
         }
       }
       continue;
@@ -237,13 +253,13 @@ void Mesh::neighbours(Id v, bool boundaryOnly, std::vector<Id>& out) const
         {
           if (k != iv && k != f)
           {
-            out.push_back(q[k]);
+            add(q[k]);
           }
         }
       }
     }
   }
-  sortUnique(out);
+  std::sort(out.begin(), out.end());
 }
 
 double Mesh::boundaryPlaneDistance(Id v) const
@@ -448,7 +464,8 @@ TrialResult Mesh::evaluate(Id v, Id w, Trial& tr, double limitError, double limi
       int face;
       bool operator<(const FaceKey& o) const { return this->key < o.key; }
     };
-    std::vector<FaceKey> keys;
+    static thread_local std::vector<FaceKey> keys; // scratch
+    keys.clear();
     auto addFaces = [&](const Tet& q, Id ref) {
       const int iw = localIndex(q, w);
       for (int f = 0; f < 4; ++f)

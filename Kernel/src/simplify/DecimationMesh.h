@@ -269,6 +269,12 @@ public:
   /// other than along shared vertices / edges, or a boundary face through v
   /// flips its normal); DecimationOverlap.cpp.
   bool foldsBoundary(const Trial& trial);
+  /// After foldsBoundary() returned true: the existing boundary face (tet * 4
+  /// + face) a moved face meets, or -1 when the fold is within the trial's
+  /// own faces (a flipped face through v, two faces of the new star): the
+  /// refusal then holds while star(v) and star(w) stay the same, and that
+  /// face, if any, stays alive and on the boundary.
+  Id foldWitness = -1;
   /// Applies an evaluated trial. Returns the ids of the created tets in
   /// `created`, and the existing tets whose data changed in `touched`.
   void commit(const Trial& trial, std::vector<Id>& created, std::vector<Id>& touched);
@@ -293,6 +299,8 @@ private:
   void addGridFace(Id t, int f);
   void offerFace(const Vec3& q, double value, const Id* abc, Id ref, Nearest& best) const;
   std::vector<std::uint32_t> FaceStamp, DatumStamp;
+  mutable std::vector<std::uint32_t> NbrStamp; ///< neighbours(): vertices seen
+  mutable std::uint32_t NbrTick = 0;
   std::uint32_t Stamp = 0, TrialStamp = 0;
   // scratch
   std::vector<Id> Lv, Lw, Le;

@@ -90,6 +90,7 @@ inline Vec3 faceNormal(const std::vector<Vec3>& P, Id a, Id b, Id c)
 bool Mesh::foldsBoundary(const Trial& tr)
 {
   const Id v = tr.v, w = tr.w;
+  this->foldWitness = -1;
   // (1) No boundary face through v flips.
   for (size_t k = 0; k < tr.newTets.size(); ++k)
   {
@@ -182,6 +183,7 @@ bool Mesh::foldsBoundary(const Trial& tr)
           if (boxesMeet(xyz) && improperIntersection(this->P, abc, xyz))
           {
             hit = true;
+            this->foldWitness = e;
           }
         }
       });
