@@ -189,6 +189,7 @@ void Mesh::build(const Monitor& monitor)
   this->datumWarping.assign(static_cast<size_t>(np), 0.0);
   this->datumOutside.assign(static_cast<size_t>(np), 0);
   this->boundaryVertex.assign(static_cast<size_t>(np), 0);
+  this->starVersion.assign(static_cast<size_t>(np), 0);
   for (Id v = 0; v < np; ++v)
   {
     this->boundaryVertex[v] = this->computeBoundaryVertex(v) ? 1 : 0;
@@ -213,6 +214,22 @@ bool Mesh::computeBoundaryVertex(Id v) const
 void Mesh::neighbours(Id v, bool boundaryOnly, std::vector<Id>& out) const
 {
   out.clear();
+  if (this->NbrStamp.size() != this->P.size())
+  {
+    this->NbrStamp.assign(this->P.size(), 0);
+  }
+  if (++this->NbrTick == 0)
+  {
+    std::fill(this->NbrStamp.begin(), this->NbrStamp.end(), 0u);
+    this->NbrTick = 1;
+  }
+  auto add = [&](Id u) {
+    if (this->NbrStamp[u] != this->NbrTick)
+    {
+      this->NbrStamp[u] = this->NbrTick;
+      out.push_back(u);
+    }
+  };
   for (Id t : this->star[v])
   {
     const Tet& q = this->tets[t];
@@ -223,7 +240,7 @@ void Mesh::neighbours(Id v, bool boundaryOnly, std::vector<Id>& out) const
       {
         if (k != iv)
         {
-          out.push_back(q[k]);
+          add(q[k]);
         }
       }
       continue;
@@ -236,13 +253,13 @@ void Mesh::neighbours(Id v, bool boundaryOnly, std::vector<Id>& out) const
         {
           if (k != iv && k != f)
           {
-            out.push_back(q[k]);
+            add(q[k]);
           }
         }
       }
     }
   }
-  sortUnique(out);
+  std::sort(out.begin(), out.end());
 }
 
 double Mesh::boundaryPlaneDistance(Id v) const
@@ -377,11 +394,13 @@ bool Mesh::linkCondition(Id v, Id w)
   return this->Tmp3.empty();
 }
 
-TrialResult Mesh::evaluate(Id v, Id w, Trial& tr)
+TrialResult Mesh::evaluate(Id v, Id w, Trial& tr, double limitError, double limitWarping)
 {
   tr.clear();
   tr.v = v;
   tr.w = w;
+  tr.limitError = limitError;
+  tr.limitWarping = limitWarping;
   const bool vBoundary = this->isBoundaryVertex(v);
   if (vBoundary)
   {
@@ -407,6 +426,7 @@ TrialResult Mesh::evaluate(Id v, Id w, Trial& tr)
     const Vec3 &a = this->P[q[0]], &b = this->P[q[1]], &c = this->P[q[2]], &d = this->P[q[3]];
     if (orientationExact(a, b, c, d) <= 0 || numericallyFlat(a, b, c, d))
     {
+      tr.witness = t;
       return TrialResult::Geometry;
     }
     tr.newTets.push_back(q);
@@ -417,6 +437,12 @@ TrialResult Mesh::evaluate(Id v, Id w, Trial& tr)
   if (tr.newTets.empty())
   {
     return TrialResult::Topology;
+  }
+  // Cheap rejection: the error at v itself, when v lies in a new tet (the
+  // first one, as relocate() finds it), before the boundary flags.
+  if (this->vertexError(tr) > tr.limitError)
+  {
+    return TrialResult::Exceeded;
   }
   tr.existingFlags.clear();
   // The faces through w are re-flagged whenever the star of v touches the
@@ -438,7 +464,8 @@ TrialResult Mesh::evaluate(Id v, Id w, Trial& tr)
       int face;
       bool operator<(const FaceKey& o) const { return this->key < o.key; }
     };
-    std::vector<FaceKey> keys;
+    static thread_local std::vector<FaceKey> keys; // scratch
+    keys.clear();
     auto addFaces = [&](const Tet& q, Id ref) {
       const int iw = localIndex(q, w);
       for (int f = 0; f < 4; ++f)
