@@ -437,11 +437,12 @@ int main(int argc, char** argv)
         return f;
       };
     };
-    auto makeVtk = [&](bool merge, int tree) {
+    auto makeVtk = [&](bool merge, int tree, bool normals = false) {
       return [=](vtkUnstructuredGrid* fresh) -> vtkAlgorithm* {
         vtkContour3DLinearGrid* f = vtkContour3DLinearGrid::New();
         f->SetInputData(fresh);
         f->SetMergePoints(merge);
+        f->SetComputeNormals(normals);
         if (tree == 1)
         {
           vtkNew<vtkSpanSpace> s;
@@ -462,6 +463,7 @@ int main(int argc, char** argv)
     const FirstResult fDirectN = firstIso(makeOurs(-1, true));
     const FirstResult fBuild = firstIso(makeOurs(0, false));
     const FirstResult fVtkMerged = firstIso(makeVtk(true, 0));
+    const FirstResult fVtkMergedN = firstIso(makeVtk(true, 0, true));
     const FirstResult fVtkScan = firstIso(makeVtk(false, 0));
     const FirstResult fVtkSpan = firstIso(makeVtk(false, 1));
     const FirstResult fVtkSpanMerged = firstIso(makeVtk(true, 1));
@@ -571,9 +573,11 @@ int main(int argc, char** argv)
                 "  TetViz direct (default, lazy build) %.2f, with normals %.2f, TetViz building everything first %.2f\n"
                 "  VTK merged (MergePointsOn) %.2f, VTK fast path (unmerged) %.2f, VTK+SpanSpace %.2f, "
                 "VTK+SpanSpace merged %.2f, VTK+tvIntervalTree %.2f\n"
-                "  TetViz direct / VTK merged %.2f, / VTK fast %.2f\n",
+                "  TetViz direct / VTK merged %.2f, / VTK fast %.2f; with normals (TetViz: solid-angle-weighted vertex "
+                "gradients; VTK: averaged triangle normals) %.2f against VTK merged %.2f, ratio %.2f\n",
       q0, static_cast<long long>(fDirect.tris), fDirect.ms, fDirectN.ms, fBuild.ms, fVtkMerged.ms, fVtkScan.ms,
-      fVtkSpan.ms, fVtkSpanMerged.ms, fVtkTvIT.ms, fDirect.ms / fVtkMerged.ms, fDirect.ms / fVtkScan.ms);
+      fVtkSpan.ms, fVtkSpanMerged.ms, fVtkTvIT.ms, fDirect.ms / fVtkMerged.ms, fDirect.ms / fVtkScan.ms, fDirectN.ms,
+      fVtkMergedN.ms, fDirectN.ms / fVtkMergedN.ms);
     std::printf("a new field on a known mesh (a time step, the filter kept; best of 3): TetViz direct %.2f ms "
                 "(%lld triangles), VTK merged %.2f ms (%lld triangles), TetViz / VTK merged %.2f\n",
       stepOurs.ms, static_cast<long long>(stepOurs.tris), stepVtk.ms, static_cast<long long>(stepVtk.tris),
@@ -585,7 +589,7 @@ int main(int argc, char** argv)
     dj["span_space"] = { { "build_ms", ssBuild }, { "heap_mib", ssMiB } };
     dj["first_isosurface_ms"] = { { "isovalue", q0 }, { "triangles", fDirect.tris }, { "tetviz_direct", fDirect.ms },
       { "tetviz_direct_normals", fDirectN.ms }, { "tetviz_build_all", fBuild.ms },
-      { "vtk_merged", fVtkMerged.ms }, { "vtk_scan", firstScan }, { "vtk_spanspace", firstSpan },
+      { "vtk_merged", fVtkMerged.ms }, { "vtk_merged_normals", fVtkMergedN.ms }, { "vtk_scan", firstScan }, { "vtk_spanspace", firstSpan },
       { "vtk_spanspace_merged", fVtkSpanMerged.ms }, { "vtk_tvintervaltree", firstVtkTree } };
     dj["new_field_ms"] = { { "tetviz_direct", stepOurs.ms }, { "vtk_merged", stepVtk.ms },
       { "triangles", stepOurs.tris }, { "vtk_triangles", stepVtk.tris } };
