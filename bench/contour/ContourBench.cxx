@@ -248,7 +248,7 @@ int main(int argc, char** argv)
   int profileFirst = 0;
   app.add_option("--profile-first", profileFirst,
     "run only the first isosurface of a fresh filter (40% of the range) this many times, the mesh marked modified "
-    "before each (for a profiler); --profile-side tetviz, tetviz-normals or merged (VTK MergePointsOn)");
+    "before each (for a profiler); --profile-side tetviz, tetviz-normals, merged (VTK MergePointsOn) or merged-normals");
   app.add_option("--profile", profile,
     "run only tvIntervalTreeContour over the sweep this many times (for a profiler), print its total time");
   int threads = 0;
@@ -330,10 +330,11 @@ int main(int argc, char** argv)
         g->Modified();
         g->GetPointData()->GetScalars()->Modified();
         vtkSmartPointer<vtkAlgorithm> f;
-        if (profileSide == "merged")
+        if (profileSide == "merged" || profileSide == "merged-normals")
         {
           vtkNew<vtkContour3DLinearGrid> c;
           c->SetMergePoints(true);
+          c->SetComputeNormals(profileSide == "merged-normals");
           c->SetValue(0, q);
           f = c.GetPointer();
         }
