@@ -43,14 +43,22 @@ set(TETVIZ_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
 
 # ---------------------------------------------------------------- kernel (no VTK)
 add_subdirectory(Kernel)
-# Fuzz harnesses of the kernel's mesh intake (issue 16): corpus replay tests
-# in every build with tests; libFuzzer binaries with -DTETVIZ_FUZZ=ON (clang).
+# Fuzz harnesses (issue 16, Testing/Fuzz): the kernel's mesh intake and one
+# per reader format; corpus replay tests in every build with tests, libFuzzer
+# binaries with -DTETVIZ_FUZZ=ON (clang).
 option(TETVIZ_FUZZ "Build the libFuzzer harnesses (clang; -fsanitize=fuzzer,address,undefined)" OFF)
-add_subdirectory(Testing/Fuzz)
 
 option(TETVIZ_KERNEL_ONLY "Build only the VTK-free kernel and its tests" OFF)
+# The sanitizer / fuzz tree (scripts/sanitize.sh, scripts/fuzz.sh): the
+# kernel, TetViz::FiltersMesh and TetViz::IO only, the kernel tests, the
+# VTK-layer tests of the readers and tetrahedralization, the fuzz harnesses.
+option(TETVIZ_READERS_ONLY "Build only the kernel, TetViz::FiltersMesh and TetViz::IO, their tests and fuzz harnesses" OFF)
 if(TETVIZ_KERNEL_ONLY)
+  add_subdirectory(Testing/Fuzz)
   return()
+endif()
+if(TETVIZ_READERS_ONLY)
+  set(TETVIZ_WRAP_PYTHON OFF)
 endif()
 
 # ---------------------------------------------------------------- VTK modules
@@ -68,7 +76,11 @@ if(TETVIZ_WRAP_PYTHON)
   find_package(VTK REQUIRED COMPONENTS Python WrappingPythonCore)
 endif()
 
-vtk_module_find_modules(tetviz_module_files "${CMAKE_CURRENT_SOURCE_DIR}/Filters" "${CMAKE_CURRENT_SOURCE_DIR}/Rendering")
+if(TETVIZ_READERS_ONLY)
+  set(tetviz_module_files "${CMAKE_CURRENT_SOURCE_DIR}/Filters/Mesh/vtk.module" "${CMAKE_CURRENT_SOURCE_DIR}/Filters/IO/vtk.module")
+else()
+  vtk_module_find_modules(tetviz_module_files "${CMAKE_CURRENT_SOURCE_DIR}/Filters" "${CMAKE_CURRENT_SOURCE_DIR}/Rendering")
+endif()
 vtk_module_scan(
   MODULE_FILES      ${tetviz_module_files}
   WANT_BY_DEFAULT   ON
@@ -97,6 +109,13 @@ if(TETVIZ_WRAP_PYTHON)
   add_subdirectory(Wrapping/Python)
 endif()
 
+add_subdirectory(Testing/Fuzz)
+if(TETVIZ_READERS_ONLY)
+  if(BUILD_TESTING)
+    add_subdirectory(Testing)
+  endif()
+  return()
+endif()
 add_subdirectory(Apps/tetviz)
 add_subdirectory(Data)
 if(BUILD_TESTING)

@@ -5,7 +5,16 @@
 # it does not, and fail when CI=true and the data are missing.
 include(GoogleTest)
 
-file(GLOB tetviz_vtk_test_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/Cxx/*.cxx")
+if(TETVIZ_READERS_ONLY)
+  # The sanitizer tree builds TetViz::FiltersMesh and TetViz::IO only: the
+  # tests of the readers and of tetrahedralization (scripts/sanitize.sh).
+  set(tetviz_vtk_test_sources)
+  foreach(_t Harness DatasetReader Tetrahedralize TetrahedralizeCells TetrahedralizeKernelBridge TetrahedralizePoints)
+    list(APPEND tetviz_vtk_test_sources "${CMAKE_CURRENT_SOURCE_DIR}/Cxx/Test${_t}.cxx")
+  endforeach()
+else()
+  file(GLOB tetviz_vtk_test_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/Cxx/*.cxx")
+endif()
 list(APPEND tetviz_vtk_test_sources "${CMAKE_CURRENT_SOURCE_DIR}/Cxx/tvTestData.h")
 add_executable(tetviz_vtk_tests ${tetviz_vtk_test_sources})
 target_link_libraries(tetviz_vtk_tests PRIVATE ${tetviz_modules} TetViz::Kernel GTest::gtest_main ${TETVIZ_VTK_LIBRARIES})
@@ -20,6 +29,9 @@ vtk_module_autoinit(TARGETS tetviz_vtk_tests MODULES ${tetviz_modules} ${TETVIZ_
 gtest_discover_tests(tetviz_vtk_tests TEST_PREFIX "vtk." DISCOVERY_TIMEOUT 120
   PROPERTIES ENVIRONMENT "TETVIZ_TEST_OUTPUT=${CMAKE_BINARY_DIR}/Testing/Temporary")
 
+if(TETVIZ_READERS_ONLY)
+  return()
+endif()
 # CLI and Python tests register themselves from their own files.
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/CLI/CMakeLists.txt")
   add_subdirectory(CLI)

@@ -1,33 +1,50 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer harnesses with clang into build-fuzz (kernel only, no
-# VTK: -DTETVIZ_KERNEL_ONLY=ON -DTETVIZ_FUZZ=ON) and runs each for a bounded
-# time over a copy of its committed corpus. Crash inputs land in
-# build-fuzz/crashes/<harness>/: add them to Testing/Fuzz/corpus/<harness>/
-# so that ctest fuzz.replay.<harness> keeps them as regression tests.
-# Usage: scripts/fuzz.sh [seconds per harness, default 60]
+# Runs every libFuzzer harness (Testing/Fuzz/fuzz_*.cpp: the kernel's mesh
+# intake and one per reader format) for a bounded time over a copy of its
+# committed corpus. The harnesses are built in the sanitizer tree of
+# scripts/sanitize.sh (clang, -fsanitize=fuzzer,address,undefined,
+# build-asan; configured here when it is not there yet). Crash inputs land in
+# build-asan/crashes/<harness>/: add them to Testing/Fuzz/corpus/<harness>/
+# (as crash-*) so that ctest fuzz.replay.<harness> keeps them as regression
+# tests. Prints one summary line per harness (seconds, executions, new
+# corpus entries, crash inputs) and fails when any harness found one.
+# Usage: scripts/fuzz.sh [seconds per harness, default 60] [harness ...]
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-BUILD="${TETVIZ_FUZZ_BUILD:-$ROOT/build-fuzz}"
+BUILD="${TETVIZ_ASAN_BUILD:-$ROOT/build-asan}"
 SECONDS_PER="${1:-60}"
+shift || true
 JOBS="${TETVIZ_JOBS:-2}"
-LAUNCHER=()
-command -v ccache >/dev/null 2>&1 && LAUNCHER=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTETVIZ_KERNEL_ONLY=ON -DTETVIZ_FUZZ=ON \
-  -DBUILD_TESTING=OFF -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
-  -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer" "${LAUNCHER[@]}"
+if [ ! -f "$BUILD/CMakeCache.txt" ]; then
+  TETVIZ_ASAN_BUILD="$BUILD" bash "$ROOT/scripts/sanitize.sh" 'fuzz\.replay'
+fi
+harnesses=("$@")
+if [ ${#harnesses[@]} -eq 0 ]; then
+  for src in "$ROOT"/Testing/Fuzz/fuzz_*.cpp; do h="$(basename "$src" .cpp)"; harnesses+=("${h#fuzz_}"); done
+fi
+targets=(); for h in "${harnesses[@]}"; do targets+=("tetviz_fuzz_$h"); done
+cmake --build "$BUILD" -j "$JOBS" --target "${targets[@]}"
 status=0
-for src in "$ROOT"/Testing/Fuzz/fuzz_*.cpp; do
-  h="$(basename "$src" .cpp)"; h="${h#fuzz_}"
-  cmake --build "$BUILD" --target "tetviz_fuzz_$h" -j "$JOBS"
+summary=()
+for h in "${harnesses[@]}"; do
   work="$BUILD/corpus/$h"; crashes="$BUILD/crashes/$h"
-  mkdir -p "$work" "$crashes"
-  cp -n "$ROOT/Testing/Fuzz/corpus/$h/"* "$work/" 2>/dev/null || true
+  rm -rf "$work"; mkdir -p "$work" "$crashes"
+  cp "$ROOT/Testing/Fuzz/corpus/$h/"* "$work/"
+  before=$(ls "$work" | wc -l)
   echo "== fuzzing $h for ${SECONDS_PER}s"
-  if ! ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-      "$BUILD/bin/tetviz_fuzz_$h" -max_total_time="$SECONDS_PER" -timeout=10 -rss_limit_mb=2048 \
-      -artifact_prefix="$crashes/" -print_final_stats=1 "$work" 2>&1 | tee "$BUILD/fuzz_$h.log" | tail -25; then
-    status=1
+  log="$BUILD/fuzz_$h.log"
+  rc=0
+  ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:fast_unwind_on_malloc=0" UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1" \
+    LSAN_OPTIONS="suppressions=$ROOT/scripts/sanitizers/lsan.supp" \
+    "$BUILD/bin/tetviz_fuzz_$h" -max_total_time="$SECONDS_PER" -timeout=20 -rss_limit_mb=2048 \
+    -artifact_prefix="$crashes/" -print_final_stats=1 "$work" >"$log" 2>&1 || rc=$?
+  tail -n 12 "$log"
+  execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
+  found=$(ls "$crashes" | wc -l)
+  summary+=("$h: ${SECONDS_PER}s, ${execs:-?} executions, $(( $(ls "$work" | wc -l) - before )) new corpus inputs, $found crash inputs, exit $rc")
+  if [ "$rc" != 0 ] || [ "$found" != 0 ]; then
+    echo "crash inputs of $h: $(ls "$crashes")"; status=1
   fi
-  if ls "$crashes"/* >/dev/null 2>&1; then echo "crash inputs of $h: $(ls "$crashes")"; status=1; fi
 done
+printf '%s\n' "== fuzz summary" "${summary[@]}"
 exit $status

@@ -21,6 +21,11 @@ PACKAGES=(
   libgtest-dev libbenchmark-dev
   xvfb xauth libgl1-mesa-dri mesa-utils ccache
 )
+# The sanitizer and fuzz stages of scripts/test.sh (clang 14, libFuzzer and
+# the ASan/UBSan/TSan runtimes); TETVIZ_NO_SANITIZE=1 skips them.
+if [ "${TETVIZ_NO_SANITIZE:-0}" != 1 ]; then
+  PACKAGES+=(clang clang-14 libclang-rt-14-dev)
+fi
 if [ "${TETVIZ_NO_PARAVIEW:-0}" != 1 ]; then
   PACKAGES+=(paraview paraview-dev openmpi-bin)
 fi

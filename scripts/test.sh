@@ -22,4 +22,18 @@ if [ "${TETVIZ_NO_PARAVIEW:-0}" != 1 ]; then
   # one test at a time: the -np 2 tests use both cores
   bash "$ROOT/scripts/xvfb.sh" ctest --output-on-failure -j 1 --timeout 900 || rc=$?
 fi
+# The sanitizer and fuzz stages (issue 16), after the main tests: the
+# ASan+UBSan tree of the kernel and the readers (scripts/sanitize.sh: kernel
+# tests, reader/tetrahedralization VTK-layer tests, fuzz corpus replays), then
+# every libFuzzer harness for TETVIZ_FUZZ_SECONDS (default 20) each
+# (scripts/fuzz.sh). Any sanitizer report or crash input fails the run.
+# TETVIZ_NO_SANITIZE=1 skips both (CI runs them).
+if [ "${TETVIZ_NO_SANITIZE:-0}" != 1 ]; then
+  t0=$(date +%s)
+  bash "$ROOT/scripts/sanitize.sh" || rc=$?
+  t1=$(date +%s)
+  bash "$ROOT/scripts/fuzz.sh" "${TETVIZ_FUZZ_SECONDS:-20}" || rc=$?
+  t2=$(date +%s)
+  echo "sanitizer stage: $((t1 - t0)) s (build + ctest), fuzz stage: $((t2 - t1)) s"
+fi
 exit $rc

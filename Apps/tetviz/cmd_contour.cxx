@@ -10,6 +10,11 @@
 #include <vtkPolyData.h>
 #include <vtkUnstructuredGrid.h>
 
+#include "tetviz/mesh/MemoryBudget.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <sstream>
 
 namespace
@@ -18,16 +23,46 @@ struct ContourOptions
 {
   tvcli::ReadOptions read;
   std::vector<double> values;
+  std::vector<double> range; // MIN MAX N: N evenly spaced isovalues
   std::string out;
   int tetsPerHex = 6;
   bool noNormals = false;
   bool thesisRuleOnly = false;
 };
 
-void runContour(const ContourOptions& o)
+/// The --value list followed by the --range values.
+std::vector<double> isovalues(const ContourOptions& o)
 {
+  std::vector<double> v = o.values;
+  if (o.range.size() == 3)
+  {
+    const double a = o.range[0], b = o.range[1], n = o.range[2];
+    if (!std::isfinite(a) || !std::isfinite(b) || !(n >= 1) || n != std::floor(n))
+      throw tvcli::Failure{ "--range MIN MAX N: MIN and MAX finite, N a whole number >= 1", 2 };
+    // Resource limit (issue 16): ~100 bytes per isovalue before any surface
+    // (the value lists of the CLI, the filter and the kernel, the per-value
+    // offsets and counts); tvIntervalTreeContour checks the surfaces.
+    if (n > 2147483647.0 || n * 100.0 > static_cast<double>(tetviz::memoryBudget()))
+    {
+      char count[64];
+      std::snprintf(count, sizeof count, "%.0f", n);
+      throw tvcli::Failure{ std::string("--range asks for ") + count +
+        " isovalues, more than the memory limit allows (TETVIZ_MEMORY_LIMIT_MB; at most 2^31 - 1)", 2 };
+    }
+    const long long count = static_cast<long long>(n);
+    v.reserve(v.size() + static_cast<size_t>(count));
+    for (long long i = 0; i < count; ++i)
+      v.push_back(count == 1 ? a : a + (b - a) * static_cast<double>(i) / static_cast<double>(count - 1));
+  }
+  return v;
+}
+
+void runContour(const ContourOptions& given)
+{
+  ContourOptions o = given;
+  o.values = isovalues(given);
   if (o.values.empty())
-    throw tvcli::Failure{ "give at least one --value", 2 };
+    throw tvcli::Failure{ "give at least one --value (or --range MIN MAX N)", 2 };
   vtkSmartPointer<vtkDataSet> ds = tvcli::read(o.read);
   vtkSmartPointer<vtkUnstructuredGrid> tets = tvcli::toTets(ds, o.tetsPerHex);
   vtkNew<tvIntervalTreeContour> c;
@@ -69,8 +104,17 @@ void runContour(const ContourOptions& o)
 
   std::ostringstream s;
   s << o.read.file << ": " << tvcli::humanCount(tets->GetNumberOfCells()) << " tetrahedra\n";
-  for (size_t i = 0; i < o.values.size(); ++i)
+  // one line per value for a few values; a summary for a sweep
+  constexpr size_t kListed = 20;
+  for (size_t i = 0; i < o.values.size() && (o.values.size() <= kListed || i < 3); ++i)
     s << "  value " << o.values[i] << ": " << tvcli::humanCount(perValue[i]) << " triangles\n";
+  if (o.values.size() > kListed)
+  {
+    const size_t withTriangles = static_cast<size_t>(
+      std::count_if(perValue.begin(), perValue.end(), [](long long t) { return t > 0; }));
+    s << "  ... " << o.values.size() << " values from " << o.values.front() << " to " << o.values.back() << ": "
+      << tvcli::humanCount(pd->GetNumberOfPolys()) << " triangles, " << withTriangles << " values with triangles\n";
+  }
   if (c->GetLastExtractionWasDirect())
     s << "  active cells by a direct scan (the interval tree is built when more isovalues are asked for)\n";
   else
@@ -90,7 +134,8 @@ void setupContour(CLI::App& app)
   auto o = std::make_shared<ContourOptions>();
   app.description("isosurfaces: interval-tree active-cell search + marching tetrahedra (three-value classification)");
   tvcli::addReadOptions(app, o->read);
-  app.add_option("--value", o->values, "isovalue (repeat for several surfaces)")->required();
+  app.add_option("--value", o->values, "isovalue (repeat for several surfaces)");
+  app.add_option("--range", o->range, "MIN MAX N: N evenly spaced isovalues from MIN to MAX (a sweep)")->expected(3);
   app.add_option("-o,--output", o->out, "output surface (.vtp or .vtk)");
   app.add_option("--tets-per-hex", o->tetsPerHex, "5 or 6 tetrahedra per hexahedron")->check(CLI::IsMember({ 5, 6 }));
   app.add_flag("--no-normals", o->noNormals, "skip the solid-angle-weighted gradient normals");

@@ -5,6 +5,7 @@
 
 #include "tetviz/mesh/Adjacency.h"
 #include "tetviz/mesh/Gradient.h"
+#include "tetviz/mesh/MemoryBudget.h"
 #include "tetviz/contour/IntervalTree.h"
 #include "tetviz/contour/MarchingTetrahedra.h"
 
@@ -26,6 +27,7 @@
 #include <vtkUnstructuredGrid.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 
 vtkStandardNewMacro(tvIntervalTreeContour);
@@ -271,9 +273,32 @@ int tvIntervalTreeContour::RequestData(
     std::vector<tetviz::IsoVertexSource>* Sources; // null: none
     vtkIdType NumPoints = 0;
     vtkIdType NumTris = 0;
+    // Resource limit (issue 16): a sweep of many isovalues grows the output
+    // without bound; each block is checked against the memory budget before
+    // it is allocated (the arrays grow geometrically: up to twice the size).
+    double BytesPerTriangle = 0;
+    double BytesPerVertex = 0;
+    std::int32_t NumValues = 0;
+    std::uint64_t Budget = 0;
+
+    void checkBudget(std::int32_t j, tetviz::Id nTri, tetviz::Id nV) const
+    {
+      const double need = 2.0 * (double(this->NumTris + nTri) * this->BytesPerTriangle +
+                                  double(this->NumPoints + nV) * this->BytesPerVertex);
+      if (need <= double(this->Budget))
+        return;
+      char buf[256];
+      std::snprintf(buf, sizeof buf,
+        "the isosurfaces of the first %d of %d isovalues need %.1f GiB (%lld triangles), more than the memory "
+        "limit of %.1f GiB (TETVIZ_MEMORY_LIMIT_MB, default the physical memory): ask for fewer isovalues",
+        int(j) + 1, int(this->NumValues), need / 1073741824.0, static_cast<long long>(this->NumTris + nTri),
+        double(this->Budget) / 1073741824.0);
+      throw tetviz::Error(buf);
+    }
 
     tetviz::IsosurfaceBlock allocate(std::int32_t j, tetviz::Id nTri, tetviz::Id nV) override
     {
+      this->checkBudget(j, nTri, nV);
       const vtkIdType t0 = this->NumTris, v0 = this->NumPoints;
       this->NumTris += nTri;
       this->NumPoints += nV;
@@ -315,6 +340,25 @@ int tvIntervalTreeContour::RequestData(
   sink.Which = which;
   sink.Normals = this->ComputeNormals ? normals.GetPointer() : nullptr;
   sink.Sources = this->InterpolateAttributes ? &sources : nullptr;
+  sink.NumValues = static_cast<std::int32_t>(numValues);
+  sink.Budget = tetviz::memoryBudget();
+  {
+    // the output arrays above, then the interpolated point arrays and the
+    // copied cell arrays
+    double pointComponents = 0, cellComponents = 0;
+    if (this->InterpolateAttributes)
+    {
+      vtkPointData* pd = c->Tets->GetPointData();
+      for (int a = 0; a < pd->GetNumberOfArrays(); ++a)
+        pointComponents += pd->GetArray(a) ? pd->GetArray(a)->GetNumberOfComponents() : 0;
+      vtkCellData* cd = c->Tets->GetCellData();
+      for (int a = 0; a < cd->GetNumberOfArrays(); ++a)
+        cellComponents += cd->GetArray(a) ? cd->GetArray(a)->GetNumberOfComponents() : 0;
+    }
+    sink.BytesPerVertex = (floatPoints ? 12.0 : 24.0) + (this->ComputeNormals ? 12.0 : 0.0) +
+      (this->InterpolateAttributes ? double(sizeof(tetviz::IsoVertexSource)) : 0.0) + 8.0 * pointComponents;
+    sink.BytesPerTriangle = 3 * 8.0 + 8.0 + 8.0 + 4.0 + 8.0 * cellComponents;
+  }
   offsets->SetNumberOfValues(1);
   offsets->SetValue(0, 0);
 

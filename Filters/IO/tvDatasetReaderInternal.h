@@ -45,6 +45,15 @@ bool isRegularFile(const std::string& f);
 /// Size of f in bytes (0 when it cannot be read).
 std::uintmax_t fileSize(const std::string& f);
 
+/// Resource limits (tvReadLimits.cxx, issue 16). checkMemory throws
+/// ReadFailure ("<file> is too large: <what> need ...") when `bytes` exceed
+/// tetviz::memoryBudget(). The other two check the sizes a legacy / XML
+/// header declares against the file's length (uncompressed data) and their
+/// memory against the budget, before VTK allocates for them.
+void checkMemory(const std::string& file, double bytes, const std::string& what);
+void checkLegacyDeclaredSizes(const std::string& file, const std::string& bytes, bool binary);
+void checkXMLDeclaredSizes(const std::string& file, const std::string& bytes);
+
 /// Collects the error and warning events of a VTK object (and of its
 /// executive), which stops VTK from printing them.
 class MessageCatcher : public vtkCommand

@@ -106,6 +106,9 @@ void checkSLC(const std::string& file)
     s.fail("the file ends inside the icon");
   s.p += static_cast<std::size_t>(3 * iw * ih);
   const long long plane = d[0] * d[1];
+  // resource limit: vtkSLCReader allocates the volume (and one slice) first
+  tvDatasetReaderDetail::checkMemory(file, double(plane) * double(d[2]) + double(plane),
+    "the " + std::to_string(d[0]) + "x" + std::to_string(d[1]) + "x" + std::to_string(d[2]) + " voxels its header declares");
   if (compression == 0)
   {
     // uncompressed: the whole volume must be in the file

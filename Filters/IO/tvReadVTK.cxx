@@ -104,6 +104,88 @@ std::uintmax_t legacyPayloadLowerBound(vtkDataSet* ds)
   return bytes;
 }
 
+/// Version 5 files: "CELLS n m" (also VERTICES, LINES, POLYGONS,
+/// TRIANGLE_STRIPS) is followed by "OFFSETS <type>" with n values and
+/// "CONNECTIVITY <type>" with m values. VTK 9.1 leaks the cell array when a
+/// value does not parse (found by fuzz_read_vtk); this walks both sections
+/// with bounds first: integers, offsets from 0, never decreasing, ending at m
+/// (the ids against the points are checked after the read).
+void checkLegacyV5CellSections(const std::string& file, const std::string& b, bool binary)
+{
+  static const char* const keys[] = { "CELLS ", "VERTICES ", "LINES ", "POLYGONS ", "TRIANGLE_STRIPS " };
+  for (const char* key : keys)
+  {
+    const std::string k = std::string("\n") + key;
+    const std::string section = std::string(key).substr(0, std::strlen(key) - 1);
+    for (std::size_t at = b.find(k); at != std::string::npos; at = b.find(k, at + 1))
+    {
+      long long n = -1, m = -1;
+      if (std::sscanf(b.c_str() + at + k.size(), "%lld %lld", &n, &m) != 2)
+        continue;
+      if (n < 0 || m < 0)
+        throw ReadFailure(file + " is corrupt: " + section + " " + std::to_string(n) + " " + std::to_string(m));
+      std::size_t p = b.find('\n', at + 1);
+      if (p == std::string::npos)
+        throw ReadFailure(file + " is truncated in its " + section + " section");
+      long long previous = 0;
+      // calls f(i, value) for the count values of the named array that follows
+      auto walk = [&](const char* name, long long count, auto&& f) {
+        while (p < b.size() && std::isspace(static_cast<unsigned char>(b[p])))
+          ++p;
+        const std::size_t len = std::strlen(name);
+        if (b.compare(p, len, name) != 0)
+          throw ReadFailure(file + " is corrupt: no " + name + " array in its " + section + " section");
+        const std::size_t eol = b.find('\n', p);
+        if (eol == std::string::npos)
+          throw ReadFailure(file + " is truncated in its " + section + " section");
+        const std::string type = tvDatasetReaderDetail::lower(b.substr(p + len, eol - p - len));
+        const int size = type.find("vtktypeint64") != std::string::npos ? 8
+          : type.find("vtktypeint32") != std::string::npos             ? 4
+                                                                         : 0;
+        if (size == 0)
+          throw ReadFailure(file + " is corrupt: " + name + " of type '" + type + "' in its " + section + " section");
+        p = eol + 1;
+        if (binary)
+        {
+          if (static_cast<long double>(b.size() - p) < static_cast<long double>(count) * size)
+            throw ReadFailure(file + " is truncated in the " + name + " array of its " + section + " section");
+          for (long long i = 0; i < count; ++i, p += size)
+          {
+            std::uint64_t v = 0;
+            for (int q = 0; q < size; ++q)
+              v = (v << 8) | static_cast<unsigned char>(b[p + q]);
+            f(i, size == 8 ? static_cast<long long>(v) : static_cast<long long>(static_cast<std::int32_t>(v)));
+          }
+          return;
+        }
+        const char* end = b.c_str() + b.size();
+        for (long long i = 0; i < count; ++i)
+        {
+          const char* q = b.c_str() + p;
+          while (q < end && std::isspace(static_cast<unsigned char>(*q)))
+            ++q;
+          char* stop = nullptr;
+          const long long v = std::strtoll(q, &stop, 10);
+          if (stop == q || (stop < end && !std::isspace(static_cast<unsigned char>(*stop))))
+            throw ReadFailure(file + " is corrupt: value " + std::to_string(i) + " of the " + name + " array of its " +
+              section + " section is not an integer");
+          p = static_cast<std::size_t>(stop - b.c_str());
+          f(i, v);
+        }
+      };
+      walk("OFFSETS", n, [&](long long i, long long v) {
+        if ((i == 0 && v != 0) || v < previous || v > m || (i == n - 1 && v != m))
+          throw ReadFailure(file + " is corrupt: offset " + std::to_string(i) + " (" + std::to_string(v) + ") of its " +
+            section + " section: offsets go from 0 up to " + std::to_string(m));
+        previous = v;
+      });
+      if (n == 0 && m != 0)
+        throw ReadFailure(file + " is corrupt: its " + section + " section has no offsets for " + std::to_string(m) + " ids");
+      walk("CONNECTIVITY", m, [](long long, long long) {});
+    }
+  }
+}
+
 /// Legacy files before version 5 store a cell array as one int array
 /// "npts id id ... npts id ..." of the size the section header gives, and
 /// VTK walks it (vtkCellArray::AppendLegacyFormat) trusting every npts: a
@@ -116,9 +198,9 @@ void checkLegacyCellSections(const std::string& file)
   std::ifstream in(file, std::ios::binary);
   const std::string b((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   int major = 0;
-  if (std::sscanf(b.c_str(), "# vtk DataFile Version %d", &major) != 1 || major >= 5)
+  if (std::sscanf(b.c_str(), "# vtk DataFile Version %d", &major) != 1)
   {
-    return; // VTK reports a bad header itself; version 5 is checked after the read
+    return; // VTK reports a bad header itself
   }
   // third line: ASCII or BINARY
   std::size_t l1 = b.find('\n');
@@ -131,6 +213,13 @@ void checkLegacyCellSections(const std::string& file)
   std::string mode = b.substr(l2 + 1, (l3 == std::string::npos ? b.size() : l3) - l2 - 1);
   mode = tvDatasetReaderDetail::lower(mode);
   const bool binary = mode.find("binary") != std::string::npos;
+  // every version: the declared sizes against the file length and the memory budget
+  tvDatasetReaderDetail::checkLegacyDeclaredSizes(file, b, binary);
+  if (major >= 5)
+  {
+    checkLegacyV5CellSections(file, b, binary);
+    return; // the ids of version 5 cell arrays are checked after the read
+  }
   static const char* const keys[] = { "CELLS ", "VERTICES ", "LINES ", "POLYGONS ", "TRIANGLE_STRIPS " };
   for (const char* key : keys)
   {
@@ -206,6 +295,21 @@ void checkLegacyCellSections(const std::string& file)
     }
   }
 }
+/// The sizes of a compressed array's header: VTK divides by the block size
+/// and, with no block, computes a negative total from a partial last block
+/// (a crash in vtkXMLDataParser::ReadBlock, found by fuzz_read_vti); its
+/// decompression buffer is one block and the array all of them.
+void checkBlockSizes(const std::string& file, const std::string& where, unsigned long long blocks,
+  unsigned long long blockSize, unsigned long long lastBlock)
+{
+  if ((blocks == 0 && lastBlock != 0) || (blocks > 0 && (blockSize == 0 || lastBlock > blockSize)))
+  {
+    throw ReadFailure(where + " announce " + std::to_string(blocks) + " blocks of " + std::to_string(blockSize) +
+      " bytes, the last of " + std::to_string(lastBlock));
+  }
+  tvDatasetReaderDetail::checkMemory(file, double(blocks) * double(blockSize), "the uncompressed blocks its arrays announce");
+}
+
 /// VTK XML files with appended data (raw or base64): VTK trusts each array's header
 /// (block count and sizes of compressed data, byte count otherwise) and a
 /// damaged count makes it allocate and loop for billions of blocks (a hang)
@@ -215,27 +319,29 @@ void checkXMLAppendedHeaders(const std::string& file)
 {
   std::ifstream in(file, std::ios::binary);
   const std::string b((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  tvDatasetReaderDetail::checkXMLDeclaredSizes(file, b);
   const std::size_t app = b.find("<AppendedData");
-  if (app == std::string::npos)
+  bool base64 = false;
+  std::size_t start = 0, end = 0;
+  if (app != std::string::npos)
   {
-    return;
-  }
-  const std::size_t tagEnd = b.find('>', app);
-  if (tagEnd == std::string::npos)
-  {
-    throw ReadFailure(file + " is corrupt: unterminated AppendedData element");
-  }
-  const bool base64 = b.substr(app, tagEnd - app).find("\"base64\"") != std::string::npos;
-  const std::size_t underscore = b.find('_', tagEnd);
-  if (underscore == std::string::npos)
-  {
-    throw ReadFailure(file + " is corrupt: no start of the appended data");
-  }
-  const std::size_t start = underscore + 1;
-  std::size_t end = b.rfind("</AppendedData>");
-  if (end == std::string::npos || end < start)
-  {
-    end = b.size(); // cut short: the arrays must fit in what is left
+    const std::size_t tagEnd = b.find('>', app);
+    if (tagEnd == std::string::npos)
+    {
+      throw ReadFailure(file + " is corrupt: unterminated AppendedData element");
+    }
+    base64 = b.substr(app, tagEnd - app).find("\"base64\"") != std::string::npos;
+    const std::size_t underscore = b.find('_', tagEnd);
+    if (underscore == std::string::npos)
+    {
+      throw ReadFailure(file + " is corrupt: no start of the appended data");
+    }
+    start = underscore + 1;
+    end = b.rfind("</AppendedData>");
+    if (end == std::string::npos || end < start)
+    {
+      end = b.size(); // cut short: the arrays must fit in what is left
+    }
   }
   const std::string head = b.substr(0, app);
   const std::size_t vtkFile = head.find("<VTKFile");
@@ -246,9 +352,9 @@ void checkXMLAppendedHeaders(const std::string& file)
   // bytes -> characters in the file (base64: 4 characters per 3 bytes)
   auto chars = [base64](unsigned long long bytes) { return base64 ? (bytes + 2) / 3 * 4 : bytes; };
   // word i of a header that starts at character `at` (the caller checked it is in the file)
-  auto word = [&](std::size_t at, unsigned long long i) -> unsigned long long {
+  auto word = [&](std::size_t at, unsigned long long i, bool b64) -> unsigned long long {
     unsigned char w[8] = { 0 };
-    if (!base64)
+    if (!b64)
     {
       for (std::size_t k = 0; k < hsize; ++k)
         w[k] = static_cast<unsigned char>(b[at + i * hsize + k]);
@@ -280,6 +386,48 @@ void checkXMLAppendedHeaders(const std::string& file)
   {
     return; // not written on this machine's byte order; left to VTK
   }
+  if (compressed)
+  {
+    // inline binary arrays of a compressed file: base64 text, the header
+    // (block count, sizes) encoded on its own, then the blocks
+    auto c64 = [](unsigned long long bytes) { return (bytes + 2) / 3 * 4; };
+    for (std::size_t at = head.find("<DataArray"); at != std::string::npos; at = head.find("<DataArray", at + 1))
+    {
+      const std::size_t close = head.find('>', at);
+      if (close == std::string::npos)
+        break;
+      const std::string tag = head.substr(at, close - at);
+      if (tag.find("format=\"binary\"") == std::string::npos || head[close - 1] == '/')
+        continue;
+      std::string name = "?";
+      const std::size_t n = tag.find("Name=\"");
+      if (n != std::string::npos)
+        name = tag.substr(n + 6, tag.find('"', n + 6) - n - 6);
+      const std::string where = file + " is corrupt: the compressed data of array '" + name + "'";
+      std::size_t p = close + 1;
+      while (p < head.size() && std::isspace(static_cast<unsigned char>(head[p])))
+        ++p;
+      const std::size_t stop = head.find('<', p);
+      const unsigned long long left = (stop == std::string::npos ? head.size() : stop) - p; // characters
+      if (left == 0)
+        continue; // an empty array
+      if (left < c64(3 * hsize))
+        throw ReadFailure(where + " have no compression header");
+      const unsigned long long blocks = word(p, 0, true);
+      if (blocks > left / hsize || c64((3 + blocks) * hsize) > left)
+        throw ReadFailure(where + " announce " + std::to_string(blocks) + " compressed blocks, more than the file holds");
+      checkBlockSizes(file, where, blocks, word(p, 1, true), word(p, 2, true));
+      unsigned long long total = 0;
+      for (unsigned long long k = 0; k < blocks; ++k)
+        total += word(p, 3 + k, true);
+      if (total > left || c64(total) > left - c64((3 + blocks) * hsize))
+        throw ReadFailure(where + " announce " + std::to_string(total) + " compressed bytes, more than the file holds");
+    }
+  }
+  if (app == std::string::npos)
+  {
+    return;
+  }
   for (std::size_t at = head.find("<DataArray"); at != std::string::npos; at = head.find("<DataArray", at + 1))
   {
     const std::size_t close = head.find('>', at);
@@ -309,7 +457,7 @@ void checkXMLAppendedHeaders(const std::string& file)
     const std::size_t p = start + static_cast<std::size_t>(offset);
     if (!compressed)
     {
-      const unsigned long long bytes = word(p, 0);
+      const unsigned long long bytes = word(p, 0, base64);
       if (chars(bytes) > left)
       {
         throw ReadFailure(where + " announce " + std::to_string(bytes) + " bytes, more than the file holds");
@@ -320,16 +468,17 @@ void checkXMLAppendedHeaders(const std::string& file)
     {
       throw ReadFailure(where + " have no compression header");
     }
-    const unsigned long long blocks = word(p, 0);
+    const unsigned long long blocks = word(p, 0, base64);
     if (blocks > left / hsize || chars((3 + blocks) * hsize) > left)
     {
       throw ReadFailure(where + " announce " + std::to_string(blocks) + " compressed blocks, more than the file holds");
     }
+    checkBlockSizes(file, where, blocks, word(p, 1, base64), word(p, 2, base64));
     const unsigned long long headerChars = chars((3 + blocks) * hsize);
     unsigned long long total = 0;
     for (unsigned long long k = 0; k < blocks; ++k)
     {
-      total += word(p, 3 + k);
+      total += word(p, 3 + k, base64);
     }
     if (total > left || chars(total) > left - headerChars)
     {

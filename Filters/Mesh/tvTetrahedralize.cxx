@@ -1,5 +1,7 @@
 #include "tvTetrahedralize.h"
 
+#include "tetviz/mesh/MemoryBudget.h"
+
 #include "tvKernelBridgeInternal.h"
 
 #include "tetviz/mesh/Delaunay.h"
@@ -273,15 +275,40 @@ int tvTetrahedralize::StructuredExecute(vtkDataSet* input, vtkUnstructuredGrid* 
 {
   int d[3] = { 0, 0, 0 };
   vtkSmartPointer<vtkPoints> points;
-  if (auto* img = vtkImageData::SafeDownCast(input))
+  auto* image = vtkImageData::SafeDownCast(input);
+  auto* rectilinear = vtkRectilinearGrid::SafeDownCast(input);
+  if (image)
+    image->GetDimensions(d);
+  else if (rectilinear)
+    rectilinear->GetDimensions(d);
+  else if (auto* sg = vtkStructuredGrid::SafeDownCast(input))
+    sg->GetDimensions(d);
+  // Resource limit (issue 16): the dimensions may come from the header of a
+  // small file (an image holds no per-voxel bytes). Per tet: 4 ids, the
+  // source cell, the offset and the type; per point of image or rectilinear
+  // data: 3 doubles of explicit points.
   {
-    img->GetDimensions(d);
-    points = imagePoints(img);
+    const double hexes = std::max(0.0, d[0] - 1.0) * std::max(0.0, d[1] - 1.0) * std::max(0.0, d[2] - 1.0);
+    const double bytes = hexes * this->TetsPerHex * (6 * sizeof(Id) + 1) +
+      (image || rectilinear ? double(d[0]) * d[1] * d[2] * 24.0 : 0.0);
+    const auto budget = bridge::runKernel(this, "tetrahedralization of the structured grid", [&]() {
+      tetviz::checkMemoryBudget(bytes,
+        "the points and the " + std::to_string(this->TetsPerHex) + " tetrahedra per hexahedron of the " +
+          std::to_string(d[0]) + "x" + std::to_string(d[1]) + "x" + std::to_string(d[2]) + " grid");
+    });
+    if (budget != bridge::KernelStatus::Ok)
+    {
+      output->Initialize();
+      return 0;
+    }
   }
-  else if (auto* rg = vtkRectilinearGrid::SafeDownCast(input))
+  if (image)
   {
-    rg->GetDimensions(d);
-    points = rectilinearPoints(rg);
+    points = imagePoints(image);
+  }
+  else if (rectilinear)
+  {
+    points = rectilinearPoints(rectilinear);
   }
   else
   {

@@ -52,3 +52,9 @@ add_test(NAME cli.damaged COMMAND /usr/bin/python3 "${CMAKE_CURRENT_SOURCE_DIR}/
   --count 60 --seed 16 --timeout 120)
 set_tests_properties(cli.damaged PROPERTIES LABELS "reliability" TIMEOUT 3000
   ENVIRONMENT "TETVIZ_DEFAULT_DATA_DIR=${TETVIZ_DATA_DIR};TETVIZ_EMBEDDED_DATA_DIR=${CMAKE_SOURCE_DIR}/Data")
+
+# resource limits (issue 16): huge declared sizes, the memory budget, 10^6-isovalue sweeps
+foreach(_c IN ITEMS huge-legacy huge-xml huge-slc huge-plot3d huge-image budget sweep-completes sweep-capped)
+  add_test(NAME cli.limits.${_c} COMMAND /usr/bin/python3 "${CMAKE_CURRENT_SOURCE_DIR}/test_limits.py" $<TARGET_FILE:tetviz> ${_c})
+  set_tests_properties(cli.limits.${_c} PROPERTIES LABELS "reliability" TIMEOUT 1200)
+endforeach()

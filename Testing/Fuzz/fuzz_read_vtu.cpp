@@ -1,0 +1,8 @@
+// libFuzzer harness of the .vtu reader path (issue 16): the bytes are one
+// .vtu file read as `tetviz` reads it (fuzz_reader.h).
+#include "fuzz_reader.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
+{
+  return tvfuzz::fuzzOneFile(data, size, ".vtu");
+}
