@@ -36,4 +36,11 @@ export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:strict_string_checks=1:detec
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1${SUPP:+:suppressions=$SUPP/ubsan.supp}"
 export LSAN_OPTIONS="suppressions=$SUPP/lsan.supp"
 # split_tables.regenerate rewrites a generated source: not a sanitizer matter.
-ctest -j "$JOBS" --output-on-failure --timeout 900 ${1:+-R "$1"} -E 'split_tables.regenerate'
+# The real-data tables of refinement/decimation and the two random-mesh
+# tests that take over a minute each under ASan here (69-185 s) are left to
+# the normal build unless TETVIZ_SANITIZE_FULL=1.
+EXCLUDE='split_tables.regenerate'
+if [ "${TETVIZ_SANITIZE_FULL:-0}" != 1 ]; then
+  EXCLUDE="$EXCLUDE|kernel.Refinement.*Table|kernel.Decimation.*Table|kernel.DecimationOverlap.BoundaryNeverFoldsOverItselfAcrossNarrowSlots|kernel.TetSplit.VolumeAndIntervalsOnRandomTets"
+fi
+ctest -j "$JOBS" --output-on-failure --timeout 900 ${1:+-R "$1"} -E "$EXCLUDE"

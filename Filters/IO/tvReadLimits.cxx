@@ -159,8 +159,12 @@ void checkLegacyDeclaredSizes(const std::string& file, const std::string& b, boo
     {
       scan.values(4 * n, binary ? "unsigned_char" : "float", eol, "LOOKUP_TABLE " + name, 4);
     }
-    else if (key == "FIELD" && (in >> name >> n) && n >= 0)
+    else if (key == "FIELD")
     {
+      // VTK 9.1's structured grid reader dereferences a null field when the
+      // FIELD line or an array header does not parse (found by fuzz_read_vtk)
+      if (!(in >> name >> n) || n < 0)
+        throw ReadFailure(file + " is corrupt: a FIELD line without its array count");
       // n arrays "name components tuples type" follow, each with its values
       std::size_t p = eol;
       for (double i = 0; i < n && p != std::string::npos && p + 1 < b.size(); ++i)
@@ -172,10 +176,13 @@ void checkLegacyDeclaredSizes(const std::string& file, const std::string& b, boo
         std::istringstream a(b.substr(q, std::min<std::size_t>(e == std::string::npos ? b.size() : e, q + 256) - q));
         std::string an, at2;
         double comps = -1, nt = -1;
-        if (!(a >> an >> comps >> nt >> at2) || comps < 0 || nt < 0)
-          break; // VTK reports it
-        if (an == "METADATA" || legacyTypeSize(at2) == 0)
-          break; // strings and metadata: not checked past this point
+        if (!(a >> an) || an == "METADATA")
+          break; // metadata: not checked past this point
+        if (!(a >> comps >> nt >> at2) || comps < 0 || nt < 0)
+          throw ReadFailure(file + " is corrupt: FIELD array " + std::to_string(static_cast<long long>(i)) +
+            " has no valid 'name components tuples type' header");
+        if (legacyTypeSize(at2) == 0)
+          break; // strings: not checked past this point
         scan.values(comps * nt, at2, e, "FIELD array " + an);
         // skip the values to the next array header
         if (binary)
@@ -193,8 +200,18 @@ void checkLegacyDeclaredSizes(const std::string& file, const std::string& b, boo
           {
             while (r < b.size() && std::isspace(static_cast<unsigned char>(b[r])))
               ++r;
+            const std::size_t r0 = r;
             while (r < b.size() && !std::isspace(static_cast<unsigned char>(b[r])))
               ++r;
+            // a value that does not parse makes VTK's ReadFieldData fail, and
+            // vtkStructuredGridReader::ReadMetaDataSimple dereferences the null
+            // result (found by fuzz_read_vtk)
+            const std::string token = b.substr(r0, std::min<std::size_t>(r - r0, 64));
+            char* stop = nullptr;
+            std::strtod(token.c_str(), &stop);
+            if (r > r0 && (stop == token.c_str() || *stop != '\0'))
+              throw ReadFailure(file + " is corrupt: value " + std::to_string(static_cast<long long>(v)) +
+                " of FIELD array " + an + " is not a number");
           }
           p = r < b.size() ? b.find('\n', r) : std::string::npos;
         }

@@ -166,6 +166,12 @@ vtkSmartPointer<vtkDataSet> tvDatasetReader::Internals::ReadPLOT3D(tvDatasetRead
     double need = (l.multiGrid ? 2.0 * rec + 4 : 0) + 2.0 * rec + grids * (l.twoD ? 2 : 3) * 4;
     for (double n : points)
       need += 4.0 * rec + 4 * (l.doublePrecision ? 8 : 4) + n * (l.twoD ? 4 : 5) * (l.doublePrecision ? 8 : 4);
+    // VTK allocates for the q file's own dimensions: they must be the grid's
+    std::vector<double> qpoints;
+    if (layoutSize(head(q, 1 << 24), l, qpoints) < 0 || qpoints != points)
+    {
+      throw ReadFailure("the PLOT3D solution file " + q + " is corrupt: its header does not give the grid's dimensions");
+    }
     if (double(fileSize(q)) < need)
     {
       throw ReadFailure("the PLOT3D solution file " + q + " is truncated: the grid's " +

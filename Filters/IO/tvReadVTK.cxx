@@ -197,10 +197,19 @@ void checkLegacyCellSections(const std::string& file)
 {
   std::ifstream in(file, std::ios::binary);
   const std::string b((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  int major = 0;
-  if (std::sscanf(b.c_str(), "# vtk DataFile Version %d", &major) != 1)
+  if (b.compare(0, 20, "# vtk DataFile Versi") != 0)
   {
-    return; // VTK reports a bad header itself
+    return; // VTK refuses the file itself
+  }
+  // The version as vtkDataReader reads it: the fifth word "major.minor"; when
+  // that does not parse VTK reads the file as an old version (a damaged
+  // "Version\x895.1" made it walk 5.1 offsets as 4.2 cells: a SEGV in
+  // vtkCellArray::AppendLegacyFormat, found by fuzz_read_vtk)
+  int major = 0, minor = 0;
+  const std::string first = b.substr(0, std::min<std::size_t>(b.find('\n'), 256));
+  if (std::sscanf(first.c_str(), "%*s %*s %*s %*s %d.%d", &major, &minor) != 2)
+  {
+    major = 0;
   }
   // third line: ASCII or BINARY
   std::size_t l1 = b.find('\n');
@@ -209,9 +218,14 @@ void checkLegacyCellSections(const std::string& file)
   {
     return;
   }
-  std::size_t l3 = b.find('\n', l2 + 1);
-  std::string mode = b.substr(l2 + 1, (l3 == std::string::npos ? b.size() : l3) - l2 - 1);
-  mode = tvDatasetReaderDetail::lower(mode);
+  // the next word (VTK skips blank lines: ironProt.vtk has one before BINARY)
+  std::size_t w = l2 + 1;
+  while (w < b.size() && std::isspace(static_cast<unsigned char>(b[w])))
+    ++w;
+  std::size_t we = w;
+  while (we < b.size() && !std::isspace(static_cast<unsigned char>(b[we])))
+    ++we;
+  const std::string mode = tvDatasetReaderDetail::lower(b.substr(w, we - w));
   const bool binary = mode.find("binary") != std::string::npos;
   // every version: the declared sizes against the file length and the memory budget
   tvDatasetReaderDetail::checkLegacyDeclaredSizes(file, b, binary);
@@ -432,11 +446,9 @@ void checkXMLAppendedHeaders(const std::string& file)
   {
     const std::size_t close = head.find('>', at);
     const std::string tag = head.substr(at, close == std::string::npos ? std::string::npos : close - at);
-    if (tag.find("format=\"appended\"") == std::string::npos)
-    {
-      continue;
-    }
-    const std::size_t o = tag.find("offset=\"");
+    // every array with an offset is read from the appended data, whatever
+    // its format attribute says (a damaged "dormat" crashed VTK's ReadBlock)
+    const std::size_t o = tag.find(" offset=\"") == std::string::npos ? std::string::npos : tag.find(" offset=\"") + 1;
     if (o == std::string::npos)
     {
       continue;
