@@ -182,7 +182,12 @@ void checkLegacyDeclaredSizes(const std::string& file, const std::string& b, boo
           throw ReadFailure(file + " is corrupt: FIELD array " + std::to_string(static_cast<long long>(i)) +
             " has no valid 'name components tuples type' header");
         if (legacyTypeSize(at2) == 0)
+        {
+          const std::string t = lower(at2);
+          if (t != "string" && t != "utf8_string" && t != "variant")
+            throw ReadFailure(file + " is corrupt: FIELD array " + an + " has the unknown type '" + at2 + "'");
           break; // strings: not checked past this point
+        }
         scan.values(comps * nt, at2, e, "FIELD array " + an);
         // skip the values to the next array header
         if (binary)
