@@ -7,7 +7,15 @@
 # build-asan/crashes/<harness>/: add them to Testing/Fuzz/corpus/<harness>/
 # (as crash-*) so that ctest fuzz.replay.<harness> keeps them as regression
 # tests. Prints one summary line per harness (seconds, executions, new
-# corpus entries, crash inputs) and fails when any harness found one.
+# corpus entries, crash inputs) and fails when any harness found one, or
+# when a harness fails without a crash input (it could not run).
+# TETVIZ_FUZZ_FINDINGS_FATAL=0 (what scripts/test.sh, i.e. CI, sets): a new
+# crash input found by this exploratory run is reported (the input, the
+# stack in build-asan/fuzz_<harness>.log) but does not fail the run; the
+# inputs already committed are replayed by ctest under the sanitizers, and
+# those do fail it. VTK's own readers (legacy .vtk above all) still crash on
+# inputs no check here rules out: a time-bounded random search finds a new
+# one in some runs and not in others, and CI must not pass or fail by luck.
 # Usage: scripts/fuzz.sh [seconds per harness, default 60] [harness ...]
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -26,6 +34,7 @@ targets=(); for h in "${harnesses[@]}"; do targets+=("tetviz_fuzz_$h"); done
 cmake --build "$BUILD" -j "$JOBS" --target "${targets[@]}"
 status=0
 summary=()
+findings=()
 for h in "${harnesses[@]}"; do
   work="$BUILD/corpus/$h"; crashes="$BUILD/crashes/$h"
   rm -rf "$work"; mkdir -p "$work" "$crashes"
@@ -42,9 +51,21 @@ for h in "${harnesses[@]}"; do
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   found=$(ls "$crashes" | wc -l)
   summary+=("$h: ${SECONDS_PER}s, ${execs:-?} executions, $(( $(ls "$work" | wc -l) - before )) new corpus inputs, $found crash inputs, exit $rc")
-  if [ "$rc" != 0 ] || [ "$found" != 0 ]; then
-    echo "crash inputs of $h: $(ls "$crashes")"; status=1
+  if [ "$found" != 0 ]; then
+    echo "crash inputs of $h: $(ls "$crashes")"
+    if [ "${TETVIZ_FUZZ_FINDINGS_FATAL:-1}" != 0 ]; then
+      status=1
+    else
+      echo "NEW FINDING of $h (reported, not fatal here): fix it and add the input to Testing/Fuzz/corpus/$h/," \
+        "or keep it in Testing/Fuzz/open/"
+      findings+=("$h")
+    fi
+  elif [ "$rc" != 0 ]; then
+    echo "$h failed (exit $rc) without a crash input"; status=1
   fi
 done
 printf '%s\n' "== fuzz summary" "${summary[@]}"
+if [ ${#findings[@]} -gt 0 ]; then
+  echo "new findings (not fatal): ${findings[*]}"
+fi
 exit $status

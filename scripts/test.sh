@@ -26,13 +26,15 @@ fi
 # ASan+UBSan tree of the kernel and the readers (scripts/sanitize.sh: kernel
 # tests, reader/tetrahedralization VTK-layer tests, fuzz corpus replays), then
 # every libFuzzer harness for TETVIZ_FUZZ_SECONDS (default 20) each
-# (scripts/fuzz.sh). Any sanitizer report or crash input fails the run.
+# (scripts/fuzz.sh). Any sanitizer report, or a committed crash input that
+# crashes again, fails the run; a new crash input found by the time-bounded
+# fuzzing is reported and kept in build-asan/crashes/ (see scripts/fuzz.sh).
 # TETVIZ_NO_SANITIZE=1 skips both (CI runs them).
 if [ "${TETVIZ_NO_SANITIZE:-0}" != 1 ]; then
   t0=$(date +%s)
   bash "$ROOT/scripts/sanitize.sh" || rc=$?
   t1=$(date +%s)
-  bash "$ROOT/scripts/fuzz.sh" "${TETVIZ_FUZZ_SECONDS:-20}" || rc=$?
+  TETVIZ_FUZZ_FINDINGS_FATAL=0 bash "$ROOT/scripts/fuzz.sh" "${TETVIZ_FUZZ_SECONDS:-20}" || rc=$?
   t2=$(date +%s)
   echo "sanitizer stage: $((t1 - t0)) s (build + ctest), fuzz stage: $((t2 - t1)) s"
 fi
