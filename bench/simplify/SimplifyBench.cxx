@@ -3,7 +3,7 @@
 //
 //   tetviz_bench_simplify [--data bluntfin,post,post153,c60,c60-64,c60-128]
 //                         [--methods refine,decimate,vtk] [--rows 4,3,2,1,0.5,0.2,0.1,0]
-//                         [--blocks N] [--json FILE]
+//                         [--blocks N] [--vtk-tets N,...] [--vtk-timeout S] [--json FILE]
 //
 // Per dataset and method, ONE run records the history from the coarsest row
 // to the finest (refinement: 4% -> 0%; decimation: 0% -> 4%); every row is
@@ -76,7 +76,7 @@ struct Dataset
 {
   std::string name, file;
   int function = -1;
-  std::vector<long long> thesisVertices; // Table 5.1 (or 5.2) at the default rows, empty when none
+  std::vector<long long> thesisVertices; // Tables 5.1-5.3 at the default rows, empty when none
 };
 
 /// The thesis's vertex counts at 4,3,2,1,0.5,0.2,0.1,0 %.
@@ -88,8 +88,11 @@ std::vector<Dataset> knownDatasets(const std::string& generated)
     { "post153", dataDir() + "/postxyz.bin", 153, {} },
     { "c60", std::string(TETVIZ_EMBEDDED_DATA_DIR) + "/c60.vti", -1,
       { 7125, 8680, 10808, 14372, 18090, 22982, 26854, 32768 } }, // the thesis's BuckyBall 32^3 (Table 5.2)
-    { "c60-64", generated + "/c60-64.vti", -1, {} },
-    { "c60-128", generated + "/c60-128.vti", -1, {} },
+    // The thesis's BuckyBall 64^3 and 128^3 by block-decomposition refinement (Table 5.3); the C60-like
+    // field is synthetic, so these rows compare sizes of like fields, not of the same data.
+    { "c60-64", generated + "/c60-64.vti", -1, { 17164, 22833, 33202, 58014, 86633, 125711, 161378, 262144 } },
+    { "c60-128", generated + "/c60-128.vti", -1,
+      { 28272, 41262, 67878, 143936, 269195, 537843, 780509, 2097151 } },
   };
 }
 
@@ -250,15 +253,13 @@ json runMethod(const Dataset& d, const std::string& method, const std::vector<do
   return j;
 }
 
-/// vtkUnstructuredGridQuadricDecimation to each tet count, measured.
-json runVtk(const Dataset& d, const std::vector<long long>& targets)
+/// vtkUnstructuredGridQuadricDecimation to one tet count, measured.
+json runVtk(const Dataset& d, long long target)
 {
   Loaded L = load(d);
   const Id n = static_cast<Id>(L.f.size());
   L.tets = tetrahedralize(L.data);
   const char* name = L.tets->GetPointData()->GetScalars()->GetName();
-  json jr = json::array();
-  for (long long target : targets)
   {
     vtkNew<vtkUnstructuredGridQuadricDecimation> q;
     q->SetInputData(L.tets);
@@ -285,11 +286,10 @@ json runVtk(const Dataset& d, const std::vector<long long>& targets)
     tvKernelBridge::viewScalars(s, 0, m.scalars, sbuf);
     const auto acc =
       tetviz::measureAccuracyOf(m, tetviz::PointsView(L.xyz.data(), n), tetviz::ScalarView(L.f.data(), n));
-    jr.push_back({ { "target_tets", target }, { "tets", out->GetNumberOfCells() },
+    return json{ { "target_tets", target }, { "tets", out->GetNumberOfCells() },
       { "vertices", out->GetNumberOfPoints() }, { "seconds", seconds }, { "measured_error", acc.maxError },
-      { "measured_warping", acc.maxWarping } });
+      { "measured_warping", acc.maxWarping } };
   }
-  return jr;
 }
 } // namespace
 
@@ -301,12 +301,18 @@ int main(int argc, char** argv)
   std::vector<std::string> methods{ "refine", "decimate", "vtk" };
   std::vector<double> rows{ 4, 3, 2, 1, 0.5, 0.2, 0.1, 0 };
   int blocks = 1;
+  std::vector<long long> vtkTets;
+  double vtkTimeout = 0;
   std::string jsonFile, generated = ".";
   app.add_option("--data", names, "bluntfin, post, post153 (velocity magnitude), c60, c60-64, c60-128")->delimiter(',');
   app.add_option("--methods", methods, "refine, decimate, vtk")->delimiter(',');
   app.add_option("--rows", rows, "accuracies delta = epsilon, percent")->delimiter(',');
   app.add_option("--blocks", blocks, "refine by N^3 parallel blocks (thesis 5.3.1)");
   app.add_option("--generated", generated, "folder of c60-64.vti / c60-128.vti (tetviz_generate_data --c60-size N)");
+  app.add_option("--vtk-tets", vtkTets,
+       "VTK row: these tet counts (one per row) instead of the decimation's (e.g. from an earlier run)")
+    ->delimiter(',');
+  app.add_option("--vtk-timeout", vtkTimeout, "VTK row: stop a row after this many seconds (0: no limit)");
   app.add_option("--json", jsonFile, "write the figures as JSON");
   CLI11_PARSE(app, argc, argv);
 
@@ -371,32 +377,48 @@ int main(int argc, char** argv)
       }
       jd[m] = j;
     }
+    if (!vtkTets.empty())
+      decimatedTets = vtkTets;
     if (std::find(methods.begin(), methods.end(), "vtk") != methods.end() && !decimatedTets.empty())
     {
-      std::remove(tmp.c_str());
-      const std::string crash = runChild([&]() {
-        std::ofstream(tmp) << runVtk(d, decimatedTets).dump();
-        return 0;
-      });
-      if (!crash.empty())
-        std::printf("  vtkUnstructuredGridQuadricDecimation: FAILED (%s)\n", crash.c_str());
-      else
+      // One child per row (a row that crashes or runs out of time fails alone).
+      std::printf("  vtkUnstructuredGridQuadricDecimation at the %s tet counts:\n",
+        vtkTets.empty() ? "decimation's" : "given");
+      std::printf("  %8s %9s %9s %9s %12s %12s %12s\n", "d = e %", "tets", "vertices", "seconds", "meas. err %",
+        "TetViz err %", "VTK / TetViz");
+      json jv = json::array();
+      for (std::size_t k = 0; k < decimatedTets.size(); ++k)
       {
-        json j;
-        std::ifstream(tmp) >> j;
-        std::printf("  vtkUnstructuredGridQuadricDecimation at the decimation's tet counts:\n");
-        std::printf("  %8s %9s %9s %12s %12s %12s\n", "d = e %", "tets", "vertices", "meas. err %", "TetViz err %",
-          "VTK / TetViz");
-        for (std::size_t k = 0; k < j.size(); ++k)
+        std::remove(tmp.c_str());
+        const std::string crash = runChild([&]() {
+          if (vtkTimeout > 0)
+            alarm(static_cast<unsigned>(std::ceil(vtkTimeout)));
+          std::ofstream(tmp) << runVtk(d, decimatedTets[k]).dump();
+          return 0;
+        });
+        const double mu = k < rows.size() ? rows[k] : -1;
+        if (!crash.empty())
         {
-          const double ours = jd["decimate"]["rows"][k]["measured_error"].get<double>();
-          const double theirs = j[k]["measured_error"].get<double>();
-          std::printf("  %8g %9lld %9lld %12.4f %12.4f %12s\n", rows[k], j[k]["tets"].get<long long>(),
-            j[k]["vertices"].get<long long>(), 100 * theirs, 100 * ours,
-            ours > 0 ? std::to_string(theirs / ours).substr(0, 6).c_str() : "-");
+          const bool timedOut = crash.find("Alarm") != std::string::npos;
+          std::printf("  %8g %9lld  %s\n", mu, decimatedTets[k],
+            timedOut ? ("did not finish within " + std::to_string(static_cast<long long>(std::ceil(vtkTimeout))) + " s").c_str()
+                     : ("FAILED (" + crash + ")").c_str());
+          jv.push_back({ { "target_tets", decimatedTets[k] }, { "error", timedOut ? "timeout" : crash },
+            { "timeout_seconds", vtkTimeout } });
+          continue;
         }
-        jd["vtk"] = j;
+        json r;
+        std::ifstream(tmp) >> r;
+        const bool haveOurs = jd.contains("decimate") && k < jd["decimate"]["rows"].size();
+        const double ours = haveOurs ? jd["decimate"]["rows"][k]["measured_error"].get<double>() : -1;
+        const double theirs = r["measured_error"].get<double>();
+        std::printf("  %8g %9lld %9lld %9.1f %12.4f %12s %12s\n", mu, r["tets"].get<long long>(),
+          r["vertices"].get<long long>(), r["seconds"].get<double>(), 100 * theirs,
+          haveOurs ? std::to_string(100 * ours).substr(0, 6).c_str() : "-",
+          ours > 0 ? std::to_string(theirs / ours).substr(0, 6).c_str() : "-");
+        jv.push_back(r);
       }
+      jd["vtk"] = jv;
     }
     all[name] = jd;
     std::printf("\n");

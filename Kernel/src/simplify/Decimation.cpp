@@ -173,10 +173,11 @@ std::vector<Tet> checkedTets(const MeshView& input, const DecimationOptions& opt
 class Decimator
 {
 public:
-  Decimator(decimation::Mesh& m, std::vector<Vec3> g, bool record, const Monitor& mon)
+  Decimator(decimation::Mesh& m, std::vector<Vec3> g, bool record, bool reuse, const Monitor& mon)
     : M(m)
     , Grad(std::move(g))
     , Record(record)
+    , Reuse(reuse)
     , Mon(mon)
   {
     const size_t np = this->M.P.size();
@@ -264,6 +265,7 @@ private:
   decimation::Mesh& M;
   std::vector<Vec3> Grad;
   bool Record;
+  bool Reuse; ///< DecimationOptions::reuseRefusals
   const Monitor& Mon;
   MinQueue HeapE, HeapW;
   std::vector<std::uint32_t> Version;
@@ -376,6 +378,10 @@ private:
       const Id x = sc.candidates[i].second;
       auto known = std::find_if(sc.refused.begin(), sc.refused.end(),
         [this, x](const Refusal& r) { return r.x == x && this->M.alive[r.witness]; });
+      if (!this->Reuse)
+      {
+        known = sc.refused.end();
+      }
       if (known != sc.refused.end() && known->error > e + known->margin)
       {
         ++this->Cached;
@@ -385,7 +391,7 @@ private:
         }
         continue;
       }
-      if (std::any_of(sc.folds.begin(), sc.folds.end(),
+      if (this->Reuse && std::any_of(sc.folds.begin(), sc.folds.end(),
             [this, x](const std::array<Id, 3>& f) { return f[0] == x && this->foldStillRefused(f); }))
       {
         ++this->Cached;
@@ -393,7 +399,7 @@ private:
       }
       ++this->Trials;
       const decimation::TrialResult result = this->M.evaluate(v, x, this->T, e, d);
-      if (result == decimation::TrialResult::Geometry)
+      if (result == decimation::TrialResult::Geometry && this->Reuse)
       {
         sc.refused.push_back({ x, this->T.witness, kInf, 0.0 });
       }
@@ -403,7 +409,7 @@ private:
         // any bounds they fit (possibly in vain, never too late).
         this->Needs[v].push_back({ this->T.maxError, this->T.maxWarping });
         const auto& p = this->T.placements;
-        if (known == sc.refused.end() && p.size() == 1 && p[0].datum == v && this->T.witness >= 0)
+        if (this->Reuse && known == sc.refused.end() && p.size() == 1 && p[0].datum == v && this->T.witness >= 0)
         {
           sc.refused.push_back({ x, this->T.witness, p[0].error, this->T.witnessStrict ? 0.0 : kFaceMargin });
         }
@@ -424,7 +430,10 @@ private:
         if (this->M.isBoundaryVertex(v) && this->M.foldsBoundary(this->T))
         {
           ++this->Folds;
-          sc.folds.push_back({ { x, static_cast<Id>(this->M.starVersion[x]), this->M.foldWitness } });
+          if (this->Reuse)
+          {
+            sc.folds.push_back({ { x, static_cast<Id>(this->M.starVersion[x]), this->M.foldWitness } });
+          }
           continue;
         }
         this->apply(errorBefore, warpingBefore);
@@ -580,7 +589,7 @@ SimplifiedMesh decimateEdgeCollapse(
     phases.insert(phases.end(), coarse.rbegin(), coarse.rend());
   }
 
-  Decimator dec(m, std::move(grad), options.recordHistory, monitor);
+  Decimator dec(m, std::move(grad), options.recordHistory, options.reuseRefusals, monitor);
   dec.seed();
   SimplifiedMesh result;
   result.scalarRange = range;

@@ -5,7 +5,8 @@
 // interpolated; data outside projected on the closest boundary face) is within
 // the bounds; the history replays to every step; a history run extracted at
 // the requested accuracy equals a plain run; a linear field goes down to a
-// handful of vertices; bad input throws.
+// handful of vertices; bad input throws; the remembered refusals never change
+// the collapses.
 #include "tetviz/simplify/Decimation.h"
 
 #include "tetviz/simplify/Accuracy.h"
@@ -615,5 +616,64 @@ TEST(Decimation, DISABLED_BluntFinTable)
       static_cast<long long>(a.outside), static_cast<long long>(a.worstErrorDatum));
     EXPECT_LE(a.maxError, pct / 100 + 1e-9);
     EXPECT_LE(a.maxWarping, pct / 100 + 1e-9);
+  }
+}
+
+// The remembered refusals (DecimationOptions::reuseRefusals) only skip
+// attempts that a full evaluation would refuse too: with and without them
+// every history run makes the same collapses in the same order, with the same
+// errors, on a box, an L-shaped block and a block with a hole, and the
+// remembered refusals answered attempts (the comparison is not vacuous).
+TEST(Decimation, RememberedRefusalsNeverChangeTheCollapses)
+{
+  struct Case
+  {
+    TetMesh mesh;
+    double e, d;
+  };
+  std::vector<Case> cases;
+  cases.push_back({ makeGrid({ { 8, 7, 6 } }, smoothField, HexSplit::Five), 0.0, 0.0 });
+  cases.push_back({ makeGrid({ { 9, 9, 5 } }, smoothField, HexSplit::Six, [](Id i, Id j, Id) { return i < 4 || j < 4; }),
+    0.005, 0.005 });
+  cases.push_back({ makeGrid({ { 7, 7, 4 } }, smoothField, HexSplit::Six,
+                      [](Id i, Id j, Id) { return !(i >= 2 && i < 4 && j >= 2 && j < 4); }, { { 1.0, 1.0, 0.6 } }),
+    0.0, 0.0 });
+  for (const Case& c : cases)
+  {
+    long long answered[2] = { -1, -1 };
+    SimplifiedMesh run[2];
+    for (int reuse = 0; reuse < 2; ++reuse)
+    {
+      DecimationOptions o;
+      o.maxError = c.e;
+      o.maxWarping = c.d;
+      o.historyError = 0.06;
+      o.historyWarping = 0.04;
+      o.reuseRefusals = reuse == 1;
+      Monitor m;
+      m.log = [&answered, reuse](LogLevel, const std::string& text) {
+        const auto at = text.find(" more answered by the star cache");
+        if (at != std::string::npos)
+        {
+          const auto open = text.rfind('(', at);
+          answered[reuse] = std::atoll(text.c_str() + open + 1);
+        }
+      };
+      run[reuse] = decimateEdgeCollapse(c.mesh.view(), o, nullptr, m);
+    }
+    EXPECT_EQ(answered[0], 0);
+    EXPECT_GT(answered[1], 0);
+    const auto& a = run[0].history.steps;
+    const auto& b = run[1].history.steps;
+    ASSERT_EQ(a.size(), b.size());
+    ASSERT_GT(a.size(), 10u);
+    for (size_t k = 0; k < a.size(); ++k)
+    {
+      ASSERT_EQ(a[k].vertex, b[k].vertex) << "step " << k;
+      ASSERT_EQ(a[k].onto, b[k].onto) << "step " << k;
+      ASSERT_EQ(a[k].errorAfter, b[k].errorAfter) << "step " << k;
+      ASSERT_EQ(a[k].warpingAfter, b[k].warpingAfter) << "step " << k;
+    }
+    EXPECT_EQ(run[0].tets, run[1].tets);
   }
 }

@@ -26,6 +26,12 @@ struct DecimationOptions : SimplifyOptions
   /// The merged points stay data: each is located and measured like any
   /// other. Zero-volume tets with four distinct positions stay an error.
   bool mergeCoincidentPoints = false;
+  /// Answer an attempt v -> x from the refusals remembered for star(v) while
+  /// the reason holds (the tet that flipped, or held v, still alive; the same
+  /// stars for a boundary fold), instead of evaluating it again. Off, every
+  /// attempt is evaluated in full: the same collapses, slower (kept to test
+  /// that the remembered refusals never change the result).
+  bool reuseRefusals = true;
 };
 
 /// What the input repair did.
