@@ -128,3 +128,29 @@ if(TARGET TetViz::FiltersSimplify)
     set_tests_properties(bench.simplify.smoke PROPERTIES LABELS "bench" TIMEOUT 600)
   endif()
 endif()
+
+# Multiresolution (issue 13): the thesis's Table 5.4, levels of detail of the
+# historical model next to the full mesh, rendered by the same mappers.
+if(TARGET TetViz::FiltersMultires AND TARGET TetViz::RenderingVolume AND TARGET TetViz::FiltersSort
+   AND TARGET TetViz::FiltersContour)
+  add_executable(tetviz_bench_multires multires/MultiresBench.cxx)
+  target_link_libraries(tetviz_bench_multires PRIVATE TetViz::FiltersMultires TetViz::RenderingVolume
+    TetViz::FiltersSort TetViz::FiltersContour TetViz::FiltersMesh TetViz::IO TetViz::Kernel
+    VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingVolume VTK::RenderingVolumeOpenGL2 VTK::IOXML
+    CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_compile_definitions(tetviz_bench_multires PRIVATE
+    TETVIZ_DEFAULT_DATA_DIR="${TETVIZ_DATA_DIR}"
+    TETVIZ_EMBEDDED_DATA_DIR="${tetviz_bench_embedded}")
+  target_compile_options(tetviz_bench_multires PRIVATE -Wall -Wextra)
+  vtk_module_autoinit(TARGETS tetviz_bench_multires MODULES TetViz::RenderingVolume TetViz::IO
+    VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::IOXML)
+  if(BUILD_TESTING)
+    # The embedded C60 at 64x64: fails (exit 1) when a level's measured error
+    # is above its accuracy, a count is off, or a stream prefix does not load.
+    add_test(NAME bench.multires.smoke COMMAND "${CMAKE_COMMAND}"
+      "-DCMD=$<TARGET_FILE:tetviz_bench_multires> --data c60 --size 64 --repeat 1 --out ${CMAKE_BINARY_DIR}/Testing/Temporary/bench-multires-smoke"
+      "-DPASS=multires bench: every check passed"
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/run_smoke.cmake")
+    set_tests_properties(bench.multires.smoke PROPERTIES LABELS "bench" TIMEOUT 600)
+  endif()
+endif()

@@ -11,6 +11,7 @@
 //     "unit_distance_fraction": f, "color_space": "rgb", "clamping": true }
 // or a ParaView colour-map preset (an object with "RGBPoints", or an array of
 // them as ParaView exports; "Points" gives the opacity function when saved).
+#include "cmd_render_lod.h"
 #include "tvCli.h"
 
 #include "tvDiscontinuousTransferFunction.h"
@@ -68,6 +69,7 @@ struct RenderOptions
   bool shade = false;
   double c1Threshold = -1.0;
   long long c1Budget = -1;
+  tvrender::LodOptions lod; // --lod-budget: levels of detail of a model (cmd_render_lod.cxx)
 };
 
 using tvcli::Failure;
@@ -505,8 +507,9 @@ void runRender(const RenderOptions& o)
       throw Failure{ "--size must be WIDTHxHEIGHT (e.g. 512x512), got '" + o.size + "'", 2 };
   }
   const auto t0 = std::chrono::steady_clock::now();
-  vtkSmartPointer<vtkDataSet> ds = tvcli::read(o.read);
-  vtkSmartPointer<vtkUnstructuredGrid> grid = tvcli::toTets(ds, o.tetsPerHex);
+  const bool lod = o.lod.budget != 0.0;
+  vtkSmartPointer<vtkUnstructuredGrid> grid =
+    lod ? tvrender::readModel(o.read) : tvcli::toTets(tvcli::read(o.read), o.tetsPerHex);
   vtkDataArray* scalars = grid->GetPointData()->GetScalars();
   if (!scalars)
     throw Failure{ o.read.file + " has no point scalars to render (use --scalars NAME)", 2 };
@@ -584,10 +587,7 @@ void runRender(const RenderOptions& o)
          << tfInfo["range"][0].get<double>() << ", " << tfInfo["range"][1].get<double>()
          << "], linear opacity ramp 0..1, unit distance " << tfInfo["unit_distance"].get<double>() << " ("
          << tfInfo["unit_distance_rule"].get<std::string>() << ")\n";
-  if (!o.reference || o.compare)
-  {
-    vtkNew<tvProjectedTetrahedraMapper> mapper;
-    mapper->SetInputData(grid);
+  const auto configure = [&](tvProjectedTetrahedraMapper* mapper) {
     mapper->SetOrderRepair(o.orderRepair);
     mapper->SetOpacityModel(attenuation ? tvProjectedTetrahedraMapper::ATTENUATION
                                         : tvProjectedTetrahedraMapper::ACCUMULATED);
@@ -614,6 +614,23 @@ void runRender(const RenderOptions& o)
       mapper->SetC1Threshold(o.c1Threshold);
       mapper->SetC1Budget(static_cast<vtkIdType>(o.c1Budget));
     }
+  };
+  if (lod)
+  {
+    if (o.reference || o.compare)
+      throw Failure{ "--lod-budget renders with the projected tetrahedra only (no --reference or --compare)", 2 };
+    j["lod"] = tvrender::renderLod(o.lod, { grid, property, camera, width, height, o.out, configure,
+      [&](vtkImageData* img, const std::string& file) { writePng(img, o, file); } }, text);
+    j["output"] = o.out;
+    text << "wrote " << o.out << " (" << width << "x" << height << ", the still frame)\n";
+    tvcli::emit(j, text.str());
+    return;
+  }
+  if (!o.reference || o.compare)
+  {
+    vtkNew<tvProjectedTetrahedraMapper> mapper;
+    mapper->SetInputData(grid);
+    configure(mapper);
     vtkNew<vtkVolume> volume;
     volume->SetMapper(mapper);
     volume->SetProperty(property);
@@ -791,6 +808,7 @@ void setupRender(CLI::App& app)
   app.add_option("--c1-threshold", o->c1Threshold,
     "tetrahedra whose colour error Q exceeds this (thesis 4.3.1): reported, and split at their worst breakpoint with --dtf-mode vertex");
   app.add_option("--c1-budget", o->c1Budget, "at most this many C1 splits per frame (default: no limit)");
+  tvrender::addLodOptions(app, o->lod);
   app.callback([o]() { runRender(*o); });
 }
 } // namespace

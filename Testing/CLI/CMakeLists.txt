@@ -7,7 +7,7 @@ foreach(_c IN LISTS _cases)
 endforeach()
 
 # tetviz render (issue 5)
-foreach(_c IN ITEMS render accumulated paraview bluntfin badtf defaulttf iso dtf)
+foreach(_c IN ITEMS render accumulated paraview bluntfin badtf defaulttf iso dtf lod)
   add_test(NAME cli.render.${_c} COMMAND /usr/bin/python3 "${CMAKE_CURRENT_SOURCE_DIR}/test_render.py" $<TARGET_FILE:tetviz> ${_c})
   set_tests_properties(cli.render.${_c} PROPERTIES SKIP_RETURN_CODE 77
     ENVIRONMENT "TETVIZ_DEFAULT_DATA_DIR=${TETVIZ_DATA_DIR};TETVIZ_EMBEDDED_DATA_DIR=${CMAKE_SOURCE_DIR}/Data")

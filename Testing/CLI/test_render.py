@@ -12,6 +12,10 @@ Cases:
   iso           --iso values inside the volume (issue 6): split == reference, trivial worse, figures in JSON
   dtf           a DTF file with two jumps and its own base (no --tf): split == reference, trivial worse;
                 bad --iso / DTF input gives exit code 2
+  lod           --lod-budget (issue 13) on a decimation model of a 12^3 image: a turntable of moving frames,
+                each within the tet count it was given and below the full resolution's, their times recorded;
+                the still frame is the full resolution and its PNG equals a plain render of the full mesh;
+                a dataset that is not a model and a budget <= 0 give exit code 2
 """
 import json
 import os
@@ -199,6 +203,71 @@ with tempfile.TemporaryDirectory() as tmp:
             code, so, se = run("render", c60, "--tf", os.path.join(TF, "relative-peaks.json"), "--dtf", bad, "-o",
                                out)
             check(code == 2 and "left" in se and se.count("\n") == 1, f"bad DTF: {code} {se!r}")
+    elif CASE == "lod":
+        from vtkmodules.vtkCommonCore import vtkDoubleArray
+        from vtkmodules.vtkCommonDataModel import vtkImageData
+        from vtkmodules.vtkIOImage import vtkPNGReader
+        from vtkmodules.vtkIOXML import vtkXMLImageDataWriter
+        import math
+
+        n = 12
+        img = vtkImageData()
+        img.SetDimensions(n, n, n)
+        img.SetSpacing(1 / (n - 1), 1 / (n - 1), 1 / (n - 1))
+        f = vtkDoubleArray()
+        f.SetName("f")
+        for i in range(img.GetNumberOfPoints()):
+            x, y, z = img.GetPoint(i)
+            noise = math.sin(12.9898 * i + 78.233) * 43758.5453  # no collapse of zero error: level 0 = the mesh
+            f.InsertNextValue(math.sin(3 * x) * math.cos(2 * y) + 0.5 * z * z + 0.3 * x * y + 0.01 * (noise % 1.0))
+        img.GetPointData().SetScalars(f)
+        vti = os.path.join(tmp, "f.vti")
+        w = vtkXMLImageDataWriter()
+        w.SetFileName(vti)
+        w.SetInputData(img)
+        w.Write()
+        full_tets = 6 * (n - 1) ** 3
+        model = os.path.join(tmp, "model.vtu")
+        code, so, se = run("multires", "build", vti, "--method", "decimate", "--limit", "20", "-o", model)
+        check(code == 0, f"build: exit {code}: {se}")
+        tf = os.path.join(TF, "relative-peaks.json")
+        code, so, se = run("--json", "render", model, "--tf", tf, "--size", "64x64", "--azimuth", "30", "--elevation",
+                           "20", "--lod-budget", "0.002", "--lod-frames", "6", "--lod-initial-tets", "300",
+                           "--lod-write-frames", "-o", out)
+        check(code == 0, f"lod: exit {code}: {se}")
+        lod = json.loads(so)["lod"]
+        frames = lod["frames"]
+        check(len(frames) == 7 and lod["moving_frames"] == 6, f"frames {len(frames)}")
+        check(frames[0]["max_tets"] == 300 and 0 < frames[0]["tets"] <= 300, f"first frame {frames[0]}")
+        for fr in frames[:-1]:
+            check(fr["moving"] and 0 < fr["tets"] < full_tets, f"moving frame {fr}")
+            check(fr["tets"] <= fr["max_tets"], f"a moving frame over its tet count {fr}")
+            check(fr["seconds_render"] > 0 and fr["error_percent"] > 0, f"moving frame figures {fr}")
+            check(os.path.exists(os.path.join(tmp, "out-%03d.png" % fr["frame"])), "moving frame PNG")
+        still = frames[-1]
+        check(not still["moving"] and still["max_tets"] == 0 and still["tets"] == full_tets, f"still frame {still}")
+        check(still["error_percent"] == 0 and still["seconds_render"] > 0, f"still frame {still}")
+        plain = os.path.join(tmp, "plain.png")
+        code, so, se = run("render", vti, "--tf", tf, "--size", "64x64", "--azimuth", "30", "--elevation", "20",
+                           "-o", plain)
+        check(code == 0, f"plain render: exit {code}: {se}")
+
+        def pixels(path):
+            r = vtkPNGReader()
+            r.SetFileName(path)
+            r.Update()
+            s = r.GetOutput().GetPointData().GetScalars()
+            return [s.GetValue(k) for k in range(s.GetNumberOfValues())]
+
+        a, b = pixels(out), pixels(plain)
+        check(len(a) == len(b) and max(abs(x - y) for x, y in zip(a, b)) <= 1, "still frame != plain render")
+        check(sum(1 for x in b if x > 0) > len(b) // 20, "the plain render is almost empty")
+        c = pixels(os.path.join(tmp, "out-000.png"))
+        check(max(abs(x - y) for x, y in zip(c, b)) > 1, "the coarse first frame equals the full resolution")
+        code, so, se = run("render", vti, "--lod-budget", "0.1", "-o", out)
+        check(code == 2 and "not a multiresolution model" in se and se.count("\n") == 1, f"not a model: {code} {se!r}")
+        code, so, se = run("render", model, "--lod-budget", "-1", "-o", out)
+        check(code == 2 and "--lod-budget" in se, f"bad budget: {code} {se!r}")
     else:
         print("unknown case", CASE)
         sys.exit(2)

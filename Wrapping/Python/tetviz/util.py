@@ -3,7 +3,7 @@
 import os
 
 __all__ = ["data_dir", "real_data", "embedded_data", "tet_mesh", "diagonal", "frame_camera", "render_reference",
-           "rgba8_difference", "write_panels"]
+           "rgba8_difference", "write_panels", "render_lod_turntable"]
 
 
 def data_dir():
@@ -135,3 +135,77 @@ def write_panels(images, path):
     writer.SetFileName(path)
     writer.SetInputData(rgb)
     writer.Write()
+
+
+def render_lod_turntable(model, volume_property, camera, size, budget, frames=36, still_error=0.0,
+                         initial_tets=20000, clock=None, on_frame=None, frame_seconds=None):
+    """Interactive rendering with levels of detail (thesis 6.1) over a turntable:
+    `frames` moving frames (the camera turns 360/frames degrees a frame), each
+    the finest level of the multiresolution `model` (tvMultiresBuild's output
+    or a model file read back) that tvMultiresLevelOfDetail expects to render
+    within `budget` seconds, calibrated from the frames so far; then the still
+    frame at `still_error` percent (0: full resolution) from the view of frame
+    0, where the turntable stops. Rendered by
+    tvProjectedTetrahedraMapper.RenderToImage at size x size (MPVO sort).
+    `clock` (default time.perf_counter) is called around each render;
+    `frame_seconds(level, seconds)`, when given, returns the seconds recorded
+    for the calibration instead (e.g. a cost model, for a test that must not
+    depend on the machine); `on_frame(index, moving, level, image)` sees
+    every frame. Returns
+    (frames, still_image): one dict per frame (moving, tets, max_tets,
+    error_percent, seconds) and a copy of the still frame's image."""
+    import time
+
+    import tetviz
+    from vtkmodules.vtkCommonDataModel import vtkImageData, vtkUnstructuredGrid
+    from vtkmodules.vtkRenderingCore import vtkCamera, vtkVolume
+
+    clock = clock or time.perf_counter
+    extract = tetviz.tvMultiresExtract()
+    extract.SetInputData(model)
+    lod = tetviz.tvMultiresLevelOfDetail()
+    lod.SetExtract(extract)
+    lod.SetFrameBudget(budget)
+    lod.SetStillError(still_error)
+    lod.SetInitialNumberOfTets(initial_tets)
+    mapper = tetviz.tvProjectedTetrahedraMapper()
+    if hasattr(tetviz, "tvPowerDiagramSort"):
+        sort = tetviz.tvPowerDiagramSort()
+        sort.SetMethodToMPVO()
+        sort.BackgroundLiftingOff()
+        mapper.SetVisibilitySort(sort)
+    volume = vtkVolume()
+    volume.SetMapper(mapper)
+    volume.SetProperty(volume_property)
+    image = vtkImageData()
+    level = vtkUnstructuredGrid()
+    view = vtkCamera()
+    out = []
+    stamp = [0]
+    for k in range(frames + 1):
+        moving = k < frames
+        view.DeepCopy(camera)
+        if moving and k > 0:  # the still frame: the view of frame 0 again, where the turntable stops
+            view.Azimuth(360.0 * k / frames)
+            view.OrthogonalizeViewUp()
+        selected = lod.SelectLevel(moving)
+        if selected is None:
+            raise RuntimeError("render_lod_turntable: the level-of-detail extraction failed")
+        if selected.GetMTime() != stamp[0]:
+            level.ShallowCopy(selected)
+            stamp[0] = selected.GetMTime()
+        mapper.SetInputData(level)
+        t0 = clock()
+        if not mapper.RenderToImage(view, volume, size, size, image):
+            raise RuntimeError("render_lod_turntable: render failed")
+        seconds = clock() - t0
+        if frame_seconds is not None:
+            seconds = frame_seconds(level, seconds)
+        lod.RecordFrame(seconds)
+        out.append({"moving": moving, "tets": lod.GetLastNumberOfTets(), "max_tets": lod.GetLastMaximumNumberOfTets(),
+                    "error_percent": lod.GetLastError(), "seconds": seconds})
+        if on_frame is not None:
+            on_frame(k, moving, level, image)
+    still = vtkImageData()
+    still.DeepCopy(image)
+    return out, still
