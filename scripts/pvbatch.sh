@@ -7,6 +7,8 @@
 # or paraview.simple.LoadPlugin on the path in $TETVIZ_PV_PLUGIN), and a
 # private X display when none is set (scripts/xvfb.sh); runs pvbatch, under
 # mpirun with N ranks when N > 1. TETVIZ_PVBATCH=pvpython runs pvpython instead.
+# TETVIZ_THREADS (threads per rank; default cores / ranks under MPI) and
+# TETVIZ_PV_TIMING (1: per-rank mapper times on stderr) reach every rank.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 PV_BUILD="${TETVIZ_PV_BUILD:-$ROOT/build-paraview}"
@@ -27,7 +29,11 @@ if [ "$PROG" = pvbatch ]; then CMD=(pvbatch --force-offscreen-rendering "$@"); f
 if [ "$NP" -gt 1 ]; then
   export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
   export OMPI_MCA_rmaps_base_oversubscribe=1
-  CMD=(mpirun -np "$NP" -x PYTHONPATH -x PV_PLUGIN_PATH -x TETVIZ_PV_PLUGIN -x TETVIZ_DATA -x DISPLAY "${CMD[@]}")
+  FWD=(-x PYTHONPATH -x PV_PLUGIN_PATH -x TETVIZ_PV_PLUGIN -x TETVIZ_DATA -x DISPLAY)
+  for v in TETVIZ_THREADS TETVIZ_PV_TIMING; do
+    if [ -n "${!v+x}" ]; then FWD+=(-x "$v"); fi
+  done
+  CMD=(mpirun -np "$NP" "${FWD[@]}" "${CMD[@]}")
 fi
 if [ -z "${DISPLAY:-}" ]; then
   exec bash "$ROOT/scripts/xvfb.sh" "${CMD[@]}"

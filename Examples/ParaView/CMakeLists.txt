@@ -29,8 +29,27 @@ tetviz_pv_test(isosurfaces.post ARGS "${_ex}/isosurfaces.py" --file postxyz.bin
   --function 110 --array Pressure --value 0.95
   --expect-triangles ${TETVIZ_POST_TRIANGLES} --expect-area ${TETVIZ_POST_AREA})
 
-# Errors: one message each, no crash.
-tetviz_pv_test(errors ARGS "${_ex}/errors.py")
+# Distributed tetrahedralization (each rank reads its sub-extent and splits
+# its hexahedra): the gathered tets equal, as sets of corner coordinates,
+# those of the whole grid tetrahedralized in one process (in the same run),
+# and so do the contours' triangle count and area. A curvilinear PLOT3D grid,
+# an SLC volume, a raw volume and a .vti image, 5 tets per hex (the template
+# parity) and 6.
+tetviz_pv_test(tetrahedralize.bluntfin5 ARGS "${_ex}/tetrahedralize.py" --file bluntfinxyz.bin --tets-per-hex 5)
+tetviz_pv_test(tetrahedralize.bluntfin6 ARGS "${_ex}/tetrahedralize.py" --file bluntfinxyz.bin --tets-per-hex 6)
+tetviz_pv_test(tetrahedralize.neghip5 ARGS "${_ex}/tetrahedralize.py" --file neghip.slc --tets-per-hex 5)
+tetviz_pv_test(tetrahedralize.bucky6 ARGS "${_ex}/tetrahedralize.py" --file Bucky.raw --tets-per-hex 6)
+tetviz_pv_test(tetrahedralize.c60_5 ARGS "${_ex}/tetrahedralize.py"
+  --file "${TETVIZ_SOURCE_ROOT}/Data/c60.vti" --tets-per-hex 5)
+
+# Errors: one clear message per bad input (missing file, unknown file type,
+# missing array, hexahedra where tetrahedra are needed, a volume of a missing
+# array), no crash of any rank: check_errors.py runs errors.py under pvbatch
+# and checks its output.
+foreach(_np 1 2)
+  add_test(NAME pv.errors.np${_np} COMMAND /usr/bin/python3 "${_ex}/check_errors.py" -np ${_np})
+  set_tests_properties(pv.errors.np${_np} PROPERTIES ENVIRONMENT "${_env}" LABELS "paraview" TIMEOUT 900)
+endforeach()
 
 # Simplification (thesis chapter 5) and multiresolution (chapter 6) on the
 # project's C60 (Data/c60.vti): counts as the VTK build gives them

@@ -2,9 +2,9 @@
 
   scripts/pvbatch.sh [-np N] Examples/ParaView/isosurfaces.py [options]
 
-Pipeline: TetVizReader -> TetVizTetrahedralize(TetsPerHex=6) -> (under MPI:
-RedistributeDataSet, each rank gets a piece of the tetrahedra) ->
-TetVizIntervalTreeContour, each rank contouring its piece.
+Pipeline: TetVizReader (under MPI each rank reads its block of the grid) ->
+TetVizTetrahedralize(TetsPerHex=6) -> TetVizIntervalTreeContour, each rank
+tetrahedralizing and contouring its piece.
 Prints the triangle count and area of the combined result over all ranks
 (and the contouring time); with --expect-triangles / --expect-area it checks
 them (exit status 1 on a mismatch), so the serial and the -np 2 runs of the
@@ -35,14 +35,11 @@ values = args.value or [0.5]
 tv.load_plugin()
 fname = args.file if os.path.isabs(args.file) else tv.data_file(args.file)
 reader = simple.TetVizReader(FileName=fname, ScalarFunctionNumber=args.function)
-# The reader is piece 0 (rank 0 reads the file); the structured grid is
-# split into tetrahedra there, and the tetrahedra are spread over the ranks
-# (each to exactly one rank): the same tets as serially, whatever the number
-# of ranks (tetrahedralizing redistributed hexahedra would pick other
-# diagonals, a different but equally valid mesh).
+# Under MPI the reader gives each rank a block of the structured grid (a
+# sub-extent), each rank splits its hexahedra into tetrahedra (the grid
+# index and the 5-tet parity of the whole grid: the union of the pieces is
+# the serial mesh) and contours its own tetrahedra.
 tets = simple.TetVizTetrahedralize(Input=reader, TetsPerHex=6)
-if tv.ranks() > 1:
-    tets = simple.RedistributeDataSet(Input=tets)
 tets.UpdatePipeline()
 ntets = tets.GetDataInformation().GetNumberOfCells()
 if ntets == 0:

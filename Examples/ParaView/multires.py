@@ -8,7 +8,7 @@ a Delaunay refinement, or Decimate: of an edge-collapse decimation of the
 tetrahedralized grid) -> TetVizMultiresExtract(Error=e) for every --level e
 (percent). Changing Error re-extracts from the same model (the build runs
 once). Under MPI the model is built where the data is (rank 0, as the
-reader gives it), so any number of ranks gives the serial levels.
+reader gives it with DistributeStructured=0), so any number of ranks gives the serial levels.
 
 Checks (exit status 1 on a failure): every level's error, measured here
 against the input with VTK's point location (simplify_check.py), is within e,
@@ -37,7 +37,7 @@ levels = sorted(args.level or [4.0, 2.0, 1.0], reverse=True)  # coarse to fine
 
 tv.load_plugin()
 fname = os.path.abspath(args.file) if os.path.exists(args.file) else tv.data_file(args.file)
-reader = simple.TetVizReader(FileName=fname)
+reader = simple.TetVizReader(FileName=fname, DistributeStructured=0)
 scalars = ["POINTS", args.array]
 source = reader
 if args.method == "Decimate":

@@ -5,8 +5,8 @@
 Pipeline: TetVizReader -> TetVizTetraRefine (Delaunay refinement, thesis 5.3)
 and TetVizReader -> TetVizTetrahedralize -> TetVizTetraDecimate (edge
 collapses, thesis 5.4), both with MaximumError = MaximumWarping = --error
-percent. Under MPI the reader gives the whole dataset to rank 0 and the
-simplification runs there (its error bound is global; the other ranks' empty
+percent. Under MPI the reader gives the whole dataset to rank 0
+(DistributeStructured=0) and the simplification runs there (its error bound is global; the other ranks' empty
 pieces give empty outputs), so any number of ranks gives the serial result.
 
 Checks (exit status 1 on a failure): each result has fewer points than the
@@ -39,7 +39,7 @@ args = ap.parse_args()
 
 tv.load_plugin()
 fname = os.path.abspath(args.file) if os.path.exists(args.file) else tv.data_file(args.file)
-reader = simple.TetVizReader(FileName=fname, ScalarFunctionNumber=args.function)
+reader = simple.TetVizReader(FileName=fname, ScalarFunctionNumber=args.function, DistributeStructured=0)
 scalars = ["POINTS", args.array]
 refine = simple.TetVizTetraRefine(Input=reader, Scalars=scalars, MaximumError=args.error,
                                   MaximumWarping=args.error)

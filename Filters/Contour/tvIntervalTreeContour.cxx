@@ -146,10 +146,28 @@ int tvIntervalTreeContour::RequestData(
     vtkErrorMacro("no input");
     return 0;
   }
+  if (input->GetNumberOfCells() == 0)
+  {
+    // An empty piece (a rank without data in a parallel run; its point data
+    // may have no arrays at all): an empty output, no error.
+    output->Initialize();
+    return 1;
+  }
   vtkDataArray* inScalars = this->GetInputArrayToProcess(0, inputVector);
   if (!inScalars)
   {
-    vtkErrorMacro("the input has no point scalars to contour (set the active scalars or SetInputArrayToProcess)");
+    vtkInformation* arrayInfo = this->GetInputArrayInformation(0);
+    const char* wanted = arrayInfo && arrayInfo->Has(vtkDataObject::FIELD_NAME())
+      ? arrayInfo->Get(vtkDataObject::FIELD_NAME())
+      : nullptr;
+    if (wanted && *wanted)
+    {
+      vtkErrorMacro("the input has no point scalars to contour: no point array \"" << wanted << "\"");
+    }
+    else
+    {
+      vtkErrorMacro("the input has no point scalars to contour (set the active scalars or SetInputArrayToProcess)");
+    }
     return 0;
   }
   const int numValues = static_cast<int>(this->ContourValues->GetNumberOfContours());

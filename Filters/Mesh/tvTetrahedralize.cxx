@@ -30,6 +30,7 @@
 #include "vtkSMPTools.h"
 #include "vtkStringArray.h"
 #include "vtkStructuredGrid.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkUnstructuredGrid.h"
 
 #include <algorithm>
@@ -253,7 +254,36 @@ int tvTetrahedralize::RequestData(
   if (vtkImageData::SafeDownCast(input) || vtkRectilinearGrid::SafeDownCast(input) ||
     vtkStructuredGrid::SafeDownCast(input))
   {
-    return this->StructuredExecute(input, output);
+    // A piece of a larger grid (a parallel run: the reader gave this rank a
+    // sub-extent of the whole extent): the grid index and the 5-tet parity
+    // are those of the whole grid, so the pieces' tets are the serial ones.
+    int ext[6] = { 0, -1, 0, -1, 0, -1 };
+    if (auto* img = vtkImageData::SafeDownCast(input))
+      img->GetExtent(ext);
+    else if (auto* rg = vtkRectilinearGrid::SafeDownCast(input))
+      rg->GetExtent(ext);
+    else
+      vtkStructuredGrid::SafeDownCast(input)->GetExtent(ext);
+    std::array<int, 3> offset = { 0, 0, 0 };
+    std::array<int, 3> wholeDims = { ext[1] - ext[0] + 1, ext[3] - ext[2] + 1, ext[5] - ext[4] + 1 };
+    vtkInformation* inInfo = inputVector[0]->GetInformationObject(0);
+    if (inInfo && inInfo->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+    {
+      int whole[6];
+      inInfo->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), whole);
+      bool inside = true;
+      for (int c = 0; c < 3; ++c)
+        inside = inside && whole[2 * c] <= ext[2 * c] && ext[2 * c + 1] <= whole[2 * c + 1];
+      if (inside)
+      {
+        for (int c = 0; c < 3; ++c)
+        {
+          offset[c] = ext[2 * c] - whole[2 * c];
+          wholeDims[c] = whole[2 * c + 1] - whole[2 * c] + 1;
+        }
+      }
+    }
+    return this->StructuredExecute(input, output, offset, wholeDims);
   }
   auto* pointSet = vtkPointSet::SafeDownCast(input);
   if (!pointSet)
@@ -271,7 +301,8 @@ int tvTetrahedralize::RequestData(
 }
 
 //------------------------------------------------------------------------------
-int tvTetrahedralize::StructuredExecute(vtkDataSet* input, vtkUnstructuredGrid* output)
+int tvTetrahedralize::StructuredExecute(
+  vtkDataSet* input, vtkUnstructuredGrid* output, const std::array<int, 3>& offset, const std::array<int, 3>& wholeDims)
 {
   int d[3] = { 0, 0, 0 };
   vtkSmartPointer<vtkPoints> points;
@@ -380,7 +411,9 @@ int tvTetrahedralize::StructuredExecute(vtkDataSet* input, vtkUnstructuredGrid* 
   Id* source = reinterpret_cast<Id*>(sourceArray->GetPointer(0));
   const tetviz::Monitor monitor = bridge::makeMonitor(this, 0.0, 0.7);
   auto status = bridge::runKernel(this, "tetrahedralization of the structured grid",
-    [&]() { tetviz::splitStructuredGridInto(dims, split, mask, tets, source, monitor); });
+    [&]() {
+      tetviz::splitStructuredGridInto(dims, split, mask, tets, source, monitor, (offset[0] + offset[1] + offset[2]) & 1);
+    });
   if (status != bridge::KernelStatus::Ok || this->GetAbortExecute())
   {
     output->Initialize();
@@ -430,16 +463,16 @@ int tvTetrahedralize::StructuredExecute(vtkDataSet* input, vtkUnstructuredGrid* 
     vtkSMPTools::For(0, np, [&](vtkIdType b, vtkIdType e) {
       for (vtkIdType p = b; p < e; ++p)
       {
-        ijk[3 * p] = static_cast<int>(p % ni);
-        ijk[3 * p + 1] = static_cast<int>((p / ni) % nj);
-        ijk[3 * p + 2] = static_cast<int>(p / (ni * nj));
+        ijk[3 * p] = offset[0] + static_cast<int>(p % ni);
+        ijk[3 * p + 1] = offset[1] + static_cast<int>((p / ni) % nj);
+        ijk[3 * p + 2] = offset[2] + static_cast<int>(p / (ni * nj));
       }
     });
     output->GetPointData()->AddArray(index);
     vtkNew<vtkIntArray> gd;
     gd->SetName(GridDimensionsArrayName());
     for (int c = 0; c < 3; ++c)
-      gd->InsertNextValue(d[c]);
+      gd->InsertNextValue(wholeDims[c]);
     output->GetFieldData()->AddArray(gd);
     vtkNew<vtkIntArray> th;
     th->SetName(TetsPerHexArrayName());

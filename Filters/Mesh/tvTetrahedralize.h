@@ -47,6 +47,14 @@
  * (tetviz::smoothBasisLiftingHeights), also after downstream filters have
  * renumbered the points.
  *
+ * A piece of a larger grid (a sub-extent of the input information's
+ * WHOLE_EXTENT, as a piece-aware reader gives each rank of a parallel run):
+ * tvGridIndex is the index in the whole grid, tvGridDimensions its
+ * dimensions, and the 5-tet templates alternate on the whole grid's (i+j+k)
+ * parity, so the union of the pieces' tets is the serial split (the pieces
+ * share their boundary point layers; each hexahedron is in one piece).
+ * tvSourceCell stays the cell id in the piece.
+ *
  * Progress is reported through UpdateProgress; AbortExecute leaves an empty
  * output (no error).
  */
@@ -56,6 +64,8 @@
 #include "tvFiltersMeshModule.h" // For export macro
 
 #include "vtkUnstructuredGridAlgorithm.h"
+
+#include <array> // For StructuredExecute
 
 class vtkDataSet;
 class vtkPointSet;
@@ -109,7 +119,8 @@ protected:
   bool GenerateGridIndex = true;
 
 private:
-  int StructuredExecute(vtkDataSet* input, vtkUnstructuredGrid* output);
+  int StructuredExecute(vtkDataSet* input, vtkUnstructuredGrid* output, const std::array<int, 3>& offset,
+    const std::array<int, 3>& wholeDims);
   int CellExecute(vtkPointSet* input, vtkUnstructuredGrid* output);
   int DelaunayExecute(vtkPointSet* input, vtkUnstructuredGrid* output);
 

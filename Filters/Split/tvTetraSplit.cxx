@@ -111,11 +111,29 @@ int tvTetraSplit::RequestData(vtkInformation*, vtkInformationVector** inputVecto
     vtkErrorMacro("tvTetraSplit: no input");
     return 0;
   }
+  if (input->GetNumberOfCells() == 0)
+  {
+    // An empty piece (a rank without data in a parallel run, whose point
+    // data may lack the array): passed through, no error.
+    output->ShallowCopy(input);
+    return 1;
+  }
   vtkDataArray* scalars = this->GetInputArrayToProcess(0, inputVector);
   if (!scalars)
   {
-    vtkErrorMacro("tvTetraSplit: the input has no point scalars to split by (set the active scalars or "
-                  "SetInputArrayToProcess)");
+    vtkInformation* arrayInfo = this->GetInputArrayInformation(0);
+    const char* wanted = arrayInfo && arrayInfo->Has(vtkDataObject::FIELD_NAME())
+      ? arrayInfo->Get(vtkDataObject::FIELD_NAME())
+      : nullptr;
+    if (wanted && *wanted)
+    {
+      vtkErrorMacro("tvTetraSplit: the input has no point scalars to split by: no point array \"" << wanted << "\"");
+    }
+    else
+    {
+      vtkErrorMacro("tvTetraSplit: the input has no point scalars to split by (set the active scalars or "
+                    "SetInputArrayToProcess)");
+    }
     return 0;
   }
   if (input->GetNumberOfCells() == 0)

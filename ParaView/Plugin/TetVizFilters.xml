@@ -7,7 +7,7 @@
   <ProxyGroup name="filters">
 
     <!-- ============================================================ tvTetrahedralize -->
-    <SourceProxy name="TetVizTetrahedralize" class="tvTetrahedralize" label="TetViz Tetrahedralize">
+    <SourceProxy name="TetVizTetrahedralize" class="tvTetrahedralize" label="TetViz Tetrahedralize" executive="tvPVQuietExecutive">
       <Documentation long_help="Splits every cell of a dataset into tetrahedra."
                      short_help="Any dataset to a tetrahedral complex.">
         Every dataset becomes a conforming tetrahedral complex: hexahedra of
@@ -32,7 +32,7 @@
     </SourceProxy>
 
     <!-- ============================================================ tvMeshQuality -->
-    <SourceProxy name="TetVizMeshQuality" class="tvMeshQuality" label="TetViz Mesh Quality">
+    <SourceProxy name="TetVizMeshQuality" class="tvMeshQuality" label="TetViz Mesh Quality" executive="tvPVQuietExecutive">
       <Documentation long_help="Validates a tetrahedral complex and optionally repairs it."
                      short_help="Validate and repair a tetrahedral mesh.">
         Checks a tetrahedral complex (orientation, zero-volume cells, duplicated
@@ -57,7 +57,7 @@
     </SourceProxy>
 
     <!-- ============================================================ tvTetGenMesh -->
-    <SourceProxy name="TetVizTetGenMesh" class="tvTetGenMesh" label="TetViz TetGen Mesh">
+    <SourceProxy name="TetVizTetGenMesh" class="tvTetGenMesh" label="TetViz TetGen Mesh" executive="tvPVQuietExecutive">
       <Documentation long_help="Constrained Delaunay tetrahedralization of a closed surface (TetGen)."
                      short_help="Mesh a closed surface with TetGen.">
         Meshes the inside of a closed, non-self-intersecting triangulated
@@ -92,7 +92,7 @@
     </SourceProxy>
 
     <!-- ============================================================ tvIntervalTreeContour -->
-    <SourceProxy name="TetVizIntervalTreeContour" class="tvIntervalTreeContour" label="TetViz Interval Tree Contour">
+    <SourceProxy name="TetVizIntervalTreeContour" class="tvIntervalTreeContour" label="TetViz Interval Tree Contour" executive="tvPVQuietExecutive">
       <Documentation long_help="Isosurfaces of a tetrahedral complex: interval tree + marching tetrahedra (thesis 2.2)."
                      short_help="Isosurfaces on tetrahedra.">
         The active tetrahedra of each isovalue come from an interval tree and
@@ -158,7 +158,7 @@
     </SourceProxy>
 
     <!-- ============================================================ tvTetraSplit -->
-    <SourceProxy name="TetVizTetraSplit" class="tvTetraSplit" label="TetViz Tetra Split">
+    <SourceProxy name="TetVizTetraSplit" class="tvTetraSplit" label="TetViz Tetra Split" executive="tvPVQuietExecutive">
       <Documentation long_help="Splits the tetrahedra along isosurfaces: the explicitly split mesh (thesis chapter 4)."
                      short_help="Split tetrahedra along isosurfaces.">
         Every tetrahedron crossed by the isovalues is cut into its blocks and
@@ -205,7 +205,7 @@
     </SourceProxy>
 
     <!-- ============================================================ tvPowerLifting -->
-    <SourceProxy name="TetVizPowerLifting" class="tvPowerLifting" label="TetViz Power Lifting">
+    <SourceProxy name="TetVizPowerLifting" class="tvPowerLifting" label="TetViz Power Lifting" executive="tvPVQuietExecutive">
       <Documentation long_help="Lifts a tetrahedral complex and stores its power spheres (thesis 3.3.4)."
                      short_help="Projectivity proof and power spheres.">
         Looks for heights that make the lifted complex convex (Delaunay fast
@@ -231,7 +231,7 @@
     </SourceProxy>
 
     <!-- ============================================================ tvTetraRefine -->
-    <SourceProxy name="TetVizTetraRefine" class="tvTetraRefine" label="TetViz Tetra Refine">
+    <SourceProxy name="TetVizTetraRefine" class="tvTetraRefine" label="TetViz Tetra Refine" executive="tvPVQuietExecutive">
       <Documentation long_help="Simplification by Delaunay refinement within a field error and a warping bound (thesis 5.3)."
                      short_help="Simplify by refinement, error guaranteed.">
         Starting from the corners of the domain, the datum of largest error is
@@ -281,7 +281,7 @@
     </SourceProxy>
 
     <!-- ============================================================ tvTetraDecimate -->
-    <SourceProxy name="TetVizTetraDecimate" class="tvTetraDecimate" label="TetViz Tetra Decimate">
+    <SourceProxy name="TetVizTetraDecimate" class="tvTetraDecimate" label="TetViz Tetra Decimate" executive="tvPVQuietExecutive">
       <Documentation long_help="Edge-collapse decimation of a tetrahedral mesh within a field error and a warping bound (thesis 5.4)."
                      short_help="Simplify by decimation, error guaranteed.">
         Collapses edges while every original datum stays within MaximumError
@@ -325,7 +325,7 @@
     </SourceProxy>
 
     <!-- ============================================================ tvMultiresBuild -->
-    <SourceProxy name="TetVizMultiresBuild" class="tvMultiresBuild" label="TetViz Multires Build">
+    <SourceProxy name="TetVizMultiresBuild" class="tvMultiresBuild" label="TetViz Multires Build" executive="tvPVQuietExecutive">
       <Documentation long_help="The historical multiresolution model of a dataset (thesis 6.2)."
                      short_help="Build a multiresolution model.">
         Simplifies the input with a recorded history, by refinement (coarse to

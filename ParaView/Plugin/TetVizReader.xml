@@ -1,7 +1,7 @@
 <ServerManagerConfiguration>
   <ProxyGroup name="sources">
     <!-- ============================================================ tvDatasetReader -->
-    <SourceProxy name="TetVizReader" class="tvPVDatasetReader" label="TetViz Reader">
+    <SourceProxy name="TetVizReader" class="tvPVDatasetReader" label="TetViz Reader" executive="tvPVQuietExecutive">
       <Documentation long_help="One reader for the datasets TetViz works on (PLOT3D with its q file, SLC, raw volumes, VTK files)."
                      short_help="Read PLOT3D, SLC, raw and VTK datasets.">
         The format is chosen from the file's extension: PLOT3D (.bin, .xyz;
@@ -10,9 +10,12 @@
         (.slc), raw volumes (.raw, with the Raw* options; a cube is inferred
         from the file size when RawDimensions is 0 0 0), legacy VTK (.vtk) and
         VTK XML. Every failure (missing file, wrong size, missing array) is
-        one error message and an empty output. Each rank of a parallel run
-        reads the whole file into piece 0; use RedistributeDataSet to spread
-        it over the ranks.
+        one error message and an empty output. In a parallel run a structured
+        dataset (PLOT3D, .vti, .slc, raw) is cut by extent: each rank gets its
+        block of hexahedra (neighbours share a point layer; each hexahedron on
+        one rank), and TetVizTetrahedralize gives each rank its share of the
+        serial tets. With DistributeStructured off (and for unstructured
+        files) rank 0 gets the whole dataset, the other ranks nothing.
       </Documentation>
       <StringVectorProperty name="FileName" command="SetFileName" number_of_elements="1" animateable="0">
         <FileListDomain name="files"/>
@@ -70,6 +73,10 @@
       <DoubleVectorProperty name="RawOrigin" command="SetRawOrigin" number_of_elements="3" default_values="0 0 0">
         <Documentation>Raw volumes: the origin.</Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="DistributeStructured" command="SetDistributeStructured" number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool"/>
+        <Documentation>Parallel runs: each rank reads its sub-extent of a structured dataset (on, the default); off: the whole dataset on rank 0 (for filters whose result depends on all of the data at once, e.g. simplification with a global error bound).</Documentation>
+      </IntVectorProperty>
       <PropertyGroup label="PLOT3D">
         <Property name="QFileName"/><Property name="ScalarFunctionNumber"/>
       </PropertyGroup>

@@ -3,17 +3,59 @@
 #include "tvDiscontinuousTransferFunction.h"
 #include "tvProjectedTetrahedraMapper.h"
 
+#include "tvPVThreads.h"
+
+#include "vtkMultiProcessController.h"
 #include "vtkObjectFactory.h"
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
 
 namespace
 {
 constexpr const char* MapperName = "TetViz";
+
+/// The mapper, with the per-rank timing line of TETVIZ_PV_TIMING.
+class TimedMapper : public tvProjectedTetrahedraMapper
+{
+public:
+  static TimedMapper* New();
+  vtkTypeMacro(TimedMapper, tvProjectedTetrahedraMapper);
+  void Render(vtkRenderer* ren, vtkVolume* vol) override
+  {
+    if (!this->Timing)
+    {
+      this->Superclass::Render(ren, vol);
+      return;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    this->Superclass::Render(ren, vol);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    vtkMultiProcessController* c = vtkMultiProcessController::GetGlobalController();
+    std::fprintf(stderr, "tetviz-timing rank %d threads %d sort %.4f render %.4f mapper %.4f\n",
+      c ? c->GetLocalProcessId() : 0, tvPVLimitThreads(), this->GetLastSortTime(), this->GetLastRenderTime(),
+      wall);
+    std::fflush(stderr);
+  }
+
+protected:
+  TimedMapper()
+  {
+    const char* t = std::getenv("TETVIZ_PV_TIMING");
+    this->Timing = t && *t && *t != '0';
+  }
+  bool Timing = false;
+};
+vtkStandardNewMacro(TimedMapper);
 }
 
 vtkStandardNewMacro(tvPVProjectedTetrahedraRepresentation);
 
 tvPVProjectedTetrahedraRepresentation::tvPVProjectedTetrahedraRepresentation()
+  : TetVizMapper(vtkSmartPointer<TimedMapper>::New())
 {
+  tvPVLimitThreads();
   this->AddVolumeMapper(MapperName, this->TetVizMapper);
   this->Superclass::SetActiveVolumeMapper(MapperName);
 }

@@ -17,12 +17,21 @@
  * maps; DiscontinuityRendering chooses how the mapper renders them (0 split
  * on the fly, the default; 1 trivial facet behind; 2 trivial facet in front;
  * 3 vertex colours). With no isosurface the mapper renders the maps alone.
+ *
+ * Threads: making the representation caps the TBB threads of the process at
+ * cores / ranks on the machine under MPI (tvPVThreads.h; TETVIZ_THREADS
+ * overrides), so that N ranks on one machine do not run N threads per core.
+ * With TETVIZ_PV_TIMING=1 in the environment every rank prints, per frame,
+ * its mapper's sort and render seconds and the wall time of the whole
+ * mapper call to stderr ("tetviz-timing rank R threads T sort S render R
+ * mapper M"), to tell the ranks' own work from ParaView's compositing.
  */
 #ifndef tvPVProjectedTetrahedraRepresentation_h
 #define tvPVProjectedTetrahedraRepresentation_h
 
 #include "tvPVRepresentationModule.h" // For export macro
 #include "vtkNew.h"                   // For vtkNew
+#include "vtkSmartPointer.h"           // For vtkSmartPointer
 #include "vtkUnstructuredGridVolumeRepresentation.h"
 
 class tvDiscontinuousTransferFunction;
@@ -67,7 +76,7 @@ protected:
 
   void UpdateMapperParameters() override;
 
-  vtkNew<tvProjectedTetrahedraMapper> TetVizMapper;
+  vtkSmartPointer<tvProjectedTetrahedraMapper> TetVizMapper;
   vtkNew<tvDiscontinuousTransferFunction> DTF;
 
 private:

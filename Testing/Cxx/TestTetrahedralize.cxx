@@ -35,10 +35,18 @@
 #include <vtkPointData.h>
 #include <vtkRectilinearGrid.h>
 #include <vtkStructuredGrid.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkFieldData.h>
+#include <vtkIntArray.h>
+#include <vtkTrivialProducer.h>
 
 #include <cmath>
 #include <iostream>
 #include <map>
+#include <vector>
+#include <array>
+#include <algorithm>
+#include <set>
 
 using namespace tvtest::tetra;
 
@@ -478,6 +486,85 @@ TEST(Tetrahedralize, AffineStructuredGridTiledExactly)
       }
       EXPECT_NEAR(vol, 24.0 * std::abs(det), 1e-12);
     }
+  }
+}
+
+TEST(Tetrahedralize, PiecesOfTheWholeExtentGiveTheSerialTets)
+{
+  // A parallel run's pieces: sub-extents of a curvilinear grid (neighbours
+  // sharing a point layer, odd and even offsets along every axis), each
+  // tetrahedralized on its own with WHOLE_EXTENT in its information. The
+  // union of their tets, as sets of corner coordinates, is the serial split
+  // of the whole grid (5 tets: the templates' parity is the whole grid's);
+  // tvGridIndex is the index in the whole grid, tvGridDimensions its size.
+  const int whole[6] = { 0, 5, 0, 4, 0, 6 };
+  vtkNew<vtkStructuredGrid> sg;
+  sg->SetExtent(const_cast<int*>(whole));
+  vtkNew<vtkPoints> pts;
+  pts->SetDataTypeToDouble();
+  for (int k = 0; k <= whole[5]; ++k)
+    for (int j = 0; j <= whole[3]; ++j)
+      for (int i = 0; i <= whole[1]; ++i)
+        pts->InsertNextPoint(i + 0.1 * std::sin(j + 2.0 * k), j + 0.05 * i * k, k + 0.1 * std::cos(i - j));
+  sg->SetPoints(pts);
+  using Corners = std::array<double, 12>;
+  auto tetSet = [](vtkUnstructuredGrid* g) {
+    std::multiset<Corners> out;
+    for (const auto& t : tetsOf(g))
+    {
+      std::array<std::array<double, 3>, 4> c;
+      for (int v = 0; v < 4; ++v)
+        g->GetPoint(t[v], c[v].data());
+      std::sort(c.begin(), c.end());
+      Corners key;
+      for (int v = 0; v < 4; ++v)
+        std::copy(c[v].begin(), c[v].end(), key.begin() + 3 * v);
+      out.insert(key);
+    }
+    return out;
+  };
+  // 2 x 2 x 3 pieces: cuts at i = 3, j = 2, k = 1 and 4.
+  const std::vector<std::array<int, 2>> cuts[3] = { { { 0, 3 }, { 3, 5 } }, { { 0, 2 }, { 2, 4 } },
+    { { 0, 1 }, { 1, 4 }, { 4, 6 } } };
+  for (int n : { 5, 6 })
+  {
+    SCOPED_TRACE(n);
+    const auto serial = tetSet(tetrahedralize(sg, n).output);
+    ASSERT_EQ(serial.size(), size_t(5 * 4 * 6 * n));
+    std::multiset<Corners> pieces;
+    int nPieces = 0;
+    for (const auto& ci : cuts[0])
+      for (const auto& cj : cuts[1])
+        for (const auto& ck : cuts[2])
+        {
+          int sub[6] = { ci[0], ci[1], cj[0], cj[1], ck[0], ck[1] };
+          vtkNew<vtkStructuredGrid> piece;
+          piece->DeepCopy(sg);
+          piece->Crop(sub);
+          vtkNew<vtkTrivialProducer> producer;
+          producer->SetOutput(piece);
+          producer->SetWholeExtent(const_cast<int*>(whole));
+          vtkNew<tvTetrahedralize> tet;
+          tet->SetTetsPerHex(n);
+          tet->SetInputConnection(producer->GetOutputPort());
+          tet->Update();
+          vtkUnstructuredGrid* out = tet->GetOutput();
+          const auto got = tetSet(out);
+          pieces.insert(got.begin(), got.end());
+          ++nPieces;
+          auto* index = vtkIntArray::SafeDownCast(out->GetPointData()->GetArray(tvTetrahedralize::GridIndexArrayName()));
+          auto* dims = vtkIntArray::SafeDownCast(out->GetFieldData()->GetArray(tvTetrahedralize::GridDimensionsArrayName()));
+          ASSERT_TRUE(index && dims);
+          for (int c = 0; c < 3; ++c)
+            EXPECT_EQ(dims->GetValue(c), whole[2 * c + 1] + 1);
+          for (vtkIdType p = 0; p < out->GetNumberOfPoints(); ++p)
+          {
+            const int* ijk = index->GetPointer(3 * p);
+            EXPECT_EQ(sg->FindPoint(out->GetPoint(p)), ijk[0] + 6 * (ijk[1] + 5 * ijk[2]));
+          }
+        }
+    EXPECT_EQ(nPieces, 12);
+    EXPECT_EQ(pieces, serial);
   }
 }
 

@@ -94,7 +94,7 @@ Id numberOfStructuredTets(const std::array<Id, 3>& dims, HexSplit split, const s
 }
 
 void splitStructuredGridInto(const std::array<Id, 3>& dims, HexSplit split, const std::vector<unsigned char>& cellMask,
-  Id* tets, Id* sourceCell, const Monitor& m)
+  Id* tets, Id* sourceCell, const Monitor& m, int parity)
 {
   const Id ni = dims[0], nj = dims[1], nk = dims[2];
   if (ni < 1 || nj < 1 || nk < 1)
@@ -145,7 +145,7 @@ void splitStructuredGridInto(const std::array<Id, 3>& dims, HexSplit split, cons
             const Id hex[8] = { p0, p0 + 1, p0 + 1 + ni, p0 + ni, p0 + ni * nj, p0 + 1 + ni * nj,
               p0 + 1 + ni + ni * nj, p0 + ni + ni * nj };
             local.clear();
-            splitHexahedron(hex, split, static_cast<int>((i + j + k) & 1), local);
+            splitHexahedron(hex, split, static_cast<int>((i + j + k + parity) & 1), local);
             const Id pos = cellMask.empty() ? cell : start[cell];
             std::copy(local.begin(), local.end(), tets + 4 * per * pos);
             if (sourceCell)
@@ -157,7 +157,7 @@ void splitStructuredGridInto(const std::array<Id, 3>& dims, HexSplit split, cons
 }
 
 std::vector<Id> splitStructuredGrid(const std::array<Id, 3>& dims, HexSplit split,
-  const std::vector<unsigned char>& cellMask, std::vector<Id>* sourceCell, const Monitor& m)
+  const std::vector<unsigned char>& cellMask, std::vector<Id>* sourceCell, const Monitor& m, int parity)
 {
   if (dims[0] < 1 || dims[1] < 1 || dims[2] < 1)
   {
@@ -175,7 +175,7 @@ std::vector<Id> splitStructuredGrid(const std::array<Id, 3>& dims, HexSplit spli
   std::vector<Id> tets(static_cast<size_t>(4 * n));
   if (sourceCell)
     sourceCell->assign(static_cast<size_t>(n), 0);
-  splitStructuredGridInto(dims, split, cellMask, tets.data(), sourceCell ? sourceCell->data() : nullptr, m);
+  splitStructuredGridInto(dims, split, cellMask, tets.data(), sourceCell ? sourceCell->data() : nullptr, m, parity);
   return tets;
 }
 

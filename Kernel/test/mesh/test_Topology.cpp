@@ -352,6 +352,47 @@ TEST(GridSplit, MaskSkipsCells)
   EXPECT_THROW(splitStructuredGrid(dims, HexSplit::Six, std::vector<unsigned char>(5, 1)), Error);
 }
 
+// The pieces of a parallel run: sub-grids at index offsets (sharing their
+// boundary point layers) split with the parity of their offset give, mapped
+// to whole-grid point ids, exactly the whole grid's tets (as vertex sets);
+// without the parity the 5-tet split of an odd-offset piece differs.
+TEST(GridSplit, PiecesWithOffsetParityEqualWholeGrid)
+{
+  const std::array<Id, 3> whole = { 5, 4, 6 };
+  using Tet = std::array<Id, 4>;
+  auto key = [](Id a, Id b, Id c, Id d) {
+    Tet t = { a, b, c, d };
+    std::sort(t.begin(), t.end());
+    return t;
+  };
+  for (HexSplit split : { HexSplit::Five, HexSplit::Six })
+  {
+    std::multiset<Tet> ref;
+    const auto all = splitStructuredGrid(whole, split);
+    for (size_t t = 0; t < all.size(); t += 4)
+      ref.insert(key(all[t], all[t + 1], all[t + 2], all[t + 3]));
+    // Point extents along k: [0,2], [2,3], [3,5] (odd and even offsets).
+    const Id cuts[4] = { 0, 2, 3, 5 };
+    for (bool useParity : { true, false })
+    {
+      std::multiset<Tet> got;
+      for (int p = 0; p < 3; ++p)
+      {
+        const std::array<Id, 3> dims = { whole[0], whole[1], cuts[p + 1] - cuts[p] + 1 };
+        const auto tets = splitStructuredGrid(dims, split, {}, nullptr, silentMonitor(),
+          useParity ? static_cast<int>(cuts[p] & 1) : 0);
+        const Id shift = cuts[p] * whole[0] * whole[1]; // local id -> whole-grid id
+        for (size_t t = 0; t < tets.size(); t += 4)
+          got.insert(key(tets[t] + shift, tets[t + 1] + shift, tets[t + 2] + shift, tets[t + 3] + shift));
+      }
+      if (useParity || split == HexSplit::Six)
+        EXPECT_EQ(got, ref) << "split " << static_cast<int>(split) << " parity " << useParity;
+      else
+        EXPECT_NE(got, ref); // the test can tell a wrong template apart
+    }
+  }
+}
+
 TEST(Monitor, AbortStopsLongWork)
 {
   const std::array<Id, 3> dims = { 60, 60, 60 };

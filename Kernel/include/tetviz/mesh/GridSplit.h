@@ -29,9 +29,15 @@ enum class HexSplit
 /// right-handed grid (x along i, y along j, z along k). `cellMask`, when not
 /// empty, says which hexahedra (VTK cell order) to split (others are skipped,
 /// e.g. blanked cells); `sourceCell` receives the hexahedron of each tet.
+/// `parity` (0 or 1) is the (i+j+k) parity of the grid's first cell in a
+/// larger grid: a sub-grid (a piece of a parallel run, whose first cell is
+/// at index offset (a, b, c) of the whole grid) split with parity (a+b+c)&1
+/// gets the 5-tet templates of the whole grid's cells, so the union of the
+/// pieces' tets is the whole grid's split (6 tets: no effect, Kuhn's split
+/// is translation invariant).
 std::vector<Id> splitStructuredGrid(const std::array<Id, 3>& dims, HexSplit split,
   const std::vector<unsigned char>& cellMask = {}, std::vector<Id>* sourceCell = nullptr,
-  const Monitor& m = silentMonitor());
+  const Monitor& m = silentMonitor(), int parity = 0);
 
 /// Number of tetrahedra splitStructuredGrid gives for these arguments.
 Id numberOfStructuredTets(const std::array<Id, 3>& dims, HexSplit split, const std::vector<unsigned char>& cellMask = {});
@@ -40,7 +46,7 @@ Id numberOfStructuredTets(const std::array<Id, 3>& dims, HexSplit split, const s
 /// connectivity, so nothing is copied afterwards): `tets` holds
 /// 4 * numberOfStructuredTets ids, `sourceCell` (may be null) one per tet.
 void splitStructuredGridInto(const std::array<Id, 3>& dims, HexSplit split, const std::vector<unsigned char>& cellMask,
-  Id* tets, Id* sourceCell, const Monitor& m = silentMonitor());
+  Id* tets, Id* sourceCell, const Monitor& m = silentMonitor(), int parity = 0);
 
 /// Heights, one per grid point (VTK's structured order), of a lifting of the
 /// split in index space: the tets of splitStructuredGrid(dims, split) are
