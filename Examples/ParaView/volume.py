@@ -47,6 +47,8 @@ ap.add_argument("--split", type=float, action="append", default=[], help="render
 ap.add_argument("--dataset", choices=["bluntfin", "post"], default="bluntfin")
 ap.add_argument("--expect-tets", type=int, help="the rendered mesh's tetrahedron count over all ranks")
 ap.add_argument("--repeat", type=int, default=0, help="render this many more frames, timed")
+ap.add_argument("--representation", default="TetViz Volume",
+                help="e.g. Outline: the frame time of ParaView's own work (for --repeat; the image checks fail)")
 args = ap.parse_args()
 
 post = args.dataset == "post"
@@ -70,7 +72,7 @@ view.Background = [0.0, 0.0, 0.0]
 view.EnableRenderOnInteraction = 0
 view.UseFXAA = 0  # (see above)
 display = simple.Show(tets, view)
-display.SetRepresentationType("TetViz Volume")
+display.SetRepresentationType(args.representation)
 simple.ColorBy(display, ("POINTS", array))
 lut = simple.GetColorTransferFunction(array)
 lut.ColorSpace = "RGB"
