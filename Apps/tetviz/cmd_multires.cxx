@@ -5,8 +5,13 @@
 // tetviz multires extract MODEL.vtu --error E [--focus x,y,z,r --focus-error
 // E2] [--max-tets N] -o OUT.vtu: the level of detail at accuracy E %
 // (tvMultiresExtract), E2 % inside the focus sphere (variable resolution), or
-// the finest within N tets.
+// the finest within N tets. --tf TF.json [--dtf DTF.json] --tf-error E3: the
+// range-based acceptance (E3 % where the transfer function shows the field).
+// --data IN: the dataset the model is applied to (it must be the one the model
+// was built from); --measure: the output's accuracy measured at every datum.
 #include "tvCli.h"
+
+#include "tvDiscontinuousTransferFunction.h"
 
 #include "tvMultiresBuild.h"
 #include "tvMultiresExtract.h"
@@ -16,20 +21,26 @@
 #include "tetviz/Core.h"
 
 #include <vtkCellData.h>
+#include <vtkColorTransferFunction.h>
 #include <vtkDataArray.h>
 #include <vtkFieldData.h>
+#include <vtkPiecewiseFunction.h>
 #include <vtkPointData.h>
+#include <vtkStringArray.h>
 #include <vtkUnstructuredGrid.h>
 
 #include <sys/stat.h>
 
 #include <cmath>
+#include <fstream>
 #include <memory>
 #include <sstream>
 #include <vector>
 
 namespace
 {
+using tvcli::json;
+
 struct BuildOptions
 {
   tvcli::ReadOptions read;
@@ -47,6 +58,11 @@ struct ExtractOptions
   long long maxTets = 0;
   std::vector<double> focus;
   double focusError = 0.1;
+  std::string tf, dtf;
+  double tfError = 0.1;
+  double tfOpacity = 0.0;
+  std::string data;
+  bool measure = false;
   bool adjacency = false;
   std::string out;
 };
@@ -132,6 +148,167 @@ void runBuild(const BuildOptions& o)
   tvcli::emit(j, s.str());
 }
 
+json readJson(const std::string& file)
+{
+  std::ifstream in(file);
+  if (!in)
+    throw tvcli::Failure{ "no such file: " + file, 3 };
+  json j;
+  try
+  {
+    in >> j;
+  }
+  catch (const std::exception& e)
+  {
+    throw tvcli::Failure{ file + ": not valid JSON (" + std::string(e.what()) + ")", 2 };
+  }
+  return j;
+}
+
+double number(const json& v, const std::string& file, const char* what)
+{
+  if (!v.is_number() || !std::isfinite(v.get<double>()))
+    throw tvcli::Failure{ file + ": " + what + " must be a finite number", 2 };
+  return v.get<double>();
+}
+
+/// The opacity of a transfer-function file (Apps/tetviz/transfer-function.md:
+/// the TetViz format's "opacity" nodes with "scale" and "clamping", or a
+/// ParaView preset's "Points" rescaled from its RGBPoints range; without
+/// them a ramp 0..1). Null when the file has no opacity of its own and
+/// `required` is false (a DTF file using --tf's). [lo, hi]: the scalar range.
+vtkSmartPointer<vtkPiecewiseFunction> readOpacity(const json& top, const std::string& file, double lo, double hi,
+  bool required)
+{
+  auto f = vtkSmartPointer<vtkPiecewiseFunction>::New();
+  json j = top;
+  if (j.is_array())
+  {
+    json p;
+    for (const auto& e : j)
+      if (e.is_object() && e.contains("RGBPoints"))
+      {
+        p = e;
+        break;
+      }
+    if (p.is_null())
+      throw tvcli::Failure{ file + ": no ParaView preset", 2 };
+    j = p;
+  }
+  if (!j.is_object())
+    throw tvcli::Failure{ file + ": expected a JSON object or an array of ParaView presets", 2 };
+  if (j.contains("RGBPoints"))
+  {
+    const json& rgb = j["RGBPoints"];
+    if (!rgb.is_array() || rgb.size() < 4 || rgb.size() % 4 != 0)
+      throw tvcli::Failure{ file + ": RGBPoints must be x, r, g, b, ...", 2 };
+    const double p0 = number(rgb[0], file, "RGBPoints"), p1 = number(rgb[rgb.size() - 4], file, "RGBPoints");
+    auto map = [&](double x) { return p1 > p0 ? lo + (x - p0) / (p1 - p0) * (hi - lo) : lo; };
+    if (j.contains("Points"))
+    {
+      const json& pts = j["Points"];
+      if (!pts.is_array() || pts.empty() || pts.size() % 4 != 0)
+        throw tvcli::Failure{ file + ": Points must be x, opacity, midpoint, sharpness, ...", 2 };
+      for (std::size_t i = 0; i < pts.size(); i += 4)
+        f->AddPoint(map(number(pts[i], file, "Points")), number(pts[i + 1], file, "Points"),
+          number(pts[i + 2], file, "Points"), number(pts[i + 3], file, "Points"));
+    }
+    else
+    {
+      f->AddPoint(lo, 0.0);
+      f->AddPoint(hi, 1.0);
+    }
+    return f;
+  }
+  if (!j.contains("opacity"))
+  {
+    if (required)
+      throw tvcli::Failure{ file + ": no \"opacity\" nodes", 2 };
+    return nullptr;
+  }
+  const std::string scale = j.value("scale", std::string("absolute"));
+  if (scale != "absolute" && scale != "relative")
+    throw tvcli::Failure{ file + ": \"scale\" must be \"absolute\" or \"relative\"", 2 };
+  const json& nodes = j["opacity"];
+  if (!nodes.is_array() || nodes.empty())
+    throw tvcli::Failure{ file + ": \"opacity\" must be a non-empty array", 2 };
+  for (const auto& n : nodes)
+  {
+    if (!n.is_array() || n.size() != 2)
+      throw tvcli::Failure{ file + ": every opacity node is [x, a] with a >= 0", 2 };
+    double x = number(n[0], file, "an opacity node"), a = number(n[1], file, "an opacity node");
+    if (a < 0)
+      throw tvcli::Failure{ file + ": every opacity node is [x, a] with a >= 0", 2 };
+    f->AddPoint(scale == "relative" ? lo + x * (hi - lo) : x, a);
+  }
+  f->SetClamping(j.value("clamping", true) ? 1 : 0);
+  return f;
+}
+
+/// The discontinuities of a DTF file (its own base, when it has one, into
+/// `base`); the format of `tetviz render --dtf`.
+vtkSmartPointer<tvDiscontinuousTransferFunction> readDtf(
+  const std::string& file, double lo, double hi, vtkSmartPointer<vtkPiecewiseFunction>& base)
+{
+  const json j = readJson(file);
+  if (!j.is_object())
+    throw tvcli::Failure{ file + ": expected a JSON object", 2 };
+  base = readOpacity(j, file, lo, hi, false);
+  const bool relative = j.value("scale", std::string("absolute")) == "relative";
+  auto x = [&](const json& v) {
+    const double t = number(v, file, "x");
+    return relative ? lo + t * (hi - lo) : t;
+  };
+  auto rgba = [&](const json& v, const char* what, double out[4]) {
+    if (!v.is_array() || v.size() != 4)
+      throw tvcli::Failure{ file + ": \"" + what + "\" must be [r, g, b, a]", 2 };
+    for (int k = 0; k < 4; ++k)
+    {
+      out[k] = number(v[k], file, what);
+      if (out[k] < 0)
+        throw tvcli::Failure{ file + ": \"" + what + "\" must hold non-negative numbers", 2 };
+    }
+  };
+  auto dtf = vtkSmartPointer<tvDiscontinuousTransferFunction>::New();
+  for (const char* key : { "discontinuities", "isosurfaces" })
+  {
+    if (!j.contains(key))
+      continue;
+    if (!j[key].is_array())
+      throw tvcli::Failure{ file + ": \"" + key + "\" must be an array", 2 };
+    for (const auto& d : j[key])
+    {
+      if (!d.is_object() || !d.contains("x"))
+        throw tvcli::Failure{ file + ": every entry of \"" + key + "\" is an object with \"x\"", 2 };
+      double l[4], r[4], v[4] = { 0, 0, 0, 0 };
+      const char* valueKey = std::string(key) == "isosurfaces" ? "color" : d.contains("surface") ? "surface" : "value";
+      if (std::string(key) == "isosurfaces")
+        v[0] = v[1] = v[2] = 1, v[3] = 0.5;
+      if (d.contains(valueKey))
+        rgba(d[valueKey], valueKey, v);
+      if (v[3] > 1)
+        throw tvcli::Failure{ file + ": a surface opacity must lie in [0, 1]", 2 };
+      if (d.contains("left") != d.contains("right"))
+        throw tvcli::Failure{ file + ": a discontinuity has both \"left\" and \"right\", or neither", 2 };
+      if (d.contains("left"))
+      {
+        rgba(d["left"], "left", l);
+        rgba(d["right"], "right", r);
+        dtf->AddDiscontinuity(x(d["x"]), l, v, r);
+      }
+      else
+        dtf->AddIsosurface(x(d["x"]), v[0], v[1], v[2], v[3]);
+    }
+  }
+  if (base)
+  {
+    vtkNew<vtkColorTransferFunction> white;
+    white->AddRGBPoint(lo, 1, 1, 1);
+    dtf->SetBase(white, base);
+  }
+  return dtf;
+}
+
 void runExtract(const ExtractOptions& o)
 {
   if (!(o.error >= 0.0 && o.error <= 100.0))
@@ -180,6 +357,34 @@ void runExtract(const ExtractOptions& o)
     throw tvcli::Failure{ o.model + " is not a multiresolution model (no tvBorn/tvDies nor history cell arrays; make one with "
                                     "`tetviz multires build`)",
       2 };
+  if (!(o.tfError >= 0.0 && o.tfError <= 100.0))
+    throw tvcli::Failure{ "--tf-error " + std::to_string(o.tfError) + " out of range: a percentage in [0, 100]", 2 };
+  if (!(o.tfOpacity >= 0.0) || !std::isfinite(o.tfOpacity))
+    throw tvcli::Failure{ "--tf-opacity must be a finite opacity >= 0", 2 };
+  if (o.measure && o.data.empty())
+    throw tvcli::Failure{ "--measure needs --data (the dataset the model was built from)", 2 };
+  double range[2] = { 0.0, 1.0 };
+  if (auto* sr = vtkDataArray::SafeDownCast(model->GetFieldData()->GetAbstractArray("tvScalarRange")))
+    if (sr->GetNumberOfTuples() >= 2)
+      range[0] = sr->GetTuple1(0), range[1] = sr->GetTuple1(1);
+  vtkSmartPointer<vtkPiecewiseFunction> opacity;
+  vtkSmartPointer<tvDiscontinuousTransferFunction> dtf;
+  if (!o.tf.empty())
+    opacity = readOpacity(readJson(o.tf), o.tf, range[0], range[1], true);
+  if (!o.dtf.empty())
+  {
+    vtkSmartPointer<vtkPiecewiseFunction> own;
+    dtf = readDtf(o.dtf, range[0], range[1], own);
+    if (!own && !opacity)
+      throw tvcli::Failure{ o.dtf + " has no base of its own (\"color\", \"opacity\"): give --tf too", 2 };
+  }
+  vtkSmartPointer<vtkDataSet> data;
+  if (!o.data.empty())
+  {
+    tvcli::ReadOptions r;
+    r.file = o.data;
+    data = tvcli::read(r);
+  }
   vtkNew<tvMultiresExtract> ex;
   ex->SetInputData(model);
   ex->SetError(o.error);
@@ -191,6 +396,15 @@ void runExtract(const ExtractOptions& o)
     ex->SetFocusError(o.focusError);
   }
   ex->SetComputeFaceAdjacency(o.adjacency);
+  if (opacity)
+    ex->SetTransferFunction(opacity);
+  if (dtf)
+    ex->SetDiscontinuousTransferFunction(dtf);
+  ex->SetTransferFunctionError(o.tfError);
+  ex->SetTransferFunctionOpacityThreshold(o.tfOpacity);
+  if (data)
+    ex->SetDataInputData(data);
+  ex->SetMeasureAccuracy(o.measure);
   tvcli::run(ex, "extract");
   vtkUnstructuredGrid* out = ex->GetOutput();
   if (!o.out.empty())
@@ -222,10 +436,31 @@ void runExtract(const ExtractOptions& o)
     s << ", " << 100.0 * ex->GetFocusLevelError() << " % within " << o.focus[3] << " of (" << o.focus[0] << ", "
       << o.focus[1] << ", " << o.focus[2] << ")";
   }
+  if (opacity || dtf)
+  {
+    j["transfer_function"] = o.tf.empty() ? o.dtf : o.tf;
+    if (!o.dtf.empty())
+      j["dtf"] = o.dtf;
+    j["requested_tf_error"] = o.tfError / 100.0;
+    j["tf_error"] = ex->GetTransferFunctionLevelError();
+    j["tf_opacity_threshold"] = o.tfOpacity;
+    j["applied_fragments"] = ex->GetNumberOfAppliedFragments();
+    s << ", " << 100.0 * ex->GetTransferFunctionLevelError() << " % where the transfer function shows the field";
+  }
+  if (data)
+    j["data"] = o.data;
+  if (o.measure)
+  {
+    j["measured_error"] = ex->GetMeasuredError();
+    j["measured_warping"] = ex->GetMeasuredWarping();
+  }
   s << ": "
     << tvcli::humanCount(out->GetNumberOfPoints()) << " vertices, " << tvcli::humanCount(out->GetNumberOfCells())
     << " tetrahedra (of " << tvcli::humanCount(model->GetNumberOfCells()) << " in the model), extracted in "
     << ex->GetExtractSeconds() << " s\n";
+  if (o.measure)
+    s << "measured at every datum of " << o.data << ": error " << 100.0 * ex->GetMeasuredError() << " %, warping "
+      << 100.0 * ex->GetMeasuredWarping() << " %\n";
   if (!o.out.empty())
   {
     j["output"] = o.out;
@@ -261,6 +496,15 @@ void setupMultires(CLI::App& app)
     ->delimiter(',')
     ->expected(4);
   extract->add_option("--focus-error", e->focusError, "accuracy inside the focus sphere, % (default 0.1)");
+  extract->add_option("--tf", e->tf,
+    "transfer function (JSON, as `tetviz render --tf`): accuracy --tf-error where its opacity is non-zero");
+  extract->add_option("--dtf", e->dtf,
+    "discontinuous transfer function (JSON, as `tetviz render --dtf`): its jumps and surfaces count too");
+  extract->add_option("--tf-error", e->tfError, "accuracy where the transfer function shows the field, % (default 0.1)");
+  extract->add_option("--tf-opacity", e->tfOpacity, "opacity above which a scalar counts as shown (default 0)");
+  extract->add_option("--data", e->data,
+    "the dataset the model is applied to: must be the one it was built from (its point arrays go to the output)");
+  extract->add_flag("--measure", e->measure, "measure the output's error and warping at every datum of --data");
   extract->add_flag("--adjacency", e->adjacency,
     "add the face adjacency (cell array tvNeighbors, read off the model's face rings, thesis 6.4)");
   extract->add_option("-o,--output", e->out, "output mesh (.vtu or .vtk)");

@@ -200,6 +200,7 @@ int tvMultiresBuild::RequestData(vtkInformation*, vtkInformationVector** inputVe
   const vtkIdType written = tvMultiresModel::setModel(
     output, model, keep, scalars->GetName() ? scalars->GetName() : "", range[0], range[1], n, this->CompactModel != 0);
   tvKernelBridge::addFieldValue(output->GetFieldData(), "tvSeconds", result.seconds);
+  tvMultiresModel::addString(output->GetFieldData(), "tvDataFingerprint", tvMultiresModel::dataFingerprint(input, scalars));
   this->NumberOfModelTetrahedra = written;
   this->NumberOfSteps = model.numberOfSteps;
   this->Seconds = result.seconds;

@@ -4,9 +4,15 @@
 #include "tvKernelBridgeInternal.h"
 #include "tvMultiresModelInternal.h"
 
+#include "tvDiscontinuousTransferFunction.h"
+
+#include "tetviz/mesh/InputCheck.h"
+#include "tetviz/multires/FieldRangeAcceptance.h"
 #include "tetviz/multires/HistoricalModel.h"
 #include "tetviz/multires/ModelAdjacency.h"
 #include "tetviz/multires/SelectiveRefinement.h"
+#include "tetviz/render/TransferFunction.h"
+#include "tetviz/simplify/Accuracy.h"
 
 #include <vtkCellData.h>
 #include <vtkDataArray.h>
@@ -16,11 +22,14 @@
 #include <vtkInformation.h>
 #include <vtkInformationVector.h>
 #include <vtkObjectFactory.h>
+#include <vtkPiecewiseFunction.h>
+#include <vtkStructuredGrid.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkStringArray.h>
 #include <vtkUnstructuredGrid.h>
 
+#include <array>
 #include <chrono>
 #include <algorithm>
 #include <cmath>
@@ -40,6 +49,9 @@ struct tvMultiresExtract::Cache
   // variable resolution, built on the first focus request
   std::unique_ptr<tetviz::FragmentDag> dag;
   std::unique_ptr<tetviz::SelectiveRefinement> selective;
+  // the model's scalars, for the range acceptance (read on its first request)
+  std::vector<double> scalars;
+  double scalarRange = 0.0;
   // face rings, built on the first adjacency request
   std::unique_ptr<tetviz::ModelFaces> faces;
   std::vector<tetviz::Id> mark, neighbors;
@@ -87,14 +99,113 @@ struct FocusThreshold
     return d2 > r2 ? coarse : crossing;
   }
 };
+
+/// The focus and / or the range acceptance: the smaller threshold.
+struct CombinedThreshold
+{
+  const FocusThreshold* focus;
+  const tetviz::FieldRangeThreshold* range;
+  double operator()(tetviz::Id t) const
+  {
+    const double a = this->focus ? (*this->focus)(t) : HUGE_VAL;
+    return this->range ? std::min(a, (*this->range)(t)) : a;
+  }
+};
+
+/// The kernel opacity of a vtkPiecewiseFunction; `curved` receives the
+/// segments VTK does not interpolate linearly (midpoint / sharpness not 0.5 /
+/// 0): their end nodes' abscissae and the larger opacity.
+tetviz::TransferFunction kernelOpacity(
+  vtkPiecewiseFunction* f, std::vector<std::array<double, 3>>& curved)
+{
+  tetviz::TransferFunction tf;
+  const int n = f->GetSize();
+  double prev[4] = { 0, 0, 0.5, 0 };
+  for (int i = 0; i < n; ++i)
+  {
+    double v[4];
+    f->GetNodeValue(i, v);
+    tf.addOpacity(v[0], std::max(v[1], 0.0));
+    if (i > 0 && (prev[2] != 0.5 || prev[3] != 0.0))
+    {
+      curved.push_back({ prev[0], v[0], std::max(prev[1], v[1]) });
+    }
+    std::copy(v, v + 4, prev);
+  }
+  if (n > 0)
+  {
+    double v[4];
+    f->GetNodeValue(0, v);
+    tf.addColor(v[0], 1.0, 1.0, 1.0); // a base needs a colour; the acceptance reads only the opacity
+  }
+  tf.setClamping(f->GetClamping() != 0);
+  return tf;
+}
 } // namespace
 
 tvMultiresExtract::tvMultiresExtract()
   : State(new Cache)
 {
+  this->SetNumberOfInputPorts(2);
 }
 
-tvMultiresExtract::~tvMultiresExtract() = default;
+tvMultiresExtract::~tvMultiresExtract()
+{
+  this->SetTransferFunction(nullptr);
+  this->SetDiscontinuousTransferFunction(nullptr);
+}
+
+void tvMultiresExtract::SetTransferFunction(vtkPiecewiseFunction* f)
+{
+  if (this->TransferFunction == f)
+  {
+    return;
+  }
+  if (this->TransferFunction)
+  {
+    this->TransferFunction->UnRegister(this);
+  }
+  this->TransferFunction = f;
+  if (f)
+  {
+    f->Register(this);
+    this->TransferFunctionAcceptance = 1;
+  }
+  this->Modified();
+}
+
+void tvMultiresExtract::SetDiscontinuousTransferFunction(tvDiscontinuousTransferFunction* f)
+{
+  if (this->DiscontinuousTransferFunction == f)
+  {
+    return;
+  }
+  if (this->DiscontinuousTransferFunction)
+  {
+    this->DiscontinuousTransferFunction->UnRegister(this);
+  }
+  this->DiscontinuousTransferFunction = f;
+  if (f)
+  {
+    f->Register(this);
+    this->TransferFunctionAcceptance = 1;
+  }
+  this->Modified();
+}
+
+vtkMTimeType tvMultiresExtract::GetMTime()
+{
+  vtkMTimeType t = this->Superclass::GetMTime();
+  if (this->TransferFunction)
+  {
+    t = std::max(t, this->TransferFunction->GetMTime());
+  }
+  if (this->DiscontinuousTransferFunction)
+  {
+    t = std::max(t, this->DiscontinuousTransferFunction->GetMTime());
+  }
+  return t;
+}
 
 void tvMultiresExtract::PrintSelf(ostream& os, vtkIndent indent)
 {
@@ -104,6 +215,9 @@ void tvMultiresExtract::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Focus: " << (this->Focus ? "on" : "off") << " center (" << this->FocusCenter[0] << ", "
      << this->FocusCenter[1] << ", " << this->FocusCenter[2] << ") radius " << this->FocusRadius << " error "
      << this->FocusError << " %\n";
+  os << indent << "TransferFunctionAcceptance: " << (this->TransferFunctionAcceptance ? "on" : "off") << " error "
+     << this->TransferFunctionError << " % opacity threshold " << this->TransferFunctionOpacityThreshold << "\n";
+  os << indent << "MeasureAccuracy: " << (this->MeasureAccuracy ? "on" : "off") << "\n";
 }
 
 void tvMultiresExtract::SetFocusRadius(double r)
@@ -116,8 +230,14 @@ void tvMultiresExtract::SetFocusRadius(double r)
   }
 }
 
-int tvMultiresExtract::FillInputPortInformation(int, vtkInformation* info)
+int tvMultiresExtract::FillInputPortInformation(int port, vtkInformation* info)
 {
+  if (port == 1)
+  {
+    info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkDataSet");
+    info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
+    return 1;
+  }
   info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkUnstructuredGrid");
   return 1;
 }
@@ -127,12 +247,42 @@ int tvMultiresExtract::RequestData(
 {
   vtkUnstructuredGrid* input = vtkUnstructuredGrid::GetData(inputVector[0]);
   vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outputVector);
-  this->LevelError = this->FocusLevelError = this->ExtractSeconds = this->AdjacencySeconds = 0.0;
+  this->LevelError = this->FocusLevelError = this->TransferFunctionLevelError = this->ExtractSeconds = this->AdjacencySeconds = 0.0;
   this->NumberOfAppliedFragments = 0;
   this->NumberOfOutputTetrahedra = this->NumberOfOutputVertices = 0;
+  this->MeasuredError = this->MeasuredWarping = -1.0;
   if (!input || !output)
   {
     vtkErrorMacro("tvMultiresExtract: no input");
+    return 0;
+  }
+  vtkDataSet* data =
+    inputVector[1]->GetNumberOfInformationObjects() > 0 ? vtkDataSet::GetData(inputVector[1]) : nullptr;
+  const bool range =
+    this->TransferFunctionAcceptance && (this->TransferFunction || this->DiscontinuousTransferFunction);
+  if (range)
+  {
+    if (!(this->TransferFunctionError >= 0.0 && this->TransferFunctionError <= 100.0))
+    {
+      vtkErrorMacro("tvMultiresExtract: transfer-function accuracy " << this->TransferFunctionError
+                                                                     << " % out of range [0, 100]");
+      return 0;
+    }
+    if (!(this->TransferFunctionOpacityThreshold >= 0.0) || !std::isfinite(this->TransferFunctionOpacityThreshold))
+    {
+      vtkErrorMacro("tvMultiresExtract: transfer-function opacity threshold "
+        << this->TransferFunctionOpacityThreshold << " must be finite and >= 0");
+      return 0;
+    }
+    if (this->TransferFunction && this->TransferFunction->GetSize() == 0)
+    {
+      vtkErrorMacro("tvMultiresExtract: the transfer function has no node");
+      return 0;
+    }
+  }
+  if (this->MeasureAccuracy && !data)
+  {
+    vtkErrorMacro("tvMultiresExtract: MeasureAccuracy needs the data the model was built from (SetDataConnection)");
     return 0;
   }
   if (!(this->Error >= 0.0 && this->Error <= 100.0))
@@ -169,6 +319,15 @@ int tvMultiresExtract::RequestData(
     // An empty piece (a rank without data under MPI): an empty output, no error.
     return 1;
   }
+  if (data)
+  {
+    const std::string mismatch = tvMultiresModel::checkData(input, data);
+    if (!mismatch.empty())
+    {
+      vtkErrorMacro("tvMultiresExtract: " << tetviz::kInputErrorPrefix << mismatch);
+      return 0;
+    }
+  }
   Cache& c = *this->State;
   vtkDataArray* born = input->GetCellData()->GetArray("tvBorn");
   vtkDataArray* dies = input->GetCellData()->GetArray("tvDies");
@@ -181,6 +340,7 @@ int tvMultiresExtract::RequestData(
     c.selective.reset();
     c.dag.reset();
     c.faces.reset();
+    c.scalars.clear();
     const vtkIdType nc = input->GetNumberOfCells();
     std::vector<double> b(static_cast<std::size_t>(nc)), d(static_cast<std::size_t>(nc));
     if (born && dies && born->GetNumberOfTuples() == nc && dies->GetNumberOfTuples() == nc)
@@ -241,13 +401,14 @@ int tvMultiresExtract::RequestData(
     ++this->NumberOfSearchStructureBuilds;
   }
 
-  if (this->Focus && !c.dag)
+  if ((this->Focus || range) && !c.dag)
   {
     tvMultiresModel::History h;
     const std::string missing = tvMultiresModel::readHistory(input, h);
     if (!missing.empty())
     {
-      vtkErrorMacro("tvMultiresExtract: a focus extraction needs the model's history: " << missing);
+      vtkErrorMacro("tvMultiresExtract: a focus or transfer-function extraction needs the model's history: "
+        << missing);
       return 0;
     }
     const auto status = tvKernelBridge::runKernel(this, "tvMultiresExtract", [&]() {
@@ -278,14 +439,79 @@ int tvMultiresExtract::RequestData(
     ++this->NumberOfSearchStructureBuilds;
   }
 
+  tetviz::ScalarRangeSet important;
+  if (range)
+  {
+    if (c.scalars.empty())
+    {
+      const std::string name = tvMultiresModel::stringValue(input, "tvScalarArray");
+      vtkDataArray* a =
+        name.empty() ? input->GetPointData()->GetScalars() : input->GetPointData()->GetArray(name.c_str());
+      if (!a || a->GetNumberOfTuples() != input->GetNumberOfPoints())
+      {
+        vtkErrorMacro("tvMultiresExtract: the model has no point array '"
+          << name << "' (its scalars) for the transfer-function acceptance");
+        return 0;
+      }
+      c.scalars.resize(static_cast<std::size_t>(a->GetNumberOfTuples()));
+      for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i)
+      {
+        c.scalars[i] = a->GetComponent(i, 0);
+      }
+      c.scalarRange = tvMultiresModel::fieldValue(input, "tvRange", 0.0);
+      if (!(c.scalarRange > 0.0))
+      {
+        double r[2];
+        a->GetRange(r, 0);
+        c.scalarRange = r[1] - r[0];
+      }
+    }
+    try
+    {
+      std::vector<std::array<double, 3>> curved;
+      tetviz::TransferFunction opacity;
+      if (this->TransferFunction)
+      {
+        opacity = kernelOpacity(this->TransferFunction, curved);
+      }
+      const double thr = this->TransferFunctionOpacityThreshold;
+      if (this->DiscontinuousTransferFunction)
+      {
+        important = tetviz::visibleRanges(this->DiscontinuousTransferFunction->GetKernelFunction(
+                                            this->TransferFunction ? &opacity : nullptr, tetviz::OpacityModel::Attenuation),
+          thr);
+      }
+      else
+      {
+        important = tetviz::visibleRanges(opacity, thr);
+      }
+      for (const auto& seg : curved)
+      {
+        if (seg[2] > thr)
+        {
+          important.add(seg[0], seg[1]); // not linear there: the whole segment
+        }
+      }
+    }
+    catch (const tetviz::Error& e)
+    {
+      vtkErrorMacro("tvMultiresExtract: transfer function: " << e.what());
+      return 0;
+    }
+  }
+
   const auto start = std::chrono::steady_clock::now();
   double mu = this->Error / 100.0;
   double focusMu = this->FocusError / 100.0;
-  if (this->Focus)
+  double rangeMu = this->TransferFunctionError / 100.0;
+  if (this->Focus || range)
   {
-    FocusThreshold thr{ &c.bridge.view.points, &c.bridge.view.tets,
+    FocusThreshold focus{ &c.bridge.view.points, &c.bridge.view.tets,
       { this->FocusCenter[0], this->FocusCenter[1], this->FocusCenter[2] }, this->FocusRadius * this->FocusRadius,
       focusMu, mu, std::min(focusMu, mu) };
+    tetviz::FieldRangeThreshold byRange{ c.dag.get(), &c.bridge.view.tets, c.scalars.data(), c.scalarRange, &important,
+      rangeMu, mu };
+    const CombinedThreshold thr{ this->Focus ? &focus : nullptr, range ? &byRange : nullptr };
     double raise = 0.0;
     const auto status = tvKernelBridge::runKernel(this, "tvMultiresExtract", [&]() {
       if (this->MaximumNumberOfTets > 0)
@@ -303,6 +529,7 @@ int tvMultiresExtract::RequestData(
     }
     mu = std::max(mu, raise);
     focusMu = std::max(focusMu, raise);
+    rangeMu = std::max(rangeMu, raise);
     this->NumberOfAppliedFragments = c.selective->appliedFragments();
   }
   else
@@ -350,7 +577,27 @@ int tvMultiresExtract::RequestData(
     vtkDataArray::SafeDownCast(tvKernelBridge::copyTuples(input->GetPoints()->GetData(), c.used.data(), nu)));
   output->SetPoints(points);
   tvKernelBridge::setTets(output, c.tets);
-  tvKernelBridge::gatherAttributes(input->GetPointData(), output->GetPointData(), c.used.data(), nu);
+  std::vector<tetviz::Id> dataIds;
+  if (data)
+  {
+    // model point -> data point: tvInputPoint (a streamed model), else the same id
+    vtkDataArray* inputPoint = input->GetPointData()->GetArray("tvInputPoint");
+    dataIds.resize(c.used.size());
+    for (std::size_t i = 0; i < c.used.size(); ++i)
+    {
+      dataIds[i] = inputPoint ? static_cast<tetviz::Id>(inputPoint->GetComponent(c.used[i], 0)) : c.used[i];
+      if (dataIds[i] < 0 || dataIds[i] >= data->GetNumberOfPoints())
+      {
+        vtkErrorMacro("tvMultiresExtract: the model's tvInputPoint " << dataIds[i] << " is not a point of the data");
+        return 0;
+      }
+    }
+    tvKernelBridge::gatherAttributes(data->GetPointData(), output->GetPointData(), dataIds.data(), nu);
+  }
+  else
+  {
+    tvKernelBridge::gatherAttributes(input->GetPointData(), output->GetPointData(), c.used.data(), nu);
+  }
   output->GetPointData()->AddArray(tvKernelBridge::newIdArray("tvModelPoint", c.used.data(), nu));
   if (this->ComputeFaceAdjacency)
   {
@@ -367,12 +614,55 @@ int tvMultiresExtract::RequestData(
   }
   this->ExtractSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   vtkFieldData* fd = output->GetFieldData();
+  if (this->MeasureAccuracy)
+  {
+    // the output's tets over data point ids, every datum located in them
+    std::vector<std::array<tetviz::Id, 4>> tets(k);
+    for (std::size_t i = 0; i < k; ++i)
+    {
+      for (int j = 0; j < 4; ++j)
+      {
+        tets[i][j] = dataIds[static_cast<std::size_t>(c.tets[4 * i + j])];
+      }
+    }
+    const std::string name = tvMultiresModel::stringValue(input, "tvScalarArray");
+    vtkDataArray* a = name.empty() ? data->GetPointData()->GetScalars() : data->GetPointData()->GetArray(name.c_str());
+    std::array<tetviz::Id, 3> dims{ { 0, 0, 0 } };
+    if (auto* sg = vtkStructuredGrid::SafeDownCast(data))
+    {
+      int d[3];
+      sg->GetDimensions(d);
+      dims = { { d[0], d[1], d[2] } };
+    }
+    tetviz::PointsView dataPoints;
+    tetviz::ScalarView dataScalars;
+    std::vector<double> pointBuffer, scalarBuffer;
+    tetviz::AccuracyReport report;
+    const auto status = tvKernelBridge::runKernel(this, "tvMultiresExtract", [&]() {
+      tvKernelBridge::viewDataSetPoints(data, dataPoints, pointBuffer);
+      tvKernelBridge::viewScalars(a, 0, dataScalars, scalarBuffer);
+      report = tetviz::measureAccuracy(dataPoints, dataScalars, tets, dims);
+    });
+    if (status != tvKernelBridge::KernelStatus::Ok)
+    {
+      return 0;
+    }
+    this->MeasuredError = report.maxError;
+    this->MeasuredWarping = report.maxWarping;
+    tvKernelBridge::addFieldValue(fd, "tvMeasuredError", report.maxError);
+    tvKernelBridge::addFieldValue(fd, "tvMeasuredWarping", report.maxWarping);
+  }
   tvKernelBridge::addFieldValue(fd, "tvError", mu);
   tvKernelBridge::addFieldValue(fd, "tvErrorPercent", 100.0 * mu);
   if (this->Focus)
   {
     tvKernelBridge::addFieldValue(fd, "tvFocusError", focusMu);
   }
+  if (range)
+  {
+    tvKernelBridge::addFieldValue(fd, "tvTransferFunctionError", rangeMu);
+  }
+  this->TransferFunctionLevelError = range ? rangeMu : 0.0;
   tvKernelBridge::addFieldValue(fd, "tvNumberOfVertices", static_cast<double>(nu));
   tvKernelBridge::addFieldValue(fd, "tvNumberOfTetrahedra", static_cast<double>(k));
   this->LevelError = mu;

@@ -31,6 +31,32 @@
  * tree is. A focus extraction needs the model's tvCreatedBy, tvDestroyedBy
  * and tvStepAccuracy arrays (tvMultiresBuild writes them).
  *
+ * Range-based acceptance (thesis 6.5): with a transfer function
+ * (SetTransferFunction: a vtkPiecewiseFunction, the volume property's scalar
+ * opacity; and/or SetDiscontinuousTransferFunction) the accuracy is
+ * TransferFunctionError where the function shows the field, Error elsewhere:
+ * the important scalars are those of opacity above
+ * TransferFunctionOpacityThreshold (default 0: any non-zero opacity) and the
+ * C0 discontinuities of a DTF (its jumps and surfaces); a tet gets the fine
+ * accuracy when the values of the data it holds (its vertex scalars widened
+ * by its error bound) meet them (tetviz::FieldRangeThreshold). So every
+ * datum of a visible value is within TransferFunctionError, every other
+ * within Error, and the mesh is conforming (the same selective refinement as
+ * the focus). The function is over the model's scalars (tvScalarArray). With
+ * a focus too, each tet has the smaller of the two thresholds. A DTF without
+ * a base of its own uses the piecewise function as its base (then both are
+ * needed).
+ *
+ * The data (optional second input, SetDataConnection / SetDataInputData):
+ * the dataset the model is applied to. It must be the one the model was
+ * built from (same point count, the model's scalar array, and the same points
+ * and scalars as the model's tvDataFingerprint, when it has one), else the
+ * execution fails with one error saying what differs. With it, the output's
+ * point arrays are the data's (gathered through tvModelPoint, or
+ * tvInputPoint for a streamed model), and MeasureAccuracy measures the
+ * output against every datum (tetviz::measureAccuracy; field data
+ * tvMeasuredError, tvMeasuredWarping).
+ *
  * Face adjacency (thesis 6.4): with ComputeFaceAdjacency on, the output has
  * the cell array tvNeighbors (4 components, vtkIdType): across face f of
  * cell c (the face opposite its point f), the output cell sharing it, or -1
@@ -40,7 +66,7 @@
  *
  * Field data of the output: tvError (the accuracy of the level, fraction;
  * outside the focus for a focus extraction), tvErrorPercent, tvFocusError
- * (focus extractions), tvNumberOfVertices, tvNumberOfTetrahedra.
+ * (focus extractions), tvTransferFunctionError (range acceptance), tvNumberOfVertices, tvNumberOfTetrahedra.
  *
  * An empty input (no points, no cells: a rank without data in a distributed
  * pipeline) gives an empty output without an error.
@@ -52,6 +78,9 @@
 #include <vtkUnstructuredGridAlgorithm.h>
 
 #include <memory>
+
+class tvDiscontinuousTransferFunction;
+class vtkPiecewiseFunction;
 
 class TVFILTERSMULTIRES_EXPORT tvMultiresExtract : public vtkUnstructuredGridAlgorithm
 {
@@ -95,6 +124,41 @@ public:
   ///@}
 
   ///@{
+  /// Range-based acceptance: the transfer function (opacity) and/or a DTF,
+  /// the accuracy where they show the field (percent, [0, 100], default 0.1)
+  /// and the opacity above which a scalar counts as shown (default 0).
+  /// Setting a function turns the acceptance on (TransferFunctionAcceptanceOff:
+  /// off again; with both functions null it is off).
+  virtual void SetTransferFunction(vtkPiecewiseFunction* f);
+  vtkGetObjectMacro(TransferFunction, vtkPiecewiseFunction);
+  virtual void SetDiscontinuousTransferFunction(tvDiscontinuousTransferFunction* f);
+  vtkGetObjectMacro(DiscontinuousTransferFunction, tvDiscontinuousTransferFunction);
+  vtkSetMacro(TransferFunctionError, double);
+  vtkGetMacro(TransferFunctionError, double);
+  vtkSetMacro(TransferFunctionOpacityThreshold, double);
+  vtkGetMacro(TransferFunctionOpacityThreshold, double);
+  vtkSetMacro(TransferFunctionAcceptance, vtkTypeBool);
+  vtkGetMacro(TransferFunctionAcceptance, vtkTypeBool);
+  vtkBooleanMacro(TransferFunctionAcceptance, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /// The data the model is applied to (optional input port 1).
+  void SetDataConnection(vtkAlgorithmOutput* output) { this->SetInputConnection(1, output); }
+  void SetDataInputData(vtkDataObject* data) { this->SetInputData(1, data); }
+  /// Measure the output's error and warping at every datum (needs the data).
+  /// Default off.
+  vtkSetMacro(MeasureAccuracy, vtkTypeBool);
+  vtkGetMacro(MeasureAccuracy, vtkTypeBool);
+  vtkBooleanMacro(MeasureAccuracy, vtkTypeBool);
+  /// The measured accuracy of the last execution (fractions; -1: not measured).
+  double GetMeasuredError() const { return this->MeasuredError; }
+  double GetMeasuredWarping() const { return this->MeasuredWarping; }
+  ///@}
+
+  vtkMTimeType GetMTime() override;
+
+  ///@{
   /// Output the face adjacency (tvNeighbors). Default off.
   vtkSetMacro(ComputeFaceAdjacency, vtkTypeBool);
   vtkGetMacro(ComputeFaceAdjacency, vtkTypeBool);
@@ -107,6 +171,7 @@ public:
   /// structure was built so far.
   double GetLevelError() const { return this->LevelError; }
   double GetFocusLevelError() const { return this->FocusLevelError; }
+  double GetTransferFunctionLevelError() const { return this->TransferFunctionLevelError; }
   vtkIdType GetNumberOfAppliedFragments() const { return this->NumberOfAppliedFragments; }
   vtkIdType GetNumberOfOutputTetrahedra() const { return this->NumberOfOutputTetrahedra; }
   vtkIdType GetNumberOfOutputVertices() const { return this->NumberOfOutputVertices; }
@@ -131,6 +196,7 @@ protected:
   vtkTypeBool Focus = 0;
   double LevelError = 0.0;
   double FocusLevelError = 0.0;
+  double TransferFunctionLevelError = 0.0;
   vtkIdType NumberOfAppliedFragments = 0;
   vtkIdType NumberOfOutputTetrahedra = 0;
   vtkIdType NumberOfOutputVertices = 0;
@@ -138,6 +204,14 @@ protected:
   double AdjacencySeconds = 0.0;
   vtkTypeBool ComputeFaceAdjacency = 0;
   int NumberOfSearchStructureBuilds = 0;
+  vtkPiecewiseFunction* TransferFunction = nullptr;
+  tvDiscontinuousTransferFunction* DiscontinuousTransferFunction = nullptr;
+  double TransferFunctionError = 0.1;
+  double TransferFunctionOpacityThreshold = 0.0;
+  vtkTypeBool TransferFunctionAcceptance = 0;
+  vtkTypeBool MeasureAccuracy = 0;
+  double MeasuredError = -1.0;
+  double MeasuredWarping = -1.0;
 
 private:
   tvMultiresExtract(const tvMultiresExtract&) = delete;

@@ -14,10 +14,15 @@
 #include <vtkFieldData.h>
 #include <vtkIdTypeArray.h>
 #include <vtkIntArray.h>
+#include <vtkPointData.h>
 #include <vtkStringArray.h>
 #include <vtkUnstructuredGrid.h>
 
 #include <cfloat>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -155,6 +160,83 @@ inline double fieldValue(vtkUnstructuredGrid* g, const char* name, double fallba
 {
   vtkDataArray* a = vtkDataArray::SafeDownCast(g->GetFieldData()->GetAbstractArray(name));
   return a && a->GetNumberOfTuples() > 0 ? a->GetComponent(0, 0) : fallback;
+}
+
+inline std::string stringValue(vtkDataSet* g, const char* name)
+{
+  auto* a = vtkStringArray::SafeDownCast(g->GetFieldData()->GetAbstractArray(name));
+  return a && a->GetNumberOfValues() > 0 ? a->GetValue(0) : std::string();
+}
+
+/// The fingerprint of the data a model is built from (tvDataFingerprint):
+/// 64-bit FNV-1a over every point's coordinates and then every scalar
+/// (component 0), as doubles in point order; 16 hex digits.
+inline std::string dataFingerprint(vtkDataSet* data, vtkDataArray* scalars)
+{
+  std::uint64_t h = 14695981039346656037ull;
+  auto mix = [&h](double v) {
+    if (v == 0.0)
+      v = 0.0; // -0 and +0 alike
+    unsigned char b[sizeof(double)];
+    std::memcpy(b, &v, sizeof(double));
+    for (unsigned char c : b)
+    {
+      h ^= c;
+      h *= 1099511628211ull;
+    }
+  };
+  const vtkIdType n = data->GetNumberOfPoints();
+  double x[3];
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    data->GetPoint(i, x);
+    mix(x[0]);
+    mix(x[1]);
+    mix(x[2]);
+  }
+  for (vtkIdType i = 0; scalars && i < scalars->GetNumberOfTuples(); ++i)
+  {
+    mix(scalars->GetComponent(i, 0));
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
+/// Whether `data` is the dataset `model` was built from: its point count,
+/// the model's scalar array (tvScalarArray) and, when the model has one, its
+/// fingerprint (points and scalars). Empty: it is; else why not (one line).
+inline std::string checkData(vtkUnstructuredGrid* model, vtkDataSet* data)
+{
+  std::ostringstream e;
+  const double n = fieldValue(model, "tvNumberOfInputPoints", -1.0);
+  if (n >= 0 && static_cast<double>(data->GetNumberOfPoints()) != n)
+  {
+    e << "the model was built from other data than the one it is applied to: the model's data had " << n
+      << " points, this one has " << data->GetNumberOfPoints();
+    return e.str();
+  }
+  const std::string name = stringValue(model, "tvScalarArray");
+  vtkDataArray* scalars = name.empty() ? data->GetPointData()->GetScalars() : data->GetPointData()->GetArray(name.c_str());
+  if (!scalars || scalars->GetNumberOfTuples() != data->GetNumberOfPoints())
+  {
+    e << "the model was built from other data than the one it is applied to: the data has no point array '" << name
+      << "' (the scalars the model was built on)";
+    return e.str();
+  }
+  const std::string stored = stringValue(model, "tvDataFingerprint");
+  if (!stored.empty())
+  {
+    const std::string here = dataFingerprint(data, scalars);
+    if (here != stored)
+    {
+      e << "the model was built from other data than the one it is applied to: same point count (" 
+        << data->GetNumberOfPoints() << ") but other points or '" << name << "' values (fingerprint " << here
+        << ", the model's " << stored << ")";
+      return e.str();
+    }
+  }
+  return std::string();
 }
 } // namespace tvMultiresModel
 

@@ -63,6 +63,10 @@ int tvMultiresModelReader::RequestData(vtkInformation*, vtkInformationVector**, 
   }
   tvMultiresModel::setModel(output, s.model, {}, scalars->GetName(), lo, hi, s.info.numberOfInputPoints);
   vtkFieldData* fd = output->GetFieldData();
+  if (!s.info.dataFingerprint.empty())
+  {
+    tvMultiresModel::addString(fd, "tvDataFingerprint", s.info.dataFingerprint);
+  }
   tvKernelBridge::addFieldValue(fd, "tvStreamComplete", s.complete ? 1.0 : 0.0);
   tvKernelBridge::addFieldValue(fd, "tvStreamFragments", static_cast<double>(s.fragmentsRead));
   tvKernelBridge::addFieldValue(fd, "tvStreamFragmentsInFile", static_cast<double>(s.fragmentsInFile));

@@ -85,6 +85,7 @@ void tvMultiresModelWriter::WriteData()
   info.numberOfInputPoints = static_cast<tetviz::Id>(
     tvMultiresModel::fieldValue(input, "tvNumberOfInputPoints", static_cast<double>(input->GetNumberOfPoints())));
   info.scalarName = scalarName.empty() && scalars->GetName() ? scalars->GetName() : scalarName;
+  info.dataFingerprint = tvMultiresModel::stringValue(input, "tvDataFingerprint");
   const std::string temp = this->FileName + ".tmp-tvstream";
   try
   {

@@ -35,7 +35,7 @@ foreach(_c IN ITEMS refine decimate bluntfin errors)
 endforeach()
 
 # tetviz multires (issue 13)
-foreach(_c IN ITEMS refine decimate focus stream errors)
+foreach(_c IN ITEMS refine decimate focus stream errors tf data)
   add_test(NAME cli.multires.${_c} COMMAND /usr/bin/python3 "${CMAKE_CURRENT_SOURCE_DIR}/test_multires.py" $<TARGET_FILE:tetviz> ${_c})
   set_tests_properties(cli.multires.${_c} PROPERTIES SKIP_RETURN_CODE 77
     ENVIRONMENT "TETVIZ_DEFAULT_DATA_DIR=${TETVIZ_DATA_DIR};TETVIZ_EMBEDDED_DATA_DIR=${CMAKE_SOURCE_DIR}/Data")

@@ -136,6 +136,56 @@ with tempfile.TemporaryDirectory() as tmp:
         c, so, se = run("multires", "build", C60, "-o", model, "--method", "nope")  # the option parser
         check(c == 2 and "--method" in se, f"--method nope exited {c}: {se.strip()}")
         print("PASS")
+    elif CASE == "tf":
+        # range-based acceptance: fine (0.5 %) where a relative opacity band
+        # shows the field, 4 % elsewhere; a DTF surface adds fine tets
+        jrun("multires", "build", C60, "-o", model, "--limit", "0.5")
+        fine = jrun("multires", "extract", model, "--error", "0.5")["tetrahedra"]
+        coarse = jrun("multires", "extract", model, "--error", "4")["tetrahedra"]
+        band = os.path.join(tmp, "band.json")
+        with open(band, "w") as f:
+            json.dump({"scale": "relative", "color": [[0, 1, 1, 1], [1, 1, 0, 0]],
+                       "opacity": [[0, 0], [0.4, 0], [0.5, 0.8], [0.6, 0]]}, f)
+        iso = os.path.join(tmp, "iso.json")
+        with open(iso, "w") as f:
+            json.dump({"scale": "relative", "isosurfaces": [{"x": 0.2, "color": [1, 1, 1, 0.6]}]}, f)
+        out = os.path.join(tmp, "tf.vtu")
+        x = jrun("multires", "extract", model, "--error", "4", "--tf", band, "--tf-error", "0.5", "-o", out,
+                 "--data", C60, "--measure")
+        check(coarse < x["tetrahedra"] < fine, f"tf {x['tetrahedra']} tets, uniform 4 %: {coarse}, 0.5 %: {fine}")
+        check(x["tf_error"] == 0.005 and x["error"] == 0.04, f"accuracies {x}")
+        check(0 < x["measured_error"] <= 0.04 and x["measured_warping"] <= 0.04, f"measured {x}")
+        d = jrun("multires", "extract", model, "--error", "4", "--tf", band, "--dtf", iso, "--tf-error", "0.5")
+        check(x["tetrahedra"] < d["tetrahedra"] < fine, f"with the surface {d['tetrahedra']} tets, band {x}")
+        # a ParaView preset with its opacity points works as well
+        preset = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))),
+                              "Examples", "TransferFunctions", "paraview-cool-to-warm.json")
+        p = jrun("multires", "extract", model, "--error", "4", "--tf", preset, "--tf-error", "0.5")
+        check(coarse <= p["tetrahedra"] <= fine, f"preset {p}")
+        se = one_error_line(("multires", "extract", model, "--tf", band, "--tf-error", "101"), 2)
+        check("--tf-error" in se, se)
+        se = one_error_line(("multires", "extract", model, "--dtf", iso), 2)
+        check("give --tf too" in se, se)
+        one_error_line(("multires", "extract", model, "--tf", os.path.join(tmp, "missing.json")), 3)
+        print("PASS", coarse, x["tetrahedra"], d["tetrahedra"], fine)
+    elif CASE == "data":
+        # the model applied to its own data (also converted, and from a stream):
+        # fine; to other data: one clear error
+        stream = os.path.join(tmp, "model.tvstream")
+        jrun("multires", "build", C60, "-o", model, "--limit", "1")
+        jrun("multires", "build", C60, "-o", stream, "--limit", "1")
+        copy = os.path.join(tmp, "c60.vtu")
+        jrun("convert", C60, copy)
+        for m in (model, stream):
+            for d in (C60, copy):
+                x = jrun("multires", "extract", m, "--error", "2", "--data", d, "--measure")
+                check(0 < x["measured_error"] <= 0.02 and x["measured_warping"] <= 0.02, f"{m} on {d}: {x}")
+            other = os.path.join(EMBEDDED, "sphere_field.vti")
+            se = one_error_line(("multires", "extract", m, "--data", other), 2)
+            check("built from other data than the one it is applied to" in se, se)
+        se = one_error_line(("multires", "extract", model, "--measure"), 2)
+        check("--measure needs --data" in se, se)
+        print("PASS")
     else:
         print("unknown case", CASE)
         sys.exit(1)

@@ -17,7 +17,7 @@ namespace tetviz
 namespace
 {
 constexpr char kMagic[8] = { 'T', 'V', 'M', 'R', 'S', 'T', 'R', '1' };
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2; // 2: the data fingerprint after the scalar name (1: none)
 constexpr std::uint32_t kEnd = 0xFFFFFFFFu;
 constexpr std::uint32_t kMaxRecord = 0x7FFFFFFFu;
 
@@ -194,6 +194,8 @@ std::size_t writeModelStream(std::ostream& out, const PointsView& points, const 
   header.put<std::int64_t>(nf);
   header.put<std::uint32_t>(static_cast<std::uint32_t>(info.scalarName.size()));
   header.bytes.append(info.scalarName);
+  header.put<std::uint32_t>(static_cast<std::uint32_t>(info.dataFingerprint.size()));
+  header.bytes.append(info.dataFingerprint);
   emit(out, header, written);
 
   // Adds the vertices of tet t not yet streamed, then t's corners.
@@ -282,7 +284,7 @@ StreamedModel readModelStream(std::istream& in)
   {
     Cursor c{ payload, 0, offset };
     const std::uint32_t version = c.get<std::uint32_t>();
-    if (version != kVersion)
+    if (version != 1 && version != kVersion)
     {
       throw InputError("multires stream: version " + std::to_string(version) + " (this reader knows " +
         std::to_string(kVersion) + ")");
@@ -299,6 +301,16 @@ StreamedModel readModelStream(std::istream& in)
       c.fail("scalar name runs past the header");
     }
     s.info.scalarName = payload.substr(c.at, len);
+    c.at += len;
+    if (version >= 2)
+    {
+      const std::uint32_t flen = c.get<std::uint32_t>();
+      if (c.at + flen > payload.size())
+      {
+        c.fail("data fingerprint runs past the header");
+      }
+      s.info.dataFingerprint = payload.substr(c.at, flen);
+    }
   }
   offset += 8 + payload.size();
 

@@ -28,6 +28,9 @@ struct ModelStreamInfo
   double diagonal = 0.0;
   Id numberOfInputPoints = 0; ///< of the dataset the model was built from
   std::string scalarName;
+  /// The data the model was built from (tvMultiresBuild's tvDataFingerprint;
+  /// empty: unknown, as in a version-1 stream).
+  std::string dataFingerprint;
 };
 
 /// Writes the model (points, their scalars, its tets over point ids, the DAG
