@@ -418,6 +418,8 @@ void runExtract(const ExtractOptions& o)
   j["tetrahedra"] = out->GetNumberOfCells();
   j["model_tetrahedra"] = model->GetNumberOfCells();
   j["extract_seconds"] = ex->GetExtractSeconds();
+  if (ex->GetSelectionSeconds() > 0)
+    j["selection_seconds"] = ex->GetSelectionSeconds();
   if (o.adjacency)
     j["adjacency_seconds"] = ex->GetAdjacencySeconds();
   if (fragments >= 0)

@@ -247,7 +247,7 @@ int tvMultiresExtract::RequestData(
 {
   vtkUnstructuredGrid* input = vtkUnstructuredGrid::GetData(inputVector[0]);
   vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outputVector);
-  this->LevelError = this->FocusLevelError = this->TransferFunctionLevelError = this->ExtractSeconds = this->AdjacencySeconds = 0.0;
+  this->LevelError = this->FocusLevelError = this->TransferFunctionLevelError = this->SelectionSeconds = this->ExtractSeconds = this->AdjacencySeconds = 0.0;
   this->NumberOfAppliedFragments = 0;
   this->NumberOfOutputTetrahedra = this->NumberOfOutputVertices = 0;
   this->MeasuredError = this->MeasuredWarping = -1.0;
@@ -512,21 +512,33 @@ int tvMultiresExtract::RequestData(
     tetviz::FieldRangeThreshold byRange{ c.dag.get(), &c.bridge.view.tets, c.scalars.data(), c.scalarRange, &important,
       rangeMu, mu };
     const CombinedThreshold thr{ this->Focus ? &focus : nullptr, range ? &byRange : nullptr };
+    // every threshold lies in [lowest, highest]: the tets outside need no geometry
+    double lowest = mu, highest = mu;
+    if (this->Focus)
+    {
+      lowest = std::min(lowest, focusMu);
+      highest = std::max(highest, focusMu);
+    }
+    if (range)
+    {
+      lowest = std::min(lowest, std::min(rangeMu, mu));
+    }
     double raise = 0.0;
     const auto status = tvKernelBridge::runKernel(this, "tvMultiresExtract", [&]() {
       if (this->MaximumNumberOfTets > 0)
       {
-        raise = c.selective->extractWithin(thr, this->MaximumNumberOfTets, c.ids);
+        raise = c.selective->extractWithin(thr, this->MaximumNumberOfTets, c.ids, lowest, highest);
       }
       else
       {
-        c.selective->extract(thr, c.ids);
+        c.selective->extract(thr, c.ids, lowest, highest);
       }
     });
     if (status != tvKernelBridge::KernelStatus::Ok)
     {
       return 0;
     }
+    this->SelectionSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     mu = std::max(mu, raise);
     focusMu = std::max(focusMu, raise);
     rangeMu = std::max(rangeMu, raise);

@@ -176,6 +176,9 @@ public:
   vtkIdType GetNumberOfOutputTetrahedra() const { return this->NumberOfOutputTetrahedra; }
   vtkIdType GetNumberOfOutputVertices() const { return this->NumberOfOutputVertices; }
   double GetExtractSeconds() const { return this->ExtractSeconds; }
+  /// Seconds of the selective refinement (part of ExtractSeconds; 0 for a
+  /// uniform level).
+  double GetSelectionSeconds() const { return this->SelectionSeconds; }
   /// Seconds of the face adjacency (part of ExtractSeconds).
   double GetAdjacencySeconds() const { return this->AdjacencySeconds; }
   int GetNumberOfSearchStructureBuilds() const { return this->NumberOfSearchStructureBuilds; }
@@ -202,6 +205,7 @@ protected:
   vtkIdType NumberOfOutputVertices = 0;
   double ExtractSeconds = 0.0;
   double AdjacencySeconds = 0.0;
+  double SelectionSeconds = 0.0;
   vtkTypeBool ComputeFaceAdjacency = 0;
   int NumberOfSearchStructureBuilds = 0;
   vtkPiecewiseFunction* TransferFunction = nullptr;

@@ -118,6 +118,23 @@ FragmentDag buildFragmentDag(const Id* createdBy, const Id* destroyedBy, Id numb
   }
   bucket(d.consumer, n, d.lowerStart, d.lower);
   bucket(d.producer, n, d.upperStart, d.upper);
+  // the distinct parents of each fragment
+  d.parentStart.assign(static_cast<std::size_t>(n + 1), 0);
+  d.parents.clear();
+  for (Id g = 0; g < n; ++g)
+  {
+    const std::size_t first = d.parents.size();
+    for (Id i = d.lowerStart[g]; i < d.lowerStart[g + 1]; ++i)
+    {
+      const Id p = d.producer[d.lower[i]];
+      if (p >= 0 && std::find(d.parents.begin() + static_cast<std::ptrdiff_t>(first), d.parents.end(), p) ==
+          d.parents.end())
+      {
+        d.parents.push_back(p);
+      }
+    }
+    d.parentStart[g + 1] = static_cast<Id>(d.parents.size());
+  }
   d.accuracies = stepAccuracy;
   std::sort(d.accuracies.begin(), d.accuracies.end());
   d.accuracies.erase(std::unique(d.accuracies.begin(), d.accuracies.end()), d.accuracies.end());
@@ -134,7 +151,8 @@ std::size_t FragmentDag::memoryBytes() const
 {
   return sizeof(Id) *
     (this->producer.capacity() + this->consumer.capacity() + this->lowerStart.capacity() + this->lower.capacity() +
-      this->upperStart.capacity() + this->upper.capacity() + this->roots.capacity()) +
+      this->upperStart.capacity() + this->upper.capacity() + this->roots.capacity() + this->parentStart.capacity() +
+      this->parents.capacity()) +
     sizeof(double) * (this->tetError.capacity() + this->accuracies.capacity());
 }
 

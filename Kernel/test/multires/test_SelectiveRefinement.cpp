@@ -19,6 +19,7 @@
 #include "MultiresTestUtil.h"
 
 #include <random>
+#include <set>
 
 using namespace tetviz;
 using namespace tetviz::multirestest;
@@ -89,6 +90,16 @@ void checkDag(const TetMesh& g, const History& h, double volume)
   const Tets coarsest = sorted(historyMesh(h, h.refinement ? 0 : n));
   const Tets finest = sorted(historyMesh(h, h.refinement ? n : 0));
   EXPECT_EQ(tetsOf(model, dag.roots), coarsest);
+  // the distinct parents: visitParents without repeats
+  for (Id f = 0; f < n; ++f)
+  {
+    std::set<Id> want, got;
+    dag.visitParents(f, [&](Id q) { want.insert(q); });
+    for (Id i = dag.parentStart[f]; i < dag.parentStart[f + 1]; ++i)
+      got.insert(dag.parents[i]);
+    ASSERT_EQ(got, want) << "fragment " << f;
+    ASSERT_EQ(static_cast<std::size_t>(dag.parentStart[f + 1] - dag.parentStart[f]), want.size());
+  }
   SelectiveRefinement sr(dag);
   std::vector<Id> out;
   sr.extract([](Id) { return 1e300; }, out);
@@ -154,6 +165,12 @@ void checkDag(const TetMesh& g, const History& h, double volume)
     const Focus focus{ &g, &model, s, fine, coarse };
     const Id k = sr.extract(focus, out);
     const Tets mesh = tetsOf(model, out);
+    {
+      // the threshold bounds only skip calls: the same mesh
+      std::vector<Id> bounded;
+      sr.extract(focus, bounded, std::min(fine, coarse), std::max(fine, coarse));
+      EXPECT_EQ(tetsOf(model, bounded), mesh);
+    }
     SCOPED_TRACE("focus r " + std::to_string(s.r));
     expectConforming(g, mesh, volume);
     // worst error (and warping) at the data inside / outside the sphere

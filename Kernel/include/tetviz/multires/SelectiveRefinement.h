@@ -33,6 +33,7 @@
 #include "tetviz/multires/HistoricalModel.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <sstream>
@@ -55,6 +56,10 @@ struct FragmentDag
   std::vector<double> tetError;
   /// The distinct step accuracies, ascending (the only values tetError takes).
   std::vector<double> accuracies;
+  /// Per fragment g: the distinct fragments it depends on,
+  /// parents[parentStart[g] .. parentStart[g+1]) (what visitParents visits,
+  /// without repeats, in one contiguous run).
+  std::vector<Id> parentStart, parents;
   Id numberOfFragments() const { return static_cast<Id>(this->lowerStart.empty() ? 0 : this->lowerStart.size() - 1); }
   /// The fragments g depends on (producers of its lower tets), with repeats.
   template <class F>
@@ -97,9 +102,12 @@ public:
 
   /// The mesh of the smallest dependency-closed fragment set in which every
   /// tet t has tetError[t] <= threshold(t) or is a leaf: its tet ids in
-  /// `out`. Returns their number.
+  /// `out`. Returns their number. [lowest, highest]: bounds the caller
+  /// guarantees for every threshold(t) (a tet whose error is within
+  /// `lowest` is accepted, one over `highest` refined, without calling
+  /// threshold; the default bounds call it for every candidate).
   template <class Threshold>
-  Id extract(Threshold&& threshold, std::vector<Id>& out)
+  Id extract(Threshold&& threshold, std::vector<Id>& out, double lowest = -HUGE_VAL, double highest = HUGE_VAL)
   {
     const FragmentDag& d = *this->Dag;
     const std::uint32_t e = this->nextEpoch();
@@ -118,7 +126,12 @@ public:
       const Id t = this->Work.back();
       this->Work.pop_back();
       const Id f = d.consumer[t];
-      if (this->Alive[t] != e || f < 0 || this->Applied[f] == e || d.tetError[t] <= threshold(t))
+      if (f < 0 || this->Alive[t] != e || this->Applied[f] == e)
+      {
+        continue;
+      }
+      const double err = d.tetError[t];
+      if (err <= lowest || (err <= highest && err <= threshold(t)))
       {
         continue;
       }
@@ -140,10 +153,11 @@ public:
   /// not). Returns m (0: the threshold fits as is). Throws tetviz::Error when
   /// even the coarsest mesh has more than maxTets tets.
   template <class Threshold>
-  double extractWithin(Threshold&& threshold, Id maxTets, std::vector<Id>& out)
+  double extractWithin(Threshold&& threshold, Id maxTets, std::vector<Id>& out, double lowest = -HUGE_VAL,
+    double highest = HUGE_VAL)
   {
     const FragmentDag& d = *this->Dag;
-    if (this->extract(threshold, out) <= maxTets)
+    if (this->extract(threshold, out, lowest, highest) <= maxTets)
     {
       return 0.0;
     }
@@ -161,7 +175,8 @@ public:
     while (hi - lo > 1)
     {
       const Id mid = lo + (hi - lo) / 2;
-      if (this->extract(raised(d.accuracies[mid]), out) <= maxTets)
+      const double m = d.accuracies[mid];
+      if (this->extract(raised(m), out, std::max(lowest, m), std::max(highest, m)) <= maxTets)
       {
         hi = mid;
       }
@@ -171,7 +186,7 @@ public:
       }
     }
     const double m = d.accuracies[hi];
-    this->extract(raised(m), out);
+    this->extract(raised(m), out, std::max(lowest, m), std::max(highest, m));
     return m;
   }
 
@@ -206,10 +221,10 @@ private:
         continue;
       }
       bool ready = true;
-      for (Id i = d.lowerStart[g]; i < d.lowerStart[g + 1]; ++i)
+      for (Id i = d.parentStart[g]; i < d.parentStart[g + 1]; ++i)
       {
-        const Id p = d.producer[d.lower[i]];
-        if (p >= 0 && this->Applied[p] != e)
+        const Id p = d.parents[i];
+        if (this->Applied[p] != e)
         {
           this->Stack.push_back(p);
           ready = false;
