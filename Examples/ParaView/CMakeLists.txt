@@ -43,6 +43,12 @@ tetviz_pv_test(simplify.c60 ARGS "${_ex}/simplify.py" --file "${_c60}" --error 1
 tetviz_pv_test(multires.c60 ARGS "${_ex}/multires.py" --file "${_c60}" --level 4 --level 2 --level 1
   --expect-tets ${TETVIZ_C60_LEVEL4_TETS} --expect-tets ${TETVIZ_C60_LEVEL2_TETS}
   --expect-tets ${TETVIZ_C60_LEVEL1_TETS})
+# Variable resolution (thesis 6.3, 6.5): a focus sphere and a transfer
+# function; the error at every datum measured by the script (inside the sphere
+# / where visible within the fine accuracy, elsewhere within the coarse one);
+# the model applied to other data is refused.
+tetviz_pv_test(multires_focus.c60 ARGS "${_ex}/multires_focus.py" --file "${_c60}"
+  --other "${TETVIZ_SOURCE_ROOT}/Data/sphere_field.vti")
 
 # Volume rendering (thesis 2.3) with the "TetViz Volume" representation: the
 # image of Blunt Fin against the same scene rendered by plain VTK with the

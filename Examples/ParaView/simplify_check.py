@@ -16,13 +16,25 @@ def fetch_input(proxy):
 
 
 def measure(original, simplified):
+    """See datum_errors; the largest of them and the filter's report."""
+    e, outside = datum_errors(original, simplified)
+    err = float(np.max(e)) if len(e) else 0.0
+    fd = simplified.GetFieldData()
+    rep = fd.GetArray("tvMaxErrorPercent") or fd.GetArray("tvErrorPercent")
+    return {"error": err, "reported": rep.GetValue(0) if rep is not None else float("nan"),
+            "unlocated": outside, "tets": simplified.GetNumberOfCells()}
+
+
+def datum_errors(original, simplified):
     """Largest |f_simplified(p) - f(p)| over the input points p, in percent of
     the input's scalar range; the simplified field at p is VTK's linear
     interpolation in the tetrahedron containing p (vtkProbeFilter), or, for
     a point outside the simplified domain (allowed within the warping bound),
     at the closest point of the simplified mesh. Returns the error, the
     filter's own report (field data tvMaxErrorPercent, or tvErrorPercent of a
-    level of detail), the number of points outside and the tet count."""
+    level of detail), the number of points outside and the tet count.
+    datum_errors: every input point's error (percent; numpy array) and the
+    number of points outside."""
     scalars = original.GetPointData().GetScalars()
     name = scalars.GetName()
     f = vtk_to_numpy(scalars).astype(np.float64)
@@ -52,8 +64,5 @@ def measure(original, simplified):
             pc, w, cp = [0.0, 0.0, 0.0], [0.0] * 4, [0.0, 0.0, 0.0]
             cell.EvaluatePosition(closest, cp, reference(0), pc, reference(0.0), w)
             g[i] = sum(w[k] * values.GetComponent(cell.GetPointId(k), 0) for k in range(cell.GetNumberOfPoints()))
-    err = 100.0 * float(np.max(np.abs(g - f))) / span if span > 0 else 0.0
-    fd = simplified.GetFieldData()
-    rep = fd.GetArray("tvMaxErrorPercent") or fd.GetArray("tvErrorPercent")
-    return {"error": err, "reported": rep.GetValue(0) if rep is not None else float("nan"),
-            "unlocated": len(outside), "tets": simplified.GetNumberOfCells()}
+    e = 100.0 * np.abs(g - f) / span if span > 0 else np.zeros_like(f)
+    return e, len(outside)

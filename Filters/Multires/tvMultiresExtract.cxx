@@ -193,6 +193,20 @@ void tvMultiresExtract::SetDiscontinuousTransferFunction(tvDiscontinuousTransfer
   this->Modified();
 }
 
+void tvMultiresExtract::SetTransferFunctionObject(vtkPiecewiseFunction* f)
+{
+  const vtkTypeBool on = this->TransferFunctionAcceptance;
+  this->SetTransferFunction(f);
+  this->TransferFunctionAcceptance = on;
+}
+
+void tvMultiresExtract::SetDiscontinuousTransferFunctionObject(tvDiscontinuousTransferFunction* f)
+{
+  const vtkTypeBool on = this->TransferFunctionAcceptance;
+  this->SetDiscontinuousTransferFunction(f);
+  this->TransferFunctionAcceptance = on;
+}
+
 vtkMTimeType tvMultiresExtract::GetMTime()
 {
   vtkMTimeType t = this->Superclass::GetMTime();

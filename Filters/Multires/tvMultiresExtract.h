@@ -124,6 +124,21 @@ public:
   ///@}
 
   ///@{
+  /// The radius and the functions without turning their acceptance on (for
+  /// user interfaces with their own On/Off: ParaView's properties).
+  void SetFocusRadiusValue(double r)
+  {
+    if (this->FocusRadius != r)
+    {
+      this->FocusRadius = r;
+      this->Modified();
+    }
+  }
+  void SetTransferFunctionObject(vtkPiecewiseFunction* f);
+  void SetDiscontinuousTransferFunctionObject(tvDiscontinuousTransferFunction* f);
+  ///@}
+
+  ///@{
   /// Range-based acceptance: the transfer function (opacity) and/or a DTF,
   /// the accuracy where they show the field (percent, [0, 100], default 0.1)
   /// and the opacity above which a scalar counts as shown (default 0).

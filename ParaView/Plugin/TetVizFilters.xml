@@ -360,28 +360,77 @@
 
     <!-- ============================================================ tvMultiresExtract -->
     <SourceProxy name="TetVizMultiresExtract" class="tvMultiresExtract" label="TetViz Multires Extract">
-      <Documentation long_help="A level of detail of a multiresolution model (thesis 6.2)."
+      <Documentation long_help="A level of detail of a multiresolution model (thesis 6.2), uniform or of variable resolution (6.3)."
                      short_help="Extract a level of detail.">
         The tetrahedra alive at accuracy Error (tvBorn &lt;= Error &lt; tvDies)
         of a model made by TetViz Multires Build (or read from its .vtu): a
         conforming mesh whose field error and warping are within Error. The
         search structure is kept, so changing Error costs only the query.
         With MaximumNumberOfTets &gt; 0, the finest level within that many
-        tetrahedra (not finer than Error).
+        tetrahedra (not finer than Error). Variable resolution: with Use Focus,
+        FocusError inside the focus sphere; with Use Transfer Function,
+        TransferFunctionError where the chosen opacity function is above
+        TransferFunctionOpacityThreshold; Error elsewhere. The mesh is always
+        conforming (the selective refinement of the model's fragment DAG).
+        Optional second input Data: the dataset the model was built from; any
+        other dataset is refused with one error, and with MeasureAccuracy the
+        output's error and warping are measured at every datum (field data
+        tvMeasuredError, tvMeasuredWarping).
       </Documentation>
-      <InputProperty name="Input" command="SetInputConnection">
+      <InputProperty name="Input" command="SetInputConnection" port_index="0">
         <ProxyGroupDomain name="groups"><Group name="sources"/><Group name="filters"/></ProxyGroupDomain>
         <DataTypeDomain name="input_type"><DataType value="vtkUnstructuredGrid"/></DataTypeDomain>
-        <Documentation>A multiresolution model (cell arrays tvBorn, tvDies).</Documentation>
+        <Documentation>A multiresolution model (cell arrays tvBorn, tvDies, or the history arrays tvCreatedBy, tvDestroyedBy).</Documentation>
+      </InputProperty>
+      <InputProperty name="Data" command="SetInputConnection" port_index="1">
+        <ProxyGroupDomain name="groups"><Group name="sources"/><Group name="filters"/></ProxyGroupDomain>
+        <DataTypeDomain name="input_type"><DataType value="vtkDataSet"/></DataTypeDomain>
+        <Hints><Optional/></Hints>
+        <Documentation>Optional: the dataset the model was built from (same points and scalars, else an error); its point arrays go to the output.</Documentation>
       </InputProperty>
       <DoubleVectorProperty name="Error" command="SetError" number_of_elements="1" default_values="1.0" animateable="1">
         <DoubleRangeDomain name="range" min="0" max="100"/>
-        <Documentation>Accuracy of the level of detail, percent of the scalar range (field error) and of the bounding-box diagonal (warping).</Documentation>
+        <Documentation>Accuracy of the level of detail, percent of the scalar range (field error) and of the bounding-box diagonal (warping); outside the focus and where the transfer function is transparent.</Documentation>
       </DoubleVectorProperty>
       <IdTypeVectorProperty name="MaximumNumberOfTets" command="SetMaximumNumberOfTets" number_of_elements="1" default_values="0">
         <IntRangeDomain name="range" min="0"/>
-        <Documentation>Tetrahedra budget (0: none).</Documentation>
+        <Documentation>Tetrahedra budget (0: none): the finest level within that many tetrahedra. With a focus or a transfer function, every accuracy is raised to the smallest model accuracy for which the output fits.</Documentation>
       </IdTypeVectorProperty>
+      <IntVectorProperty name="UseFocus" command="SetFocus" number_of_elements="1" default_values="0">
+        <BooleanDomain name="bool"/>
+        <Documentation>Variable resolution in a sphere (thesis 6.5, space-based acceptance): FocusError inside it, Error outside.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="FocusCenter" command="SetFocusCenter" number_of_elements="3" default_values="0 0 0">
+        <Documentation>Centre of the focus sphere (model coordinates).</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="FocusRadius" command="SetFocusRadiusValue" number_of_elements="1" default_values="1.0">
+        <DoubleRangeDomain name="range" min="0"/>
+        <Documentation>Radius of the focus sphere (model coordinates, &gt; 0).</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="FocusError" command="SetFocusError" number_of_elements="1" default_values="0.1">
+        <DoubleRangeDomain name="range" min="0" max="100"/>
+        <Documentation>Accuracy inside the focus sphere, percent.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="UseTransferFunction" command="SetTransferFunctionAcceptance" number_of_elements="1" default_values="0">
+        <BooleanDomain name="bool"/>
+        <Documentation>Variable resolution by field value (thesis 6.5, range-based acceptance): TransferFunctionError where the opacity function shows the field (any non-zero opacity, or above TransferFunctionOpacityThreshold), Error elsewhere. The function is over the model's scalars. Editing the function does not re-execute the filter by itself: apply again.</Documentation>
+      </IntVectorProperty>
+      <ProxyProperty name="TransferFunction" command="SetTransferFunctionObject">
+        <ProxyGroupDomain name="groups"><Group name="piecewise_functions"/></ProxyGroupDomain>
+        <Documentation>The opacity function (e.g. the volume representation's scalar opacity function of the model's scalar array).</Documentation>
+      </ProxyProperty>
+      <DoubleVectorProperty name="TransferFunctionError" command="SetTransferFunctionError" number_of_elements="1" default_values="0.1">
+        <DoubleRangeDomain name="range" min="0" max="100"/>
+        <Documentation>Accuracy where the transfer function shows the field, percent.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="TransferFunctionOpacityThreshold" command="SetTransferFunctionOpacityThreshold" number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0"/>
+        <Documentation>The opacity above which a scalar counts as shown (0: any non-zero opacity).</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="MeasureAccuracy" command="SetMeasureAccuracy" number_of_elements="1" default_values="0">
+        <BooleanDomain name="bool"/>
+        <Documentation>Measure the output's error and warping at every datum of the Data input (field data tvMeasuredError, tvMeasuredWarping).</Documentation>
+      </IntVectorProperty>
       <Hints><ShowInMenu category="TetViz"/></Hints>
     </SourceProxy>
 
