@@ -39,7 +39,7 @@ args = ap.parse_args()
 
 tv.load_plugin()
 fname = os.path.abspath(args.file) if os.path.exists(args.file) else tv.data_file(args.file)
-reader = simple.TetVizReader(FileName=fname)
+reader = simple.TetVizReader(FileName=fname, DistributeStructured=0)
 scalars = ["POINTS", args.array]
 model = simple.TetVizMultiresBuild(Input=reader, Scalars=scalars, Method="Refine", LimitError=args.fine)
 model.UpdatePipeline()
@@ -122,7 +122,7 @@ if tv.rank() == 0:
     m = out.GetFieldData().GetArray("tvMeasuredError")
     check(m is not None and 0 <= m.GetValue(0) <= args.error / 100 * (1 + 1e-9), "measured %s" % (m and m.GetValue(0)))
     print("measured by the filter: %.4f %%" % (100 * m.GetValue(0) if m else float("nan")), flush=True)
-other = simple.TetVizReader(FileName=os.path.abspath(args.other) if os.path.exists(args.other) else tv.data_file(args.other))
+other = simple.TetVizReader(FileName=os.path.abspath(args.other) if os.path.exists(args.other) else tv.data_file(args.other), DistributeStructured=0)
 extract.Data = other
 extract.UpdatePipeline()
 n = extract.GetDataInformation().GetNumberOfCells()

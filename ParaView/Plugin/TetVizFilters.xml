@@ -359,7 +359,7 @@
     </SourceProxy>
 
     <!-- ============================================================ tvMultiresExtract -->
-    <SourceProxy name="TetVizMultiresExtract" class="tvMultiresExtract" label="TetViz Multires Extract">
+    <SourceProxy name="TetVizMultiresExtract" class="tvMultiresExtract" label="TetViz Multires Extract" executive="tvPVQuietExecutive">
       <Documentation long_help="A level of detail of a multiresolution model (thesis 6.2), uniform or of variable resolution (6.3)."
                      short_help="Extract a level of detail.">
         The tetrahedra alive at accuracy Error (tvBorn &lt;= Error &lt; tvDies)
