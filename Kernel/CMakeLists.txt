@@ -38,6 +38,25 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
     src/render/ProjectedTetrahedraSplit.cpp
     PROPERTIES COMPILE_OPTIONS "-ffp-contract=fast")
 endif()
+# Solid angles (Geometry.cpp, the vertex gradients' weights): glibc's vector
+# atan2 (libmvec, AVX2 lanes, chosen at run time) where it links, 13x the
+# scalar atan2 here; std::atan2 otherwise.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
+  include(CheckCXXSourceCompiles)
+  set(CMAKE_REQUIRED_LIBRARIES mvec)
+  check_cxx_source_compiles([=[
+#include <immintrin.h>
+extern "C" __m256d _ZGVdN4vv_atan2(__m256d, __m256d);
+__attribute__((target("avx2"))) void f(const double* y, const double* x, double* o)
+{ _mm256_storeu_pd(o, _ZGVdN4vv_atan2(_mm256_loadu_pd(y), _mm256_loadu_pd(x))); }
+int main() { return __builtin_cpu_supports("avx2") ? 0 : 1; }
+]=] TETVIZ_HAVE_LIBMVEC)
+  unset(CMAKE_REQUIRED_LIBRARIES)
+  if(TETVIZ_HAVE_LIBMVEC)
+    set_property(SOURCE src/mesh/Geometry.cpp APPEND PROPERTY COMPILE_DEFINITIONS TETVIZ_HAVE_LIBMVEC=1)
+    target_link_libraries(tetviz_kernel PRIVATE mvec)
+  endif()
+endif()
 # Generator of the tetrahedron-splitting tables (TetSplit.h). It compiles the
 # Marching Tetrahedra case table it reuses directly, so it never depends on the
 # generated file it writes. The output is checked in (src/split/generated/); the test

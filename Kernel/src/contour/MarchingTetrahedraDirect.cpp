@@ -238,20 +238,8 @@ void DirectRun::scan(const S* s, int stride, int comp, const Monitor& m)
         }
       }
       auto emitTri = [&](int ia, int ib, int ic) {
-        if (k[ia] == k[ib] || k[ib] == k[ic] || k[ia] == k[ic])
-        {
-          ++co.stats.droppedDegenerate;
+        if (droppedTriangle(k, cp, orient == 0, ia, ib, ic, co.stats))
           return;
-        }
-        if (orient == 0)
-        {
-          const Vec3 n = cross(sub(cp[ib], cp[ia]), sub(cp[ic], cp[ia]));
-          if (n[0] == 0.0 && n[1] == 0.0 && n[2] == 0.0)
-          {
-            ++co.stats.droppedZeroArea;
-            return;
-          }
-        }
         const int second = flip ? ic : ib, third = flip ? ib : ic;
         const std::uint32_t pos = static_cast<std::uint32_t>(co.corners.size());
         const int order[3] = { ia, second, third };

@@ -94,11 +94,25 @@ struct DirectChunk
   }
 };
 
-struct Contribution // of one tet to one point's gradient (gradientsAt)
+// The contributions of a chunk of tets to the gradients of the marked
+// points (gradientsAt), in tet order: point (compact index), the solid
+// angle's terms (num becomes the angle), the tet's gradient (3 per).
+struct GradientChunk
 {
-  Id point; // compact index
-  double a;
-  double g[3];
+  PodBuffer<std::uint32_t> point;
+  PodBuffer<double> num, den, g;
+
+  void clear()
+  {
+    this->point.clear();
+    this->num.clear();
+    this->den.clear();
+    this->g.clear();
+  }
+  std::uint64_t bytes() const
+  {
+    return 4 * this->point.capacity() + 8 * (this->num.capacity() + this->den.capacity() + this->g.capacity());
+  }
 };
 
 struct GradientScratch
@@ -107,15 +121,14 @@ struct GradientScratch
   bool dirty = false;
   std::vector<Id> index; // compact index of a marked point
   std::vector<Id> points; // the marked points
-  std::vector<std::vector<Contribution>> per;
-  std::vector<double> w, acc, grad;
+  std::vector<GradientChunk> per;
+  std::vector<double> grad;
 
   std::uint64_t bytes() const
   {
-    std::uint64_t b = marked.capacity() + 8 * (index.capacity() + points.capacity()) +
-      8 * (w.capacity() + acc.capacity() + grad.capacity());
-    for (const auto& list : per)
-      b += list.capacity() * sizeof(Contribution);
+    std::uint64_t b = marked.capacity() + 8 * (index.capacity() + points.capacity() + grad.capacity());
+    for (const auto& chunk : per)
+      b += chunk.bytes();
     return b;
   }
 };
@@ -185,8 +198,8 @@ inline void sort3(Id k[3])
 /// The vertex gradients (tetviz::vertexGradients, default options) of the
 /// points marked in gs (gs.marked, gs.points, gs.index), into gs.grad (3
 /// per marked point, in gs.points order); the same per-tet gradients and
-/// solid angles, summed in ascending tet order per point: bitwise the same
-/// values.
+/// solid angles (batched: solidAnglesFromTerms), summed in ascending tet
+/// order per point: bitwise the same values, for any number of threads.
 void gradientsAt(const MeshView& mesh, GradientScratch& gs);
 
 } // namespace mtdirect

@@ -8,6 +8,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 
@@ -48,24 +49,27 @@ ScratchLease::~ScratchLease()
   this->Shared->inUse = false;
 }
 
-void gradientsAt(const MeshView& mesh, GradientScratch& gs)
+namespace
 {
-  const std::vector<std::uint8_t>& marked = gs.marked;
-  const std::vector<Id>& points = gs.points;
-  const std::vector<Id>& index = gs.index;
-  std::vector<double>& out = gs.grad;
+
+template <class S>
+void gradientsAtTyped(const MeshView& mesh, const S* s, int stride, int comp, GradientScratch& gs)
+{
+  const std::uint8_t* marked = gs.marked.data();
+  const Id* index = gs.index.data();
   const Id nt = mesh.numberOfTets();
   const Id grain = 8192;
   const Id nChunks = (nt + grain - 1) / grain;
-  std::vector<std::vector<Contribution>>& per = gs.per;
+  std::vector<GradientChunk>& per = gs.per;
   if (per.size() < static_cast<std::size_t>(nChunks))
     per.resize(static_cast<std::size_t>(nChunks));
-  for (Id c = 0; c < nChunks; ++c)
-    per[c].clear();
+  // per-tet gradients (once, for the tets touching a marked point) and the
+  // solid angles at their marked corners, chunk by chunk in tet order
   tbb::parallel_for(tbb::blocked_range<Id>(0, nChunks, 1), [&](const tbb::blocked_range<Id>& r) {
     for (Id c = r.begin(); c != r.end(); ++c)
     {
-      std::vector<Contribution>& out = per[c];
+      GradientChunk& out = per[c];
+      out.clear();
       const Id t1 = std::min(nt, (c + 1) * grain);
       for (Id t = c * grain; t < t1; ++t)
       {
@@ -73,11 +77,16 @@ void gradientsAt(const MeshView& mesh, GradientScratch& gs)
         if (!(marked[v[0]] | marked[v[1]] | marked[v[2]] | marked[v[3]]))
           continue;
         const auto p = mesh.corners(t);
-        const std::array<double, 4> f = { mesh.scalars[v[0]], mesh.scalars[v[1]], mesh.scalars[v[2]],
-          mesh.scalars[v[3]] };
+        const std::array<double, 4> f = { static_cast<double>(s[v[0] * stride + comp]),
+          static_cast<double>(s[v[1] * stride + comp]), static_cast<double>(s[v[2] * stride + comp]),
+          static_cast<double>(s[v[3] * stride + comp]) };
         Vec3 g;
         if (!tetGradient(p, f, g))
           continue;
+        out.point.ensure(out.point.size() + 4);
+        out.num.ensure(out.num.size() + 4);
+        out.den.ensure(out.den.size() + 4);
+        out.g.ensure(out.g.size() + 12);
         for (int k = 0; k < 4; ++k)
         {
           if (!marked[v[k]])
@@ -90,32 +99,64 @@ void gradientsAt(const MeshView& mesh, GradientScratch& gs)
           int kk = 0; // vertexGradients takes the first corner equal to the point
           while (v[kk] != v[k])
             ++kk;
-          Contribution ct;
-          ct.point = index[v[k]];
-          ct.a = solidAngle(p[kk], p[(kk + 1) % 4], p[(kk + 2) % 4], p[(kk + 3) % 4]);
-          ct.g[0] = g[0], ct.g[1] = g[1], ct.g[2] = g[2];
-          out.push_back(ct);
+          double num, den;
+          solidAngleTerms(p[kk], p[(kk + 1) % 4], p[(kk + 2) % 4], p[(kk + 3) % 4], num, den);
+          out.point.push_back(static_cast<std::uint32_t>(index[v[k]]));
+          out.num.push_back(num);
+          out.den.push_back(den);
+          out.g.push_back(g[0]);
+          out.g.push_back(g[1]);
+          out.g.push_back(g[2]);
         }
       }
+      solidAnglesFromTerms(out.num.data(), out.den.data(), out.num.data(), out.num.size());
     }
   });
-  const std::size_t n = points.size();
-  std::vector<double>& w = gs.w;
-  std::vector<double>& acc = gs.acc;
-  w.assign(n, 0.0);
-  acc.assign(3 * n, 0.0);
-  for (Id c = 0; c < nChunks; ++c) // chunk order = tet order
-    for (const Contribution& ct : per[c])
+  // the sums per point in ascending tet order (chunk order), the points
+  // split among the threads by compact index: the same sums for any split
+  const std::size_t n = gs.points.size();
+  std::vector<double>& grad = gs.grad;
+  if (grad.size() < 3 * n)
+    grad.resize(3 * n);
+  const std::size_t parts =
+    std::max<std::size_t>(1, std::min<std::size_t>(n / 256 + 1, tbb::this_task_arena::max_concurrency()));
+  tbb::parallel_for(std::size_t(0), parts, [&](std::size_t part) {
+    const std::uint32_t p0 = static_cast<std::uint32_t>(n * part / parts);
+    const std::uint32_t p1 = static_cast<std::uint32_t>(n * (part + 1) / parts);
+    double* G = grad.data();
+    std::vector<double> w(p1 - p0, 0.0);
+    std::fill(G + 3 * std::size_t(p0), G + 3 * std::size_t(p1), 0.0);
+    for (Id c = 0; c < nChunks; ++c)
     {
-      w[ct.point] += ct.a;
-      for (int c = 0; c < 3; ++c)
-        acc[3 * ct.point + c] += ct.a * ct.g[c];
+      const GradientChunk& ch = per[c];
+      const std::size_t m = ch.point.size();
+      const std::uint32_t* pt = ch.point.data();
+      const double* a = ch.num.data();
+      const double* g = ch.g.data();
+      for (std::size_t i = 0; i < m; ++i)
+      {
+        const std::uint32_t q = pt[i];
+        if (q < p0 || q >= p1)
+          continue;
+        w[q - p0] += a[i];
+        for (int k = 0; k < 3; ++k)
+          G[3 * q + k] += a[i] * g[3 * i + k];
+      }
     }
-  out.assign(3 * n, 0.0);
-  for (std::size_t i = 0; i < n; ++i)
-    if (w[i] > 0)
-      for (int c = 0; c < 3; ++c)
-        out[3 * i + c] = acc[3 * i + c] / w[i];
+    for (std::uint32_t q = p0; q < p1; ++q)
+    {
+      const double wq = w[q - p0];
+      for (int k = 0; k < 3; ++k)
+        G[3 * q + k] = wq > 0 ? G[3 * q + k] / wq : 0.0;
+    }
+  });
+}
+
+} // namespace
+
+void gradientsAt(const MeshView& mesh, GradientScratch& gs)
+{
+  mesh.scalars.visit([&](auto* s, int stride, int comp) { gradientsAtTyped(mesh, s, stride, comp, gs); });
 }
 
 } // namespace mtdirect

@@ -314,21 +314,8 @@ void MarchingTetrahedra::extractOne(double q, std::int32_t j, std::size_t nValue
           }
         }
         auto emitTri = [&](int ia, int ib, int ic) __attribute__((always_inline)) {
-          const std::uint64_t a = k[ia], b = k[ib], cc = k[ic];
-          if (a == b || b == cc || a == cc)
-          {
-            ++co.stats.droppedDegenerate;
+          if (droppedTriangle(k, cp, orient == 0, ia, ib, ic, co.stats))
             return;
-          }
-          if (orient == 0)
-          {
-            const Vec3 n = cross(sub(cp[ib], cp[ia]), sub(cp[ic], cp[ia]));
-            if (n[0] == 0.0 && n[1] == 0.0 && n[2] == 0.0)
-            {
-              ++co.stats.droppedZeroArea;
-              return;
-            }
-          }
           const int second = flip ? ic : ib, third = flip ? ib : ic;
           const std::uint32_t pos = static_cast<std::uint32_t>(co.keys.size());
           co.keys.push_back(r[ia]);

@@ -243,6 +243,31 @@ inline void addStats(MarchingTetrahedraStats& s, const MarchingTetrahedraStats& 
   s.faceEmitted += t.faceEmitted;
 }
 
+/// Whether the triangle (ia, ib, ic) of a tet's polygon is dropped (and
+/// counted in stats): two of its corners the same isosurface vertex (corner
+/// keys k), or, in a zero-volume tet (flat; corner positions cp), a zero
+/// cross product of its edges (distinct corners that coincide or are
+/// collinear). Both extractors (MarchingTetrahedraExtract.cpp, ...Direct.cpp).
+inline bool droppedTriangle(const std::uint64_t k[], const Vec3 cp[], bool flat, int ia, int ib, int ic,
+  MarchingTetrahedraStats& stats)
+{
+  if (k[ia] == k[ib] || k[ib] == k[ic] || k[ia] == k[ic])
+  {
+    ++stats.droppedDegenerate;
+    return true;
+  }
+  if (flat)
+  {
+    const Vec3 n = cross(sub(cp[ib], cp[ia]), sub(cp[ic], cp[ia]));
+    if (n[0] == 0.0 && n[1] == 0.0 && n[2] == 0.0)
+    {
+      ++stats.droppedZeroArea;
+      return true;
+    }
+  }
+  return false;
+}
+
 /// A four-vertex cut (class 3 of thesis Figure 2.3) as two triangles: along
 /// the shorter diagonal when `shortest` (point(c) gives the position of the
 /// polygon's vertex c), else along 0-2. emitTri(a, b, c) takes polygon

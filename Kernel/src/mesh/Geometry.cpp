@@ -3,6 +3,9 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include <cmath>
+#if defined(TETVIZ_HAVE_LIBMVEC)
+#include <immintrin.h>
+#endif
 
 namespace tetviz
 {
@@ -31,21 +34,77 @@ int sideOfSphereExact(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d
   return static_cast<int>(CGAL::side_of_oriented_sphere(P(a), P(b), P(c), P(d), P(e)));
 }
 
-double solidAngle(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d)
+void solidAngleTerms(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, double& num, double& den)
 {
   const Vec3 r1 = sub(b, a), r2 = sub(c, a), r3 = sub(d, a);
   const double l1 = norm(r1), l2 = norm(r2), l3 = norm(r3);
   if (l1 == 0.0 || l2 == 0.0 || l3 == 0.0)
   {
-    return 0.0;
+    num = 0.0; // 2 atan2(0, 1) = 0
+    den = 1.0;
+    return;
   }
-  const double num = std::fabs(dot(r1, cross(r2, r3)));
-  const double den = l1 * l2 * l3 + dot(r1, r2) * l3 + dot(r1, r3) * l2 + dot(r2, r3) * l1;
-  double omega = 2.0 * std::atan2(num, den);
-  if (omega < 0.0)
+  num = std::fabs(dot(r1, cross(r2, r3)));
+  den = l1 * l2 * l3 + dot(r1, r2) * l3 + dot(r1, r3) * l2 + dot(r2, r3) * l1;
+}
+
+namespace
+{
+#if defined(TETVIZ_HAVE_LIBMVEC)
+// glibc's vector math (x86_64 vector function ABI, "d": AVX2, 4 lanes);
+// each lane is computed on its own (special inputs fall back to the scalar
+// function for that lane only), so a value does not depend on its batch.
+extern "C" __m256d _ZGVdN4vv_atan2(__m256d, __m256d);
+
+__attribute__((target("avx2"))) void halfAnglesAvx2(const double* y, const double* x, double* out, std::size_t n)
+{
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4)
+    _mm256_storeu_pd(out + i, _ZGVdN4vv_atan2(_mm256_loadu_pd(y + i), _mm256_loadu_pd(x + i)));
+  if (i < n)
   {
-    omega += 4.0 * M_PI;
+    double yy[4] = { 0.0, 0.0, 0.0, 0.0 }, xx[4] = { 1.0, 1.0, 1.0, 1.0 }, oo[4];
+    for (std::size_t k = i; k < n; ++k)
+      yy[k - i] = y[k], xx[k - i] = x[k];
+    _mm256_storeu_pd(oo, _ZGVdN4vv_atan2(_mm256_loadu_pd(yy), _mm256_loadu_pd(xx)));
+    for (std::size_t k = i; k < n; ++k)
+      out[k] = oo[k - i];
   }
+}
+
+const bool kVectorAtan2 = [] {
+  __builtin_cpu_init(); // may run before libgcc's own constructor
+  return __builtin_cpu_supports("avx2") != 0;
+}();
+#endif
+} // namespace
+
+void solidAnglesFromTerms(const double* num, const double* den, double* omega, std::size_t n)
+{
+#if defined(TETVIZ_HAVE_LIBMVEC)
+  if (kVectorAtan2)
+  {
+    halfAnglesAvx2(num, den, omega, n);
+  }
+  else
+#endif
+  {
+    for (std::size_t i = 0; i < n; ++i)
+      omega[i] = std::atan2(num[i], den[i]);
+  }
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    omega[i] *= 2.0;
+    if (omega[i] < 0.0)
+      omega[i] += 4.0 * M_PI;
+  }
+}
+
+double solidAngle(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d)
+{
+  double num, den, omega;
+  solidAngleTerms(a, b, c, d, num, den);
+  solidAnglesFromTerms(&num, &den, &omega, 1);
   return omega;
 }
 

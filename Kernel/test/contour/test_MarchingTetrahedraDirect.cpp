@@ -6,6 +6,7 @@
 #include "MarchingTetrahedraTestUtil.h"
 
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <atomic>
 #include <cmath>
@@ -301,4 +302,14 @@ TEST(MarchingTetrahedraDirect, ScratchReusedAcrossMeshesThreadsAndNesting)
   EXPECT_EQ(wrong.load(), 0) << "two threads at once";
   tbb::parallel_for(0, 16, [&](int i) { wrong += !check(static_cast<std::size_t>(i % 4)); });
   EXPECT_EQ(wrong.load(), 0) << "nested in TBB tasks";
+  // the gradient sums are split among the threads by point: the same bits
+  // for any number of threads (1, 3 and 4 parts; case 3 needs > 1000 points)
+  for (int threads : { 1, 3, 4 })
+  {
+    tbb::task_arena arena(threads);
+    arena.execute([&] {
+      for (std::size_t k : { 3, 0 })
+        EXPECT_TRUE(check(k)) << threads << " threads, case " << k;
+    });
+  }
 }

@@ -199,6 +199,42 @@ TEST(Geometry, SolidAnglesOfCubeCornerAndRegularTet)
     2 * M_PI);
 }
 
+TEST(Geometry, BatchedSolidAnglesMatchTheScalarFormulaAndEachOther)
+{
+  // solidAnglesFromTerms may use a vector atan2 (libmvec): within a few ulp
+  // of 2 atan2(num, den), and a value never depends on its batch (the
+  // direct contour path batches them, vertexGradients takes them one by one;
+  // their gradients are compared bitwise).
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  const std::size_t n = 1003; // not a multiple of the lane count
+  std::vector<Vec3> p(4 * n);
+  for (Vec3& x : p)
+    x = { u(rng), u(rng), u(rng) };
+  p[4] = p[5]; // a zero-length edge: 0
+  p[8 + 3] = add(p[8 + 1], scale(sub(p[8 + 2], p[8 + 1]), 0.25)); // flat: 0 or 2 pi
+  std::vector<double> num(n), den(n), batch(n), reversed(n);
+  for (std::size_t i = 0; i < n; ++i)
+    solidAngleTerms(p[4 * i], p[4 * i + 1], p[4 * i + 2], p[4 * i + 3], num[i], den[i]);
+  solidAnglesFromTerms(num.data(), den.data(), batch.data(), n);
+  std::vector<double> rn(num.rbegin(), num.rend()), rd(den.rbegin(), den.rend());
+  solidAnglesFromTerms(rn.data(), rd.data(), reversed.data(), n);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const double one = solidAngle(p[4 * i], p[4 * i + 1], p[4 * i + 2], p[4 * i + 3]);
+    ASSERT_EQ(one, batch[i]) << i; // bitwise
+    ASSERT_EQ(reversed[n - 1 - i], batch[i]) << i;
+    double scalar = 2.0 * std::atan2(num[i], den[i]);
+    if (scalar < 0)
+      scalar += 4 * M_PI;
+    ASSERT_NEAR(batch[i], scalar, 8 * std::numeric_limits<double>::epsilon() * std::max(1.0, scalar)) << i;
+    ASSERT_GE(batch[i], 0.0);
+    ASSERT_LE(batch[i], 2 * M_PI);
+  }
+  EXPECT_EQ(batch[1], 0.0);
+  EXPECT_TRUE(batch[2] < 1e-9 || std::fabs(batch[2] - 2 * M_PI) < 1e-9) << batch[2];
+}
+
 TEST(Gradient, ExactForLinearFields)
 {
   TetMesh mesh = randomMesh(5, 4, 1.0);

@@ -6,6 +6,7 @@
 #include "tetviz/mesh/MeshView.h"
 
 #include <array>
+#include <cstddef>
 
 namespace tetviz
 {
@@ -54,8 +55,21 @@ int orientationExact(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d)
 int sideOfSphereExact(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, const Vec3& e);
 
 /// Solid angle (steradians) at vertex a of the tetrahedron (a,b,c,d)
-/// (Van Oosterom-Strackee); 0 for a degenerate tetrahedron.
+/// (Van Oosterom-Strackee: 2 atan2(num, den), solidAngleTerms); 0 for a
+/// degenerate tetrahedron. Bitwise solidAnglesFromTerms of the terms.
 double solidAngle(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+
+/// The two terms of Van Oosterom-Strackee's formula at a: tan(omega / 2) =
+/// num / den, num = |r1 . (r2 x r3)| >= 0 (num = 0, den = 1 when an edge at
+/// a has length 0).
+void solidAngleTerms(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, double& num, double& den);
+
+/// omega[i] = 2 atan2(num[i], den[i]) (+ 4 pi if negative) for i < n: the
+/// solid angles of n pairs of terms at once, each value independent of the
+/// others (the same as solidAngle's, alone or in any batch). Vectorised
+/// where the C library has vector math (glibc's libmvec, AVX2), otherwise
+/// std::atan2; within 4 ulp of std::atan2 either way.
+void solidAnglesFromTerms(const double* num, const double* den, double* omega, std::size_t n);
 
 /// Gradient of the linear function taking f[i] at p[i]. Returns false (and a
 /// zero vector) when the tetrahedron is degenerate.
