@@ -99,6 +99,7 @@ struct DirectChunk
 // angle's terms (num becomes the angle), the tet's gradient (3 per).
 struct GradientChunk
 {
+  PodBuffer<std::uint32_t> touched; // tets with a marked corner: offset in the chunk << 4 | corner marks
   PodBuffer<std::uint32_t> point;
   PodBuffer<double> num, den, g;
 
@@ -111,7 +112,7 @@ struct GradientChunk
   }
   std::uint64_t bytes() const
   {
-    return 4 * this->point.capacity() + 8 * (this->num.capacity() + this->den.capacity() + this->g.capacity());
+    return 4 * (this->touched.capacity() + this->point.capacity()) + 8 * (this->num.capacity() + this->den.capacity() + this->g.capacity());
   }
 };
 

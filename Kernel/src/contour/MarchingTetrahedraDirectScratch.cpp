@@ -70,12 +70,34 @@ void gradientsAtTyped(const MeshView& mesh, const S* s, int stride, int comp, Gr
     {
       GradientChunk& out = per[c];
       out.clear();
-      const Id t1 = std::min(nt, (c + 1) * grain);
-      for (Id t = c * grain; t < t1; ++t)
+      const Id t0 = c * grain, t1 = std::min(nt, t0 + grain);
+      // the tets with a marked corner, without a branch per tet
+      out.touched.ensure(static_cast<std::size_t>(t1 - t0));
+      std::uint32_t* touched = out.touched.data();
+      std::size_t nTouched = 0;
+      for (Id t = t0; t < t1; ++t)
       {
         const Id* v = mesh.tets[t];
-        if (!(marked[v[0]] | marked[v[1]] | marked[v[2]] | marked[v[3]]))
-          continue;
+        const std::uint32_t m = static_cast<std::uint32_t>(marked[v[0]]) |
+          (static_cast<std::uint32_t>(marked[v[1]]) << 1) | (static_cast<std::uint32_t>(marked[v[2]]) << 2) |
+          (static_cast<std::uint32_t>(marked[v[3]]) << 3);
+        touched[nTouched] = (static_cast<std::uint32_t>(t - t0) << 4) | m;
+        nTouched += m != 0;
+      }
+      out.point.ensure(4 * nTouched);
+      out.num.ensure(4 * nTouched);
+      out.den.ensure(4 * nTouched);
+      out.g.ensure(12 * nTouched);
+      std::uint32_t* P = out.point.data();
+      double* N = out.num.data();
+      double* D = out.den.data();
+      double* G = out.g.data();
+      std::size_t n = 0;
+      for (std::size_t i = 0; i < nTouched; ++i)
+      {
+        const Id t = t0 + static_cast<Id>(touched[i] >> 4);
+        const std::uint32_t m = touched[i] & 15u;
+        const Id* v = mesh.tets[t];
         const auto p = mesh.corners(t);
         const std::array<double, 4> f = { static_cast<double>(s[v[0] * stride + comp]),
           static_cast<double>(s[v[1] * stride + comp]), static_cast<double>(s[v[2] * stride + comp]),
@@ -83,32 +105,30 @@ void gradientsAtTyped(const MeshView& mesh, const S* s, int stride, int comp, Gr
         Vec3 g;
         if (!tetGradient(p, f, g))
           continue;
-        out.point.ensure(out.point.size() + 4);
-        out.num.ensure(out.num.size() + 4);
-        out.den.ensure(out.den.size() + 4);
-        out.g.ensure(out.g.size() + 12);
         for (int k = 0; k < 4; ++k)
         {
-          if (!marked[v[k]])
+          if (!(m & (1u << k)))
             continue;
           bool seen = false; // a repeated vertex: the tet is once in its star
-          for (int i = 0; i < k; ++i)
-            seen = seen || v[i] == v[k];
+          for (int j = 0; j < k; ++j)
+            seen = seen || v[j] == v[k];
           if (seen)
             continue;
           int kk = 0; // vertexGradients takes the first corner equal to the point
           while (v[kk] != v[k])
             ++kk;
-          double num, den;
-          solidAngleTerms(p[kk], p[(kk + 1) % 4], p[(kk + 2) % 4], p[(kk + 3) % 4], num, den);
-          out.point.push_back(static_cast<std::uint32_t>(index[v[k]]));
-          out.num.push_back(num);
-          out.den.push_back(den);
-          out.g.push_back(g[0]);
-          out.g.push_back(g[1]);
-          out.g.push_back(g[2]);
+          solidAngleTerms(p[kk], p[(kk + 1) % 4], p[(kk + 2) % 4], p[(kk + 3) % 4], N[n], D[n]);
+          P[n] = static_cast<std::uint32_t>(index[v[k]]);
+          G[3 * n] = g[0];
+          G[3 * n + 1] = g[1];
+          G[3 * n + 2] = g[2];
+          ++n;
         }
       }
+      out.point.setSize(n);
+      out.num.setSize(n);
+      out.den.setSize(n);
+      out.g.setSize(3 * n);
       solidAnglesFromTerms(out.num.data(), out.den.data(), out.num.data(), out.num.size());
     }
   });

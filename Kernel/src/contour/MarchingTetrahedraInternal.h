@@ -163,6 +163,8 @@ public:
   }
   void push_back(const T& v) { this->Data[this->Size++] = v; }
   void clear() { this->Size = 0; }
+  /// n values (n <= capacity(); new ones uninitialised).
+  void setSize(std::size_t n) { this->Size = n; }
   std::size_t size() const { return this->Size; }
   std::size_t capacity() const { return this->Capacity; }
   T* data() { return this->Data.get(); }
