@@ -3,6 +3,7 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include <cmath>
+#include <limits>
 #if defined(TETVIZ_HAVE_LIBMVEC)
 #include <immintrin.h>
 #endif
@@ -114,8 +115,13 @@ bool tetGradient(const std::array<Vec3, 4>& p, const std::array<double, 4>& f, V
   const Vec3 e1 = sub(p[1], p[0]), e2 = sub(p[2], p[0]), e3 = sub(p[3], p[0]);
   const Vec3 c23 = cross(e2, e3), c31 = cross(e3, e1), c12 = cross(e1, e2);
   const double det = dot(e1, c23);
-  const double scaleRef = norm(e1) * norm(e2) * norm(e3);
-  if (det == 0.0 || !std::isfinite(det) || std::fabs(det) <= 1e-14 * scaleRef)
+  // degenerate: |det| <= 1e-14 |e1| |e2| |e3|, compared squared (no square
+  // root) while both sides are normal numbers
+  const double rhs = 1e-28 * (dot(e1, e1) * dot(e2, e2) * dot(e3, e3));
+  const bool flat = rhs >= std::numeric_limits<double>::min() && rhs <= std::numeric_limits<double>::max()
+    ? det * det <= rhs
+    : std::fabs(det) <= 1e-14 * (norm(e1) * norm(e2) * norm(e3));
+  if (det == 0.0 || !std::isfinite(det) || flat)
   {
     grad = { 0.0, 0.0, 0.0 };
     return false;
