@@ -9,7 +9,7 @@ if(TETVIZ_READERS_ONLY)
   # The sanitizer tree builds TetViz::FiltersMesh and TetViz::IO only: the
   # tests of the readers and of tetrahedralization (scripts/sanitize.sh).
   set(tetviz_vtk_test_sources)
-  foreach(_t Harness DatasetReader Tetrahedralize TetrahedralizeCells TetrahedralizeKernelBridge TetrahedralizePoints)
+  foreach(_t Harness DatasetReader DatasetReaderLegacyScan Tetrahedralize TetrahedralizeCells TetrahedralizeKernelBridge TetrahedralizePoints)
     list(APPEND tetviz_vtk_test_sources "${CMAKE_CURRENT_SOURCE_DIR}/Cxx/Test${_t}.cxx")
   endforeach()
 else()

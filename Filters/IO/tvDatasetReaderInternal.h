@@ -53,6 +53,9 @@ std::uintmax_t fileSize(const std::string& f);
 void checkMemory(const std::string& file, double bytes, const std::string& what);
 void checkLegacyDeclaredSizes(const std::string& file, const std::string& bytes, bool binary);
 void checkXMLDeclaredSizes(const std::string& file, const std::string& bytes);
+/// XML cell sections (tvReadXMLCells.cxx): offsets one per cell, never
+/// decreasing, the last within the connectivity, before VTK sizes from it.
+void checkXMLCellArrays(const std::string& file, const std::string& bytes);
 
 /// Collects the error and warning events of a VTK object (and of its
 /// executive), which stops VTK from printing them.

@@ -3,6 +3,7 @@
 // detected), and VTK XML files through the reader
 // vtkXMLGenericDataObjectReader picks (composite files rejected).
 #include "tvDatasetReaderInternal.h"
+#include "tvLegacyScanInternal.h"
 
 #include "vtkAbstractArray.h"
 #include "vtkCellArray.h"
@@ -104,210 +105,24 @@ std::uintmax_t legacyPayloadLowerBound(vtkDataSet* ds)
   return bytes;
 }
 
-/// Version 5 files: "CELLS n m" (also VERTICES, LINES, POLYGONS,
-/// TRIANGLE_STRIPS) is followed by "OFFSETS <type>" with n values and
-/// "CONNECTIVITY <type>" with m values. VTK 9.1 leaks the cell array when a
-/// value does not parse (found by fuzz_read_vtk); this walks both sections
-/// with bounds first: integers, offsets from 0, never decreasing, ending at m
-/// (the ids against the points are checked after the read).
-void checkLegacyV5CellSections(const std::string& file, const std::string& b, bool binary)
-{
-  static const char* const keys[] = { "CELLS ", "VERTICES ", "LINES ", "POLYGONS ", "TRIANGLE_STRIPS " };
-  for (const char* key : keys)
-  {
-    const std::string k = std::string("\n") + key;
-    const std::string section = std::string(key).substr(0, std::strlen(key) - 1);
-    for (std::size_t at = b.find(k); at != std::string::npos; at = b.find(k, at + 1))
-    {
-      long long n = -1, m = -1;
-      if (std::sscanf(b.c_str() + at + k.size(), "%lld %lld", &n, &m) != 2)
-        continue;
-      if (n < 0 || m < 0)
-        throw ReadFailure(file + " is corrupt: " + section + " " + std::to_string(n) + " " + std::to_string(m));
-      std::size_t p = b.find('\n', at + 1);
-      if (p == std::string::npos)
-        throw ReadFailure(file + " is truncated in its " + section + " section");
-      long long previous = 0;
-      // calls f(i, value) for the count values of the named array that follows
-      auto walk = [&](const char* name, long long count, auto&& f) {
-        while (p < b.size() && std::isspace(static_cast<unsigned char>(b[p])))
-          ++p;
-        const std::size_t len = std::strlen(name);
-        if (b.compare(p, len, name) != 0)
-          throw ReadFailure(file + " is corrupt: no " + name + " array in its " + section + " section");
-        const std::size_t eol = b.find('\n', p);
-        if (eol == std::string::npos)
-          throw ReadFailure(file + " is truncated in its " + section + " section");
-        const std::string type = tvDatasetReaderDetail::lower(b.substr(p + len, eol - p - len));
-        const int size = type.find("vtktypeint64") != std::string::npos ? 8
-          : type.find("vtktypeint32") != std::string::npos             ? 4
-                                                                         : 0;
-        if (size == 0)
-          throw ReadFailure(file + " is corrupt: " + name + " of type '" + type + "' in its " + section + " section");
-        p = eol + 1;
-        if (binary)
-        {
-          if (static_cast<long double>(b.size() - p) < static_cast<long double>(count) * size)
-            throw ReadFailure(file + " is truncated in the " + name + " array of its " + section + " section");
-          for (long long i = 0; i < count; ++i, p += size)
-          {
-            std::uint64_t v = 0;
-            for (int q = 0; q < size; ++q)
-              v = (v << 8) | static_cast<unsigned char>(b[p + q]);
-            f(i, size == 8 ? static_cast<long long>(v) : static_cast<long long>(static_cast<std::int32_t>(v)));
-          }
-          return;
-        }
-        const char* end = b.c_str() + b.size();
-        for (long long i = 0; i < count; ++i)
-        {
-          const char* q = b.c_str() + p;
-          while (q < end && std::isspace(static_cast<unsigned char>(*q)))
-            ++q;
-          char* stop = nullptr;
-          const long long v = std::strtoll(q, &stop, 10);
-          if (stop == q || (stop < end && !std::isspace(static_cast<unsigned char>(*stop))))
-            throw ReadFailure(file + " is corrupt: value " + std::to_string(i) + " of the " + name + " array of its " +
-              section + " section is not an integer");
-          p = static_cast<std::size_t>(stop - b.c_str());
-          f(i, v);
-        }
-      };
-      walk("OFFSETS", n, [&](long long i, long long v) {
-        if ((i == 0 && v != 0) || v < previous || v > m || (i == n - 1 && v != m))
-          throw ReadFailure(file + " is corrupt: offset " + std::to_string(i) + " (" + std::to_string(v) + ") of its " +
-            section + " section: offsets go from 0 up to " + std::to_string(m));
-        previous = v;
-      });
-      if (n == 0 && m != 0)
-        throw ReadFailure(file + " is corrupt: its " + section + " section has no offsets for " + std::to_string(m) + " ids");
-      walk("CONNECTIVITY", m, [](long long, long long) {});
-    }
-  }
-}
-
-/// Legacy files before version 5 store a cell array as one int array
-/// "npts id id ... npts id ..." of the size the section header gives, and
-/// VTK walks it (vtkCellArray::AppendLegacyFormat) trusting every npts: a
-/// damaged count makes it read and write past its buffers. This walks each
-/// CELLS / VERTICES / LINES / POLYGONS / TRIANGLE_STRIPS section first, with
-/// bounds (issue 16). Version 5 files (OFFSETS / CONNECTIVITY) are checked
-/// after the read (tvKernelBridge::checkDataSet).
-void checkLegacyCellSections(const std::string& file)
+/// Legacy files: the whole structure is walked first (tvLegacyScan.cxx:
+/// every section, count, token, binary block and cell record as VTK's
+/// readers take them, issue 16), then the declared sizes are checked against
+/// the memory budget (tvReadLimits.cxx).
+void checkLegacyStructure(const std::string& file)
 {
   std::ifstream in(file, std::ios::binary);
   const std::string b((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (b.compare(0, 20, "# vtk DataFile Versi") != 0)
+  tvlegacy::Summary summary;
+  try
   {
-    return; // VTK refuses the file itself
+    summary = tvlegacy::scan(b);
   }
-  // The version as vtkDataReader reads it: the fifth word "major.minor"; when
-  // that does not parse VTK reads the file as an old version (a damaged
-  // "Version\x895.1" made it walk 5.1 offsets as 4.2 cells: a SEGV in
-  // vtkCellArray::AppendLegacyFormat, found by fuzz_read_vtk)
-  int major = 0, minor = 0;
-  const std::string first = b.substr(0, std::min<std::size_t>(b.find('\n'), 256));
-  if (std::sscanf(first.c_str(), "%*s %*s %*s %*s %d.%d", &major, &minor) != 2)
+  catch (const tvlegacy::Invalid& e)
   {
-    major = 0;
+    throw ReadFailure(file + " is corrupt: " + e.what());
   }
-  // third line: ASCII or BINARY
-  std::size_t l1 = b.find('\n');
-  std::size_t l2 = l1 == std::string::npos ? l1 : b.find('\n', l1 + 1);
-  if (l2 == std::string::npos)
-  {
-    return;
-  }
-  // the next word (VTK skips blank lines: ironProt.vtk has one before BINARY)
-  std::size_t w = l2 + 1;
-  while (w < b.size() && std::isspace(static_cast<unsigned char>(b[w])))
-    ++w;
-  std::size_t we = w;
-  while (we < b.size() && !std::isspace(static_cast<unsigned char>(b[we])))
-    ++we;
-  const std::string mode = tvDatasetReaderDetail::lower(b.substr(w, we - w));
-  const bool binary = mode.find("binary") != std::string::npos;
-  // every version: the declared sizes against the file length and the memory budget
-  tvDatasetReaderDetail::checkLegacyDeclaredSizes(file, b, binary);
-  if (major >= 5)
-  {
-    checkLegacyV5CellSections(file, b, binary);
-    return; // the ids of version 5 cell arrays are checked after the read
-  }
-  static const char* const keys[] = { "CELLS ", "VERTICES ", "LINES ", "POLYGONS ", "TRIANGLE_STRIPS " };
-  for (const char* key : keys)
-  {
-    const std::string k = std::string("\n") + key;
-    for (std::size_t at = b.find(k); at != std::string::npos; at = b.find(k, at + 1))
-    {
-      long long n = -1, size = -1;
-      if (std::sscanf(b.c_str() + at + k.size(), "%lld %lld", &n, &size) != 2)
-      {
-        continue;
-      }
-      const std::string section = std::string(key).substr(0, std::strlen(key) - 1);
-      if (n < 0 || size < 0 || size < n)
-      {
-        throw ReadFailure(file + " is corrupt: " + section + " " + std::to_string(n) + " " + std::to_string(size));
-      }
-      const std::size_t eol = b.find('\n', at + 1);
-      if (eol == std::string::npos)
-      {
-        throw ReadFailure(file + " is truncated in its " + section + " section");
-      }
-      std::vector<long long> v;
-      v.reserve(static_cast<std::size_t>(std::min<long long>(size, 1 << 24)));
-      if (binary)
-      {
-        if (static_cast<long double>(b.size() - eol - 1) < 4.0L * size)
-        {
-          throw ReadFailure(file + " is truncated: its " + section + " section needs " + std::to_string(4 * size) +
-            " bytes, " + std::to_string(b.size() - eol - 1) + " are left");
-        }
-        const auto* q = reinterpret_cast<const unsigned char*>(b.data() + eol + 1);
-        for (long long i = 0; i < size; ++i, q += 4)
-        {
-          v.push_back(static_cast<std::int32_t>((std::uint32_t(q[0]) << 24) | (std::uint32_t(q[1]) << 16) |
-            (std::uint32_t(q[2]) << 8) | std::uint32_t(q[3])));
-        }
-      }
-      else
-      {
-        const char* q = b.c_str() + eol + 1;
-        const char* end = b.c_str() + b.size();
-        for (long long i = 0; i < size; ++i)
-        {
-          while (q < end && std::isspace(static_cast<unsigned char>(*q)))
-            ++q;
-          char* stop = nullptr;
-          const long long x = std::strtoll(q, &stop, 10);
-          if (stop == q)
-          {
-            throw ReadFailure(file + " is corrupt: its " + section + " section has " + std::to_string(i) +
-              " integers, " + std::to_string(size) + " announced");
-          }
-          v.push_back(x);
-          q = stop;
-        }
-      }
-      long long pos = 0;
-      for (long long c = 0; c < n; ++c)
-      {
-        if (pos >= size || v[pos] < 0 || v[pos] > size - pos - 1)
-        {
-          throw ReadFailure(file + " is corrupt: " + section + " cell " + std::to_string(c) + " has " +
-            (pos < size ? std::to_string(v[pos]) : std::string("no")) + " point count past the section's " +
-            std::to_string(size) + " values");
-        }
-        pos += 1 + v[pos];
-      }
-      if (pos != size)
-      {
-        throw ReadFailure(file + " is corrupt: the " + std::to_string(n) + " cells of its " + section +
-          " section hold " + std::to_string(pos) + " values, " + std::to_string(size) + " announced");
-      }
-    }
-  }
+  tvDatasetReaderDetail::checkLegacyDeclaredSizes(file, b, summary.binary);
 }
 /// The sizes of a compressed array's header: VTK divides by the block size
 /// and, with no block, computes a negative total from a partial last block
@@ -334,6 +149,7 @@ void checkXMLAppendedHeaders(const std::string& file)
   std::ifstream in(file, std::ios::binary);
   const std::string b((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   tvDatasetReaderDetail::checkXMLDeclaredSizes(file, b);
+  tvDatasetReaderDetail::checkXMLCellArrays(file, b);
   const std::size_t app = b.find("<AppendedData");
   bool base64 = false;
   std::size_t start = 0, end = 0;
@@ -504,7 +320,7 @@ void checkXMLAppendedHeaders(const std::string& file)
 vtkSmartPointer<vtkDataSet> tvDatasetReader::Internals::ReadLegacy(tvDatasetReader* self)
 {
   const std::string file = self->FileName;
-  checkLegacyCellSections(file);
+  checkLegacyStructure(file);
   // The type is in the header; vtkDataSetReader's own sub-readers would not
   // let us see their errors, so the matching reader is created here.
   vtkNew<vtkDataSetReader> probe;

@@ -9,7 +9,7 @@ Each case runs tetviz in a child limited to 4 GiB of address space
 up) and with a wall-clock timeout, and requires the documented outcome:
 
   huge-legacy   .vtk headers claiming 10^12 points / cells / attribute values
-                (ASCII and binary): exit 2, one line, "truncated or corrupt"
+                (ASCII and binary): exit 2, one line, "corrupt" (the legacy scan names the section)
   huge-xml      .vtu/.vti headers claiming 10^12 points (ASCII, appended raw):
                 exit 2 "truncated or corrupt"; a zlib-compressed .vtu claiming
                 10^12 points (no file-length bound): exit 2 "too large" (the
@@ -91,9 +91,9 @@ def huge_legacy(d):
         "CELL_TYPES 1\n10\nPOINT_DATA 4\nFIELD FieldData 1\nf 1 %d double\n0 1 2 3\n" % BIG,
     }
     for name, text in files.items():
-        expect("huge-legacy " + name, ["info", write(d, name, text)], 2, ["truncated or corrupt"])
+        expect("huge-legacy " + name, ["info", write(d, name, text)], 2, ["corrupt"])
     binary = (head % "BINARY").encode() + b"POINTS %d float\n" % BIG + struct.pack(">12f", *([0.0] * 12)) + b"\n"
-    expect("huge-legacy points-binary.vtk", ["info", write(d, "points-binary.vtk", binary)], 2, ["truncated or corrupt"])
+    expect("huge-legacy points-binary.vtk", ["info", write(d, "points-binary.vtk", binary)], 2, ["corrupt"])
 
 
 def huge_xml(d):

@@ -1,0 +1,59 @@
+// A complete structural scan of a legacy VTK file (issue 16), run before
+// VTK's legacy readers see it. VTK 9.1's vtkDataReader trusts what it reads:
+// a count that does not match the data, a token that does not parse, a
+// failed section it goes on reading after (with its stream closed) or a
+// binary block shorter than declared made it crash, hang or allocate past
+// memory. This scanner walks the file as vtkDataReader and its dataset
+// subclasses read it, section by section, and refuses any file that would
+// feed them outside their assumptions.
+//
+// Accepted: the five dataset types (STRUCTURED_POINTS, STRUCTURED_GRID,
+// RECTILINEAR_GRID, POLYDATA, UNSTRUCTURED_GRID), ASCII and BINARY, cell
+// sections in the layout of the file's version (before 5: "n size" then
+// "npts id ..." records; 5 and later: OFFSETS / CONNECTIVITY arrays), dataset
+// FIELD data, POINT_DATA / CELL_DATA with SCALARS (+ LOOKUP_TABLE), VECTORS,
+// NORMALS, TENSORS, TENSORS6, TEXTURE_COORDINATES, GLOBAL_IDS, PEDIGREE_IDS,
+// EDGE_FLAGS (point data), COLOR_SCALARS, LOOKUP_TABLE, FIELD, and the
+// METADATA blocks (COMPONENT_NAMES, INFORMATION) VTK's writer adds after an
+// array. Checked: every keyword (exactly, case-insensitive), every count
+// (an integer in range, no overflow, matching the point / cell counts the
+// geometry gives), every ASCII value (a number in the grammar and range of
+// its type, as std::istream reads it: no NaN, inf, hex or trailing junk),
+// every binary block against the bytes left, every cell record and offset,
+// every point id against the point count, every cell type (polyhedra refused:
+// VTK parses their face streams unchecked).
+// Refused although VTK may read them: string, UTF-8 and variant arrays,
+// other data type names than VTK 9.1's numeric ones, keywords VTK matches
+// only by prefix, duplicated geometry sections, INFORMATION keys whose DATA
+// layout depends on the key's type (a lone integer).
+//
+// Plain C++ (no VTK include): the file's bytes in, a tvlegacy::Invalid
+// naming the section and the line (ASCII) or byte (binary) out.
+#ifndef tvLegacyScanInternal_h
+#define tvLegacyScanInternal_h
+
+#include <stdexcept>
+#include <string>
+
+namespace tvlegacy
+{
+/// What the file breaks: "<section>: <what> (line L)" or "(byte B)".
+struct Invalid : std::runtime_error
+{
+  using std::runtime_error::runtime_error;
+};
+
+struct Summary
+{
+  int major = 0, minor = 0; ///< the version as vtkDataReader reads it
+  bool binary = false;
+  std::string dataset;  ///< lower case: polydata, unstructured_grid, ...
+  long long points = 0; ///< the point count the geometry gives
+  long long cells = 0;  ///< the cell count
+};
+
+/// Walks the whole file; throws Invalid on the first problem.
+Summary scan(const std::string& bytes);
+} // namespace tvlegacy
+
+#endif

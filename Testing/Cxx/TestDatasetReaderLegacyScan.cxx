@@ -1,0 +1,134 @@
+// The structural scan of legacy .vtk files and the XML cell-array check
+// (issue 16) through tvDatasetReader: the files VTK's own writers produce
+// (the read_vtk fuzz seeds: every dataset type, ASCII and binary, 4.2 and
+// 5.1) read; each damage VTK 9.1's legacy reader would crash, hang or
+// allocate on is refused with an error naming its section.
+#include "tvTestData.h"
+#include "tvTestMessages.h"
+
+#include "tvDatasetReader.h"
+
+#include <vtkDataSet.h>
+#include <vtkNew.h>
+#include <vtkSmartPointer.h>
+
+#include <fstream>
+#include <iterator>
+#include <string>
+
+namespace
+{
+std::string corpus(const std::string& harness, const std::string& name)
+{
+  return tvtest::embeddedData("../Testing/Fuzz/corpus/" + harness + "/" + name);
+}
+
+std::string slurp(const std::string& path)
+{
+  std::ifstream f(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+}
+
+/// Replaces the first `from` of s by `to` (the test fails when absent).
+std::string replaced(std::string s, const std::string& from, const std::string& to)
+{
+  const std::size_t at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << "'" << from << "' is not in the seed";
+  if (at != std::string::npos)
+    s.replace(at, from.size(), to);
+  return s;
+}
+
+/// Reads `bytes` as a file named `name`; returns the errors ("" when none)
+/// and the number of points of the output.
+std::string readError(const std::string& name, const std::string& bytes, vtkIdType* points = nullptr)
+{
+  const std::string path = tvtest::outputDir() + "/" + name;
+  {
+    std::ofstream f(path, std::ios::binary | std::ios::trunc);
+    f << bytes;
+  }
+  vtkNew<tvDatasetReader> reader;
+  vtkNew<tvtest::Messages> m;
+  m->observe(reader);
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  if (points)
+    *points = reader->GetOutput() ? reader->GetOutput()->GetNumberOfPoints() : -1;
+  return m->Errors.empty() ? std::string() : m->all();
+}
+
+void expectRefused(const std::string& name, const std::string& bytes, const std::string& fragment)
+{
+  SCOPED_TRACE(name);
+  vtkIdType points = -1;
+  const std::string error = readError(name, bytes, &points);
+  EXPECT_NE(error.find(fragment), std::string::npos) << "expected '" << fragment << "' in: " << error;
+  EXPECT_EQ(points, 0);
+}
+} // namespace
+
+TEST(DatasetReaderLegacyScan, VTKWrittenFilesRead)
+{
+  for (const char* seed : { "seed-points-ascii-v42.vtk", "seed-points-bin-v42.vtk", "seed-poly-ascii-v42.vtk",
+         "seed-poly-ascii-v51.vtk", "seed-poly-bin-v42.vtk", "seed-poly-bin-v51.vtk", "seed-rgrid-ascii-v42.vtk",
+         "seed-rgrid-bin-v42.vtk", "seed-sgrid-ascii-v42.vtk", "seed-sgrid-bin-v42.vtk", "seed-ugrid-ascii-v42.vtk",
+         "seed-ugrid-ascii-v51.vtk", "seed-ugrid-bin-v42.vtk", "seed-ugrid-bin-v51.vtk" })
+  {
+    SCOPED_TRACE(seed);
+    vtkIdType points = 0;
+    EXPECT_EQ(readError(seed, slurp(corpus("read_vtk", seed)), &points), "");
+    EXPECT_GT(points, 0);
+  }
+}
+
+TEST(DatasetReaderLegacyScan, VersionAsVTKReadsIt)
+{
+  // "Version; 5.1" is version 0 for VTK (sscanf after the 22-character
+  // prefix): its 5.1 cell sections are old-format ones, refused by their count
+  const std::string s = slurp(corpus("read_vtk", "seed-poly-ascii-v51.vtk"));
+  expectRefused("semicolon.vtk", replaced(s, "Version 5.1", "Version; 5.1"), "VERTICES");
+  // the same file with its version read right is fine
+  EXPECT_EQ(readError("v51.vtk", s), "");
+}
+
+TEST(DatasetReaderLegacyScan, AsciiTokensAndCounts)
+{
+  const std::string u = slurp(corpus("read_vtk", "seed-ugrid-ascii-v42.vtk"));
+  expectRefused("nan.vtk", replaced(u, "0 0 0 1 0 0", "0 nan 0 1 0 0"), "POINTS: value 1 is 'nan', not a number");
+  expectRefused("hex.vtk", replaced(u, "0 0 0 1 0 0", "0 0x1 0 1 0 0"), "not a number");
+  expectRefused("types.vtk", replaced(u, "CELL_TYPES 3\n10\n10\n12", "CELL_TYPES 2\n10\n10"),
+    "CELL_TYPES gives 2 types for 3 cells");
+  expectRefused("polyhedron.vtk", replaced(u, "10\n10\n12", "10\n42\n12"), "polyhedra");
+  expectRefused("typesize.vtk", replaced(u, "10\n10\n12", "10\n12\n12"), "cell 1 of type 12 has 4 points");
+  expectRefused("id.vtk", replaced(u, "4 1 2 3 4", "4 1 2 3 99"), "point id 99 but there are 13 points");
+  expectRefused("npts.vtk", replaced(u, "4 1 2 3 4", "9 1 2 3 4"), "CELLS");
+  expectRefused("keyword.vtk", replaced(u, "CELL_DATA 3", "CELL_DAT 3"), "CELL_DAT: unexpected keyword");
+  expectRefused("tuples.vtk", replaced(u, "POINT_DATA 13", "POINT_DATA 12"), "POINT_DATA: 12 tuples");
+  expectRefused("lut.vtk", replaced(u, "LOOKUP_TABLE default\n", "LOOKUP_TABL default\n"), "LOOKUP_TABLE");
+  // a run of 256 blanks after an array makes vtkDataReader::ReadArray loop forever
+  expectRefused("blanks.vtk", replaced(u, "2 1 1 \n", "2 1 1" + std::string(300, ' ') + "\n"), "256 blanks");
+  const std::string v5 = slurp(corpus("read_vtk", "seed-ugrid-ascii-v51.vtk"));
+  expectRefused("offsets.vtk", replaced(v5, "0 4 8 16", "0 4 17 16"), "CELLS OFFSETS: offset 2 is 17");
+  expectRefused("conntype.vtk", replaced(v5, "CONNECTIVITY vtktypeint64", "CONNECTIVITY vtktypeint32"),
+    "CELLS CONNECTIVITY");
+}
+
+TEST(DatasetReaderLegacyScan, BinaryBlocks)
+{
+  const std::string u = slurp(corpus("read_vtk", "seed-ugrid-bin-v51.vtk"));
+  expectRefused("cut.vtk", u.substr(0, u.find("CELLS") + 40), "binary block");
+  // a "FIELD" token inside the binary points of a structured grid: VTK 9.1's
+  // first pass over the file parses it as field data and crashes on the result
+  std::string g = slurp(corpus("read_vtk", "seed-sgrid-bin-v42.vtk"));
+  const std::size_t at = g.find('\n', g.find("POINTS 12 float")) + 1;
+  g.replace(at, 12, " FIELD Fiel\n");
+  expectRefused("sgridfield.vtk", g, "'field' token");
+}
+
+TEST(DatasetReaderLegacyScan, XMLOffsetsAgainstConnectivity)
+{
+  // offsets damaged so that VTK would size the connectivity from 2.8e14
+  expectRefused("offsets.vtu", slurp(corpus("read_vtu", "crash-connectivity-from-offsets")),
+    "Cells section's offset 2 (277076930199568) is past the connectivity array's 16 ids");
+}
