@@ -22,4 +22,10 @@ cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DCMAKE_C_COMPILER=clang
 cmake --build "$BUILD" -j "$JOBS" --target tetviz_kernel_tests tetviz_fuzz_replay_mesh_intake
 cd "$BUILD"
 export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$ROOT/scripts/sanitizers/tsan.supp"
-ctest -j "$JOBS" --output-on-failure --timeout 1800 ${1:+-R "$1"} -E 'split_tables.regenerate'
+# The real-data tables of refinement/decimation (minutes each even without a
+# sanitizer) are left out unless TETVIZ_TSAN_FULL=1.
+EXCLUDE='split_tables.regenerate'
+if [ "${TETVIZ_TSAN_FULL:-0}" != 1 ]; then
+  EXCLUDE="$EXCLUDE|kernel.Refinement.*Table|kernel.Decimation.*Table|kernel.DecimationOverlap.BoundaryNeverFoldsOverItselfAcrossNarrowSlots"
+fi
+ctest -j "$JOBS" --output-on-failure --timeout 1800 ${1:+-R "$1"} -E "$EXCLUDE"
