@@ -32,6 +32,7 @@
 #ifndef tvLegacyScanInternal_h
 #define tvLegacyScanInternal_h
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 
@@ -54,6 +55,28 @@ struct Summary
 
 /// Walks the whole file; throws Invalid on the first problem.
 Summary scan(const std::string& bytes);
+
+namespace detail
+{
+/// The numeric type names VTK 9.1's vtkDataReader::ReadArray knows.
+enum class Kind
+{
+  Bit, Char, UChar, Short, UShort, Int, UInt, Long, ULong, IdType, Int64, UInt64, Float, Double, Other
+};
+Kind kindOf(const std::string& lowerCaseName);
+/// Bytes per value in a binary file (bits are packed, handled apart).
+int fileBytes(Kind k);
+/// What std::istream skips as white space.
+bool blank(char c);
+std::string lower(std::string s);
+/// A token as it may be shown in a message (printable, at most 32 characters).
+std::string shown(const char* s, std::size_t n);
+/// [+-]?digits: what std::istream reads as a decimal integer.
+bool integerToken(const char* s, const char* e);
+/// [+-]?(d+(.d*)?|.d+)([eE][+-]?d+)?: what std::istream reads as a float
+/// (no nan, inf or hexadecimal: those make the stream fail).
+bool decimalToken(const char* s, const char* e);
+} // namespace detail
 } // namespace tvlegacy
 
 #endif
