@@ -57,5 +57,17 @@ echo "== stage 6: simplification within a guaranteed error (Delaunay refinement 
   | tee -a "$OUT/c60-simplify.txt"
 "$TETVIZ" --json simplify "$POINTS" --method refine --error 2 --warping 2 > "$OUT/scattered-refine-2pc.json"
 
+echo "== stage 7: multiresolution (historical model, uniform and focus levels, a frame-time budget while the camera moves)"
+"$TETVIZ" --json multires build "$DATA" --method decimate -o "$OUT/c60-model.vtu" > "$OUT/c60-model.json"
+"$TETVIZ" --json multires extract "$OUT/c60-model.vtu" --error 2 --data "$DATA" --measure \
+  -o "$OUT/c60-level-2pc.vtu" > "$OUT/c60-level-2pc.json"
+"$TETVIZ" --json multires extract "$OUT/c60-model.vtu" --error 4 --focus 16,16,16,8 --focus-error 0.5 \
+  -o "$OUT/c60-level-focus.vtu" > "$OUT/c60-level-focus.json"
+"$TETVIZ" --json render "$OUT/c60-model.vtu" --tf "$ROOT/Examples/TransferFunctions/relative-peaks.json" \
+  --size 256x256 --azimuth 30 --elevation 20 --zoom 1.6 --lod-budget 0.2 --lod-frames 6 \
+  -o "$OUT/c60-lod-still.png" > "$OUT/c60-lod.json"
+PYTHONPATH="$BUILD/python" bash "$ROOT/scripts/xvfb.sh" /usr/bin/python3 "$ROOT/Examples/Python/multires_levels.py" \
+  "$DATA" "$OUT/c60-multires-levels.png" | tee "$OUT/c60-multires-levels.txt"
+
 echo "main job done: outputs in $OUT"
 ls -l "$OUT"
