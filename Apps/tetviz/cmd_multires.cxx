@@ -9,6 +9,7 @@
 // range-based acceptance (E3 % where the transfer function shows the field).
 // --data IN: the dataset the model is applied to (it must be the one the model
 // was built from); --measure: the output's accuracy measured at every datum.
+#include "cmd_render_tf.h"
 #include "tvCli.h"
 
 #include "tvDiscontinuousTransferFunction.h"
@@ -21,18 +22,17 @@
 #include "tetviz/Core.h"
 
 #include <vtkCellData.h>
-#include <vtkColorTransferFunction.h>
 #include <vtkDataArray.h>
 #include <vtkFieldData.h>
 #include <vtkPiecewiseFunction.h>
 #include <vtkPointData.h>
 #include <vtkStringArray.h>
 #include <vtkUnstructuredGrid.h>
+#include <vtkVolumeProperty.h>
 
 #include <sys/stat.h>
 
 #include <cmath>
-#include <fstream>
 #include <memory>
 #include <sstream>
 #include <vector>
@@ -148,167 +148,6 @@ void runBuild(const BuildOptions& o)
   tvcli::emit(j, s.str());
 }
 
-json readJson(const std::string& file)
-{
-  std::ifstream in(file);
-  if (!in)
-    throw tvcli::Failure{ "no such file: " + file, 3 };
-  json j;
-  try
-  {
-    in >> j;
-  }
-  catch (const std::exception& e)
-  {
-    throw tvcli::Failure{ file + ": not valid JSON (" + std::string(e.what()) + ")", 2 };
-  }
-  return j;
-}
-
-double number(const json& v, const std::string& file, const char* what)
-{
-  if (!v.is_number() || !std::isfinite(v.get<double>()))
-    throw tvcli::Failure{ file + ": " + what + " must be a finite number", 2 };
-  return v.get<double>();
-}
-
-/// The opacity of a transfer-function file (Apps/tetviz/transfer-function.md:
-/// the TetViz format's "opacity" nodes with "scale" and "clamping", or a
-/// ParaView preset's "Points" rescaled from its RGBPoints range; without
-/// them a ramp 0..1). Null when the file has no opacity of its own and
-/// `required` is false (a DTF file using --tf's). [lo, hi]: the scalar range.
-vtkSmartPointer<vtkPiecewiseFunction> readOpacity(const json& top, const std::string& file, double lo, double hi,
-  bool required)
-{
-  auto f = vtkSmartPointer<vtkPiecewiseFunction>::New();
-  json j = top;
-  if (j.is_array())
-  {
-    json p;
-    for (const auto& e : j)
-      if (e.is_object() && e.contains("RGBPoints"))
-      {
-        p = e;
-        break;
-      }
-    if (p.is_null())
-      throw tvcli::Failure{ file + ": no ParaView preset", 2 };
-    j = p;
-  }
-  if (!j.is_object())
-    throw tvcli::Failure{ file + ": expected a JSON object or an array of ParaView presets", 2 };
-  if (j.contains("RGBPoints"))
-  {
-    const json& rgb = j["RGBPoints"];
-    if (!rgb.is_array() || rgb.size() < 4 || rgb.size() % 4 != 0)
-      throw tvcli::Failure{ file + ": RGBPoints must be x, r, g, b, ...", 2 };
-    const double p0 = number(rgb[0], file, "RGBPoints"), p1 = number(rgb[rgb.size() - 4], file, "RGBPoints");
-    auto map = [&](double x) { return p1 > p0 ? lo + (x - p0) / (p1 - p0) * (hi - lo) : lo; };
-    if (j.contains("Points"))
-    {
-      const json& pts = j["Points"];
-      if (!pts.is_array() || pts.empty() || pts.size() % 4 != 0)
-        throw tvcli::Failure{ file + ": Points must be x, opacity, midpoint, sharpness, ...", 2 };
-      for (std::size_t i = 0; i < pts.size(); i += 4)
-        f->AddPoint(map(number(pts[i], file, "Points")), number(pts[i + 1], file, "Points"),
-          number(pts[i + 2], file, "Points"), number(pts[i + 3], file, "Points"));
-    }
-    else
-    {
-      f->AddPoint(lo, 0.0);
-      f->AddPoint(hi, 1.0);
-    }
-    return f;
-  }
-  if (!j.contains("opacity"))
-  {
-    if (required)
-      throw tvcli::Failure{ file + ": no \"opacity\" nodes", 2 };
-    return nullptr;
-  }
-  const std::string scale = j.value("scale", std::string("absolute"));
-  if (scale != "absolute" && scale != "relative")
-    throw tvcli::Failure{ file + ": \"scale\" must be \"absolute\" or \"relative\"", 2 };
-  const json& nodes = j["opacity"];
-  if (!nodes.is_array() || nodes.empty())
-    throw tvcli::Failure{ file + ": \"opacity\" must be a non-empty array", 2 };
-  for (const auto& n : nodes)
-  {
-    if (!n.is_array() || n.size() != 2)
-      throw tvcli::Failure{ file + ": every opacity node is [x, a] with a >= 0", 2 };
-    double x = number(n[0], file, "an opacity node"), a = number(n[1], file, "an opacity node");
-    if (a < 0)
-      throw tvcli::Failure{ file + ": every opacity node is [x, a] with a >= 0", 2 };
-    f->AddPoint(scale == "relative" ? lo + x * (hi - lo) : x, a);
-  }
-  f->SetClamping(j.value("clamping", true) ? 1 : 0);
-  return f;
-}
-
-/// The discontinuities of a DTF file (its own base, when it has one, into
-/// `base`); the format of `tetviz render --dtf`.
-vtkSmartPointer<tvDiscontinuousTransferFunction> readDtf(
-  const std::string& file, double lo, double hi, vtkSmartPointer<vtkPiecewiseFunction>& base)
-{
-  const json j = readJson(file);
-  if (!j.is_object())
-    throw tvcli::Failure{ file + ": expected a JSON object", 2 };
-  base = readOpacity(j, file, lo, hi, false);
-  const bool relative = j.value("scale", std::string("absolute")) == "relative";
-  auto x = [&](const json& v) {
-    const double t = number(v, file, "x");
-    return relative ? lo + t * (hi - lo) : t;
-  };
-  auto rgba = [&](const json& v, const char* what, double out[4]) {
-    if (!v.is_array() || v.size() != 4)
-      throw tvcli::Failure{ file + ": \"" + what + "\" must be [r, g, b, a]", 2 };
-    for (int k = 0; k < 4; ++k)
-    {
-      out[k] = number(v[k], file, what);
-      if (out[k] < 0)
-        throw tvcli::Failure{ file + ": \"" + what + "\" must hold non-negative numbers", 2 };
-    }
-  };
-  auto dtf = vtkSmartPointer<tvDiscontinuousTransferFunction>::New();
-  for (const char* key : { "discontinuities", "isosurfaces" })
-  {
-    if (!j.contains(key))
-      continue;
-    if (!j[key].is_array())
-      throw tvcli::Failure{ file + ": \"" + key + "\" must be an array", 2 };
-    for (const auto& d : j[key])
-    {
-      if (!d.is_object() || !d.contains("x"))
-        throw tvcli::Failure{ file + ": every entry of \"" + key + "\" is an object with \"x\"", 2 };
-      double l[4], r[4], v[4] = { 0, 0, 0, 0 };
-      const char* valueKey = std::string(key) == "isosurfaces" ? "color" : d.contains("surface") ? "surface" : "value";
-      if (std::string(key) == "isosurfaces")
-        v[0] = v[1] = v[2] = 1, v[3] = 0.5;
-      if (d.contains(valueKey))
-        rgba(d[valueKey], valueKey, v);
-      if (v[3] > 1)
-        throw tvcli::Failure{ file + ": a surface opacity must lie in [0, 1]", 2 };
-      if (d.contains("left") != d.contains("right"))
-        throw tvcli::Failure{ file + ": a discontinuity has both \"left\" and \"right\", or neither", 2 };
-      if (d.contains("left"))
-      {
-        rgba(d["left"], "left", l);
-        rgba(d["right"], "right", r);
-        dtf->AddDiscontinuity(x(d["x"]), l, v, r);
-      }
-      else
-        dtf->AddIsosurface(x(d["x"]), v[0], v[1], v[2], v[3]);
-    }
-  }
-  if (base)
-  {
-    vtkNew<vtkColorTransferFunction> white;
-    white->AddRGBPoint(lo, 1, 1, 1);
-    dtf->SetBase(white, base);
-  }
-  return dtf;
-}
-
 void runExtract(const ExtractOptions& o)
 {
   if (!(o.error >= 0.0 && o.error <= 100.0))
@@ -367,14 +206,23 @@ void runExtract(const ExtractOptions& o)
   if (auto* sr = vtkDataArray::SafeDownCast(model->GetFieldData()->GetAbstractArray("tvScalarRange")))
     if (sr->GetNumberOfTuples() >= 2)
       range[0] = sr->GetTuple1(0), range[1] = sr->GetTuple1(1);
+  // The transfer functions are read as `tetviz render` reads them (one
+  // format, one set of errors: cmd_render_tf.h); the acceptance uses their
+  // scalar opacity and the DTF's jumps and surfaces.
   vtkSmartPointer<vtkPiecewiseFunction> opacity;
   vtkSmartPointer<tvDiscontinuousTransferFunction> dtf;
+  tvrender::TransferFunctionOptions tfo;
+  tfo.tf = o.tf;
+  tfo.dtf = o.dtf;
+  const double diagonal = model->GetLength() > 0 ? model->GetLength() : 1.0;
+  json tfInfo;
   if (!o.tf.empty())
-    opacity = readOpacity(readJson(o.tf), o.tf, range[0], range[1], true);
+    opacity = tvrender::loadTransferFunction(tfo, range, diagonal, tfInfo)->GetScalarOpacity();
   if (!o.dtf.empty())
   {
-    vtkSmartPointer<vtkPiecewiseFunction> own;
-    dtf = readDtf(o.dtf, range[0], range[1], own);
+    vtkSmartPointer<vtkVolumeProperty> own;
+    json dtfInfo;
+    dtf = tvrender::loadDtf(tfo, range, diagonal, dtfInfo, own);
     if (!own && !opacity)
       throw tvcli::Failure{ o.dtf + " has no base of its own (\"color\", \"opacity\"): give --tf too", 2 };
   }

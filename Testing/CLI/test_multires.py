@@ -167,6 +167,13 @@ with tempfile.TemporaryDirectory() as tmp:
         se = one_error_line(("multires", "extract", model, "--dtf", iso), 2)
         check("give --tf too" in se, se)
         one_error_line(("multires", "extract", model, "--tf", os.path.join(tmp, "missing.json")), 3)
+        # the transfer function is read as `tetviz render` reads it: the same errors
+        nocolor = os.path.join(tmp, "nocolor.json")
+        with open(nocolor, "w") as f:
+            json.dump({"opacity": [[0, 0], [1, 1]]}, f)
+        se = one_error_line(("multires", "extract", model, "--tf", nocolor), 2)
+        c2, so2, se2 = run("render", C60, "--tf", nocolor, "-o", os.path.join(tmp, "nocolor.png"))
+        check(c2 == 2 and se2.strip() == se.strip(), f"render says {se2!r}, multires says {se!r}")
         print("PASS", coarse, x["tetrahedra"], d["tetrahedra"], fine)
     elif CASE == "data":
         # the model applied to its own data (also converted, and from a stream):

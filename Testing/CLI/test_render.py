@@ -6,7 +6,8 @@ Cases:
   render        embedded C60: PNG written, JSON figures, mapper == reference (--compare)
   paraview      a ParaView colour-map preset as the transfer function
   bluntfin      real Blunt Fin (skipped without the data): RMSE <= 1/255, max <= 4/255
-  badtf         a malformed transfer function: exit code 2, one-line message
+  badtf         a malformed transfer function (also values of the wrong JSON type): exit code 2,
+                one-line message
   defaulttf     no --tf (issue 15): ParaView's "Cool to Warm" over the data range, linear opacity ramp,
                 unit distance diagonal/50, said in JSON and text; the same image as that TF written as a file
   iso           --iso values inside the volume (issue 6): split == reference, trivial worse, figures in JSON
@@ -146,6 +147,17 @@ with tempfile.TemporaryDirectory() as tmp:
         check("colour node" in se and se.count("\n") == 1, f"message: {se!r}")
         code, so, se = run("render", os.path.join(EMBEDDED, "c60.vti"), "--tf", bad, "--size", "12", "-o", out)
         check(code == 2 and "--size" in se, f"bad size: {code} {se!r}")
+        # a value of the wrong JSON type (a string for an opacity, for a DTF position):
+        # exit 2 and one line naming the file, no JSON-library jargon, no PNG
+        for name, text, opt in (("wrongtype.json", '{"color": [[0, 1, 1, 1]], "opacity": [[0, "high"]]}', "--tf"),
+                                ("wrongtype-dtf.json", '{"discontinuities": [{"x": "a"}]}', "--dtf")):
+            wrong = os.path.join(tmp, name)
+            with open(wrong, "w") as fh:
+                fh.write(text)
+            code, so, se = run("render", os.path.join(EMBEDDED, "c60.vti"), opt, wrong, "-o", out)
+            check(code == 2 and name in se and "json.exception" not in se and se.count("\n") == 1,
+                  f"{name}: exit {code} {se!r}")
+            check(not os.path.exists(out), f"{name}: a PNG was written")
     elif CASE in ("iso", "dtf"):
         c60 = os.path.join(EMBEDDED, "c60.vti")
         if CASE == "iso":
