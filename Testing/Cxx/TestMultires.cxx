@@ -10,6 +10,7 @@
 // error each. The model's file size is printed next to the full mesh's.
 #include "tvTestData.h"
 #include "tvTestMeshes.h"
+#include "tvTestMultires.h"
 #include "tvTestMessages.h"
 
 #include "tvMultiresBuild.h"
@@ -22,8 +23,6 @@
 #include <vtkImageData.h>
 #include <vtkPointData.h>
 #include <vtkUnstructuredGrid.h>
-#include <vtkXMLUnstructuredGridReader.h>
-#include <vtkXMLUnstructuredGridWriter.h>
 
 #include "tetviz/simplify/Accuracy.h"
 
@@ -39,24 +38,10 @@
 
 namespace
 {
+/// The shared test image with its second point array "g" (carried to the levels).
 vtkSmartPointer<vtkImageData> image(int n)
 {
-  auto img = vtkSmartPointer<vtkImageData>::New();
-  img->SetDimensions(n, n, n);
-  img->SetSpacing(1.0 / (n - 1), 1.0 / (n - 1), 1.0 / (n - 1));
-  vtkNew<vtkDoubleArray> f, g;
-  f->SetName("f");
-  g->SetName("g");
-  for (vtkIdType i = 0; i < img->GetNumberOfPoints(); ++i)
-  {
-    double p[3];
-    img->GetPoint(i, p);
-    f->InsertNextValue(std::sin(3.0 * p[0]) * std::cos(2.0 * p[1]) + 0.5 * p[2] * p[2] + 0.3 * p[0] * p[1]);
-    g->InsertNextValue(p[0] + 2 * p[1]);
-  }
-  img->GetPointData()->SetScalars(f);
-  img->GetPointData()->AddArray(g);
-  return img;
+  return tvtestmr::image(n, 0.0, true);
 }
 
 using Tet = std::array<std::array<double, 3>, 4>;
@@ -83,20 +68,6 @@ long fileSize(const std::string& f)
 {
   struct stat s;
   return ::stat(f.c_str(), &s) == 0 ? static_cast<long>(s.st_size) : -1;
-}
-
-vtkSmartPointer<vtkUnstructuredGrid> writeAndRead(vtkUnstructuredGrid* g, const std::string& file)
-{
-  vtkNew<vtkXMLUnstructuredGridWriter> w;
-  w->SetInputData(g);
-  w->SetFileName(file.c_str());
-  EXPECT_EQ(w->Write(), 1);
-  vtkNew<vtkXMLUnstructuredGridReader> r;
-  r->SetFileName(file.c_str());
-  r->Update();
-  auto out = vtkSmartPointer<vtkUnstructuredGrid>::New();
-  out->ShallowCopy(r->GetOutput());
-  return out;
 }
 
 /// Extracts at every error and compares with the plain simplification.
@@ -154,10 +125,10 @@ TEST(Multires, RefinementModelLevelsAreTheRefinementRunToTheirAccuracy)
   ASSERT_NE(m->GetFieldData()->GetAbstractArray("tvMultiresMethod"), nullptr);
   EXPECT_EQ(m->GetFieldData()->GetArray("tvFinestError")->GetTuple1(0), 0.0);
   const std::string file = tvtest::outputDir() + "/multires_refine_model.vtu";
-  auto model = writeAndRead(m, file);
+  auto model = tvtestmr::throughFile(m, "multires_refine_model.vtu");
   auto full = tvtest::tetrahedralize(img, 6);
   const std::string fullFile = tvtest::outputDir() + "/multires_refine_full.vtu";
-  writeAndRead(full, fullFile);
+  tvtestmr::throughFile(full, "multires_refine_full.vtu");
   std::printf("refinement model of a 9^3 image: %lld tets ever, %ld bytes (.vtu); full mesh %lld tets, %ld bytes\n",
     static_cast<long long>(m->GetNumberOfCells()), fileSize(file), static_cast<long long>(full->GetNumberOfCells()),
     fileSize(fullFile));
@@ -176,21 +147,16 @@ TEST(Multires, DecimationModelLevelsAreWithinTheirAccuracy)
   vtkUnstructuredGrid* m = build->GetOutput();
   ASSERT_GT(build->GetNumberOfSteps(), 50);
   const std::string file = tvtest::outputDir() + "/multires_decimate_model.vtu";
-  auto model = writeAndRead(m, file);
+  auto model = tvtestmr::throughFile(m, "multires_decimate_model.vtu");
   const std::string fullFile = tvtest::outputDir() + "/multires_decimate_full.vtu";
-  writeAndRead(mesh, fullFile);
+  tvtestmr::throughFile(mesh, "multires_decimate_full.vtu");
   std::printf("decimation model of a 7^3 grid (to 10%%): %lld tets ever, %ld bytes (.vtu); full mesh %lld tets, %ld "
               "bytes\n",
     static_cast<long long>(m->GetNumberOfCells()), fileSize(file), static_cast<long long>(mesh->GetNumberOfCells()),
     fileSize(fullFile));
   // The levels are within their accuracy, measured at every datum by the
   // kernel (tvModelPoint: the input point of each output point).
-  std::vector<double> xyz(3 * mesh->GetNumberOfPoints()), f(mesh->GetNumberOfPoints());
-  for (vtkIdType i = 0; i < mesh->GetNumberOfPoints(); ++i)
-  {
-    mesh->GetPoint(i, xyz.data() + 3 * i);
-    f[i] = mesh->GetPointData()->GetScalars()->GetTuple1(i);
-  }
+  const tvtestmr::Data data = tvtestmr::dataOf(mesh);
   vtkNew<tvMultiresExtract> ex;
   ex->SetInputData(model);
   vtkIdType previous = -1;
@@ -199,19 +165,10 @@ TEST(Multires, DecimationModelLevelsAreWithinTheirAccuracy)
     ex->SetError(e);
     ex->Update();
     vtkUnstructuredGrid* level = ex->GetOutput();
-    vtkDataArray* ids = level->GetPointData()->GetArray("tvModelPoint");
-    ASSERT_NE(ids, nullptr);
-    std::vector<std::array<tetviz::Id, 4>> tets;
-    for (vtkIdType c = 0; c < level->GetNumberOfCells(); ++c)
-    {
-      vtkIdType n;
-      const vtkIdType* pts;
-      level->GetCellPoints(c, n, pts);
-      tets.push_back({ { static_cast<tetviz::Id>(ids->GetTuple1(pts[0])), static_cast<tetviz::Id>(ids->GetTuple1(pts[1])),
-        static_cast<tetviz::Id>(ids->GetTuple1(pts[2])), static_cast<tetviz::Id>(ids->GetTuple1(pts[3])) } });
-    }
-    const tetviz::AccuracyReport a = tetviz::measureAccuracy(tetviz::PointsView(xyz.data(), mesh->GetNumberOfPoints()),
-      tetviz::ScalarView(f.data(), mesh->GetNumberOfPoints()), tets);
+    ASSERT_NE(level->GetPointData()->GetArray("tvModelPoint"), nullptr);
+    const tetviz::AccuracyReport a = tetviz::measureAccuracy(
+      tetviz::PointsView(data.xyz.data(), mesh->GetNumberOfPoints()),
+      tetviz::ScalarView(data.f.data(), mesh->GetNumberOfPoints()), tvtestmr::modelTets(level));
     EXPECT_LE(a.maxError, e / 100.0 + 1e-12) << e;
     EXPECT_LE(a.maxWarping, e / 100.0 + 1e-12) << e;
     if (previous >= 0)

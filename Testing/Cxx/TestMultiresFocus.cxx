@@ -126,10 +126,7 @@ void checkFocus(vtkUnstructuredGrid* model, const Data& data, double volume, dou
 TEST(MultiresFocus, RefinementModelFocusIsConformingAndWithinBothBounds)
 {
   auto img = image(13);
-  vtkNew<tvMultiresBuild> build;
-  build->SetInputData(img);
-  build->Update();
-  auto model = throughFile(build->GetOutput(), "multires_focus_refine.vtu");
+  auto model = refinementModel(img, "multires_focus_refine.vtu");
   ASSERT_NE(model->GetFieldData()->GetArray("tvStepAccuracy"), nullptr);
   checkFocus(model, dataOf(img), 1.0, 0.003, 0.06);
 }
@@ -137,23 +134,13 @@ TEST(MultiresFocus, RefinementModelFocusIsConformingAndWithinBothBounds)
 TEST(MultiresFocus, DecimationModelFocusIsConformingAndWithinBothBounds)
 {
   auto mesh = tvtest::tetrahedralize(image(9), 6);
-  vtkNew<tvMultiresBuild> build;
-  build->SetInputData(mesh);
-  build->SetMethodToDecimate();
-  build->SetLimitError(10.0);
-  build->Update();
-  auto model = throughFile(build->GetOutput(), "multires_focus_decimate.vtu");
+  auto model = decimationModel(mesh, 10.0, "multires_focus_decimate.vtu");
   checkFocus(model, dataOf(mesh), -1.0, 0.003, 0.06);
 }
 
 TEST(MultiresFocus, BadFocusIsAnError)
 {
-  auto img = image(7);
-  vtkNew<tvMultiresBuild> build;
-  build->SetInputData(img);
-  build->Update();
-  auto model = vtkSmartPointer<vtkUnstructuredGrid>::New();
-  model->DeepCopy(build->GetOutput());
+  auto model = refinementModel(image(7));
   vtkNew<tvMultiresExtract> ex;
   ex->SetInputData(model);
   tvtest::Messages* log = tvtest::Messages::New();
@@ -307,21 +294,13 @@ void checkStream(vtkUnstructuredGrid* model, const Data& data, double volume, co
 TEST(MultiresStream, RefinementStreamPrefixesLoadAndExtract)
 {
   auto img = image(11);
-  vtkNew<tvMultiresBuild> build;
-  build->SetInputData(img);
-  build->Update();
-  checkStream(build->GetOutput(), dataOf(img), 1.0, "multires_refine.tvstream");
+  checkStream(refinementModel(img), dataOf(img), 1.0, "multires_refine.tvstream");
 }
 
 TEST(MultiresStream, DecimationStreamPrefixesLoadAndExtract)
 {
   auto mesh = tvtest::tetrahedralize(image(8), 6);
-  vtkNew<tvMultiresBuild> build;
-  build->SetInputData(mesh);
-  build->SetMethodToDecimate();
-  build->SetLimitError(10.0);
-  build->Update();
-  checkStream(build->GetOutput(), dataOf(mesh), -1.0, "multires_decimate.tvstream");
+  checkStream(decimationModel(mesh, 10.0), dataOf(mesh), -1.0, "multires_decimate.tvstream");
 }
 
 TEST(MultiresStream, MissingFileAndNotAModelAreErrors)

@@ -7,6 +7,7 @@
 // image equals a plain render of the full mesh; a bad budget or no extractor
 // is one clear error.
 #include "tvTestMeshes.h"
+#include "tvTestMultires.h"
 
 #include "tvMultiresBuild.h"
 #include "tvMultiresExtract.h"
@@ -38,25 +39,11 @@
 
 namespace
 {
+/// The shared test image with a little deterministic noise: no collapse is
+/// of zero error, so the model's level at 0 % is the whole input mesh.
 vtkSmartPointer<vtkImageData> image(int n)
 {
-  auto img = vtkSmartPointer<vtkImageData>::New();
-  img->SetDimensions(n, n, n);
-  img->SetSpacing(1.0 / (n - 1), 1.0 / (n - 1), 1.0 / (n - 1));
-  vtkNew<vtkDoubleArray> f;
-  f->SetName("f");
-  for (vtkIdType i = 0; i < img->GetNumberOfPoints(); ++i)
-  {
-    double p[3];
-    img->GetPoint(i, p);
-    // A little deterministic noise: no collapse is of zero error, so the
-    // model's level at 0 % is the whole input mesh.
-    const double noise = std::sin(12.9898 * i + 78.233) * 43758.5453;
-    f->InsertNextValue(std::sin(3.0 * p[0]) * std::cos(2.0 * p[1]) + 0.5 * p[2] * p[2] + 0.3 * p[0] * p[1] +
-      0.01 * (noise - std::floor(noise)));
-  }
-  img->GetPointData()->SetScalars(f);
-  return img;
+  return tvtestmr::image(n, 0.01);
 }
 
 double cost(vtkIdType tets)

@@ -143,22 +143,14 @@ void checkRange(vtkUnstructuredGrid* model, const Data& data, double volume, dou
 TEST(MultiresRange, RefinementModelIsFineWhereTheTransferFunctionShows)
 {
   auto img = image(13);
-  vtkNew<tvMultiresBuild> build;
-  build->SetInputData(img);
-  build->Update();
-  auto model = throughFile(build->GetOutput(), "multires_range_refine.vtu");
+  auto model = refinementModel(img, "multires_range_refine.vtu");
   checkRange(model, dataOf(img), 1.0, 0.003, 0.06);
 }
 
 TEST(MultiresRange, DecimationModelIsFineWhereTheTransferFunctionShows)
 {
   auto mesh = tvtest::tetrahedralize(image(9), 6);
-  vtkNew<tvMultiresBuild> build;
-  build->SetInputData(mesh);
-  build->SetMethodToDecimate();
-  build->SetLimitError(10.0);
-  build->Update();
-  auto model = throughFile(build->GetOutput(), "multires_range_decimate.vtu");
+  auto model = decimationModel(mesh, 10.0, "multires_range_decimate.vtu");
   checkRange(model, dataOf(mesh), -1.0, 0.003, 0.06);
 }
 
@@ -214,10 +206,7 @@ TEST(MultiresRange, BadTransferFunctionSettingsAreOneError)
 TEST(MultiresRange, ModelAppliedToItsOwnDataOnly)
 {
   auto img = image(9);
-  vtkNew<tvMultiresBuild> build;
-  build->SetInputData(img);
-  build->Update();
-  auto model = throughFile(build->GetOutput(), "multires_data_refine.vtu");
+  auto model = refinementModel(img, "multires_data_refine.vtu");
   auto* fp = vtkStringArray::SafeDownCast(model->GetFieldData()->GetAbstractArray("tvDataFingerprint"));
   ASSERT_NE(fp, nullptr);
   EXPECT_EQ(fp->GetValue(0).size(), 16u);

@@ -1,10 +1,13 @@
 // Shared helpers of the multires VTK tests (TestMultires*.cxx): the
-// synthetic image, a model through a .vtu file, the output's tets over input
-// point ids, the conformity check, the data as arrays, the filter's own errors.
+// synthetic image, models built by refinement or decimation, a model through
+// a .vtu file, the output's tets over input point ids, the conformity check,
+// the data as arrays, the filter's own errors.
 #pragma once
 
 #include "tvTestData.h"
 #include "tvTestMessages.h"
+
+#include "tvMultiresBuild.h"
 
 #include <vtkDataArray.h>
 #include <vtkDoubleArray.h>
@@ -28,20 +31,34 @@
 
 namespace tvtestmr
 {
-inline vtkSmartPointer<vtkImageData> image(int n)
+/// The synthetic n^3 image of the multires tests on [0,1]^3: scalars "f" =
+/// sin(3x) cos(2y) + z^2/2 + 0.3xy, plus `noise` times a deterministic
+/// pseudo-random value in [0,1) per point (no collapse of zero error then);
+/// with `second`, a second point array "g" = x + 2y.
+inline vtkSmartPointer<vtkImageData> image(int n, double noise = 0.0, bool second = false)
 {
   auto img = vtkSmartPointer<vtkImageData>::New();
   img->SetDimensions(n, n, n);
   img->SetSpacing(1.0 / (n - 1), 1.0 / (n - 1), 1.0 / (n - 1));
-  vtkNew<vtkDoubleArray> f;
+  vtkNew<vtkDoubleArray> f, g;
   f->SetName("f");
+  g->SetName("g");
   for (vtkIdType i = 0; i < img->GetNumberOfPoints(); ++i)
   {
     double p[3];
     img->GetPoint(i, p);
-    f->InsertNextValue(std::sin(3.0 * p[0]) * std::cos(2.0 * p[1]) + 0.5 * p[2] * p[2] + 0.3 * p[0] * p[1]);
+    double v = std::sin(3.0 * p[0]) * std::cos(2.0 * p[1]) + 0.5 * p[2] * p[2] + 0.3 * p[0] * p[1];
+    if (noise != 0.0)
+    {
+      const double r = std::sin(12.9898 * i + 78.233) * 43758.5453;
+      v += noise * (r - std::floor(r));
+    }
+    f->InsertNextValue(v);
+    g->InsertNextValue(p[0] + 2 * p[1]);
   }
   img->GetPointData()->SetScalars(f);
+  if (second)
+    img->GetPointData()->AddArray(g);
   return img;
 }
 
@@ -58,6 +75,36 @@ inline vtkSmartPointer<vtkUnstructuredGrid> throughFile(vtkUnstructuredGrid* g, 
   auto out = vtkSmartPointer<vtkUnstructuredGrid>::New();
   out->ShallowCopy(r->GetOutput());
   return out;
+}
+
+/// The model of a refinement history of `input` (tvMultiresBuild's default
+/// method and limit); through outputDir()/file when a file name is given.
+inline vtkSmartPointer<vtkUnstructuredGrid> refinementModel(vtkDataSet* input, const std::string& file = "")
+{
+  vtkNew<tvMultiresBuild> build;
+  build->SetInputData(input);
+  build->Update();
+  if (!file.empty())
+    return throughFile(build->GetOutput(), file);
+  auto model = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  model->ShallowCopy(build->GetOutput());
+  return model;
+}
+
+/// The model of a decimation history of the tet mesh `mesh` down to `limit` %.
+inline vtkSmartPointer<vtkUnstructuredGrid> decimationModel(
+  vtkDataSet* mesh, double limit, const std::string& file = "")
+{
+  vtkNew<tvMultiresBuild> build;
+  build->SetInputData(mesh);
+  build->SetMethodToDecimate();
+  build->SetLimitError(limit);
+  build->Update();
+  if (!file.empty())
+    return throughFile(build->GetOutput(), file);
+  auto model = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  model->ShallowCopy(build->GetOutput());
+  return model;
 }
 
 using Tets = std::vector<std::array<tetviz::Id, 4>>;
