@@ -77,18 +77,25 @@ inline vtkSmartPointer<vtkUnstructuredGrid> throughFile(vtkUnstructuredGrid* g, 
   return out;
 }
 
-/// The model of a refinement history of `input` (tvMultiresBuild's default
-/// method and limit); through outputDir()/file when a file name is given.
-inline vtkSmartPointer<vtkUnstructuredGrid> refinementModel(vtkDataSet* input, const std::string& file = "")
+/// The output of `build` (updated here), through outputDir()/file when a file
+/// name is given.
+inline vtkSmartPointer<vtkUnstructuredGrid> builtModel(tvMultiresBuild* build, const std::string& file)
 {
-  vtkNew<tvMultiresBuild> build;
-  build->SetInputData(input);
   build->Update();
   if (!file.empty())
     return throughFile(build->GetOutput(), file);
   auto model = vtkSmartPointer<vtkUnstructuredGrid>::New();
   model->ShallowCopy(build->GetOutput());
   return model;
+}
+
+/// The model of a refinement history of `input` (tvMultiresBuild's default
+/// method and limit); through outputDir()/file when a file name is given.
+inline vtkSmartPointer<vtkUnstructuredGrid> refinementModel(vtkDataSet* input, const std::string& file = "")
+{
+  vtkNew<tvMultiresBuild> build;
+  build->SetInputData(input);
+  return builtModel(build, file);
 }
 
 /// The model of a decimation history of the tet mesh `mesh` down to `limit` %.
@@ -99,12 +106,7 @@ inline vtkSmartPointer<vtkUnstructuredGrid> decimationModel(
   build->SetInputData(mesh);
   build->SetMethodToDecimate();
   build->SetLimitError(limit);
-  build->Update();
-  if (!file.empty())
-    return throughFile(build->GetOutput(), file);
-  auto model = vtkSmartPointer<vtkUnstructuredGrid>::New();
-  model->ShallowCopy(build->GetOutput());
-  return model;
+  return builtModel(build, file);
 }
 
 using Tets = std::vector<std::array<tetviz::Id, 4>>;
