@@ -636,6 +636,49 @@ KernelStatus runKernel(vtkAlgorithm* alg, const char* context, F&& f)
   }
 }
 
+/// Outcome of checkScalarInput().
+enum class ScalarInput
+{
+  Ok,
+  EmptyPiece, // no points and no cells (a rank without data under MPI): empty output, no error
+  Failed      // reported through vtkErrorWithObjectMacro: return 0 from RequestData
+};
+
+/// What a filter that bounds the error of a point field (tvTetraRefine,
+/// tvTetraDecimate, tvMultiresBuild) checks of its input before the kernel:
+/// an empty piece; the point scalars to process present with one tuple per
+/// point; `component` one of theirs. `purpose` completes "the input has no
+/// point scalars ..." (e.g. "to refine by").
+inline ScalarInput checkScalarInput(vtkAlgorithm* alg, const char* context, vtkDataSet* input,
+  vtkDataArray* scalars, int component, const char* purpose)
+{
+  if (input->GetNumberOfPoints() == 0 && input->GetNumberOfCells() == 0)
+  {
+    return ScalarInput::EmptyPiece;
+  }
+  if (!scalars)
+  {
+    vtkErrorWithObjectMacro(alg, << context << ": the input has no point scalars " << purpose
+                                 << " (set the active scalars or SetInputArrayToProcess)");
+    return ScalarInput::Failed;
+  }
+  const char* name = scalars->GetName() ? scalars->GetName() : "";
+  if (scalars->GetNumberOfTuples() != input->GetNumberOfPoints())
+  {
+    vtkErrorWithObjectMacro(alg, << context << ": the point scalars '" << name << "' have "
+                                 << scalars->GetNumberOfTuples() << " values for " << input->GetNumberOfPoints()
+                                 << " points");
+    return ScalarInput::Failed;
+  }
+  if (component < 0 || component >= scalars->GetNumberOfComponents())
+  {
+    vtkErrorWithObjectMacro(alg, << context << ": component " << component << " out of range (the array '" << name
+                                 << "' has " << scalars->GetNumberOfComponents() << " components)");
+    return ScalarInput::Failed;
+  }
+  return ScalarInput::Ok;
+}
+
 } // namespace tvKernelBridge
 
 // the kernel -> VTK half

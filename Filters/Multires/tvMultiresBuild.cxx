@@ -69,18 +69,15 @@ int tvMultiresBuild::RequestData(vtkInformation*, vtkInformationVector** inputVe
     vtkErrorMacro("tvMultiresBuild: LimitError " << this->LimitError << " out of range [0, 100] (percent)");
     return 0;
   }
-  if (input->GetNumberOfPoints() == 0 && input->GetNumberOfCells() == 0)
-  {
-    // An empty piece (a rank without data under MPI, e.g. every rank but the
-    // reader's): an empty output, no error.
-    return 1;
-  }
   vtkDataArray* scalars = this->GetInputArrayToProcess(0, inputVector);
-  if (!scalars || scalars->GetNumberOfTuples() != input->GetNumberOfPoints())
+  switch (tvKernelBridge::checkScalarInput(this, "tvMultiresBuild", input, scalars, 0, "to simplify by"))
   {
-    vtkErrorMacro("tvMultiresBuild: the input has no point scalars to simplify by (set the active scalars or "
-                  "SetInputArrayToProcess)");
-    return 0;
+    case tvKernelBridge::ScalarInput::EmptyPiece:
+      return 1;
+    case tvKernelBridge::ScalarInput::Failed:
+      return 0;
+    case tvKernelBridge::ScalarInput::Ok:
+      break;
   }
   const vtkIdType n = input->GetNumberOfPoints();
   tetviz::SimplifyOptions options;

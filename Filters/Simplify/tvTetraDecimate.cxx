@@ -60,25 +60,16 @@ int tvTetraDecimate::RequestData(vtkInformation*, vtkInformationVector** inputVe
       << this->MaximumError << ", " << this->MaximumWarping << ")");
     return 0;
   }
-  if (input->GetNumberOfPoints() == 0 && input->GetNumberOfCells() == 0)
-  {
-    // An empty piece (a rank without data under MPI, e.g. every rank but the
-    // reader's): an empty output, no error.
-    return 1;
-  }
   vtkDataArray* scalars = this->GetInputArrayToProcess(0, inputVector);
-  if (!scalars)
+  switch (tvKernelBridge::checkScalarInput(
+    this, "tvTetraDecimate", input, scalars, this->Component, "to bound the error of"))
   {
-    vtkErrorMacro("tvTetraDecimate: the input has no point scalars to bound the error of (set the active "
-                  "scalars or SetInputArrayToProcess)");
-    return 0;
-  }
-  if (this->Component >= scalars->GetNumberOfComponents())
-  {
-    vtkErrorMacro("tvTetraDecimate: component " << this->Component << " out of range (the array '"
-      << (scalars->GetName() ? scalars->GetName() : "") << "' has " << scalars->GetNumberOfComponents()
-      << " components)");
-    return 0;
+    case tvKernelBridge::ScalarInput::EmptyPiece:
+      return 1;
+    case tvKernelBridge::ScalarInput::Failed:
+      return 0;
+    case tvKernelBridge::ScalarInput::Ok:
+      break;
   }
   tvKernelBridge::MeshBridge bridge;
   try

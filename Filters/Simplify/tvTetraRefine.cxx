@@ -58,24 +58,22 @@ int tvTetraRefine::RequestData(vtkInformation*, vtkInformationVector** inputVect
     vtkErrorMacro("tvTetraRefine: no input");
     return 0;
   }
-  if (!(this->MaximumError >= 0.0) || !(this->MaximumWarping >= 0.0))
+  if (!(this->MaximumError >= 0.0) || !(this->MaximumWarping >= 0.0) || !std::isfinite(this->MaximumError) ||
+    !std::isfinite(this->MaximumWarping))
   {
-    vtkErrorMacro("tvTetraRefine: MaximumError and MaximumWarping must be >= 0 (percent), got "
-      << this->MaximumError << " and " << this->MaximumWarping);
+    vtkErrorMacro("tvTetraRefine: MaximumError and MaximumWarping must be finite percentages >= 0 (got "
+      << this->MaximumError << ", " << this->MaximumWarping << ")");
     return 0;
-  }
-  if (input->GetNumberOfPoints() == 0 && input->GetNumberOfCells() == 0)
-  {
-    // An empty piece (a rank without data under MPI, e.g. every rank but the
-    // reader's): an empty output, no error.
-    return 1;
   }
   vtkDataArray* scalars = this->GetInputArrayToProcess(0, inputVector);
-  if (!scalars)
+  switch (tvKernelBridge::checkScalarInput(this, "tvTetraRefine", input, scalars, 0, "to refine by"))
   {
-    vtkErrorMacro("tvTetraRefine: the input has no point scalars to refine by (set the active scalars or "
-                  "SetInputArrayToProcess)");
-    return 0;
+    case tvKernelBridge::ScalarInput::EmptyPiece:
+      return 1;
+    case tvKernelBridge::ScalarInput::Failed:
+      return 0;
+    case tvKernelBridge::ScalarInput::Ok:
+      break;
   }
   const vtkIdType n = input->GetNumberOfPoints();
 

@@ -291,5 +291,24 @@ TEST(TetraRefine, BadInputIsOneClearError)
     r->SetMaximumError(-1);
     r->Update();
     EXPECT_TRUE(m->hasError(">= 0")) << m->all();
+    m->Errors.clear();
+    r->SetMaximumError(1.0);
+    r->SetMaximumWarping(HUGE_VAL); // not a percentage: one error, as tvTetraDecimate says
+    r->Update();
+    EXPECT_TRUE(m->hasError("finite percentages")) << m->all();
+    EXPECT_EQ(r->GetOutput()->GetNumberOfCells(), 0);
+  }
+  {
+    // scalars with fewer values than points (a damaged array): one error naming it
+    auto shortScalars = vtkSmartPointer<vtkImageData>::New();
+    shortScalars->DeepCopy(img);
+    shortScalars->GetPointData()->GetScalars()->SetNumberOfTuples(img->GetNumberOfPoints() - 5);
+    vtkNew<tvTetraRefine> r;
+    vtkNew<tvtest::Messages> m;
+    m->observe(r);
+    r->SetInputData(shortScalars);
+    r->Update();
+    EXPECT_TRUE(m->hasError("values for")) << m->all();
+    EXPECT_EQ(r->GetOutput()->GetNumberOfCells(), 0);
   }
 }
