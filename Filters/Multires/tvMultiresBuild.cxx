@@ -70,14 +70,10 @@ int tvMultiresBuild::RequestData(vtkInformation*, vtkInformationVector** inputVe
     return 0;
   }
   vtkDataArray* scalars = this->GetInputArrayToProcess(0, inputVector);
-  switch (tvKernelBridge::checkScalarInput(this, "tvMultiresBuild", input, scalars, 0, "to simplify by"))
+  const auto scalarInput = tvKernelBridge::checkScalarInput(this, "tvMultiresBuild", input, scalars, 0, "to simplify by");
+  if (scalarInput != tvKernelBridge::ScalarInput::Ok)
   {
-    case tvKernelBridge::ScalarInput::EmptyPiece:
-      return 1;
-    case tvKernelBridge::ScalarInput::Failed:
-      return 0;
-    case tvKernelBridge::ScalarInput::Ok:
-      break;
+    return scalarInput == tvKernelBridge::ScalarInput::EmptyPiece ? 1 : 0; // an empty piece: empty output
   }
   const vtkIdType n = input->GetNumberOfPoints();
   tetviz::SimplifyOptions options;

@@ -61,15 +61,11 @@ int tvTetraDecimate::RequestData(vtkInformation*, vtkInformationVector** inputVe
     return 0;
   }
   vtkDataArray* scalars = this->GetInputArrayToProcess(0, inputVector);
-  switch (tvKernelBridge::checkScalarInput(
-    this, "tvTetraDecimate", input, scalars, this->Component, "to bound the error of"))
+  const auto scalarInput = tvKernelBridge::checkScalarInput(
+    this, "tvTetraDecimate", input, scalars, this->Component, "to bound the error of");
+  if (scalarInput != tvKernelBridge::ScalarInput::Ok)
   {
-    case tvKernelBridge::ScalarInput::EmptyPiece:
-      return 1;
-    case tvKernelBridge::ScalarInput::Failed:
-      return 0;
-    case tvKernelBridge::ScalarInput::Ok:
-      break;
+    return scalarInput == tvKernelBridge::ScalarInput::EmptyPiece ? 1 : 0; // an empty piece: empty output
   }
   tvKernelBridge::MeshBridge bridge;
   try

@@ -66,14 +66,10 @@ int tvTetraRefine::RequestData(vtkInformation*, vtkInformationVector** inputVect
     return 0;
   }
   vtkDataArray* scalars = this->GetInputArrayToProcess(0, inputVector);
-  switch (tvKernelBridge::checkScalarInput(this, "tvTetraRefine", input, scalars, 0, "to refine by"))
+  const auto scalarInput = tvKernelBridge::checkScalarInput(this, "tvTetraRefine", input, scalars, 0, "to refine by");
+  if (scalarInput != tvKernelBridge::ScalarInput::Ok)
   {
-    case tvKernelBridge::ScalarInput::EmptyPiece:
-      return 1;
-    case tvKernelBridge::ScalarInput::Failed:
-      return 0;
-    case tvKernelBridge::ScalarInput::Ok:
-      break;
+    return scalarInput == tvKernelBridge::ScalarInput::EmptyPiece ? 1 : 0; // an empty piece: empty output
   }
   const vtkIdType n = input->GetNumberOfPoints();
 
