@@ -52,7 +52,7 @@ option(TETVIZ_KERNEL_ONLY "Build only the VTK-free kernel and its tests" OFF)
 # The sanitizer / fuzz tree (scripts/sanitize.sh, scripts/fuzz.sh): the
 # kernel, TetViz::FiltersMesh and TetViz::IO only, the kernel tests, the
 # VTK-layer tests of the readers and tetrahedralization, the fuzz harnesses.
-option(TETVIZ_READERS_ONLY "Build only the kernel, TetViz::FiltersMesh and TetViz::IO, their tests and fuzz harnesses" OFF)
+option(TETVIZ_READERS_ONLY "Build only the kernel, TetViz::FiltersMesh, TetViz::IO, TetViz::FiltersContour and TetViz::FiltersSplit, their tests and fuzz harnesses (the sanitizer tree)" OFF)
 if(TETVIZ_KERNEL_ONLY)
   add_subdirectory(Testing/Fuzz)
   return()
@@ -65,7 +65,7 @@ endif()
 find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel CommonSystem CommonMisc
   FiltersCore FiltersGeneral FiltersGeometry FiltersExtraction FiltersSources FiltersModeling
-  IOLegacy IOXML IOImage IOParallel IOGeometry ImagingCore
+  IOCore IOLegacy IOXML IOImage IOParallel IOGeometry ImagingCore
   RenderingCore RenderingOpenGL2 RenderingVolume RenderingVolumeOpenGL2
   InteractionStyle TestingRendering CommonComputationalGeometry FiltersHybrid ImagingHybrid
   )
@@ -77,7 +77,8 @@ if(TETVIZ_WRAP_PYTHON)
 endif()
 
 if(TETVIZ_READERS_ONLY)
-  set(tetviz_module_files "${CMAKE_CURRENT_SOURCE_DIR}/Filters/Mesh/vtk.module" "${CMAKE_CURRENT_SOURCE_DIR}/Filters/IO/vtk.module")
+  set(tetviz_module_files "${CMAKE_CURRENT_SOURCE_DIR}/Filters/Mesh/vtk.module" "${CMAKE_CURRENT_SOURCE_DIR}/Filters/IO/vtk.module"
+    "${CMAKE_CURRENT_SOURCE_DIR}/Filters/Contour/vtk.module" "${CMAKE_CURRENT_SOURCE_DIR}/Filters/Split/vtk.module")
 else()
   vtk_module_find_modules(tetviz_module_files "${CMAKE_CURRENT_SOURCE_DIR}/Filters" "${CMAKE_CURRENT_SOURCE_DIR}/Rendering")
 endif()

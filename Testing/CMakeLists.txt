@@ -6,10 +6,14 @@
 include(GoogleTest)
 
 if(TETVIZ_READERS_ONLY)
-  # The sanitizer tree builds TetViz::FiltersMesh and TetViz::IO only: the
-  # tests of the readers and of tetrahedralization (scripts/sanitize.sh).
+  # The sanitizer tree builds TetViz::FiltersMesh, TetViz::IO,
+  # TetViz::FiltersContour and TetViz::FiltersSplit only: the tests of the
+  # readers, of tetrahedralization, of the interval-tree contour and of the
+  # split (scripts/sanitize.sh).
   set(tetviz_vtk_test_sources)
-  foreach(_t Harness DatasetReader DatasetReaderLegacyScan Tetrahedralize TetrahedralizeCells TetrahedralizeKernelBridge TetrahedralizePoints)
+  foreach(_t Harness DatasetReader DatasetReaderLegacyScan DatasetReaderXMLCompressed Tetrahedralize
+      TetrahedralizeCells TetrahedralizeKernelBridge TetrahedralizePoints
+      IntervalTreeContour IntervalTreeContourCases IntervalTreeContourExact TetraSplit)
     list(APPEND tetviz_vtk_test_sources "${CMAKE_CURRENT_SOURCE_DIR}/Cxx/Test${_t}.cxx")
   endforeach()
 else()

@@ -370,18 +370,27 @@ private:
       return 0;
     }
     const std::string section = where;
-    const auto header = [&](const char* key) {
+    // VTK 9.1's vtkDataReader::ReadCells reads both arrays with ReadArray and
+    // hands them to vtkCellArray::SetData, which takes 32- and 64-bit integer
+    // arrays of one class: int, long, vtkIdType or vtktypeint64 (what VTK
+    // writes), the same for both (int with long, long with vtkIdType: "must
+    // have the same type"); vtktypeint32 is not a type ReadArray knows.
+    const auto header = [&](const char* key, Kind want) {
       where = section + " " + key;
       const std::size_t at = p;
       if (lower(word(std::string("the ") + key + " keyword")) != lower(key))
         fail(at, std::string("no ") + key + " array");
       const std::size_t typeAt = p;
-      if (dataType("the type") != Kind::Int64)
-        fail(typeAt, "the type must be vtktypeint64 (what VTK writes)");
+      const Kind k = dataType("the type");
+      if (k != Kind::Int && k != Kind::Long && k != Kind::IdType && k != Kind::Int64)
+        fail(typeAt, "the type must be int, long, vtkIdType or vtktypeint64 (vtkCellArray takes no other)");
+      if (want != Kind::Other && k != want)
+        fail(typeAt, "the type must be the OFFSETS' type (vtkCellArray takes one type for both)");
+      return k;
     };
-    header("OFFSETS");
+    const Kind type = header("OFFSETS", Kind::Other);
     long long previous = 0;
-    array(Kind::Int64, n, 1, [&](long long i, long long v, std::size_t at) {
+    array(type, n, 1, [&](long long i, long long v, std::size_t at) {
       if ((i == 0 && v != 0) || v < previous || v > m || (i == n - 1 && v != m))
         fail(at, "offset " + std::to_string(i) + " is " + std::to_string(v) + ": offsets go from 0, never decreasing, to " +
             std::to_string(m));
@@ -389,8 +398,8 @@ private:
         cellSizes.push_back(v - previous);
       previous = v;
     });
-    header("CONNECTIVITY");
-    array(Kind::Int64, m, 1, [&](long long, long long v, std::size_t at) { ids(v, at); });
+    header("CONNECTIVITY", type);
+    array(type, m, 1, [&](long long, long long v, std::size_t at) { ids(v, at); });
     where = section;
     return n - 1;
   }

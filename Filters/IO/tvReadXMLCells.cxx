@@ -3,13 +3,25 @@
 // Lines, Strips, Polys) section first and sizes the connectivity array it
 // allocates from the last offset; a damaged offset made it allocate
 // terabytes (found by fuzz_read_vtu). Here the offsets are decoded from the
-// file (ASCII, inline base64, appended raw or base64; uncompressed files)
-// and must be one per cell, never negative, never decreasing, and the last
-// one at most the number of ids the connectivity array holds. Compressed
-// files are not decoded here (their arrays' declared sizes are bounded by
-// the memory budget, tvReadLimits.cxx).
+// file (ASCII, inline base64, appended raw or base64; uncompressed, or
+// compressed by any of VTK's compressors: the blocks are decompressed by
+// the compressor the file names, as VTK does) and must be one per cell,
+// never negative, never decreasing, and the last one at most the number of
+// ids the connectivity array holds (its decompressed size, from its
+// compression header). The point ids themselves are not used while VTK
+// reads; checkDataSet checks them after the read, before anything else
+// does.
 #include "tvDatasetReaderInternal.h"
 
+#include "vtkCommand.h"
+#include "vtkDataCompressor.h"
+#include "vtkLZ4DataCompressor.h"
+#include "vtkLZMADataCompressor.h"
+#include "vtkNew.h"
+#include "vtkSmartPointer.h"
+#include "vtkZLibDataCompressor.h"
+
+#include <algorithm>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -103,6 +115,104 @@ struct Array
   std::uint64_t count = 0;    // values in the file
   std::vector<std::int64_t> values; // offsets only
 };
+
+/// Swallows what a compressor reports on a damaged block (vtkErrorMacro would
+/// print it): the failure is the ReadFailure thrown below.
+class QuietCompressor : public vtkCommand
+{
+public:
+  static QuietCompressor* New() { return new QuietCompressor; }
+  void Execute(vtkObject*, unsigned long, void*) override {}
+};
+
+/// The compressor VTK's vtkXMLReader::SetupCompressor makes for the name in
+/// the file (null: a name VTK does not know, left to VTK's own error).
+vtkSmartPointer<vtkDataCompressor> makeCompressor(const std::string& name)
+{
+  vtkSmartPointer<vtkDataCompressor> c;
+  if (name == "vtkZLibDataCompressor")
+    c = vtkSmartPointer<vtkZLibDataCompressor>::New();
+  else if (name == "vtkLZ4DataCompressor")
+    c = vtkSmartPointer<vtkLZ4DataCompressor>::New();
+  else if (name == "vtkLZMADataCompressor")
+    c = vtkSmartPointer<vtkLZMADataCompressor>::New();
+  if (c)
+  {
+    vtkNew<QuietCompressor> quiet;
+    c->AddObserver(vtkCommand::ErrorEvent, quiet);
+    c->AddObserver(vtkCommand::WarningEvent, quiet);
+  }
+  return c;
+}
+
+/// One compressed array as VTK's vtkXMLDataParser::ReadCompressionHeader and
+/// ReadBlock take it: the header (block count, block size, size of a partial
+/// last block, then each block's compressed size; header_type words), then
+/// the blocks one after the other. Raw in appended raw data; base64 (header
+/// and blocks encoded as two runs) otherwise. `total` becomes the
+/// uncompressed size the header announces; when `need` > 0 the blocks
+/// holding its first `need` bytes are decompressed into `out`. False when the
+/// header does not fit the file (checkXMLAppendedHeaders reports that).
+bool readCompressed(const std::string& b, std::size_t at, std::size_t stop, bool raw, int hsize,
+  vtkDataCompressor* compressor, std::uint64_t need, const std::string& where, std::uint64_t& total,
+  std::vector<unsigned char>& out)
+{
+  auto header = [&](std::uint64_t words, std::vector<unsigned char>& h) -> bool {
+    const std::uint64_t n = words * static_cast<std::uint64_t>(hsize);
+    if (!raw)
+      return decode64(b, at, stop, n, h);
+    if (at > stop || stop - at < n)
+      return false;
+    h.assign(b.begin() + at, b.begin() + at + n);
+    at += n;
+    return true;
+  };
+  std::vector<unsigned char> h;
+  if (!header(3, h))
+    return false;
+  const std::uint64_t blocks = static_cast<std::uint64_t>(value(h.data(), hsize, false));
+  const std::uint64_t blockSize = static_cast<std::uint64_t>(value(h.data() + hsize, hsize, false));
+  const std::uint64_t last = static_cast<std::uint64_t>(value(h.data() + 2 * hsize, hsize, false));
+  if ((blocks == 0 && last != 0) || (blocks > 0 && (blockSize == 0 || last > blockSize)) ||
+    blocks > (stop - at) / hsize || (blocks > 0 && blockSize > ~std::uint64_t(0) / blocks))
+    return false;
+  if (!header(blocks, h))
+    return false;
+  std::vector<std::uint64_t> sizes(blocks);
+  std::uint64_t compressed = 0;
+  for (std::uint64_t k = 0; k < blocks; ++k)
+  {
+    sizes[k] = static_cast<std::uint64_t>(value(h.data() + k * hsize, hsize, false));
+    if (sizes[k] > stop - at - compressed)
+      return false;
+    compressed += sizes[k];
+  }
+  total = blocks == 0 ? 0 : (blocks - 1) * blockSize + (last != 0 ? last : blockSize);
+  out.clear();
+  if (need == 0 || blocks == 0)
+    return true;
+  std::vector<unsigned char> text;
+  const unsigned char* data = reinterpret_cast<const unsigned char*>(b.data() + at);
+  if (!raw)
+  {
+    if (!decode64(b, at, stop, compressed, text))
+      return false;
+    data = text.data();
+  }
+  std::uint64_t from = 0;
+  for (std::uint64_t k = 0; k < blocks && out.size() < need; ++k)
+  {
+    const std::uint64_t size = k + 1 == blocks && last != 0 ? last : blockSize;
+    const std::size_t o = out.size();
+    out.resize(o + size);
+    if (compressor->Uncompress(data + from, sizes[k], out.data() + o, size) != size)
+      throw ReadFailure(where + "compressed block " + std::to_string(k) + " of " + std::to_string(blocks) + " (" +
+        std::to_string(sizes[k]) + " bytes) does not decompress to the " + std::to_string(size) +
+        " bytes its header announces");
+    from += sizes[k];
+  }
+  return true;
+}
 } // namespace
 
 void checkXMLCellArrays(const std::string& file, const std::string& b)
@@ -113,8 +223,12 @@ void checkXMLCellArrays(const std::string& file, const std::string& b)
   if (vtkFile == std::string::npos)
     return;
   const std::string fileTag = head.substr(vtkFile, head.find('>', vtkFile) - vtkFile);
-  if (!attr(fileTag, "compressor").empty() || fileTag.find("BigEndian") != std::string::npos)
-    return; // compressed (not decoded here) or not this machine's byte order
+  if (fileTag.find("BigEndian") != std::string::npos)
+    return; // not this machine's byte order: left to VTK
+  const std::string compressorName = attr(fileTag, "compressor");
+  vtkSmartPointer<vtkDataCompressor> compressor;
+  if (!compressorName.empty() && !(compressor = makeCompressor(compressorName)))
+    return; // a compressor VTK does not know: VTK refuses the file
   const int hsize = attr(fileTag, "header_type") == "UInt64" ? 8 : 4;
   bool appended64 = false;
   std::size_t start = 0, end = b.size();
@@ -198,7 +312,20 @@ void checkXMLCellArrays(const std::string& file, const std::string& b)
         else
           continue;
         std::uint64_t n = 0;
-        if (raw)
+        if (compressor)
+        {
+          // offsets: as many bytes as the cells need decompressed (bounded by
+          // the declared sizes, checked against the memory budget before);
+          // connectivity: its size from the header
+          const double c = cells[k] > 0 ? std::min(cells[k], 1e15) : 0.0;
+          const std::uint64_t need = &arr == &offs ? static_cast<std::uint64_t>(c) * size : 0;
+          const std::string where = file + " is corrupt: the " + sections[k] + " section's " + name + " array's ";
+          if (!readCompressed(b, at, stop, raw, hsize, compressor, need, where, n, bytes))
+            return; // reported by checkXMLAppendedHeaders
+          if (&arr == &offs)
+            n = std::min<std::uint64_t>(n, bytes.size());
+        }
+        else if (raw)
         {
           if (at > stop || stop - at < static_cast<std::size_t>(hsize))
             return; // reported by checkXMLAppendedHeaders

@@ -8,7 +8,10 @@
 
 #include "tvDatasetReader.h"
 
+#include <vtkCellArray.h>
+#include <vtkDataArray.h>
 #include <vtkDataSet.h>
+#include <vtkUnstructuredGrid.h>
 #include <vtkNew.h>
 #include <vtkSmartPointer.h>
 
@@ -56,6 +59,55 @@ std::string readError(const std::string& name, const std::string& bytes, vtkIdTy
   if (points)
     *points = reader->GetOutput() ? reader->GetOutput()->GetNumberOfPoints() : -1;
   return m->Errors.empty() ? std::string() : m->all();
+}
+
+/// The cells tvDatasetReader reads from `bytes` ("offsets | connectivity"; "" when the read fails).
+std::string cellsOf(const std::string& name, const std::string& bytes)
+{
+  const std::string path = tvtest::outputDir() + "/" + name;
+  {
+    std::ofstream f(path, std::ios::binary | std::ios::trunc);
+    f << bytes;
+  }
+  vtkNew<tvDatasetReader> reader;
+  vtkNew<tvtest::Messages> m;
+  m->observe(reader);
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  auto* ug = vtkUnstructuredGrid::SafeDownCast(reader->GetOutput());
+  EXPECT_EQ(m->all(), "");
+  if (!ug || !ug->GetCells() || ug->GetNumberOfCells() == 0)
+    return std::string();
+  std::string s;
+  for (vtkDataArray* a : { ug->GetCells()->GetOffsetsArray(), ug->GetCells()->GetConnectivityArray() })
+  {
+    for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i)
+      s += std::to_string(static_cast<long long>(a->GetTuple1(i))) + " ";
+    s += "| ";
+  }
+  return s;
+}
+
+/// A binary 5.1 file with its OFFSETS and CONNECTIVITY blocks (big-endian
+/// vtktypeint64 as VTK writes them) rewritten as `type` of `bytes` bytes each.
+std::string binaryCellsAs(std::string s, const std::string& type, int bytes)
+{
+  for (const char* key : { "OFFSETS vtktypeint64\n", "CONNECTIVITY vtktypeint64\n" })
+  {
+    const std::size_t at = s.find(key);
+    EXPECT_NE(at, std::string::npos);
+    if (at == std::string::npos)
+      return s;
+    const std::string k(key);
+    const std::size_t data = at + k.size();
+    const std::size_t count = std::string(key)[0] == 'O' ? 4 : 16; // the seed: 4 offsets, 16 ids
+    std::string block;
+    for (std::size_t i = 0; i < count; ++i)
+      block += s.substr(data + 8 * i + (8 - bytes), bytes); // the low bytes of each big-endian value
+    const std::string head = k.substr(0, k.find(' ') + 1) + type + "\n";
+    s.replace(at, k.size() + 8 * count, head + block);
+  }
+  return s;
 }
 
 void expectRefused(const std::string& name, const std::string& bytes, const std::string& fragment)
@@ -131,4 +183,36 @@ TEST(DatasetReaderLegacyScan, XMLOffsetsAgainstConnectivity)
   // offsets damaged so that VTK would size the connectivity from 2.8e14
   expectRefused("offsets.vtu", slurp(corpus("read_vtu", "crash-connectivity-from-offsets")),
     "Cells section's offset 2 (277076930199568) is past the connectivity array's 16 ids");
+}
+
+TEST(DatasetReaderLegacyScan, CellArrayTypesVTKReads)
+{
+  // vtkCellArray::SetData takes int, long, vtkIdType or vtktypeint64 arrays
+  // of one class: each such file reads as the vtktypeint64 one VTK wrote
+  const std::string v5 = slurp(corpus("read_vtk", "seed-ugrid-ascii-v51.vtk"));
+  const std::string want = cellsOf("cells-int64.vtk", v5);
+  ASSERT_EQ(want, "0 4 8 16 | 0 1 2 3 1 2 3 4 5 6 7 8 9 10 11 12 | ");
+  for (const char* type : { "int", "long", "vtkIdType", "LONG" })
+  {
+    SCOPED_TRACE(type);
+    const std::string t = std::string(type);
+    std::string f = replaced(v5, "OFFSETS vtktypeint64", "OFFSETS " + t);
+    f = replaced(f, "CONNECTIVITY vtktypeint64", "CONNECTIVITY " + t);
+    EXPECT_EQ(cellsOf("cells-" + t + ".vtk", f), want);
+  }
+  // VTK refuses two different classes ("must have the same type") and other types
+  expectRefused("cells-int-long.vtk", replaced(v5, "OFFSETS vtktypeint64", "OFFSETS int"),
+    "CELLS CONNECTIVITY: the type must be the OFFSETS' type");
+  std::string f = replaced(v5, "OFFSETS vtktypeint64", "OFFSETS long");
+  expectRefused("cells-long-id.vtk", replaced(f, "CONNECTIVITY vtktypeint64", "CONNECTIVITY vtkIdType"),
+    "the type must be the OFFSETS' type");
+  f = replaced(v5, "OFFSETS vtktypeint64", "OFFSETS short");
+  expectRefused("cells-short.vtk", replaced(f, "CONNECTIVITY vtktypeint64", "CONNECTIVITY short"),
+    "CELLS OFFSETS: the type must be int, long, vtkIdType or vtktypeint64");
+  // binary: int and vtkIdType are 4 bytes in the file, long 8
+  const std::string b5 = slurp(corpus("read_vtk", "seed-ugrid-bin-v51.vtk"));
+  EXPECT_EQ(cellsOf("cells-bin-int64.vtk", b5), want);
+  EXPECT_EQ(cellsOf("cells-bin-int.vtk", binaryCellsAs(b5, "int", 4)), want);
+  EXPECT_EQ(cellsOf("cells-bin-idtype.vtk", binaryCellsAs(b5, "vtkIdType", 4)), want);
+  EXPECT_EQ(cellsOf("cells-bin-long.vtk", binaryCellsAs(b5, "long", 8)), want);
 }

@@ -151,6 +151,26 @@ def xml():
             w.Write()
 
 
+def damaged_compressed():
+    """Compressed .vtu files whose cell offsets VTK's own writer wrote damaged
+    (the last offset 10^11, one decreasing): VTK would size the connectivity
+    from that last offset (an 800 GB allocation); tvReadXMLCells refuses them.
+    Written as damaged-*, the damage kept by every mutation that spares it."""
+    for mode, setup in (("appended-zlib", lambda w: (w.SetDataModeToAppended(), w.EncodeAppendedDataOff(),
+                                                     w.SetCompressorTypeToZLib())),
+                        ("appended-base64-lz4", lambda w: (w.SetDataModeToAppended(), w.EncodeAppendedDataOn(),
+                                                           w.SetCompressorTypeToLZ4())),
+                        ("binary-lzma", lambda w: (w.SetDataModeToBinary(), w.SetCompressorTypeToLZMA()))):
+        for damage, index, value in (("last-offset", 3, 10 ** 11), ("decreasing-offset", 2, 3)):
+            g = ugrid()
+            g.GetCells().GetOffsetsArray().SetTuple1(index, value)
+            w = vtkXMLUnstructuredGridWriter()
+            w.SetInputData(g)
+            setup(w)
+            w.SetFileName(os.path.join(HERE, "corpus", "read_vtu", "damaged-%s-%s.vtu" % (mode, damage)))
+            w.Write()
+
+
 def slc():
     def write(name, dims, compressed, icon=(1, 1)):
         nx, ny, nz = dims
@@ -223,6 +243,7 @@ def raw():
 if __name__ == "__main__":
     legacy()
     xml()
+    damaged_compressed()
     slc()
     plot3d()
     raw()
