@@ -38,4 +38,14 @@ if [ "${TETVIZ_NO_SANITIZE:-0}" != 1 ]; then
   t2=$(date +%s)
   echo "sanitizer stage: $((t1 - t0)) s (build + ctest), fuzz stage: $((t2 - t1)) s"
 fi
+# ThreadSanitizer over the parallel (TBB) kernels (issue 16): oneTBB built
+# with TBB_SANITIZE=thread, the kernel and its tests with -fsanitize=thread
+# (build-tsan), the tests of the parallel kernels only (scripts/tsan.sh
+# --parallel). Any report fails the run. From a cold cache it took 416 CPU
+# seconds here (docs/RELIABILITY.md). TETVIZ_NO_TSAN=1 skips it.
+if [ "${TETVIZ_NO_TSAN:-0}" != 1 ]; then
+  t3=$(date +%s)
+  bash "$ROOT/scripts/tsan.sh" --parallel || rc=$?
+  echo "tsan stage: $(($(date +%s) - t3)) s (oneTBB, build + ctest)"
+fi
 exit $rc

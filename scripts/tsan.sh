@@ -10,11 +10,20 @@
 # fetched with apt-get source into build-tsan/tbb) with TBB_SANITIZE=thread
 # and runs the tests against it (LD_LIBRARY_PATH). TETVIZ_TSAN_TBB=DIR uses
 # an instrumented libtbb.so.12 already built there.
-# Not part of scripts/test.sh: it adds about 15-20 minutes (TBB 2.5 min,
-# the kernel and tests under TSan about 10, the tests 4.5) to a CI run of
-# about 20 (docs/RELIABILITY.md).
-# Usage: scripts/tsan.sh [ctest -R regex]
+# --parallel runs only the tests of the parallel (TBB) kernels: input
+# checks, validation, adjacency/topology, gradients, the grid split, Delaunay,
+# marching tetrahedra (direct scan and output), the interval tree, the
+# visibility sort and power lifting, projected tetrahedra and the reference
+# renderer, the multiresolution adjacency, the accuracy measure, and the
+# mesh_intake fuzz corpus; that is the CI stage of scripts/test.sh
+# (TETVIZ_NO_TSAN=1 skips it): from a cold cache, oneTBB included, 416 CPU
+# seconds measured (docs/RELIABILITY.md).
+# Usage: scripts/tsan.sh [--parallel | ctest -R regex]
 set -euo pipefail
+PARALLEL='^kernel\.(InputCheck|Validation|Topology|Gradient|GridSplit|Delaunay|MarchingTetrahedra|MarchingTetrahedraDirect|IntervalTree|VisibilitySort|VisibilityCheck|Lifting|LiftingBasis|ProjectedTetrahedra|ReferenceRenderer|ModelAdjacency|Accuracy)\.|^fuzz\.replay\.mesh_intake$'
+if [ "${1:-}" = --parallel ]; then
+  set -- "$PARALLEL"
+fi
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${TETVIZ_TSAN_BUILD:-$ROOT/build-tsan}"
 JOBS="${TETVIZ_JOBS:-2}"

@@ -131,9 +131,10 @@ private:
     const Kind k = kindOf(t);
     if (k == Kind::Other)
     {
-      const bool text = t == "string" || t == "utf8_string" || t == "variant";
+      const bool text = t == "string" || t == "utf8_string";
       fail(at, what + " '" + shown(t.data(), t.size()) +
-          (text ? "': string and variant arrays are not supported" : "' is not a VTK data type"));
+          (text ? "': VTK reads string arrays as FIELD arrays only"
+                : t == "variant" ? "': variant arrays are not supported" : "' is not a VTK data type"));
     }
     return k;
   }
@@ -422,9 +423,65 @@ private:
       const long long nt = integer("the tuple count", 0, LLONG_MAX);
       if (tuples >= 0 && nt != tuples)
         fail(at, std::to_string(nt) + " tuples, " + std::to_string(tuples) + " expected");
+      const std::size_t typeAt = p;
+      const std::string type = lower(word("the type"));
+      if (type == "string" || type == "utf8_string")
+      {
+        strings(nt, comps);
+        continue;
+      }
+      p = typeAt;
       array(dataType("the type"), nt, comps);
     }
     where = saved;
+  }
+
+  /// A string (or utf8_string) FIELD array as VTK 9.1's ReadArray reads it.
+  /// ASCII: the rest of the header line, then one line per value (%XX
+  /// escapes decoded within the line). Binary: the end-of-line getline, then
+  /// per value a big-endian length whose two top bits give its size (11: 6
+  /// bits in 1 byte, 10: 14 bits in 2, 01: 30 bits in 4; 00, 8 bytes, is
+  /// misread by VTK 9.1, which swaps only 4 of them) and that many bytes;
+  /// VTK allocates the length before it reads, so it must fit in the file.
+  void strings(long long tuples, long long comps)
+  {
+    const long long count = product(tuples, comps);
+    if (tuples < 0 || comps < 0 || count < 0)
+      fail(p, "the array size " + std::to_string(tuples) + " x " + std::to_string(comps) + " overflows");
+    if (out.binary)
+    {
+      newline();
+      for (long long i = 0; i < count; ++i)
+      {
+        if (p >= b.size())
+          fail(p, "the file ends after " + std::to_string(i) + " of the " + std::to_string(count) + " strings");
+        const unsigned char first = static_cast<unsigned char>(b[p]);
+        const int size = (first >> 6) == 3 ? 1 : (first >> 6) == 2 ? 2 : (first >> 6) == 1 ? 4 : 0;
+        if (size == 0)
+          fail(p, "string " + std::to_string(i) + " has an 8-byte length (VTK 9.1 misreads it)");
+        if (b.size() - p < static_cast<std::size_t>(size))
+          fail(p, "string " + std::to_string(i) + ": the file ends inside its length");
+        unsigned long long length = first & 0x3f;
+        for (int k = 1; k < size; ++k)
+          length = (length << 8) | static_cast<unsigned char>(b[p + k]);
+        p += size;
+        if (length > b.size() - p)
+          fail(p, "string " + std::to_string(i) + " of " + std::to_string(length) + " bytes, " +
+              std::to_string(b.size() - p) + " are left");
+        p += static_cast<std::size_t>(length);
+      }
+    }
+    else
+    {
+      line(); // the rest of the header line
+      for (long long i = 0; i < count; ++i)
+      {
+        if (p >= b.size())
+          fail(p, "the file ends after " + std::to_string(i) + " of the " + std::to_string(count) + " strings");
+        line();
+      }
+    }
+    metadata(comps);
   }
 
   /// VTK 9.1's vtkStructuredGridReader::ReadMetaDataSimple reads every

@@ -11,6 +11,11 @@
 #include <vtkCellArray.h>
 #include <vtkDataArray.h>
 #include <vtkDataSet.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataWriter.h>
+#include <vtkStringArray.h>
 #include <vtkUnstructuredGrid.h>
 #include <vtkNew.h>
 #include <vtkSmartPointer.h>
@@ -215,4 +220,61 @@ TEST(DatasetReaderLegacyScan, CellArrayTypesVTKReads)
   EXPECT_EQ(cellsOf("cells-bin-int.vtk", binaryCellsAs(b5, "int", 4)), want);
   EXPECT_EQ(cellsOf("cells-bin-idtype.vtk", binaryCellsAs(b5, "vtkIdType", 4)), want);
   EXPECT_EQ(cellsOf("cells-bin-long.vtk", binaryCellsAs(b5, "long", 8)), want);
+}
+
+TEST(DatasetReaderLegacyScan, StringFieldArraysVTKWrote)
+{
+  // a string array in the point data, written by VTK's vtkPolyDataWriter
+  // (ASCII: one %-escaped line per value; binary: lengths of 1, 2 and 4
+  // bytes), reads back equal
+  vtkNew<vtkPolyData> pd;
+  vtkNew<vtkPoints> pts;
+  vtkNew<vtkStringArray> names;
+  names->SetName("names");
+  const std::string values[5] = { "a b", "x%y\tz", "", std::string(70, 'q'), std::string(20000, 'r') };
+  for (int i = 0; i < 5; ++i)
+  {
+    pts->InsertNextPoint(i, 0, 0);
+    names->InsertNextValue(values[i]);
+  }
+  pd->SetPoints(pts);
+  pd->GetPointData()->AddArray(names);
+  for (bool binary : { false, true })
+  {
+    SCOPED_TRACE(binary ? "binary" : "ascii");
+    const std::string path = tvtest::outputDir() + "/strings-" + (binary ? "bin" : "ascii") + ".vtk";
+    vtkNew<vtkPolyDataWriter> w;
+    w->SetInputData(pd);
+    w->SetFileName(path.c_str());
+    if (binary)
+      w->SetFileTypeToBinary();
+    else
+      w->SetFileTypeToASCII();
+    ASSERT_EQ(w->Write(), 1);
+    const std::string file = slurp(path);
+    vtkNew<tvDatasetReader> reader;
+    vtkNew<tvtest::Messages> m;
+    m->observe(reader);
+    reader->SetFileName(path.c_str());
+    reader->Update();
+    ASSERT_EQ(m->all(), "");
+    auto* read = vtkStringArray::SafeDownCast(reader->GetOutput()->GetPointData()->GetAbstractArray("names"));
+    ASSERT_NE(read, nullptr);
+    ASSERT_EQ(read->GetNumberOfValues(), 5);
+    for (int i = 0; i < 5; ++i)
+      EXPECT_EQ(read->GetValue(i), values[i]) << i;
+    // damaged: cut inside the strings; (binary) a length past the end
+    expectRefused(std::string("strings-cut-") + (binary ? "bin" : "ascii") + ".vtk",
+      file.substr(0, file.find("names 1 5 string") + 40), "FIELD array names");
+    if (binary)
+    {
+      std::string f = file;
+      // the 4th string's 2-byte length (after 1+3, 1+5 and 1+0 bytes) made a
+      // 4-byte one: 0x3f467171 bytes
+      const std::size_t at = f.find("names 1 5 string\n") + 17 + 11;
+      ASSERT_EQ(static_cast<unsigned char>(f[at]), 0x80u);
+      f[at] = static_cast<char>(0x7f);
+      expectRefused("strings-length.vtk", f, "string 3 of 1061581169 bytes");
+    }
+  }
 }
