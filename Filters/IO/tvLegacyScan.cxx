@@ -24,11 +24,12 @@ using namespace detail;
 class Scanner
 {
 public:
-  explicit Scanner(const std::string& bytes) : b(bytes) {}
+  Scanner(const std::string& bytes, KeyLookup keys) : b(bytes), lookup(keys) {}
   Summary run();
 
 private:
   const std::string& b;
+  KeyLookup lookup;
   std::size_t p = 0;
   Summary out;
   std::string where; // the section being read
@@ -301,6 +302,25 @@ private:
             tokens.emplace_back(t);
           const char* t0 = tokens.empty() ? "" : tokens[0].c_str();
           const bool lead = !tokens.empty() && integerToken(t0, t0 + tokens[0].size());
+          char keyName[256] = "", location[256] = "";
+          const KeyKind kind = lookup && std::sscanf(name.c_str(), "NAME %255s LOCATION %255s", keyName, location) == 2
+            ? lookup(keyName, location)
+            : KeyKind::Unknown;
+          if (kind == KeyKind::Number && tokens.size() == 1 && decimalToken(t0, t0 + tokens[0].size()))
+            continue; // "DATA v" of a one-number key
+          if (kind == KeyKind::StringVector && lead && tokens.size() == 1)
+          {
+            const long long n = std::atoll(t0);
+            if (n < 0 || n > 1000000)
+              fail(dataAt, "INFORMATION key " + std::to_string(k) + ": a string vector of " + tokens[0] + " values");
+            for (long long i = 0; i < n; ++i)
+            {
+              if (p >= b.size())
+                fail(p, "INFORMATION key " + std::to_string(k) + ": the file ends in its strings");
+              line();
+            }
+            continue;
+          }
           if (tokens.empty() || (lead && tokens.size() == 1 && std::atoll(t0) != 0))
             fail(dataAt, "INFORMATION key " + std::to_string(k) + ": a DATA line VTK reads by the key's type");
           if (lead && tokens.size() > 1 && std::strtoll(t0, nullptr, 10) != static_cast<long long>(tokens.size()) - 1)
@@ -776,9 +796,9 @@ Summary Scanner::run()
 }
 } // namespace
 
-Summary scan(const std::string& bytes)
+Summary scan(const std::string& bytes, KeyLookup lookup)
 {
-  Scanner s(bytes);
+  Scanner s(bytes, lookup);
   return s.run();
 }
 } // namespace tvlegacy

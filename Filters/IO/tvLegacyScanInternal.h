@@ -22,10 +22,15 @@
 // every binary block against the bytes left, every cell record and offset,
 // every point id against the point count, every cell type (polyhedra refused:
 // VTK parses their face streams unchecked).
-// Refused although VTK may read them: string, UTF-8 and variant arrays,
-// other data type names than VTK 9.1's numeric ones, keywords VTK matches
-// only by prefix, duplicated geometry sections, INFORMATION keys whose DATA
-// layout depends on the key's type (a lone integer).
+// String and utf8_string FIELD arrays are walked as VTK reads them;
+// INFORMATION keys with a lone number as DATA are accepted when the caller's
+// lookup (VTK's vtkInformationKeyLookup) says the key holds one number, or a
+// string vector (then that many lines follow).
+// Refused although VTK may read them: variant arrays, string arrays outside
+// FIELD data (VTK's attribute readers fail on them), other data type names
+// than VTK 9.1's numeric ones, keywords VTK matches only by prefix,
+// duplicated geometry sections, a lone number as the DATA of a key the
+// lookup does not know.
 //
 // Plain C++ (no VTK include): the file's bytes in, a tvlegacy::Invalid
 // naming the section and the line (ASCII) or byte (binary) out.
@@ -53,8 +58,19 @@ struct Summary
   long long cells = 0;  ///< the cell count
 };
 
-/// Walks the whole file; throws Invalid on the first problem.
-Summary scan(const std::string& bytes);
+/// How vtkDataReader::ReadInformation reads the DATA of a key (found by its
+/// NAME and LOCATION): one number (double, integer, id, unsigned long keys),
+/// a count and that many numbers on the line (double / integer vectors), a
+/// string, a count and that many lines (string vectors).
+enum class KeyKind
+{
+  Unknown, Number, NumberVector, String, StringVector
+};
+using KeyLookup = KeyKind (*)(const std::string& name, const std::string& location);
+
+/// Walks the whole file; throws Invalid on the first problem. `lookup`
+/// (may be null: every key unknown) gives the kind of an INFORMATION key.
+Summary scan(const std::string& bytes, KeyLookup lookup = nullptr);
 
 namespace detail
 {

@@ -11,6 +11,15 @@
 #include "vtkDataArray.h"
 #include "vtkDataReader.h"
 #include "vtkDataSetReader.h"
+#include "vtkInformationDoubleKey.h"
+#include "vtkInformationDoubleVectorKey.h"
+#include "vtkInformationIdTypeKey.h"
+#include "vtkInformationIntegerKey.h"
+#include "vtkInformationIntegerVectorKey.h"
+#include "vtkInformationKeyLookup.h"
+#include "vtkInformationStringKey.h"
+#include "vtkInformationStringVectorKey.h"
+#include "vtkInformationUnsignedLongKey.h"
 #include "vtkNew.h"
 #include "vtkPointData.h"
 #include "vtkPointSet.h"
@@ -105,6 +114,25 @@ std::uintmax_t legacyPayloadLowerBound(vtkDataSet* ds)
   return bytes;
 }
 
+/// The kind of an INFORMATION key as vtkDataReader::ReadInformation tells
+/// it: the key VTK's lookup finds for the name and location, by its class.
+tvlegacy::KeyKind informationKeyKind(const std::string& name, const std::string& location)
+{
+  vtkInformationKey* key = vtkInformationKeyLookup::Find(name, location);
+  if (!key)
+    return tvlegacy::KeyKind::Unknown;
+  if (vtkInformationDoubleKey::SafeDownCast(key) || vtkInformationIntegerKey::SafeDownCast(key) ||
+    vtkInformationIdTypeKey::SafeDownCast(key) || vtkInformationUnsignedLongKey::SafeDownCast(key))
+    return tvlegacy::KeyKind::Number;
+  if (vtkInformationDoubleVectorKey::SafeDownCast(key) || vtkInformationIntegerVectorKey::SafeDownCast(key))
+    return tvlegacy::KeyKind::NumberVector;
+  if (vtkInformationStringKey::SafeDownCast(key))
+    return tvlegacy::KeyKind::String;
+  if (vtkInformationStringVectorKey::SafeDownCast(key))
+    return tvlegacy::KeyKind::StringVector;
+  return tvlegacy::KeyKind::Unknown;
+}
+
 /// Legacy files: the whole structure is walked first (tvLegacyScan.cxx:
 /// every section, count, token, binary block and cell record as VTK's
 /// readers take them, issue 16), then the declared sizes are checked against
@@ -116,7 +144,7 @@ void checkLegacyStructure(const std::string& file)
   tvlegacy::Summary summary;
   try
   {
-    summary = tvlegacy::scan(b);
+    summary = tvlegacy::scan(b, informationKeyKind);
   }
   catch (const tvlegacy::Invalid& e)
   {

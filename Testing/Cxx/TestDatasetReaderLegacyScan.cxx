@@ -11,6 +11,10 @@
 #include <vtkCellArray.h>
 #include <vtkDataArray.h>
 #include <vtkDataSet.h>
+#include <vtkDoubleArray.h>
+#include <vtkInformation.h>
+#include <vtkInformationIntegerKey.h>
+#include <vtkInformationStringKey.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
@@ -276,5 +280,55 @@ TEST(DatasetReaderLegacyScan, StringFieldArraysVTKWrote)
       f[at] = static_cast<char>(0x7f);
       expectRefused("strings-length.vtk", f, "string 3 of 1061581169 bytes");
     }
+  }
+}
+
+TEST(DatasetReaderLegacyScan, InformationKeysVTKWrote)
+{
+  // an array with GUI_HIDE (an integer key: "DATA 1") and UNITS_LABEL (a
+  // string key) written by vtkPolyDataWriter reads back with both keys
+  vtkNew<vtkPolyData> pd;
+  vtkNew<vtkPoints> pts;
+  vtkNew<vtkDoubleArray> s;
+  s->SetName("s");
+  for (int i = 0; i < 3; ++i)
+  {
+    pts->InsertNextPoint(i, 0, 0);
+    s->InsertNextValue(i);
+  }
+  vtkAbstractArray::GUI_HIDE()->Set(s->GetInformation(), 1);
+  vtkDataArray::UNITS_LABEL()->Set(s->GetInformation(), "m/s");
+  pd->SetPoints(pts);
+  pd->GetPointData()->AddArray(s);
+  for (bool binary : { false, true })
+  {
+    SCOPED_TRACE(binary ? "binary" : "ascii");
+    const std::string path = tvtest::outputDir() + "/info-" + (binary ? "bin" : "ascii") + ".vtk";
+    vtkNew<vtkPolyDataWriter> w;
+    w->SetInputData(pd);
+    w->SetFileName(path.c_str());
+    if (binary)
+      w->SetFileTypeToBinary();
+    else
+      w->SetFileTypeToASCII();
+    ASSERT_EQ(w->Write(), 1);
+    const std::string file = slurp(path);
+    ASSERT_NE(file.find("NAME GUI_HIDE LOCATION vtkAbstractArray\nDATA 1\n"), std::string::npos);
+    vtkNew<tvDatasetReader> reader;
+    vtkNew<tvtest::Messages> m;
+    m->observe(reader);
+    reader->SetFileName(path.c_str());
+    reader->Update();
+    ASSERT_EQ(m->all(), "");
+    vtkAbstractArray* a = reader->GetOutput()->GetPointData()->GetAbstractArray("s");
+    ASSERT_NE(a, nullptr);
+    EXPECT_EQ(vtkAbstractArray::GUI_HIDE()->Get(a->GetInformation()), 1);
+    ASSERT_NE(vtkDataArray::UNITS_LABEL()->Get(a->GetInformation()), nullptr);
+    EXPECT_EQ(std::string(vtkDataArray::UNITS_LABEL()->Get(a->GetInformation())), "m/s");
+    // a lone number for a key VTK does not know stays refused (it may be a
+    // vector key's count: VTK reserves that many values)
+    expectRefused(std::string("info-unknown-") + (binary ? "bin" : "ascii") + ".vtk",
+      replaced(file, "NAME GUI_HIDE LOCATION vtkAbstractArray", "NAME NO_SUCH_KEY LOCATION vtkAbstractArray"),
+      "a DATA line VTK reads by the key's type");
   }
 }
