@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
 # The sanitizer tree (issue 16): clang, -fsanitize=address,undefined with
-# -fno-sanitize-recover=all, of the kernel, TetViz::FiltersMesh and
-# TetViz::IO only (-DTETVIZ_READERS_ONLY=ON), into build-asan; the same tree
-# holds the libFuzzer harnesses (-DTETVIZ_FUZZ=ON: scripts/fuzz.sh runs them).
-# Runs its ctest: every kernel test, the VTK-layer tests of the readers and of
-# tetrahedralization (vtk.Harness.*, vtk.DatasetReader*.*, vtk.Tetrahedralize*.*)
-# and the fuzz corpus replays (fuzz.replay.*). Any sanitizer report fails the
+# -fno-sanitize-recover=all, of the kernel, TetViz::FiltersMesh, TetViz::IO,
+# TetViz::FiltersContour and TetViz::FiltersSplit only
+# (-DTETVIZ_READERS_ONLY=ON), into build-asan; the same tree holds the
+# libFuzzer harnesses (-DTETVIZ_FUZZ=ON: scripts/fuzz.sh runs them).
+# Runs its ctest: every kernel test, the VTK-layer tests of the readers, of
+# tetrahedralization, of the interval-tree contour and of the split
+# (vtk.Harness.*, vtk.DatasetReader*.*, vtk.Tetrahedralize*.*,
+# vtk.IntervalTreeContour*.*, vtk.TetraSplit.*) and the fuzz corpus replays
+# (fuzz.replay.*). Any sanitizer report fails the
 # run (halt_on_error, LeakSanitizer on). VTK and the system libraries are not
 # instrumented: their own accesses are not checked, allocations and the
 # libc interceptors are. Suppressions (none needed so far) would go to
