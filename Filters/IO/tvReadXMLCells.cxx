@@ -25,6 +25,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -153,8 +154,8 @@ vtkSmartPointer<vtkDataCompressor> makeCompressor(const std::string& name)
 /// uncompressed size the header announces; when `need` > 0 the blocks
 /// holding its first `need` bytes are decompressed into `out`. False when the
 /// header does not fit the file (checkXMLAppendedHeaders reports that).
-bool readCompressed(const std::string& b, std::size_t at, std::size_t stop, bool raw, int hsize,
-  vtkDataCompressor* compressor, std::uint64_t need, const std::string& where, std::uint64_t& total,
+bool readCompressed(const std::string& file, const std::string& b, std::size_t at, std::size_t stop, bool raw,
+  int hsize, vtkDataCompressor* compressor, std::uint64_t need, const std::string& where, std::uint64_t& total,
   std::vector<unsigned char>& out)
 {
   auto header = [&](std::uint64_t words, std::vector<unsigned char>& h) -> bool {
@@ -191,6 +192,8 @@ bool readCompressed(const std::string& b, std::size_t at, std::size_t stop, bool
   out.clear();
   if (need == 0 || blocks == 0)
     return true;
+  // what VTK itself allocates for these blocks, before this allocates them
+  checkMemory(file, double(blocks) * double(blockSize), "the uncompressed blocks its arrays announce");
   std::vector<unsigned char> text;
   const unsigned char* data = reinterpret_cast<const unsigned char*>(b.data() + at);
   if (!raw)
@@ -199,16 +202,23 @@ bool readCompressed(const std::string& b, std::size_t at, std::size_t stop, bool
       return false;
     data = text.data();
   }
-  std::uint64_t from = 0;
+  // one block buffer, not zero-filled (as VTK's ReadBlock), then at most
+  // `need` bytes kept
+  std::unique_ptr<unsigned char[]> block;
+  std::uint64_t capacity = 0, from = 0;
   for (std::uint64_t k = 0; k < blocks && out.size() < need; ++k)
   {
     const std::uint64_t size = k + 1 == blocks && last != 0 ? last : blockSize;
-    const std::size_t o = out.size();
-    out.resize(o + size);
-    if (compressor->Uncompress(data + from, sizes[k], out.data() + o, size) != size)
+    if (size > capacity)
+    {
+      block.reset(new unsigned char[size]);
+      capacity = size;
+    }
+    if (compressor->Uncompress(data + from, sizes[k], block.get(), size) != size)
       throw ReadFailure(where + "compressed block " + std::to_string(k) + " of " + std::to_string(blocks) + " (" +
         std::to_string(sizes[k]) + " bytes) does not decompress to the " + std::to_string(size) +
         " bytes its header announces");
+    out.insert(out.end(), block.get(), block.get() + std::min<std::uint64_t>(size, need - out.size()));
     from += sizes[k];
   }
   return true;
@@ -320,7 +330,7 @@ void checkXMLCellArrays(const std::string& file, const std::string& b)
           const double c = cells[k] > 0 ? std::min(cells[k], 1e15) : 0.0;
           const std::uint64_t need = &arr == &offs ? static_cast<std::uint64_t>(c) * size : 0;
           const std::string where = file + " is corrupt: the " + sections[k] + " section's " + name + " array's ";
-          if (!readCompressed(b, at, stop, raw, hsize, compressor, need, where, n, bytes))
+          if (!readCompressed(file, b, at, stop, raw, hsize, compressor, need, where, n, bytes))
             return; // reported by checkXMLAppendedHeaders
           if (&arr == &offs)
             n = std::min<std::uint64_t>(n, bytes.size());
