@@ -42,8 +42,9 @@ fi
 # with TBB_SANITIZE=thread, the kernel and its tests with -fsanitize=thread
 # (build-tsan), the tests of the parallel kernels only (scripts/tsan.sh
 # --parallel). Any report fails the run. From a cold cache it took 416 CPU
-# seconds here (docs/RELIABILITY.md). TETVIZ_NO_TSAN=1 skips it.
-if [ "${TETVIZ_NO_TSAN:-0}" != 1 ]; then
+# seconds here (docs/RELIABILITY.md). TETVIZ_NO_TSAN=1 skips it, and so does
+# TETVIZ_NO_SANITIZE=1 (which keeps the CI time of before the sanitizers).
+if [ "${TETVIZ_NO_TSAN:-0}" != 1 ] && [ "${TETVIZ_NO_SANITIZE:-0}" != 1 ]; then
   t3=$(date +%s)
   bash "$ROOT/scripts/tsan.sh" --parallel || rc=$?
   echo "tsan stage: $(($(date +%s) - t3)) s (oneTBB, build + ctest)"
