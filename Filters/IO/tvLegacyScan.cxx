@@ -24,11 +24,12 @@ using namespace detail;
 class Scanner
 {
 public:
-  explicit Scanner(const std::string& bytes) : b(bytes) {}
+  Scanner(const std::string& bytes, KeyLookup keys) : b(bytes), lookup(keys) {}
   Summary run();
 
 private:
   const std::string& b;
+  KeyLookup lookup;
   std::size_t p = 0;
   Summary out;
   std::string where; // the section being read
@@ -131,9 +132,10 @@ private:
     const Kind k = kindOf(t);
     if (k == Kind::Other)
     {
-      const bool text = t == "string" || t == "utf8_string" || t == "variant";
+      const bool text = t == "string" || t == "utf8_string";
       fail(at, what + " '" + shown(t.data(), t.size()) +
-          (text ? "': string and variant arrays are not supported" : "' is not a VTK data type"));
+          (text ? "': VTK reads string arrays as FIELD arrays only"
+                : t == "variant" ? "': variant arrays are not supported" : "' is not a VTK data type"));
     }
     return k;
   }
@@ -300,6 +302,25 @@ private:
             tokens.emplace_back(t);
           const char* t0 = tokens.empty() ? "" : tokens[0].c_str();
           const bool lead = !tokens.empty() && integerToken(t0, t0 + tokens[0].size());
+          char keyName[256] = "", location[256] = "";
+          const KeyKind kind = lookup && std::sscanf(name.c_str(), "NAME %255s LOCATION %255s", keyName, location) == 2
+            ? lookup(keyName, location)
+            : KeyKind::Unknown;
+          if (kind == KeyKind::Number && tokens.size() == 1 && decimalToken(t0, t0 + tokens[0].size()))
+            continue; // "DATA v" of a one-number key
+          if (kind == KeyKind::StringVector && lead && tokens.size() == 1)
+          {
+            const long long n = std::atoll(t0);
+            if (n < 0 || n > 1000000)
+              fail(dataAt, "INFORMATION key " + std::to_string(k) + ": a string vector of " + tokens[0] + " values");
+            for (long long i = 0; i < n; ++i)
+            {
+              if (p >= b.size())
+                fail(p, "INFORMATION key " + std::to_string(k) + ": the file ends in its strings");
+              line();
+            }
+            continue;
+          }
           if (tokens.empty() || (lead && tokens.size() == 1 && std::atoll(t0) != 0))
             fail(dataAt, "INFORMATION key " + std::to_string(k) + ": a DATA line VTK reads by the key's type");
           if (lead && tokens.size() > 1 && std::strtoll(t0, nullptr, 10) != static_cast<long long>(tokens.size()) - 1)
@@ -370,18 +391,27 @@ private:
       return 0;
     }
     const std::string section = where;
-    const auto header = [&](const char* key) {
+    // VTK 9.1's vtkDataReader::ReadCells reads both arrays with ReadArray and
+    // hands them to vtkCellArray::SetData, which takes 32- and 64-bit integer
+    // arrays of one class: int, long, vtkIdType or vtktypeint64 (what VTK
+    // writes), the same for both (int with long, long with vtkIdType: "must
+    // have the same type"); vtktypeint32 is not a type ReadArray knows.
+    const auto header = [&](const char* key, Kind want) {
       where = section + " " + key;
       const std::size_t at = p;
       if (lower(word(std::string("the ") + key + " keyword")) != lower(key))
         fail(at, std::string("no ") + key + " array");
       const std::size_t typeAt = p;
-      if (dataType("the type") != Kind::Int64)
-        fail(typeAt, "the type must be vtktypeint64 (what VTK writes)");
+      const Kind k = dataType("the type");
+      if (k != Kind::Int && k != Kind::Long && k != Kind::IdType && k != Kind::Int64)
+        fail(typeAt, "the type must be int, long, vtkIdType or vtktypeint64 (vtkCellArray takes no other)");
+      if (want != Kind::Other && k != want)
+        fail(typeAt, "the type must be the OFFSETS' type (vtkCellArray takes one type for both)");
+      return k;
     };
-    header("OFFSETS");
+    const Kind type = header("OFFSETS", Kind::Other);
     long long previous = 0;
-    array(Kind::Int64, n, 1, [&](long long i, long long v, std::size_t at) {
+    array(type, n, 1, [&](long long i, long long v, std::size_t at) {
       if ((i == 0 && v != 0) || v < previous || v > m || (i == n - 1 && v != m))
         fail(at, "offset " + std::to_string(i) + " is " + std::to_string(v) + ": offsets go from 0, never decreasing, to " +
             std::to_string(m));
@@ -389,8 +419,8 @@ private:
         cellSizes.push_back(v - previous);
       previous = v;
     });
-    header("CONNECTIVITY");
-    array(Kind::Int64, m, 1, [&](long long, long long v, std::size_t at) { ids(v, at); });
+    header("CONNECTIVITY", type);
+    array(type, m, 1, [&](long long, long long v, std::size_t at) { ids(v, at); });
     where = section;
     return n - 1;
   }
@@ -413,9 +443,65 @@ private:
       const long long nt = integer("the tuple count", 0, LLONG_MAX);
       if (tuples >= 0 && nt != tuples)
         fail(at, std::to_string(nt) + " tuples, " + std::to_string(tuples) + " expected");
+      const std::size_t typeAt = p;
+      const std::string type = lower(word("the type"));
+      if (type == "string" || type == "utf8_string")
+      {
+        strings(nt, comps);
+        continue;
+      }
+      p = typeAt;
       array(dataType("the type"), nt, comps);
     }
     where = saved;
+  }
+
+  /// A string (or utf8_string) FIELD array as VTK 9.1's ReadArray reads it.
+  /// ASCII: the rest of the header line, then one line per value (%XX
+  /// escapes decoded within the line). Binary: the end-of-line getline, then
+  /// per value a big-endian length whose two top bits give its size (11: 6
+  /// bits in 1 byte, 10: 14 bits in 2, 01: 30 bits in 4; 00, 8 bytes, is
+  /// misread by VTK 9.1, which swaps only 4 of them) and that many bytes;
+  /// VTK allocates the length before it reads, so it must fit in the file.
+  void strings(long long tuples, long long comps)
+  {
+    const long long count = product(tuples, comps);
+    if (tuples < 0 || comps < 0 || count < 0)
+      fail(p, "the array size " + std::to_string(tuples) + " x " + std::to_string(comps) + " overflows");
+    if (out.binary)
+    {
+      newline();
+      for (long long i = 0; i < count; ++i)
+      {
+        if (p >= b.size())
+          fail(p, "the file ends after " + std::to_string(i) + " of the " + std::to_string(count) + " strings");
+        const unsigned char first = static_cast<unsigned char>(b[p]);
+        const int size = (first >> 6) == 3 ? 1 : (first >> 6) == 2 ? 2 : (first >> 6) == 1 ? 4 : 0;
+        if (size == 0)
+          fail(p, "string " + std::to_string(i) + " has an 8-byte length (VTK 9.1 misreads it)");
+        if (b.size() - p < static_cast<std::size_t>(size))
+          fail(p, "string " + std::to_string(i) + ": the file ends inside its length");
+        unsigned long long length = first & 0x3f;
+        for (int k = 1; k < size; ++k)
+          length = (length << 8) | static_cast<unsigned char>(b[p + k]);
+        p += size;
+        if (length > b.size() - p)
+          fail(p, "string " + std::to_string(i) + " of " + std::to_string(length) + " bytes, " +
+              std::to_string(b.size() - p) + " are left");
+        p += static_cast<std::size_t>(length);
+      }
+    }
+    else
+    {
+      line(); // the rest of the header line
+      for (long long i = 0; i < count; ++i)
+      {
+        if (p >= b.size())
+          fail(p, "the file ends after " + std::to_string(i) + " of the " + std::to_string(count) + " strings");
+        line();
+      }
+    }
+    metadata(comps);
   }
 
   /// VTK 9.1's vtkStructuredGridReader::ReadMetaDataSimple reads every
@@ -710,9 +796,9 @@ Summary Scanner::run()
 }
 } // namespace
 
-Summary scan(const std::string& bytes)
+Summary scan(const std::string& bytes, KeyLookup lookup)
 {
-  Scanner s(bytes);
+  Scanner s(bytes, lookup);
   return s.run();
 }
 } // namespace tvlegacy
