@@ -8,6 +8,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/combinable.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 
@@ -25,6 +26,93 @@ using namespace projected;
 
 namespace
 {
+/// Draws one tet into the tile: its covered pixels in batches, first the
+/// segments of all of them (ray interval, scalars, colours and weights:
+/// straight-line lane-wise code), then the composite, pixel by pixel.
+/// gouraud: VertexColors (vc, invH: the vertices' colours and the faces'
+/// inverse heights), pixel by pixel.
+template <bool Parallel>
+void drawTet(const TileJob& J, TileState& st, TileCounters& cnt, int X0, int Y0, int X1, int Y1, int tw,
+  const Footprint& fp, const TetPlanes& tp, const PieceLines& pl, bool gouraud, const Rgba* vc, const double* invH)
+{
+  const PixelRays& rays = J.rays;
+  const double zNear = rays.nearDepth();
+  const int K = J.K;
+  // The covered pixels, in batches: first the segments of all of them
+  // (ray interval, scalars, colours and weights: straight-line lane-wise
+  // code), then the composite, pixel by pixel.
+  PixelBatch& b = st.batch;
+  int m = 0;
+  auto flushBatch = [&]() {
+    const int mPad = (m + kLanes - 1) / kLanes * kLanes;
+    for (int q = m; q < mPad; ++q)
+    {
+      // Padding lanes: a copy of the first pixel, never composited.
+      b.X[q] = b.X[0];
+      b.Y[q] = b.Y[0];
+      b.tFar[q] = b.tFar[0];
+      b.Tall[q] = b.Tall[0];
+      b.dirLen[q] = b.dirLen[0];
+    }
+    batchSegments<Parallel>(b, mPad, tp, zNear, J.termT);
+    for (int q = m; q < mPad; ++q)
+    {
+      b.ok[q] = 0.0;
+    }
+    if (!gouraud)
+    {
+      batchPieces(b, mPad, pl, J.invUnit, cnt.pieces);
+    }
+    for (int q = 0; q < m; ++q)
+    {
+      if (b.ok[q] == 0.0)
+      {
+        cnt.terminated += b.term[q] != 0.0;
+        continue;
+      }
+      const int p = b.p[q];
+      Pending pe;
+      pe.t0 = b.tin[q];
+      pe.t1 = b.tout[q];
+      if (gouraud)
+      {
+        double num[4], den[4];
+        faceTerms<Parallel>(tp.nx, tp.ny, tp.nz, tp.h, b.X[q], b.Y[q], num, den);
+        vertexInterpolatedSegment(vc, num, den, invH, pe.t0, pe.t1, b.len[q], J.invUnit, pe.rgb, pe.T);
+        ++cnt.pieces;
+      }
+      else
+      {
+        pe.rgb[0] = b.rgb[0][q];
+        pe.rgb[1] = b.rgb[1][q];
+        pe.rgb[2] = b.rgb[2][q];
+        pe.T = b.T[q];
+      }
+      st.Tall[p] *= pe.T;
+      ++st.count[p];
+      ++cnt.fragments;
+      submit(st, p, pe, K, cnt);
+    }
+    m = 0;
+  };
+  forEachCandidatePixel(fp, rays, X0, Y0, X1, Y1, tw, [&](int i, int p, double Y) {
+    b.X[m] = st.X[i - X0];
+    b.Y[m] = Y;
+    b.tFar[m] = st.tFar[p];
+    b.Tall[m] = st.Tall[p];
+    b.dirLen[m] = st.dirLen[p];
+    b.p[m] = p;
+    if (++m == kBatch)
+    {
+      flushBatch();
+    }
+  });
+  if (m > 0)
+  {
+    flushBatch();
+  }
+}
+
 /// Renders one tile: walks its list front to back; exact segment per
 /// covered pixel centre; k-buffer; writes the tile's pixels.
 template <bool Parallel>
@@ -37,7 +125,6 @@ void renderTile(const TileJob& J, int tile, TileState& st, TileCounters& cnt)
   const int X1 = std::min(W, X0 + J.ts) - 1, Y1 = std::min(H, Y0 + J.ts) - 1;
   const int tw = X1 - X0 + 1, th = Y1 - Y0 + 1;
   const int K = J.K;
-  const double zNear = rays.nearDepth();
   st.reset(tw * th, K);
   // Per pixel of the tile: the ray's length per unit depth and its far end;
   // per column the image-plane X.
@@ -59,9 +146,38 @@ void renderTile(const TileJob& J, int tile, TileState& st, TileCounters& cnt)
       st.tFar[p] = J.farDepthAt(i, j, W);
     }
   }
-  for (std::int64_t e = J.offsets[tile]; e < J.offsets[tile + 1]; ++e)
+  const std::int64_t e0 = J.offsets[tile], e1 = J.offsets[tile + 1];
+  for (std::int64_t e = e0; e < e1; ++e)
   {
     const Id k = J.lists[e];
+    if (J.records)
+    {
+      if (e + 4 < e1)
+      {
+        // The record four entries on: its 5 cache lines.
+        const char* r = reinterpret_cast<const char*>(J.records + J.lists[e + 4]);
+        for (int c = 0; c < static_cast<int>(sizeof(TetRecord)); c += 64)
+          __builtin_prefetch(r + c);
+      }
+      const TetRecord& R = J.records[k];
+      if (R.count > 0)
+      {
+        Footprint fp;
+        fp.count = R.count;
+        for (int c = 0; c < R.count; ++c)
+          fp.poly[c] = R.poly[c];
+        fp.x0 = R.x0;
+        fp.x1 = R.x1;
+        fp.y0 = R.y0;
+        fp.y1 = R.y1;
+        PieceLines pl;
+        pl.table = J.table;
+        pl.lo = R.pieceLo;
+        pl.hi = R.pieceHi;
+        drawTet<Parallel>(J, st, cnt, X0, Y0, X1, Y1, tw, fp, R.tp, pl, false, nullptr, nullptr);
+        continue;
+      }
+    }
     const Id t = J.order[k];
     const int o = J.orientation[t] * J.handed;
     const Id* v = J.mesh.tets[t];
@@ -109,6 +225,7 @@ void renderTile(const TileJob& J, int tile, TileState& st, TileCounters& cnt)
     // trivial) way; any other lies in one block and is rendered as usual
     // with that block's function.
     const TransferFunction* tfp = &J.tf;
+    const PieceTable* table = J.table;
     if (J.dtf)
     {
       const std::vector<double>& DX = J.dtf->values();
@@ -121,7 +238,9 @@ void renderTile(const TileJob& J, int tile, TileState& st, TileCounters& cnt)
           tp.h, invH, tp.tie, sv, tp.ws, smin, smax, c0, c1, c1v);
         continue;
       }
-      tfp = &J.dtf->blockFunction(J.dtf->blockOf(smin));
+      const int block = J.dtf->blockOf(smin);
+      tfp = &J.dtf->blockFunction(block);
+      table = &(*J.blockTables)[block];
     }
     const TransferFunction& tf = *tfp;
     // The transfer-function pieces the tet's scalar range spans.
@@ -141,104 +260,12 @@ void renderTile(const TileJob& J, int tile, TileState& st, TileCounters& cnt)
         vc[f] = Rgba{ rgb4[0], rgb4[1], rgb4[2], a4 };
       }
     }
-    // Their lines, for the batch (a tet over more pieces, or VertexColors,
-    // goes pixel by pixel).
+    // Their lines, for the batch (VertexColors goes pixel by pixel).
     PieceLines pl;
-    const bool batched = !gouraud && pieceHi - pieceLo < kMaxBatchPieces;
-    if (batched)
-    {
-      const std::vector<double>& BX = tf.breakpoints();
-      pl.count = pieceHi - pieceLo + 1;
-      for (int k = 0; k < pl.count; ++k)
-      {
-        const int pc = pieceLo + k;
-        tf.pieceLine(pc, pl.c0[k], pl.cd[k], pl.x0[k], pl.invW[k]);
-        pl.xa[k] = k == 0 ? -HUGE_VAL : BX[pc - 1];
-        pl.xb[k] = k == pl.count - 1 ? HUGE_VAL : BX[pc];
-      }
-    }
-    // The covered pixels, in batches: first the segments of all of them
-    // (ray interval, scalars, colours and weights: straight-line lane-wise
-    // code), then the composite, pixel by pixel.
-    PixelBatch& b = st.batch;
-    int m = 0;
-    auto flushBatch = [&]() {
-      const int mPad = (m + kLanes - 1) / kLanes * kLanes;
-      for (int q = m; q < mPad; ++q)
-      {
-        // Padding lanes: a copy of the first pixel, never composited.
-        b.X[q] = b.X[0];
-        b.Y[q] = b.Y[0];
-        b.tFar[q] = b.tFar[0];
-        b.Tall[q] = b.Tall[0];
-        b.dirLen[q] = b.dirLen[0];
-      }
-      batchSegments<Parallel>(b, mPad, tp, zNear, J.termT);
-      for (int q = m; q < mPad; ++q)
-      {
-        b.ok[q] = 0.0;
-      }
-      if (batched)
-      {
-        batchPieces(b, mPad, pl, J.invUnit, cnt.pieces);
-      }
-      for (int q = 0; q < m; ++q)
-      {
-        if (b.ok[q] == 0.0)
-        {
-          cnt.terminated += b.term[q] != 0.0;
-          continue;
-        }
-        const int p = b.p[q];
-        Pending pe;
-        pe.t0 = b.tin[q];
-        pe.t1 = b.tout[q];
-        if (gouraud)
-        {
-          double num[4], den[4];
-          faceTerms<Parallel>(tp.nx, tp.ny, tp.nz, tp.h, b.X[q], b.Y[q], num, den);
-          vertexInterpolatedSegment(vc, num, den, invH, pe.t0, pe.t1, b.len[q], J.invUnit, pe.rgb, pe.T);
-          ++cnt.pieces;
-        }
-        else if (batched)
-        {
-          pe.rgb[0] = b.rgb[0][q];
-          pe.rgb[1] = b.rgb[1][q];
-          pe.rgb[2] = b.rgb[2][q];
-          pe.T = b.T[q];
-        }
-        else
-        {
-          const SegmentColor c = integrateSegment(tf, b.s0[q], b.s1[q], b.len[q], J.invUnit);
-          pe.rgb[0] = c.rgb[0];
-          pe.rgb[1] = c.rgb[1];
-          pe.rgb[2] = c.rgb[2];
-          pe.T = c.transmittance;
-          cnt.pieces += c.pieces;
-        }
-        st.Tall[p] *= pe.T;
-        ++st.count[p];
-        ++cnt.fragments;
-        submit(st, p, pe, K, cnt);
-      }
-      m = 0;
-    };
-    forEachCandidatePixel(fp, rays, X0, Y0, X1, Y1, tw, [&](int i, int p, double Y) {
-      b.X[m] = st.X[i - X0];
-      b.Y[m] = Y;
-      b.tFar[m] = st.tFar[p];
-      b.Tall[m] = st.Tall[p];
-      b.dirLen[m] = st.dirLen[p];
-      b.p[m] = p;
-      if (++m == kBatch)
-      {
-        flushBatch();
-      }
-    });
-    if (m > 0)
-    {
-      flushBatch();
-    }
+    pl.table = table;
+    pl.lo = pieceLo;
+    pl.hi = pieceHi;
+    drawTet<Parallel>(J, st, cnt, X0, Y0, X1, Y1, tw, fp, tp, pl, gouraud, vc, invH);
   }
   // Flush the k-buffers and write the tile.
   for (int j = Y0; j <= Y1; ++j)
@@ -264,6 +291,30 @@ void renderTile(const TileJob& J, int tile, TileState& st, TileCounters& cnt)
 } // namespace
 
 // ------------------------------------------------------------------ renderer
+
+namespace projected
+{
+struct __attribute__((visibility("hidden"))) FrameScratch
+{
+  std::vector<TetRecord> records;
+  std::vector<Vec3> eye;
+  std::vector<std::uint8_t> seen;
+  tbb::enumerable_thread_specific<TileState> states;
+};
+} // namespace projected
+
+ProjectedTetrahedraRenderer::ScratchPtr::ScratchPtr()
+  : p(new FrameScratch)
+{
+}
+ProjectedTetrahedraRenderer::ScratchPtr::ScratchPtr(const ScratchPtr&)
+  : p(new FrameScratch)
+{
+}
+ProjectedTetrahedraRenderer::ScratchPtr::~ScratchPtr()
+{
+  delete this->p;
+}
 
 void ProjectedTetrahedraRenderer::setMesh(const MeshView& mesh, const Monitor& monitor)
 {
@@ -357,7 +408,8 @@ VolumeImage ProjectedTetrahedraRenderer::render(
     throw Error("projected tetrahedra: too many tetrahedra");
   }
   {
-    std::vector<bool> seen(static_cast<std::size_t>(numTets), false);
+    std::vector<std::uint8_t>& seen = this->Scratch->seen;
+    seen.assign(static_cast<std::size_t>(numTets), 0);
     for (Id k = 0; k < n; ++k)
     {
       const Id t = order[k];
@@ -370,7 +422,7 @@ VolumeImage ProjectedTetrahedraRenderer::render(
       {
         throw Error("projected tetrahedra: the visibility order lists tet " + std::to_string(t) + " twice");
       }
-      seen[t] = true;
+      seen[t] = 1;
     }
   }
   const int W = s.width, H = s.height;
@@ -381,7 +433,8 @@ VolumeImage ProjectedTetrahedraRenderer::render(
 
   // 1. Eye coordinates of all points.
   const Id np = this->Mesh.numberOfPoints();
-  std::vector<Vec3> eye(static_cast<std::size_t>(np));
+  std::vector<Vec3>& eye = this->Scratch->eye;
+  eye.resize(static_cast<std::size_t>(np));
   monitor.report(0.0, "projected tetrahedra: transform");
   tbb::parallel_for(tbb::blocked_range<Id>(0, np, 8192), [&](const tbb::blocked_range<Id>& r) {
     for (Id i = r.begin(); i != r.end(); ++i)
@@ -432,6 +485,15 @@ VolumeImage ProjectedTetrahedraRenderer::render(
   std::vector<float> colorErrors(c1On ? static_cast<std::size_t>(n) : 0, 0.0f);
   const bool c1Apply = c1On && this->Options.dtfRendering == DtfRendering::VertexColors && !dtf->surfacesOnly();
   std::vector<double> c1Where(c1Apply ? static_cast<std::size_t>(n) : 0, std::numeric_limits<double>::quiet_NaN());
+  // Without a DTF the pass also writes every drawn tet's record for the
+  // tiles (TetRecord).
+  const bool useRecords = !dtf;
+  std::vector<TetRecord>& recordStore = this->Scratch->records;
+  if (useRecords && recordStore.size() < static_cast<std::size_t>(n))
+  {
+    recordStore.resize(static_cast<std::size_t>(n));
+  }
+  TetRecord* records = useRecords ? recordStore.data() : nullptr;
   tbb::parallel_for(tbb::blocked_range<Id>(0, n, 2048), [&](const tbb::blocked_range<Id>& r) {
     for (Id k = r.begin(); k != r.end(); ++k)
     {
@@ -440,6 +502,8 @@ VolumeImage ProjectedTetrahedraRenderer::render(
       if (o == 0)
       {
         info[k] = 32;
+        if (useRecords)
+          records[k].count = 0;
         continue;
       }
       const Id* v = this->Mesh.tets[t];
@@ -454,6 +518,8 @@ VolumeImage ProjectedTetrahedraRenderer::render(
         if (dtf ? !dtfVisible(*dtf, lo, hi) : !(tf.maxOpacityOver(lo, hi) > 0.0))
         {
           info[k] = 64;
+          if (useRecords)
+            records[k].count = 0;
           continue;
         }
         if (dtf)
@@ -483,19 +549,59 @@ VolumeImage ProjectedTetrahedraRenderer::render(
       }
       const Vec3 E[4] = { eye[v[0]], eye[v[1]], eye[v[2]], eye[v[3]] };
       int fs[4];
+      FacePlane planes[4];
       for (int f = 0; f < 4; ++f)
       {
-        const FacePlane pl = canonicalPlane(E, f, o * handed);
-        fs[f] = faceSign(pl.n, pl.a, rays.parallel());
+        planes[f] = canonicalPlane(E, f, o * handed);
+        fs[f] = faceSign(planes[f].n, planes[f].a, rays.parallel());
       }
       Footprint fp;
       if (!computeFootprint(E, fs, rays, farDepth, fp))
       {
         info[k] = 16 | (fp.clipped ? 8 : 0);
+        if (useRecords)
+          records[k].count = 0;
         continue;
       }
       boxes[k] = Box{ fp.x0, fp.x1, fp.y0, fp.y1 };
       info[k] = static_cast<std::uint8_t>(fp.clipped ? 8 : static_cast<int>(fp.cls));
+      if (useRecords)
+      {
+        // What renderTile computes of the tet, once (the same arithmetic).
+        TetRecord& R = records[k];
+        R.count = 0;
+        if (!fp.clipped && fp.count <= 4)
+        {
+          TetPlanes& tp = R.tp;
+          double smin = HUGE_VAL, smax = -HUGE_VAL;
+          for (int f = 0; f < 4; ++f)
+          {
+            const FacePlane& fpl = planes[f];
+            tp.nx[f] = fpl.n[0];
+            tp.ny[f] = fpl.n[1];
+            tp.nz[f] = fpl.n[2];
+            tp.h[f] = fpl.h;
+            const double Hf = fpl.h - dot(fpl.n, E[f]);
+            const double invH = Hf > 0.0 ? 1.0 / Hf : 0.0;
+            tp.tie[f] = fpl.tieInside;
+            const double sv = this->Mesh.scalars[v[f]];
+            tp.ws[f] = sv * invH;
+            smin = std::min(smin, sv);
+            smax = std::max(smax, sv);
+          }
+          tp.smin = smin;
+          tp.smax = smax;
+          for (int c = 0; c < fp.count; ++c)
+            R.poly[c] = fp.poly[c];
+          R.x0 = fp.x0;
+          R.x1 = fp.x1;
+          R.y0 = fp.y0;
+          R.y1 = fp.y1;
+          R.pieceLo = tf.pieceOf(smin);
+          R.pieceHi = tf.pieceOf(smax);
+          R.count = fp.count;
+        }
+      }
     }
   });
 
@@ -623,6 +729,24 @@ VolumeImage ProjectedTetrahedraRenderer::render(
   job.gradients = s.gradients;
   job.jump = &jump;
   job.c1Values = c1Apply ? c1Where.data() : nullptr;
+  job.records = records;
+  // The pieces of the transfer function(s), for the lanes.
+  PieceTable table;
+  std::vector<PieceTable> blockTables;
+  if (dtf)
+  {
+    blockTables.resize(static_cast<std::size_t>(dtf->numberOfBlocks()));
+    for (int k = 0; k < dtf->numberOfBlocks(); ++k)
+    {
+      blockTables[k].build(dtf->blockFunction(k));
+    }
+    job.blockTables = &blockTables;
+  }
+  else
+  {
+    table.build(tf);
+    job.table = &table;
+  }
   {
     // World gradients to eye space: [R; U; F] M^-T (M the model matrix's 3x3).
     double Minv[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
@@ -653,7 +777,7 @@ VolumeImage ProjectedTetrahedraRenderer::render(
       }
     }
   }
-  tbb::combinable<TileState> states;
+  tbb::enumerable_thread_specific<TileState>& states = this->Scratch->states;
   tbb::combinable<TileCounters> counters;
   // One parallel loop over the tiles (dynamic: tiles differ in cost by
   // orders of magnitude); progress and the abort check from the thread that

@@ -270,16 +270,16 @@ struct SplitScratch
 /// Pixels of one tetrahedron in a tile processed together (renderTile): a
 /// multiple of the lane count.
 constexpr int kBatch = 64;
-constexpr int kLanes = 4;
+constexpr int kLanes = 8;
 
 /// The pixels of one tet covered in a tile, and per pixel its segment.
 struct PixelBatch
 {
-  alignas(32) double X[kBatch], Y[kBatch], tFar[kBatch], Tall[kBatch], dirLen[kBatch];
+  alignas(64) double X[kBatch], Y[kBatch], tFar[kBatch], Tall[kBatch], dirLen[kBatch];
   int p[kBatch];
-  alignas(32) double tin[kBatch], tout[kBatch], s0[kBatch], s1[kBatch], len[kBatch];
-  alignas(32) double ok[kBatch], term[kBatch]; // masks (0 or all ones)
-  alignas(32) double rgb[3][kBatch], T[kBatch];
+  alignas(64) double tin[kBatch], tout[kBatch], s0[kBatch], s1[kBatch], len[kBatch];
+  alignas(64) double ok[kBatch], term[kBatch]; // masks (0 or all ones)
+  alignas(64) double rgb[3][kBatch], T[kBatch];
 };
 
 /// A tet's face planes and scalar weights, as the batch needs them.
@@ -290,15 +290,51 @@ struct TetPlanes
   double smin, smax;
 };
 
-/// The transfer-function pieces a tet's scalar range spans (at most
-/// kMaxBatchPieces, else the segments go through integrateSegment), each
-/// as c(s) = c0 + (s - x0) invW cd on [xa, xb).
-constexpr int kMaxBatchPieces = 8;
+/// What the projection pass (render(), step 2) computed of a drawn tet
+/// (unclipped, footprint of at most 4 corners, no DTF) for the tiles: its
+/// face planes and scalar weights, its footprint and the pieces of its
+/// scalar range, exactly as a tile would compute them. A tile then reads one
+/// record per tet instead of the order, the mesh's tets, points and scalars,
+/// and does not repeat the set-up for every tile the tet covers.
+struct TetRecord
+{
+  TetPlanes tp;
+  Pt2 poly[4];
+  std::int32_t x0, x1, y0, y1; // pixel box (Footprint)
+  std::int32_t pieceLo, pieceHi;
+  std::int32_t count; // polygon corners (3 or 4); 0: no record (the tile sets the tet up itself)
+};
+
+/// A transfer function's pieces, laid out for the lanes (built once per
+/// frame): piece p (0..m) as c(s) = c0 + (s - x0) invW cd (rgba, the
+/// arithmetic of TransferFunction::evalPiece) on [xa, xb) (xa = -inf for
+/// piece 0, xb = +inf for piece m).
+struct PieceTable
+{
+  static constexpr int kStride = 12; // c0[4], cd[4], x0, invW, xa, xb
+  std::vector<double> v;
+  void build(const TransferFunction& tf)
+  {
+    const int m = tf.numberOfPieces();
+    const std::vector<double>& BX = tf.breakpoints();
+    v.assign(static_cast<std::size_t>(m) * kStride, 0.0);
+    for (int p = 0; p < m; ++p)
+    {
+      double* e = v.data() + static_cast<std::size_t>(p) * kStride;
+      tf.pieceLine(p, e, e + 4, e[8], e[9]);
+      e[10] = p == 0 ? -HUGE_VAL : BX[p - 1];
+      e[11] = p == m - 1 ? HUGE_VAL : BX[p];
+    }
+  }
+  const double* piece(int p) const { return v.data() + static_cast<std::size_t>(p) * kStride; }
+};
+
+/// The transfer-function pieces a tet's scalar range spans: pieces lo..hi
+/// of the table.
 struct PieceLines
 {
-  int count = 0;
-  double c0[kMaxBatchPieces][4], cd[kMaxBatchPieces][4], x0[kMaxBatchPieces], invW[kMaxBatchPieces];
-  double xa[kMaxBatchPieces], xb[kMaxBatchPieces];
+  const PieceTable* table = nullptr;
+  int lo = 0, hi = 0;
 };
 
 // The lane code (ProjectedTetrahedraLanes.cpp): each calls its clone for
@@ -314,7 +350,8 @@ void batchSegments(PixelBatch& b, int m, const TetPlanes& tp, double zNear, doub
 
 /// Colour (premultiplied) and transmittance of the batch's segments, exact
 /// for the piecewise-linear transfer function: each segment is cut at the
-/// breakpoints it crosses, every piece's weights come from the series
+/// breakpoints it crosses (per group of kLanes pixels only the pieces one of
+/// its segments meets are visited; one piece: no cut at all), every piece's weights come from the series
 /// (EmissionAbsorption.h: both tiers, pieceWeightsQuadrature() for the
 /// lanes deeper than kDeepSeriesDepth), and the pieces are composited front to back along
 /// the ray (for a segment whose scalar decreases, the pieces are met in
@@ -459,6 +496,12 @@ struct TileJob
   // VertexColors with C1 splitting: per order position, the breakpoint the
   // tet is split at (NaN: none); nullptr: no C1 splitting this frame.
   const double* c1Values = nullptr;
+  // The pieces of tf, and per DTF block those of its function (the lanes'
+  // layout, PieceTable).
+  const PieceTable* table = nullptr;
+  const std::vector<PieceTable>* blockTables = nullptr;
+  // Per order position, the projection pass's record (nullptr: none).
+  const TetRecord* records = nullptr;
 
   /// Depth where the ray of pixel (i, j) ends: the far plane, or the opaque
   /// geometry drawn before when nearer (image width W).

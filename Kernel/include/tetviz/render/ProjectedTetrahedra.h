@@ -155,6 +155,11 @@ struct ProjectedTetrahedraStats
   double seconds = 0.0;
 };
 
+namespace projected
+{
+struct FrameScratch; // per-frame buffers kept between frames (ProjectedTetrahedra.cpp)
+}
+
 class ProjectedTetrahedraRenderer
 {
 public:
@@ -190,6 +195,19 @@ private:
   double Model[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 };
   ProjectedTetrahedraStats Stats;
   std::vector<std::uint8_t> Violations;
+  /// The buffers of a frame (tet records, eye points, per-thread tile
+  /// state), kept so that the next frame reuses them; a copy of the renderer
+  /// starts with empty ones.
+  struct ScratchPtr
+  {
+    projected::FrameScratch* p;
+    ScratchPtr();
+    ScratchPtr(const ScratchPtr&);
+    ScratchPtr& operator=(const ScratchPtr&) { return *this; }
+    ~ScratchPtr();
+    projected::FrameScratch* operator->() const { return this->p; }
+  };
+  ScratchPtr Scratch;
 };
 
 /// A back-to-front order by the depth of the tetrahedra's centroids along
