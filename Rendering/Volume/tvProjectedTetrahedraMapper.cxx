@@ -332,7 +332,7 @@ bool tvProjectedTetrahedraMapper::RenderFrame(
       return win ? win->CheckAbortStatus() != 0 : this->GetAbortExecute() != 0;
     };
     tetviz::Timer renderTimer;
-    in.image = in.renderer.render(s, in.order.data(), static_cast<tetviz::Id>(in.order.size()), monitor);
+    in.renderer.render(s, in.order.data(), static_cast<tetviz::Id>(in.order.size()), in.image, monitor);
     this->LastRenderTime = renderTimer.seconds();
     const tetviz::ProjectedTetrahedraStats& st = in.renderer.lastStats();
     this->LastNumberOfFragments = st.fragments;

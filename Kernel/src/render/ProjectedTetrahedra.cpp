@@ -63,6 +63,45 @@ void drawTet(const TileJob& J, TileState& st, TileCounters& cnt, int X0, int Y0,
     {
       batchPieces(b, mPad, pl, J.invUnit, cnt.pieces);
     }
+    if (K == 0 && !gouraud)
+    {
+      // No k-buffer: composite at once (flushOne; Tall = T here).
+      for (int q = 0; q < m; ++q)
+      {
+        if (b.ok[q] == 0.0)
+        {
+          cnt.terminated += b.term[q] != 0.0;
+          continue;
+        }
+        const int p = b.p[q];
+        const double t0 = b.tin[q], last = st.last[p];
+        if (t0 < last - 1e-9 * std::fabs(last))
+        {
+          ++cnt.violations;
+          if (!st.violated[p])
+          {
+            st.violated[p] = 1;
+            ++cnt.violationPixels;
+          }
+        }
+        const double t = st.T[p], Ts = b.T[q];
+        double* rgb = st.rgb.data() + 3 * p;
+        rgb[0] += t * b.rgb[0][q];
+        rgb[1] += t * b.rgb[1][q];
+        rgb[2] += t * b.rgb[2][q];
+        st.T[p] = t * Ts;
+        st.Tall[p] *= Ts;
+        st.last[p] = std::max(last, b.tout[q]);
+        ++st.count[p];
+      }
+      cnt.fragments += m;
+      for (int q = 0; q < m; ++q)
+      {
+        cnt.fragments -= b.ok[q] == 0.0;
+      }
+      m = 0;
+      return;
+    }
     for (int q = 0; q < m; ++q)
     {
       if (b.ok[q] == 0.0)
@@ -298,6 +337,7 @@ struct __attribute__((visibility("hidden"))) FrameScratch
 {
   std::vector<TetRecord> records;
   std::vector<Vec3> eye;
+  std::vector<double> scalars;
   std::vector<std::uint8_t> seen;
   tbb::enumerable_thread_specific<TileState> states;
 };
@@ -360,6 +400,14 @@ void ProjectedTetrahedraRenderer::setModelMatrix(const double* m)
 
 VolumeImage ProjectedTetrahedraRenderer::render(
   const VolumeRenderSettings& s, const Id* order, Id n, const Monitor& monitor)
+{
+  VolumeImage img;
+  this->render(s, order, n, img, monitor);
+  return img;
+}
+
+void ProjectedTetrahedraRenderer::render(
+  const VolumeRenderSettings& s, const Id* order, Id n, VolumeImage& img, const Monitor& monitor)
 {
   Timer timer;
   this->Stats = ProjectedTetrahedraStats();
@@ -426,7 +474,6 @@ VolumeImage ProjectedTetrahedraRenderer::render(
     }
   }
   const int W = s.width, H = s.height;
-  VolumeImage img;
   img.resize(W, H);
   this->Violations.assign(img.pixels(), 0);
   this->Stats.tetsInOrder = n;
@@ -435,6 +482,10 @@ VolumeImage ProjectedTetrahedraRenderer::render(
   const Id np = this->Mesh.numberOfPoints();
   std::vector<Vec3>& eye = this->Scratch->eye;
   eye.resize(static_cast<std::size_t>(np));
+  // The scalars as doubles, for the projection pass (one load each, not a
+  // dispatch on the value type).
+  std::vector<double>& scal = this->Scratch->scalars;
+  scal.resize(static_cast<std::size_t>(np));
   monitor.report(0.0, "projected tetrahedra: transform");
   tbb::parallel_for(tbb::blocked_range<Id>(0, np, 8192), [&](const tbb::blocked_range<Id>& r) {
     for (Id i = r.begin(); i != r.end(); ++i)
@@ -447,6 +498,7 @@ VolumeImage ProjectedTetrahedraRenderer::render(
           M[8] * p[0] + M[9] * p[1] + M[10] * p[2] + M[11] };
       }
       eye[i] = rays.toEye(p);
+      scal[i] = this->Mesh.scalars[i];
     }
   });
   // The orientation in eye space: the model matrix may mirror.
@@ -508,10 +560,10 @@ VolumeImage ProjectedTetrahedraRenderer::render(
       }
       const Id* v = this->Mesh.tets[t];
       {
-        double lo = this->Mesh.scalars[v[0]], hi = lo;
+        double lo = scal[v[0]], hi = lo;
         for (int c = 1; c < 4; ++c)
         {
-          const double sc = this->Mesh.scalars[v[c]];
+          const double sc = scal[v[c]];
           lo = std::min(lo, sc);
           hi = std::max(hi, sc);
         }
@@ -525,8 +577,7 @@ VolumeImage ProjectedTetrahedraRenderer::render(
         if (dtf)
         {
           DtfCounts& dc = dtfCounts.local();
-          const double sc[4] = { this->Mesh.scalars[v[0]], this->Mesh.scalars[v[1]], this->Mesh.scalars[v[2]],
-            this->Mesh.scalars[v[3]] };
+          const double sc[4] = { scal[v[0]], scal[v[1]], scal[v[2]], scal[v[3]] };
           if (c1On)
           {
             colorErrors[k] = static_cast<float>(dtf->colorError(sc, c1Apply ? &c1Where[k] : nullptr));
@@ -584,7 +635,7 @@ VolumeImage ProjectedTetrahedraRenderer::render(
             const double Hf = fpl.h - dot(fpl.n, E[f]);
             const double invH = Hf > 0.0 ? 1.0 / Hf : 0.0;
             tp.tie[f] = fpl.tieInside;
-            const double sv = this->Mesh.scalars[v[f]];
+            const double sv = scal[v[f]];
             tp.ws[f] = sv * invH;
             smin = std::min(smin, sv);
             smax = std::max(smax, sv);
@@ -830,7 +881,6 @@ VolumeImage ProjectedTetrahedraRenderer::render(
   });
   monitor.report(1.0, "projected tetrahedra: composite");
   this->Stats.seconds = timer.seconds();
-  return img;
 }
 
 std::vector<Id> centroidDepthOrder(const MeshView& mesh, const Camera& camera)

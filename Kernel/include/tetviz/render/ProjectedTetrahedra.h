@@ -182,6 +182,10 @@ public:
   /// tetviz::Error on a bad order or settings.
   VolumeImage render(const VolumeRenderSettings& settings, const Id* order, Id n,
     const Monitor& monitor = silentMonitor());
+  /// The same into `image` (resized; its buffers are reused from frame to
+  /// frame).
+  void render(const VolumeRenderSettings& settings, const Id* order, Id n, VolumeImage& image,
+    const Monitor& monitor = silentMonitor());
   /// Per-pixel flag of the last render: 1 where an order violation happened.
   const std::vector<std::uint8_t>& violationMask() const { return this->Violations; }
   const ProjectedTetrahedraStats& lastStats() const { return this->Stats; }
