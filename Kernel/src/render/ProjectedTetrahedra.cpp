@@ -54,14 +54,14 @@ void drawTet(const TileJob& J, TileState& st, TileCounters& cnt, int X0, int Y0,
       b.Tall[q] = b.Tall[0];
       b.dirLen[q] = b.dirLen[0];
     }
-    batchSegments<Parallel>(b, mPad, tp, zNear, J.termT);
+    batchSegments<Parallel>(b, mPad, tp, zNear, J.termT, J.isa);
     for (int q = m; q < mPad; ++q)
     {
       b.ok[q] = 0.0;
     }
     if (!gouraud)
     {
-      batchPieces(b, mPad, pl, J.invUnit, cnt.pieces);
+      batchPieces(b, mPad, pl, J.invUnit, cnt.pieces, J.isa);
     }
     if (K == 0 && !gouraud)
     {
@@ -191,10 +191,10 @@ void renderTile(const TileJob& J, int tile, TileState& st, TileCounters& cnt)
     const Id k = J.lists[e];
     if (J.records)
     {
-      if (e + 4 < e1)
+      if (e + 8 < e1)
       {
-        // The record four entries on: its 5 cache lines.
-        const char* r = reinterpret_cast<const char*>(J.records + J.lists[e + 4]);
+        // The record eight entries on: its 5 cache lines.
+        const char* r = reinterpret_cast<const char*>(J.records + J.lists[e + 8]);
         for (int c = 0; c < static_cast<int>(sizeof(TetRecord)); c += 64)
           __builtin_prefetch(r + c);
       }
@@ -539,7 +539,7 @@ void ProjectedTetrahedraRenderer::render(
   std::vector<double> c1Where(c1Apply ? static_cast<std::size_t>(n) : 0, std::numeric_limits<double>::quiet_NaN());
   // Without a DTF the pass also writes every drawn tet's record for the
   // tiles (TetRecord).
-  const bool useRecords = !dtf;
+  const bool useRecords = !dtf && this->Options.tetRecords;
   std::vector<TetRecord>& recordStore = this->Scratch->records;
   if (useRecords && recordStore.size() < static_cast<std::size_t>(n))
   {
@@ -549,6 +549,23 @@ void ProjectedTetrahedraRenderer::render(
   tbb::parallel_for(tbb::blocked_range<Id>(0, n, 2048), [&](const tbb::blocked_range<Id>& r) {
     for (Id k = r.begin(); k != r.end(); ++k)
     {
+      // The order is a permutation: the tets, their points and scalars are
+      // read at random. Prefetched: the tet 16 positions on, the points of
+      // the tet 8 on (its corners are in the cache by then).
+      if (k + 16 < r.end())
+      {
+        __builtin_prefetch(this->Mesh.tets[order[k + 16]]);
+        __builtin_prefetch(&this->Orientation[order[k + 16]]);
+      }
+      if (k + 8 < r.end())
+      {
+        const Id* w = this->Mesh.tets[order[k + 8]];
+        for (int c = 0; c < 4; ++c)
+        {
+          __builtin_prefetch(&eye[w[c]]);
+          __builtin_prefetch(&scal[w[c]]);
+        }
+      }
       const Id t = order[k];
       const int o = this->Orientation[t];
       if (o == 0)
@@ -781,6 +798,7 @@ void ProjectedTetrahedraRenderer::render(
   job.jump = &jump;
   job.c1Values = c1Apply ? c1Where.data() : nullptr;
   job.records = records;
+  job.isa = projectedTetrahedraInstructionSet(this->Options.instructionSet);
   // The pieces of the transfer function(s), for the lanes.
   PieceTable table;
   std::vector<PieceTable> blockTables;

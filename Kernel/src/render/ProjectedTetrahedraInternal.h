@@ -346,7 +346,7 @@ struct PieceLines
 /// ray crosses the tet and the pixel is not terminated. The arithmetic of
 /// rayInterval, lane-wise and without branches.
 template <bool Parallel>
-void batchSegments(PixelBatch& b, int m, const TetPlanes& tp, double zNear, double termT);
+void batchSegments(PixelBatch& b, int m, const TetPlanes& tp, double zNear, double termT, int isa);
 
 /// Colour (premultiplied) and transmittance of the batch's segments, exact
 /// for the piecewise-linear transfer function: each segment is cut at the
@@ -357,7 +357,7 @@ void batchSegments(PixelBatch& b, int m, const TetPlanes& tp, double zNear, doub
 /// the ray (for a segment whose scalar decreases, the pieces are met in
 /// decreasing order: they are composited back to front, the same sum).
 /// `pieces` counts the non-empty pieces of the ok lanes.
-void batchPieces(PixelBatch& b, int m, const PieceLines& pl, double invUnit, Id& pieces);
+void batchPieces(PixelBatch& b, int m, const PieceLines& pl, double invUnit, Id& pieces, int isa);
 
 // ------------------------------------------------------------------ compositing: the k-buffer
 
@@ -502,6 +502,7 @@ struct TileJob
   const std::vector<PieceTable>* blockTables = nullptr;
   // Per order position, the projection pass's record (nullptr: none).
   const TetRecord* records = nullptr;
+  int isa = 0; // the lanes' instruction set (projectedTetrahedraInstructionSet)
 
   /// Depth where the ray of pixel (i, j) ends: the far plane, or the opaque
   /// geometry drawn before when nearer (image width W).

@@ -70,7 +70,7 @@ struct LaneTypes
 
 /// 2: AVX-512 (F, VL, DQ, BW), 1: AVX2 + FMA, 0: baseline; the environment
 /// variable TETVIZ_SIMD=avx2|base caps it (for comparisons).
-int instructionSet()
+int cpuInstructionSet()
 {
 #ifdef TETVIZ_SIMD_DISPATCH
   static const int isa = [] {
@@ -104,10 +104,10 @@ int instructionSet()
 
 // Called from the other files (m a multiple of kLanes = 8).
 template <bool Parallel>
-void batchSegments(PixelBatch& b, int m, const TetPlanes& tp, double zNear, double termT)
+void batchSegments(PixelBatch& b, int m, const TetPlanes& tp, double zNear, double termT, int isa)
 {
 #ifdef TETVIZ_SIMD_DISPATCH
-  switch (instructionSet())
+  switch (isa)
   {
     case 2:
       avx512::laneSegments<Parallel>(b, m, tp, zNear, termT);
@@ -121,13 +121,13 @@ void batchSegments(PixelBatch& b, int m, const TetPlanes& tp, double zNear, doub
 #endif
   base::laneSegments<Parallel>(b, m, tp, zNear, termT);
 }
-template void batchSegments<false>(PixelBatch& b, int m, const TetPlanes& tp, double zNear, double termT);
-template void batchSegments<true>(PixelBatch& b, int m, const TetPlanes& tp, double zNear, double termT);
+template void batchSegments<false>(PixelBatch& b, int m, const TetPlanes& tp, double zNear, double termT, int isa);
+template void batchSegments<true>(PixelBatch& b, int m, const TetPlanes& tp, double zNear, double termT, int isa);
 
-void batchPieces(PixelBatch& b, int m, const PieceLines& pl, double invUnit, Id& pieces)
+void batchPieces(PixelBatch& b, int m, const PieceLines& pl, double invUnit, Id& pieces, int isa)
 {
 #ifdef TETVIZ_SIMD_DISPATCH
-  switch (instructionSet())
+  switch (isa)
   {
     case 2:
       avx512::lanePieces(b, m, pl, invUnit, pieces);
@@ -143,4 +143,10 @@ void batchPieces(PixelBatch& b, int m, const PieceLines& pl, double invUnit, Id&
 }
 
 } // namespace projected
+
+int projectedTetrahedraInstructionSet(int requested)
+{
+  const int cpu = projected::cpuInstructionSet();
+  return requested < 0 ? cpu : std::min(requested, cpu);
+}
 } // namespace tetviz

@@ -206,9 +206,9 @@ TEST(ProjectedTetrahedra, SingleTetrahedronClosedForm)
   EXPECT_GT(inside, 400);
 }
 
-// The renderer computes its segments in batches of pixels, four lanes at a
-// time: the ray interval, the cut at the transfer function's breakpoints
-// (for tets over at most 8 pieces; more go pixel by pixel), the pieces in
+// The renderer computes its segments in batches of pixels, four or eight
+// lanes at a time: the ray interval, the cut at the transfer function's
+// breakpoints (per group of lanes, only the pieces its segments meet), the pieces in
 // front-to-back order whether the scalar rises or falls along the ray, and
 // the weights from the two series tiers or the quadrature beyond. Every
 // pixel of a single tet must equal the reference's adaptive integral.
@@ -242,8 +242,8 @@ TEST(ProjectedTetrahedra, EveryPixelOfATetMatchesTheReference)
     double scalars[4];
     int minPieces; // pieces the tet's range spans
   };
-  // Scalar ranges over 3-4 pieces (batched), over all 19 (pixel by pixel),
-  // and a constant one (flat segments).
+  // Scalar ranges over 3-4 pieces, over all 19, and a constant one (flat
+  // segments).
   const Case cases[] = { { { 0.31, 0.52, 0.40, 0.36 }, 3 }, { { 0.0, 1.0, 0.45, 0.8 }, 19 },
     { { 0.5, 0.5, 0.5, 0.5 }, 1 } };
   int batchedMulti = 0;
@@ -607,4 +607,129 @@ TEST(ProjectedTetrahedra, BadInputIsAnError)
   noScalars.scalars.clear();
   ProjectedTetrahedraRenderer p2;
   EXPECT_THROW(p2.setMesh(noScalars.view()), Error);
+}
+
+namespace
+{
+/// Renders the box mesh with richSettings (perspective or parallel) and
+/// the given options.
+VolumeImage renderRich(const TetMesh& m, bool parallel, const ProjectedTetrahedraOptions& o,
+  ProjectedTetrahedraStats* st = nullptr)
+{
+  VolumeRenderSettings s = richSettings();
+  s.width = 97;
+  s.height = 83;
+  s.camera.parallelProjection = parallel;
+  s.camera.parallelScale = 0.9;
+  const std::vector<Id> order = tvtest::mpvoOrder(m.view(), s.camera);
+  ProjectedTetrahedraRenderer pt;
+  pt.setMesh(m.view());
+  pt.options() = o;
+  VolumeImage img = pt.render(s, order.data(), static_cast<Id>(order.size()));
+  if (st)
+    *st = pt.lastStats();
+  return img;
+}
+
+TetMesh richBox()
+{
+  const double lo[3] = { 0, 0, 0 }, hi[3] = { 1, 1, 1 };
+  const int n[3] = { 5, 6, 4 };
+  return tvtest::boxMesh(lo, hi, n, field);
+}
+} // namespace
+
+// The projection pass hands each tet's set-up to the tiles (TetRecord): the
+// same planes, footprint and pieces as a tile computes, so the same bytes.
+TEST(ProjectedTetrahedra, TetRecordsChangeNoByte)
+{
+  const TetMesh m = richBox();
+  for (bool parallel : { false, true })
+  {
+    for (int repair : { 0, 4 })
+    {
+      ProjectedTetrahedraOptions on, off;
+      on.orderRepair = off.orderRepair = repair;
+      off.tetRecords = false;
+      ProjectedTetrahedraStats sa, sb;
+      const VolumeImage a = renderRich(m, parallel, on, &sa);
+      const VolumeImage b = renderRich(m, parallel, off, &sb);
+      ASSERT_GT(sa.fragments, 3000);
+      EXPECT_EQ(std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)), 0)
+        << "parallel " << parallel << " repair " << repair;
+      EXPECT_EQ(a.segments, b.segments);
+      EXPECT_EQ(sa.fragments, sb.fragments);
+      EXPECT_EQ(sa.pieces, sb.pieces);
+    }
+  }
+}
+
+// Eight AVX-512 lanes, four AVX2 ones, four baseline ones: the same segments
+// and pieces; the colours equal up to the rounding of fused multiply-adds.
+TEST(ProjectedTetrahedra, SameImageOnEveryInstructionSet)
+{
+  const TetMesh m = richBox();
+  const int best = projectedTetrahedraInstructionSet();
+  std::printf("lanes' instruction set of this CPU: %d (2 AVX-512, 1 AVX2, 0 baseline)\n", best);
+  EXPECT_EQ(projectedTetrahedraInstructionSet(0), 0);
+  EXPECT_LE(projectedTetrahedraInstructionSet(2), best);
+  for (bool parallel : { false, true })
+  {
+    ProjectedTetrahedraOptions o;
+    o.instructionSet = 0;
+    ProjectedTetrahedraStats s0;
+    const VolumeImage base = renderRich(m, parallel, o, &s0);
+    ASSERT_GT(s0.fragments, 3000);
+    for (int isa = 1; isa <= best; ++isa)
+    {
+      o.instructionSet = isa;
+      ProjectedTetrahedraStats si;
+      const VolumeImage img = renderRich(m, parallel, o, &si);
+      EXPECT_EQ(img.segments, base.segments) << "instruction set " << isa;
+      EXPECT_EQ(si.fragments, s0.fragments);
+      EXPECT_EQ(si.pieces, s0.pieces);
+      double worst = 0.0;
+      for (std::size_t k = 0; k < img.rgba.size(); ++k)
+        worst = std::max(worst, std::fabs(static_cast<double>(img.rgba[k]) - base.rgba[k]));
+      // A few float ulps of 1 (the doubles differ in their last bits).
+      EXPECT_LE(worst, 3e-7) << "instruction set " << isa << " parallel " << parallel;
+    }
+  }
+}
+
+// The buffers kept from frame to frame (records, eye points, tile state,
+// the image) carry nothing over: a renderer that drew another size, another
+// camera and another mesh draws the same bytes as a fresh one.
+TEST(ProjectedTetrahedra, KeptBuffersCarryNothingOver)
+{
+  const TetMesh m = richBox();
+  VolumeRenderSettings s = richSettings();
+  s.width = 90;
+  s.height = 70;
+  const std::vector<Id> order = tvtest::mpvoOrder(m.view(), s.camera);
+  ProjectedTetrahedraRenderer fresh;
+  fresh.setMesh(m.view());
+  const VolumeImage want = fresh.render(s, order.data(), static_cast<Id>(order.size()));
+
+  const double lo[3] = { -0.5, 0, 0 }, hi[3] = { 1.5, 1, 1.2 };
+  const int n[3] = { 7, 3, 5 };
+  const TetMesh other = tvtest::boxMesh(lo, hi, n, field);
+  ProjectedTetrahedraRenderer used;
+  VolumeImage img;
+  used.setMesh(other.view());
+  VolumeRenderSettings big = richSettings();
+  big.width = 130;
+  big.height = 120;
+  big.camera.position = { -1.5, 2.2, 1.4 };
+  const std::vector<Id> otherOrder = tvtest::mpvoOrder(other.view(), big.camera);
+  used.render(big, otherOrder.data(), static_cast<Id>(otherOrder.size()), img);
+  used.setMesh(m.view());
+  used.render(s, order.data(), static_cast<Id>(order.size()), img);
+  ASSERT_EQ(img.rgba.size(), want.rgba.size());
+  EXPECT_EQ(std::memcmp(img.rgba.data(), want.rgba.data(), want.rgba.size() * sizeof(float)), 0);
+  EXPECT_EQ(img.segments, want.segments);
+  // A copy of the renderer starts with its own buffers.
+  ProjectedTetrahedraRenderer copy = used;
+  const VolumeImage again = copy.render(s, order.data(), static_cast<Id>(order.size()));
+  EXPECT_EQ(std::memcmp(again.rgba.data(), want.rgba.data(), want.rgba.size() * sizeof(float)), 0);
 }

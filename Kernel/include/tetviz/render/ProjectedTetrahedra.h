@@ -125,7 +125,20 @@ struct ProjectedTetrahedraOptions
   /// pixel, so there they are only counted).
   double c1Threshold = -1.0;
   Id c1Budget = -1;
+  /// The lanes' instruction set: -1 the best the CPU has (AVX-512 F/VL/DQ/BW:
+  /// eight lanes; AVX2 + FMA: four; else the baseline, four), or at most
+  /// 2 (AVX-512), 1 (AVX2), 0 (baseline). The environment variable
+  /// TETVIZ_SIMD=avx2|base caps the automatic choice.
+  int instructionSet = -1;
+  /// Without a DTF the projection pass hands every drawn tet's set-up (face
+  /// planes, footprint, pieces) to the tiles; off: each tile computes it
+  /// again (the same numbers; for tests and comparisons).
+  bool tetRecords = true;
 };
+
+/// The lanes' instruction set render() uses with `requested` (as
+/// ProjectedTetrahedraOptions::instructionSet): 2, 1 or 0.
+int projectedTetrahedraInstructionSet(int requested = -1);
 
 struct ProjectedTetrahedraStats
 {
