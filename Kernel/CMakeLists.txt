@@ -28,7 +28,7 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(tetviz_kernel PRIVATE -fopenmp-simd -fno-semantic-interposition)
   # The projected-tetrahedra renderer (all its files: they share the inline
   # helpers of src/render/ProjectedTetrahedraInternal.h): fused multiply-adds
-  # where the CPU has them (its AVX2 clone). Its watertightness needs only
+  # where the CPU has them (its AVX2 and AVX-512 lanes). Its watertightness needs only
   # that a face's two tetrahedra evaluate exactly negated expressions, which
   # fma keeps; the image is the same for any thread count on a given machine.
   set_source_files_properties(
@@ -36,6 +36,7 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
     src/render/ProjectedTetrahedraFootprint.cpp
     src/render/ProjectedTetrahedraLanes.cpp
     src/render/ProjectedTetrahedraSplit.cpp
+    src/render/ProjectedTetrahedraTiles.cpp
     PROPERTIES COMPILE_OPTIONS "-ffp-contract=fast")
 endif()
 # Solid angles (Geometry.cpp, the vertex gradients' weights): glibc's vector

@@ -2,13 +2,16 @@
 // (tetviz/render/ProjectedTetrahedra.h; not installed): what its files share.
 //
 //   ProjectedTetrahedraFootprint.cpp  classification, silhouette, pixel box
-//   ProjectedTetrahedraLanes.cpp      the four-lane segments and pieces
-//                                     (compiled for AVX2 + FMA and for the
-//                                     baseline, picked at load time)
+//   ProjectedTetrahedraLanes.cpp      the lanes' segments and pieces, for
+//                                     AVX-512 (8 lanes), AVX2 + FMA and the
+//                                     baseline (4), picked at run time; the
+//                                     code itself in
+//                                     ProjectedTetrahedraLanesBody.h
 //   ProjectedTetrahedraSplit.cpp      tets crossed by a DTF discontinuity (the
 //                                     on-the-fly split, trivial, vertex colours)
+//   ProjectedTetrahedraTiles.cpp      a tile: its tets drawn, its pixels
 //   ProjectedTetrahedra.cpp           the renderer: transform, projection,
-//                                     binning, the tiles
+//                                     binning, the tiles in parallel
 //
 // The helpers called per pixel (scan conversion, face planes, ray interval,
 // the k-buffer) are inline here, so that they inline where they are used.
@@ -583,6 +586,13 @@ inline void vertexInterpolatedSegment(const Rgba vc[4], const double num[4], con
     rgb[k] = std::max(c0[k], 0.0) * w0 + std::max(c1[k], 0.0) * w1;
   }
 }
+
+// ------------------------------------------------------------------ tiles (ProjectedTetrahedraTiles.cpp)
+
+/// Renders one tile: walks its list front to back; exact segment per
+/// covered pixel centre; k-buffer; writes the tile's pixels.
+template <bool Parallel>
+void renderTile(const TileJob& J, int tile, TileState& st, TileCounters& cnt);
 
 // ------------------------------------------------------------------ DTF (ProjectedTetrahedraSplit.cpp)
 

@@ -1,8 +1,8 @@
 // TetViz kernel: the projected-tetrahedra renderer's lane code
 // (ProjectedTetrahedra.h): the segments of a batch of pixels and their
 // emission-absorption integrals over the transfer function's pieces, eight
-// pixels at a time, compiled for AVX-512, for AVX2 + FMA and for the
-// baseline (picked at load time).
+// pixels at a time with AVX-512, four with AVX2 + FMA or the baseline
+// (picked at run time).
 
 // The vector lane type below is passed only between inlined functions, so
 // the ABI note on passing it by value does not apply.

@@ -30,13 +30,18 @@
 //    piece); contributions are composited front to back in double precision.
 //    The image therefore does not depend on the number of threads (each
 //    pixel is computed by one thread, in a fixed sequence).
-//    The covered pixels of a tet are processed in batches, four lanes at a
-//    time (GCC vector extensions, compiled for AVX2 + FMA and for the
-//    baseline, picked at load time): ray intervals, scalars, the cut at the
-//    breakpoints (tets over at most 8 pieces) and the series weights are
-//    straight-line lane code; deeper segments take the quadrature lane by
-//    lane; then the segments are composited pixel by pixel. The image may
-//    differ in the last bits between a CPU with FMA and one without.
+//    The covered pixels of a tet are processed in batches, eight lanes at a
+//    time with AVX-512, four with AVX2 + FMA or the baseline (GCC vector
+//    extensions, one function per instruction set, picked at run time:
+//    ProjectedTetrahedraOptions::instructionSet): ray intervals, scalars,
+//    the cut at the breakpoints (per group of lanes only the pieces its
+//    segments meet) and the series weights are straight-line lane code;
+//    deeper segments take the quadrature lane by lane; then the segments are
+//    composited pixel by pixel. The image may differ in the last bits
+//    between instruction sets (fused multiply-adds, lane groups).
+//    Without a DTF, step 2 computes each drawn tet's set-up once (face
+//    planes, scalar weights, footprint, pieces: a record per tet) and the
+//    tiles read it; the buffers of a frame are kept for the next one.
 //
 // Order repair: each pixel keeps the last `orderRepair` segments unmerged and
 // sorted by entry depth (a per-pixel k-buffer, Callahan et al. 2005), so a
