@@ -1,13 +1,14 @@
 // TetViz kernel: the projected-tetrahedra renderer (ProjectedTetrahedra.h):
 // per frame, the points to eye space, every tetrahedron of the order
-// projected and binned into tiles, the tiles rendered in parallel
-// (renderTile: the covered pixels in batches, the k-buffer, the tile's
-// pixels written); and the centroid depth order. What it shares with the
+// projected (its record for the tiles written) and binned into tiles, the
+// tiles rendered in parallel (renderTile, ProjectedTetrahedraTiles.cpp);
+// and the centroid depth order. What it shares with the
 // other ProjectedTetrahedra*.cpp files: ProjectedTetrahedraInternal.h.
 #include "ProjectedTetrahedraInternal.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/combinable.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 
@@ -23,247 +24,32 @@ namespace tetviz
 
 using namespace projected;
 
-namespace
-{
-/// Renders one tile: walks its list front to back; exact segment per
-/// covered pixel centre; k-buffer; writes the tile's pixels.
-template <bool Parallel>
-void renderTile(const TileJob& J, int tile, TileState& st, TileCounters& cnt)
-{
-  const PixelRays& rays = J.rays;
-  const int W = rays.width(), H = rays.height();
-  const int tx = tile % J.tilesX, ty = tile / J.tilesX;
-  const int X0 = tx * J.ts, Y0 = ty * J.ts;
-  const int X1 = std::min(W, X0 + J.ts) - 1, Y1 = std::min(H, Y0 + J.ts) - 1;
-  const int tw = X1 - X0 + 1, th = Y1 - Y0 + 1;
-  const int K = J.K;
-  const double zNear = rays.nearDepth();
-  st.reset(tw * th, K);
-  // Per pixel of the tile: the ray's length per unit depth and its far end;
-  // per column the image-plane X.
-  st.dirLen.resize(static_cast<std::size_t>(tw) * th);
-  st.tFar.resize(static_cast<std::size_t>(tw) * th);
-  st.X.resize(static_cast<std::size_t>(tw));
-  for (int i = X0; i <= X1; ++i)
-  {
-    st.X[i - X0] = rays.planeX(i + 0.5);
-  }
-  for (int j = Y0; j <= Y1; ++j)
-  {
-    const double Y = rays.planeY(j + 0.5);
-    for (int i = X0; i <= X1; ++i)
-    {
-      const double X = st.X[i - X0];
-      const int p = (j - Y0) * tw + (i - X0);
-      st.dirLen[p] = Parallel ? 1.0 : std::sqrt(X * X + Y * Y + 1.0);
-      st.tFar[p] = J.farDepthAt(i, j, W);
-    }
-  }
-  for (std::int64_t e = J.offsets[tile]; e < J.offsets[tile + 1]; ++e)
-  {
-    const Id k = J.lists[e];
-    const Id t = J.order[k];
-    const int o = J.orientation[t] * J.handed;
-    const Id* v = J.mesh.tets[t];
-    const Vec3 E[4] = { J.eye[v[0]], J.eye[v[1]], J.eye[v[2]], J.eye[v[3]] };
-    // Face planes. Each face's plane is computed from its corners in a
-    // canonical order (lexicographic by position), so the two tets sharing
-    // a face get exactly opposite planes: a ray leaves one at exactly the
-    // depth where it enters the other, and a ray lying in the plane is given
-    // to exactly one of them (tie rule, see canonicalPlane).
-    TetPlanes tp;
-    double invH[4], sv[4];
-    int fs[4];
-    for (int f = 0; f < 4; ++f)
-    {
-      const FacePlane fpl = canonicalPlane(E, f, o);
-      tp.nx[f] = fpl.n[0];
-      tp.ny[f] = fpl.n[1];
-      tp.nz[f] = fpl.n[2];
-      tp.h[f] = fpl.h;
-      const double Hf = fpl.h - dot(fpl.n, E[f]);
-      invH[f] = Hf > 0.0 ? 1.0 / Hf : 0.0;
-      tp.tie[f] = fpl.tieInside;
-      fs[f] = faceSign(fpl.n, fpl.a, Parallel);
-    }
-    Footprint fp;
-    if (!computeFootprint(E, fs, rays, J.farDepth, fp))
-    {
-      continue;
-    }
-    for (int f = 0; f < 4; ++f)
-    {
-      sv[f] = J.mesh.scalars[v[f]];
-    }
-    const double smin = std::min(std::min(sv[0], sv[1]), std::min(sv[2], sv[3]));
-    const double smax = std::max(std::max(sv[0], sv[1]), std::max(sv[2], sv[3]));
-    tp.smin = smin;
-    tp.smax = smax;
-    // Barycentric weights of the scalar: s(t) = A - t B along the ray, with
-    // lambda_f(t) = (num_f - t den_f) / H_f.
-    for (int f = 0; f < 4; ++f)
-    {
-      tp.ws[f] = sv[f] * invH[f];
-    }
-    // With a DTF: a tet crossed by a discontinuity goes the split (or
-    // trivial) way; any other lies in one block and is rendered as usual
-    // with that block's function.
-    const TransferFunction* tfp = &J.tf;
-    if (J.dtf)
-    {
-      const std::vector<double>& DX = J.dtf->values();
-      const int c0 = static_cast<int>(std::upper_bound(DX.begin(), DX.end(), smin) - DX.begin());
-      const int c1 = static_cast<int>(std::upper_bound(DX.begin(), DX.end(), smax) - DX.begin());
-      const double c1v = J.c1Values ? J.c1Values[k] : std::numeric_limits<double>::quiet_NaN();
-      if ((smax > smin && c1 > c0) || c1v == c1v)
-      {
-        renderCrossedTet<Parallel>(J, st, cnt, st.scratch, X0, Y0, X1, Y1, tw, fp, t, E, o, tp.nx, tp.ny, tp.nz,
-          tp.h, invH, tp.tie, sv, tp.ws, smin, smax, c0, c1, c1v);
-        continue;
-      }
-      tfp = &J.dtf->blockFunction(J.dtf->blockOf(smin));
-    }
-    const TransferFunction& tf = *tfp;
-    // The transfer-function pieces the tet's scalar range spans.
-    const int pieceLo = tf.pieceOf(smin), pieceHi = tf.pieceOf(smax);
-    const bool onePiece = pieceLo == pieceHi;
-    // VertexColors (thesis 4.3): a tet over several pieces gets its
-    // vertices' colours interpolated (the C1 error Q); in one piece that is
-    // the exact function anyway.
-    const bool gouraud = J.dtf && J.dtfMode == DtfRendering::VertexColors && !onePiece;
-    Rgba vc[4];
-    if (gouraud)
-    {
-      for (int f = 0; f < 4; ++f)
-      {
-        double rgb4[3], a4;
-        tf.eval(sv[f], rgb4, a4);
-        vc[f] = Rgba{ rgb4[0], rgb4[1], rgb4[2], a4 };
-      }
-    }
-    // Their lines, for the batch (a tet over more pieces, or VertexColors,
-    // goes pixel by pixel).
-    PieceLines pl;
-    const bool batched = !gouraud && pieceHi - pieceLo < kMaxBatchPieces;
-    if (batched)
-    {
-      const std::vector<double>& BX = tf.breakpoints();
-      pl.count = pieceHi - pieceLo + 1;
-      for (int k = 0; k < pl.count; ++k)
-      {
-        const int pc = pieceLo + k;
-        tf.pieceLine(pc, pl.c0[k], pl.cd[k], pl.x0[k], pl.invW[k]);
-        pl.xa[k] = k == 0 ? -HUGE_VAL : BX[pc - 1];
-        pl.xb[k] = k == pl.count - 1 ? HUGE_VAL : BX[pc];
-      }
-    }
-    // The covered pixels, in batches: first the segments of all of them
-    // (ray interval, scalars, colours and weights: straight-line lane-wise
-    // code), then the composite, pixel by pixel.
-    PixelBatch& b = st.batch;
-    int m = 0;
-    auto flushBatch = [&]() {
-      const int mPad = (m + kLanes - 1) / kLanes * kLanes;
-      for (int q = m; q < mPad; ++q)
-      {
-        // Padding lanes: a copy of the first pixel, never composited.
-        b.X[q] = b.X[0];
-        b.Y[q] = b.Y[0];
-        b.tFar[q] = b.tFar[0];
-        b.Tall[q] = b.Tall[0];
-        b.dirLen[q] = b.dirLen[0];
-      }
-      batchSegments<Parallel>(b, mPad, tp, zNear, J.termT);
-      for (int q = m; q < mPad; ++q)
-      {
-        b.ok[q] = 0.0;
-      }
-      if (batched)
-      {
-        batchPieces(b, mPad, pl, J.invUnit, cnt.pieces);
-      }
-      for (int q = 0; q < m; ++q)
-      {
-        if (b.ok[q] == 0.0)
-        {
-          cnt.terminated += b.term[q] != 0.0;
-          continue;
-        }
-        const int p = b.p[q];
-        Pending pe;
-        pe.t0 = b.tin[q];
-        pe.t1 = b.tout[q];
-        if (gouraud)
-        {
-          double num[4], den[4];
-          faceTerms<Parallel>(tp.nx, tp.ny, tp.nz, tp.h, b.X[q], b.Y[q], num, den);
-          vertexInterpolatedSegment(vc, num, den, invH, pe.t0, pe.t1, b.len[q], J.invUnit, pe.rgb, pe.T);
-          ++cnt.pieces;
-        }
-        else if (batched)
-        {
-          pe.rgb[0] = b.rgb[0][q];
-          pe.rgb[1] = b.rgb[1][q];
-          pe.rgb[2] = b.rgb[2][q];
-          pe.T = b.T[q];
-        }
-        else
-        {
-          const SegmentColor c = integrateSegment(tf, b.s0[q], b.s1[q], b.len[q], J.invUnit);
-          pe.rgb[0] = c.rgb[0];
-          pe.rgb[1] = c.rgb[1];
-          pe.rgb[2] = c.rgb[2];
-          pe.T = c.transmittance;
-          cnt.pieces += c.pieces;
-        }
-        st.Tall[p] *= pe.T;
-        ++st.count[p];
-        ++cnt.fragments;
-        submit(st, p, pe, K, cnt);
-      }
-      m = 0;
-    };
-    forEachCandidatePixel(fp, rays, X0, Y0, X1, Y1, tw, [&](int i, int p, double Y) {
-      b.X[m] = st.X[i - X0];
-      b.Y[m] = Y;
-      b.tFar[m] = st.tFar[p];
-      b.Tall[m] = st.Tall[p];
-      b.dirLen[m] = st.dirLen[p];
-      b.p[m] = p;
-      if (++m == kBatch)
-      {
-        flushBatch();
-      }
-    });
-    if (m > 0)
-    {
-      flushBatch();
-    }
-  }
-  // Flush the k-buffers and write the tile.
-  for (int j = Y0; j <= Y1; ++j)
-  {
-    for (int i = X0; i <= X1; ++i)
-    {
-      const int p = (j - Y0) * tw + (i - X0);
-      if (K > 0)
-      {
-        flushAll(st, p, K, cnt);
-      }
-      const std::size_t pix = static_cast<std::size_t>(j) * W + i;
-      float* out = J.img.rgba.data() + 4 * pix;
-      out[0] = static_cast<float>(st.rgb[3 * p + 0]);
-      out[1] = static_cast<float>(st.rgb[3 * p + 1]);
-      out[2] = static_cast<float>(st.rgb[3 * p + 2]);
-      out[3] = static_cast<float>(1.0 - st.T[p]);
-      J.img.segments[pix] = st.count[p];
-      J.violations[pix] = st.violated[p];
-    }
-  }
-}
-} // namespace
-
 // ------------------------------------------------------------------ renderer
+
+namespace projected
+{
+struct __attribute__((visibility("hidden"))) FrameScratch
+{
+  std::vector<TetRecord> records;
+  std::vector<Vec3> eye;
+  std::vector<double> scalars;
+  std::vector<std::uint8_t> seen;
+  tbb::enumerable_thread_specific<TileState> states;
+};
+} // namespace projected
+
+ProjectedTetrahedraRenderer::ScratchPtr::ScratchPtr()
+  : p(new FrameScratch)
+{
+}
+ProjectedTetrahedraRenderer::ScratchPtr::ScratchPtr(const ScratchPtr&)
+  : p(new FrameScratch)
+{
+}
+ProjectedTetrahedraRenderer::ScratchPtr::~ScratchPtr()
+{
+  delete this->p;
+}
 
 void ProjectedTetrahedraRenderer::setMesh(const MeshView& mesh, const Monitor& monitor)
 {
@@ -309,6 +95,14 @@ void ProjectedTetrahedraRenderer::setModelMatrix(const double* m)
 
 VolumeImage ProjectedTetrahedraRenderer::render(
   const VolumeRenderSettings& s, const Id* order, Id n, const Monitor& monitor)
+{
+  VolumeImage img;
+  this->render(s, order, n, img, monitor);
+  return img;
+}
+
+void ProjectedTetrahedraRenderer::render(
+  const VolumeRenderSettings& s, const Id* order, Id n, VolumeImage& img, const Monitor& monitor)
 {
   Timer timer;
   this->Stats = ProjectedTetrahedraStats();
@@ -357,7 +151,8 @@ VolumeImage ProjectedTetrahedraRenderer::render(
     throw Error("projected tetrahedra: too many tetrahedra");
   }
   {
-    std::vector<bool> seen(static_cast<std::size_t>(numTets), false);
+    std::vector<std::uint8_t>& seen = this->Scratch->seen;
+    seen.assign(static_cast<std::size_t>(numTets), 0);
     for (Id k = 0; k < n; ++k)
     {
       const Id t = order[k];
@@ -370,18 +165,22 @@ VolumeImage ProjectedTetrahedraRenderer::render(
       {
         throw Error("projected tetrahedra: the visibility order lists tet " + std::to_string(t) + " twice");
       }
-      seen[t] = true;
+      seen[t] = 1;
     }
   }
   const int W = s.width, H = s.height;
-  VolumeImage img;
   img.resize(W, H);
   this->Violations.assign(img.pixels(), 0);
   this->Stats.tetsInOrder = n;
 
   // 1. Eye coordinates of all points.
   const Id np = this->Mesh.numberOfPoints();
-  std::vector<Vec3> eye(static_cast<std::size_t>(np));
+  std::vector<Vec3>& eye = this->Scratch->eye;
+  eye.resize(static_cast<std::size_t>(np));
+  // The scalars as doubles, for the projection pass (one load each, not a
+  // dispatch on the value type).
+  std::vector<double>& scal = this->Scratch->scalars;
+  scal.resize(static_cast<std::size_t>(np));
   monitor.report(0.0, "projected tetrahedra: transform");
   tbb::parallel_for(tbb::blocked_range<Id>(0, np, 8192), [&](const tbb::blocked_range<Id>& r) {
     for (Id i = r.begin(); i != r.end(); ++i)
@@ -394,6 +193,7 @@ VolumeImage ProjectedTetrahedraRenderer::render(
           M[8] * p[0] + M[9] * p[1] + M[10] * p[2] + M[11] };
       }
       eye[i] = rays.toEye(p);
+      scal[i] = this->Mesh.scalars[i];
     }
   });
   // The orientation in eye space: the model matrix may mirror.
@@ -432,35 +232,64 @@ VolumeImage ProjectedTetrahedraRenderer::render(
   std::vector<float> colorErrors(c1On ? static_cast<std::size_t>(n) : 0, 0.0f);
   const bool c1Apply = c1On && this->Options.dtfRendering == DtfRendering::VertexColors && !dtf->surfacesOnly();
   std::vector<double> c1Where(c1Apply ? static_cast<std::size_t>(n) : 0, std::numeric_limits<double>::quiet_NaN());
+  // Without a DTF the pass also writes every drawn tet's record for the
+  // tiles (TetRecord).
+  const bool useRecords = !dtf && this->Options.tetRecords;
+  std::vector<TetRecord>& recordStore = this->Scratch->records;
+  if (useRecords && recordStore.size() < static_cast<std::size_t>(n))
+  {
+    recordStore.resize(static_cast<std::size_t>(n));
+  }
+  TetRecord* records = useRecords ? recordStore.data() : nullptr;
   tbb::parallel_for(tbb::blocked_range<Id>(0, n, 2048), [&](const tbb::blocked_range<Id>& r) {
     for (Id k = r.begin(); k != r.end(); ++k)
     {
+      // The order is a permutation: the tets, their points and scalars are
+      // read at random. Prefetched: the tet 16 positions on, the points of
+      // the tet 8 on (its corners are in the cache by then).
+      if (k + 16 < r.end())
+      {
+        __builtin_prefetch(this->Mesh.tets[order[k + 16]]);
+        __builtin_prefetch(&this->Orientation[order[k + 16]]);
+      }
+      if (k + 8 < r.end())
+      {
+        const Id* w = this->Mesh.tets[order[k + 8]];
+        for (int c = 0; c < 4; ++c)
+        {
+          __builtin_prefetch(&eye[w[c]]);
+          __builtin_prefetch(&scal[w[c]]);
+        }
+      }
       const Id t = order[k];
       const int o = this->Orientation[t];
       if (o == 0)
       {
         info[k] = 32;
+        if (useRecords)
+          records[k].count = 0;
         continue;
       }
       const Id* v = this->Mesh.tets[t];
       {
-        double lo = this->Mesh.scalars[v[0]], hi = lo;
+        double lo = scal[v[0]], hi = lo;
         for (int c = 1; c < 4; ++c)
         {
-          const double sc = this->Mesh.scalars[v[c]];
+          const double sc = scal[v[c]];
           lo = std::min(lo, sc);
           hi = std::max(hi, sc);
         }
         if (dtf ? !dtfVisible(*dtf, lo, hi) : !(tf.maxOpacityOver(lo, hi) > 0.0))
         {
           info[k] = 64;
+          if (useRecords)
+            records[k].count = 0;
           continue;
         }
         if (dtf)
         {
           DtfCounts& dc = dtfCounts.local();
-          const double sc[4] = { this->Mesh.scalars[v[0]], this->Mesh.scalars[v[1]], this->Mesh.scalars[v[2]],
-            this->Mesh.scalars[v[3]] };
+          const double sc[4] = { scal[v[0]], scal[v[1]], scal[v[2]], scal[v[3]] };
           if (c1On)
           {
             colorErrors[k] = static_cast<float>(dtf->colorError(sc, c1Apply ? &c1Where[k] : nullptr));
@@ -483,19 +312,59 @@ VolumeImage ProjectedTetrahedraRenderer::render(
       }
       const Vec3 E[4] = { eye[v[0]], eye[v[1]], eye[v[2]], eye[v[3]] };
       int fs[4];
+      FacePlane planes[4];
       for (int f = 0; f < 4; ++f)
       {
-        const FacePlane pl = canonicalPlane(E, f, o * handed);
-        fs[f] = faceSign(pl.n, pl.a, rays.parallel());
+        planes[f] = canonicalPlane(E, f, o * handed);
+        fs[f] = faceSign(planes[f].n, planes[f].a, rays.parallel());
       }
       Footprint fp;
       if (!computeFootprint(E, fs, rays, farDepth, fp))
       {
         info[k] = 16 | (fp.clipped ? 8 : 0);
+        if (useRecords)
+          records[k].count = 0;
         continue;
       }
       boxes[k] = Box{ fp.x0, fp.x1, fp.y0, fp.y1 };
       info[k] = static_cast<std::uint8_t>(fp.clipped ? 8 : static_cast<int>(fp.cls));
+      if (useRecords)
+      {
+        // What renderTile computes of the tet, once (the same arithmetic).
+        TetRecord& R = records[k];
+        R.count = 0;
+        if (!fp.clipped && fp.count <= 4)
+        {
+          TetPlanes& tp = R.tp;
+          double smin = HUGE_VAL, smax = -HUGE_VAL;
+          for (int f = 0; f < 4; ++f)
+          {
+            const FacePlane& fpl = planes[f];
+            tp.nx[f] = fpl.n[0];
+            tp.ny[f] = fpl.n[1];
+            tp.nz[f] = fpl.n[2];
+            tp.h[f] = fpl.h;
+            const double Hf = fpl.h - dot(fpl.n, E[f]);
+            const double invH = Hf > 0.0 ? 1.0 / Hf : 0.0;
+            tp.tie[f] = fpl.tieInside;
+            const double sv = scal[v[f]];
+            tp.ws[f] = sv * invH;
+            smin = std::min(smin, sv);
+            smax = std::max(smax, sv);
+          }
+          tp.smin = smin;
+          tp.smax = smax;
+          for (int c = 0; c < fp.count; ++c)
+            R.poly[c] = fp.poly[c];
+          R.x0 = fp.x0;
+          R.x1 = fp.x1;
+          R.y0 = fp.y0;
+          R.y1 = fp.y1;
+          R.pieceLo = tf.pieceOf(smin);
+          R.pieceHi = tf.pieceOf(smax);
+          R.count = fp.count;
+        }
+      }
     }
   });
 
@@ -623,6 +492,25 @@ VolumeImage ProjectedTetrahedraRenderer::render(
   job.gradients = s.gradients;
   job.jump = &jump;
   job.c1Values = c1Apply ? c1Where.data() : nullptr;
+  job.records = records;
+  job.isa = projectedTetrahedraInstructionSet(this->Options.instructionSet);
+  // The pieces of the transfer function(s), for the lanes.
+  PieceTable table;
+  std::vector<PieceTable> blockTables;
+  if (dtf)
+  {
+    blockTables.resize(static_cast<std::size_t>(dtf->numberOfBlocks()));
+    for (int k = 0; k < dtf->numberOfBlocks(); ++k)
+    {
+      blockTables[k].build(dtf->blockFunction(k));
+    }
+    job.blockTables = &blockTables;
+  }
+  else
+  {
+    table.build(tf);
+    job.table = &table;
+  }
   {
     // World gradients to eye space: [R; U; F] M^-T (M the model matrix's 3x3).
     double Minv[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
@@ -653,7 +541,7 @@ VolumeImage ProjectedTetrahedraRenderer::render(
       }
     }
   }
-  tbb::combinable<TileState> states;
+  tbb::enumerable_thread_specific<TileState>& states = this->Scratch->states;
   tbb::combinable<TileCounters> counters;
   // One parallel loop over the tiles (dynamic: tiles differ in cost by
   // orders of magnitude); progress and the abort check from the thread that
@@ -706,7 +594,6 @@ VolumeImage ProjectedTetrahedraRenderer::render(
   });
   monitor.report(1.0, "projected tetrahedra: composite");
   this->Stats.seconds = timer.seconds();
-  return img;
 }
 
 std::vector<Id> centroidDepthOrder(const MeshView& mesh, const Camera& camera)

@@ -30,13 +30,18 @@
 //    piece); contributions are composited front to back in double precision.
 //    The image therefore does not depend on the number of threads (each
 //    pixel is computed by one thread, in a fixed sequence).
-//    The covered pixels of a tet are processed in batches, four lanes at a
-//    time (GCC vector extensions, compiled for AVX2 + FMA and for the
-//    baseline, picked at load time): ray intervals, scalars, the cut at the
-//    breakpoints (tets over at most 8 pieces) and the series weights are
-//    straight-line lane code; deeper segments take the quadrature lane by
-//    lane; then the segments are composited pixel by pixel. The image may
-//    differ in the last bits between a CPU with FMA and one without.
+//    The covered pixels of a tet are processed in batches, eight lanes at a
+//    time with AVX-512, four with AVX2 + FMA or the baseline (GCC vector
+//    extensions, one function per instruction set, picked at run time:
+//    ProjectedTetrahedraOptions::instructionSet): ray intervals, scalars,
+//    the cut at the breakpoints (per group of lanes only the pieces its
+//    segments meet) and the series weights are straight-line lane code;
+//    deeper segments take the quadrature lane by lane; then the segments are
+//    composited pixel by pixel. The image may differ in the last bits
+//    between instruction sets (fused multiply-adds, lane groups).
+//    Without a DTF, step 2 computes each drawn tet's set-up once (face
+//    planes, scalar weights, footprint, pieces: a record per tet) and the
+//    tiles read it; the buffers of a frame are kept for the next one.
 //
 // Order repair: each pixel keeps the last `orderRepair` segments unmerged and
 // sorted by entry depth (a per-pixel k-buffer, Callahan et al. 2005), so a
@@ -125,7 +130,20 @@ struct ProjectedTetrahedraOptions
   /// pixel, so there they are only counted).
   double c1Threshold = -1.0;
   Id c1Budget = -1;
+  /// The lanes' instruction set: -1 the best the CPU has (AVX-512 F/VL/DQ/BW:
+  /// eight lanes; AVX2 + FMA: four; else the baseline, four), or at most
+  /// 2 (AVX-512), 1 (AVX2), 0 (baseline). The environment variable
+  /// TETVIZ_SIMD=avx2|base caps the automatic choice.
+  int instructionSet = -1;
+  /// Without a DTF the projection pass hands every drawn tet's set-up (face
+  /// planes, footprint, pieces) to the tiles; off: each tile computes it
+  /// again (the same numbers; for tests and comparisons).
+  bool tetRecords = true;
 };
+
+/// The lanes' instruction set render() uses with `requested` (as
+/// ProjectedTetrahedraOptions::instructionSet): 2, 1 or 0.
+int projectedTetrahedraInstructionSet(int requested = -1);
 
 struct ProjectedTetrahedraStats
 {
@@ -155,6 +173,11 @@ struct ProjectedTetrahedraStats
   double seconds = 0.0;
 };
 
+namespace projected
+{
+struct FrameScratch; // per-frame buffers kept between frames (ProjectedTetrahedra.cpp)
+}
+
 class ProjectedTetrahedraRenderer
 {
 public:
@@ -177,6 +200,10 @@ public:
   /// tetviz::Error on a bad order or settings.
   VolumeImage render(const VolumeRenderSettings& settings, const Id* order, Id n,
     const Monitor& monitor = silentMonitor());
+  /// The same into `image` (resized; its buffers are reused from frame to
+  /// frame).
+  void render(const VolumeRenderSettings& settings, const Id* order, Id n, VolumeImage& image,
+    const Monitor& monitor = silentMonitor());
   /// Per-pixel flag of the last render: 1 where an order violation happened.
   const std::vector<std::uint8_t>& violationMask() const { return this->Violations; }
   const ProjectedTetrahedraStats& lastStats() const { return this->Stats; }
@@ -190,6 +217,19 @@ private:
   double Model[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 };
   ProjectedTetrahedraStats Stats;
   std::vector<std::uint8_t> Violations;
+  /// The buffers of a frame (tet records, eye points, per-thread tile
+  /// state), kept so that the next frame reuses them; a copy of the renderer
+  /// starts with empty ones.
+  struct ScratchPtr
+  {
+    projected::FrameScratch* p;
+    ScratchPtr();
+    ScratchPtr(const ScratchPtr&);
+    ScratchPtr& operator=(const ScratchPtr&) { return *this; }
+    ~ScratchPtr();
+    projected::FrameScratch* operator->() const { return this->p; }
+  };
+  ScratchPtr Scratch;
 };
 
 /// A back-to-front order by the depth of the tetrahedra's centroids along
