@@ -234,13 +234,21 @@ void ProjectedTetrahedraRenderer::render(
   std::vector<double> c1Where(c1Apply ? static_cast<std::size_t>(n) : 0, std::numeric_limits<double>::quiet_NaN());
   // Without a DTF the pass also writes every drawn tet's record for the
   // tiles (TetRecord).
-  const bool useRecords = !dtf && this->Options.tetRecords;
+  // Within ProjectedTetrahedraOptions::maxTetRecordBytes only; else the
+  // store is released.
+  const bool useRecords = !dtf && this->Options.tetRecords &&
+    static_cast<double>(n) * sizeof(TetRecord) <= static_cast<double>(this->Options.maxTetRecordBytes);
   std::vector<TetRecord>& recordStore = this->Scratch->records;
   if (useRecords && recordStore.size() < static_cast<std::size_t>(n))
   {
     recordStore.resize(static_cast<std::size_t>(n));
   }
+  else if (!useRecords && !recordStore.empty())
+  {
+    std::vector<TetRecord>().swap(recordStore);
+  }
   TetRecord* records = useRecords ? recordStore.data() : nullptr;
+  this->Stats.tetRecordBytes = useRecords ? static_cast<std::size_t>(n) * sizeof(TetRecord) : 0;
   tbb::parallel_for(tbb::blocked_range<Id>(0, n, 2048), [&](const tbb::blocked_range<Id>& r) {
     for (Id k = r.begin(); k != r.end(); ++k)
     {

@@ -640,7 +640,8 @@ TetMesh richBox()
 } // namespace
 
 // The projection pass hands each tet's set-up to the tiles (TetRecord): the
-// same planes, footprint and pieces as a tile computes, so the same bytes.
+// same planes, footprint and pieces as a tile computes, so the same bytes;
+// also when the records would exceed maxTetRecordBytes (not kept then).
 TEST(ProjectedTetrahedra, TetRecordsChangeNoByte)
 {
   const TetMesh m = richBox();
@@ -648,15 +649,22 @@ TEST(ProjectedTetrahedra, TetRecordsChangeNoByte)
   {
     for (int repair : { 0, 4 })
     {
-      ProjectedTetrahedraOptions on, off;
-      on.orderRepair = off.orderRepair = repair;
+      ProjectedTetrahedraOptions on, off, capped;
+      on.orderRepair = off.orderRepair = capped.orderRepair = repair;
       off.tetRecords = false;
-      ProjectedTetrahedraStats sa, sb;
+      capped.maxTetRecordBytes = 1000; // fewer bytes than the mesh's records: the tiles set up the tets
+      ProjectedTetrahedraStats sa, sb, sc;
       const VolumeImage a = renderRich(m, parallel, on, &sa);
       const VolumeImage b = renderRich(m, parallel, off, &sb);
+      const VolumeImage c = renderRich(m, parallel, capped, &sc);
       ASSERT_GT(sa.fragments, 3000);
+      EXPECT_GT(sa.tetRecordBytes, 1000u);
+      EXPECT_EQ(sb.tetRecordBytes, 0u);
+      EXPECT_EQ(sc.tetRecordBytes, 0u);
       EXPECT_EQ(std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)), 0)
         << "parallel " << parallel << " repair " << repair;
+      EXPECT_EQ(std::memcmp(a.rgba.data(), c.rgba.data(), a.rgba.size() * sizeof(float)), 0)
+        << "capped, parallel " << parallel << " repair " << repair;
       EXPECT_EQ(a.segments, b.segments);
       EXPECT_EQ(sa.fragments, sb.fragments);
       EXPECT_EQ(sa.pieces, sb.pieces);

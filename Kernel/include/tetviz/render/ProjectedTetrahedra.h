@@ -60,6 +60,7 @@
 #include "tetviz/render/VolumeRendering.h"
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -139,6 +140,10 @@ struct ProjectedTetrahedraOptions
   /// planes, footprint, pieces) to the tiles; off: each tile computes it
   /// again (the same numbers; for tests and comparisons).
   bool tetRecords = true;
+  /// The records take sizeof(TetRecord) (about 280 bytes) per tet and are
+  /// kept between frames; above this many bytes (a very large mesh) the tiles
+  /// set the tets up themselves instead (the same image, slower).
+  std::size_t maxTetRecordBytes = std::size_t(512) << 20;
 };
 
 /// The lanes' instruction set render() uses with `requested` (as
@@ -160,6 +165,7 @@ struct ProjectedTetrahedraStats
   Id orderViolations = 0; // segments composited out of depth order
   Id pixelsWithViolations = 0;
   Id terminatedFragments = 0; // skipped by early ray termination
+  std::size_t tetRecordBytes = 0; // the per-tet set-up records of this frame (0: the tiles set the tets up)
   // Discontinuous transfer functions / isosurfaces (settings.dtf):
   Id tetsCrossed = 0;        // drawn tets crossed by a discontinuity (split on the fly in Split mode)
   Id splitPieces = 0;        // pieces of the crossed tets (each counted once per frame)
