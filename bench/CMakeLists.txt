@@ -154,3 +154,15 @@ if(TARGET TetViz::FiltersMultires AND TARGET TetViz::RenderingVolume AND TARGET 
     set_tests_properties(bench.multires.smoke PROPERTIES LABELS "bench" TIMEOUT 600)
   endif()
 endif()
+
+# The lifting on meshes that are not grid splits (issue 15 part 3): decision
+# and seconds per step within a time limit (bench/sort/LiftingBench.cxx).
+if(TARGET TetViz::FiltersMesh AND TARGET TetViz::IO)
+  add_executable(tetviz_bench_lifting sort/LiftingBench.cxx)
+  target_link_libraries(tetviz_bench_lifting PRIVATE TetViz::FiltersMesh TetViz::IO TetViz::Kernel
+    VTK::FiltersCore VTK::FiltersGeneral VTK::CommonExecutionModel CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_compile_definitions(tetviz_bench_lifting PRIVATE TETVIZ_DEFAULT_DATA_DIR="${TETVIZ_DATA_DIR}")
+  target_compile_options(tetviz_bench_lifting PRIVATE -Wall -Wextra)
+  vtk_module_autoinit(TARGETS tetviz_bench_lifting MODULES TetViz::FiltersMesh TetViz::IO VTK::FiltersCore
+    VTK::FiltersGeneral)
+endif()

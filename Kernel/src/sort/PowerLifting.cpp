@@ -184,22 +184,82 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
   bool boundaryPhase = false;
   std::string why;
   std::unordered_set<std::uint64_t> boundaryIn;
+  // Step 4a, the local proof of non-projectivity around the rows violated by dVar.
+  auto tryPatch = [&]() {
+    PatchOptions po;
+    po.maxSeeds = opt.patchMaxSeeds;
+    po.maxRing = opt.patchMaxRing;
+    po.maxRows = opt.patchMaxRows;
+    po.timeLimit = opt.patchSeconds;
+    m.report(0.5, "lifting: local proof");
+    const PatchResult pr = patchProof(mesh, P, dVar, accept, po, deadline, total, m);
+    S.patchSeeds += pr.seeds;
+    S.patchLPs += pr.patches;
+    S.patchLiftable += pr.liftable;
+    S.patchExactFailures += pr.exactFailures;
+    S.lpIterations += pr.iterations;
+    S.secondsPatch += pr.seconds;
+    m.message(LogLevel::Info, "local proof: " + std::to_string(pr.seeds) + " seeds, " + std::to_string(pr.patches) +
+      " patch LPs, " + std::to_string(pr.liftable) + " lift, " + std::to_string(pr.numeric) + " with multipliers, " +
+      std::to_string(pr.exactFailures) + " rejected exactly, " + std::to_string(pr.seconds) + " s");
+    if (!pr.proved)
+      return false;
+    S.patchRing = pr.ring;
+    S.patchTets = pr.patchTets;
+    S.patchRows = pr.patchRows;
+    S.certificateRows = static_cast<Id>(pr.certificate.size());
+    for (const Id i : pr.certificate)
+    {
+      R.certificateFaces.push_back(P.faceOf[i].first);
+      R.certificateFaces.push_back(P.faceOf[i].second);
+    }
+    R.certificateMultipliers = pr.multipliers;
+    local = global = Projectivity::NotProjective;
+    why = "not projective: a patch of " + std::to_string(pr.patchRows) + " face rows (" +
+      std::to_string(pr.patchTets) + " tets, " + std::to_string(pr.ring) +
+      " face rings around a violated face) admits no lifting; exact certificate: " +
+      std::to_string(pr.certificate.size()) + " rows combine to zero with positive multipliers";
+    return true;
+  };
   for (;;)
   {
-    // 1. Local repair: relaxation.
+    // 1. Local repair: relaxation; a first try of the local proof after
+    // patchAfterSweeps sweeps, a second one when the relaxation stops.
     m.report(0.1, "lifting: relaxation");
-    RelaxResult rr =
-      relaxSweeps(rows, dVar, eps, accept, opt.relaxOmega, deadline, opt.maxSweeps, opt.stallDetection, total, m);
-    S.relaxSweeps += rr.sweeps;
-    S.relaxProjections += rr.projections;
-    S.secondsRelax += rr.seconds;
-    m.message(LogLevel::Info, "relaxation: " + std::to_string(rr.sweeps) + " sweeps, " + std::to_string(rr.seconds) +
-      " s of which scanning " + std::to_string(rr.scanSeconds) + " s");
+    const bool patchHere = opt.patchProof && !boundaryPhase;
+    RelaxResult rr;
+    bool proved = false;
+    for (int part = patchHere && opt.patchAfterSweeps > 0 ? 0 : 1; part < 2; ++part)
+    {
+      Id sweeps = opt.maxSweeps;
+      double relaxDeadline = deadline;
+      if (part == 0)
+        sweeps = sweeps > 0 ? std::min(sweeps, opt.patchAfterSweeps) : opt.patchAfterSweeps;
+      else
+      {
+        if (sweeps > 0)
+          sweeps = std::max<Id>(1, sweeps - S.relaxSweeps);
+        if (patchHere && deadline > 0)
+          relaxDeadline = std::max(0.5 * deadline, deadline - opt.patchSeconds); // time left for the proof
+      }
+      rr = relaxSweeps(rows, dVar, eps, accept, opt.relaxOmega, relaxDeadline, sweeps, opt.stallDetection, total, m);
+      S.relaxSweeps += rr.sweeps;
+      S.relaxProjections += rr.projections;
+      S.secondsRelax += rr.seconds;
+      m.message(LogLevel::Info, "relaxation: " + std::to_string(rr.sweeps) + " sweeps, " +
+        std::to_string(rr.seconds) + " s of which scanning " + std::to_string(rr.scanSeconds) + " s");
+      if (rr.converged)
+        break;
+      if (patchHere && (proved = tryPatch()))
+        break;
+    }
+    if (proved)
+      break;
     bool solved = rr.converged;
     if (!solved && rr.remaining > opt.maxLPRows)
     {
       why = std::string(rr.stalled ? "the relaxation stalled" : "the relaxation was stopped") + " after " +
-        std::to_string(rr.sweeps) + " sweeps with " + std::to_string(rr.remaining) +
+        std::to_string(S.relaxSweeps) + " sweeps with " + std::to_string(rr.remaining) +
         " rows violated, too many for the LP (maxLPRows " + std::to_string(opt.maxLPRows) + ")";
       break;
     }

@@ -6,6 +6,8 @@
 //                                grid index heights, the smooth-basis heights of LiftingBasis.h)
 //   PowerLiftingRelax.cpp        local repair by relaxation; the scan of violated rows
 //   PowerLiftingLP.cpp           the LP (Clp): constraint generation, checked Farkas ray
+//   PowerLiftingPatch.cpp        local proofs of non-projectivity: patches around violated rows,
+//                                Gordan multipliers by Clp, made exact (CGAL's Exact_rational)
 //   PowerLiftingBoundary.cpp     convexity of the domain; non-convex meshes: boundary rows from the
 //                                regular triangulation (CGAL)
 //   PowerLiftingCertificate.cpp  the exact tests: strict local Delaunay test, certificate (CGAL's exact power test)
@@ -166,6 +168,39 @@ struct CGResult
 /// generation on an L1-minimal-correction LP (Clp); see the file.
 CGResult constraintGeneration(const std::vector<Prepared::Row>& allRows, const std::vector<double>& base, double margin,
   double accept, int maxRounds, double deadline, const Timer& clock, int logLevel, const Monitor& m);
+
+// PowerLiftingPatch.cpp
+
+struct PatchOptions
+{
+  int maxSeeds = 64;   // violated rows tried as seeds (the worst first)
+  int maxRing = 4;     // face rings around a seed, 1..maxRing
+  Id maxRows = 2000;   // rows of a patch at most
+  Id maxExactRows = 60;  // rows of a patch solved exactly (CGAL's QP solver) when Clp's support does not check
+  double timeLimit = 0; // seconds (0: none)
+};
+
+struct PatchResult
+{
+  bool proved = false;        // an exact certificate was found
+  int seeds = 0;              // seeds tried
+  int patches = 0;            // patch LPs solved
+  int liftable = 0;           // of which with a lifting (Clp: no multipliers)
+  int numeric = 0;            // of which Clp found multipliers
+  int exactFailures = 0;      // of which the exact check rejected them
+  Id iterations = 0;          // simplex iterations
+  int ring = 0;               // the proof: rings of its patch
+  Id patchTets = 0, patchRows = 0;
+  std::vector<Id> certificate;       // the proof: face rows with a positive multiplier
+  std::vector<double> multipliers;   // their exact multipliers (rounded), on the exact rows
+  double seconds = 0;
+  std::string why;
+};
+
+/// Looks for a patch of face rows around the rows violated by d that admits
+/// no lifting, with an exact certificate (see the file).
+PatchResult patchProof(const MeshView& mesh, const Prepared& P, const std::vector<double>& d, double accept,
+  const PatchOptions& opt, double deadline, const Timer& clock, const Monitor& m);
 
 // PowerLiftingStart.cpp
 

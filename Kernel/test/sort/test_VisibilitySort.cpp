@@ -320,7 +320,9 @@ TEST(Lifting, KuhnFiveTetGridLifts)
 TEST(Lifting, CyclicConfigurationIsNotProjectiveAndMPVOFindsACycle)
 {
   const TetMesh m = cyclicPrisms(0.4, 0.3);
-  const LiftingResult L = computeLifting(m.view());
+  LiftingOptions lpOnly; // the LP's Farkas ray (step 4); the patch proof: test_LiftingPatch.cpp
+  lpOnly.patchProof = false;
+  const LiftingResult L = computeLifting(m.view(), lpOnly);
   EXPECT_EQ(L.projectivity, Projectivity::NotProjective) << L.message;
   EXPECT_GE(L.stats.farkasResidual, 0.0);
   EXPECT_LT(L.stats.farkasResidual, 1e-6);

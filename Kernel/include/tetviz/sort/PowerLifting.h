@@ -33,6 +33,15 @@
 //     still violated, an L1-minimal correction of the heights, rows added
 //     when violated; a restricted LP that is infeasible proves the full one
 //     infeasible (its Farkas ray is checked numerically before it is trusted).
+//  4a. Local proof (before the LP, and first after a few hundred sweeps):
+//     patches of face rows around the rows still violated (the tets within
+//     k = 1..4 face rings of a violated face) are tested alone, their heights
+//     free. By Gordan's theorem a patch has no lifting iff non-negative
+//     multipliers combine its (homogeneous) rows to zero; Clp finds them,
+//     they are made exact on the support (CGAL's Exact_rational, rows rebuilt
+//     from the mesh's coordinates) and checked by multiplying out. Such a
+//     certificate proves the whole mesh NotProjective; a patch that lifts
+//     proves nothing, so a projective mesh is never declared NotProjective.
 //  5. Non-convex meshes: the thesis's extra constraint (no lifted vertex below
 //     the plane of a tet with a boundary face) is generated lazily: the
 //     regular triangulation (CGAL) of the weighted points is built, every
@@ -122,6 +131,19 @@ struct LiftingOptions
   /// (checked at sweeps 8000, 16000, 32000, ...). Off: only maxSweeps and
   /// timeLimit stop it.
   bool stallDetection = true;
+  /// Local proof of non-projectivity (step 4a): after patchAfterSweeps
+  /// relaxation sweeps (and again when the relaxation stalls or is stopped),
+  /// patches of face rows around the rows still violated are tested alone;
+  /// one without a lifting, with an exact certificate, proves the mesh not
+  /// projective. Seeds (the worst rows first), rings and rows per patch at
+  /// most, and its share of timeLimit (at least patchSeconds, 0: no limit
+  /// of its own).
+  bool patchProof = true;
+  Id patchAfterSweeps = 500;
+  int patchMaxSeeds = 64;
+  int patchMaxRing = 4;
+  Id patchMaxRows = 2000;
+  double patchSeconds = 2.0;
   /// The LP is tried after the relaxation only when at most this many rows
   /// are still violated (Clp needs about one pivot per row, and on the badly
   /// scaled rows of large meshes it is unreliable); else Unknown.
@@ -167,6 +189,15 @@ struct LiftingStats
   Id relaxSweeps = 0;        // relaxation sweeps (local repair)
   Id relaxProjections = 0;   // row projections done by the relaxation
   double farkasResidual = -1; // infeasible LP: relative residual of its checked Farkas ray
+  int patchSeeds = 0;        // step 4a: seeds tried
+  int patchLPs = 0;          // patch LPs solved
+  int patchLiftable = 0;     // of which lifted (numerically)
+  int patchExactFailures = 0;// Clp found multipliers the exact check rejected
+  int patchRing = 0;         // the proof: face rings of its patch
+  Id patchTets = 0;          // the proof: tets and face rows of its patch
+  Id patchRows = 0;
+  Id certificateRows = 0;    // the proof: face rows with a positive exact multiplier
+  double secondsPatch = 0;
   int rounds = 0;            // LP solves
   int boundaryRounds = 0;    // regular-triangulation checks
   Id correctedPoints = 0;    // points whose height differs from the paraboloid
@@ -205,6 +236,14 @@ struct LiftingResult
   std::vector<double> spheres;
   /// Per tet: 1 when degenerate (zero volume) and excluded.
   std::vector<unsigned char> degenerate;
+  /// NotProjective by a local proof (step 4a): the internal faces of the
+  /// exact certificate, as (tet, local face) pairs, and their multipliers
+  /// (exact rationals rounded to double) on the rows "lifted opposite vertex
+  /// of the neighbour above the plane of the tet", scaled as the lifted
+  /// orientation determinant (|D| for the vertex, -sign(D) D_k for vertex k
+  /// of the tet); the combination vanishes exactly. Empty otherwise.
+  std::vector<Id> certificateFaces;
+  std::vector<double> certificateMultipliers;
   LiftingStats stats;
   std::string message; // one line: what was decided and how
 };
