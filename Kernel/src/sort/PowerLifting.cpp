@@ -235,13 +235,10 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
       double relaxDeadline = deadline;
       if (part == 0)
         sweeps = sweeps > 0 ? std::min(sweeps, opt.patchAfterSweeps) : opt.patchAfterSweeps;
-      else
-      {
-        if (sweeps > 0)
-          sweeps = std::max<Id>(1, sweeps - S.relaxSweeps);
-        if (patchHere && deadline > 0)
-          relaxDeadline = std::max(0.5 * deadline, deadline - opt.patchSeconds); // time left for the proof
-      }
+      else if (sweeps > 0)
+        sweeps = std::max<Id>(1, sweeps - S.relaxSweeps);
+      if (patchHere && deadline > 0) // time left for the proof
+        relaxDeadline = std::max(0.5 * deadline, deadline - (part == 0 ? 2.0 : 1.0) * opt.patchSeconds);
       rr = relaxSweeps(rows, dVar, eps, accept, opt.relaxOmega, relaxDeadline, sweeps, opt.stallDetection, total, m);
       S.relaxSweeps += rr.sweeps;
       S.relaxProjections += rr.projections;
