@@ -2,7 +2,8 @@
 // rendering with levels of detail (thesis 6.1), as a turntable: N moving
 // frames (the camera turns 360/N degrees a frame), each the finest level of
 // the model that tvMultiresLevelOfDetail expects to render within the budget
-// (seconds per tet calibrated from the frames rendered so far), then the
+// (the cost of tets and pixel fragments calibrated from the frames rendered
+// so far, with a safety factor: tetviz::FrameBudget), then the
 // still frame at full resolution (--lod-still-error, default 0) from the view
 // of frame 0 (where the turntable stops), written to -o. The frame times are measured with the steady clock around
 // RenderToImage; the extraction of each level is timed apart.
@@ -150,6 +151,7 @@ tvcli::json renderLod(const LodOptions& o, const LodRender& r, std::ostringstrea
     const auto t0 = std::chrono::steady_clock::now();
     vtkUnstructuredGrid* selected = lod->SelectLevel(isMoving);
     const double extractSeconds = since(t0);
+    const double predicted = lod->GetPredictedSeconds(lod->GetLastNumberOfTets()); // before this frame calibrates
     if (!selected)
       throw tvcli::Failure{ "level-of-detail extraction failed (see the message above)", 4 };
     if (selected->GetMTime() != levelTime)
@@ -162,7 +164,7 @@ tvcli::json renderLod(const LodOptions& o, const LodRender& r, std::ostringstrea
     if (!mapper->RenderToImage(camera, volume, r.width, r.height, image))
       throw tvcli::Failure{ "render failed (see the message above)", 4 };
     const double seconds = since(t1);
-    lod->RecordFrame(seconds);
+    lod->RecordFrame(seconds, static_cast<double>(mapper->GetLastNumberOfFragments()));
     tvcli::json f;
     f["frame"] = k;
     f["moving"] = isMoving;
@@ -173,6 +175,8 @@ tvcli::json renderLod(const LodOptions& o, const LodRender& r, std::ostringstrea
     f["seconds_extract"] = extractSeconds;
     f["seconds_render"] = seconds;
     f["seconds_per_tet"] = lod->GetSecondsPerTet();
+    f["fragments"] = mapper->GetLastNumberOfFragments();
+    f["predicted_seconds"] = predicted;
     frames.push_back(f);
     if (isMoving)
     {

@@ -2,6 +2,7 @@
 #include "tvMultiresExtract.h"
 
 #include "tvKernelBridgeInternal.h"
+#include "tvMultiresLevelCopyInternal.h"
 #include "tvMultiresModelInternal.h"
 
 #include "tvDiscontinuousTransferFunction.h"
@@ -45,7 +46,7 @@ struct tvMultiresExtract::Cache
   tvKernelBridge::MeshBridge bridge;
   tetviz::LevelOfDetail lod;
   std::vector<tetviz::Id> newId; // -1, or the output id of a model point (reset after each use)
-  std::vector<tetviz::Id> ids, used, tets;
+  std::vector<tetviz::Id> ids, used;
   // variable resolution, built on the first focus request
   std::unique_ptr<tetviz::FragmentDag> dag;
   std::unique_ptr<tetviz::SelectiveRefinement> selective;
@@ -55,6 +56,9 @@ struct tvMultiresExtract::Cache
   // face rings, built on the first adjacency request
   std::unique_ptr<tetviz::ModelFaces> faces;
   std::vector<tetviz::Id> mark, neighbors;
+  // the output arrays, reused between executions when no consumer kept them
+  tvMultiresLevel::OutputArrays arrays;
+  std::vector<tetviz::Id> dataIds;
 };
 
 namespace
@@ -576,7 +580,9 @@ int tvMultiresExtract::RequestData(
   }
   const tetviz::TetsView& modelTets = c.bridge.view.tets;
   const std::size_t k = c.ids.size();
-  c.tets.resize(4 * k);
+  output->Initialize(); // releases the previous level's arrays (reused when no consumer kept them)
+  tetviz::Id* conn = nullptr;
+  vtkSmartPointer<vtkCellArray> cells = c.arrays.tets(static_cast<vtkIdType>(k), conn);
   c.used.clear();
   for (std::size_t i = 0; i < k; ++i)
   {
@@ -589,7 +595,7 @@ int tvMultiresExtract::RequestData(
         id = static_cast<tetviz::Id>(c.used.size());
         c.used.push_back(t[j]);
       }
-      c.tets[4 * i + j] = id;
+      conn[4 * i + j] = id;
     }
   }
   for (tetviz::Id p : c.used)
@@ -597,13 +603,15 @@ int tvMultiresExtract::RequestData(
     c.newId[static_cast<std::size_t>(p)] = -1;
   }
   const vtkIdType nu = static_cast<vtkIdType>(c.used.size());
-  output->Initialize();
+  vtkDataArray* modelPoints = input->GetPoints()->GetData();
+  vtkAbstractArray* xyz = c.arrays.array("points", modelPoints, nu);
+  tvMultiresLevel::gatherTuples(modelPoints, xyz, c.used.data(), nu);
   vtkNew<vtkPoints> points;
-  points->SetData(
-    vtkDataArray::SafeDownCast(tvKernelBridge::copyTuples(input->GetPoints()->GetData(), c.used.data(), nu)));
+  points->SetData(vtkDataArray::SafeDownCast(xyz));
   output->SetPoints(points);
-  tvKernelBridge::setTets(output, c.tets);
-  std::vector<tetviz::Id> dataIds;
+  output->SetCells(VTK_TETRA, cells);
+  std::vector<tetviz::Id>& dataIds = c.dataIds;
+  dataIds.clear();
   if (data)
   {
     // model point -> data point: tvInputPoint (a streamed model), else the same id
@@ -615,16 +623,17 @@ int tvMultiresExtract::RequestData(
       if (dataIds[i] < 0 || dataIds[i] >= data->GetNumberOfPoints())
       {
         vtkErrorMacro("tvMultiresExtract: the model's tvInputPoint " << dataIds[i] << " is not a point of the data");
+        output->Initialize();
         return 0;
       }
     }
-    tvKernelBridge::gatherAttributes(data->GetPointData(), output->GetPointData(), dataIds.data(), nu);
+    c.arrays.gatherAttributes(data->GetPointData(), output->GetPointData(), dataIds.data(), nu, "data.");
   }
   else
   {
-    tvKernelBridge::gatherAttributes(input->GetPointData(), output->GetPointData(), c.used.data(), nu);
+    c.arrays.gatherAttributes(input->GetPointData(), output->GetPointData(), c.used.data(), nu, "model.");
   }
-  output->GetPointData()->AddArray(tvKernelBridge::newIdArray("tvModelPoint", c.used.data(), nu));
+  output->GetPointData()->AddArray(c.arrays.idArray("tvModelPoint", c.used.data(), nu));
   if (this->ComputeFaceAdjacency)
   {
     const auto adjacencyStart = std::chrono::steady_clock::now();
@@ -648,7 +657,7 @@ int tvMultiresExtract::RequestData(
     {
       for (int j = 0; j < 4; ++j)
       {
-        tets[i][j] = dataIds[static_cast<std::size_t>(c.tets[4 * i + j])];
+        tets[i][j] = dataIds[static_cast<std::size_t>(conn[4 * i + j])];
       }
     }
     const std::string name = tvMultiresModel::stringValue(input, "tvScalarArray");

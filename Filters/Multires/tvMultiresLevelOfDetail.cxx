@@ -145,8 +145,23 @@ vtkUnstructuredGrid* tvMultiresLevelOfDetail::SelectLevel(bool moving)
 
 void tvMultiresLevelOfDetail::RecordFrame(double seconds)
 {
+  this->RecordFrame(seconds, -1.0);
+}
+
+void tvMultiresLevelOfDetail::RecordFrame(double seconds, double fragments)
+{
   if (this->State->budget)
-    this->State->budget->record(static_cast<tetviz::Id>(this->LastNumberOfTets), seconds);
+    this->State->budget->record(static_cast<tetviz::Id>(this->LastNumberOfTets), seconds, fragments);
+}
+
+double tvMultiresLevelOfDetail::GetPredictedSeconds(vtkIdType n) const
+{
+  return this->State->budget ? this->State->budget->predictedSeconds(static_cast<tetviz::Id>(n)) : 0.0;
+}
+
+double tvMultiresLevelOfDetail::GetSafetyFactor() const
+{
+  return this->State->budget ? this->State->budget->safety() : 1.0;
 }
 
 void tvMultiresLevelOfDetail::PrintSelf(ostream& os, vtkIndent indent)

@@ -6,10 +6,14 @@
  * camera moves, render the finest level whose rendering fits FrameBudget
  * seconds; when it stops, the full resolution (the level at StillError,
  * default 0: the finest of the model). The cost is calibrated from the frames
- * rendered so far (tetviz::FrameBudget: seconds per tet over the last
- * CalibrationFrames frames), so the caller reports the seconds each frame
- * took with RecordFrame; nothing here reads a clock (a test may report the
- * seconds of a cost model instead).
+ * rendered so far (tetviz::FrameBudget over the last CalibrationFrames
+ * frames: seconds per tet, or with the frames' pixel fragments a cost of a
+ * tet term and a fragment term, times a safety factor from its prediction
+ * errors), so the caller reports the seconds each frame took (and, from a
+ * mapper that counts them, its fragments:
+ * tvProjectedTetrahedraMapper::GetLastNumberOfFragments) with RecordFrame;
+ * nothing here reads a clock (a test may report the seconds of a cost model
+ * instead).
  *
  *   vtkNew<tvMultiresExtract> ex;   ex->SetInputData(model);
  *   vtkNew<tvMultiresLevelOfDetail> lod;
@@ -17,7 +21,7 @@
  *   while (moving) {
  *     mapper->SetInputData(lod->SelectLevel(true));
  *     ... render, time it ...
- *     lod->RecordFrame(seconds);
+ *     lod->RecordFrame(seconds, mapper->GetLastNumberOfFragments());
  *   }
  *   mapper->SetInputData(lod->SelectLevel(false));   // the still frame
  *
@@ -85,8 +89,11 @@ public:
   vtkUnstructuredGrid* SelectLevel(bool moving);
 
   /// The seconds the last selected level took to render (moving or still:
-  /// both calibrate).
+  /// both calibrate) and, when the mapper counts them, its pixel fragments
+  /// (< 0: not counted). The fragment term is used while every frame of the
+  /// calibration window reported fragments.
   void RecordFrame(double seconds);
+  void RecordFrame(double seconds, double fragments);
 
   /// Forget the calibration (the image size, the transfer function or the
   /// renderer changed). Also done when FrameBudget changes.
@@ -102,6 +109,10 @@ public:
   double GetLastError() const { return this->LastError; }
   double GetSecondsPerTet() const;
   int GetNumberOfRecordedFrames() const;
+  /// The calibrated cost of a frame of n tets (seconds, safety factor
+  /// included; 0 before any frame) and the safety factor (1 before any frame).
+  double GetPredictedSeconds(vtkIdType n) const;
+  double GetSafetyFactor() const;
   ///@}
 
 protected:

@@ -4,7 +4,8 @@
 //
 //   tetviz_bench_multires [--data bluntfin|c60] [--rows 0,1,4] [--size 512]
 //                         [--repeat 3] [--iso V] [--no-vtk] [--json FILE]
-//                         [--prefix 0.1] [--out DIR]
+//                         [--prefix 0.1] [--out DIR] [--extract-calls 200]
+//                         [--extract-only]
 //
 // One refinement model (tvMultiresBuild, history to 0 %) per dataset; per row
 // (mu %, mu %) the uniform level (tvMultiresExtract SetError(mu)): vertices,
@@ -22,13 +23,18 @@
 // LZMA, 32-bit ids, no life intervals) against the full mesh's .vtu written
 // the same way. Time to first image when streaming: the .tvstream cut at
 // --prefix of its bytes (a download in progress), read + extract (finest level
-// of the prefix) + first frame, against the whole stream.
+// of the prefix) + first frame, against the whole stream. Extraction rate over
+// many calls (--extract-calls, ExtractRate.h): per uniform row and for the
+// focus level, the median wall time of the query + copy and of the whole
+// Update, and the median CPU time (all threads, and the calling thread's);
+// --extract-only: the model and these figures only (no rendering).
 // Checks (FAILED and exit 1): every level's error and warping measured at every
 // datum (tetviz::measureAccuracy, curvilinear) within its accuracy; the focus
 // level within the focus accuracy inside the sphere and the coarse one
 // outside; the counts the filter reports equal its output's; the whole stream
 // extracts to the same level as the .vtu model; a prefix loads as a valid
 // coarser model (fewer tets at 0 % than the whole).
+#include "ExtractRate.h"
 #include "tvDatasetReader.h"
 #include "tvIntervalTreeContour.h"
 #include "tvMultiresBuild.h"
@@ -300,7 +306,8 @@ int main(int argc, char** argv)
   CLI::App app{ "tetviz_bench_multires: levels of detail of the multiresolution model (thesis Table 5.4)" };
   std::string data = "bluntfin", out = "bench-multires", jsonFile;
   std::vector<double> rows{ 0, 1, 4 };
-  int size = 512, repeat = 3;
+  int size = 512, repeat = 3, extractCalls = 200;
+  bool extractOnly = false;
   double iso = NAN, prefix = 0.1;
   bool noVtk = false;
   app.add_option("--data", data, "bluntfin (default) or c60 (embedded)");
@@ -312,6 +319,8 @@ int main(int argc, char** argv)
   app.add_flag("--no-vtk", noVtk, "skip vtkProjectedTetrahedraMapper (no X display)");
   app.add_option("--out", out, "folder for the model files (default bench-multires)");
   app.add_option("--json", jsonFile, "write every figure as JSON");
+  app.add_option("--extract-calls", extractCalls, "extractions per level for the extraction rate (default 200; 0: none)");
+  app.add_flag("--extract-only", extractOnly, "build the model and measure the extraction rate only");
   CLI11_PARSE(app, argc, argv);
   ::mkdir(out.c_str(), 0755);
 
@@ -401,6 +410,48 @@ int main(int argc, char** argv)
   build->Update();
   const double buildSeconds = now() - t0;
   vtkUnstructuredGrid* model = build->GetOutput();
+  std::printf("model: %lld tets ever, build %.2f s\n", static_cast<long long>(model->GetNumberOfCells()), buildSeconds);
+  if (extractCalls > 0)
+  {
+    // The extraction rate over many calls, uniform rows and the focus level.
+    json jx = json::array();
+    vtkNew<tvMultiresExtract> rx;
+    rx->SetInputData(model);
+    auto one = [&](const std::string& label, int calls, bool keep = false) {
+      const multiresbench::ExtractRate r = multiresbench::measureExtractRate(rx, calls, keep);
+      std::printf("%s\n", multiresbench::describe(label, r).c_str());
+      jx.push_back({ { "level", label }, { "levels_kept", keep }, { "tets", r.tets }, { "calls", r.calls },
+        { "extract_seconds_median", r.extractSeconds }, { "extract_seconds_fastest", r.fastestSeconds },
+        { "update_seconds_median", r.updateSeconds }, { "cpu_seconds_median", r.cpuSeconds },
+        { "thread_cpu_seconds_median", r.threadCpuSeconds } });
+    };
+    std::printf("extraction rate, load average %s\n", loadAverage().c_str());
+    for (double mu : rows)
+    {
+      rx->SetError(mu);
+      char label[64];
+      std::snprintf(label, sizeof label, "uniform (%g%%,%g%%)", mu, mu);
+      one(label, extractCalls);
+      one(std::string(label) + ", each level kept by a consumer", extractCalls, true);
+    }
+    const double c[3] = { 0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]) };
+    rx->SetError(*std::max_element(rows.begin(), rows.end()));
+    rx->SetFocusCenter(c[0], c[1], c[2]);
+    rx->SetFocusRadius(diag / 5);
+    rx->SetFocusError(*std::min_element(rows.begin(), rows.end()));
+    one("focus", std::max(3, extractCalls / 20)); // a selective refinement: 0.1-1 s a call
+    std::printf("load average after %s\n", loadAverage().c_str());
+    j["extract_rate"] = jx;
+    if (extractOnly)
+    {
+      if (!jsonFile.empty())
+      {
+        std::ofstream o(jsonFile);
+        o << j.dump(2) << "\n";
+      }
+      return failures ? 1 : 0;
+    }
+  }
   vtkNew<tvMultiresBuild> buildCompact;
   buildCompact->SetInputData(ds);
   buildCompact->SetMethodToRefine();

@@ -1,3 +1,4 @@
+// TetViz kernel: the frame budget's cost model (tetviz/multires/FrameBudget.h).
 #include "tetviz/multires/FrameBudget.h"
 
 #include <algorithm>
@@ -7,6 +8,13 @@
 
 namespace tetviz
 {
+
+namespace
+{
+constexpr double kAlphaPrior = 1.0 / 3.0; // a ray crosses ~ t^(1/3) tets of a uniform level
+constexpr double kAlphaLow = 0.2, kAlphaHigh = 1.0;
+constexpr double kSpreadForAlpha = 1.5; // tets max / min of the window before alpha is fitted
+} // namespace
 
 FrameBudget::FrameBudget(const FrameBudgetOptions& options)
   : opts(options)
@@ -20,6 +28,11 @@ FrameBudget::FrameBudget(const FrameBudgetOptions& options)
     throw Error("frame budget: the margin must lie in (0, 1]");
   if (opts.initialTets < 1 || opts.minimumTets < 1)
     throw Error("frame budget: the initial and minimum tet counts must be at least 1");
+  if (!(opts.maxGrowth >= 1) || !std::isfinite(opts.maxGrowth) || !(opts.maxSafety >= 1) ||
+    !std::isfinite(opts.maxSafety))
+    throw Error("frame budget: the growth and safety caps must be finite and >= 1");
+  this->lastAlpha = kAlphaPrior;
+  this->model.alpha = kAlphaPrior;
 }
 
 double FrameBudget::secondsPerTet() const
@@ -33,38 +46,163 @@ double FrameBudget::secondsPerTet() const
   return t > 0 ? s / t : 0.0;
 }
 
+double FrameBudget::safety() const
+{
+  return this->model.safety;
+}
+
+bool FrameBudget::usesFragments() const
+{
+  return this->model.fragments;
+}
+
+double FrameBudget::cost(double t) const
+{
+  const Model& m = this->model;
+  if (!m.fragments)
+    return m.perTet * t;
+  const double f = m.k * std::pow(t, m.alpha);
+  return m.conservative ? std::max(m.b1 * t, m.c1 * f) : m.perTet * t + m.perFragment * f;
+}
+
+double FrameBudget::predictedSeconds(Id tets) const
+{
+  return this->frames.empty() ? 0.0 : this->model.safety * this->cost(static_cast<double>(tets));
+}
+
+void FrameBudget::fit()
+{
+  Model m;
+  m.alpha = this->lastAlpha;
+  m.perTet = this->secondsPerTet();
+  bool fragments = !this->frames.empty();
+  double seconds = 0;
+  for (const Frame& f : this->frames)
+  {
+    fragments = fragments && f.fragments >= 0;
+    seconds += f.seconds;
+  }
+  if (fragments && seconds > 0)
+  {
+    m.fragments = true;
+    // F(t) = k t^alpha, in log-log space (a fragment count of 0 counts as 1)
+    const double n = static_cast<double>(this->frames.size());
+    double tmin = HUGE_VAL, tmax = 0, mx = 0, my = 0;
+    for (const Frame& f : this->frames)
+    {
+      const double t = static_cast<double>(f.tets);
+      tmin = std::min(tmin, t);
+      tmax = std::max(tmax, t);
+      mx += std::log(t) / n;
+      my += std::log(std::max(f.fragments, 1.0)) / n;
+    }
+    if (tmax >= kSpreadForAlpha * tmin)
+    {
+      double sxy = 0, sxx = 0;
+      for (const Frame& f : this->frames)
+      {
+        const double x = std::log(static_cast<double>(f.tets)) - mx;
+        sxy += x * (std::log(std::max(f.fragments, 1.0)) - my);
+        sxx += x * x;
+      }
+      m.alpha = std::min(std::max(sxy / sxx, kAlphaLow), kAlphaHigh);
+      this->lastAlpha = m.alpha;
+    }
+    m.k = std::exp(my - m.alpha * mx);
+    // s = b t + c F, least squares on the relative residuals (b t + c F) / s - 1
+    double suu = 0, svv = 0, suv = 0, su = 0, sv = 0;
+    for (const Frame& f : this->frames)
+    {
+      if (!(f.seconds > 0))
+        continue;
+      const double u = static_cast<double>(f.tets) / f.seconds, v = f.fragments / f.seconds;
+      suu += u * u;
+      svv += v * v;
+      suv += u * v;
+      su += u;
+      sv += v;
+    }
+    const double det = suu * svv - suv * suv;
+    bool ok = false;
+    if (svv > 0 && det > 1e-6 * suu * svv)
+    {
+      const double b = (su * svv - sv * suv) / det, c = (sv * suu - su * suv) / det;
+      if (b >= 0 && c >= 0)
+      {
+        m.perTet = b;
+        m.perFragment = c;
+        ok = true;
+      }
+    }
+    if (!ok)
+    {
+      m.conservative = true;
+      m.b1 = su / suu;
+      m.c1 = svv > 0 ? sv / svv : 0.0;
+    }
+  }
+  this->model = m;
+  // safety: the worst measured / predicted seconds over the window
+  double worst = 1.0;
+  for (const Frame& f : this->frames)
+  {
+    const double p = this->cost(static_cast<double>(f.tets));
+    if (f.seconds > 0 && p > 0)
+      worst = std::max(worst, f.seconds / p);
+  }
+  this->model.safety = std::min(worst, this->opts.maxSafety);
+}
+
 Id FrameBudget::tetsForMovingFrame() const
 {
   if (this->frames.empty())
     return std::max(this->opts.initialTets, this->opts.minimumTets);
-  const double spt = this->secondsPerTet();
-  if (!(spt > 0))
+  Id most = 0;
+  for (const Frame& f : this->frames)
+    most = std::max(most, f.tets);
+  if (!(this->cost(static_cast<double>(most)) > 0))
   {
     // Frames took no measurable time: allow ten times the largest one so far.
-    Id most = 0;
-    for (const Frame& f : this->frames)
-      most = std::max(most, f.tets);
     return std::max<Id>(10 * most, this->opts.minimumTets);
   }
-  const double n = std::floor(this->opts.margin * this->opts.budgetSeconds / spt);
-  const double cap = static_cast<double>(std::numeric_limits<Id>::max() / 2);
-  return std::max<Id>(static_cast<Id>(std::min(n, cap)), this->opts.minimumTets);
+  const double target = this->opts.margin * this->opts.budgetSeconds;
+  auto fits = [&](Id t) { return this->model.safety * this->cost(static_cast<double>(t)) <= target; };
+  const double capD = std::min(this->opts.maxGrowth * static_cast<double>(most),
+    static_cast<double>(std::numeric_limits<Id>::max() / 4));
+  Id hi = std::max<Id>(static_cast<Id>(capD), this->opts.minimumTets);
+  Id lo = this->opts.minimumTets;
+  if (!fits(lo))
+    return lo;
+  if (fits(hi))
+    return hi;
+  while (hi - lo > 1) // fits(lo), !fits(hi): the cost is increasing in t
+  {
+    const Id mid = lo + (hi - lo) / 2;
+    (fits(mid) ? lo : hi) = mid;
+  }
+  return lo;
 }
 
-void FrameBudget::record(Id tets, double seconds)
+void FrameBudget::record(Id tets, double seconds, double fragments)
 {
   if (tets <= 0 || !(seconds >= 0) || !std::isfinite(seconds))
     return;
-  this->frames.push_back({ tets, seconds });
+  if (!std::isfinite(fragments))
+    fragments = -1.0;
+  this->frames.push_back({ tets, seconds, fragments });
   while (static_cast<int>(this->frames.size()) > this->opts.window)
     this->frames.pop_front();
   ++this->recorded;
+  this->fit();
 }
 
 void FrameBudget::reset()
 {
   this->frames.clear();
   this->recorded = 0;
+  this->lastAlpha = kAlphaPrior;
+  this->model = Model{};
+  this->model.alpha = kAlphaPrior;
 }
 
 } // namespace tetviz

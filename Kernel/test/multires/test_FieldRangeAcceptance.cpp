@@ -6,13 +6,13 @@
 // conforming, every datum whose value has a positive opacity is within the
 // fine accuracy and every other within the coarse one, with fewer tets than
 // the uniform fine level (and the uniform coarse level misses the fine bound
-// at the visible data: the acceptance had work to do).
+// at the visible data: the acceptance had work to do); and the error
+// widening matters: on a narrow bump, coarse tets whose vertex values all
+// miss the opaque range hold visible data (left coarse by vertex values
+// alone), which the widened acceptance refines.
 #include "tetviz/multires/FieldRangeAcceptance.h"
 
 #include "tetviz/render/TransferFunction.h"
-#include "tetviz/simplify/Accuracy.h"
-#include "tetviz/simplify/Decimation.h"
-#include "tetviz/simplify/Refinement.h"
 #include "tetviz/split/DiscontinuousTransferFunction.h"
 
 #include <gtest/gtest.h>
@@ -40,21 +40,11 @@ TransferFunction band(double a, double b, double c, bool clamp = true)
   return tf;
 }
 
-Tets tetsOf(const HistoricalModel& m, const std::vector<Id>& ids)
-{
-  Tets t;
-  for (Id i : ids)
-    t.push_back(m.tets[i]);
-  return sorted(t);
-}
-
 void checkRange(const TetMesh& g, const History& h, double volume)
 {
   const HistoricalModel model = buildHistoricalModel(h);
   const FragmentDag dag = buildFragmentDag(model);
   SelectiveRefinement sr(dag);
-  const PointsView points(g.points.data(), g.numberOfPoints());
-  const ScalarView scalars(g.scalars.data(), g.numberOfPoints());
   const TetsView modelTets(reinterpret_cast<const Id*>(model.tets.data()), model.numberOfTets());
   ASSERT_GT(model.scalarRange, 0.0);
   const double fine = 0.003, coarse = 0.06;
@@ -70,8 +60,9 @@ void checkRange(const TetMesh& g, const History& h, double volume)
   for (int which = 0; which < 3; ++which)
   {
     SCOPED_TRACE(which == 0 ? "band" : which == 1 ? "dtf" : "spike");
-    // a narrow spike: few data in it, most of them inside coarse tets whose
-    // vertices miss it (the error padding finds them)
+    // a narrow spike: few data in it (on this field the coarse tets' vertex
+    // values reach it anyway; the case where only the error widening finds
+    // the visible data is TheErrorWideningFindsVisibleDataInCoarseTets)
     const TransferFunction& tf = which == 2 ? spike : wide;
     const ScalarRangeSet set = which == 0 ? visibleRanges(wide) : which == 1 ? visibleRanges(dtf) : visibleRanges(spike);
     const FieldRangeThreshold thr{ &dag, &modelTets, g.scalars.data(), model.scalarRange, &set, fine, coarse };
@@ -80,18 +71,7 @@ void checkRange(const TetMesh& g, const History& h, double volume)
     const Tets mesh = tetsOf(model, out);
     expectConforming(g, mesh, volume);
     auto worst = [&](const Tets& m, double& vis, double& other) {
-      std::vector<double> err, warp;
-      measureAccuracyPerDatum(points, scalars, m, err, warp);
-      Id visible = 0;
-      vis = other = 0;
-      for (Id i = 0; i < g.numberOfPoints(); ++i)
-      {
-        const bool v = tf.opacity(g.scalars[i]) > 0.0;
-        visible += v;
-        double& w = v ? vis : other;
-        w = std::max({ w, err[i], warp[i] });
-      }
-      return visible;
+      return worstBySide(g, m, [&](Id i) { return tf.opacity(g.scalars[i]) > 0.0; }, vis, other);
     };
     double worstVis, worstOther;
     ASSERT_GT(worst(mesh, worstVis, worstOther), which == 2 ? 0 : 10);
@@ -215,24 +195,84 @@ TEST(FieldRangeAcceptance, VisibleRanges)
 TEST(FieldRangeAcceptance, RefinementHistory)
 {
   const TetMesh g = grid(13);
-  RefinementInput in;
-  in.points = PointsView(g.points.data(), g.numberOfPoints());
-  in.scalars = ScalarView(g.scalars.data(), g.numberOfPoints());
-  in.domain = RefinementDomain::Regular;
-  in.gridDims = { { 13, 13, 13 } };
-  SimplifyOptions o;
-  o.maxError = o.maxWarping = 0.0;
-  o.historyError = o.historyWarping = 0.0;
-  const SimplifiedMesh s = refineDelaunay(in, o);
-  checkRange(g, s.history, 1.0);
+  checkRange(g, refinementHistory(g, 13), 1.0);
 }
 
 TEST(FieldRangeAcceptance, DecimationHistory)
 {
   const TetMesh g = grid(8);
-  SimplifyOptions o;
-  o.maxError = o.maxWarping = 0.0;
-  o.historyError = o.historyWarping = 0.1;
-  const SimplifiedMesh s = decimateEdgeCollapse(g.view(), o);
-  checkRange(g, s.history, -1.0);
+  checkRange(g, decimationHistory(g), -1.0);
+}
+
+// The error widening: a field of ~0 but for a narrow bump (peak ~0.6) between
+// grid nodes, opaque only above 0.5 (a few data near the bump's top), and a
+// coarse accuracy of 100 % (the coarsest level is within it). The coarse
+// tets around the bump have every vertex value near 0, far below the opaque
+// range, while data inside them reach it: by vertex values alone they look
+// transparent and stay coarse (the visible data then miss the fine bound:
+// checked with that unwidened acceptance); widened by their error bound they
+// meet the opaque range and are refined, so every visible datum is within the
+// fine accuracy.
+namespace
+{
+void checkWidening(const TetMesh& g, const History& h)
+{
+  const HistoricalModel model = buildHistoricalModel(h);
+  const FragmentDag dag = buildFragmentDag(model);
+  SelectiveRefinement sr(dag);
+  const TetsView modelTets(reinterpret_cast<const Id*>(model.tets.data()), model.numberOfTets());
+  TransferFunction tf;
+  tf.addColor(0.0, 1, 1, 1);
+  tf.addOpacity(0.0, 0.0);
+  tf.addOpacity(0.5, 0.0);
+  tf.addOpacity(0.6, 0.8);
+  tf.setClamping(true);
+  const ScalarRangeSet set = visibleRanges(tf);
+  const double fine = 0.003, coarse = 1.0;
+  auto visible = [&](Id i) { return tf.opacity(g.scalars[i]) > 0.0; };
+  const FieldRangeThreshold widened{ &dag, &modelTets, g.scalars.data(), model.scalarRange, &set, fine, coarse };
+  // the same acceptance over the vertex values alone
+  auto unwidened = [&](Id t) {
+    const Id* v = modelTets[t];
+    double lo = g.scalars[v[0]], hi = lo;
+    for (int k = 1; k < 4; ++k)
+    {
+      lo = std::min(lo, g.scalars[v[k]]);
+      hi = std::max(hi, g.scalars[v[k]]);
+    }
+    return set.intersects(lo, hi) ? fine : coarse;
+  };
+  std::vector<Id> out;
+  double vis = 0, other = 0;
+  // the case: with vertex values alone, visible data stay in coarse tets
+  sr.extract(unwidened, out);
+  ASSERT_GT(worstBySide(g, tetsOf(model, out), visible, vis, other), 0);
+  ASSERT_GT(vis, 0.1) << "the unwidened acceptance leaves the visible data coarse";
+  // widened: every visible datum within the fine accuracy
+  const Id k = sr.extract(widened, out);
+  const Tets mesh = tetsOf(model, out);
+  expectConforming(g, mesh, h.refinement ? 1.0 : -1.0);
+  worstBySide(g, mesh, visible, vis, other);
+  EXPECT_LE(vis, std::max(fine, model.finest) + 1e-12);
+  EXPECT_LE(other, coarse + 1e-12);
+  std::vector<Id> uniform;
+  EXPECT_LT(k, sr.extract([fine](Id) { return fine; }, uniform)); // still variable: fewer than the fine level
+}
+} // namespace
+
+TEST(FieldRangeAcceptance, TheErrorWideningFindsVisibleDataInCoarseTets)
+{
+  auto bump = [](double x, double y, double z) {
+    const double r2 = (x - 0.55) * (x - 0.55) + (y - 0.45) * (y - 0.45) + (z - 0.5) * (z - 0.5);
+    return std::exp(-r2 / 0.01);
+  };
+  const TetMesh g = grid(11, bump);
+  {
+    SCOPED_TRACE("refinement");
+    checkWidening(g, refinementHistory(g, 11));
+  }
+  {
+    SCOPED_TRACE("decimation");
+    checkWidening(g, decimationHistory(g, 1.0));
+  }
 }

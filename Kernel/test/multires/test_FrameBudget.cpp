@@ -1,7 +1,12 @@
 // The frame budget (tetviz/multires/FrameBudget.h), with injected costs (no
 // clock): under a linear cost a + b t the moving frames converge to the count
 // whose cost is the budget, a slower renderer lowers the count, the window
-// forgets old frames, and bad options are errors.
+// forgets old frames, and bad options are errors; under a cost dominated by
+// pixel fragments that fall slowly with the tets (a ray-integrating mapper),
+// the fragment term is tracked within a frame or two from above and below
+// (where seconds per tet alone stays over the budget for frames), and a view
+// that changes the fragments from frame to frame is covered by the safety
+// factor.
 #include "tetviz/multires/FrameBudget.h"
 
 #include <gtest/gtest.h>
@@ -80,6 +85,108 @@ TEST(FrameBudget, ASlowerRendererGetsFewerTetsAndTheWindowForgets)
   EXPECT_EQ(floor.tetsForMovingFrame(), 50000);
 }
 
+namespace
+{
+// A ray-integrating mapper: fragments F(t) = 2e5 t^0.3 (times a view factor),
+// seconds 0.02 + 2e-6 t + 1e-7 F.
+double fragmentsOf(Id t, double view = 1.0)
+{
+  return view * 2e5 * std::pow(static_cast<double>(t), 0.3);
+}
+double fragmentCost(Id t, double view = 1.0)
+{
+  return 0.02 + 2e-6 * static_cast<double>(t) + 1e-7 * fragmentsOf(t, view);
+}
+/// The count whose cost is `seconds` (bisection on the increasing cost).
+Id countCosting(double seconds)
+{
+  Id lo = 1, hi = 100000000;
+  while (hi - lo > 1)
+  {
+    const Id mid = (lo + hi) / 2;
+    (fragmentCost(mid) <= seconds ? lo : hi) = mid;
+  }
+  return lo;
+}
+} // namespace
+
+TEST(FrameBudget, TracksACostWithAFragmentTerm)
+{
+  FrameBudgetOptions o;
+  o.budgetSeconds = 0.5;
+  o.margin = 0.9;
+  const Id best = countCosting(o.margin * o.budgetSeconds); // ~20,000 tets
+  ASSERT_GT(best, 10000);
+  ASSERT_LT(best, 40000);
+  for (Id initial : { Id(2000), Id(200000) })
+  {
+    SCOPED_TRACE("initial " + std::to_string(initial));
+    o.initialTets = initial;
+    FrameBudget withFragments(o), perTetOnly(o);
+    int overWith = 0, overPerTet = 0;
+    Id t = 0;
+    for (int k = 0; k < 12; ++k)
+    {
+      t = withFragments.tetsForMovingFrame();
+      const double s = fragmentCost(t);
+      withFragments.record(t, s, fragmentsOf(t));
+      overWith += s > o.budgetSeconds;
+      if (k >= 2)
+        EXPECT_LE(s, o.budgetSeconds) << "frame " << k; // tracked after two frames
+      const Id u = perTetOnly.tetsForMovingFrame();
+      perTetOnly.record(u, fragmentCost(u));
+      overPerTet += fragmentCost(u) > o.budgetSeconds;
+    }
+    EXPECT_TRUE(withFragments.usesFragments());
+    EXPECT_FALSE(perTetOnly.usesFragments());
+    // converged to the count whose cost is the aimed share of the budget
+    EXPECT_NEAR(static_cast<double>(t), static_cast<double>(best), 0.02 * best);
+    EXPECT_NEAR(withFragments.predictedSeconds(t), fragmentCost(t), 0.02 * fragmentCost(t));
+    EXPECT_LE(overWith, 2);
+    if (initial > best)
+      EXPECT_GE(overPerTet, overWith + 2); // seconds per tet alone comes down slowly: the cost hardly falls with t
+  }
+}
+
+TEST(FrameBudget, ASafetyFactorCoversAViewThatChangesTheFragments)
+{
+  FrameBudgetOptions o;
+  o.budgetSeconds = 0.5;
+  o.margin = 0.9;
+  FrameBudget fb(o);
+  int over = 0;
+  double worst = 0;
+  for (int k = 0; k < 36; ++k)
+  {
+    // a turntable: the projected area, so the fragments, change with the view (+-15 %)
+    const double view = 1.0 + 0.15 * std::sin(2.0 * M_PI * k / 12.0);
+    const Id t = fb.tetsForMovingFrame();
+    const double s = fragmentCost(t, view);
+    fb.record(t, s, fragmentsOf(t, view));
+    if (k >= 4)
+    {
+      over += s > o.budgetSeconds;
+      worst = std::max(worst, s);
+    }
+  }
+  EXPECT_GT(fb.safety(), 1.0);
+  EXPECT_LE(fb.safety(), o.maxSafety);
+  EXPECT_EQ(over, 0) << "worst " << worst;
+  // without the safety factor some frames of the dearer views are over
+  o.maxSafety = 1.0;
+  FrameBudget bare(o);
+  int bareOver = 0;
+  for (int k = 0; k < 36; ++k)
+  {
+    const double view = 1.0 + 0.15 * std::sin(2.0 * M_PI * k / 12.0);
+    const Id t = bare.tetsForMovingFrame();
+    const double s = fragmentCost(t, view);
+    bare.record(t, s, fragmentsOf(t, view));
+    bareOver += k >= 4 && s > o.budgetSeconds;
+  }
+  EXPECT_GT(bareOver, 0);
+}
+
 TEST(FrameBudget, BadOptionsAreErrors)
 {
   FrameBudgetOptions o;
@@ -95,5 +202,11 @@ TEST(FrameBudget, BadOptionsAreErrors)
   EXPECT_THROW(FrameBudget{ o }, Error);
   o.margin = 1;
   o.initialTets = 0;
+  EXPECT_THROW(FrameBudget{ o }, Error);
+  o.initialTets = 1;
+  o.maxGrowth = 0.5;
+  EXPECT_THROW(FrameBudget{ o }, Error);
+  o.maxGrowth = 2;
+  o.maxSafety = NAN;
   EXPECT_THROW(FrameBudget{ o }, Error);
 }

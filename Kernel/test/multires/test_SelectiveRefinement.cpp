@@ -10,9 +10,6 @@
 #include "tetviz/multires/SelectiveRefinement.h"
 
 #include "tetviz/mesh/Geometry.h"
-#include "tetviz/simplify/Accuracy.h"
-#include "tetviz/simplify/Decimation.h"
-#include "tetviz/simplify/Refinement.h"
 
 #include <gtest/gtest.h>
 
@@ -29,14 +26,6 @@ namespace
 Vec3 pointOf(const TetMesh& g, Id v)
 {
   return { g.points[3 * v], g.points[3 * v + 1], g.points[3 * v + 2] };
-}
-
-Tets tetsOf(const HistoricalModel& m, const std::vector<Id>& ids)
-{
-  Tets t;
-  for (Id i : ids)
-    t.push_back(m.tets[i]);
-  return sorted(t);
 }
 
 struct Sphere
@@ -175,18 +164,7 @@ void checkDag(const TetMesh& g, const History& h, double volume)
     expectConforming(g, mesh, volume);
     // worst error (and warping) at the data inside / outside the sphere
     auto worst = [&](const Tets& m, double& in, double& outside) {
-      std::vector<double> err, warp;
-      measureAccuracyPerDatum(points, scalars, m, err, warp);
-      Id inside = 0;
-      in = outside = 0;
-      for (Id i = 0; i < g.numberOfPoints(); ++i)
-      {
-        const bool isIn = norm(sub(pointOf(g, i), s.c)) <= s.r;
-        inside += isIn;
-        double& w = isIn ? in : outside;
-        w = std::max({ w, err[i], warp[i] });
-      }
-      return inside;
+      return worstBySide(g, m, [&](Id i) { return norm(sub(pointOf(g, i), s.c)) <= s.r; }, in, outside);
     };
     double worstIn, worstOut;
     ASSERT_GT(worst(mesh, worstIn, worstOut), 10);
@@ -230,26 +208,13 @@ void checkDag(const TetMesh& g, const History& h, double volume)
 TEST(SelectiveRefinement, RefinementFocusAndBudget)
 {
   const TetMesh g = grid(13);
-  RefinementInput in;
-  in.points = PointsView(g.points.data(), g.numberOfPoints());
-  in.scalars = ScalarView(g.scalars.data(), g.numberOfPoints());
-  in.domain = RefinementDomain::Regular;
-  in.gridDims = { { 13, 13, 13 } };
-  SimplifyOptions o;
-  o.maxError = o.maxWarping = 0.05;
-  o.historyError = o.historyWarping = 0.0;
-  const SimplifiedMesh s = refineDelaunay(in, o);
-  checkDag(g, s.history, 1.0);
+  checkDag(g, refinementHistory(g, 13, 0.05), 1.0);
 }
 
 TEST(SelectiveRefinement, DecimationFocusAndBudget)
 {
   const TetMesh g = grid(8);
-  SimplifyOptions o;
-  o.maxError = o.maxWarping = 0.0;
-  o.historyError = o.historyWarping = 0.1;
-  const SimplifiedMesh s = decimateEdgeCollapse(g.view(), o);
-  checkDag(g, s.history, -1.0);
+  checkDag(g, decimationHistory(g), -1.0);
 }
 
 TEST(SelectiveRefinement, BadArraysThrow)

@@ -201,7 +201,9 @@ def render_lod_turntable(model, volume_property, camera, size, budget, frames=36
         seconds = clock() - t0
         if frame_seconds is not None:
             seconds = frame_seconds(level, seconds)
-        lod.RecordFrame(seconds)
+            lod.RecordFrame(seconds)  # an injected cost model: its seconds, not the mapper's fragments
+        else:
+            lod.RecordFrame(seconds, float(mapper.GetLastNumberOfFragments()))
         out.append({"moving": moving, "tets": lod.GetLastNumberOfTets(), "max_tets": lod.GetLastMaximumNumberOfTets(),
                     "error_percent": lod.GetLastError(), "seconds": seconds})
         if on_frame is not None:
