@@ -159,56 +159,44 @@ tvMultiresExtract::~tvMultiresExtract()
   this->SetDiscontinuousTransferFunction(nullptr);
 }
 
-void tvMultiresExtract::SetTransferFunction(vtkPiecewiseFunction* f)
+template <class T>
+void tvMultiresExtract::SetAcceptanceFunction(T*& member, T* f, bool switchOn)
 {
-  if (this->TransferFunction == f)
+  if (member == f)
   {
     return;
   }
-  if (this->TransferFunction)
+  if (member)
   {
-    this->TransferFunction->UnRegister(this);
+    member->UnRegister(this);
   }
-  this->TransferFunction = f;
+  member = f;
   if (f)
   {
     f->Register(this);
-    this->TransferFunctionAcceptance = 1;
+    this->TransferFunctionAcceptance = this->TransferFunctionAcceptance || switchOn;
   }
   this->Modified();
+}
+
+void tvMultiresExtract::SetTransferFunction(vtkPiecewiseFunction* f)
+{
+  this->SetAcceptanceFunction(this->TransferFunction, f, true);
 }
 
 void tvMultiresExtract::SetDiscontinuousTransferFunction(tvDiscontinuousTransferFunction* f)
 {
-  if (this->DiscontinuousTransferFunction == f)
-  {
-    return;
-  }
-  if (this->DiscontinuousTransferFunction)
-  {
-    this->DiscontinuousTransferFunction->UnRegister(this);
-  }
-  this->DiscontinuousTransferFunction = f;
-  if (f)
-  {
-    f->Register(this);
-    this->TransferFunctionAcceptance = 1;
-  }
-  this->Modified();
+  this->SetAcceptanceFunction(this->DiscontinuousTransferFunction, f, true);
 }
 
 void tvMultiresExtract::SetTransferFunctionObject(vtkPiecewiseFunction* f)
 {
-  const vtkTypeBool on = this->TransferFunctionAcceptance;
-  this->SetTransferFunction(f);
-  this->TransferFunctionAcceptance = on;
+  this->SetAcceptanceFunction(this->TransferFunction, f, false);
 }
 
 void tvMultiresExtract::SetDiscontinuousTransferFunctionObject(tvDiscontinuousTransferFunction* f)
 {
-  const vtkTypeBool on = this->TransferFunctionAcceptance;
-  this->SetDiscontinuousTransferFunction(f);
-  this->TransferFunctionAcceptance = on;
+  this->SetAcceptanceFunction(this->DiscontinuousTransferFunction, f, false);
 }
 
 vtkMTimeType tvMultiresExtract::GetMTime()
@@ -238,11 +226,20 @@ void tvMultiresExtract::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "MeasureAccuracy: " << (this->MeasureAccuracy ? "on" : "off") << "\n";
 }
 
-void tvMultiresExtract::SetFocusRadius(double r)
+void tvMultiresExtract::SetFocusRadiusValue(double r)
 {
-  if (this->FocusRadius != r || !this->Focus)
+  if (this->FocusRadius != r)
   {
     this->FocusRadius = r;
+    this->Modified();
+  }
+}
+
+void tvMultiresExtract::SetFocusRadius(double r)
+{
+  this->SetFocusRadiusValue(r);
+  if (!this->Focus)
+  {
     this->Focus = 1;
     this->Modified();
   }

@@ -126,14 +126,7 @@ public:
   ///@{
   /// The radius and the functions without turning their acceptance on (for
   /// user interfaces with their own On/Off: ParaView's properties).
-  void SetFocusRadiusValue(double r)
-  {
-    if (this->FocusRadius != r)
-    {
-      this->FocusRadius = r;
-      this->Modified();
-    }
-  }
+  void SetFocusRadiusValue(double r);
   void SetTransferFunctionObject(vtkPiecewiseFunction* f);
   void SetDiscontinuousTransferFunctionObject(tvDiscontinuousTransferFunction* f);
   ///@}
@@ -237,6 +230,9 @@ private:
   void operator=(const tvMultiresExtract&) = delete;
   struct Cache;
   std::unique_ptr<Cache> State;
+  /// member := f (registered); switchOn: turn the range acceptance on when f is set.
+  template <class T>
+  void SetAcceptanceFunction(T*& member, T* f, bool switchOn);
 };
 
 #endif
