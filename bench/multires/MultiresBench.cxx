@@ -27,7 +27,9 @@
 // many calls (--extract-calls, ExtractRate.h): per uniform row and for the
 // focus level, the median wall time of the query + copy and of the whole
 // Update, and the median CPU time (all threads, and the calling thread's);
-// --extract-only: the model and these figures only (no rendering).
+// --extract-only: the model and these figures only (no rendering). Encoding
+// study (ModelEncoding.h): the size of a denser encoding of the model's tets;
+// --sizes-only: the model, the file sizes and that study only.
 // Checks (FAILED and exit 1): every level's error and warping measured at every
 // datum (tetviz::measureAccuracy, curvilinear) within its accuracy; the focus
 // level within the focus accuracy inside the sphere and the coarse one
@@ -35,6 +37,7 @@
 // extracts to the same level as the .vtu model; a prefix loads as a valid
 // coarser model (fewer tets at 0 % than the whole).
 #include "ExtractRate.h"
+#include "ModelEncoding.h"
 #include "tvDatasetReader.h"
 #include "tvIntervalTreeContour.h"
 #include "tvMultiresBuild.h"
@@ -307,7 +310,7 @@ int main(int argc, char** argv)
   std::string data = "bluntfin", out = "bench-multires", jsonFile;
   std::vector<double> rows{ 0, 1, 4 };
   int size = 512, repeat = 3, extractCalls = 200;
-  bool extractOnly = false;
+  bool extractOnly = false, sizesOnly = false;
   double iso = NAN, prefix = 0.1;
   bool noVtk = false;
   app.add_option("--data", data, "bluntfin (default) or c60 (embedded)");
@@ -321,6 +324,7 @@ int main(int argc, char** argv)
   app.add_option("--json", jsonFile, "write every figure as JSON");
   app.add_option("--extract-calls", extractCalls, "extractions per level for the extraction rate (default 200; 0: none)");
   app.add_flag("--extract-only", extractOnly, "build the model and measure the extraction rate only");
+  app.add_flag("--sizes-only", sizesOnly, "build the model and measure the file sizes (and the encoding study) only");
   CLI11_PARSE(app, argc, argv);
   ::mkdir(out.c_str(), 0755);
 
@@ -475,6 +479,34 @@ int main(int argc, char** argv)
               "%.2fx the full mesh compact %lld B); .tvstream %lld B (%.2fx)\n",
     fullBytes, modelBytes, double(modelBytes) / fullBytes, compactBytes, double(compactBytes) / fullBytes,
     double(compactBytes) / fullCompactBytes, fullCompactBytes, streamBytes, double(streamBytes) / fullBytes);
+  {
+    // A denser encoding (ModelEncoding.h): its size, not a file format.
+    const multiresbench::EncodingStudy e = multiresbench::studyEncoding(model);
+    if (e.applicable)
+    {
+      check(e.decodes, "encoding study: the decoded tets differ from the model's");
+      std::printf("encoding study (tets as a face of a removed tet + the step's vertex): %lld B (%.2fx the full .vtu, "
+                  "%.2fx the full mesh compact); tets %lld B (the connectivity as 32-bit ids: %lld B), destroyed-by "
+                  "%lld B, steps %lld B, points %lld B, point data %lld B, step accuracies %lld B; %lld tets stored explicitly, %lld steps without tets; "
+                  "decodes: %s\n",
+        e.bytes, double(e.bytes) / fullBytes, double(e.bytes) / fullCompactBytes, e.tetBytes, e.connectivityBytes,
+        e.destroyBytes, e.stepBytes, e.pointBytes, e.scalarBytes, e.accuracyBytes, e.explicitTets, e.emptySteps, e.decodes ? "yes" : "NO");
+      j["encoding_study"] = { { "bytes", e.bytes }, { "tets", e.tetBytes }, { "connectivity32", e.connectivityBytes },
+        { "destroyed_by", e.destroyBytes }, { "steps", e.stepBytes }, { "points", e.pointBytes },
+        { "point_data", e.scalarBytes }, { "step_accuracies", e.accuracyBytes }, { "explicit_tets", e.explicitTets }, { "decodes", e.decodes } };
+    }
+    else
+      std::printf("encoding study: not applicable to this history (%s)\n", e.reason.c_str());
+  }
+  if (sizesOnly)
+  {
+    if (!jsonFile.empty())
+    {
+      std::ofstream o(jsonFile);
+      o << j.dump(2) << "\n";
+    }
+    return failures ? 1 : 0;
+  }
   j["build_seconds"] = buildSeconds;
   j["model_tets"] = model->GetNumberOfCells();
   j["steps"] = build->GetNumberOfSteps();
