@@ -38,6 +38,15 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
     src/render/ProjectedTetrahedraSplit.cpp
     PROPERTIES COMPILE_OPTIONS "-ffp-contract=fast")
 endif()
+# The batched tet gradients and solid-angle terms (GeometryBatch.cpp): vector
+# lanes bitwise equal to the scalar functions, so no contraction into fused
+# multiply-adds (the AVX2/AVX-512 clones have fma); for the vectorizer, sqrt
+# without errno, and no rounding-mode or trap assumptions (CGAL's
+# -frounding-math is not needed here): none of them changes a value.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(src/mesh/GeometryBatch.cpp
+    PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno;-fno-rounding-math;-fno-trapping-math")
+endif()
 # Solid angles (Geometry.cpp, the vertex gradients' weights): glibc's vector
 # atan2 (libmvec, AVX2 lanes, chosen at run time) where it links, 13x the
 # scalar atan2 here; std::atan2 otherwise.

@@ -55,6 +55,7 @@ struct DirectRun
   Id nChunks;
   DirectScratch& scratch;
   ChunkSpan chunks;
+  std::uint8_t* marks = nullptr; // the points whose gradients the normals need (null: none)
 
   DirectRun(const MeshView& m, const DirectExtractOptions& o, double value, DirectScratch& sc)
     : mesh(m)
@@ -97,6 +98,7 @@ void DirectRun::scan(const S* s, int stride, int comp, const Monitor& m)
   };
   const std::uint64_t unp = static_cast<std::uint64_t>(np);
   const int clsBlack = table.entries[0].cls, clsWhite = table.entries[80].cls;
+  std::uint8_t* const marks = this->marks;
   auto processChunk = [&](Id c) {
     DirectChunk& co = chunks[c];
     co.clear();
@@ -207,6 +209,11 @@ void DirectRun::scan(const S* s, int stride, int comp, const Monitor& m)
           o.flags = orient != 0 ? kMayOwn : 0;
           o.slot = 0;
           co.occ.push_back(o);
+          if (marks)
+          {
+            markPoint(marks, a);
+            markPoint(marks, b);
+          }
         }
       }
       std::uint64_t k[4];   // corner identity (degeneracy test)
@@ -218,6 +225,8 @@ void DirectRun::scan(const S* s, int stride, int comp, const Monitor& m)
         if (pc >= kGrey)
         {
           k[c2] = ref[c2] = kPointCorner | static_cast<std::uint64_t>(v[pc - kGrey]);
+          if (marks)
+            markPoint(marks, v[pc - kGrey]);
         }
         else
         {
@@ -491,36 +500,9 @@ void DirectRun::output(const S* s, int stride, int comp, std::int32_t j, Isosurf
   }
   else if (useIndex && nV > 0)
   {
-    const std::size_t np = static_cast<std::size_t>(mesh.numberOfPoints());
-    std::vector<std::uint8_t>& marked = gs.marked;
-    if (gs.dirty || marked.size() < np)
-    {
-      marked.assign(std::max(np, marked.size()), 0);
-      gs.dirty = false;
-    }
-    if (gs.index.size() < np)
-      gs.index.resize(np);
-    Id* index = gs.index.data();
-    std::vector<Id>& pts = gs.points;
-    pts.clear();
-    gs.dirty = true; // until the marks are taken back
-    auto mark = [&](Id p) {
-      if (!marked[p])
-      {
-        marked[p] = 1;
-        index[p] = static_cast<Id>(pts.size());
-        pts.push_back(p);
-      }
-    };
-    for (const DirectChunk& co : chunks)
-      for (std::size_t i = 0; i < co.occ.size(); ++i)
-        mark(co.occ[i].a), mark(co.occ[i].b);
-    for (const Extra& x : extras)
-      mark(x.a), mark(x.b);
+    // the endpoints of the crossed edges and the grey points, marked by the
+    // scan (a superset of the vertices' sources: the same gradients)
     gradientsAt(mesh, gs);
-    for (const Id p : pts)
-      marked[p] = 0;
-    gs.dirty = false;
     grad = gs.grad.data();
   }
   m.checkAbort();
@@ -637,6 +619,11 @@ MarchingTetrahedraStats extractDirect(const MeshView& mesh, const std::vector<do
     m.report(static_cast<double>(j) / static_cast<double>(isovalues.size()), "marching tetrahedra (direct)");
     ScratchLease lease;
     DirectRun run(mesh, options, q, lease.get());
+    if (options.normals && !options.gradients)
+    {
+      prepareMarks(lease.get().gradients, mesh.numberOfPoints());
+      run.marks = lease.get().gradients.marked.data();
+    }
     mesh.scalars.visit([&](auto* s, int stride, int comp) {
       run.scan(s, stride, comp, m);
       run.decideFaces(stats);

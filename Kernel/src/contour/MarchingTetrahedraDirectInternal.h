@@ -95,24 +95,24 @@ struct DirectChunk
 };
 
 // The contributions of a chunk of tets to the gradients of the marked
-// points (gradientsAt), in tet order: point (compact index), the solid
-// angle's terms (num becomes the angle), the tet's gradient (3 per).
+// points (gradientsAt), in tet order: point (compact index), the solid angle
+// at it, the tet's gradient (3 per). The touched tets (a marked corner) and
+// the terms pass through small structure-of-arrays batches for the batched
+// geometry (tetGradients, solidAngleTermsBatch).
 struct GradientChunk
 {
-  PodBuffer<std::uint32_t> touched; // tets with a marked corner: offset in the chunk << 4 | corner marks
   PodBuffer<std::uint32_t> point;
-  PodBuffer<double> num, den, g;
+  PodBuffer<double> num, g;
 
   void clear()
   {
     this->point.clear();
     this->num.clear();
-    this->den.clear();
     this->g.clear();
   }
   std::uint64_t bytes() const
   {
-    return 4 * (this->touched.capacity() + this->point.capacity()) + 8 * (this->num.capacity() + this->den.capacity() + this->g.capacity());
+    return 4 * this->point.capacity() + 8 * (this->num.capacity() + this->g.capacity());
   }
 };
 
@@ -122,6 +122,7 @@ struct GradientScratch
   bool dirty = false;
   std::vector<Id> index; // compact index of a marked point
   std::vector<Id> points; // the marked points
+  std::vector<Id> blockCount;
   std::vector<GradientChunk> per;
   std::vector<double> grad;
 
@@ -196,11 +197,25 @@ inline void sort3(Id k[3])
     std::swap(k[0], k[1]);
 }
 
+/// Makes gs.marked all zero for np points (after a run that stopped
+/// between marking and gradientsAt, or a larger mesh), and sets gs.dirty
+/// until gradientsAt takes the marks back.
+void prepareMarks(GradientScratch& gs, Id np);
+
+/// Marks point p (the scan marks the endpoints of crossed edges and grey
+/// points from several threads: a relaxed store of the same value).
+inline void markPoint(std::uint8_t* marked, Id p)
+{
+  __atomic_store_n(marked + p, std::uint8_t(1), __ATOMIC_RELAXED);
+}
+
 /// The vertex gradients (tetviz::vertexGradients, default options) of the
-/// points marked in gs (gs.marked, gs.points, gs.index), into gs.grad (3
-/// per marked point, in gs.points order); the same per-tet gradients and
-/// solid angles (batched: solidAnglesFromTerms), summed in ascending tet
+/// points marked in gs.marked, into gs.grad (3 per marked point, in
+/// gs.points order: ascending point id; gs.index maps a point to its place);
+/// the same per-tet gradients and solid angles (batched: tetGradients,
+/// solidAngleTermsBatch, solidAnglesFromTerms), summed in ascending tet
 /// order per point: bitwise the same values, for any number of threads.
+/// Clears the marks (gs.dirty false) before it returns.
 void gradientsAt(const MeshView& mesh, GradientScratch& gs);
 
 } // namespace mtdirect

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <numeric>
@@ -233,6 +234,89 @@ TEST(Geometry, BatchedSolidAnglesMatchTheScalarFormulaAndEachOther)
   }
   EXPECT_EQ(batch[1], 0.0);
   EXPECT_TRUE(batch[2] < 1e-9 || std::fabs(batch[2] - 2 * M_PI) < 1e-9) << batch[2];
+}
+
+TEST(Geometry, BatchedGradientsAndSolidAngleTermsAreBitwiseTheScalarOnes)
+{
+  // tetGradients and solidAngleTermsBatch (vector lanes, the clone this CPU
+  // picks) against tetGradient and solidAngleTerms, bitwise, on random tets
+  // with degenerate ones mixed in: repeated corners, flat, nearly flat, tiny
+  // and huge scales (the degeneracy test's second branch), NaN and infinite
+  // coordinates. The direct contour's normals rely on it.
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  const std::size_t n = 2011; // not a multiple of any lane count
+  std::vector<std::array<Vec3, 4>> P(n);
+  std::vector<std::array<double, 4>> F(n);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    for (int k = 0; k < 4; ++k)
+    {
+      P[i][k] = { u(rng), u(rng), u(rng) };
+      F[i][k] = u(rng);
+    }
+    switch (i % 11)
+    {
+      case 1:
+        P[i][2] = P[i][0]; // repeated corner
+        break;
+      case 2:
+        P[i][3] = add(P[i][1], scale(sub(P[i][2], P[i][1]), 0.25)); // flat
+        break;
+      case 3:
+        P[i][3] = add(add(P[i][1], scale(sub(P[i][2], P[i][1]), 0.25)), { 0.0, 0.0, 1e-15 }); // nearly flat
+        break;
+      case 4:
+        for (int k = 0; k < 4; ++k)
+          P[i][k] = scale(P[i][k], 1e-120); // rhs below the normal range
+        break;
+      case 5:
+        for (int k = 0; k < 4; ++k)
+          P[i][k] = scale(P[i][k], 1e90); // rhs above it
+        break;
+      case 6:
+        P[i][1][0] = i % 2 ? std::numeric_limits<double>::quiet_NaN() : std::numeric_limits<double>::infinity();
+        break;
+      default:
+        break;
+    }
+  }
+  std::vector<double> soa(16 * n);
+  TetBatch b;
+  for (int k = 0; k < 4; ++k)
+  {
+    b.x[k] = soa.data() + k * n;
+    b.y[k] = soa.data() + (4 + k) * n;
+    b.z[k] = soa.data() + (8 + k) * n;
+    b.f[k] = soa.data() + (12 + k) * n;
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      soa[k * n + i] = P[i][k][0];
+      soa[(4 + k) * n + i] = P[i][k][1];
+      soa[(8 + k) * n + i] = P[i][k][2];
+      soa[(12 + k) * n + i] = F[i][k];
+    }
+  }
+  std::vector<double> gx(n), gy(n), gz(n), num(n), den(n);
+  std::vector<std::int64_t> ok(n);
+  tetGradients(b, n, gx.data(), gy.data(), gz.data(), ok.data());
+  solidAngleTermsBatch(b, n, num.data(), den.data());
+  // NaN against NaN (a NaN's payload may depend on the operand order)
+  auto same = [](double x, double y) { return std::memcmp(&x, &y, sizeof x) == 0 || (x != x && y != y); };
+  int degenerate = 0;
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    Vec3 g;
+    const bool good = tetGradient(P[i], F[i], g);
+    degenerate += !good;
+    ASSERT_EQ(good, ok[i] != 0) << i;
+    ASSERT_TRUE(same(g[0], gx[i]) && same(g[1], gy[i]) && same(g[2], gz[i])) << i;
+    double nm, dn;
+    solidAngleTerms(P[i][0], P[i][1], P[i][2], P[i][3], nm, dn);
+    ASSERT_TRUE(same(nm, num[i]) && same(dn, den[i])) << i << ": " << nm << " " << num[i] << ", " << dn << " " << den[i];
+  }
+  EXPECT_GT(degenerate, static_cast<int>(n / 11) * 3); // the degenerate cases were met
+  EXPECT_LT(degenerate, static_cast<int>(n / 2));
 }
 
 TEST(Gradient, ExactForLinearFields)

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 
 namespace tetviz
 {
@@ -74,6 +75,27 @@ void solidAnglesFromTerms(const double* num, const double* den, double* omega, s
 /// Gradient of the linear function taking f[i] at p[i]. Returns false (and a
 /// zero vector) when the tetrahedron is degenerate.
 bool tetGradient(const std::array<Vec3, 4>& p, const std::array<double, 4>& f, Vec3& grad);
+
+/// A batch of tetrahedra stored structure-of-arrays: corner k of tet i at
+/// (x[k][i], y[k][i], z[k][i]), its value f[k][i] (f unused by
+/// solidAngleTermsBatch).
+struct TetBatch
+{
+  const double* x[4];
+  const double* y[4];
+  const double* z[4];
+  const double* f[4];
+};
+
+/// tetGradient of the n tets of b: (gx, gy, gz)[i] and ok[i] (1, or 0 and a
+/// zero vector for a degenerate tet), bitwise tetGradient's values (vector
+/// lanes where the CPU has them, chosen at load time).
+void tetGradients(const TetBatch& b, std::size_t n, double* gx, double* gy, double* gz, std::int64_t* ok);
+
+/// solidAngleTerms(a, b, c, d) of the n tets of b at their corner 0 (a =
+/// corner 0, b, c, d = corners 1, 2, 3): num[i], den[i], bitwise the scalar
+/// function's (vector lanes where the CPU has them).
+void solidAngleTermsBatch(const TetBatch& b, std::size_t n, double* num, double* den);
 
 /// Total signed volume of the mesh.
 double totalVolume(const MeshView& mesh);
