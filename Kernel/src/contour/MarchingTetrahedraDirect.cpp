@@ -55,7 +55,6 @@ struct DirectRun
   Id nChunks;
   DirectScratch& scratch;
   ChunkSpan chunks;
-  std::uint8_t* marks = nullptr; // the points whose gradients the normals need (null: none)
 
   DirectRun(const MeshView& m, const DirectExtractOptions& o, double value, DirectScratch& sc)
     : mesh(m)
@@ -98,7 +97,6 @@ void DirectRun::scan(const S* s, int stride, int comp, const Monitor& m)
   };
   const std::uint64_t unp = static_cast<std::uint64_t>(np);
   const int clsBlack = table.entries[0].cls, clsWhite = table.entries[80].cls;
-  std::uint8_t* const marks = this->marks;
   auto processChunk = [&](Id c) {
     DirectChunk& co = chunks[c];
     co.clear();
@@ -209,11 +207,6 @@ void DirectRun::scan(const S* s, int stride, int comp, const Monitor& m)
           o.flags = orient != 0 ? kMayOwn : 0;
           o.slot = 0;
           co.occ.push_back(o);
-          if (marks)
-          {
-            markPoint(marks, a);
-            markPoint(marks, b);
-          }
         }
       }
       std::uint64_t k[4];   // corner identity (degeneracy test)
@@ -225,8 +218,6 @@ void DirectRun::scan(const S* s, int stride, int comp, const Monitor& m)
         if (pc >= kGrey)
         {
           k[c2] = ref[c2] = kPointCorner | static_cast<std::uint64_t>(v[pc - kGrey]);
-          if (marks)
-            markPoint(marks, v[pc - kGrey]);
         }
         else
         {
@@ -500,8 +491,20 @@ void DirectRun::output(const S* s, int stride, int comp, std::int32_t j, Isosurf
   }
   else if (useIndex && nV > 0)
   {
-    // the endpoints of the crossed edges and the grey points, marked by the
-    // scan (a superset of the vertices' sources: the same gradients)
+    // the endpoints of the crossed edges (in parallel) and the grey points
+    // (a superset of the vertices' sources: the same gradients)
+    prepareMarks(gs, mesh.numberOfPoints());
+    std::uint8_t* marks = gs.marked.data();
+    forChunks(nChunks, [&](Id c) {
+      const DirectChunk& co = chunks[c];
+      for (std::size_t i = 0; i < co.occ.size(); ++i)
+      {
+        markPoint(marks, co.occ[i].a);
+        markPoint(marks, co.occ[i].b);
+      }
+    });
+    for (const Extra& x : extras)
+      marks[x.a] = 1;
     gradientsAt(mesh, gs);
     grad = gs.grad.data();
   }
@@ -619,11 +622,6 @@ MarchingTetrahedraStats extractDirect(const MeshView& mesh, const std::vector<do
     m.report(static_cast<double>(j) / static_cast<double>(isovalues.size()), "marching tetrahedra (direct)");
     ScratchLease lease;
     DirectRun run(mesh, options, q, lease.get());
-    if (options.normals && !options.gradients)
-    {
-      prepareMarks(lease.get().gradients, mesh.numberOfPoints());
-      run.marks = lease.get().gradients.marked.data();
-    }
     mesh.scalars.visit([&](auto* s, int stride, int comp) {
       run.scan(s, stride, comp, m);
       run.decideFaces(stats);

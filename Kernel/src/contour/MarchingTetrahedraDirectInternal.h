@@ -202,8 +202,8 @@ inline void sort3(Id k[3])
 /// until gradientsAt takes the marks back.
 void prepareMarks(GradientScratch& gs, Id np);
 
-/// Marks point p (the scan marks the endpoints of crossed edges and grey
-/// points from several threads: a relaxed store of the same value).
+/// Marks point p (the endpoints of the crossed edges are marked from several
+/// threads: a relaxed store of the same value).
 inline void markPoint(std::uint8_t* marked, Id p)
 {
   __atomic_store_n(marked + p, std::uint8_t(1), __ATOMIC_RELAXED);
