@@ -491,36 +491,21 @@ void DirectRun::output(const S* s, int stride, int comp, std::int32_t j, Isosurf
   }
   else if (useIndex && nV > 0)
   {
-    const std::size_t np = static_cast<std::size_t>(mesh.numberOfPoints());
-    std::vector<std::uint8_t>& marked = gs.marked;
-    if (gs.dirty || marked.size() < np)
-    {
-      marked.assign(std::max(np, marked.size()), 0);
-      gs.dirty = false;
-    }
-    if (gs.index.size() < np)
-      gs.index.resize(np);
-    Id* index = gs.index.data();
-    std::vector<Id>& pts = gs.points;
-    pts.clear();
-    gs.dirty = true; // until the marks are taken back
-    auto mark = [&](Id p) {
-      if (!marked[p])
-      {
-        marked[p] = 1;
-        index[p] = static_cast<Id>(pts.size());
-        pts.push_back(p);
-      }
-    };
-    for (const DirectChunk& co : chunks)
+    // the endpoints of the crossed edges (in parallel) and the grey points
+    // (a superset of the vertices' sources: the same gradients)
+    prepareMarks(gs, mesh.numberOfPoints());
+    std::uint8_t* marks = gs.marked.data();
+    forChunks(nChunks, [&](Id c) {
+      const DirectChunk& co = chunks[c];
       for (std::size_t i = 0; i < co.occ.size(); ++i)
-        mark(co.occ[i].a), mark(co.occ[i].b);
+      {
+        markPoint(marks, co.occ[i].a);
+        markPoint(marks, co.occ[i].b);
+      }
+    });
     for (const Extra& x : extras)
-      mark(x.a), mark(x.b);
+      marks[x.a] = 1;
     gradientsAt(mesh, gs);
-    for (const Id p : pts)
-      marked[p] = 0;
-    gs.dirty = false;
     grad = gs.grad.data();
   }
   m.checkAbort();
