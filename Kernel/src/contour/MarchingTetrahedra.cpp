@@ -234,7 +234,7 @@ Isosurface MarchingTetrahedra::extract(const std::vector<double>& isovalues, con
 {
   Timer timer;
   Isosurface out;
-  VectorSink sink(out, this->Options.computeSources, this->Gradients != nullptr, isovalues.size());
+  VectorSink sink(out, this->Options.computeSources, this->wantsNormals(), isovalues.size());
   out.stats = this->extract(isovalues, static_cast<IsosurfaceSink&>(sink), m);
   out.stats.seconds = timer.seconds();
   return out;
@@ -245,7 +245,7 @@ Isosurface MarchingTetrahedra::extract(
 {
   Timer timer;
   Isosurface out;
-  VectorSink sink(out, this->Options.computeSources, this->Gradients != nullptr, isovalues.size());
+  VectorSink sink(out, this->Options.computeSources, this->wantsNormals(), isovalues.size());
   out.stats = this->extract(isovalues, tree, static_cast<IsosurfaceSink&>(sink), m);
   out.stats.seconds = timer.seconds();
   return out;
@@ -256,7 +256,7 @@ Isosurface MarchingTetrahedra::extract(
 {
   Timer timer;
   Isosurface out;
-  VectorSink sink(out, this->Options.computeSources, this->Gradients != nullptr, isovalues.size());
+  VectorSink sink(out, this->Options.computeSources, this->wantsNormals(), isovalues.size());
   out.stats = this->extract(isovalues, cells, static_cast<IsosurfaceSink&>(sink), m);
   out.stats.seconds = timer.seconds();
   return out;

@@ -2,7 +2,8 @@
 // (MarchingTetrahedraExtract.cpp): the triangle and vertex counts per chunk,
 // the serial numbering of the extra vertices (grey points, edges whose owner
 // is not in the cell list), the sink's storage, and pass 2 in parallel:
-// vertex positions, normals and sources, triangle corners through the slot
+// vertex positions, normals (or, NormalMode::TriangleAverage, after it:
+// MarchingTetrahedraNormals.cpp) and sources, triangle corners through the slot
 // table, source tets and offsets. Chunk order throughout, so the output
 // depends neither on the grain nor on the thread count.
 #include "MarchingTetrahedraInternal.h"
@@ -109,7 +110,8 @@ void MarchingTetrahedra::Scratch::assemble(const MarchingTetrahedra& mt, double 
       throw Error("MarchingTetrahedra: the sink gave no point or triangle storage");
     }
     const bool sources = mt.Options.computeSources && blk.sources;
-    const double* grad = mt.Gradients ? mt.Gradients->data() : nullptr;
+    const bool triangleAverage = mt.Options.normalMode == NormalMode::TriangleAverage;
+    const double* grad = mt.Gradients && !triangleAverage ? mt.Gradients->data() : nullptr;
     const bool normals = grad && (blk.normals || blk.normalsFloat);
     const Id* chunkVBase = w.chunkVertexBase.data();
     const std::uint64_t* extraKeys = w.extraKeys.data();
@@ -261,6 +263,10 @@ void MarchingTetrahedra::Scratch::assemble(const MarchingTetrahedra& mt, double 
     {
       throw Error("MarchingTetrahedra: a crossed edge has no vertex (were the scalars changed after the extractor "
                   "was built?)");
+    }
+    if (triangleAverage)
+    {
+      triangleAverageNormals(blk, nTri, nV);
     }
   });
 }

@@ -17,6 +17,8 @@
 //     (grey points, edges of flat tets only) at their first use in triangle
 //     order, exactly as MarchingTetrahedra numbers them;
 //  E  the sink's storage, positions/sources/normals, corners, tets, offsets.
+// NormalMode::TriangleAverage: no gradient, the normals from the output
+// triangles after E (MarchingTetrahedraNormals.cpp).
 // Normals without given gradients: tetviz::vertexGradients at the needed
 // points only (the same sums in the same order: ascending tet per point).
 // Tets with all four values on one side of q are rejected before any other
@@ -479,7 +481,8 @@ void DirectRun::output(const S* s, int stride, int comp, std::int32_t j, Isosurf
   const Id nV = nOwned + static_cast<Id>(extras.size());
 
   // ---- normals: the gradients of the needed points (when not given)
-  const bool wantNormals = opt.normals;
+  const bool triangleAverage = opt.normals && opt.mt.normalMode == NormalMode::TriangleAverage;
+  const bool wantNormals = opt.normals && !triangleAverage;
   const double* grad = nullptr;
   GradientScratch& gs = scratch.gradients;
   const bool useIndex = wantNormals && !opt.gradients;
@@ -598,6 +601,8 @@ void DirectRun::output(const S* s, int stride, int comp, std::int32_t j, Isosurf
     writeAll(static_cast<const double*>(mesh.points.data));
   if (blk.offsets)
     blk.offsets[nTri] = blk.offsetBase + 3 * nTri;
+  if (triangleAverage)
+    triangleAverageNormals(blk, nTri, nV);
   (void)q;
 }
 

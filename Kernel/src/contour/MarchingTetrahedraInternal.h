@@ -225,6 +225,13 @@ void forChunks(Id n, F&& f)
   });
 }
 
+/// NormalMode::TriangleAverage for one isovalue's block, after its points
+/// and triangles are written: blk.normals / blk.normalsFloat (one of them
+/// non-null) = the normalized sum of the unit normals of the block's nTri
+/// triangles around each of its nV vertices (vtkContour3DLinearGrid's
+/// normals), summed in triangle order. MarchingTetrahedraNormals.cpp.
+void triangleAverageNormals(const IsosurfaceBlock& blk, Id nTri, Id nV);
+
 /// Adds the counters of one chunk to the totals (both extraction paths).
 inline void addStats(MarchingTetrahedraStats& s, const MarchingTetrahedraStats& t)
 {

@@ -60,9 +60,21 @@
 // x = (1-t) x_a + t x_b, t = (q - f_a) / (f_b - f_a); a grey point has
 // a = b = p, t = 0. These records are output so any point data can be
 // interpolated the same way (vtkPointData::InterpolateEdge takes the same t).
-// Normals: the vertex gradients (tetviz::vertexGradients, thesis 2.2.2)
-// interpolated with the same t along the edge, normalized (zero when the
-// interpolated gradient is zero).
+// Normals (MarchingTetrahedraOptions::normalMode):
+//  - VertexGradients (default): the vertex gradients (tetviz::vertexGradients,
+//    thesis 2.2.2) interpolated with the same t along the edge, normalized
+//    (zero when the interpolated gradient is zero). Smooth; needs the
+//    gradients of every point of every crossed edge (all the tets around
+//    them: a second pass over the mesh when not given);
+//  - TriangleAverage: what vtkContour3DLinearGrid (MergePoints,
+//    ComputeNormals) computes: the normalized sum of the UNIT normals
+//    (unweighted, not area-weighted) of the triangles sharing the vertex,
+//    each triangle normal (p2-p1) x (p0-p1) as vtkTriangle::ComputeNormal.
+//    Needs no gradient: O(triangles) after the triangles are assembled. A
+//    zero-area triangle contributes nothing; a vertex with only such
+//    triangles gets a zero normal. Accumulated in triangle order (identical
+//    for any thread count). Per isovalue (vertices are not shared between
+//    isovalues).
 //
 // Output order: isovalue by isovalue; inside one isovalue, triangles follow
 // the order of the processed cells (tet order in a full scan; the tree's
@@ -137,7 +149,7 @@ struct Isosurface
   std::vector<Id> triangles;              // 3 vertex ids per triangle
   std::vector<Id> triangleTet;            // source tet of each triangle
   std::vector<std::int32_t> triangleValue; // isovalue index of each triangle
-  std::vector<double> normals;            // 3 per vertex, unit (when gradients given)
+  std::vector<double> normals;            // 3 per vertex, unit (when asked, see NormalMode)
   std::vector<IsoVertexSource> sources;   // 1 per vertex (when computeSources)
   std::vector<std::int32_t> vertexValue;  // isovalue index of each vertex
   /// Triangles of isovalue j: [triangleOffsets[j], triangleOffsets[j+1]).
@@ -165,7 +177,7 @@ struct IsosurfaceBlock
   Id* offsets = nullptr;
   Id offsetBase = 0;
   IsoVertexSource* sources = nullptr; // optional, only written when computeSources
-  double* normals = nullptr;          // optional, 3 per vertex (needs gradients); or
+  double* normals = nullptr;          // optional, 3 per vertex (gradients or TriangleAverage); or
   float* normalsFloat = nullptr;
 };
 
@@ -178,8 +190,21 @@ public:
   virtual IsosurfaceBlock allocate(std::int32_t valueIndex, Id triangles, Id vertices) = 0;
 };
 
+/// How isosurface vertex normals are computed (see the file comment).
+enum class NormalMode
+{
+  VertexGradients, // default: interpolated solid-angle-weighted vertex gradients (thesis 2.2.2)
+  TriangleAverage  // VTK's (vtkContour3DLinearGrid): mean of the unit normals of the incident triangles
+};
+
 struct MarchingTetrahedraOptions
 {
+  /// VertexGradients: normals need setGradients (MarchingTetrahedra) or
+  /// DirectExtractOptions::normals. TriangleAverage: MarchingTetrahedra's
+  /// Isosurface versions always fill Isosurface::normals (no gradients
+  /// needed; given ones are ignored for normals), the sink versions whenever
+  /// the sink gives normal storage; extractDirect when options.normals.
+  NormalMode normalMode = NormalMode::VertexGradients;
   /// Use the FaceAdjacency (when given) for class-5 faces; off: thesis rule only.
   bool useAdjacency = true;
   /// Split class-2 quads along the shorter diagonal (off: always the same diagonal).
@@ -261,6 +286,10 @@ private:
   void extractOne(double q, std::int32_t j, std::size_t nValues, const Id* cells, Id count, bool complete,
     IsosurfaceSink& sink, MarchingTetrahedraStats& stats, const Monitor& m) const;
   void checkGradients() const;
+  bool wantsNormals() const
+  {
+    return this->Gradients != nullptr || this->Options.normalMode == NormalMode::TriangleAverage;
+  }
 
   MeshView Mesh;
   const EdgeTable& Edges;
@@ -313,9 +342,10 @@ private:
 struct DirectExtractOptions
 {
   MarchingTetrahedraOptions mt; // useAdjacency, shortestDiagonal, computeSources, grainSize
-  /// Vertex normals: from `gradients` when given (3 per point), else from the
-  /// gradients of the points the isosurface needs (tetviz::vertexGradients's
-  /// values, computed only there).
+  /// Vertex normals (mode: mt.normalMode). VertexGradients: from `gradients`
+  /// when given (3 per point), else from the gradients of the points the
+  /// isosurface needs (tetviz::vertexGradients's values, computed only
+  /// there). TriangleAverage: from the output triangles (no gradient).
   bool normals = false;
   const std::vector<double>* gradients = nullptr;
 };
