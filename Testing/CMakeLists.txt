@@ -13,7 +13,7 @@ if(TETVIZ_READERS_ONLY)
   set(tetviz_vtk_test_sources)
   foreach(_t Harness DatasetReader DatasetReaderLegacyScan DatasetReaderXMLCompressed Tetrahedralize
       TetrahedralizeCells TetrahedralizeKernelBridge TetrahedralizePoints
-      IntervalTreeContour IntervalTreeContourCases IntervalTreeContourExact TetraSplit)
+      IntervalTreeContour IntervalTreeContourCases IntervalTreeContourExact IntervalTreeContourNormals TetraSplit)
     list(APPEND tetviz_vtk_test_sources "${CMAKE_CURRENT_SOURCE_DIR}/Cxx/Test${_t}.cxx")
   endforeach()
 else()

@@ -27,6 +27,7 @@ struct ContourOptions
   std::string out;
   int tetsPerHex = 6;
   bool noNormals = false;
+  std::string normals = "vertex-gradients";
   bool thesisRuleOnly = false;
 };
 
@@ -70,6 +71,8 @@ void runContour(const ContourOptions& given)
   for (size_t i = 0; i < o.values.size(); ++i)
     c->SetValue(static_cast<int>(i), o.values[i]);
   c->SetComputeNormals(!o.noNormals);
+  c->SetNormalMode(o.normals == "triangle-average" ? tvIntervalTreeContour::TRIANGLE_AVERAGE
+                                                   : tvIntervalTreeContour::VERTEX_GRADIENTS);
   c->SetUseAdjacency(!o.thesisRuleOnly);
   tvcli::run(c, "contour");
   vtkPolyData* pd = c->GetOutput();
@@ -91,6 +94,7 @@ void runContour(const ContourOptions& given)
   for (size_t i = 0; i < o.values.size(); ++i)
     vals.push_back({ { "value", o.values[i] }, { "triangles", perValue[i] } });
   j["values"] = vals;
+  j["normals"] = o.noNormals ? "none" : o.normals;
   j["active_cells"] = c->GetLastNumberOfActiveCells();
   // The first isovalues of a mesh come from a direct scan (nothing built);
   // the search structures are built once more values are asked for.
@@ -138,7 +142,12 @@ void setupContour(CLI::App& app)
   app.add_option("--range", o->range, "MIN MAX N: N evenly spaced isovalues from MIN to MAX (a sweep)")->expected(3);
   app.add_option("-o,--output", o->out, "output surface (.vtp or .vtk)");
   app.add_option("--tets-per-hex", o->tetsPerHex, "5 or 6 tetrahedra per hexahedron")->check(CLI::IsMember({ 5, 6 }));
-  app.add_flag("--no-normals", o->noNormals, "skip the solid-angle-weighted gradient normals");
+  app.add_flag("--no-normals", o->noNormals, "skip the point normals");
+  app.add_option("--normals", o->normals,
+       "vertex-gradients (default: interpolated solid-angle-weighted vertex gradients, smooth) or "
+       "triangle-average (VTK's vtkContour3DLinearGrid normals: mean of the incident triangles' unit normals, "
+       "cheaper)")
+    ->check(CLI::IsMember({ "vertex-gradients", "triangle-average" }));
   app.add_flag("--thesis-rule-only", o->thesisRuleOnly,
     "decide facets on mesh faces by the class-5 rule alone (no face adjacency)");
   app.callback([o]() { runContour(*o); });

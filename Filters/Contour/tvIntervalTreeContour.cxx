@@ -93,6 +93,7 @@ void tvIntervalTreeContour::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   this->ContourValues->PrintSelf(os, indent.GetNextIndent());
   os << indent << "ComputeNormals: " << this->ComputeNormals << "\n";
+  os << indent << "NormalMode: " << this->GetNormalModeAsString() << "\n";
   os << indent << "InterpolateAttributes: " << this->InterpolateAttributes << "\n";
   os << indent << "UseIntervalTree: " << this->UseIntervalTree << "\n";
   os << indent << "UseAdjacency: " << this->UseAdjacency << "\n";
@@ -416,6 +417,8 @@ int tvIntervalTreeContour::RequestData(
       o.mt.useAdjacency = this->UseAdjacency;
       o.mt.computeSources = this->InterpolateAttributes;
       o.mt.shortestDiagonal = this->ShortestDiagonal;
+      o.mt.normalMode = this->NormalMode == TRIANGLE_AVERAGE ? tetviz::NormalMode::TriangleAverage
+                                                             : tetviz::NormalMode::VertexGradients;
       o.normals = this->ComputeNormals;
       o.gradients = c->HaveGradients ? &c->Gradients : nullptr;
       stats = tetviz::extractDirect(mesh, values, sink, o, monitor);
@@ -437,7 +440,8 @@ int tvIntervalTreeContour::RequestData(
       c->Adjacency = tetviz::buildFaceAdjacency(mesh.tets, mesh.numberOfPoints(), monitor);
       c->HaveAdjacency = true;
     }
-    if (this->ComputeNormals && !c->HaveGradients)
+    const bool triangleAverage = this->NormalMode == TRIANGLE_AVERAGE;
+    if (this->ComputeNormals && !triangleAverage && !c->HaveGradients)
     {
       c->Gradients = tetviz::vertexGradients(mesh, {}, monitor);
       c->HaveGradients = true;
@@ -472,8 +476,9 @@ int tvIntervalTreeContour::RequestData(
       c->ExtractorAdjacency = this->UseAdjacency;
     }
     tetviz::MarchingTetrahedra& mt = *c->Extractor;
-    mt.setGradients(this->ComputeNormals ? &c->Gradients : nullptr);
+    mt.setGradients(this->ComputeNormals && !triangleAverage ? &c->Gradients : nullptr);
     tetviz::MarchingTetrahedraOptions o = mt.options();
+    o.normalMode = triangleAverage ? tetviz::NormalMode::TriangleAverage : tetviz::NormalMode::VertexGradients;
     o.computeSources = this->InterpolateAttributes;
     o.shortestDiagonal = this->ShortestDiagonal;
     mt.setOptions(o);
@@ -557,4 +562,9 @@ int tvIntervalTreeContour::RequestData(
     output->GetPointData()->SetNormals(normals);
   }
   return 1;
+}
+
+const char* tvIntervalTreeContour::GetNormalModeAsString() const
+{
+  return this->NormalMode == TRIANGLE_AVERAGE ? "TriangleAverage" : "VertexGradients";
 }

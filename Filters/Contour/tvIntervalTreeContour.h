@@ -12,9 +12,10 @@
  * orientation (normals along the field gradient), isosurface vertices shared
  * through global edge ids.
  *
- * Output (vtkPolyData): triangles; point normals "Normals" interpolated from
- * the solid-angle-weighted vertex gradients (thesis 2.2.2) when ComputeNormals
- * is on; every input point array interpolated when InterpolateAttributes is
+ * Output (vtkPolyData): triangles; point normals "Normals" when ComputeNormals
+ * is on: interpolated from the solid-angle-weighted vertex gradients (thesis
+ * 2.2.2, default) or, NormalMode TRIANGLE_AVERAGE, vtkContour3DLinearGrid's
+ * average of the incident triangles' unit normals; every input point array interpolated when InterpolateAttributes is
  * on; cell arrays "tvSourceCell" (the tetrahedron each triangle came from,
  * thesis 2.2.3 needs it to draw transparent isosurfaces in depth order) and
  * "tvContourIndex" (which contour value). Output points have the input
@@ -67,10 +68,33 @@ public:
   ///@}
 
   ///@{
-  /// Point normals from the solid-angle-weighted vertex gradients. Default on.
+  /// Point normals "Normals" (how: NormalMode). Default on.
   vtkSetMacro(ComputeNormals, bool);
   vtkGetMacro(ComputeNormals, bool);
   vtkBooleanMacro(ComputeNormals, bool);
+  ///@}
+
+  ///@{
+  /// How the point normals are computed (with ComputeNormals on):
+  /// VERTEX_GRADIENTS (default): the solid-angle-weighted vertex gradients
+  /// (thesis 2.2.2) interpolated along the crossed edge: smooth, but needs
+  /// the gradients of every point of every crossed edge (the first request
+  /// computes them from all the tets around those points; later ones reuse
+  /// the gradients of the whole mesh, built with the search structures).
+  /// TRIANGLE_AVERAGE: what vtkContour3DLinearGrid (MergePointsOn,
+  /// ComputeNormalsOn) computes: the normalized mean of the unit normals of
+  /// the triangles sharing the point (unweighted). No gradient:
+  /// O(triangles), after the triangles. Facets flat-shade more visibly.
+  enum NormalModes
+  {
+    VERTEX_GRADIENTS = 0,
+    TRIANGLE_AVERAGE = 1
+  };
+  vtkSetClampMacro(NormalMode, int, VERTEX_GRADIENTS, TRIANGLE_AVERAGE);
+  vtkGetMacro(NormalMode, int);
+  void SetNormalModeToVertexGradients() { this->SetNormalMode(VERTEX_GRADIENTS); }
+  void SetNormalModeToTriangleAverage() { this->SetNormalMode(TRIANGLE_AVERAGE); }
+  const char* GetNormalModeAsString() const;
   ///@}
 
   ///@{
@@ -171,6 +195,7 @@ protected:
 
   vtkContourValues* ContourValues;
   bool ComputeNormals = true;
+  int NormalMode = VERTEX_GRADIENTS;
   bool InterpolateAttributes = true;
   bool UseIntervalTree = true;
   bool UseAdjacency = true;

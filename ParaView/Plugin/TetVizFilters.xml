@@ -128,7 +128,17 @@
       </DoubleVectorProperty>
       <IntVectorProperty name="ComputeNormals" command="SetComputeNormals" number_of_elements="1" default_values="1">
         <BooleanDomain name="bool"/>
-        <Documentation>Point normals from the solid-angle-weighted vertex gradients (thesis 2.2.2).</Documentation>
+        <Documentation>Point normals (how: Normal Mode).</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="NormalMode" command="SetNormalMode" number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Vertex Gradients"/>
+          <Entry value="1" text="Triangle Average"/>
+        </EnumerationDomain>
+        <Documentation>Vertex Gradients: the solid-angle-weighted vertex gradients interpolated along the edge
+          (thesis 2.2.2; smooth). Triangle Average: VTK's Contour3DLinearGrid normals, the mean of the unit
+          normals of the triangles around each point (no gradients; cheaper on a first request).</Documentation>
+        <Hints><PropertyWidgetDecorator type="GenericDecorator" mode="visibility" property="ComputeNormals" value="1"/></Hints>
       </IntVectorProperty>
       <IntVectorProperty name="InterpolateAttributes" command="SetInterpolateAttributes" number_of_elements="1" default_values="1">
         <BooleanDomain name="bool"/>

@@ -128,6 +128,16 @@ def main():
             check(j["values"][1]["triangles"] < j["values"][0]["triangles"], "nested surfaces")
             code, _, err = run("contour", src, "-o", out)
             check(code == 2, f"contour without --value: exit {code}")
+            # --normals triangle-average (issue 18): VTK's normals, the same surface
+            check(j["normals"] == "vertex-gradients", str(j.get("normals")))
+            code, o2, err = run("--json", "contour", src, "--value", "0.3", "--value", "0.6",
+                                "--normals", "triangle-average")
+            check(code == 0, f"contour --normals triangle-average exited {code}: {err}")
+            j2 = json.loads(o2)
+            check(j2["normals"] == "triangle-average", str(j2.get("normals")))
+            check(j2["triangles"] == j["triangles"] and j2["points"] == j["points"], "same surface in both modes")
+            code, _, err = run("contour", src, "--value", "0.3", "--normals", "flat")
+            check(code == 2, f"bad --normals: exit {code}")
     elif CASE == "contour-bluntfin":
         f = need("bluntfinxyz.bin")
         code, o, err = run("--json", "contour", f, "--value", "0.5371", "--value", "4.8722")

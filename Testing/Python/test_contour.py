@@ -38,6 +38,31 @@ class ContourTest(unittest.TestCase):
             np.testing.assert_allclose(s, q, rtol=0, atol=1e-6)
         self.assertEqual(c.GetNumberOfTreeBuilds(), 1)
 
+    def test_normal_mode_triangle_average(self):
+        """NormalMode TRIANGLE_AVERAGE through the wrapping: unit normals, the
+        brute-force mean of the incident triangles' unit normals."""
+        g = mesh()
+        lo, hi = g.GetPointData().GetScalars().GetRange()
+        c = tetviz.tvIntervalTreeContour()
+        self.assertEqual(c.GetNormalMode(), tetviz.tvIntervalTreeContour.VERTEX_GRADIENTS)
+        c.SetNormalModeToTriangleAverage()
+        self.assertEqual(c.GetNormalModeAsString(), "TriangleAverage")
+        c.SetInputData(g)
+        c.SetValue(0, lo + 0.4 * (hi - lo) + 1e-7)
+        c.Update()
+        out = c.GetOutput()
+        x = vtk_to_numpy(out.GetPoints().GetData()).astype(np.float64)
+        n = vtk_to_numpy(out.GetPointData().GetNormals()).astype(np.float64)
+        conn = vtk_to_numpy(out.GetPolys().GetConnectivityArray()).reshape(-1, 3)
+        tn = np.cross(x[conn[:, 1]] - x[conn[:, 0]], x[conn[:, 2]] - x[conn[:, 0]])
+        tn /= np.linalg.norm(tn, axis=1)[:, None]
+        acc = np.zeros_like(x)
+        for k in range(3):
+            np.add.at(acc, conn[:, k], tn)
+        acc /= np.linalg.norm(acc, axis=1)[:, None]
+        np.testing.assert_allclose(np.linalg.norm(n, axis=1), 1.0, atol=1e-6)
+        np.testing.assert_allclose(n, acc, atol=1e-5)  # float normals and points
+
     def test_tree_in_vtk_filter(self):
         g = mesh()
         tree = tetviz.tvIntervalTree()

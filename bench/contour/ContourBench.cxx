@@ -248,7 +248,8 @@ int main(int argc, char** argv)
   int profileFirst = 0;
   app.add_option("--profile-first", profileFirst,
     "run only the first isosurface of a fresh filter (40% of the range) this many times, the mesh marked modified "
-    "before each (for a profiler); --profile-side tetviz, tetviz-normals, merged (VTK MergePointsOn) or merged-normals");
+    "before each (for a profiler); --profile-side tetviz, tetviz-normals (vertex gradients), tetviz-normals-triangle "
+    "(NormalMode TRIANGLE_AVERAGE, VTK's normals), merged (VTK MergePointsOn) or merged-normals");
   app.add_option("--profile", profile,
     "run only tvIntervalTreeContour over the sweep this many times (for a profiler), print its total time");
   int threads = 0;
@@ -341,7 +342,9 @@ int main(int argc, char** argv)
         else
         {
           vtkNew<tvIntervalTreeContour> c;
-          c->SetComputeNormals(profileSide == "tetviz-normals");
+          c->SetComputeNormals(profileSide == "tetviz-normals" || profileSide == "tetviz-normals-triangle");
+          c->SetNormalMode(profileSide == "tetviz-normals-triangle" ? tvIntervalTreeContour::TRIANGLE_AVERAGE
+                                                                    : tvIntervalTreeContour::VERTEX_GRADIENTS);
           c->InterpolateAttributesOff();
           c->SetValue(0, q);
           f = c.GetPointer();
@@ -427,11 +430,12 @@ int main(int argc, char** argv)
       }
       return best;
     };
-    auto makeOurs = [&](int lazy, bool normals) {
+    auto makeOurs = [&](int lazy, bool normals, int mode = tvIntervalTreeContour::VERTEX_GRADIENTS) {
       return [=](vtkUnstructuredGrid* fresh) -> vtkAlgorithm* {
         tvIntervalTreeContour* f = tvIntervalTreeContour::New();
         f->SetInputData(fresh);
         f->SetComputeNormals(normals);
+        f->SetNormalMode(mode);
         f->InterpolateAttributesOff();
         f->SetLazyBuildIsovalues(lazy);
         f->SetValue(0, q0);
@@ -462,6 +466,7 @@ int main(int argc, char** argv)
     };
     const FirstResult fDirect = firstIso(makeOurs(-1, false)); // the default (automatic) lazy build
     const FirstResult fDirectN = firstIso(makeOurs(-1, true));
+    const FirstResult fDirectNT = firstIso(makeOurs(-1, true, tvIntervalTreeContour::TRIANGLE_AVERAGE));
     const FirstResult fBuild = firstIso(makeOurs(0, false));
     const FirstResult fVtkMerged = firstIso(makeVtk(true, 0));
     const FirstResult fVtkMergedN = firstIso(makeVtk(true, 0, true));
@@ -500,7 +505,7 @@ int main(int argc, char** argv)
     const FirstResult stepOurs = timeStep(makeOurs(-1, false));
     const FirstResult stepVtk = timeStep(makeVtk(true, 0));
     const double firstOurs = fBuild.ms, firstScan = fVtkScan.ms, firstSpan = fVtkSpan.ms, firstVtkTree = fVtkTvIT.ms;
-    if (fDirect.tris != fBuild.tris || fDirectN.tris != fBuild.tris)
+    if (fDirect.tris != fBuild.tris || fDirectN.tris != fBuild.tris || fDirectNT.tris != fBuild.tris)
     {
       std::printf("FAILED: first isosurface: direct %lld triangles, with the build %lld\n",
         static_cast<long long>(fDirect.tris), static_cast<long long>(fBuild.tris));
@@ -575,10 +580,12 @@ int main(int argc, char** argv)
                 "  VTK merged (MergePointsOn) %.2f, VTK fast path (unmerged) %.2f, VTK+SpanSpace %.2f, "
                 "VTK+SpanSpace merged %.2f, VTK+tvIntervalTree %.2f\n"
                 "  TetViz direct / VTK merged %.2f, / VTK fast %.2f; with normals (TetViz: solid-angle-weighted vertex "
-                "gradients; VTK: averaged triangle normals) %.2f against VTK merged %.2f, ratio %.2f\n",
+                "gradients; VTK: averaged triangle normals) %.2f against VTK merged %.2f, ratio %.2f\n"
+                "  TetViz direct with VTK's normals (NormalMode TRIANGLE_AVERAGE) %.2f against VTK merged with "
+                "normals %.2f, ratio %.2f\n",
       q0, static_cast<long long>(fDirect.tris), fDirect.ms, fDirectN.ms, fBuild.ms, fVtkMerged.ms, fVtkScan.ms,
       fVtkSpan.ms, fVtkSpanMerged.ms, fVtkTvIT.ms, fDirect.ms / fVtkMerged.ms, fDirect.ms / fVtkScan.ms, fDirectN.ms,
-      fVtkMergedN.ms, fDirectN.ms / fVtkMergedN.ms);
+      fVtkMergedN.ms, fDirectN.ms / fVtkMergedN.ms, fDirectNT.ms, fVtkMergedN.ms, fDirectNT.ms / fVtkMergedN.ms);
     std::printf("a new field on a known mesh (a time step, the filter kept; best of 3): TetViz direct %.2f ms "
                 "(%lld triangles), VTK merged %.2f ms (%lld triangles), TetViz / VTK merged %.2f\n",
       stepOurs.ms, static_cast<long long>(stepOurs.tris), stepVtk.ms, static_cast<long long>(stepVtk.tris),
@@ -589,7 +596,8 @@ int main(int argc, char** argv)
       { "intervals", it->GetNumberOfIntervals() }, { "build_ms", itBuild }, { "heap_mib", itMiB } };
     dj["span_space"] = { { "build_ms", ssBuild }, { "heap_mib", ssMiB } };
     dj["first_isosurface_ms"] = { { "isovalue", q0 }, { "triangles", fDirect.tris }, { "tetviz_direct", fDirect.ms },
-      { "tetviz_direct_normals", fDirectN.ms }, { "tetviz_build_all", fBuild.ms },
+      { "tetviz_direct_normals", fDirectN.ms }, { "tetviz_direct_normals_triangle", fDirectNT.ms },
+      { "tetviz_build_all", fBuild.ms },
       { "vtk_merged", fVtkMerged.ms }, { "vtk_merged_normals", fVtkMergedN.ms }, { "vtk_scan", firstScan }, { "vtk_spanspace", firstSpan },
       { "vtk_spanspace_merged", fVtkSpanMerged.ms }, { "vtk_tvintervaltree", firstVtkTree } };
     dj["new_field_ms"] = { { "tetviz_direct", stepOurs.ms }, { "vtk_merged", stepVtk.ms },

@@ -10,9 +10,13 @@
 // Cost O(triangles + vertices): the triangle normals in parallel over fixed
 // ranges, the accumulation serially in triangle order (so the result is
 // bitwise the same for any thread count), the normalization in parallel.
+// Scratch: 24 bytes per triangle (+ 24 per vertex for float output), kept by
+// the calling thread between calls up to 64 MiB each.
 #include "MarchingTetrahedraInternal.h"
 
+#include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <vector>
 
 namespace tetviz
@@ -107,6 +111,16 @@ void triangleAverageNormals(const IsosurfaceBlock& blk, Id nTri, Id nV)
       }
     }
   });
+  // The buffers are the calling thread's scratch (fresh pages are dear);
+  // large ones are not kept.
+  constexpr std::size_t kKeepBytes = std::size_t(64) << 20;
+  for (std::vector<double>* b : { &triN, &acc })
+  {
+    if (b->capacity() * sizeof(double) > kKeepBytes)
+    {
+      std::vector<double>().swap(*b);
+    }
+  }
 }
 
 } // namespace mtdetail
