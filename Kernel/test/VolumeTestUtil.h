@@ -4,6 +4,7 @@
 #pragma once
 
 #include "tetviz/mesh/Adjacency.h"
+#include "tetviz/mesh/Delaunay.h"
 #include "tetviz/render/Camera.h"
 #include "tetviz/mesh/Geometry.h"
 #include "tetviz/mesh/GridSplit.h"
@@ -11,6 +12,7 @@
 
 #include <functional>
 #include <queue>
+#include <random>
 #include <stdexcept>
 #include <vector>
 
@@ -110,6 +112,18 @@ inline std::vector<Id> mpvoOrder(const MeshView& mesh, const Camera& cam)
 }
 
 /// Ray of pixel centre (i, j).
+/// Delaunay tets of n random points in the unit cube (fixed seed).
+inline TetMesh delaunayMesh(int n, unsigned seed)
+{
+  TetMesh m;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  for (int i = 0; i < n; ++i)
+    m.addPoint(U(rng), U(rng), U(rng));
+  m.tets = delaunay3D(m.view().points).tets;
+  return m;
+}
+
 inline void pixelRay(const PixelRays& r, int i, int j, Vec3& o, Vec3& d) { r.ray(i + 0.5, j + 0.5, o, d); }
 
 } // namespace tvtest

@@ -119,6 +119,19 @@ std::string binaryCellsAs(std::string s, const std::string& type, int bytes)
   return s;
 }
 
+/// `pd` written by VTK's own legacy writer to `path`, ASCII or binary.
+bool writtenByVTK(vtkPolyData* pd, const std::string& path, bool binary)
+{
+  vtkNew<vtkPolyDataWriter> w;
+  w->SetInputData(pd);
+  w->SetFileName(path.c_str());
+  if (binary)
+    w->SetFileTypeToBinary();
+  else
+    w->SetFileTypeToASCII();
+  return w->Write() == 1;
+}
+
 void expectRefused(const std::string& name, const std::string& bytes, const std::string& fragment)
 {
   SCOPED_TRACE(name);
@@ -247,14 +260,7 @@ TEST(DatasetReaderLegacyScan, StringFieldArraysVTKWrote)
   {
     SCOPED_TRACE(binary ? "binary" : "ascii");
     const std::string path = tvtest::outputDir() + "/strings-" + (binary ? "bin" : "ascii") + ".vtk";
-    vtkNew<vtkPolyDataWriter> w;
-    w->SetInputData(pd);
-    w->SetFileName(path.c_str());
-    if (binary)
-      w->SetFileTypeToBinary();
-    else
-      w->SetFileTypeToASCII();
-    ASSERT_EQ(w->Write(), 1);
+    ASSERT_TRUE(writtenByVTK(pd, path, binary));
     const std::string file = slurp(path);
     vtkNew<tvDatasetReader> reader;
     vtkNew<tvtest::Messages> m;
@@ -304,14 +310,7 @@ TEST(DatasetReaderLegacyScan, InformationKeysVTKWrote)
   {
     SCOPED_TRACE(binary ? "binary" : "ascii");
     const std::string path = tvtest::outputDir() + "/info-" + (binary ? "bin" : "ascii") + ".vtk";
-    vtkNew<vtkPolyDataWriter> w;
-    w->SetInputData(pd);
-    w->SetFileName(path.c_str());
-    if (binary)
-      w->SetFileTypeToBinary();
-    else
-      w->SetFileTypeToASCII();
-    ASSERT_EQ(w->Write(), 1);
+    ASSERT_TRUE(writtenByVTK(pd, path, binary));
     const std::string file = slurp(path);
     ASSERT_NE(file.find("NAME GUI_HIDE LOCATION vtkAbstractArray\nDATA 1\n"), std::string::npos);
     vtkNew<tvDatasetReader> reader;

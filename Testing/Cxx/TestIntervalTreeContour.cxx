@@ -22,20 +22,6 @@ using namespace tvtest::contour;
 
 namespace
 {
-/// Double scalars named "s" as the active scalars (vtkContour3DLinearGrid
-/// handles only int, unsigned int, float and double).
-void makeDoubleScalars(vtkUnstructuredGrid* g)
-{
-  vtkDataArray* in = g->GetPointData()->GetScalars();
-  vtkNew<vtkDoubleArray> s;
-  s->SetName("s");
-  s->SetNumberOfTuples(in->GetNumberOfTuples());
-  for (vtkIdType i = 0; i < in->GetNumberOfTuples(); ++i)
-    s->SetValue(i, in->GetComponent(i, 0));
-  g->GetPointData()->AddArray(s);
-  g->GetPointData()->SetActiveScalars("s");
-}
-
 vtkSmartPointer<vtkPolyData> vtkContour(vtkUnstructuredGrid* g, double v, vtkScalarTree* tree = nullptr)
 {
   vtkNew<vtkContour3DLinearGrid> c;

@@ -37,18 +37,6 @@ using namespace tvtest::contour;
 
 namespace
 {
-void makeDoubleScalars(vtkUnstructuredGrid* g)
-{
-  vtkDataArray* in = g->GetPointData()->GetScalars();
-  vtkNew<vtkDoubleArray> s;
-  s->SetName("s");
-  s->SetNumberOfTuples(in->GetNumberOfTuples());
-  for (vtkIdType i = 0; i < in->GetNumberOfTuples(); ++i)
-    s->SetValue(i, in->GetComponent(i, 0));
-  g->GetPointData()->AddArray(s);
-  g->GetPointData()->SetActiveScalars("s");
-}
-
 vtkSmartPointer<vtkPolyData> vtkNormalsContour(vtkUnstructuredGrid* g, double q)
 {
   vtkNew<vtkContour3DLinearGrid> c;

@@ -10,6 +10,7 @@
 #include <vtkCellArray.h>
 #include <vtkCellArrayIterator.h>
 #include <vtkDataArray.h>
+#include <vtkDoubleArray.h>
 #include <vtkImageData.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
@@ -30,6 +31,20 @@ namespace tvtest
 {
 namespace contour
 {
+/// Double scalars named "s" as the active scalars (vtkContour3DLinearGrid
+/// handles only int, unsigned int, float and double).
+inline void makeDoubleScalars(vtkUnstructuredGrid* g)
+{
+  vtkDataArray* in = g->GetPointData()->GetScalars();
+  vtkNew<vtkDoubleArray> s;
+  s->SetName("s");
+  s->SetNumberOfTuples(in->GetNumberOfTuples());
+  for (vtkIdType i = 0; i < in->GetNumberOfTuples(); ++i)
+    s->SetValue(i, in->GetComponent(i, 0));
+  g->GetPointData()->AddArray(s);
+  g->GetPointData()->SetActiveScalars("s");
+}
+
 struct Mesh
 {
   std::string name;

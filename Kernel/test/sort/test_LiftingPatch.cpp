@@ -9,6 +9,8 @@
 #include "tetviz/mesh/Geometry.h"
 #include "tetviz/sort/PowerLifting.h"
 
+#include "VolumeTestUtil.h"
+
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Regular_triangulation_3.h>
 
@@ -21,6 +23,7 @@
 #include <random>
 
 using namespace tetviz;
+using tvtest::delaunayMesh;
 
 namespace
 {
@@ -57,18 +60,6 @@ void addCyclicBipyramid(TetMesh& m, double shrink, double rotation, double dx)
         std::swap(q[1], q[2]);
       m.addTet(q[0], q[1], q[2], q[3]);
     }
-}
-
-/// Delaunay tets of n random points in the unit cube.
-TetMesh delaunayMesh(int n, unsigned seed)
-{
-  TetMesh m;
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> U(0.0, 1.0);
-  for (int i = 0; i < n; ++i)
-    m.addPoint(U(rng), U(rng), U(rng));
-  m.tets = delaunay3D(m.view().points).tets;
-  return m;
 }
 
 /// The regular triangulation (CGAL) of n random points in the unit cube with

@@ -16,6 +16,7 @@
 #include <random>
 
 using namespace tetviz;
+using tvtest::delaunayMesh;
 
 namespace
 {
@@ -27,17 +28,6 @@ TetMesh kuhnGrid(int n, HexSplit split = HexSplit::Six)
       for (int i = 0; i <= n; ++i)
         m.addPoint(i, j, k);
   m.tets = splitStructuredGrid({ n + 1, n + 1, n + 1 }, split);
-  return m;
-}
-
-TetMesh delaunayMesh(int n, unsigned seed)
-{
-  TetMesh m;
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> U(0.0, 1.0);
-  for (int i = 0; i < n; ++i)
-    m.addPoint(U(rng), U(rng), U(rng));
-  m.tets = delaunay3D(m.view().points).tets;
   return m;
 }
 
