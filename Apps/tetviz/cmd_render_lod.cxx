@@ -3,7 +3,8 @@
 // frames (the camera turns 360/N degrees a frame), each the finest level of
 // the model that tvMultiresLevelOfDetail expects to render within the budget
 // (the cost of tets and pixel fragments calibrated from the frames rendered
-// so far, with a safety factor: tetviz::FrameBudget), then the
+// so far, with a safety factor: tetviz::FrameBudget; each candidate level's
+// fragments estimated in the next frame's view before it is chosen), then the
 // still frame at full resolution (--lod-still-error, default 0) from the view
 // of frame 0 (where the turntable stops), written to -o. The frame times are measured with the steady clock around
 // RenderToImage; the extraction of each level is timed apart.
@@ -131,6 +132,8 @@ tvcli::json renderLod(const LodOptions& o, const LodRender& r, std::ostringstrea
   volume->SetMapper(mapper);
   volume->SetProperty(r.property);
   vtkNew<vtkCamera> camera;
+  lod->SetCamera(camera); // the next frame's view: the level's fragments are estimated in it
+  lod->SetViewSize(r.width, r.height);
   vtkNew<vtkImageData> image;
   vtkNew<vtkUnstructuredGrid> level; // the mapper's input: a copy, so a new level is a new mesh for its caches
   vtkMTimeType levelTime = 0;
@@ -151,7 +154,9 @@ tvcli::json renderLod(const LodOptions& o, const LodRender& r, std::ostringstrea
     const auto t0 = std::chrono::steady_clock::now();
     vtkUnstructuredGrid* selected = lod->SelectLevel(isMoving);
     const double extractSeconds = since(t0);
-    const double predicted = lod->GetPredictedSeconds(lod->GetLastNumberOfTets()); // before this frame calibrates
+    // before this frame calibrates: from the view's estimate when the calibration uses it
+    const double predicted = lod->GetLastPredictedSeconds() > 0 ? lod->GetLastPredictedSeconds()
+                                                                 : lod->GetPredictedSeconds(lod->GetLastNumberOfTets());
     if (!selected)
       throw tvcli::Failure{ "level-of-detail extraction failed (see the message above)", 4 };
     if (selected->GetMTime() != levelTime)
@@ -177,6 +182,8 @@ tvcli::json renderLod(const LodOptions& o, const LodRender& r, std::ostringstrea
     f["seconds_per_tet"] = lod->GetSecondsPerTet();
     f["fragments"] = mapper->GetLastNumberOfFragments();
     f["predicted_seconds"] = predicted;
+    f["estimated_fragments"] = lod->GetLastEstimatedFragments();
+    f["extractions"] = lod->GetLastNumberOfExtractions();
     frames.push_back(f);
     if (isMoving)
     {

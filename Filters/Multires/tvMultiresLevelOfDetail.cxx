@@ -2,7 +2,12 @@
 
 #include "tvMultiresExtract.h"
 
+#include "tetviz/multires/FragmentEstimate.h"
 #include "tetviz/multires/FrameBudget.h"
+#include "tvKernelBridgeInternal.h"
+
+#include <vtkCamera.h>
+#include <vtkMatrix4x4.h>
 
 #include <vtkDataSet.h>
 #include <vtkObjectFactory.h>
@@ -10,6 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 struct tvMultiresLevelOfDetail::Internal
 {
@@ -21,6 +27,9 @@ struct tvMultiresLevelOfDetail::Internal
   vtkIdType coarsest = -1;
   vtkDataObject* coarsestModel = nullptr;
   vtkMTimeType coarsestTime = 0;
+  vtkSmartPointer<vtkCamera> camera;
+  std::vector<double> pointBuffer;
+  std::vector<tetviz::Id> tetBuffer;
 };
 
 vtkStandardNewMacro(tvMultiresLevelOfDetail);
@@ -46,6 +55,53 @@ tvMultiresExtract* tvMultiresLevelOfDetail::GetExtract()
 {
   return this->State->extract;
 }
+
+void tvMultiresLevelOfDetail::SetCamera(vtkCamera* camera)
+{
+  if (this->State->camera.Get() != camera)
+  {
+    this->State->camera = camera;
+    this->Modified();
+  }
+}
+
+vtkCamera* tvMultiresLevelOfDetail::GetCamera()
+{
+  return this->State->camera;
+}
+
+double tvMultiresLevelOfDetail::GetFragmentRatio() const
+{
+  return this->State->budget ? this->State->budget->fragmentRatio() : 1.0;
+}
+
+namespace
+{
+/// The fragments of `level` in the camera's view (tetviz::estimateFragments);
+/// -1 when the level is not all tets or the view has no pixels.
+double estimateLevelFragments(vtkUnstructuredGrid* level, vtkCamera* camera, const int size[2],
+  std::vector<double>& pointBuffer, std::vector<tetviz::Id>& tetBuffer)
+{
+  if (!level || !camera || size[0] <= 0 || size[1] <= 0)
+    return -1.0;
+  tetviz::PointsView points;
+  tetviz::TetsView tets;
+  std::vector<vtkIdType> nonTets;
+  tvKernelBridge::viewPoints(level->GetPoints(), points, pointBuffer);
+  tvKernelBridge::viewTets(level, tets, tetBuffer, &nonTets);
+  if (!nonTets.empty())
+    return -1.0;
+  tetviz::ViewProjection view;
+  view.width = size[0];
+  view.height = size[1];
+  vtkMatrix4x4* m =
+    camera->GetCompositeProjectionTransformMatrix(static_cast<double>(size[0]) / size[1], -1.0, 1.0);
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c)
+      view.matrix[4 * r + c] = m->GetElement(r, c);
+  return tetviz::estimateFragments(points, tets, view);
+}
+} // namespace
 
 void tvMultiresLevelOfDetail::ResetCalibration()
 {
@@ -128,15 +184,63 @@ vtkUnstructuredGrid* tvMultiresLevelOfDetail::SelectLevel(bool moving)
       return nullptr;
     }
   }
-  const vtkIdType n = moving ? static_cast<vtkIdType>(s.budget->tetsForMovingFrame()) : 0;
-  s.extract->SetError(this->StillError);
-  s.extract->SetMaximumNumberOfTets(n);
-  s.extract->Update();
-  vtkUnstructuredGrid* level = s.extract->GetOutput();
+  vtkIdType n = moving ? static_cast<vtkIdType>(s.budget->tetsForMovingFrame()) : 0;
+  auto extractLevel = [&](vtkIdType count) {
+    s.extract->SetError(this->StillError);
+    s.extract->SetMaximumNumberOfTets(count);
+    s.extract->Update();
+    return s.extract->GetOutput();
+  };
+  vtkUnstructuredGrid* level = extractLevel(n);
+  int extractions = 1;
+  double estimate = -1.0;
+  try
+  {
+    estimate = estimateLevelFragments(level, s.camera, this->ViewSize, s.pointBuffer, s.tetBuffer);
+    // The view of the next frame: ask again with the candidate's estimate,
+    // and extract again when another count fits (3 tries, then back to the
+    // largest count that fitted).
+    const double target = o.margin * o.budgetSeconds;
+    vtkIdType fitting = -1; // the largest count asked for whose level was predicted within the budget
+    while (moving && estimate >= 0 && s.budget->usesEstimates() && level)
+    {
+      const vtkIdType got = level->GetNumberOfCells();
+      const bool fits = s.budget->predictedSeconds(got, estimate) <= target;
+      if (fits)
+        fitting = std::max(fitting, n);
+      const vtkIdType next = static_cast<vtkIdType>(s.budget->tetsForMovingFrame(got, estimate));
+      // done: the level fits and no count 10 % larger does, or no other count
+      const bool settled = fits ? next <= n + n / 10 : next >= n;
+      if (settled || extractions == 3)
+      {
+        if (!fits && fitting >= 0 && fitting != n)
+        {
+          n = fitting; // the last one predicted over the budget: go back to one that fits
+          level = extractLevel(n);
+          ++extractions;
+          estimate = estimateLevelFragments(level, s.camera, this->ViewSize, s.pointBuffer, s.tetBuffer);
+        }
+        break;
+      }
+      n = next;
+      level = extractLevel(n);
+      ++extractions;
+      estimate = estimateLevelFragments(level, s.camera, this->ViewSize, s.pointBuffer, s.tetBuffer);
+    }
+  }
+  catch (const tetviz::Error& e)
+  {
+    vtkErrorMacro("tvMultiresLevelOfDetail: " << e.what());
+    return nullptr;
+  }
   this->LastMoving = moving;
   this->LastMaximumNumberOfTets = n;
   this->LastNumberOfTets = level ? level->GetNumberOfCells() : 0;
   this->LastError = 100.0 * s.extract->GetLevelError();
+  this->LastEstimatedFragments = estimate;
+  this->LastPredictedSeconds =
+    estimate >= 0 && s.budget->usesEstimates() ? s.budget->predictedSeconds(this->LastNumberOfTets, estimate) : 0.0;
+  this->LastNumberOfExtractions = extractions;
   vtkDataSet* model = vtkDataSet::SafeDownCast(s.extract->GetInput());
   if (!level || (level->GetNumberOfCells() == 0 && model && model->GetNumberOfCells() > 0))
     return nullptr; // the extractor reported its error
@@ -151,7 +255,8 @@ void tvMultiresLevelOfDetail::RecordFrame(double seconds)
 void tvMultiresLevelOfDetail::RecordFrame(double seconds, double fragments)
 {
   if (this->State->budget)
-    this->State->budget->record(static_cast<tetviz::Id>(this->LastNumberOfTets), seconds, fragments);
+    this->State->budget->record(
+      static_cast<tetviz::Id>(this->LastNumberOfTets), seconds, fragments, this->LastEstimatedFragments);
 }
 
 double tvMultiresLevelOfDetail::GetPredictedSeconds(vtkIdType n) const
@@ -173,4 +278,7 @@ void tvMultiresLevelOfDetail::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "CalibrationFrames: " << this->CalibrationFrames << "\n";
   os << indent << "BudgetMargin: " << this->BudgetMargin << "\n";
   os << indent << "SecondsPerTet: " << this->GetSecondsPerTet() << "\n";
+  os << indent << "Camera: " << this->State->camera.Get() << "\n";
+  os << indent << "ViewSize: " << this->ViewSize[0] << " " << this->ViewSize[1] << "\n";
+  os << indent << "FragmentRatio: " << this->GetFragmentRatio() << "\n";
 }

@@ -25,6 +25,18 @@
  *   }
  *   mapper->SetInputData(lod->SelectLevel(false));   // the still frame
  *
+ * The next frame's view (SetCamera, SetViewSize; optional, as the mapper
+ * will see it, the model in world coordinates) makes the choice follow the
+ * view: a turntable changes the fragments of one level by 2.6x on Blunt Fin.
+ * With a camera, SelectLevel estimates the fragments of the candidate level
+ * in that view from its geometry (tetviz::estimateFragments: the projected
+ * area of every tet), asks the calibration again with that estimate, and
+ * extracts again when another count fits (at most 3 tries, and a fourth
+ * extraction to go back to the largest count that fitted: the one
+ * returned predicted within the budget when any was); the estimate is
+ * recorded with the frame, so the calibration learns the ratio of measured to
+ * estimated fragments (GetLastEstimatedFragments, GetLastNumberOfExtractions).
+ *
  * A moving level is the extractor's tet-budget level (SetMaximumNumberOfTets:
  * the finest uniform level within the count, or with the extractor's focus
  * sphere on, the finest selective refinement within it; never fewer than the
@@ -43,6 +55,7 @@
 #include <memory>
 
 class tvMultiresExtract;
+class vtkCamera;
 class vtkUnstructuredGrid;
 
 class TVFILTERSMULTIRES_EXPORT tvMultiresLevelOfDetail : public vtkObject
@@ -56,6 +69,16 @@ public:
   /// MaximumNumberOfTets are set by SelectLevel; its focus settings are kept.
   void SetExtract(tvMultiresExtract* extract);
   tvMultiresExtract* GetExtract();
+
+  ///@{
+  /// The view of the next frame (optional; not copied: set it up before each
+  /// SelectLevel) and its image size in pixels (both needed for the estimate;
+  /// default 0 0: no estimate).
+  void SetCamera(vtkCamera* camera);
+  vtkCamera* GetCamera();
+  vtkSetVector2Macro(ViewSize, int);
+  vtkGetVector2Macro(ViewSize, int);
+  ///@}
 
   ///@{
   /// Seconds allowed to a frame while the camera moves (> 0). Default 0.1.
@@ -113,6 +136,15 @@ public:
   /// included; 0 before any frame) and the safety factor (1 before any frame).
   double GetPredictedSeconds(vtkIdType n) const;
   double GetSafetyFactor() const;
+  /// Of the last SelectLevel with a camera: the estimated fragments of the
+  /// level in the camera's view (-1: no camera), the prediction from it
+  /// (seconds, safety included; 0 before the calibration uses estimates), and
+  /// the extractions it ran (1 to 4).
+  double GetLastEstimatedFragments() const { return this->LastEstimatedFragments; }
+  double GetLastPredictedSeconds() const { return this->LastPredictedSeconds; }
+  int GetLastNumberOfExtractions() const { return this->LastNumberOfExtractions; }
+  /// Measured per estimated fragment, as calibrated (1 before any).
+  double GetFragmentRatio() const;
   ///@}
 
 protected:
@@ -128,6 +160,10 @@ protected:
   vtkIdType LastMaximumNumberOfTets = 0;
   vtkIdType LastNumberOfTets = 0;
   double LastError = 0.0;
+  int ViewSize[2] = { 0, 0 };
+  double LastEstimatedFragments = -1.0;
+  double LastPredictedSeconds = 0.0;
+  int LastNumberOfExtractions = 0;
 
 private:
   tvMultiresLevelOfDetail(const tvMultiresLevelOfDetail&) = delete;

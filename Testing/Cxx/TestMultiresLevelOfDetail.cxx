@@ -5,7 +5,9 @@
 // cost is within the budget, and are within their reported accuracy
 // (measured at every datum); the still frame is the full resolution and its
 // image equals a plain render of the full mesh; a bad budget or no extractor
-// is one clear error.
+// is one clear error. With the next view (SetCamera) the levels follow a
+// turntable that zooms in and out (3x the fragments) within the budget, and the
+// estimated fragments match the mapper's count.
 #include "tvTestMeshes.h"
 #include "tvTestMultires.h"
 
@@ -244,4 +246,107 @@ TEST(MultiresLevelOfDetail, BadBudgetOrNoExtractorIsAnError)
   EXPECT_EQ(level->GetNumberOfCells(), top->GetOutput()->GetNumberOfCells());
   EXPECT_EQ(lod->GetLastMaximumNumberOfTets(), top->GetOutput()->GetNumberOfCells());
   EXPECT_EQ(errors->count, 2);
+}
+
+namespace
+{
+struct ZoomRun
+{
+  int over = 0;         // moving frames after the third over the budget
+  double worstRatio = 0; // of estimate to the mapper's fragments (with a camera)
+  int frames = 0;
+};
+
+/// A turntable that also zooms in and out (the fragments of one level change
+/// about 3x from frame to frame), with seconds injected from the mapper's own
+/// fragment count: 1e-4 + 1e-6 tets + 1e-8 fragments.
+ZoomRun zoomTurntable(vtkDataObject* model, vtkVolumeProperty* prop, bool withCamera)
+{
+  vtkNew<tvMultiresExtract> ex;
+  ex->SetInputData(model);
+  vtkNew<tvMultiresLevelOfDetail> lod;
+  lod->SetExtract(ex);
+  const double budget = 0.006;
+  lod->SetFrameBudget(budget);
+  lod->SetInitialNumberOfTets(500);
+  vtkNew<vtkCamera> cam;
+  if (withCamera)
+  {
+    lod->SetCamera(cam);
+    lod->SetViewSize(128, 128);
+  }
+  vtkNew<tvProjectedTetrahedraMapper> mapper;
+  vtkNew<vtkVolume> vol;
+  vol->SetMapper(mapper);
+  vol->SetProperty(prop);
+  vtkNew<vtkImageData> img;
+  vtkNew<vtkUnstructuredGrid> level;
+  ZoomRun run;
+  for (int k = 0; k < 18; ++k)
+  {
+    cam->SetFocalPoint(0.5, 0.5, 0.5);
+    cam->SetPosition(0.5, 0.5, 4.0);
+    cam->SetViewUp(0, 1, 0);
+    cam->Azimuth(20.0 * k);
+    cam->Elevation(15);
+    cam->OrthogonalizeViewUp();
+    cam->SetViewAngle(30);
+    cam->Zoom(k % 2 ? 2.2 : 1.0); // zoomed in: the level crosses the image's border
+    vtkUnstructuredGrid* selected = lod->SelectLevel(true);
+    EXPECT_NE(selected, nullptr);
+    if (!selected)
+      return run;
+    level->DeepCopy(selected);
+    mapper->SetInputData(level);
+    EXPECT_TRUE(mapper->RenderToImage(cam, vol, 128, 128, img));
+    const double fragments = static_cast<double>(mapper->GetLastNumberOfFragments());
+    const double seconds = 1e-4 + 1e-6 * level->GetNumberOfCells() + 1e-8 * fragments;
+    if (withCamera)
+    {
+      EXPECT_GE(lod->GetLastNumberOfExtractions(), 1);
+      EXPECT_LE(lod->GetLastNumberOfExtractions(), 4);
+      const double e = lod->GetLastEstimatedFragments();
+      EXPECT_GT(e, 0.0);
+      run.worstRatio = std::max(run.worstRatio, std::fabs(e / fragments - 1.0));
+    }
+    else
+      EXPECT_EQ(lod->GetLastEstimatedFragments(), -1.0);
+    lod->RecordFrame(seconds, fragments);
+    if (k >= 3)
+    {
+      run.over += seconds > budget;
+      ++run.frames;
+    }
+  }
+  if (withCamera)
+    EXPECT_NEAR(lod->GetFragmentRatio(), 1.0, 0.05);
+  return run;
+}
+} // namespace
+
+TEST(MultiresLevelOfDetail, TheNextViewsEstimatedFragmentsHoldTheBudget)
+{
+  auto mesh = tvtest::tetrahedralize(image(13), 6);
+  vtkNew<tvMultiresBuild> build;
+  build->SetInputData(mesh);
+  build->SetMethodToDecimate();
+  build->SetLimitError(20.0);
+  build->Update();
+  // Opaque enough everywhere that the mapper culls no tet: its fragments are
+  // then what the estimate counts (the pixel centres each tet covers).
+  vtkNew<vtkColorTransferFunction> color;
+  color->AddRGBPoint(-1.0, 0.1, 0.2, 0.9);
+  color->AddRGBPoint(1.0, 1.0, 0.4, 0.1);
+  vtkNew<vtkPiecewiseFunction> opacity;
+  opacity->AddPoint(-1.0, 0.05);
+  opacity->AddPoint(1.0, 0.3);
+  vtkNew<vtkVolumeProperty> prop;
+  prop->SetColor(color);
+  prop->SetScalarOpacity(opacity);
+  prop->SetScalarOpacityUnitDistance(0.2);
+  const ZoomRun with = zoomTurntable(build->GetOutput(), prop, true);
+  const ZoomRun without = zoomTurntable(build->GetOutput(), prop, false);
+  EXPECT_EQ(with.over, 0) << "of " << with.frames;
+  EXPECT_LT(with.worstRatio, 0.05); // the estimate against the mapper's count, every frame
+  EXPECT_GT(without.over, 0) << "the safety factor alone covers a 3x zoom: the test shows nothing";
 }

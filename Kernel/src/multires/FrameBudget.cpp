@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 namespace tetviz
 {
@@ -56,13 +57,24 @@ bool FrameBudget::usesFragments() const
   return this->model.fragments;
 }
 
-double FrameBudget::cost(double t) const
+double FrameBudget::costWith(double t, double f) const
 {
   const Model& m = this->model;
   if (!m.fragments)
     return m.perTet * t;
-  const double f = m.k * std::pow(t, m.alpha);
   return m.conservative ? std::max(m.b1 * t, m.c1 * f) : m.perTet * t + m.perFragment * f;
+}
+
+double FrameBudget::cost(double t) const
+{
+  return this->costWith(t, this->model.k * std::pow(t, this->model.alpha));
+}
+
+double FrameBudget::predictedSeconds(Id tets, double estimate) const
+{
+  if (this->frames.empty() || !this->model.estimates || !(estimate >= 0))
+    return this->predictedSeconds(tets);
+  return this->model.safety * this->costWith(static_cast<double>(tets), this->model.ratio * estimate);
 }
 
 double FrameBudget::predictedSeconds(Id tets) const
@@ -141,32 +153,49 @@ void FrameBudget::fit()
       m.c1 = svv > 0 ? sv / svv : 0.0;
     }
   }
+  // r = measured / estimated fragments, the median of the window
+  if (m.fragments)
+  {
+    std::vector<double> ratios;
+    for (const Frame& f : this->frames)
+      if (f.estimate > 0)
+        ratios.push_back(f.fragments / f.estimate);
+    m.estimates = !ratios.empty() && ratios.size() == this->frames.size();
+    if (m.estimates)
+    {
+      std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
+      m.ratio = ratios[ratios.size() / 2];
+    }
+  }
   this->model = m;
-  // safety: the worst measured / predicted seconds over the window
+  // safety: the worst measured / predicted seconds over the window (the
+  // prediction of each frame from its own estimate when there are estimates)
   double worst = 1.0;
   for (const Frame& f : this->frames)
   {
-    const double p = this->cost(static_cast<double>(f.tets));
+    const double t = static_cast<double>(f.tets);
+    const double p = m.estimates ? this->costWith(t, m.ratio * f.estimate) : this->cost(t);
     if (f.seconds > 0 && p > 0)
       worst = std::max(worst, f.seconds / p);
   }
   this->model.safety = std::min(worst, this->opts.maxSafety);
 }
 
-Id FrameBudget::tetsForMovingFrame() const
+template <class Cost>
+Id FrameBudget::largestFitting(const Cost& cost) const
 {
   if (this->frames.empty())
     return std::max(this->opts.initialTets, this->opts.minimumTets);
   Id most = 0;
   for (const Frame& f : this->frames)
     most = std::max(most, f.tets);
-  if (!(this->cost(static_cast<double>(most)) > 0))
+  if (!(cost(static_cast<double>(most)) > 0))
   {
     // Frames took no measurable time: allow ten times the largest one so far.
     return std::max<Id>(10 * most, this->opts.minimumTets);
   }
   const double target = this->opts.margin * this->opts.budgetSeconds;
-  auto fits = [&](Id t) { return this->model.safety * this->cost(static_cast<double>(t)) <= target; };
+  auto fits = [&](Id t) { return this->model.safety * cost(static_cast<double>(t)) <= target; };
   const double capD = std::min(this->opts.maxGrowth * static_cast<double>(most),
     static_cast<double>(std::numeric_limits<Id>::max() / 4));
   Id hi = std::max<Id>(static_cast<Id>(capD), this->opts.minimumTets);
@@ -183,13 +212,30 @@ Id FrameBudget::tetsForMovingFrame() const
   return lo;
 }
 
-void FrameBudget::record(Id tets, double seconds, double fragments)
+Id FrameBudget::tetsForMovingFrame() const
+{
+  return this->largestFitting([this](double t) { return this->cost(t); });
+}
+
+Id FrameBudget::tetsForMovingFrame(Id anchorTets, double anchorEstimate) const
+{
+  if (!this->model.estimates || anchorTets < 1 || !(anchorEstimate >= 0) || !std::isfinite(anchorEstimate))
+    return this->tetsForMovingFrame();
+  const double f0 = this->model.ratio * anchorEstimate, t0 = static_cast<double>(anchorTets);
+  const double alpha = this->model.alpha;
+  return this->largestFitting(
+    [this, f0, t0, alpha](double t) { return this->costWith(t, f0 * std::pow(t / t0, alpha)); });
+}
+
+void FrameBudget::record(Id tets, double seconds, double fragments, double estimate)
 {
   if (tets <= 0 || !(seconds >= 0) || !std::isfinite(seconds))
     return;
   if (!std::isfinite(fragments))
     fragments = -1.0;
-  this->frames.push_back({ tets, seconds, fragments });
+  if (!std::isfinite(estimate) || fragments < 0)
+    estimate = -1.0;
+  this->frames.push_back({ tets, seconds, fragments, estimate });
   while (static_cast<int>(this->frames.size()) > this->opts.window)
     this->frames.pop_front();
   ++this->recorded;

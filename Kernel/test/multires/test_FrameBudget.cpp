@@ -11,7 +11,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 using namespace tetviz;
 
@@ -209,4 +211,100 @@ TEST(FrameBudget, BadOptionsAreErrors)
   o.maxGrowth = 2;
   o.maxSafety = NAN;
   EXPECT_THROW(FrameBudget{ o }, Error);
+}
+
+namespace
+{
+// A turntable whose views change the fragments by +-45 % (Blunt Fin's
+// levels: 1.1 M to 2.9 M fragments at about the same tets).
+double turntableView(int k)
+{
+  return 1.0 + 0.45 * std::sin(2.0 * M_PI * k / 12.0);
+}
+struct TurntableRun
+{
+  int over = 0;
+  double medianSeconds = 0;
+};
+// 36 moving frames; with `estimates` the caller estimates the fragments of
+// each candidate in the next view (within +-5 %, biased by 1/1.3 like a
+// renderer that culls transparent tets) and asks again once, as
+// tvMultiresLevelOfDetail does.
+TurntableRun runTurntable(FrameBudgetOptions o, bool estimates)
+{
+  FrameBudget fb(o);
+  TurntableRun run;
+  std::vector<double> seconds;
+  for (int k = 0; k < 36; ++k)
+  {
+    const double view = turntableView(k);
+    auto estimateOf = [&](Id t) { return fragmentsOf(t, view) / 1.3 * (1.0 + 0.05 * std::cos(7.0 * k + t)); };
+    Id t = fb.tetsForMovingFrame();
+    double e = estimateOf(t);
+    if (estimates)
+    {
+      t = fb.tetsForMovingFrame(t, e);
+      e = estimateOf(t);
+      const double p = fb.predictedSeconds(t, e);
+      if (fb.usesEstimates())
+        EXPECT_NEAR(p / fb.safety(), fragmentCost(t, view), 0.1 * fragmentCost(t, view)) << "frame " << k;
+    }
+    const double s = fragmentCost(t, view);
+    fb.record(t, s, fragmentsOf(t, view), estimates ? e : -1.0);
+    if (k >= 4)
+    {
+      run.over += s > o.budgetSeconds;
+      seconds.push_back(s);
+    }
+  }
+  if (estimates)
+  {
+    EXPECT_TRUE(fb.usesEstimates());
+    EXPECT_NEAR(fb.fragmentRatio(), 1.3, 0.1);
+  }
+  std::sort(seconds.begin(), seconds.end());
+  run.medianSeconds = seconds[seconds.size() / 2];
+  return run;
+}
+} // namespace
+
+TEST(FrameBudget, TheNextViewsEstimatedFragmentsHoldTheBudget)
+{
+  FrameBudgetOptions o;
+  o.budgetSeconds = 0.5;
+  o.margin = 0.9;
+  const TurntableRun withEstimates = runTurntable(o, true);
+  const TurntableRun safetyOnly = runTurntable(o, false);
+  EXPECT_EQ(withEstimates.over, 0);
+  // the budget used: within 15 % of the aimed share on the median frame
+  EXPECT_GT(withEstimates.medianSeconds, 0.85 * o.margin * o.budgetSeconds);
+  // without the view's estimate the safety factor (capped at 2) cannot cover
+  // a 2.6x range: frames over the budget, or a median far below it
+  EXPECT_TRUE(safetyOnly.over > 0 || safetyOnly.medianSeconds < 0.7 * o.margin * o.budgetSeconds)
+    << safetyOnly.over << " over, median " << safetyOnly.medianSeconds;
+  EXPECT_GT(withEstimates.medianSeconds, safetyOnly.medianSeconds);
+}
+
+TEST(FrameBudget, EstimatesAreIgnoredUntilEveryFrameOfTheWindowHasOne)
+{
+  FrameBudgetOptions o;
+  o.budgetSeconds = 0.5;
+  o.window = 3;
+  FrameBudget fb(o);
+  fb.record(10000, fragmentCost(10000), fragmentsOf(10000), fragmentsOf(10000));
+  EXPECT_TRUE(fb.usesEstimates());
+  fb.record(20000, fragmentCost(20000), fragmentsOf(20000)); // no estimate
+  EXPECT_FALSE(fb.usesEstimates());
+  EXPECT_EQ(fb.tetsForMovingFrame(20000, 1.0), fb.tetsForMovingFrame());
+  EXPECT_EQ(fb.predictedSeconds(20000, 1.0), fb.predictedSeconds(20000));
+  fb.record(30000, fragmentCost(30000), -1.0, 5.0); // an estimate without fragments is dropped
+  fb.record(40000, fragmentCost(40000), fragmentsOf(40000), 2.0 * fragmentsOf(40000));
+  EXPECT_FALSE(fb.usesEstimates());
+  for (Id t : { Id(50000), Id(60000), Id(70000) })
+    fb.record(t, fragmentCost(t), fragmentsOf(t), 0.5 * fragmentsOf(t));
+  EXPECT_TRUE(fb.usesEstimates());
+  EXPECT_DOUBLE_EQ(fb.fragmentRatio(), 2.0);
+  // a view twice as dear gets fewer tets than the calibrated one
+  const double e = 0.5 * fragmentsOf(60000);
+  EXPECT_LT(fb.tetsForMovingFrame(60000, 2.0 * e), fb.tetsForMovingFrame(60000, e));
 }

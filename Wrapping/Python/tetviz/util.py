@@ -143,7 +143,8 @@ def render_lod_turntable(model, volume_property, camera, size, budget, frames=36
     `frames` moving frames (the camera turns 360/frames degrees a frame), each
     the finest level of the multiresolution `model` (tvMultiresBuild's output
     or a model file read back) that tvMultiresLevelOfDetail expects to render
-    within `budget` seconds, calibrated from the frames so far; then the still
+    within `budget` seconds, calibrated from the frames so far (each
+    candidate level's fragments estimated in the frame's view first); then the still
     frame at `still_error` percent (0: full resolution) from the view of frame
     0, where the turntable stops. Rendered by
     tvProjectedTetrahedraMapper.RenderToImage at size x size (MPVO sort).
@@ -153,7 +154,7 @@ def render_lod_turntable(model, volume_property, camera, size, budget, frames=36
     depend on the machine); `on_frame(index, moving, level, image)` sees
     every frame. Returns
     (frames, still_image): one dict per frame (moving, tets, max_tets,
-    error_percent, seconds) and a copy of the still frame's image."""
+    error_percent, seconds, estimated_fragments) and a copy of the still frame's image."""
     import time
 
     import tetviz
@@ -180,6 +181,8 @@ def render_lod_turntable(model, volume_property, camera, size, budget, frames=36
     image = vtkImageData()
     level = vtkUnstructuredGrid()
     view = vtkCamera()
+    lod.SetCamera(view)  # the next frame's view (set up before each SelectLevel)
+    lod.SetViewSize(size, size)
     out = []
     stamp = [0]
     for k in range(frames + 1):
@@ -205,7 +208,8 @@ def render_lod_turntable(model, volume_property, camera, size, budget, frames=36
         else:
             lod.RecordFrame(seconds, float(mapper.GetLastNumberOfFragments()))
         out.append({"moving": moving, "tets": lod.GetLastNumberOfTets(), "max_tets": lod.GetLastMaximumNumberOfTets(),
-                    "error_percent": lod.GetLastError(), "seconds": seconds})
+                    "error_percent": lod.GetLastError(), "seconds": seconds,
+                    "estimated_fragments": lod.GetLastEstimatedFragments()})
         if on_frame is not None:
             on_frame(k, moving, level, image)
     still = vtkImageData()

@@ -26,6 +26,17 @@
 // never fewer than minimumTets. Under an exact cost model the safety is 1 and
 // the count converges to the one whose cost is the budget. No clock is read
 // here: the caller measures its frames (or a test injects a cost model).
+//
+// The view of the next frame (a turntable changes the fragments of one level
+// by 2.6x on Blunt Fin) is known to the caller: with the geometric estimate E
+// of a level's fragments in that view (tetviz/multires/FragmentEstimate.h),
+// recorded with every frame, the measured fragments are F = r E with r the
+// median ratio of the window, and the next frame is chosen by
+// tetsForMovingFrame(anchorTets, anchorEstimate): a level of anchorTets tets
+// estimated at anchorEstimate in the next view gives F(t) = r anchorEstimate
+// (t / anchorTets)^alpha there (the caller extracts the level it gets and asks
+// again: tvMultiresLevelOfDetail). The safety factor then compares each
+// frame's seconds with b t + c r E of its own estimate.
 #pragma once
 #include "tetviz/Core.h"
 
@@ -55,13 +66,27 @@ public:
   /// The most tets of the next frame while the camera moves.
   Id tetsForMovingFrame() const;
 
-  /// A frame rendered: its tets, its seconds (>= 0) and its pixel fragments
-  /// (< 0: not reported). Frames of 0 tets are ignored.
-  void record(Id tets, double seconds, double fragments = -1.0);
+  /// The most tets of the next frame in a view where a level of `anchorTets`
+  /// tets is estimated at `anchorEstimate` fragments (see above); the same as
+  /// tetsForMovingFrame() until the calibration uses fragments and estimates.
+  Id tetsForMovingFrame(Id anchorTets, double anchorEstimate) const;
+
+  /// A frame rendered: its tets, its seconds (>= 0), its pixel fragments
+  /// (< 0: not reported) and the geometric estimate of its fragments made for
+  /// its view before it was rendered (< 0: none). Frames of 0 tets are ignored.
+  void record(Id tets, double seconds, double fragments = -1.0, double estimate = -1.0);
 
   /// The predicted seconds of a frame of `tets` tets (the cost model times
   /// the safety factor); 0 before any frame.
   double predictedSeconds(Id tets) const;
+  /// The predicted seconds of a level of `tets` tets whose fragments in the
+  /// next view are estimated at `estimate` (safety included; without
+  /// estimates in the calibration, predictedSeconds(tets)).
+  double predictedSeconds(Id tets, double estimate) const;
+  /// Measured fragments per estimated fragment (median of the window; 1 before any).
+  double fragmentRatio() const { return this->model.ratio; }
+  /// True when the calibration uses the estimates (every frame of the window has one).
+  bool usesEstimates() const { return this->model.estimates; }
   /// Seconds per tet of the calibration (sum of seconds / sum of tets); 0 before any frame.
   double secondsPerTet() const;
   /// The safety factor of the calibration (1 before any frame).
@@ -81,6 +106,7 @@ private:
     Id tets;
     double seconds;
     double fragments;
+    double estimate;
   };
   std::deque<Frame> frames;
   int recorded = 0;
@@ -94,10 +120,15 @@ private:
     bool conservative = false;    // p(t) = max(b1 t, c1 F(t))
     double b1 = 0, c1 = 0;
     double safety = 1;
+    bool estimates = false; // every frame of the window has fragments and an estimate
+    double ratio = 1;       // r: measured / estimated fragments
   } model;
   double lastAlpha = 1.0 / 3;
   void fit();
   double cost(double tets) const; // the model without the safety factor
+  double costWith(double tets, double fragments) const; // the same with the fragments given
+  template <class Cost>
+  Id largestFitting(const Cost& cost) const; // the most tets whose safety * cost(t) fits (FrameBudget.cpp)
 };
 
 } // namespace tetviz
