@@ -277,17 +277,49 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
       }
       else if (lr.status == 1)
       {
-        if (!boundaryPhase)
+        // Clp's ray checks numerically; only its exact confirmation decides
+        // (the rows of near-coplanar points are ill-conditioned).
+        std::vector<Id> cert;
+        std::vector<double> mult;
+        std::string fail;
+        const bool exact =
+          confirmFarkas(mesh, P, lr.rayRows, lr.rayUnit, opt.maxExactCertificateRows, 300, cert, mult, fail);
+        S.farkasExact = exact;
+        if (exact)
+        {
+          S.certificateRows = static_cast<Id>(cert.size());
+          R.certificateFaces.clear();
+          for (const Id i : cert)
+          {
+            R.certificateFaces.push_back(P.faceOf[i].first);
+            R.certificateFaces.push_back(P.faceOf[i].second);
+          }
+          R.certificateMultipliers = mult;
+        }
+        if (!boundaryPhase && exact)
         {
           local = global = Projectivity::NotProjective;
           why = "LP infeasible on " + std::to_string(lr.rows) + " of " + std::to_string(S.internalFaces) +
-            " face rows: not projective" + lr.why;
+            " face rows: not projective" + lr.why + "; exact certificate: " + std::to_string(cert.size()) +
+            " rows combine to zero with positive multipliers";
+        }
+        else if (exact)
+        {
+          // the face rows alone are infeasible: not even locally projective
+          local = global = Projectivity::NotProjective;
+          why = "the face rows of the LP with the boundary constraints are infeasible: not projective" + lr.why +
+            "; exact certificate: " + std::to_string(cert.size()) + " rows";
+        }
+        else if (!boundaryPhase)
+        {
+          why = "LP infeasible on " + std::to_string(lr.rows) + " face rows numerically" + lr.why +
+            ", but " + fail + ": undecided";
         }
         else
         {
-          global = Projectivity::NotProjective;
-          why = "the boundary constraints are infeasible: locally projective, not a subcomplex of a regular "
-                "triangulation" + lr.why;
+          global = Projectivity::Unknown;
+          why = "locally projective; the boundary constraints are infeasible numerically" + lr.why + ", but " +
+            fail + ": undecided whether it is a subcomplex of a regular triangulation";
         }
         break;
       }

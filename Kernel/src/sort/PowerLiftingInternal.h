@@ -161,6 +161,8 @@ struct CGResult
   int rounds = 0;
   double seconds = 0;
   double farkasResidual = -1; // relative residual of the infeasibility ray (-1: none)
+  std::vector<Id> rayRows;      // status 1: the rows of the LP (indices into allRows) ...
+  std::vector<double> rayUnit;  // ... and the ray's multipliers on them, each row scaled to unit length
   std::string why;
 };
 
@@ -196,6 +198,17 @@ struct PatchResult
   double seconds = 0;
   std::string why;
 };
+
+/// Confirms an infeasibility ray of the face rows `rows` (multipliers on the
+/// rows scaled to unit length, from Clp) exactly, as a patch's multipliers
+/// are: its support (at most maxRows rows) made exact, or else solved exactly
+/// by CGAL on the support, then on all of `rows`, each when it has at most
+/// maxExactRows rows. True: `certificate` (face
+/// rows) and `multipliers` (exact, rounded) prove the mesh not projective.
+/// False: `why` says what failed.
+bool confirmFarkas(const MeshView& mesh, const Prepared& P, const std::vector<Id>& rows,
+  const std::vector<double>& unitMultipliers, Id maxRows, Id maxExactRows, std::vector<Id>& certificate,
+  std::vector<double>& multipliers, std::string& why);
 
 /// Looks for a patch of face rows around the rows violated by d that admits
 /// no lifting, with an exact certificate (see the file).

@@ -1,7 +1,8 @@
 // Lifting (thesis 3.3.4), the LP: when the relaxation stalls, constraint
 // generation with Clp on the rows still violated (an L1-minimal correction of
 // the heights, rows added when violated); a restricted LP that is infeasible
-// proves the full one infeasible, once its Farkas ray checks numerically.
+// proves the full one infeasible, once its Farkas ray checks numerically
+// (and then exactly: PowerLifting.cpp confirms it with confirmFarkas).
 // See PowerLifting.h, step 4.
 #include "PowerLiftingInternal.h"
 
@@ -27,6 +28,7 @@ struct LP
   ClpSimplex model;
   int nv = 0;
   std::vector<double> sigma;
+  std::vector<double> rowScale; // f of each row added (the LP's row = f * (c .* sigma))
   Id iterations = 0;
 
   LP(const std::vector<double>& columnScale, int logLevel)
@@ -96,6 +98,7 @@ struct LP
         cols.push_back(vs[q] + nv);
         el.push_back(-f * cs[q]);
       }
+      rowScale.push_back(f);
       lo[i] = f * rhs[i];
       up[i] = rup[i] >= COIN_DBL_MAX ? COIN_DBL_MAX : f * rup[i];
     }
@@ -132,8 +135,9 @@ struct LP
 
 /// Checks Clp's infeasibility ray y of rows lo <= A x (x >= 0 here): a
 /// certificate needs y >= 0, y^T A <= 0 and y^T lo > 0. Returns the relative
-/// residual max(y^T A)_+ / (|y| |A|) when y^T lo > 0, else -1.
-double checkFarkas(ClpSimplex& model)
+/// residual max(y^T A)_+ / (|y| |A|) when y^T lo > 0, else -1; `yOut`
+/// (optional) receives the ray with the sign taken.
+double checkFarkas(ClpSimplex& model, std::vector<double>* yOut = nullptr)
 {
   double* ray = model.infeasibilityRay();
   if (!ray)
@@ -171,7 +175,11 @@ double checkFarkas(ClpSimplex& model)
     const double res = std::max(worst, neg) / (yn * std::max(amax, 1e-300));
     // The certificate must also beat the residual: y^T lo relative to |y|.
     if (gap / yn > 10 * res && (best < 0 || res < best))
+    {
       best = res;
+      if (yOut)
+        *yOut = y;
+    }
   }
   delete[] ray;
   return best;
@@ -202,6 +210,7 @@ CGResult constraintGeneration(const std::vector<Prepared::Row>& allRows, const s
   for (double& c : colScale)
     c = c > 0 && std::isfinite(c) ? 1.0 / c : 1.0;
   std::vector<Prepared::Row> lpRows;
+  std::vector<Id> lpIds; // allRows index of each LP row
   std::vector<double> lo;
   std::vector<Id> todo = violatedRows(allRows, base, accept, &inLP);
   std::vector<double> delta;
@@ -232,6 +241,7 @@ CGResult constraintGeneration(const std::vector<Prepared::Row>& allRows, const s
     {
       inLP[i] = 1;
       lpRows.push_back(allRows[i]);
+      lpIds.push_back(i);
       lo.push_back(margin - rowValue(allRows[i], base));
     }
     R.rows = static_cast<Id>(lpRows.size());
@@ -245,7 +255,8 @@ CGResult constraintGeneration(const std::vector<Prepared::Row>& allRows, const s
         std::to_string(status) + ", " + std::to_string(R.iterations) + " iterations, " + std::to_string(clock.seconds()) + " s");
     if (status == 1)
     {
-      R.farkasResidual = checkFarkas(lp.model);
+      std::vector<double> ray;
+      R.farkasResidual = checkFarkas(lp.model, &ray);
       if (R.farkasResidual < 0)
       {
         // Presolve can detect infeasibility without leaving a ray: solve
@@ -258,13 +269,25 @@ CGResult constraintGeneration(const std::vector<Prepared::Row>& allRows, const s
             lp.model.primal(0);
           R.iterations += lp.model.numberIterations();
           if (lp.model.status() == 1)
-            R.farkasResidual = checkFarkas(lp.model);
+            R.farkasResidual = checkFarkas(lp.model, &ray);
         }
       }
       if (R.farkasResidual >= 0 && R.farkasResidual < 1e-6)
       {
         R.status = 1;
         R.why = " (Farkas ray residual " + std::to_string(R.farkasResidual) + ")";
+        // The multipliers on the rows as given, scaled to unit length: the
+        // LP's row i is f_i (c_i .* sigma), so y_i f_i on c_i (the column
+        // scale cancels in y^T A = 0), times |c_i| on the unit row.
+        for (size_t i = 0; i < ray.size() && i < lpIds.size(); ++i)
+        {
+          const Prepared::Row& r = lpRows[i];
+          double len = 0;
+          for (int k = 0; k < 5; ++k)
+            len += r.c[k] * r.c[k];
+          R.rayRows.push_back(lpIds[i]);
+          R.rayUnit.push_back(std::max(ray[i], 0.0) * lp.rowScale[i] * std::sqrt(len));
+        }
       }
       else
       {

@@ -22,6 +22,8 @@
 // small patch (PatchOptions::maxExactRows) is solved again exactly by CGAL's
 // QP solver (solve_linear_program on Exact_rational) and its solution
 // multiplied out the same way. Only such an exact certificate is trusted.
+// The same check confirms the infeasibility ray of the global LP
+// (confirmFarkas): its support on the face rows is made exact the same way.
 #include "PowerLiftingInternal.h"
 
 #include <CGAL/Exact_rational.h>
@@ -323,6 +325,72 @@ int farkasLP(const Prepared& P, const std::vector<Id>& rowsIn, std::vector<doubl
   return status;
 }
 } // namespace
+
+bool confirmFarkas(const MeshView& mesh, const Prepared& P, const std::vector<Id>& rows,
+  const std::vector<double>& unitMultipliers, Id maxRows, Id maxExactRows, std::vector<Id>& certificate,
+  std::vector<double>& multipliers, std::string& why)
+{
+  certificate.clear();
+  multipliers.clear();
+  double ymax = 0;
+  for (size_t i = 0; i < rows.size(); ++i)
+  {
+    if (rows[i] < 0 || rows[i] >= static_cast<Id>(P.faceRows.size()))
+    {
+      why = "its ray uses rows that are not face rows (the boundary constraints): no exact check";
+      return false;
+    }
+    ymax = std::max(ymax, unitMultipliers[i]);
+  }
+  std::vector<Id> S;
+  std::vector<double> yS;
+  for (size_t i = 0; i < rows.size(); ++i)
+    if (unitMultipliers[i] > 1e-9 * ymax)
+    {
+      S.push_back(rows[i]);
+      yS.push_back(unitMultipliers[i]);
+    }
+  if (S.empty())
+  {
+    why = "its ray is zero";
+    return false;
+  }
+  if (static_cast<Id>(S.size()) > maxRows)
+  {
+    why = "its ray has " + std::to_string(S.size()) + " rows, more than the exact check takes (" +
+      std::to_string(maxRows) + ")";
+    return false;
+  }
+  std::vector<Id> exactS;
+  bool ok = exactCertificate(mesh, P, S, yS, multipliers);
+  if (ok)
+    exactS = S;
+  // Clp's support may rest on rows that are degenerate only in doubles:
+  // solve exactly on the support, then on every row of the LP.
+  if (!ok && static_cast<Id>(S.size()) <= maxExactRows)
+    ok = exactFarkasLP(mesh, P, S, exactS, multipliers);
+  if (!ok)
+  {
+    // every row with a positive multiplier (none dropped as tiny), then every row
+    std::vector<Id> positive;
+    for (size_t i = 0; i < rows.size(); ++i)
+      if (unitMultipliers[i] > 0)
+        positive.push_back(rows[i]);
+    if (positive.size() > S.size() && static_cast<Id>(positive.size()) <= maxExactRows)
+      ok = exactFarkasLP(mesh, P, positive, exactS, multipliers);
+    if (!ok && rows.size() > positive.size() && static_cast<Id>(rows.size()) <= maxExactRows)
+      ok = exactFarkasLP(mesh, P, rows, exactS, multipliers);
+  }
+  if (!ok)
+  {
+    why = "its ray (" + std::to_string(S.size()) + " of " + std::to_string(rows.size()) +
+      " rows) does not check in exact arithmetic (solved exactly up to " + std::to_string(maxExactRows) + " rows)";
+    multipliers.clear();
+    return false;
+  }
+  certificate = exactS;
+  return true;
+}
 
 PatchResult patchProof(const MeshView& mesh, const Prepared& P, const std::vector<double>& d, double accept,
   const PatchOptions& opt, double deadline, const Timer& clock, const Monitor& m)

@@ -192,9 +192,12 @@ TEST(LiftingBasis, GridIndexOfShuffledPoints)
 // of an O-grid that closes on itself (the seam's points merged, as Post's
 // 38x38 seam plane is) turns all its face diagonals the same way around the
 // hole, the cyclic pattern of the thesis's non-projective example. The LP
-// proves it (a checked Farkas ray); the smooth-basis start leaves the seam
-// rows (their points have two grid indices) to the repair, which cannot fix
-// them, and no lifting is claimed.
+// finds it infeasible (a numerically checked Farkas ray); the smooth-basis
+// start leaves the seam rows (their points have two grid indices) to the
+// repair, which cannot fix them, and no lifting is claimed. The vertical
+// quads of this grid are exactly planar, so its rows are degenerate: the
+// ray does not survive the exact check, and NotProjective is claimed only
+// with an exact certificate (session 9; before, the numerical ray decided).
 TEST(LiftingBasis, ClosedOGridKuhnSplitIsNotProjective)
 {
   const std::array<Id, 3> dims{ 5, 33, 2 };
@@ -218,8 +221,12 @@ TEST(LiftingBasis, ClosedOGridKuhnSplitIsNotProjective)
   LiftingOptions opt;
   opt.grid = grid;
   const LiftingResult L = computeLifting(v, opt);
-  EXPECT_EQ(L.projectivity, Projectivity::NotProjective) << L.message;
-  EXPECT_GE(L.stats.farkasResidual, 0.0) << L.message; // the ray was checked
+  EXPECT_NE(L.projectivity, Projectivity::Projective) << L.message;
+  EXPECT_GE(L.stats.farkasResidual, 0.0) << L.message; // the ray was checked numerically
+  if (L.projectivity == Projectivity::NotProjective)
+    EXPECT_TRUE(L.stats.farkasExact && !L.certificateFaces.empty()) << L.message;
+  else
+    EXPECT_NE(L.message.find("exact"), std::string::npos) << L.message; // says why it is undecided
   EXPECT_FALSE(L.certified);
   EXPECT_GT(L.stats.mergedPoints, 0);
 }

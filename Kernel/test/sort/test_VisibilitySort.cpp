@@ -317,9 +317,20 @@ TEST(Lifting, CyclicConfigurationIsNotProjectiveAndMPVOFindsACycle)
   EXPECT_GE(L.stats.farkasResidual, 0.0);
   EXPECT_LT(L.stats.farkasResidual, 1e-6);
   EXPECT_FALSE(L.certified);
-  // The unrotated (homothetic) configuration, the classic non-regular one.
+  // the ray confirmed in exact arithmetic: the certificate's faces and multipliers
+  EXPECT_TRUE(L.stats.farkasExact) << L.message;
+  EXPECT_GT(L.stats.certificateRows, 0);
+  EXPECT_EQ(L.certificateFaces.size(), 2 * static_cast<std::size_t>(L.stats.certificateRows));
+  ASSERT_EQ(L.certificateMultipliers.size(), static_cast<std::size_t>(L.stats.certificateRows));
+  for (const double y : L.certificateMultipliers)
+    EXPECT_GT(y, 0.0);
+  // The unrotated (homothetic) configuration, the classic non-regular one, is
+  // the degenerate position between the two: its side quads are planar up to
+  // the rounding of 0.4. The LP with its margin finds it infeasible, but no
+  // exact certificate exists on the LP's rows, so it is not called NotProjective.
   const LiftingResult homothetic = computeLifting(cyclicPrisms(0.4, 0.0).view());
-  EXPECT_EQ(homothetic.projectivity, Projectivity::NotProjective) << homothetic.message;
+  EXPECT_NE(homothetic.projectivity, Projectivity::NotProjective) << homothetic.message;
+  EXPECT_FALSE(homothetic.stats.farkasExact);
   // Rotated the other way it is regular (and acyclic).
   const LiftingResult ok = computeLifting(cyclicPrisms(0.4, -0.3).view());
   EXPECT_EQ(ok.projectivity, Projectivity::Projective);

@@ -32,7 +32,10 @@
 //  4. LP (Clp) when the relaxation stalls: constraint generation on the rows
 //     still violated, an L1-minimal correction of the heights, rows added
 //     when violated; a restricted LP that is infeasible proves the full one
-//     infeasible (its Farkas ray is checked numerically before it is trusted).
+//     infeasible once its Farkas ray checks numerically and then in exact
+//     arithmetic (its support's rows rebuilt in rationals and multiplied out,
+//     as the local proofs of 4a; else CGAL's exact LP on up to 300 of its
+//     rows); a ray that fails the exact check leaves the mesh Unknown.
 //  4a. Local proof (before the LP, and first after a few hundred sweeps):
 //     patches of face rows around the rows still violated (the tets within
 //     k = 1..4 face rings of a violated face) are tested alone, their heights
@@ -144,6 +147,10 @@ struct LiftingOptions
   int patchMaxRing = 4;
   Id patchMaxRows = 2000;
   double patchSeconds = 2.0;
+  /// The global LP's infeasibility ray (step 4) decides NotProjective only
+  /// once confirmed in exact arithmetic like a patch's multipliers; a ray
+  /// with more rows than this is not checked (the result stays Unknown).
+  Id maxExactCertificateRows = 2000;
   /// The LP is tried after the relaxation only when at most this many rows
   /// are still violated (Clp needs about one pivot per row, and on the badly
   /// scaled rows of large meshes it is unreliable); else Unknown.
@@ -189,6 +196,7 @@ struct LiftingStats
   Id relaxSweeps = 0;        // relaxation sweeps (local repair)
   Id relaxProjections = 0;   // row projections done by the relaxation
   double farkasResidual = -1; // infeasible LP: relative residual of its checked Farkas ray
+  bool farkasExact = false;   // ... and the ray confirmed exactly (the certificate fields then hold it)
   int patchSeeds = 0;        // step 4a: seeds tried
   int patchLPs = 0;          // patch LPs solved
   int patchLiftable = 0;     // of which lifted (numerically)
