@@ -287,6 +287,15 @@ double now()
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
+/// CPU seconds of the process (all threads): less sensitive to the load of
+/// a shared machine than the wall clock.
+double cpuNow()
+{
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 using IntegratorMaker = std::function<vtkSmartPointer<vtkUnstructuredGridVolumeRayIntegrator>()>;
 
 /// A maker of VTK's ray caster or ZSweep (M), timed fairly
@@ -333,6 +342,9 @@ int main(int argc, char** argv)
   app.add_option("--skip", skip, "variants to skip: tv-window, tv-window-attenuation, tv-image, vtk-pt-centroid, "
                                  "vtk-pt-power, resample-fixedpoint, raycast-preint, raycast-linear, raycast-partial, zsweep, zsweep-linear")
     ->delimiter(',');
+  bool reuseReference = false;
+  app.add_flag("--reuse-reference", reuseReference,
+    "keep the reference images and figures already in --out (same data, size and camera) instead of rendering them again");
   app.add_option("--azimuth", az);
   app.add_option("--elevation", el);
   app.add_option("--zoom", zoom);
@@ -462,7 +474,9 @@ int main(int argc, char** argv)
     for (bool att : { false, true })
     {
       const std::string refJson = out + "/" + d.name + (att ? "-reference-attenuation.json" : "-reference.json");
-      std::string crash = runChild([&]() {
+      std::string crash;
+      if (!(reuseReference && exists(refJson) && exists(refPngOf(att))))
+        crash = runChild([&]() {
         if (!load(d))
           return 3;
         auto property = makeProperty(d.grid);
@@ -531,7 +545,7 @@ int main(int argc, char** argv)
         frame(camera, b, az, el, zoom);
         std::vector<double> times;
         std::vector<unsigned char> rgb;
-        double firstFrame = 0.0, resampleSeconds = 0.0, liftingWait = -1.0;
+        double firstFrame = 0.0, resampleSeconds = 0.0, liftingWait = -1.0, cpuSeconds = -1.0;
         // TetViz's default sort lifts in the background after the first
         // frame (MPVO meanwhile): the timed frames start once it is done, so
         // that they do not share the cores with it (and use its result).
@@ -566,12 +580,17 @@ int main(int argc, char** argv)
             firstFrame = now() - t0;
           }
           waitLifting(m);
+          std::vector<double> cpu;
           for (int k = 0; k < n; ++k)
           {
-            const double t0 = now();
+            const double t0 = now(), c0 = cpuNow();
             m->RenderToImage(camera, vol, size, size, img);
             times.push_back(now() - t0);
+            cpu.push_back(cpuNow() - c0);
           }
+          std::sort(cpu.begin(), cpu.end());
+          if (!cpu.empty())
+            cpuSeconds = cpu[cpu.size() / 2];
           rgb = rgbOf(img);
         }
         else
@@ -644,8 +663,14 @@ int main(int argc, char** argv)
         jv["model"] = v.attenuation ? "attenuation" : "accumulated";
         if (liftingWait >= 0.0)
           jv["background_lifting_wait_seconds"] = liftingWait;
+        if (cpuSeconds >= 0.0)
+          jv["cpu_seconds_median"] = cpuSeconds;
         if (auto* tm = tvProjectedTetrahedraMapper::SafeDownCast(lastMapper))
+        {
           jv["sort_of_timed_frames"] = tm->GetLastSortMethodName();
+          jv["order_repair_of_timed_frames"] = tm->GetLastOrderRepair();
+          jv["fragments"] = tm->GetLastNumberOfFragments();
+        }
         if (v.resample)
           jv["resample_seconds"] = resampleSeconds;
         jv["rmse_best_half_pixel_shift"] = e.rmseAligned;
@@ -681,10 +706,16 @@ int main(int argc, char** argv)
         255 * jv["max_error_best_half_pixel_shift"].get<double>(), jv["first_frame_seconds"].get<double>(), rs.c_str(),
         within ? "within tolerance" : (withinAligned ? "within tolerance (half-pixel aligned)" : ""));
       if (jv.contains("background_lifting_wait_seconds"))
+      {
         std::printf("  %-64s after the first frame, waited %.3f s for the background lifting; timed frames "
-                    "sorted by %s\n",
+                    "sorted by %s (k-buffer %d, %lld fragments",
           "", jv["background_lifting_wait_seconds"].get<double>(),
-          jv.value("sort_of_timed_frames", std::string("?")).c_str());
+          jv.value("sort_of_timed_frames", std::string("?")).c_str(), jv.value("order_repair_of_timed_frames", -1),
+          jv.value("fragments", -1LL));
+        if (jv.contains("cpu_seconds_median"))
+          std::printf(", %.3f CPU s/frame", jv["cpu_seconds_median"].get<double>());
+        std::printf(")\n");
+      }
       std::fflush(stdout);
       jd["mappers"][v.name] = jv;
       if (v.name == "tv-window" || v.name == "tv-window-attenuation")

@@ -502,6 +502,7 @@ void ProjectedTetrahedraRenderer::render(
   job.c1Values = c1Apply ? c1Where.data() : nullptr;
   job.records = records;
   job.isa = projectedTetrahedraInstructionSet(this->Options.instructionSet);
+  job.fastKBuffer = this->Options.kBufferFastPath;
   // The pieces of the transfer function(s), for the lanes.
   PieceTable table;
   std::vector<PieceTable> blockTables;

@@ -364,50 +364,73 @@ void batchPieces(PixelBatch& b, int m, const PieceLines& pl, double invUnit, Id&
 
 // ------------------------------------------------------------------ compositing: the k-buffer
 
+/// A pixel of the tile being rendered: its colour and transmittance so far
+/// (rgb, T: what is composited), the transmittance of every segment met
+/// (Tall: with those still in the k-buffer, for early termination), the
+/// exit depth of the deepest composited segment (last: order violations),
+/// the entry depth of the k-buffer's last entry (newest; -inf when empty),
+/// its segment count, the k-buffer ring's head and size, the violation flag.
+/// One cache line: a segment touches only its pixel's line and its ring.
+struct alignas(64) PixelState
+{
+  double rgb[3];
+  double T, Tall, last, newest;
+  std::int32_t count;
+  std::uint8_t head, npend, violated;
+};
+
 struct TileState
 {
   SplitScratch scratch;
-  std::vector<double> rgb, T, Tall, last, dirLen, tFar, X;
+  std::vector<double> dirLen, tFar, X;
   PixelBatch batch;
-  std::vector<std::int32_t> count;
-  std::vector<std::uint8_t> npend, head, violated;
+  std::vector<PixelState> px;
   std::vector<Pending> pend;
+  bool fastKBuffer = true; // submit()'s common case (ProjectedTetrahedraOptions::kBufferFastPath)
   void reset(int pixels, int k)
   {
-    rgb.assign(3 * static_cast<std::size_t>(pixels), 0.0);
-    T.assign(pixels, 1.0);
-    Tall.assign(pixels, 1.0);
-    last.assign(pixels, -HUGE_VAL);
-    count.assign(pixels, 0);
-    npend.assign(pixels, 0);
-    head.assign(pixels, 0);
-    violated.assign(pixels, 0);
+    PixelState z;
+    z.rgb[0] = z.rgb[1] = z.rgb[2] = 0.0;
+    z.T = z.Tall = 1.0;
+    z.last = z.newest = -HUGE_VAL;
+    z.count = 0;
+    z.head = z.npend = z.violated = 0;
+    px.assign(pixels, z);
     pend.resize(static_cast<std::size_t>(pixels) * std::max(k, 1));
   }
 };
 
 [[gnu::always_inline]] inline void flushOne(TileState& st, int p, const Pending& e, TileCounters& c)
 {
-  const double last = st.last[p];
+  const double last = st.px[p].last;
   if (e.t0 < last - 1e-9 * std::fabs(last))
   {
     ++c.violations;
-    if (!st.violated[p])
+    if (!st.px[p].violated)
     {
-      st.violated[p] = 1;
+      st.px[p].violated = 1;
       ++c.violationPixels;
     }
   }
-  const double t = st.T[p];
-  st.rgb[3 * p + 0] += t * e.rgb[0];
-  st.rgb[3 * p + 1] += t * e.rgb[1];
-  st.rgb[3 * p + 2] += t * e.rgb[2];
-  st.T[p] = t * e.T;
-  st.last[p] = std::max(last, e.t1);
+  const double t = st.px[p].T;
+  st.px[p].rgb[0] += t * e.rgb[0];
+  st.px[p].rgb[1] += t * e.rgb[1];
+  st.px[p].rgb[2] += t * e.rgb[2];
+  st.px[p].T = t * e.T;
+  st.px[p].last = std::max(last, e.t1);
 }
 
 /// The pixel's k-buffer is a ring of K entries sorted by entry depth from
 /// its head; segments normally arrive in depth order and are appended.
+/// `newest[p]` is the entry depth of the ring's last entry (the largest; -inf
+/// when empty). The general case (a segment in front of a pending one: the
+/// repair; or level with the head of a full ring) is submitSlow().
+void submitSlow(TileState& st, int p, const Pending& e, int K, TileCounters& c);
+
+/// The common case of submit(), a segment behind every pending one: a full
+/// ring composites its head and the segment takes the head's slot (the slot
+/// after the last one in the ring); else it is appended. The same
+/// composites in the same sequence as the general case.
 [[gnu::always_inline]] inline void submit(TileState& st, int p, const Pending& e, int K, TileCounters& c)
 {
   if (K <= 0)
@@ -415,55 +438,45 @@ struct TileState
     flushOne(st, p, e, c);
     return;
   }
-  Pending* arr = st.pend.data() + static_cast<std::size_t>(p) * K;
-  int h = st.head[p];
-  int m = st.npend[p];
-  auto at = [&](int q) -> Pending& {
-    int k = h + q;
-    if (k >= K)
-      k -= K;
-    return arr[k];
-  };
-  if (m == K)
+  if (st.fastKBuffer && e.t0 >= st.px[p].newest)
   {
-    if (e.t0 <= at(0).t0)
+    Pending* arr = st.pend.data() + static_cast<std::size_t>(p) * K;
+    const int h = st.px[p].head, m = st.px[p].npend;
+    if (m == K)
     {
-      if (e.t0 < at(m - 1).t0)
+      Pending& slot = arr[h];
+      if (e.t0 > slot.t0)
       {
-        ++c.repairs;
+        flushOne(st, p, slot, c);
+        slot = e;
+        st.px[p].head = static_cast<std::uint8_t>(h + 1 == K ? 0 : h + 1);
+        st.px[p].newest = e.t0;
+        return;
       }
-      flushOne(st, p, e, c);
+    }
+    else
+    {
+      const int k = h + m;
+      arr[k >= K ? k - K : k] = e;
+      st.px[p].npend = static_cast<std::uint8_t>(m + 1);
+      st.px[p].newest = e.t0;
       return;
     }
-    flushOne(st, p, at(0), c);
-    h = h + 1 == K ? 0 : h + 1;
-    --m;
   }
-  int pos = m;
-  while (pos > 0 && at(pos - 1).t0 > e.t0)
-  {
-    at(pos) = at(pos - 1);
-    --pos;
-  }
-  if (pos < m)
-  {
-    ++c.repairs;
-  }
-  at(pos) = e;
-  st.head[p] = static_cast<std::uint8_t>(h);
-  st.npend[p] = static_cast<std::uint8_t>(m + 1);
+  submitSlow(st, p, e, K, c);
 }
 
 inline void flushAll(TileState& st, int p, int K, TileCounters& c)
 {
+  st.px[p].newest = -HUGE_VAL;
   const Pending* arr = st.pend.data() + static_cast<std::size_t>(p) * K;
-  int k = st.head[p];
-  for (int q = 0; q < st.npend[p]; ++q)
+  int k = st.px[p].head;
+  for (int q = 0; q < st.px[p].npend; ++q)
   {
     flushOne(st, p, arr[k], c);
     k = k + 1 == K ? 0 : k + 1;
   }
-  st.npend[p] = 0;
+  st.px[p].npend = 0;
 }
 
 // ------------------------------------------------------------------ per tile and per pixel
@@ -506,6 +519,7 @@ struct TileJob
   // Per order position, the projection pass's record (nullptr: none).
   const TetRecord* records = nullptr;
   int isa = 0; // the lanes' instruction set (projectedTetrahedraInstructionSet)
+  bool fastKBuffer = true; // ProjectedTetrahedraOptions::kBufferFastPath
 
   /// Depth where the ray of pixel (i, j) ends: the far plane, or the opaque
   /// geometry drawn before when nearer (image width W).

@@ -267,7 +267,7 @@ void renderCrossedTet(const TileJob& J, TileState& st, TileCounters& cnt, SplitS
   }
 
   forEachCandidatePixel(fp, rays, X0, Y0, X1, Y1, tw, [&](int i, int p, double Y) {
-    if (st.Tall[p] < J.termT)
+    if (st.px[p].Tall < J.termT)
     {
       ++cnt.terminated;
       return;
@@ -434,8 +434,8 @@ void renderCrossedTet(const TileJob& J, TileState& st, TileCounters& cnt, SplitS
     pe.rgb[1] = rgb[1];
     pe.rgb[2] = rgb[2];
     pe.T = T;
-    st.Tall[p] *= pe.T;
-    ++st.count[p];
+    st.px[p].Tall *= pe.T;
+    ++st.px[p].count;
     ++cnt.fragments;
     submit(st, p, pe, J.K, cnt);
   });

@@ -60,25 +60,25 @@ void drawTet(const TileJob& J, TileState& st, TileCounters& cnt, int X0, int Y0,
           continue;
         }
         const int p = b.p[q];
-        const double t0 = b.tin[q], last = st.last[p];
+        const double t0 = b.tin[q], last = st.px[p].last;
         if (t0 < last - 1e-9 * std::fabs(last))
         {
           ++cnt.violations;
-          if (!st.violated[p])
+          if (!st.px[p].violated)
           {
-            st.violated[p] = 1;
+            st.px[p].violated = 1;
             ++cnt.violationPixels;
           }
         }
-        const double t = st.T[p], Ts = b.T[q];
-        double* rgb = st.rgb.data() + 3 * p;
+        const double t = st.px[p].T, Ts = b.T[q];
+        double* rgb = st.px[p].rgb;
         rgb[0] += t * b.rgb[0][q];
         rgb[1] += t * b.rgb[1][q];
         rgb[2] += t * b.rgb[2][q];
-        st.T[p] = t * Ts;
-        st.Tall[p] *= Ts;
-        st.last[p] = std::max(last, b.tout[q]);
-        ++st.count[p];
+        st.px[p].T = t * Ts;
+        st.px[p].Tall *= Ts;
+        st.px[p].last = std::max(last, b.tout[q]);
+        ++st.px[p].count;
       }
       cnt.fragments += m;
       for (int q = 0; q < m; ++q)
@@ -113,8 +113,8 @@ void drawTet(const TileJob& J, TileState& st, TileCounters& cnt, int X0, int Y0,
         pe.rgb[2] = b.rgb[2][q];
         pe.T = b.T[q];
       }
-      st.Tall[p] *= pe.T;
-      ++st.count[p];
+      st.px[p].Tall *= pe.T;
+      ++st.px[p].count;
       ++cnt.fragments;
       submit(st, p, pe, K, cnt);
     }
@@ -124,7 +124,7 @@ void drawTet(const TileJob& J, TileState& st, TileCounters& cnt, int X0, int Y0,
     b.X[m] = st.X[i - X0];
     b.Y[m] = Y;
     b.tFar[m] = st.tFar[p];
-    b.Tall[m] = st.Tall[p];
+    b.Tall[m] = st.px[p].Tall;
     b.dirLen[m] = st.dirLen[p];
     b.p[m] = p;
     if (++m == kBatch)
@@ -140,6 +140,52 @@ void drawTet(const TileJob& J, TileState& st, TileCounters& cnt, int X0, int Y0,
 
 } // namespace
 
+/// The k-buffer's general case (submit() takes the common one): the
+/// segment is put in depth order among the pending ones; a full ring first
+/// composites its head, or the segment itself when it lies in front of (or
+/// level with) every pending one.
+void submitSlow(TileState& st, int p, const Pending& e, int K, TileCounters& c)
+{
+  Pending* arr = st.pend.data() + static_cast<std::size_t>(p) * K;
+  int h = st.px[p].head;
+  int m = st.px[p].npend;
+  auto at = [&](int q) -> Pending& {
+    int k = h + q;
+    if (k >= K)
+      k -= K;
+    return arr[k];
+  };
+  if (m == K)
+  {
+    if (e.t0 <= at(0).t0)
+    {
+      if (e.t0 < at(m - 1).t0)
+      {
+        ++c.repairs;
+      }
+      flushOne(st, p, e, c);
+      return;
+    }
+    flushOne(st, p, at(0), c);
+    h = h + 1 == K ? 0 : h + 1;
+    --m;
+  }
+  int pos = m;
+  while (pos > 0 && at(pos - 1).t0 > e.t0)
+  {
+    at(pos) = at(pos - 1);
+    --pos;
+  }
+  if (pos < m)
+  {
+    ++c.repairs;
+  }
+  at(pos) = e;
+  st.px[p].head = static_cast<std::uint8_t>(h);
+  st.px[p].npend = static_cast<std::uint8_t>(m + 1);
+  st.px[p].newest = at(m).t0;
+}
+
 /// Renders one tile: walks its list front to back; exact segment per
 /// covered pixel centre; k-buffer; writes the tile's pixels.
 template <bool Parallel>
@@ -153,6 +199,7 @@ void renderTile(const TileJob& J, int tile, TileState& st, TileCounters& cnt)
   const int tw = X1 - X0 + 1, th = Y1 - Y0 + 1;
   const int K = J.K;
   st.reset(tw * th, K);
+  st.fastKBuffer = J.fastKBuffer;
   // Per pixel of the tile: the ray's length per unit depth and its far end;
   // per column the image-plane X.
   st.dirLen.resize(static_cast<std::size_t>(tw) * th);
@@ -306,12 +353,12 @@ void renderTile(const TileJob& J, int tile, TileState& st, TileCounters& cnt)
       }
       const std::size_t pix = static_cast<std::size_t>(j) * W + i;
       float* out = J.img.rgba.data() + 4 * pix;
-      out[0] = static_cast<float>(st.rgb[3 * p + 0]);
-      out[1] = static_cast<float>(st.rgb[3 * p + 1]);
-      out[2] = static_cast<float>(st.rgb[3 * p + 2]);
-      out[3] = static_cast<float>(1.0 - st.T[p]);
-      J.img.segments[pix] = st.count[p];
-      J.violations[pix] = st.violated[p];
+      out[0] = static_cast<float>(st.px[p].rgb[0]);
+      out[1] = static_cast<float>(st.px[p].rgb[1]);
+      out[2] = static_cast<float>(st.px[p].rgb[2]);
+      out[3] = static_cast<float>(1.0 - st.px[p].T);
+      J.img.segments[pix] = st.px[p].count;
+      J.violations[pix] = st.px[p].violated;
     }
   }
 }

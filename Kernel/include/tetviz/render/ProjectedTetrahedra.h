@@ -144,6 +144,12 @@ struct ProjectedTetrahedraOptions
   /// kept between frames; above this many bytes (a very large mesh) the tiles
   /// set the tets up themselves instead (the same image, slower).
   std::size_t maxTetRecordBytes = std::size_t(512) << 20;
+  /// The k-buffer's common case, a segment behind every pending one (an
+  /// order that is right along the ray), takes a short path: a full buffer
+  /// composites its front entry and the segment takes its slot; else it is
+  /// appended. The same composites in the same sequence as the general
+  /// insertion; off: every segment goes the general way (for tests).
+  bool kBufferFastPath = true;
 };
 
 /// The lanes' instruction set render() uses with `requested` (as

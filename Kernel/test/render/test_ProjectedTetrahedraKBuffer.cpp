@@ -1,0 +1,154 @@
+// The projected-tetrahedra renderer's k-buffer (order repair): its short
+// path for segments that arrive behind every pending one (the common case of
+// an MPVO-sorted frame) gives the same bytes, counts and violation mask as
+// the general insertion, for exact, approximate and locally shuffled orders;
+// with an order that is exact along every ray, the k-buffer gives the bytes
+// of the unbuffered composite (what the power-sorted frames use).
+#include "tetviz/render/ProjectedTetrahedra.h"
+
+#include "VolumeTestUtil.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <random>
+
+using namespace tetviz;
+
+namespace
+{
+double field(double x, double y, double z) { return std::sin(2.5 * x) * std::cos(1.7 * y) + 0.8 * z * z; }
+
+VolumeRenderSettings settings(bool parallel)
+{
+  VolumeRenderSettings s;
+  s.camera.position = { 2.6, -1.4, 1.9 };
+  s.camera.focalPoint = { 0.5, 0.5, 0.5 };
+  s.camera.viewUp = { 0, 0, 1 };
+  s.camera.viewAngle = 35;
+  s.camera.nearClip = 0.1;
+  s.camera.farClip = 20;
+  s.camera.parallelProjection = parallel;
+  s.camera.parallelScale = 0.9;
+  s.width = 97;
+  s.height = 83;
+  TransferFunction& tf = s.transferFunction;
+  tf.addColor(-1.0, 0.1, 0.2, 1.0);
+  tf.addColor(0.4, 0.1, 1.0, 0.3);
+  tf.addColor(1.6, 1.0, 0.4, 0.0);
+  tf.addOpacity(-1.0, 0.0);
+  tf.addOpacity(0.0, 0.9);
+  tf.addOpacity(0.2, 0.3);
+  tf.addOpacity(0.9, 0.95);
+  tf.addOpacity(1.2, 0.1);
+  tf.addOpacity(1.6, 0.6);
+  s.unitDistance = 0.7;
+  return s;
+}
+
+struct Frame
+{
+  VolumeImage img;
+  std::vector<std::uint8_t> violations;
+  ProjectedTetrahedraStats stats;
+};
+
+Frame render(const TetMesh& m, const VolumeRenderSettings& s, const std::vector<Id>& order, int repair, bool fast)
+{
+  ProjectedTetrahedraRenderer pt;
+  pt.setMesh(m.view());
+  pt.options().orderRepair = repair;
+  pt.options().kBufferFastPath = fast;
+  Frame f;
+  f.img = pt.render(s, order.data(), static_cast<Id>(order.size()));
+  f.violations = pt.violationMask();
+  f.stats = pt.lastStats();
+  return f;
+}
+
+bool sameBytes(const VolumeImage& a, const VolumeImage& b)
+{
+  return a.rgba.size() == b.rgba.size() &&
+    std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)) == 0 && a.segments == b.segments;
+}
+
+TetMesh box()
+{
+  const double lo[3] = { 0, 0, 0 }, hi[3] = { 1, 1, 1 };
+  const int n[3] = { 6, 5, 5 };
+  return tvtest::boxMesh(lo, hi, n, field);
+}
+} // namespace
+
+// The short path and the general insertion: the same composites in the same
+// sequence, so the same bytes, counts and mask, whatever the order's errors
+// (exact MPVO, the centroid order, windows of the MPVO order shuffled), the
+// buffer depth (1, 2, 4, 7) and the projection.
+TEST(ProjectedTetrahedraKBuffer, FastPathChangesNoByte)
+{
+  const TetMesh m = box();
+  for (bool parallel : { false, true })
+  {
+    const VolumeRenderSettings s = settings(parallel);
+    const std::vector<Id> mpvo = tvtest::mpvoOrder(m.view(), s.camera);
+    const std::vector<Id> centroid = centroidDepthOrder(m.view(), s.camera);
+    std::vector<Id> shuffled = mpvo;
+    std::mt19937 rng(7);
+    for (std::size_t k = 0; k + 6 <= shuffled.size(); k += 6)
+    {
+      std::shuffle(shuffled.begin() + static_cast<std::ptrdiff_t>(k),
+        shuffled.begin() + static_cast<std::ptrdiff_t>(k + 6), rng);
+    }
+    const std::vector<Id>* orders[3] = { &mpvo, &centroid, &shuffled };
+    Id repairsSeen = 0, violationsSeen = 0;
+    for (int o = 0; o < 3; ++o)
+    {
+      for (int repair : { 1, 2, 4, 7 })
+      {
+        const Frame a = render(m, s, *orders[o], repair, true);
+        const Frame b = render(m, s, *orders[o], repair, false);
+        ASSERT_GT(a.stats.fragments, 5000);
+        EXPECT_TRUE(sameBytes(a.img, b.img)) << "parallel " << parallel << " order " << o << " repair " << repair;
+        EXPECT_EQ(a.violations, b.violations);
+        EXPECT_EQ(a.stats.fragments, b.stats.fragments);
+        EXPECT_EQ(a.stats.orderRepairs, b.stats.orderRepairs);
+        EXPECT_EQ(a.stats.orderViolations, b.stats.orderViolations);
+        EXPECT_EQ(a.stats.pixelsWithViolations, b.stats.pixelsWithViolations);
+        EXPECT_EQ(a.stats.terminatedFragments, b.stats.terminatedFragments);
+        if (o > 0)
+        {
+          repairsSeen += a.stats.orderRepairs;
+          violationsSeen += a.stats.orderViolations;
+        }
+      }
+    }
+    // The wrong orders did take the general insertion (and past it).
+    EXPECT_GT(repairsSeen, 100);
+    EXPECT_GT(violationsSeen, 0);
+  }
+}
+
+// A box is convex: its MPVO order is exact along every ray, the k-buffer
+// repairs nothing, and the image is the unbuffered composite's (the path of
+// the power-sorted frames, orderRepair 0), byte for byte.
+TEST(ProjectedTetrahedraKBuffer, ExactOrderGivesTheUnbufferedBytes)
+{
+  const TetMesh m = box();
+  for (bool parallel : { false, true })
+  {
+    const VolumeRenderSettings s = settings(parallel);
+    const std::vector<Id> mpvo = tvtest::mpvoOrder(m.view(), s.camera);
+    const Frame none = render(m, s, mpvo, 0, true);
+    ASSERT_GT(none.stats.fragments, 5000);
+    EXPECT_EQ(none.stats.orderViolations, 0);
+    for (int repair : { 1, 4 })
+    {
+      const Frame buffered = render(m, s, mpvo, repair, true);
+      EXPECT_EQ(buffered.stats.orderRepairs, 0);
+      EXPECT_TRUE(sameBytes(buffered.img, none.img)) << "parallel " << parallel << " repair " << repair;
+      EXPECT_EQ(buffered.violations, none.violations);
+    }
+  }
+}
