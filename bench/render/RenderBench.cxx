@@ -670,6 +670,8 @@ int main(int argc, char** argv)
           jv["sort_of_timed_frames"] = tm->GetLastSortMethodName();
           jv["order_repair_of_timed_frames"] = tm->GetLastOrderRepair();
           jv["fragments"] = tm->GetLastNumberOfFragments();
+          jv["last_sort_seconds"] = tm->GetLastSortTime();
+          jv["last_kernel_seconds"] = tm->GetLastRenderTime();
         }
         if (v.resample)
           jv["resample_seconds"] = resampleSeconds;
@@ -714,6 +716,9 @@ int main(int argc, char** argv)
           jv.value("fragments", -1LL));
         if (jv.contains("cpu_seconds_median"))
           std::printf(", %.3f CPU s/frame", jv["cpu_seconds_median"].get<double>());
+        if (jv.contains("last_sort_seconds"))
+          std::printf("; last frame: sort %.3f s, kernel %.3f s", jv["last_sort_seconds"].get<double>(),
+            jv["last_kernel_seconds"].get<double>());
         std::printf(")\n");
       }
       std::fflush(stdout);

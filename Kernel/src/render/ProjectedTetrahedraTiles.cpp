@@ -28,6 +28,12 @@ void drawTet(const TileJob& J, TileState& st, TileCounters& cnt, int X0, int Y0,
   const double zNear = rays.nearDepth();
   const int K = J.K;
   PixelBatch& b = st.batch;
+  // The tile's arrays as plain pointers (the batch's stores cannot move
+  // them: loaded once, not per pixel).
+  PixelState* const __restrict px = st.px.data();
+  const double* const __restrict colX = st.X.data() - X0;
+  const double* const __restrict tFar = st.tFar.data();
+  const double* const __restrict dirLen = st.dirLen.data();
   int m = 0;
   auto flushBatch = [&]() {
     const int mPad = (m + kLanes - 1) / kLanes * kLanes;
@@ -52,39 +58,39 @@ void drawTet(const TileJob& J, TileState& st, TileCounters& cnt, int X0, int Y0,
     if (K == 0 && !gouraud)
     {
       // No k-buffer: composite at once (flushOne; Tall = T here).
+      Id fragments = 0, terminated = 0, violations = 0, violationPixels = 0;
       for (int q = 0; q < m; ++q)
       {
         if (b.ok[q] == 0.0)
         {
-          cnt.terminated += b.term[q] != 0.0;
+          terminated += b.term[q] != 0.0;
           continue;
         }
-        const int p = b.p[q];
-        const double t0 = b.tin[q], last = st.px[p].last;
+        ++fragments;
+        PixelState& P = px[b.p[q]];
+        const double t0 = b.tin[q], last = P.last;
         if (t0 < last - 1e-9 * std::fabs(last))
         {
-          ++cnt.violations;
-          if (!st.px[p].violated)
+          ++violations;
+          if (!P.violated)
           {
-            st.px[p].violated = 1;
-            ++cnt.violationPixels;
+            P.violated = 1;
+            ++violationPixels;
           }
         }
-        const double t = st.px[p].T, Ts = b.T[q];
-        double* rgb = st.px[p].rgb;
-        rgb[0] += t * b.rgb[0][q];
-        rgb[1] += t * b.rgb[1][q];
-        rgb[2] += t * b.rgb[2][q];
-        st.px[p].T = t * Ts;
-        st.px[p].Tall *= Ts;
-        st.px[p].last = std::max(last, b.tout[q]);
-        ++st.px[p].count;
+        const double t = P.T, Ts = b.T[q];
+        P.rgb[0] += t * b.rgb[0][q];
+        P.rgb[1] += t * b.rgb[1][q];
+        P.rgb[2] += t * b.rgb[2][q];
+        P.T = t * Ts;
+        P.Tall *= Ts;
+        P.last = std::max(last, b.tout[q]);
+        ++P.count;
       }
-      cnt.fragments += m;
-      for (int q = 0; q < m; ++q)
-      {
-        cnt.fragments -= b.ok[q] == 0.0;
-      }
+      cnt.fragments += fragments;
+      cnt.terminated += terminated;
+      cnt.violations += violations;
+      cnt.violationPixels += violationPixels;
       m = 0;
       return;
     }
@@ -113,19 +119,19 @@ void drawTet(const TileJob& J, TileState& st, TileCounters& cnt, int X0, int Y0,
         pe.rgb[2] = b.rgb[2][q];
         pe.T = b.T[q];
       }
-      st.px[p].Tall *= pe.T;
-      ++st.px[p].count;
+      px[p].Tall *= pe.T;
+      ++px[p].count;
       ++cnt.fragments;
       submit(st, p, pe, K, cnt);
     }
     m = 0;
   };
   forEachCandidatePixel(fp, rays, X0, Y0, X1, Y1, tw, [&](int i, int p, double Y) {
-    b.X[m] = st.X[i - X0];
+    b.X[m] = colX[i];
     b.Y[m] = Y;
-    b.tFar[m] = st.tFar[p];
-    b.Tall[m] = st.px[p].Tall;
-    b.dirLen[m] = st.dirLen[p];
+    b.tFar[m] = tFar[p];
+    b.Tall[m] = px[p].Tall;
+    b.dirLen[m] = dirLen[p];
     b.p[m] = p;
     if (++m == kBatch)
     {
