@@ -30,6 +30,7 @@ find_package(CGAL REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE) # libeigen3-dev: the lifting's small dense eigenproblem
 find_package(TBB REQUIRED)
 find_package(TetGen REQUIRED)          # cmake/FindTetGen.cmake (Debian ships no config)
+find_package(LibLZMA REQUIRED)         # liblzma-dev: the compact model stream (Kernel multires)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CLP REQUIRED IMPORTED_TARGET clp)
 find_package(CLI11 REQUIRED)

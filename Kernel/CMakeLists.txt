@@ -20,7 +20,7 @@ target_include_directories(tetviz_kernel PUBLIC
 target_compile_features(tetviz_kernel PUBLIC cxx_std_17)
 target_link_libraries(tetviz_kernel
   PUBLIC Threads::Threads
-  PRIVATE CGAL::CGAL TetGen::TetGen PkgConfig::CLP TBB::tbb Eigen3::Eigen)
+  PRIVATE CGAL::CGAL TetGen::TetGen PkgConfig::CLP TBB::tbb Eigen3::Eigen LibLZMA::LibLZMA)
 target_compile_options(tetviz_kernel PRIVATE -Wall -Wextra)
 # Vectorized loops (#pragma omp simd, no OpenMP runtime) and direct calls
 # between the library's own functions (no PLT detour for inline helpers).

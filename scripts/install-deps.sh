@@ -16,7 +16,7 @@ PACKAGES=(
   build-essential cmake pkg-config git
   libvtk9-dev vtk9 python3-vtk9 python3-numpy
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev libeigen3-dev
-  libtet1.5-dev coinor-libclp-dev libtbb-dev
+  libtet1.5-dev coinor-libclp-dev libtbb-dev liblzma-dev
   libcli11-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev
   xvfb xauth libgl1-mesa-dri mesa-utils ccache

@@ -2,6 +2,8 @@
 // format in docs/MULTIRES_STREAM.md).
 #include "tetviz/multires/ModelStream.h"
 
+#include "ModelStreamInternal.h"
+
 #include "tetviz/mesh/InputCheck.h"
 
 #include <cstdint>
@@ -14,13 +16,8 @@
 namespace tetviz
 {
 
-namespace
+namespace modelstream
 {
-constexpr char kMagic[8] = { 'T', 'V', 'M', 'R', 'S', 'T', 'R', '1' };
-constexpr std::uint32_t kVersion = 2; // 2: the data fingerprint after the scalar name (1: none)
-constexpr std::uint32_t kEnd = 0xFFFFFFFFu;
-constexpr std::uint32_t kMaxRecord = 0x7FFFFFFFu;
-
 std::uint32_t fnv1a(const char* p, std::size_t n)
 {
   std::uint32_t h = 2166136261u;
@@ -32,69 +29,157 @@ std::uint32_t fnv1a(const char* p, std::size_t n)
   return h;
 }
 
-/// A record's payload under construction (little-endian host assumed, as
-/// every platform TetViz builds on).
-struct Payload
+void emit(std::ostream& out, const std::string& p, std::size_t& written)
 {
-  std::string bytes;
-  template <class T>
-  void put(T v)
+  if (p.size() > kMaxRecord)
   {
-    char b[sizeof(T)];
-    std::memcpy(b, &v, sizeof(T));
-    this->bytes.append(b, sizeof(T));
+    throw Error("multires stream: a record of " + std::to_string(p.size()) + " bytes is too large");
   }
-  void putVertex(Id inputId, const std::array<double, 3>& p, double s)
-  {
-    this->put<std::uint32_t>(static_cast<std::uint32_t>(inputId));
-    this->put(p[0]);
-    this->put(p[1]);
-    this->put(p[2]);
-    this->put(s);
-  }
-};
-
-/// Writes length, payload, checksum.
-void emit(std::ostream& out, const Payload& p, std::size_t& written)
-{
-  if (p.bytes.size() > kMaxRecord)
-  {
-    throw Error("multires stream: a record of " + std::to_string(p.bytes.size()) + " bytes is too large");
-  }
-  const std::uint32_t n = static_cast<std::uint32_t>(p.bytes.size());
-  const std::uint32_t sum = fnv1a(p.bytes.data(), p.bytes.size());
+  const std::uint32_t n = static_cast<std::uint32_t>(p.size());
+  const std::uint32_t sum = fnv1a(p.data(), p.size());
   out.write(reinterpret_cast<const char*>(&n), 4);
-  out.write(p.bytes.data(), static_cast<std::streamsize>(n));
+  out.write(p.data(), static_cast<std::streamsize>(n));
   out.write(reinterpret_cast<const char*>(&sum), 4);
   written += 8 + n;
 }
 
-/// Reads a payload's fields; throws on overrun (a damaged record whose
-/// checksum happened to match cannot be read past its end).
-struct Cursor
+void fail(std::size_t offset, const std::string& what)
 {
-  const std::string& bytes;
-  std::size_t at = 0;
-  std::size_t offset; // of the record in the file, for messages
-  template <class T>
-  T get()
+  std::ostringstream e;
+  e << "multires stream: damaged record at byte " << offset << ": " << what;
+  throw InputError(e.str());
+}
+
+void ReaderState::apply(const Record& r, std::size_t offset)
+{
+  if (!(r.accuracy >= 0.0))
   {
-    if (this->at + sizeof(T) > this->bytes.size())
+    fail(offset, "accuracy " + std::to_string(r.accuracy));
+  }
+  if (this->records > 0 && this->records > this->s.fragmentsInFile)
+  {
+    fail(offset, "more fragments than the header announces (" + std::to_string(this->s.fragmentsInFile) + ")");
+  }
+  if (this->records == 0 && !r.removed.empty())
+  {
+    fail(offset, "the coarsest mesh removes tets");
+  }
+  this->s.inputIds.insert(this->s.inputIds.end(), r.inputIds.begin(), r.inputIds.end());
+  this->s.points.insert(this->s.points.end(), r.points.begin(), r.points.end());
+  this->s.scalars.insert(this->s.scalars.end(), r.scalars.begin(), r.scalars.end());
+  const Id fragment = this->records - 1;
+  for (const std::uint32_t t : r.removed)
+  {
+    if (t >= this->tets.size() || this->consumer[t] != -1)
     {
-      fail("record ends early");
+      fail(offset, "removes tet " + std::to_string(t) + ", which is not in the mesh");
     }
-    T v;
-    std::memcpy(&v, this->bytes.data() + this->at, sizeof(T));
-    this->at += sizeof(T);
-    return v;
+    this->consumer[t] = fragment;
   }
-  [[noreturn]] void fail(const std::string& what) const
+  const std::int64_t nverts = this->numberOfVertices();
+  for (const auto& c : r.created)
   {
-    std::ostringstream e;
-    e << "multires stream: damaged record at byte " << this->offset << ": " << what;
-    throw InputError(e.str());
+    std::array<Id, 4> t;
+    for (int k = 0; k < 4; ++k)
+    {
+      if (static_cast<std::int64_t>(c[k]) >= nverts)
+      {
+        fail(offset, "vertex " + std::to_string(c[k]) + " out of range");
+      }
+      t[k] = c[k];
+    }
+    this->tets.push_back(t);
+    this->producer.push_back(fragment);
+    this->consumer.push_back(-1);
   }
-};
+  this->accuracy.push_back(r.accuracy);
+  ++this->records;
+}
+} // namespace modelstream
+
+namespace
+{
+using namespace modelstream;
+constexpr char kMagic[8] = { 'T', 'V', 'M', 'R', 'S', 'T', 'R', '1' };
+
+/// The plain layout's record payload.
+std::string plainPayload(const Record& r)
+{
+  Payload p;
+  p.put(r.accuracy);
+  p.put(static_cast<std::uint32_t>(r.scalars.size()));
+  for (std::size_t i = 0; i < r.scalars.size(); ++i)
+  {
+    p.put(r.inputIds[i]);
+    p.put(r.points[3 * i]);
+    p.put(r.points[3 * i + 1]);
+    p.put(r.points[3 * i + 2]);
+    p.put(r.scalars[i]);
+  }
+  p.put(static_cast<std::uint32_t>(r.removed.size()));
+  for (const std::uint32_t t : r.removed)
+  {
+    p.put(t);
+  }
+  p.put(static_cast<std::uint32_t>(r.created.size()));
+  for (const auto& c : r.created)
+  {
+    for (const std::uint32_t v : c)
+    {
+      p.put(v);
+    }
+  }
+  return p.bytes;
+}
+
+/// Parses a plain record (its counts bounded by the payload's length).
+void parsePlain(const std::string& payload, std::size_t offset, Record& r)
+{
+  r.clear();
+  Cursor c{ payload, 0, offset };
+  r.accuracy = c.get<double>();
+  const std::uint32_t nv = c.get<std::uint32_t>();
+  if (nv > payload.size() / 36)
+  {
+    c.fail("record ends early");
+  }
+  for (std::uint32_t i = 0; i < nv; ++i)
+  {
+    r.inputIds.push_back(c.get<std::uint32_t>());
+    for (int k = 0; k < 3; ++k)
+    {
+      r.points.push_back(c.get<double>());
+    }
+    r.scalars.push_back(c.get<double>());
+  }
+  const std::uint32_t nr = c.get<std::uint32_t>();
+  if (nr > payload.size() / 4)
+  {
+    c.fail("record ends early");
+  }
+  for (std::uint32_t i = 0; i < nr; ++i)
+  {
+    r.removed.push_back(c.get<std::uint32_t>());
+  }
+  const std::uint32_t nc = c.get<std::uint32_t>();
+  if (nc > payload.size() / 16)
+  {
+    c.fail("record ends early");
+  }
+  for (std::uint32_t i = 0; i < nc; ++i)
+  {
+    std::array<std::uint32_t, 4> t;
+    for (int k = 0; k < 4; ++k)
+    {
+      t[k] = c.get<std::uint32_t>();
+    }
+    r.created.push_back(t);
+  }
+  if (c.at != payload.size())
+  {
+    c.fail("trailing bytes");
+  }
+}
 
 enum class ReadStatus
 {
@@ -151,14 +236,14 @@ ReadStatus readRecord(std::istream& in, std::string& payload, std::size_t offset
 
 std::size_t writeModelStream(std::ostream& out, const PointsView& points, const ScalarView& scalars,
   const TetsView& tets, const FragmentDag& dag, const std::vector<double>& stepAccuracy, const ModelStreamInfo& info,
-  const Id* inputIds)
+  const Id* inputIds, const ModelStreamOptions& options)
 {
   const Id np = points.size();
   const Id nt = tets.size();
   const Id nf = dag.numberOfFragments();
-  if (np > static_cast<Id>(kEnd) || nt > static_cast<Id>(kEnd))
+  if (np > static_cast<Id>(kEnd) - 1 || nt > static_cast<Id>(kEnd) - 1)
   {
-    throw Error("multires stream: more than 2^32 points or tets");
+    throw Error("multires stream: more than 2^32 - 2 points or tets");
   }
   if (inputIds)
   {
@@ -178,15 +263,17 @@ std::size_t writeModelStream(std::ostream& out, const PointsView& points, const 
   // accuracy of the mesh after i fragments (coarse to fine)
   auto accuracy = [&](Id i) { return info.refinement ? stepAccuracy[i] : stepAccuracy[nf - i]; };
   std::vector<std::int64_t> vertexIndex(static_cast<std::size_t>(np), -1);
-  std::int64_t vertices = 0;
+  std::uint32_t vertices = 0;
   std::vector<std::int64_t> tetIndex(static_cast<std::size_t>(nt), -1);
-  std::int64_t streamed = 0;
+  std::vector<std::array<std::uint32_t, 4>> streamTets; // compact layout: what the codes refer to
+  std::uint32_t streamed = 0;
   std::size_t written = 0;
+  ModelStreamStats stats;
 
   out.write(kMagic, 8);
   written += 8;
   Payload header;
-  header.put(kVersion);
+  header.put(options.compact ? kVersionCompact : kVersionPlain);
   header.put<std::uint32_t>(info.refinement ? 0u : 1u);
   header.put(info.scalarRange);
   header.put(info.diagonal);
@@ -196,49 +283,57 @@ std::size_t writeModelStream(std::ostream& out, const PointsView& points, const 
   header.bytes.append(info.scalarName);
   header.put<std::uint32_t>(static_cast<std::uint32_t>(info.dataFingerprint.size()));
   header.bytes.append(info.dataFingerprint);
-  emit(out, header, written);
+  emit(out, header.bytes, written);
 
-  // Adds the vertices of tet t not yet streamed, then t's corners.
-  auto addTet = [&](Id t, Payload& verts, std::uint32_t& newVerts, Payload& corners) {
-    const Id* v = tets[t];
-    for (int k = 0; k < 4; ++k)
-    {
-      if (v[k] < 0 || v[k] >= np)
-      {
-        throw Error("multires stream: tet " + std::to_string(t) + " has a point id out of range");
-      }
-      if (vertexIndex[v[k]] < 0)
-      {
-        vertexIndex[v[k]] = vertices++;
-        verts.putVertex(inputIds ? inputIds[v[k]] : v[k], points[v[k]], scalars[v[k]]);
-        ++newVerts;
-      }
-      corners.put<std::uint32_t>(static_cast<std::uint32_t>(vertexIndex[v[k]]));
-    }
-    tetIndex[t] = streamed++;
-  };
+  ChunkWriter chunks(out, written, options.chunkBytes);
+  Record rec;
   auto record = [&](Id fragment, const Id* removed, Id nRemoved, const Id* created, Id nCreated) {
-    Payload verts, corners, p;
-    std::uint32_t newVerts = 0;
-    for (Id i = 0; i < nCreated; ++i)
-    {
-      addTet(created[i], verts, newVerts, corners);
-    }
-    p.put(accuracy(fragment + 1));
-    p.put(newVerts);
-    p.bytes += verts.bytes;
-    p.put<std::uint32_t>(static_cast<std::uint32_t>(nRemoved));
+    rec.clear();
+    rec.accuracy = accuracy(fragment + 1);
     for (Id i = 0; i < nRemoved; ++i)
     {
       if (tetIndex[removed[i]] < 0)
       {
         throw Error("multires stream: a fragment removes a tet not streamed yet (the DAG is not in history order)");
       }
-      p.put<std::uint32_t>(static_cast<std::uint32_t>(tetIndex[removed[i]]));
+      rec.removed.push_back(static_cast<std::uint32_t>(tetIndex[removed[i]]));
     }
-    p.put<std::uint32_t>(static_cast<std::uint32_t>(nCreated));
-    p.bytes += corners.bytes;
-    emit(out, p, written);
+    // the vertices of each created tet not yet streamed, then its corners
+    for (Id i = 0; i < nCreated; ++i)
+    {
+      const Id t = created[i];
+      const Id* v = tets[t];
+      std::array<std::uint32_t, 4> c;
+      for (int k = 0; k < 4; ++k)
+      {
+        if (v[k] < 0 || v[k] >= np)
+        {
+          throw Error("multires stream: tet " + std::to_string(t) + " has a point id out of range");
+        }
+        if (vertexIndex[v[k]] < 0)
+        {
+          vertexIndex[v[k]] = vertices++;
+          rec.inputIds.push_back(static_cast<std::uint32_t>(inputIds ? inputIds[v[k]] : v[k]));
+          const std::array<double, 3> p = points[v[k]];
+          rec.points.insert(rec.points.end(), p.begin(), p.end());
+          rec.scalars.push_back(scalars[v[k]]);
+        }
+        c[k] = static_cast<std::uint32_t>(vertexIndex[v[k]]);
+      }
+      rec.created.push_back(c);
+      tetIndex[t] = streamed++;
+    }
+    ++stats.records;
+    if (options.compact)
+    {
+      streamTets.insert(streamTets.end(), rec.created.begin(), rec.created.end());
+      chunks.add(rec, streamTets, vertices);
+    }
+    else
+    {
+      emit(out, plainPayload(rec), written);
+      ++stats.chunks;
+    }
   };
   // the coarsest mesh: fragment "-1", removing nothing
   record(-1, nullptr, 0, dag.roots.data(), static_cast<Id>(dag.roots.size()));
@@ -247,12 +342,24 @@ std::size_t writeModelStream(std::ostream& out, const PointsView& points, const 
     record(f, dag.lower.data() + dag.lowerStart[f], dag.lowerStart[f + 1] - dag.lowerStart[f],
       dag.upper.data() + dag.upperStart[f], dag.upperStart[f + 1] - dag.upperStart[f]);
   }
+  if (options.compact)
+  {
+    chunks.flush();
+    stats.chunks = chunks.chunks();
+    stats.explicitTets = chunks.explicitTets();
+    stats.codedTets = static_cast<Id>(streamed) - stats.explicitTets;
+  }
   out.write(reinterpret_cast<const char*>(&kEnd), 4);
   written += 4;
   out.flush();
   if (!out)
   {
     throw Error("multires stream: write failed");
+  }
+  stats.bytes = written;
+  if (options.stats)
+  {
+    *options.stats = stats;
   }
   return written;
 }
@@ -284,17 +391,22 @@ StreamedModel readModelStream(std::istream& in)
   {
     Cursor c{ payload, 0, offset };
     const std::uint32_t version = c.get<std::uint32_t>();
-    if (version != 1 && version != kVersion)
+    if (version < 1 || version > kVersionCompact)
     {
-      throw InputError("multires stream: version " + std::to_string(version) + " (this reader knows " +
-        std::to_string(kVersion) + ")");
+      throw InputError("multires stream: version " + std::to_string(version) + " (this reader knows 1 to " +
+        std::to_string(kVersionCompact) + ")");
     }
+    s.version = version;
     const std::uint32_t flags = c.get<std::uint32_t>();
     s.info.refinement = (flags & 1u) == 0;
     s.info.scalarRange = c.get<double>();
     s.info.diagonal = c.get<double>();
     s.info.numberOfInputPoints = c.get<std::int64_t>();
     s.fragmentsInFile = c.get<std::int64_t>();
+    if (s.fragmentsInFile < 0)
+    {
+      c.fail("fragment count " + std::to_string(s.fragmentsInFile));
+    }
     const std::uint32_t len = c.get<std::uint32_t>();
     if (c.at + len > payload.size())
     {
@@ -316,11 +428,9 @@ StreamedModel readModelStream(std::istream& in)
 
   // coarse-to-fine records: tets in stream order, per record the tets it
   // removes / creates
-  std::vector<std::array<Id, 4>> tets;
-  std::vector<Id> producer, consumer; // per tet: record index (-1 base) / -1
-  std::vector<double> accuracy;       // after each record (0: the coarsest mesh)
-  Id records = 0;
-  for (;; ++records)
+  ReaderState st(s);
+  Record rec;
+  for (;;)
   {
     const ReadStatus status = readRecord(in, payload, offset, size);
     if (status == ReadStatus::End)
@@ -331,70 +441,29 @@ StreamedModel readModelStream(std::istream& in)
     }
     if (status == ReadStatus::Truncated)
     {
-      if (records == 0)
+      if (st.records == 0)
       {
         throw InputError("multires stream: the file ends before its coarsest mesh is whole");
       }
       break;
     }
-    Cursor c{ payload, 0, offset };
-    const double acc = c.get<double>();
-    if (!(acc >= 0.0))
+    if (s.version == kVersionCompact)
     {
-      c.fail("accuracy " + std::to_string(acc));
+      readChunk(payload, offset, st);
     }
-    const std::uint32_t nv = c.get<std::uint32_t>();
-    for (std::uint32_t i = 0; i < nv; ++i)
+    else
     {
-      s.inputIds.push_back(c.get<std::uint32_t>());
-      for (int k = 0; k < 3; ++k)
-      {
-        s.points.push_back(c.get<double>());
-      }
-      s.scalars.push_back(c.get<double>());
+      parsePlain(payload, offset, rec);
+      st.apply(rec, offset);
     }
-    const std::uint32_t nr = c.get<std::uint32_t>();
-    if (records == 0 && nr != 0)
-    {
-      c.fail("the coarsest mesh removes tets");
-    }
-    const Id fragment = records - 1;
-    for (std::uint32_t i = 0; i < nr; ++i)
-    {
-      const std::int64_t t = c.get<std::uint32_t>();
-      if (t < 0 || t >= static_cast<std::int64_t>(tets.size()) || consumer[t] != -1)
-      {
-        c.fail("removes tet " + std::to_string(t) + ", which is not in the mesh");
-      }
-      consumer[t] = fragment;
-    }
-    const std::uint32_t nc = c.get<std::uint32_t>();
-    const std::int64_t nverts = static_cast<std::int64_t>(s.scalars.size());
-    for (std::uint32_t i = 0; i < nc; ++i)
-    {
-      std::array<Id, 4> t;
-      for (int k = 0; k < 4; ++k)
-      {
-        const std::int64_t v = c.get<std::uint32_t>();
-        if (v < 0 || v >= nverts)
-        {
-          c.fail("vertex " + std::to_string(v) + " out of range");
-        }
-        t[k] = v;
-      }
-      tets.push_back(t);
-      producer.push_back(fragment);
-      consumer.push_back(-1);
-    }
-    if (c.at != payload.size())
-    {
-      c.fail("trailing bytes");
-    }
-    accuracy.push_back(acc);
     offset += 8 + payload.size();
   }
+  if (st.records == 0)
+  {
+    throw InputError("multires stream: no coarsest mesh");
+  }
   s.bytesRead = offset;
-  s.fragmentsRead = records - 1;
+  s.fragmentsRead = st.records - 1;
   if (s.complete && s.fragmentsRead != s.fragmentsInFile)
   {
     throw InputError("multires stream: " + std::to_string(s.fragmentsRead) + " fragments, the header announces " +
@@ -403,7 +472,9 @@ StreamedModel readModelStream(std::istream& in)
 
   // The history of the prefix in the original direction.
   const Id nf = s.fragmentsRead;
-  const Id nt = static_cast<Id>(tets.size());
+  const Id nt = static_cast<Id>(st.tets.size());
+  const std::vector<Id>& producer = st.producer;
+  const std::vector<Id>& consumer = st.consumer;
   std::vector<Id> createdBy(static_cast<std::size_t>(nt)), destroyedBy(static_cast<std::size_t>(nt));
   std::vector<double> stepAccuracy(static_cast<std::size_t>(nf + 1));
   for (Id t = 0; t < nt; ++t)
@@ -421,9 +492,9 @@ StreamedModel readModelStream(std::istream& in)
   }
   for (Id i = 0; i <= nf; ++i)
   {
-    stepAccuracy[i] = s.info.refinement ? accuracy[i] : accuracy[nf - i];
+    stepAccuracy[i] = s.info.refinement ? st.accuracy[i] : st.accuracy[nf - i];
   }
-  const History h = historyOfModel(tets, createdBy.data(), destroyedBy.data(), stepAccuracy, s.info.refinement,
+  const History h = historyOfModel(st.tets, createdBy.data(), destroyedBy.data(), stepAccuracy, s.info.refinement,
     s.info.scalarRange, s.info.diagonal);
   s.model = buildHistoricalModel(h);
   // a decimation prefix starts from a mesh that is not the exact one

@@ -36,7 +36,8 @@ Tets inputTets(const StreamedModel& s, const std::vector<Id>& ids)
   return sorted(t);
 }
 
-std::string streamOf(const TetMesh& g, const HistoricalModel& m, const FragmentDag& dag)
+std::string streamOf(const TetMesh& g, const HistoricalModel& m, const FragmentDag& dag, bool compact = false,
+  ModelStreamStats* stats = nullptr)
 {
   std::ostringstream out;
   ModelStreamInfo info;
@@ -45,12 +46,16 @@ std::string streamOf(const TetMesh& g, const HistoricalModel& m, const FragmentD
   info.diagonal = m.diagonal;
   info.numberOfInputPoints = g.numberOfPoints();
   info.scalarName = "f";
+  ModelStreamOptions o;
+  o.compact = compact;
+  o.chunkBytes = 4096; // small chunks: many prefixes
+  o.stats = stats;
   std::vector<Id> flat;
   for (const auto& t : m.tets)
     flat.insert(flat.end(), t.begin(), t.end());
   const std::size_t n = writeModelStream(out, PointsView(g.points.data(), g.numberOfPoints()),
     ScalarView(g.scalars.data(), g.numberOfPoints()), TetsView(flat.data(), m.numberOfTets()), dag, m.stepAccuracy,
-    info);
+    info, nullptr, o);
   EXPECT_EQ(n, out.str().size());
   return out.str();
 }
@@ -61,11 +66,12 @@ StreamedModel readString(const std::string& bytes)
   return readModelStream(in);
 }
 
-void checkStream(const TetMesh& g, const History& h, double volume)
+void checkStream(const TetMesh& g, const History& h, double volume, bool compact)
 {
+  SCOPED_TRACE(compact ? "compact layout" : "plain layout");
   const HistoricalModel m = buildHistoricalModel(h);
   const FragmentDag dag = buildFragmentDag(m);
-  const std::string bytes = streamOf(g, m, dag);
+  const std::string bytes = streamOf(g, m, dag, compact);
   const Id n = static_cast<Id>(h.steps.size());
 
   // the whole stream: the same levels
@@ -73,6 +79,7 @@ void checkStream(const TetMesh& g, const History& h, double volume)
   EXPECT_TRUE(whole.complete);
   EXPECT_EQ(whole.fragmentsRead, n);
   EXPECT_EQ(whole.bytesRead, bytes.size());
+  EXPECT_EQ(whole.version, compact ? 3u : 2u);
   EXPECT_EQ(whole.info.refinement, h.refinement);
   EXPECT_EQ(whole.info.scalarName, "f");
   EXPECT_EQ(whole.model.numberOfTets(), m.numberOfTets());
@@ -198,7 +205,9 @@ TEST(ModelStream, RefinementPrefixesAreCoarserModels)
   SimplifyOptions o;
   o.maxError = o.maxWarping = 0.05;
   o.historyError = o.historyWarping = 0.0;
-  checkStream(g, refineDelaunay(in, o).history, 1.0);
+  const History h = refineDelaunay(in, o).history;
+  checkStream(g, h, 1.0, false);
+  checkStream(g, h, 1.0, true);
 }
 
 TEST(ModelStream, DecimationPrefixesAreCoarserModels)
@@ -207,5 +216,7 @@ TEST(ModelStream, DecimationPrefixesAreCoarserModels)
   SimplifyOptions o;
   o.maxError = o.maxWarping = 0.0;
   o.historyError = o.historyWarping = 0.1;
-  checkStream(g, decimateEdgeCollapse(g.view(), o).history, -1.0);
+  const History h = decimateEdgeCollapse(g.view(), o).history;
+  checkStream(g, h, -1.0, false);
+  checkStream(g, h, -1.0, true);
 }

@@ -14,6 +14,7 @@
 #include "tetviz/multires/HistoricalModel.h"
 #include "tetviz/multires/SelectiveRefinement.h"
 
+#include <cstdint>
 #include <iosfwd>
 #include <string>
 #include <vector>
@@ -33,6 +34,28 @@ struct ModelStreamInfo
   std::string dataFingerprint;
 };
 
+/// What writeModelStream reports of a write.
+struct ModelStreamStats
+{
+  std::size_t bytes = 0;
+  Id records = 0;      ///< the coarsest mesh and the fragments
+  Id chunks = 0;       ///< compact layout: chunk records (plain: = records)
+  Id codedTets = 0;    ///< compact layout: created tets stored as (removed tet, face, permutation)
+  Id explicitTets = 0; ///< compact layout: created tets stored as 4 vertex indices
+};
+
+struct ModelStreamOptions
+{
+  /// The compact layout (header version 3: records grouped in chunks, each
+  /// chunk's parts encoded densely and LZMA-compressed); false: the plain
+  /// layout (version 2, one raw record per fragment).
+  bool compact = false;
+  /// Compact layout: the largest chunk's raw (uncompressed) bytes; chunks
+  /// grow from 4 KiB to this (a chunk holds whole records, at least one).
+  std::size_t chunkBytes = std::size_t(1) << 20;
+  ModelStreamStats* stats = nullptr; ///< filled when given
+};
+
 /// Writes the model (points, their scalars, its tets over point ids, the DAG
 /// of buildFragmentDag and the model's stepAccuracy) as a stream. inputIds:
 /// the input point id of each model point (nullptr: the point's own id).
@@ -40,7 +63,7 @@ struct ModelStreamInfo
 /// inconsistent arguments.
 std::size_t writeModelStream(std::ostream& out, const PointsView& points, const ScalarView& scalars,
   const TetsView& tets, const FragmentDag& dag, const std::vector<double>& stepAccuracy, const ModelStreamInfo& info,
-  const Id* inputIds = nullptr);
+  const Id* inputIds = nullptr, const ModelStreamOptions& options = ModelStreamOptions());
 
 struct StreamedModel
 {
@@ -56,6 +79,7 @@ struct StreamedModel
   Id fragmentsRead = 0;
   Id fragmentsInFile = 0; ///< as the header announces
   bool complete = false;  ///< the end marker was read
+  std::uint32_t version = 0; ///< of the header: 1, 2 (plain) or 3 (compact)
   std::size_t bytesRead = 0; ///< the valid prefix's length
 };
 
@@ -63,7 +87,9 @@ struct StreamedModel
 /// (else tetviz::Error); then fragments up to the end marker (complete) or
 /// the end of the data (a truncated file: the valid prefix, complete =
 /// false). A record that is whole but damaged (checksum, ids out of range,
-/// a tet removed twice) throws tetviz::Error naming its byte offset.
+/// a tet removed twice) throws tetviz::Error naming its byte offset. Reads
+/// both layouts; a compact stream's prefix is the model up to its last whole
+/// chunk.
 StreamedModel readModelStream(std::istream& in);
 
 } // namespace tetviz
