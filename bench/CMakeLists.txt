@@ -79,7 +79,7 @@ if(TARGET TetViz::RenderingVolume)
     # be within tolerance of the reference (else the bench exits 1), and no
     # row may fail.
     add_test(NAME bench.render.smoke COMMAND "${CMAKE_COMMAND}"
-      "-DCMD=$<TARGET_FILE:tetviz_bench_render> --data c60 --size 64 --repeat 1 --out ${CMAKE_BINARY_DIR}/Testing/Temporary/bench-render-smoke"
+      "-DCMD=$<TARGET_FILE:tetviz_bench_render> --data c60 --size 64 --repeat 1 --decimate-sizes --out ${CMAKE_BINARY_DIR}/Testing/Temporary/bench-render-smoke"
       "-DPASS=tvProjectedTetrahedraMapper .window."
       -P "${CMAKE_CURRENT_SOURCE_DIR}/run_smoke.cmake")
     set_tests_properties(bench.render.smoke PROPERTIES LABELS "bench" TIMEOUT 300 FAIL_REGULAR_EXPRESSION "FAILED")
@@ -133,8 +133,7 @@ endif()
 # historical model next to the full mesh, rendered by the same mappers.
 if(TARGET TetViz::FiltersMultires AND TARGET TetViz::RenderingVolume AND TARGET TetViz::FiltersSort
    AND TARGET TetViz::FiltersContour)
-  add_executable(tetviz_bench_multires multires/MultiresBench.cxx multires/ExtractRate.cxx
-    multires/ModelEncoding.cxx)
+  add_executable(tetviz_bench_multires multires/MultiresBench.cxx multires/ExtractRate.cxx)
   target_link_libraries(tetviz_bench_multires PRIVATE TetViz::FiltersMultires TetViz::RenderingVolume
     TetViz::FiltersSort TetViz::FiltersContour TetViz::FiltersMesh TetViz::IO TetViz::Kernel
     VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingVolume VTK::RenderingVolumeOpenGL2 VTK::IOXML
@@ -149,7 +148,7 @@ if(TARGET TetViz::FiltersMultires AND TARGET TetViz::RenderingVolume AND TARGET 
     # The embedded C60 at 64x64: fails (exit 1) when a level's measured error
     # is above its accuracy, a count is off, or a stream prefix does not load.
     add_test(NAME bench.multires.smoke COMMAND "${CMAKE_COMMAND}"
-      "-DCMD=$<TARGET_FILE:tetviz_bench_multires> --data c60 --size 64 --repeat 1 --out ${CMAKE_BINARY_DIR}/Testing/Temporary/bench-multires-smoke"
+      "-DCMD=$<TARGET_FILE:tetviz_bench_multires> --data c60 --size 64 --repeat 1 --decimate-sizes --out ${CMAKE_BINARY_DIR}/Testing/Temporary/bench-multires-smoke"
       "-DPASS=multires bench: every check passed"
       -P "${CMAKE_CURRENT_SOURCE_DIR}/run_smoke.cmake")
     set_tests_properties(bench.multires.smoke PROPERTIES LABELS "bench" TIMEOUT 600)

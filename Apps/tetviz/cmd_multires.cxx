@@ -48,6 +48,7 @@ struct BuildOptions
   double limit = -1.0;
   int tetsPerHex = 6;
   bool compact = false;
+  bool plainStream = false;
   std::string out;
 };
 
@@ -79,15 +80,17 @@ bool isStream(const std::string& f)
   return f.size() >= ext.size() && f.compare(f.size() - ext.size(), ext.size(), ext) == 0;
 }
 
-/// A model written as a progressive stream (docs/MULTIRES_STREAM.md), atomically.
-long long writeStream(vtkUnstructuredGrid* model, const std::string& file)
+/// A model written as a progressive stream (docs/MULTIRES_STREAM.md),
+/// atomically; compact (version 3) unless `plain`. Returns the chunk count.
+long long writeStream(vtkUnstructuredGrid* model, const std::string& file, bool plain)
 {
   vtkNew<tvMultiresModelWriter> w;
   w->SetInputData(model);
   w->SetFileName(file.c_str());
+  w->SetCompact(!plain);
   if (w->Write() != 1 || w->GetBytesWritten() == 0)
     throw tvcli::Failure{ "cannot write the stream " + file, 4 };
-  return static_cast<long long>(w->GetBytesWritten());
+  return static_cast<long long>(w->GetNumberOfChunks());
 }
 
 double fieldValue(vtkDataSet* g, const char* name)
@@ -122,8 +125,11 @@ void runBuild(const BuildOptions& o)
   tvcli::run(b, o.method == "refine" ? "refine" : "decimate");
   const double seconds = timer.seconds();
   vtkUnstructuredGrid* model = b->GetOutput();
+  if (o.plainStream && !isStream(o.out))
+    throw tvcli::Failure{ "--plain-stream needs -o MODEL.tvstream", 2 };
+  long long chunks = -1;
   if (isStream(o.out))
-    writeStream(model, o.out);
+    chunks = writeStream(model, o.out, o.plainStream);
   else
     tvcli::write(model, o.out, o.compact);
   tvcli::json j;
@@ -138,6 +144,11 @@ void runBuild(const BuildOptions& o)
   j["output"] = o.out;
   j["model_bytes"] = fileSize(o.out);
   j["compact"] = o.compact;
+  if (chunks >= 0)
+  {
+    j["stream_version"] = o.plainStream ? 2 : 3;
+    j["stream_chunks"] = chunks;
+  }
   std::ostringstream s;
   s << o.read.file << ": multiresolution model by "
     << (o.method == "refine" ? "Delaunay refinement" : "edge-collapse decimation") << ", "
@@ -170,6 +181,7 @@ void runExtract(const ExtractOptions& o)
   vtkSmartPointer<vtkDataSet> ds;
   bool complete = true;
   long long fragments = -1;
+  int version = 0;
   if (isStream(o.model))
   {
     struct stat st;
@@ -181,6 +193,7 @@ void runExtract(const ExtractOptions& o)
     ds = reader->GetOutput();
     complete = reader->GetComplete();
     fragments = reader->GetNumberOfFragmentsRead();
+    version = reader->GetVersion();
   }
   else
   {
@@ -274,6 +287,7 @@ void runExtract(const ExtractOptions& o)
   {
     j["stream_complete"] = complete;
     j["stream_fragments"] = fragments;
+    j["stream_version"] = version;
   }
   std::ostringstream s;
   s << o.model << ": level of detail at " << 100.0 * ex->GetLevelError() << " %";
@@ -334,7 +348,10 @@ void setupMultires(CLI::App& app)
     ->check(CLI::IsMember({ 5, 6 }));
   build->add_flag("--compact", b->compact,
     "compact model: no tvBorn/tvDies (recomputed on extraction), 32-bit ids, LZMA compression");
-  build->add_option("-o,--output", b->out, "the model (.vtu; .tvstream: the progressive stream)")->required();
+  build->add_flag("--plain-stream", b->plainStream,
+    ".tvstream: the plain layout (version 2, one raw record per fragment) instead of the compact one (version 3, "
+    "LZMA-compressed chunks)");
+  build->add_option("-o,--output", b->out, "the model (.vtu; .tvstream: the progressive stream, compact)")->required();
   build->callback([b]() { runBuild(*b); });
 
   auto e = std::make_shared<ExtractOptions>();

@@ -32,6 +32,7 @@ int tvMultiresModelReader::RequestData(vtkInformation*, vtkInformationVector**, 
   vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outputVector);
   this->Complete = false;
   this->NumberOfFragmentsRead = this->NumberOfFragmentsInFile = this->BytesRead = 0;
+  this->Version = 0;
   output->Initialize();
   std::ifstream in(this->FileName, std::ios::binary);
   if (!in)
@@ -70,9 +71,11 @@ int tvMultiresModelReader::RequestData(vtkInformation*, vtkInformationVector**, 
   tvKernelBridge::addFieldValue(fd, "tvStreamComplete", s.complete ? 1.0 : 0.0);
   tvKernelBridge::addFieldValue(fd, "tvStreamFragments", static_cast<double>(s.fragmentsRead));
   tvKernelBridge::addFieldValue(fd, "tvStreamFragmentsInFile", static_cast<double>(s.fragmentsInFile));
+  tvKernelBridge::addFieldValue(fd, "tvStreamVersion", static_cast<double>(s.version));
   this->Complete = s.complete;
   this->NumberOfFragmentsRead = s.fragmentsRead;
   this->NumberOfFragmentsInFile = s.fragmentsInFile;
   this->BytesRead = static_cast<vtkIdType>(s.bytesRead);
+  this->Version = static_cast<int>(s.version);
   return 1;
 }

@@ -14,7 +14,10 @@
  * coarser model (GetComplete() false; field data tvStreamComplete 0). A file
  * whose header or coarsest mesh is missing or damaged, or with a whole record
  * that is damaged (checksum, ids out of range), is an error naming the byte
- * offset, and the output is empty.
+ * offset, and the output is empty. Both layouts are read (GetVersion: 1, 2
+ * plain, 3 compact); a compact file cut inside a chunk loads the model up to
+ * its last whole chunk; a chunk that does not decode (a part that does not
+ * decompress, a wrong count) is an error like a damaged record.
  */
 #ifndef tvMultiresModelReader_h
 #define tvMultiresModelReader_h
@@ -41,6 +44,8 @@ public:
   vtkIdType GetNumberOfFragmentsRead() const { return this->NumberOfFragmentsRead; }
   vtkIdType GetNumberOfFragmentsInFile() const { return this->NumberOfFragmentsInFile; }
   vtkIdType GetBytesRead() const { return this->BytesRead; }
+  /// The layout version of the header (0 before a successful read).
+  int GetVersion() const { return this->Version; }
   ///@}
 
 protected:
@@ -53,6 +58,7 @@ protected:
   vtkIdType NumberOfFragmentsRead = 0;
   vtkIdType NumberOfFragmentsInFile = 0;
   vtkIdType BytesRead = 0;
+  int Version = 0;
 
 private:
   tvMultiresModelReader(const tvMultiresModelReader&) = delete;

@@ -20,6 +20,8 @@ void tvMultiresModelWriter::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "FileName: " << this->FileName << "\n";
+  os << indent << "Compact: " << this->Compact << "\n";
+  os << indent << "ChunkBytes: " << this->ChunkBytes << "\n";
 }
 
 int tvMultiresModelWriter::FillInputPortInformation(int, vtkInformation* info)
@@ -30,7 +32,7 @@ int tvMultiresModelWriter::FillInputPortInformation(int, vtkInformation* info)
 
 void tvMultiresModelWriter::WriteData()
 {
-  this->BytesWritten = this->NumberOfFragments = 0;
+  this->BytesWritten = this->NumberOfFragments = this->NumberOfChunks = this->NumberOfExplicitTets = 0;
   auto* input = vtkUnstructuredGrid::SafeDownCast(this->GetInput());
   if (!input)
   {
@@ -96,8 +98,15 @@ void tvMultiresModelWriter::WriteData()
     {
       throw tetviz::Error("cannot open " + temp + " for writing");
     }
-    this->BytesWritten = static_cast<vtkIdType>(tetviz::writeModelStream(out, bridge.view.points,
-      bridge.view.scalars, bridge.view.tets, dag, h.stepAccuracy, info, inputIds.empty() ? nullptr : inputIds.data()));
+    tetviz::ModelStreamOptions options;
+    tetviz::ModelStreamStats stats;
+    options.compact = this->Compact;
+    options.chunkBytes = static_cast<std::size_t>(this->ChunkBytes);
+    options.stats = &stats;
+    this->BytesWritten = static_cast<vtkIdType>(tetviz::writeModelStream(out, bridge.view.points, bridge.view.scalars,
+      bridge.view.tets, dag, h.stepAccuracy, info, inputIds.empty() ? nullptr : inputIds.data(), options));
+    this->NumberOfChunks = static_cast<vtkIdType>(stats.chunks);
+    this->NumberOfExplicitTets = static_cast<vtkIdType>(stats.explicitTets);
     out.close();
     if (!out || std::rename(temp.c_str(), this->FileName.c_str()) != 0)
     {

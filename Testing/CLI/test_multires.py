@@ -36,6 +36,25 @@ def jrun(*args):
     return json.loads(so)
 
 
+def fnv1a(b):
+    h = 2166136261
+    for c in b:
+        h = ((h ^ c) * 16777619) & 0xFFFFFFFF
+    return h
+
+
+def records(data):
+    """Offsets of the stream's records (header, then chunks/fragments)."""
+    out, at = [], 8
+    while at + 4 <= len(data):
+        n = int.from_bytes(data[at:at + 4], "little")
+        if n == 0xFFFFFFFF:
+            break
+        out.append(at)
+        at += 8 + n
+    return out
+
+
 def one_error_line(args, code):
     c, so, se = run(*args)
     check(c == code, f"{args} exited {c}, expected {code}: {se.strip()}")
@@ -102,6 +121,13 @@ with tempfile.TemporaryDirectory() as tmp:
         jrun("multires", "build", C60, "-o", model, "--limit", "0.5")
         b = jrun("multires", "build", C60, "-o", stream, "--limit", "0.5")
         check(b["model_bytes"] == os.path.getsize(stream), "model_bytes is not the stream's size")
+        check(b["stream_version"] == 3 and b["stream_chunks"] > 3, f"the default stream is not compact: {b}")
+        plain = os.path.join(tmp, "plain.tvstream")
+        pb = jrun("multires", "build", C60, "-o", plain, "--limit", "0.5", "--plain-stream")
+        check(pb["stream_version"] == 2 and pb["model_bytes"] > 3 * b["model_bytes"],
+              f"plain {pb['model_bytes']} B, compact {b['model_bytes']} B")
+        se = one_error_line(("multires", "build", C60, "-o", model, "--plain-stream"), 2)
+        check("--plain-stream needs" in se, se)
         compact = os.path.join(tmp, "compact.vtu")
         cb = jrun("multires", "build", C60, "-o", compact, "--limit", "0.5", "--compact")
         check(cb["compact"] and cb["model_bytes"] < os.path.getsize(model), f"compact {cb['model_bytes']} bytes")
@@ -112,6 +138,9 @@ with tempfile.TemporaryDirectory() as tmp:
             y = jrun("multires", "extract", stream, "--error", str(e))
             check(y["stream_complete"] and (x["tetrahedra"], x["vertices"]) == (y["tetrahedra"], y["vertices"]),
                   f"level {e} %: model {x['tetrahedra']} tets, stream {y}")
+            p = jrun("multires", "extract", plain, "--error", str(e))
+            check(y["stream_version"] == 3 and p["stream_version"] == 2, f"versions {y} {p}")
+            check((p["tetrahedra"], p["vertices"]) == (y["tetrahedra"], y["vertices"]), f"plain {p}, compact {y}")
         data = open(stream, "rb").read()
         half = os.path.join(tmp, "half.tvstream")
         open(half, "wb").write(data[: len(data) // 2])
@@ -123,6 +152,17 @@ with tempfile.TemporaryDirectory() as tmp:
         open(damaged, "wb").write(bytes(bad))
         se = one_error_line(("multires", "extract", damaged), 2)
         check("damaged record at byte" in se, se)
+        # a chunk changed with its checksum made to match: the decoder refuses it
+        rec = records(data)
+        at = rec[len(rec) // 2]
+        n = int.from_bytes(data[at:at + 4], "little")
+        for where in (at + 4 + 4, at + 4 + 12 + 30, at + 4 + n - 3):  # the record count, compressed bytes
+            bad = bytearray(data)
+            bad[where] ^= 0x08
+            bad[at + 4 + n:at + 8 + n] = fnv1a(bytes(bad[at + 4:at + 4 + n])).to_bytes(4, "little")
+            open(damaged, "wb").write(bytes(bad))
+            se = one_error_line(("multires", "extract", damaged), 2)
+            check(f"damaged record at byte {at}" in se, se)
         print("PASS", len(data), h["stream_fragments"])
     elif CASE == "errors":
         jrun("multires", "build", C60, "-o", model, "--limit", "4")

@@ -194,24 +194,89 @@ void putBytes(const std::string& file, const std::string& bytes)
   out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
 }
 
-void checkStream(vtkUnstructuredGrid* model, const Data& data, double volume, const std::string& name)
+/// Every value of every point, cell and field array and every cell's corners,
+/// in order: the two reads give the same model.
+void expectSameModel(vtkUnstructuredGrid* a, vtkUnstructuredGrid* b)
 {
-  const std::string file = tvtest::outputDir() + "/" + name;
+  ASSERT_EQ(a->GetNumberOfPoints(), b->GetNumberOfPoints());
+  ASSERT_EQ(a->GetNumberOfCells(), b->GetNumberOfCells());
+  for (vtkIdType i = 0; i < a->GetNumberOfPoints(); ++i)
+    for (int k = 0; k < 3; ++k)
+      ASSERT_EQ(a->GetPoint(i)[k], b->GetPoint(i)[k]);
+  vtkNew<vtkIdList> ca, cb;
+  for (vtkIdType c = 0; c < a->GetNumberOfCells(); ++c)
+  {
+    a->GetCellPoints(c, ca);
+    b->GetCellPoints(c, cb);
+    ASSERT_EQ(ca->GetNumberOfIds(), cb->GetNumberOfIds());
+    for (vtkIdType k = 0; k < ca->GetNumberOfIds(); ++k)
+      ASSERT_EQ(ca->GetId(k), cb->GetId(k)) << "cell " << c;
+  }
+  for (auto [fa, fb] : { std::pair<vtkFieldData*, vtkFieldData*>{ a->GetPointData(), b->GetPointData() },
+         { a->GetCellData(), b->GetCellData() }, { a->GetFieldData(), b->GetFieldData() } })
+  {
+    ASSERT_EQ(fa->GetNumberOfArrays(), fb->GetNumberOfArrays());
+    for (int i = 0; i < fa->GetNumberOfArrays(); ++i)
+    {
+      vtkDataArray* x = fa->GetArray(i);
+      if (!x)
+        continue;
+      const std::string n = x->GetName() ? x->GetName() : "";
+      if (n == "tvStreamVersion")
+        continue; // 2 and 3
+      vtkDataArray* y = fb->GetArray(n.c_str());
+      ASSERT_NE(y, nullptr) << n;
+      ASSERT_EQ(x->GetNumberOfValues(), y->GetNumberOfValues()) << n;
+      for (vtkIdType v = 0; v < x->GetNumberOfValues(); ++v)
+      {
+        const double p = x->GetTuple(v / x->GetNumberOfComponents())[v % x->GetNumberOfComponents()];
+        const double q = y->GetTuple(v / y->GetNumberOfComponents())[v % y->GetNumberOfComponents()];
+        ASSERT_TRUE(p == q || (std::isnan(p) && std::isnan(q))) << n << "[" << v << "]: " << p << " vs " << q;
+      }
+    }
+  }
+}
+
+void checkStream(vtkUnstructuredGrid* model, const Data& data, double volume, const std::string& name, bool compact)
+{
+  SCOPED_TRACE(compact ? "compact layout" : "plain layout");
+  const std::string file = tvtest::outputDir() + "/" + (compact ? "compact_" : "") + name;
   vtkNew<tvMultiresModelWriter> w;
   w->SetInputData(model);
   w->SetFileName(file.c_str());
+  w->SetCompact(compact);
+  w->SetChunkBytes(8192); // chunks of up to 8 KiB raw: many prefixes
   ASSERT_EQ(w->Write(), 1);
   const std::string bytes = bytesOf(file);
   ASSERT_EQ(static_cast<vtkIdType>(bytes.size()), w->GetBytesWritten());
-  std::printf("%s: model .vtu of %lld tets, stream %zu bytes, %lld fragments\n", name.c_str(),
-    static_cast<long long>(model->GetNumberOfCells()), bytes.size(), static_cast<long long>(w->GetNumberOfFragments()));
+  std::printf("%s: model .vtu of %lld tets, %s stream %zu bytes, %lld fragments, %lld chunks, %lld tets explicit\n",
+    name.c_str(), static_cast<long long>(model->GetNumberOfCells()), compact ? "compact" : "plain", bytes.size(),
+    static_cast<long long>(w->GetNumberOfFragments()), static_cast<long long>(w->GetNumberOfChunks()),
+    static_cast<long long>(w->GetNumberOfExplicitTets()));
 
   // the whole stream: the same uniform levels
   vtkNew<tvMultiresModelReader> r;
   r->SetFileName(file.c_str());
   r->Update();
   EXPECT_TRUE(r->GetComplete());
+  EXPECT_EQ(r->GetVersion(), compact ? 3 : 2);
   EXPECT_EQ(r->GetNumberOfFragmentsRead(), w->GetNumberOfFragments());
+  if (compact)
+  {
+    // the same model as the plain layout gives
+    const std::string plain = tvtest::outputDir() + "/plain_" + name;
+    vtkNew<tvMultiresModelWriter> pw;
+    pw->SetInputData(model);
+    pw->SetFileName(plain.c_str());
+    pw->CompactOff();
+    ASSERT_EQ(pw->Write(), 1);
+    EXPECT_LT(w->GetBytesWritten() * 3, pw->GetBytesWritten());
+    vtkNew<tvMultiresModelReader> pr;
+    pr->SetFileName(plain.c_str());
+    pr->Update();
+    EXPECT_EQ(pr->GetVersion(), 2);
+    expectSameModel(pr->GetOutput(), r->GetOutput());
+  }
   vtkNew<tvMultiresExtract> a, b;
   a->SetInputData(model);
   b->SetInputConnection(r->GetOutputPort());
@@ -294,13 +359,17 @@ void checkStream(vtkUnstructuredGrid* model, const Data& data, double volume, co
 TEST(MultiresStream, RefinementStreamPrefixesLoadAndExtract)
 {
   auto img = image(11);
-  checkStream(refinementModel(img), dataOf(img), 1.0, "multires_refine.tvstream");
+  const auto model = refinementModel(img);
+  checkStream(model, dataOf(img), 1.0, "multires_refine.tvstream", false);
+  checkStream(model, dataOf(img), 1.0, "multires_refine.tvstream", true);
 }
 
 TEST(MultiresStream, DecimationStreamPrefixesLoadAndExtract)
 {
   auto mesh = tvtest::tetrahedralize(image(8), 6);
-  checkStream(decimationModel(mesh, 10.0), dataOf(mesh), -1.0, "multires_decimate.tvstream");
+  const auto model = decimationModel(mesh, 10.0);
+  checkStream(model, dataOf(mesh), -1.0, "multires_decimate.tvstream", false);
+  checkStream(model, dataOf(mesh), -1.0, "multires_decimate.tvstream", true);
 }
 
 TEST(MultiresStream, MissingFileAndNotAModelAreErrors)

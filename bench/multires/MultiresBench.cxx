@@ -27,9 +27,12 @@
 // many calls (--extract-calls, ExtractRate.h): per uniform row and for the
 // focus level, the median wall time of the query + copy and of the whole
 // Update, and the median CPU time (all threads, and the calling thread's);
-// --extract-only: the model and these figures only (no rendering). Encoding
-// study (ModelEncoding.h): the size of a denser encoding of the model's tets;
-// --sizes-only: the model, the file sizes and that study only.
+// --extract-only: the model and these figures only (no rendering). Stream
+// sizes: the .tvstream in its compact layout (version 3, the default) and in
+// the plain one (version 2), the compact one read back and checked equal to
+// the plain one; --decimate-sizes: the same for a decimation model of the
+// full mesh (history to --decimate-limit %); --sizes-only: the model and the
+// file sizes only.
 // Checks (FAILED and exit 1): every level's error and warping measured at every
 // datum (tetviz::measureAccuracy, curvilinear) within its accuracy; the focus
 // level within the focus accuracy inside the sphere and the coarse one
@@ -37,7 +40,6 @@
 // extracts to the same level as the .vtu model; a prefix loads as a valid
 // coarser model (fewer tets at 0 % than the whole).
 #include "ExtractRate.h"
-#include "ModelEncoding.h"
 #include "tvDatasetReader.h"
 #include "tvIntervalTreeContour.h"
 #include "tvMultiresBuild.h"
@@ -48,9 +50,11 @@
 #include "tvProjectedTetrahedraMapper.h"
 #include "tvTetrahedralize.h"
 
+#include "tetviz/Core.h"
 #include "tetviz/simplify/Accuracy.h"
 
 #include <vtkCamera.h>
+#include <vtkCellData.h>
 #include <vtkCellCenterDepthSort.h>
 #include <vtkColorTransferFunction.h>
 #include <vtkDataArray.h>
@@ -302,6 +306,71 @@ Extraction extract(tvMultiresExtract* ex, int repeat)
     "the counts tvMultiresExtract reports differ from its output's");
   return e;
 }
+/// A model's .tvstream in both layouts (BASE.tvstream compact, BASE-plain.tvstream).
+struct StreamSizes
+{
+  long long compact = 0, plain = 0, chunks = 0, explicitTets = 0, tets = 0;
+};
+
+StreamSizes streamSizes(vtkUnstructuredGrid* model, const std::string& base)
+{
+  StreamSizes r;
+  const std::string files[2] = { base + ".tvstream", base + "-plain.tvstream" };
+  vtkSmartPointer<vtkUnstructuredGrid> read[2];
+  for (int k = 0; k < 2; ++k)
+  {
+    vtkNew<tvMultiresModelWriter> w;
+    w->SetInputData(model);
+    w->SetFileName(files[k].c_str());
+    w->SetCompact(k == 0);
+    check(w->Write() == 1, "cannot write " + files[k]);
+    (k == 0 ? r.compact : r.plain) = fileSize(files[k]);
+    if (k == 0)
+    {
+      r.chunks = w->GetNumberOfChunks();
+      r.explicitTets = w->GetNumberOfExplicitTets();
+    }
+    vtkNew<tvMultiresModelReader> rd;
+    rd->SetFileName(files[k].c_str());
+    rd->Update();
+    check(rd->GetComplete() && rd->GetVersion() == (k == 0 ? 3 : 2), "cannot read " + files[k] + " back");
+    read[k] = rd->GetOutput();
+  }
+  // the compact file reads back to the plain one's model: every tet's
+  // corners, its history steps, the points
+  r.tets = model->GetNumberOfCells();
+  bool same = read[0]->GetNumberOfCells() == read[1]->GetNumberOfCells() &&
+    read[0]->GetNumberOfPoints() == read[1]->GetNumberOfPoints() && read[0]->GetNumberOfCells() == r.tets;
+  for (const char* name : { "tvCreatedBy", "tvDestroyedBy" })
+  {
+    vtkDataArray* a = read[0]->GetCellData()->GetArray(name);
+    vtkDataArray* b = read[1]->GetCellData()->GetArray(name);
+    same = same && a && b;
+    for (vtkIdType c = 0; same && c < read[0]->GetNumberOfCells(); ++c)
+      same = a->GetTuple1(c) == b->GetTuple1(c);
+  }
+  for (vtkIdType c = 0; same && c < read[0]->GetNumberOfCells(); ++c)
+  {
+    vtkIdType na, nb;
+    const vtkIdType *pa, *pb;
+    read[0]->GetCellPoints(c, na, pa);
+    read[1]->GetCellPoints(c, nb, pb);
+    same = na == nb && std::equal(pa, pa + na, pb);
+  }
+  for (vtkIdType p = 0; same && p < read[0]->GetNumberOfPoints(); ++p)
+    for (int k = 0; k < 3; ++k)
+      same = same && read[0]->GetPoint(p)[k] == read[1]->GetPoint(p)[k];
+  check(same, base + ": the compact stream does not read back to the plain stream's model");
+  return r;
+}
+
+void printStreamSizes(const char* what, const StreamSizes& s, long long fullBytes, long long fullCompactBytes)
+{
+  std::printf("sizes: %s .tvstream compact %lld B (%.2fx the full .vtu, %.2fx the full .vtu compact; %lld chunks, "
+              "%lld of %lld tets stored explicitly), plain %lld B (%.2fx the full .vtu); read back equal to the plain one\n",
+    what, s.compact, double(s.compact) / fullBytes, double(s.compact) / fullCompactBytes, s.chunks, s.explicitTets,
+    s.tets, s.plain, double(s.plain) / fullBytes);
+}
 } // namespace
 
 int main(int argc, char** argv)
@@ -324,7 +393,11 @@ int main(int argc, char** argv)
   app.add_option("--json", jsonFile, "write every figure as JSON");
   app.add_option("--extract-calls", extractCalls, "extractions per level for the extraction rate (default 200; 0: none)");
   app.add_flag("--extract-only", extractOnly, "build the model and measure the extraction rate only");
-  app.add_flag("--sizes-only", sizesOnly, "build the model and measure the file sizes (and the encoding study) only");
+  app.add_flag("--sizes-only", sizesOnly, "build the model and measure the file sizes only");
+  bool decimateSizes = false;
+  double decimateLimit = 4.0;
+  app.add_flag("--decimate-sizes", decimateSizes, "also the sizes of a decimation model of the full mesh");
+  app.add_option("--decimate-limit", decimateLimit, "the decimation history's coarsest accuracy, % (default 4)");
   CLI11_PARSE(app, argc, argv);
   ::mkdir(out.c_str(), 0755);
 
@@ -467,36 +540,40 @@ int main(int argc, char** argv)
   const long long modelBytes = writeVtu(model, out + "/model.vtu", false);
   const long long compactBytes = writeVtu(buildCompact->GetOutput(), out + "/model-compact.vtu", true);
   const std::string stream = out + "/model.tvstream";
-  vtkNew<tvMultiresModelWriter> sw;
-  sw->SetInputData(model);
-  sw->SetFileName(stream.c_str());
-  sw->Write();
-  const long long streamBytes = fileSize(stream);
+  const StreamSizes ss = streamSizes(model, out + "/model");
+  const long long streamBytes = ss.compact;
   std::printf("model: %lld tets ever, %lld steps, build %.2f s; full mesh %lld tets\n",
     static_cast<long long>(model->GetNumberOfCells()), static_cast<long long>(build->GetNumberOfSteps()),
     buildSeconds, static_cast<long long>(full->GetNumberOfCells()));
-  std::printf("sizes: full .vtu %lld B; model .vtu %lld B (%.2fx); compact model %lld B (%.2fx the full .vtu, "
-              "%.2fx the full mesh compact %lld B); .tvstream %lld B (%.2fx)\n",
-    fullBytes, modelBytes, double(modelBytes) / fullBytes, compactBytes, double(compactBytes) / fullBytes,
-    double(compactBytes) / fullCompactBytes, fullCompactBytes, streamBytes, double(streamBytes) / fullBytes);
+  std::printf("sizes: full .vtu %lld B; full .vtu compact %lld B; model .vtu %lld B (%.2fx the full .vtu); compact model "
+              ".vtu %lld B (%.2fx the full .vtu, %.2fx the full .vtu compact)\n",
+    fullBytes, fullCompactBytes, modelBytes, double(modelBytes) / fullBytes, compactBytes,
+    double(compactBytes) / fullBytes, double(compactBytes) / fullCompactBytes);
+  printStreamSizes("refinement", ss, fullBytes, fullCompactBytes);
+  j["bytes"] = { { "full", fullBytes }, { "full_compact", fullCompactBytes }, { "model", modelBytes },
+    { "model_compact", compactBytes }, { "stream", streamBytes }, { "stream_plain", ss.plain },
+    { "stream_chunks", ss.chunks }, { "stream_explicit_tets", ss.explicitTets } };
+  if (decimateSizes)
   {
-    // A denser encoding (ModelEncoding.h): its size, not a file format.
-    const multiresbench::EncodingStudy e = multiresbench::studyEncoding(model);
-    if (e.applicable)
-    {
-      check(e.decodes, "encoding study: the decoded tets differ from the model's");
-      std::printf("encoding study (tets as a face of a removed tet + the step's vertex): %lld B (%.2fx the full .vtu, "
-                  "%.2fx the full mesh compact); tets %lld B (the connectivity as 32-bit ids: %lld B), destroyed-by "
-                  "%lld B, steps %lld B, points %lld B, point data %lld B, step accuracies %lld B; %lld tets stored explicitly, %lld steps without tets; "
-                  "decodes: %s\n",
-        e.bytes, double(e.bytes) / fullBytes, double(e.bytes) / fullCompactBytes, e.tetBytes, e.connectivityBytes,
-        e.destroyBytes, e.stepBytes, e.pointBytes, e.scalarBytes, e.accuracyBytes, e.explicitTets, e.emptySteps, e.decodes ? "yes" : "NO");
-      j["encoding_study"] = { { "bytes", e.bytes }, { "tets", e.tetBytes }, { "connectivity32", e.connectivityBytes },
-        { "destroyed_by", e.destroyBytes }, { "steps", e.stepBytes }, { "points", e.pointBytes },
-        { "point_data", e.scalarBytes }, { "step_accuracies", e.accuracyBytes }, { "explicit_tets", e.explicitTets }, { "decodes", e.decodes } };
-    }
-    else
-      std::printf("encoding study: not applicable to this history (%s)\n", e.reason.c_str());
+    vtkNew<tvMultiresBuild> dec;
+    dec->SetInputData(full);
+    dec->SetMethodToDecimate();
+    dec->SetLimitError(decimateLimit);
+    tetviz::Timer dt;
+    dec->Update();
+    const double decSeconds = dt.seconds();
+    vtkUnstructuredGrid* dm = dec->GetOutput();
+    check(dm->GetNumberOfCells() > 0, "the decimation model is empty");
+    std::printf("decimation model (to %g %%): %lld tets ever, %lld steps, build %.2f s\n", decimateLimit,
+      static_cast<long long>(dm->GetNumberOfCells()), static_cast<long long>(dec->GetNumberOfSteps()), decSeconds);
+    const long long dmBytes = writeVtu(dm, out + "/model-decimate.vtu", false);
+    const StreamSizes ds = streamSizes(dm, out + "/model-decimate");
+    std::printf("sizes: decimation model .vtu %lld B (%.2fx the full .vtu)\n", dmBytes, double(dmBytes) / fullBytes);
+    printStreamSizes("decimation", ds, fullBytes, fullCompactBytes);
+    j["decimation"] = { { "limit", decimateLimit }, { "tets", dm->GetNumberOfCells() },
+      { "steps", dec->GetNumberOfSteps() }, { "build_seconds", decSeconds }, { "model", dmBytes },
+      { "stream", ds.compact }, { "stream_plain", ds.plain }, { "stream_chunks", ds.chunks },
+      { "stream_explicit_tets", ds.explicitTets } };
   }
   if (sizesOnly)
   {
@@ -510,8 +587,6 @@ int main(int argc, char** argv)
   j["build_seconds"] = buildSeconds;
   j["model_tets"] = model->GetNumberOfCells();
   j["steps"] = build->GetNumberOfSteps();
-  j["bytes"] = { { "full", fullBytes }, { "full_compact", fullCompactBytes }, { "model", modelBytes },
-    { "model_compact", compactBytes }, { "stream", streamBytes } };
 
   // The full-resolution rows: the peers of every ratio.
   double fullFirst = 0;
