@@ -4,9 +4,9 @@
 # - in every build with tests, tetviz_fuzz_replay_<name> replays the
 #   committed corpus (corpus/<name>/, seeds and every crash input found)
 #   through the same function: ctest fuzz.replay.<name>.
-# mesh_intake needs the kernel only; the read_<format> harnesses need
+# mesh_intake and model_stream need the kernel only; the read_<format> harnesses need
 # TetViz::IO and TetViz::FiltersMesh (not in a TETVIZ_KERNEL_ONLY build).
-set(_kernel_harnesses mesh_intake)
+set(_kernel_harnesses mesh_intake model_stream)
 set(_reader_harnesses)
 if(TARGET TetViz::IO AND TARGET TetViz::FiltersMesh)
   set(_reader_harnesses read_vtk read_vtu read_vti read_vtp read_slc read_plot3d read_raw)

@@ -51,6 +51,7 @@
 #include "tvTetrahedralize.h"
 
 #include "tetviz/Core.h"
+#include "tetviz/mesh/Geometry.h"
 #include "tetviz/simplify/Accuracy.h"
 
 #include <vtkCamera.h>
@@ -306,6 +307,32 @@ Extraction extract(tvMultiresExtract* ex, int repeat)
     "the counts tvMultiresExtract reports differ from its output's");
   return e;
 }
+/// The mesh without its flat tets (exact orientation 0: Blunt Fin's 6-tet
+/// split on its coincident grid lines), which the decimation refuses; the
+/// same points and point data (as bench/simplify does).
+vtkSmartPointer<vtkUnstructuredGrid> withoutFlatTets(vtkUnstructuredGrid* g, vtkIdType& dropped)
+{
+  auto r = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  r->SetPoints(g->GetPoints());
+  r->GetPointData()->ShallowCopy(g->GetPointData());
+  r->Allocate(g->GetNumberOfCells());
+  dropped = 0;
+  for (vtkIdType c = 0; c < g->GetNumberOfCells(); ++c)
+  {
+    vtkIdType n;
+    const vtkIdType* p;
+    g->GetCellPoints(c, n, p);
+    tetviz::Vec3 x[4];
+    for (int k = 0; k < 4 && n == 4; ++k)
+      g->GetPoint(p[k], x[k].data());
+    if (n == 4 && tetviz::orientationExact(x[0], x[1], x[2], x[3]) != 0)
+      r->InsertNextCell(VTK_TETRA, 4, p);
+    else
+      ++dropped;
+  }
+  return r;
+}
+
 /// A model's .tvstream in both layouts (BASE.tvstream compact, BASE-plain.tvstream).
 struct StreamSizes
 {
@@ -555,8 +582,12 @@ int main(int argc, char** argv)
     { "stream_chunks", ss.chunks }, { "stream_explicit_tets", ss.explicitTets } };
   if (decimateSizes)
   {
+    vtkIdType flat = 0;
+    const auto valid = withoutFlatTets(full, flat);
+    std::printf("decimation input: the full mesh without its %lld flat tets, %lld tets\n", static_cast<long long>(flat),
+      static_cast<long long>(valid->GetNumberOfCells()));
     vtkNew<tvMultiresBuild> dec;
-    dec->SetInputData(full);
+    dec->SetInputData(valid);
     dec->SetMethodToDecimate();
     dec->SetLimitError(decimateLimit);
     tetviz::Timer dt;
@@ -564,6 +595,8 @@ int main(int argc, char** argv)
     const double decSeconds = dt.seconds();
     vtkUnstructuredGrid* dm = dec->GetOutput();
     check(dm->GetNumberOfCells() > 0, "the decimation model is empty");
+    if (dm->GetNumberOfCells() == 0)
+      return 1;
     std::printf("decimation model (to %g %%): %lld tets ever, %lld steps, build %.2f s\n", decimateLimit,
       static_cast<long long>(dm->GetNumberOfCells()), static_cast<long long>(dec->GetNumberOfSteps()), decSeconds);
     const long long dmBytes = writeVtu(dm, out + "/model-decimate.vtu", false);
