@@ -79,7 +79,7 @@ if(TARGET TetViz::RenderingVolume)
     # be within tolerance of the reference (else the bench exits 1), and no
     # row may fail.
     add_test(NAME bench.render.smoke COMMAND "${CMAKE_COMMAND}"
-      "-DCMD=$<TARGET_FILE:tetviz_bench_render> --data c60 --size 64 --repeat 1 --decimate-sizes --out ${CMAKE_BINARY_DIR}/Testing/Temporary/bench-render-smoke"
+      "-DCMD=$<TARGET_FILE:tetviz_bench_render> --data c60 --size 64 --repeat 1 --out ${CMAKE_BINARY_DIR}/Testing/Temporary/bench-render-smoke"
       "-DPASS=tvProjectedTetrahedraMapper .window."
       -P "${CMAKE_CURRENT_SOURCE_DIR}/run_smoke.cmake")
     set_tests_properties(bench.render.smoke PROPERTIES LABELS "bench" TIMEOUT 300 FAIL_REGULAR_EXPRESSION "FAILED")
