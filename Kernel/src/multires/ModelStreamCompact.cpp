@@ -123,6 +123,21 @@ std::string compress(const std::string& raw)
   return out;
 }
 
+const char* lzmaName(lzma_ret r)
+{
+  switch (r)
+  {
+    case LZMA_DATA_ERROR: return "corrupt data";
+    case LZMA_FORMAT_ERROR: return "not an .xz stream";
+    case LZMA_OPTIONS_ERROR: return "unsupported options";
+    case LZMA_MEMLIMIT_ERROR: return "over the memory limit";
+    case LZMA_MEM_ERROR: return "out of memory";
+    case LZMA_BUF_ERROR: return "data ends early or holds more than announced";
+    case LZMA_OK: return "data ends early";
+    default: return "error";
+  }
+}
+
 /// Decompresses exactly `rawSize` bytes (the output grows as it decodes, so
 /// a damaged size allocates no more than the data really holds).
 std::string decompress(const char* data, std::size_t n, std::size_t rawSize, std::size_t offset, int part)
@@ -175,7 +190,8 @@ std::string decompress(const char* data, std::size_t n, std::size_t rawSize, std
   lzma_end(&z);
   if (r != LZMA_STREAM_END || left != 0 || pos != rawSize)
   {
-    fail(offset, where + "decompression failed (liblzma code " + std::to_string(static_cast<int>(r)) + ", " +
+    fail(offset, where + "decompression failed (liblzma: " +
+        (r == LZMA_STREAM_END ? std::string("not exactly the announced data") : std::string(lzmaName(r))) + ", " +
         std::to_string(pos) + " of " + std::to_string(rawSize) + " bytes)");
   }
   return out;
