@@ -443,7 +443,8 @@ TEST(IntervalTreeContour, AutomaticLazyBuildIsSkiRental)
   now->SetValue(0, 0.4);
   now->Update();
   EXPECT_TRUE(now->GetLastExtractionWasDirect());
-  now->SetBuildSecondsPerTet(now->GetDirectScanSeconds() / g->GetNumberOfCells());
+  // half of what the scan cost (x / n * n can round above x: the exact share was flaky)
+  now->SetBuildSecondsPerTet(0.5 * now->GetDirectScanSeconds() / g->GetNumberOfCells());
   now->SetValue(0, 0.5);
   now->Update();
   EXPECT_FALSE(now->GetLastExtractionWasDirect());
