@@ -1,18 +1,37 @@
 #!/usr/bin/env bash
 # The sanitizer tree (issue 16): clang, -fsanitize=address,undefined with
-# -fno-sanitize-recover=all, of the kernel, TetViz::FiltersMesh, TetViz::IO,
-# TetViz::FiltersContour and TetViz::FiltersSplit only
-# (-DTETVIZ_READERS_ONLY=ON), into build-asan; the same tree holds the
-# libFuzzer harnesses (-DTETVIZ_FUZZ=ON: scripts/fuzz.sh runs them).
-# Runs its ctest: every kernel test, the VTK-layer tests of the readers, of
-# tetrahedralization, of the interval-tree contour and of the split
-# (vtk.Harness.*, vtk.DatasetReader*.*, vtk.Tetrahedralize*.*,
-# vtk.IntervalTreeContour*.*, vtk.TetraSplit.*) and the fuzz corpus replays
-# (fuzz.replay.*). Any sanitizer report fails the
-# run (halt_on_error, LeakSanitizer on). VTK and the system libraries are not
-# instrumented: their own accesses are not checked, allocations and the
-# libc interceptors are. Suppressions (none needed so far) would go to
-# scripts/sanitizers/*.supp.
+# -fno-sanitize-recover=all, of everything the main tree builds but the
+# benchmarks: the kernel, every VTK module (Filters/*, Rendering/Volume), the
+# `tetviz` CLI, the Python package and the examples, into build-asan; the same
+# tree holds the libFuzzer harnesses (-DTETVIZ_FUZZ=ON: scripts/fuzz.sh runs
+# them). (-DTETVIZ_READERS_ONLY=ON, the readers-only tree of sessions 7-8, is
+# still there for a quick tree of the readers alone.)
+# Runs its ctest, under a private Xvfb (scripts/xvfb.sh; Mesa is not
+# instrumented), in two passes:
+#  1. every test but the Python ones: kernel, VTK-layer (vtk.*), CLI (cli.*,
+#     the Python drivers run the instrumented `tetviz`), C++ examples, fuzz
+#     corpus replays (fuzz.replay.*);
+#  2. the Python tests (python.*, example.python.*): /usr/bin/python3 is not
+#     instrumented, so clang's shared ASan runtime (which holds UBSan's too) is
+#     LD_PRELOADed and LeakSanitizer is off for that pass (the interpreter's
+#     own allocations at exit would be reported); ASan and UBSan stay on in the
+#     instrumented TetViz modules.
+# Every process writes its sanitizer reports to build-asan/sanitizer-logs/
+# (log_path): a report fails the run even when it comes from a child process
+# whose exit code a test driver interprets (the CLI tests), and the reports
+# are printed at the end. halt_on_error, LeakSanitizer on (pass 1). VTK,
+# Mesa and the system libraries are not instrumented: their own accesses are
+# not checked, allocations and the libc interceptors are. Suppressions: only
+# third-party frames, each with a comment, in scripts/sanitizers/*.supp.
+# Which tests (the rule; TETVIZ_SANITIZE_FULL=1 runs them all):
+#  - left out: generators that rewrite committed files (split_tables.regenerate,
+#    data.regenerate: not a sanitizer matter);
+#  - left out: the slowest kernel tests under ASan (the real-data
+#    refinement/decimation tables, two random-mesh tests: 69-203 s each);
+#  - left out: the VTK-layer and CLI tests on real data that repeat a
+#    synthetic or embedded-data test of the same code path (the lists
+#    below, REPEATS); they run in the normal tree;
+# everything else of the VTK layers, the CLI and Python runs.
 # Usage: scripts/sanitize.sh [ctest -R regex]
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -28,22 +47,55 @@ cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DCMAKE_C_COMPILER=clang
   -DCMAKE_CXX_FLAGS="$SAN -fsanitize=fuzzer-no-link -fno-omit-frame-pointer" \
   -DCMAKE_C_FLAGS="$SAN -fno-omit-frame-pointer" \
   -DCMAKE_EXE_LINKER_FLAGS="$SAN" -DCMAKE_SHARED_LINKER_FLAGS="$SAN" \
-  -DTETVIZ_READERS_ONLY=ON -DTETVIZ_FUZZ=ON -DTETVIZ_BUILD_BENCH=OFF -DBUILD_TESTING=ON \
+  -DTETVIZ_READERS_ONLY=OFF -DTETVIZ_WRAP_PYTHON=ON -DTETVIZ_FUZZ=ON -DTETVIZ_BUILD_BENCH=OFF -DBUILD_TESTING=ON \
   -DPython3_EXECUTABLE=/usr/bin/python3 "${LAUNCHER[@]}" >/dev/null
 cmake --build "$BUILD" -j "$JOBS"
 cd "$BUILD"
 SUPP="$ROOT/scripts/sanitizers"
+LOGS="$BUILD/sanitizer-logs"
+rm -rf "$LOGS"
+mkdir -p "$LOGS"
 # fast_unwind_on_malloc=0: VTK is built without frame pointers; the leak
 # suppressions need the full allocation stack
-export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1:fast_unwind_on_malloc=0"
-export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1${SUPP:+:suppressions=$SUPP/ubsan.supp}"
+ASAN_COMMON="halt_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1:fast_unwind_on_malloc=0:log_path=$LOGS/asan"
+export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$SUPP/ubsan.supp:log_path=$LOGS/ubsan"
 export LSAN_OPTIONS="suppressions=$SUPP/lsan.supp"
-# split_tables.regenerate rewrites a generated source: not a sanitizer matter.
-# The real-data tables of refinement/decimation and the two random-mesh
-# tests that take over a minute each under ASan here (69-185 s) are left to
-# the normal build unless TETVIZ_SANITIZE_FULL=1.
-EXCLUDE='split_tables.regenerate'
+# Read by Testing/CLI/test_limits.py: RLIMIT_AS cannot be set under ASan (its
+# shadow memory reserves terabytes of address space); that test then bounds
+# the child with ASan's hard_rss_limit_mb instead.
+export TETVIZ_SANITIZER=1
+
+EXCLUDE='^split_tables\.regenerate$|^data\.regenerate$'
 if [ "${TETVIZ_SANITIZE_FULL:-0}" != 1 ]; then
   EXCLUDE="$EXCLUDE|kernel.Refinement.*Table|kernel.Decimation.*Table|kernel.DecimationOverlap.BoundaryNeverFoldsOverItselfAcrossNarrowSlots|kernel.TetSplit.VolumeAndIntervalsOnRandomTets"
+  # REPEATS: real-data tests whose code path a synthetic/embedded one covers:
+  # the visibility sort of Bucky/Blunt Fin/Post (vtk.VisibilitySort.* sorts
+  # Kuhn grids and Delaunay meshes through the same filter and mapper), the
+  # volume rendering of Blunt Fin/Bucky/Post against the reference renderer
+  # (the analytic dataset and the embedded C60 go through the same mapper
+  # and comparison), the isosurface+volume pictures of Bucky/Blunt Fin
+  # (EmbeddedC60 runs the same path)
+  REPEATS='^vtk\.VisibilitySortRealData\.|^vtk\.VolumeRendering\.(BluntFin|BuckyBall|Post)MatchesReference$|^vtk\.IsosurfaceVolume\.(BuckyBall|BluntFin)$'
+  EXCLUDE="$EXCLUDE|$REPEATS"
 fi
-ctest -j "$JOBS" --output-on-failure --timeout 900 ${1:+-R "$1"} -E "$EXCLUDE"
+PY='^(python|example\.python)\.'
+rc=0
+ASAN_OPTIONS="$ASAN_COMMON:detect_leaks=1" bash "$ROOT/scripts/xvfb.sh" \
+  ctest -j "$JOBS" --output-on-failure --timeout 900 ${1:+-R "$1"} -E "$EXCLUDE|$PY" || rc=$?
+# pass 2: the Python tests that match the regex (if any), the runtime preloaded
+mapfile -t pytests < <(ctest -N ${1:+-R "$1"} -E "$EXCLUDE" | sed -n 's/^ *Test *#[0-9]*: *//p' | grep -E "$PY" || true)
+if [ "${#pytests[@]}" -gt 0 ]; then
+  RT="$(clang -print-file-name=libclang_rt.asan-x86_64.so)"
+  sel="^($(IFS='|'; echo "${pytests[*]}"))\$"
+  ASAN_OPTIONS="$ASAN_COMMON:detect_leaks=0" bash "$ROOT/scripts/xvfb.sh" \
+    env LD_PRELOAD="$RT" ctest -j "$JOBS" --output-on-failure --timeout 900 -R "$sel" || rc=$?
+fi
+reports=("$LOGS"/*)
+if [ -e "${reports[0]}" ]; then
+  echo "sanitize.sh: ${#reports[@]} sanitizer report file(s) in $LOGS:" >&2
+  for f in "${reports[@]}"; do echo "== $f" >&2; head -80 "$f" >&2; done
+  rc=1
+else
+  echo "sanitize.sh: no sanitizer report"
+fi
+exit $rc

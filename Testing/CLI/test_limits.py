@@ -46,13 +46,23 @@ BIG = 10 ** 12
 failures = []
 
 
+# Under AddressSanitizer (scripts/sanitize.sh sets TETVIZ_SANITIZER=1) RLIMIT_AS
+# cannot be used (ASan's shadow memory reserves terabytes of address space):
+# the child is bounded by ASan's own hard_rss_limit_mb (4 GiB of resident
+# memory) instead.
+SANITIZER = os.environ.get("TETVIZ_SANITIZER") == "1"
+
+
 def limit():
-    resource.setrlimit(resource.RLIMIT_AS, (4 << 30, 4 << 30))
+    if not SANITIZER:
+        resource.setrlimit(resource.RLIMIT_AS, (4 << 30, 4 << 30))
 
 
 def run(args, env=None, timeout=300):
     e = dict(os.environ)
     e.update(env or {})
+    if SANITIZER:
+        e["ASAN_OPTIONS"] = e.get("ASAN_OPTIONS", "") + ":hard_rss_limit_mb=4096"
     p = subprocess.run([EXE] + args, capture_output=True, text=True, timeout=timeout, env=e, preexec_fn=limit)
     return p.returncode, p.stdout, p.stderr
 
