@@ -7,10 +7,12 @@
 # them). (-DTETVIZ_READERS_ONLY=ON, the readers-only tree of sessions 7-8, is
 # still there for a quick tree of the readers alone.)
 # Runs its ctest, under a private Xvfb (scripts/xvfb.sh; Mesa is not
-# instrumented), in two passes:
-#  1. every test but the Python ones: kernel, VTK-layer (vtk.*), CLI (cli.*,
-#     the Python drivers run the instrumented `tetviz`), C++ examples, fuzz
-#     corpus replays (fuzz.replay.*);
+# instrumented), in three passes:
+#  1. every test but the Python ones and GL: kernel, VTK-layer (vtk.*), CLI
+#     (cli.*, the Python drivers run the instrumented `tetviz`), C++
+#     examples, fuzz corpus replays (fuzz.replay.*); full allocation stacks;
+#  1b. GL, the CLI rendering tests and the VolumeRender example, with the
+#     fast unwinder (see SLOWUNWIND below);
 #  2. the Python tests (python.*, example.python.*): /usr/bin/python3 is not
 #     instrumented, so clang's shared ASan runtime (which holds UBSan's too) is
 #     LD_PRELOADed and LeakSanitizer is off for that pass (the interpreter's
@@ -31,6 +33,10 @@
 #  - left out: the VTK-layer and CLI tests on real data that repeat a
 #    synthetic or embedded-data test of the same code path (the lists
 #    below, REPEATS); they run in the normal tree;
+#  - left out: VTK-layer tests that took over 5 minutes under ASan here
+#    (SLOW, with their times; the same filters run in the other tests of
+#    their file);
+#  - left out: the two on-screen window tests (open: see below);
 # everything else of the VTK layers, the CLI and Python runs.
 # Usage: scripts/sanitize.sh [ctest -R regex]
 set -euo pipefail
@@ -55,11 +61,23 @@ SUPP="$ROOT/scripts/sanitizers"
 LOGS="$BUILD/sanitizer-logs"
 rm -rf "$LOGS"
 mkdir -p "$LOGS"
+ASAN_COMMON="halt_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1:log_path=$LOGS/asan"
 # fast_unwind_on_malloc=0: VTK is built without frame pointers; the leak
-# suppressions need the full allocation stack
-ASAN_COMMON="halt_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1:fast_unwind_on_malloc=0:log_path=$LOGS/asan"
+# suppressions need the full allocation stack. Not for the CLI rendering
+# tests and the Python pass (GL, PY below): there Mesa's llvmpipe JIT
+# registers its code's unwind tables, libgcc allocates while holding its FDE
+# lock and ASan's slow unwinder inside that malloc takes the same lock: a
+# deadlock (session 9: vtk.VolumeRendering.InWindow* hung in
+# _Unwind_Find_FDE); they use the fast (frame-pointer) unwinder. The vtk.*
+# rendering tests ran clean with full stacks and stay in pass 1.
+SLOWUNWIND="fast_unwind_on_malloc=0"
+FASTUNWIND="fast_unwind_on_malloc=1"
+GL='^cli\.(render|multires)\.|^example\.cxx\.VolumeRender$'
+
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$SUPP/ubsan.supp:log_path=$LOGS/ubsan"
-export LSAN_OPTIONS="suppressions=$SUPP/lsan.supp"
+# print_suppressions=0: the "Suppressions used" table (TetGen's leak, see
+# lsan.supp) is not a report and would otherwise land in the logs
+export LSAN_OPTIONS="suppressions=$SUPP/lsan.supp:print_suppressions=0"
 # Read by Testing/CLI/test_limits.py: RLIMIT_AS cannot be set under ASan (its
 # shadow memory reserves terabytes of address space); that test then bounds
 # the child with ASan's hard_rss_limit_mb instead.
@@ -77,22 +95,53 @@ if [ "${TETVIZ_SANITIZE_FULL:-0}" != 1 ]; then
   # (EmbeddedC60 runs the same path)
   REPEATS='^vtk\.VisibilitySortRealData\.|^vtk\.VolumeRendering\.(BluntFin|BuckyBall|Post)MatchesReference$|^vtk\.IsosurfaceVolume\.(BuckyBall|BluntFin)$'
   EXCLUDE="$EXCLUDE|$REPEATS"
+  # SLOW (session 9, 2 jobs at load 8-10): IsosurfaceVolume.EmbeddedC60
+  # 643 s (the C60 isosurface+volume pictures; OnTheFlySplitEquals... and
+  # DiscontinuousTransferFunctionObject keep the path), .VertexColorsWithC1Splitting
+  # 339 s (the C1 splitting: kernel.DiscontinuousTransferFunction.* run sanitized)
+  SLOW='^vtk\.IsosurfaceVolume\.(EmbeddedC60|VertexColorsWithC1Splitting)$'
+  EXCLUDE="$EXCLUDE|$SLOW"
 fi
+# The two on-screen window tests: with full stacks they deadlock (above), with
+# the fast unwinder LeakSanitizer reports 112 bytes (2 callocs) whose only
+# frame is Mesa's JIT code ("<unknown module>"), which no suppression can
+# name; the tests themselves pass. Left out until that is resolved (open).
+EXCLUDE="$EXCLUDE|^vtk\.VolumeRendering\.InWindow(RespectsOpaqueGeometry|CameraInsideIsNotBlack)$"
 PY='^(python|example\.python)\.'
 rc=0
-ASAN_OPTIONS="$ASAN_COMMON:detect_leaks=1" bash "$ROOT/scripts/xvfb.sh" \
-  ctest -j "$JOBS" --output-on-failure --timeout 900 ${1:+-R "$1"} -E "$EXCLUDE|$PY" || rc=$?
-# pass 2: the Python tests that match the regex (if any), the runtime preloaded
-mapfile -t pytests < <(ctest -N ${1:+-R "$1"} -E "$EXCLUDE" | sed -n 's/^ *Test *#[0-9]*: *//p' | grep -E "$PY" || true)
-if [ "${#pytests[@]}" -gt 0 ]; then
+# the tests that match the regex $1 and the pattern $2 (not excluded), as one
+# exact-name regex; empty if none
+pick_tests() {
+  local names
+  mapfile -t names < <(ctest -N ${1:+-R "$1"} -E "$EXCLUDE" | sed -n 's/^ *Test *#[0-9]*: *//p' | grep -E "$2" || true)
+  [ "${#names[@]}" -gt 0 ] && { local IFS='|'; echo "^(${names[*]})\$"; }
+  return 0
+}
+# pass 1: no Python, no rendering; full allocation stacks, leaks on
+ASAN_OPTIONS="$ASAN_COMMON:$SLOWUNWIND:detect_leaks=1" bash "$ROOT/scripts/xvfb.sh" \
+  ctest -j "$JOBS" --output-on-failure --timeout 900 ${1:+-R "$1"} -E "$EXCLUDE|$PY|$GL" || rc=$?
+# pass 1b: the tests that render (fast unwinder), leaks on
+sel="$(pick_tests "${1:-}" "$GL")"
+if [ -n "$sel" ]; then
+  ASAN_OPTIONS="$ASAN_COMMON:$FASTUNWIND:detect_leaks=1" bash "$ROOT/scripts/xvfb.sh" \
+    ctest -j "$JOBS" --output-on-failure --timeout 900 -R "$sel" -E "$PY" || rc=$?
+fi
+# pass 2: the Python tests, the runtime preloaded, leaks off
+sel="$(pick_tests "${1:-}" "$PY")"
+if [ -n "$sel" ]; then
   RT="$(clang -print-file-name=libclang_rt.asan-x86_64.so)"
-  sel="^($(IFS='|'; echo "${pytests[*]}"))\$"
-  ASAN_OPTIONS="$ASAN_COMMON:detect_leaks=0" bash "$ROOT/scripts/xvfb.sh" \
+  ASAN_OPTIONS="$ASAN_COMMON:$FASTUNWIND:detect_leaks=0" bash "$ROOT/scripts/xvfb.sh" \
     env LD_PRELOAD="$RT" ctest -j "$JOBS" --output-on-failure --timeout 900 -R "$sel" || rc=$?
 fi
-reports=("$LOGS"/*)
-if [ -e "${reports[0]}" ]; then
-  echo "sanitize.sh: ${#reports[@]} sanitizer report file(s) in $LOGS:" >&2
+# a report: "ERROR: AddressSanitizer/LeakSanitizer ...", "runtime error:"
+# (UBSan), or a SUMMARY line; anything else in the logs is printed as a note
+mapfile -t reports < <(grep -lE 'ERROR: |runtime error:|^SUMMARY: ' "$LOGS"/* 2>/dev/null || true)
+for f in "$LOGS"/*; do
+  [ -e "$f" ] || continue
+  if ! printf '%s\n' "${reports[@]}" | grep -qxF "$f"; then echo "sanitize.sh: note, $f (not a report):"; cat "$f"; fi
+done
+if [ "${#reports[@]}" -gt 0 ]; then
+  echo "sanitize.sh: ${#reports[@]} sanitizer report(s) in $LOGS:" >&2
   for f in "${reports[@]}"; do echo "== $f" >&2; head -80 "$f" >&2; done
   rc=1
 else

@@ -23,8 +23,9 @@ if [ "${TETVIZ_NO_PARAVIEW:-0}" != 1 ]; then
   bash "$ROOT/scripts/xvfb.sh" ctest --output-on-failure -j 1 --timeout 900 || rc=$?
 fi
 # The sanitizer and fuzz stages (issue 16), after the main tests: the
-# ASan+UBSan tree of the kernel and the readers (scripts/sanitize.sh: kernel
-# tests, reader/tetrahedralization VTK-layer tests, fuzz corpus replays), then
+# ASan+UBSan tree of the kernel, every VTK module, the CLI and Python
+# (scripts/sanitize.sh: kernel, VTK-layer, CLI, example and Python tests by the
+# rule written there, fuzz corpus replays), then
 # every libFuzzer harness for TETVIZ_FUZZ_SECONDS (default 20) each
 # (scripts/fuzz.sh). Any sanitizer report, or a committed crash input that
 # crashes again, fails the run; a new crash input found by the time-bounded
