@@ -13,7 +13,9 @@
 #     examples, fuzz corpus replays (fuzz.replay.*); full allocation stacks;
 #  1b. GL, the CLI rendering tests and the VolumeRender example, with the
 #     fast unwinder (see SLOWUNWIND below);
-#  2. the Python tests (python.*, example.python.*): /usr/bin/python3 is not
+#  2. (with TETVIZ_SANITIZE_PYTHON=1 or TETVIZ_SANITIZE_FULL=1 only: the
+#     wrapping is then built instrumented too) the Python tests (python.*,
+#     example.python.*): /usr/bin/python3 is not
 #     instrumented, so clang's shared ASan runtime (which holds UBSan's too) is
 #     LD_PRELOADed and LeakSanitizer is off for that pass (the interpreter's
 #     own allocations at exit would be reported); ASan and UBSan stay on in the
@@ -43,6 +45,14 @@ set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${TETVIZ_ASAN_BUILD:-$ROOT/build-asan}"
 JOBS="${TETVIZ_JOBS:-2}"
+# The Python pass (and the instrumented Python wrapping it needs, the longest
+# part of the build) only with TETVIZ_SANITIZE_PYTHON=1 or TETVIZ_SANITIZE_FULL=1:
+# CI's stage is the kernel, every VTK layer, the CLI and the fuzz corpus
+# (session 9: the Python pass, 12 tests, 0 reports, run by hand).
+PYPASS=0
+if [ "${TETVIZ_SANITIZE_PYTHON:-0}" = 1 ] || [ "${TETVIZ_SANITIZE_FULL:-0}" = 1 ]; then PYPASS=1; fi
+WRAP_PYTHON=OFF
+[ "$PYPASS" = 1 ] && WRAP_PYTHON=ON
 LAUNCHER=()
 command -v ccache >/dev/null 2>&1 && LAUNCHER=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 # -fsanitize=fuzzer-no-link: coverage for the fuzz harnesses built in the same
@@ -53,7 +63,7 @@ cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DCMAKE_C_COMPILER=clang
   -DCMAKE_CXX_FLAGS="$SAN -fsanitize=fuzzer-no-link -fno-omit-frame-pointer" \
   -DCMAKE_C_FLAGS="$SAN -fno-omit-frame-pointer" \
   -DCMAKE_EXE_LINKER_FLAGS="$SAN" -DCMAKE_SHARED_LINKER_FLAGS="$SAN" \
-  -DTETVIZ_READERS_ONLY=OFF -DTETVIZ_WRAP_PYTHON=ON -DTETVIZ_FUZZ=ON -DTETVIZ_BUILD_BENCH=OFF -DBUILD_TESTING=ON \
+  -DTETVIZ_READERS_ONLY=OFF -DTETVIZ_WRAP_PYTHON="$WRAP_PYTHON" -DTETVIZ_FUZZ=ON -DTETVIZ_BUILD_BENCH=OFF -DBUILD_TESTING=ON \
   -DPython3_EXECUTABLE=/usr/bin/python3 "${LAUNCHER[@]}" >/dev/null
 cmake --build "$BUILD" -j "$JOBS"
 cd "$BUILD"
@@ -101,6 +111,11 @@ if [ "${TETVIZ_SANITIZE_FULL:-0}" != 1 ]; then
   # 339 s (the C1 splitting: kernel.DiscontinuousTransferFunction.* run sanitized)
   SLOW='^vtk\.IsosurfaceVolume\.(EmbeddedC60|VertexColorsWithC1Splitting)$'
   EXCLUDE="$EXCLUDE|$SLOW"
+  # LIMITS: the resource-limit CLI tests (cli.limits.*: a 4 GiB memory bound
+  # and budgets; 4 min 37 s under ASan, cli.limits.budget alone 264 s) test
+  # what the limits do, not memory safety; they run in the normal tree (and
+  # ran clean sanitized by hand in session 9: 6 passed, 0 reports)
+  EXCLUDE="$EXCLUDE|^cli\.limits\."
 fi
 # The two on-screen window tests: with full stacks they deadlock (above), with
 # the fast unwinder LeakSanitizer reports 112 bytes (2 callocs) whose only
@@ -127,7 +142,8 @@ if [ -n "$sel" ]; then
     ctest -j "$JOBS" --output-on-failure --timeout 900 -R "$sel" -E "$PY" || rc=$?
 fi
 # pass 2: the Python tests, the runtime preloaded, leaks off
-sel="$(pick_tests "${1:-}" "$PY")"
+sel=""
+[ "$PYPASS" = 1 ] && sel="$(pick_tests "${1:-}" "$PY")"
 if [ -n "$sel" ]; then
   RT="$(clang -print-file-name=libclang_rt.asan-x86_64.so)"
   ASAN_OPTIONS="$ASAN_COMMON:$FASTUNWIND:detect_leaks=0" bash "$ROOT/scripts/xvfb.sh" \

@@ -23,9 +23,10 @@ if [ "${TETVIZ_NO_PARAVIEW:-0}" != 1 ]; then
   bash "$ROOT/scripts/xvfb.sh" ctest --output-on-failure -j 1 --timeout 900 || rc=$?
 fi
 # The sanitizer and fuzz stages (issue 16), after the main tests: the
-# ASan+UBSan tree of the kernel, every VTK module, the CLI and Python
-# (scripts/sanitize.sh: kernel, VTK-layer, CLI, example and Python tests by the
-# rule written there, fuzz corpus replays), then
+# ASan+UBSan tree of the kernel, every VTK module and the CLI
+# (scripts/sanitize.sh: kernel, VTK-layer, CLI and C++ example tests by the
+# rule written there, fuzz corpus replays; the Python pass only with
+# TETVIZ_SANITIZE_PYTHON=1), then
 # every libFuzzer harness for TETVIZ_FUZZ_SECONDS (default 20) each
 # (scripts/fuzz.sh). Any sanitizer report, or a committed crash input that
 # crashes again, fails the run; a new crash input found by the time-bounded
