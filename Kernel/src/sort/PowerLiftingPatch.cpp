@@ -324,6 +324,21 @@ int farkasLP(const Prepared& P, const std::vector<Id>& rowsIn, std::vector<doubl
   }
   return status;
 }
+/// The support of Clp's multipliers y on `rows`: the rows with y > 1e-9 max(y), and their y.
+void supportOf(const std::vector<Id>& rows, const std::vector<double>& y, std::vector<Id>& S, std::vector<double>& yS)
+{
+  double ymax = 0;
+  for (const double v : y)
+    ymax = std::max(ymax, v);
+  S.clear();
+  yS.clear();
+  for (size_t c = 0; c < y.size(); ++c)
+    if (y[c] > 1e-9 * ymax)
+    {
+      S.push_back(rows[c]);
+      yS.push_back(y[c]);
+    }
+}
 } // namespace
 
 bool confirmFarkas(const MeshView& mesh, const Prepared& P, const std::vector<Id>& rows,
@@ -332,24 +347,15 @@ bool confirmFarkas(const MeshView& mesh, const Prepared& P, const std::vector<Id
 {
   certificate.clear();
   multipliers.clear();
-  double ymax = 0;
-  for (size_t i = 0; i < rows.size(); ++i)
-  {
-    if (rows[i] < 0 || rows[i] >= static_cast<Id>(P.faceRows.size()))
+  for (const Id r : rows)
+    if (r < 0 || r >= static_cast<Id>(P.faceRows.size()))
     {
       why = "its ray uses rows that are not face rows (the boundary constraints): no exact check";
       return false;
     }
-    ymax = std::max(ymax, unitMultipliers[i]);
-  }
   std::vector<Id> S;
   std::vector<double> yS;
-  for (size_t i = 0; i < rows.size(); ++i)
-    if (unitMultipliers[i] > 1e-9 * ymax)
-    {
-      S.push_back(rows[i]);
-      yS.push_back(unitMultipliers[i]);
-    }
+  supportOf(rows, unitMultipliers, S, yS);
   if (S.empty())
   {
     why = "its ray is zero";
@@ -499,17 +505,9 @@ PatchResult patchProof(const MeshView& mesh, const Prepared& P, const std::vecto
       }
       ++R.numeric;
       // Support of y, then the exact check.
-      double ymax = 0;
-      for (const double v : y)
-        ymax = std::max(ymax, v);
       std::vector<Id> S;
       std::vector<double> yS;
-      for (size_t c = 0; c < y.size(); ++c)
-        if (y[c] > 1e-9 * ymax)
-        {
-          S.push_back(prow[c]);
-          yS.push_back(y[c]);
-        }
+      supportOf(prow, y, S, yS);
       std::vector<Id> exactS;
       bool ok = exactCertificate(mesh, P, S, yS, z);
       if (ok)

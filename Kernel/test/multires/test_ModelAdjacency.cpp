@@ -100,15 +100,7 @@ void checkAdjacency(const TetMesh& g, const History& h)
 TEST(ModelAdjacency, RefinementModelMatchesRebuild)
 {
   const TetMesh g = grid(9);
-  RefinementInput in;
-  in.points = PointsView(g.points.data(), g.numberOfPoints());
-  in.scalars = ScalarView(g.scalars.data(), g.numberOfPoints());
-  in.domain = RefinementDomain::Regular;
-  in.gridDims = { { 9, 9, 9 } };
-  SimplifyOptions o;
-  o.maxError = o.maxWarping = 0.05;
-  o.historyError = o.historyWarping = 0.0;
-  checkAdjacency(g, refineDelaunay(in, o).history);
+  checkAdjacency(g, refinementHistory(g, 9, 0.05));
 }
 
 TEST(ModelAdjacency, DecimationModelMatchesRebuild)

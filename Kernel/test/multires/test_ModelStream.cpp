@@ -197,15 +197,7 @@ void checkStream(const TetMesh& g, const History& h, double volume, bool compact
 TEST(ModelStream, RefinementPrefixesAreCoarserModels)
 {
   const TetMesh g = grid(9);
-  RefinementInput in;
-  in.points = PointsView(g.points.data(), g.numberOfPoints());
-  in.scalars = ScalarView(g.scalars.data(), g.numberOfPoints());
-  in.domain = RefinementDomain::Regular;
-  in.gridDims = { { 9, 9, 9 } };
-  SimplifyOptions o;
-  o.maxError = o.maxWarping = 0.05;
-  o.historyError = o.historyWarping = 0.0;
-  const History h = refineDelaunay(in, o).history;
+  const History h = refinementHistory(g, 9, 0.05);
   checkStream(g, h, 1.0, false);
   checkStream(g, h, 1.0, true);
 }

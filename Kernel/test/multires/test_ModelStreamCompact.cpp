@@ -263,15 +263,7 @@ void checkCompact(const TetMesh& g, const History& h, double volume)
 TEST(ModelStreamCompact, RefinementRoundTripPrefixesDamage)
 {
   const TetMesh g = grid(9);
-  RefinementInput in;
-  in.points = PointsView(g.points.data(), g.numberOfPoints());
-  in.scalars = ScalarView(g.scalars.data(), g.numberOfPoints());
-  in.domain = RefinementDomain::Regular;
-  in.gridDims = { { 9, 9, 9 } };
-  SimplifyOptions o;
-  o.maxError = o.maxWarping = 0.05;
-  o.historyError = o.historyWarping = 0.0;
-  checkCompact(g, refineDelaunay(in, o).history, 1.0);
+  checkCompact(g, refinementHistory(g, 9, 0.05), 1.0);
 }
 
 TEST(ModelStreamCompact, DecimationRoundTripPrefixesDamage)
