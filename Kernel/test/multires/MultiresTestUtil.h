@@ -8,6 +8,7 @@
 #include "tetviz/mesh/MeshView.h"
 #include "tetviz/mesh/Validation.h"
 #include "tetviz/multires/HistoricalModel.h"
+#include "tetviz/multires/ModelStream.h"
 #include "tetviz/simplify/Accuracy.h"
 #include "tetviz/simplify/Decimation.h"
 #include "tetviz/simplify/Refinement.h"
@@ -61,6 +62,18 @@ inline History refinementHistory(const TetMesh& g, Id n, double maxError = 0.0)
   o.maxError = o.maxWarping = maxError;
   o.historyError = o.historyWarping = 0.0;
   return refineDelaunay(in, o).history;
+}
+
+/// The stream header of model `m` built from `g` (scalar array "f").
+inline ModelStreamInfo streamInfoOf(const TetMesh& g, const HistoricalModel& m)
+{
+  ModelStreamInfo info;
+  info.refinement = m.refinement;
+  info.scalarRange = m.scalarRange;
+  info.diagonal = m.diagonal;
+  info.numberOfInputPoints = g.numberOfPoints();
+  info.scalarName = "f";
+  return info;
 }
 
 /// The decimation history of `g` (edge collapses from the full mesh, recorded

@@ -40,12 +40,7 @@ std::string streamOf(const TetMesh& g, const HistoricalModel& m, const FragmentD
   ModelStreamStats* stats = nullptr)
 {
   std::ostringstream out;
-  ModelStreamInfo info;
-  info.refinement = m.refinement;
-  info.scalarRange = m.scalarRange;
-  info.diagonal = m.diagonal;
-  info.numberOfInputPoints = g.numberOfPoints();
-  info.scalarName = "f";
+  ModelStreamInfo info = streamInfoOf(g, m);
   ModelStreamOptions o;
   o.compact = compact;
   o.chunkBytes = 4096; // small chunks: many prefixes

@@ -33,12 +33,7 @@ Written write(const TetMesh& g, const HistoricalModel& m, bool compact, std::siz
 {
   const FragmentDag dag = buildFragmentDag(m);
   std::ostringstream out;
-  ModelStreamInfo info;
-  info.refinement = m.refinement;
-  info.scalarRange = m.scalarRange;
-  info.diagonal = m.diagonal;
-  info.numberOfInputPoints = g.numberOfPoints();
-  info.scalarName = "f";
+  ModelStreamInfo info = streamInfoOf(g, m);
   info.dataFingerprint = "0123456789abcdef";
   std::vector<Id> flat;
   for (const auto& t : m.tets)
