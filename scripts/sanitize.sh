@@ -11,8 +11,9 @@
 #  1. every test but the Python ones and GL: kernel, VTK-layer (vtk.*), CLI
 #     (cli.*, the Python drivers run the instrumented `tetviz`), C++
 #     examples, fuzz corpus replays (fuzz.replay.*); full allocation stacks;
-#  1b. GL, the CLI rendering tests and the VolumeRender example, with the
-#     fast unwinder (see SLOWUNWIND below);
+#  1b. GL, the CLI rendering tests, the VolumeRender example and the two
+#     on-screen window tests, with the fast unwinder (see SLOWUNWIND below)
+#     and Mesa's driver preloaded (see DRI);
 #  2. (with TETVIZ_SANITIZE_PYTHON=1 or TETVIZ_SANITIZE_FULL=1 only: the
 #     wrapping is then built instrumented too) the Python tests (python.*,
 #     example.python.*): /usr/bin/python3 is not
@@ -38,7 +39,6 @@
 #  - left out: VTK-layer tests that took over 5 minutes under ASan here
 #    (SLOW, with their times; the same filters run in the other tests of
 #    their file);
-#  - left out: the two on-screen window tests (open: see below);
 # everything else of the VTK layers, the CLI and Python runs.
 # Usage: scripts/sanitize.sh [ctest -R regex]
 set -euo pipefail
@@ -82,7 +82,16 @@ ASAN_COMMON="halt_on_error=1:strict_string_checks=1:detect_stack_use_after_retur
 # rendering tests ran clean with full stacks and stay in pass 1.
 SLOWUNWIND="fast_unwind_on_malloc=0"
 FASTUNWIND="fast_unwind_on_malloc=1"
-GL='^cli\.(render|multires)\.|^example\.cxx\.VolumeRender$'
+GL='^cli\.(render|multires)\.|^example\.cxx\.VolumeRender$|^vtk\.VolumeRendering\.InWindow(RespectsOpaqueGeometry|CameraInsideIsNotBlack)$'
+# GL also preloads Mesa's DRI driver (swrast_dri.so: llvmpipe): Mesa's loader
+# dlcloses it before exit, and the driver's own allocations that only its
+# static data still point to then look leaked, in frames LeakSanitizer can no
+# longer name ("<unknown module>": session 9 left the two on-screen window
+# tests out for 112 bytes of that). Preloaded, the driver stays mapped to the
+# end, its data stay reachable, and a leak in TetViz or VTK is still reported
+# (session 10: both window tests pass with 0 reports this way, and with
+# GALLIUM_DRIVER=softpipe and full stacks too).
+DRI="$(ls /usr/lib/"$(gcc -print-multiarch 2>/dev/null || echo x86_64-linux-gnu)"/dri/swrast_dri.so 2>/dev/null || true)"
 
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$SUPP/ubsan.supp:log_path=$LOGS/ubsan"
 # print_suppressions=0: the "Suppressions used" table (TetGen's leak, see
@@ -117,11 +126,6 @@ if [ "${TETVIZ_SANITIZE_FULL:-0}" != 1 ]; then
   # ran clean sanitized by hand in session 9: 6 passed, 0 reports)
   EXCLUDE="$EXCLUDE|^cli\.limits\."
 fi
-# The two on-screen window tests: with full stacks they deadlock (above), with
-# the fast unwinder LeakSanitizer reports 112 bytes (2 callocs) whose only
-# frame is Mesa's JIT code ("<unknown module>"), which no suppression can
-# name; the tests themselves pass. Left out until that is resolved (open).
-EXCLUDE="$EXCLUDE|^vtk\.VolumeRendering\.InWindow(RespectsOpaqueGeometry|CameraInsideIsNotBlack)$"
 PY='^(python|example\.python)\.'
 rc=0
 # the tests that match the regex $1 and the pattern $2 (not excluded), as one
@@ -139,7 +143,7 @@ ASAN_OPTIONS="$ASAN_COMMON:$SLOWUNWIND:detect_leaks=1" bash "$ROOT/scripts/xvfb.
 sel="$(pick_tests "${1:-}" "$GL")"
 if [ -n "$sel" ]; then
   ASAN_OPTIONS="$ASAN_COMMON:$FASTUNWIND:detect_leaks=1" bash "$ROOT/scripts/xvfb.sh" \
-    ctest -j "$JOBS" --output-on-failure --timeout 900 -R "$sel" -E "$PY" || rc=$?
+    env ${DRI:+LD_PRELOAD="$DRI"} ctest -j "$JOBS" --output-on-failure --timeout 900 -R "$sel" -E "$PY" || rc=$?
 fi
 # pass 2: the Python tests, the runtime preloaded, leaks off
 sel=""

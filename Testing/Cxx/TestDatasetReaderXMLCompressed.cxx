@@ -98,7 +98,11 @@ std::string slurp(const std::string& path)
 }
 
 /// Writes grid with VTK's writer in the given flavour (blocks of 256 bytes:
-/// several per array) and returns the file's path.
+/// several per array) and returns the file's path. Compression level 1: the
+/// reader reads every level alike, and VTK's LZMA at its default level 5
+/// allocates and clears a 94 MiB encoder for every 256-byte block (under
+/// ASan, which maps fresh pages for each, that made this file's tests take
+/// 12 minutes).
 std::string write(vtkUnstructuredGrid* grid, const Flavour& f, const std::string& tag)
 {
   const std::string path = tvtest::outputDir() + "/xmlcompressed-" + tag + "-" + f.name() + ".vtu";
@@ -107,6 +111,7 @@ std::string write(vtkUnstructuredGrid* grid, const Flavour& f, const std::string
   w->SetFileName(path.c_str());
   w->SetCompressorType(f.compressor);
   w->SetBlockSize(256);
+  w->SetCompressionLevel(1);
   w->SetDataMode(f.mode);
   w->SetEncodeAppendedData(f.base64);
   if (f.header64)

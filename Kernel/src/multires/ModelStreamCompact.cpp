@@ -110,9 +110,26 @@ std::string compress(const std::string& raw)
   {
     return std::string();
   }
+  // The preset's LZMA1 options with the dictionary cut to the part's size
+  // (a power of two, at least liblzma's 4 KiB): a dictionary larger than the
+  // input finds no more matches, but the encoder allocates and clears match
+  // finder tables after it (preset 5: 94 MiB for every part, most of a
+  // small chunk's time) and the decoder a buffer of the dictionary's size.
+  lzma_options_lzma options;
+  if (lzma_lzma_preset(&options, kPreset))
+  {
+    throw Error("multires stream: LZMA preset " + std::to_string(kPreset) + " is not supported by liblzma");
+  }
+  std::uint32_t dict = LZMA_DICT_SIZE_MIN;
+  while (dict < raw.size() && dict < options.dict_size)
+  {
+    dict *= 2;
+  }
+  options.dict_size = std::min(dict, options.dict_size);
+  const lzma_filter filters[] = { { LZMA_FILTER_LZMA2, &options }, { LZMA_VLI_UNKNOWN, nullptr } };
   std::string out(lzma_stream_buffer_bound(raw.size()), '\0');
   std::size_t pos = 0;
-  const lzma_ret r = lzma_easy_buffer_encode(kPreset, LZMA_CHECK_CRC32, nullptr,
+  const lzma_ret r = lzma_stream_buffer_encode(const_cast<lzma_filter*>(filters), LZMA_CHECK_CRC32, nullptr,
     reinterpret_cast<const std::uint8_t*>(raw.data()), raw.size(), reinterpret_cast<std::uint8_t*>(&out[0]), &pos,
     out.size());
   if (r != LZMA_OK)
