@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <string>
 #include <thread>
@@ -28,6 +29,32 @@ using namespace projected;
 
 namespace projected
 {
+struct Box
+{
+  std::int32_t x0, x1, y0, y1;
+};
+
+/// What steps 2 and 3 of a frame without a DTF depend on, besides the eye
+/// points and scalars (compared bit for bit in step 1) and the order.
+struct ProjectionKey
+{
+  Camera camera;
+  int width = 0, height = 0, handed = 0, tileSize = 0;
+  bool tetRecords = false;
+  std::size_t maxTetRecordBytes = 0;
+  TransferFunction tf;
+  bool same(const Camera& c, int w, int h, int hd, const ProjectedTetrahedraOptions& o, const TransferFunction& f) const
+  {
+    auto eq3 = [](const Vec3& a, const Vec3& b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+    auto eqd = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+    return eq3(camera.position, c.position) && eq3(camera.focalPoint, c.focalPoint) && eq3(camera.viewUp, c.viewUp) &&
+      eqd(camera.viewAngle, c.viewAngle) && camera.parallelProjection == c.parallelProjection &&
+      eqd(camera.parallelScale, c.parallelScale) && eqd(camera.nearClip, c.nearClip) &&
+      eqd(camera.farClip, c.farClip) && width == w && height == h && handed == hd && tileSize == o.tileSize &&
+      tetRecords == o.tetRecords && maxTetRecordBytes == o.maxTetRecordBytes && tf.sameTable(f);
+  }
+};
+
 struct __attribute__((visibility("hidden"))) FrameScratch
 {
   std::vector<TetRecord> records;
@@ -35,6 +62,17 @@ struct __attribute__((visibility("hidden"))) FrameScratch
   std::vector<double> scalars;
   std::vector<std::uint8_t> seen;
   tbb::enumerable_thread_specific<TileState> states;
+  // Steps 2 and 3 of the last frame (kept between frames: no page faults),
+  // and whether they still hold for the next frame (projectionValid: the
+  // frame had no DTF; its key, order, eye points and scalars).
+  std::vector<Box> boxes;
+  std::vector<std::uint8_t> info;
+  std::vector<std::int64_t> offsets;
+  std::vector<std::int32_t> lists;
+  bool projectionValid = false;
+  ProjectionKey key;
+  std::vector<Id> order;
+  ProjectedTetrahedraStats projectionStats; // the counts of steps 2 and 3
 };
 } // namespace projected
 
@@ -59,6 +97,7 @@ void ProjectedTetrahedraRenderer::setMesh(const MeshView& mesh, const Monitor& m
     throw Error("volume rendering needs point scalars");
   }
   this->Mesh = mesh;
+  this->Scratch->projectionValid = false;
   const Id n = mesh.numberOfTets();
   this->Orientation.assign(static_cast<std::size_t>(n), 0);
   monitor.report(0.0, "projected tetrahedra: orientation");
@@ -176,13 +215,22 @@ void ProjectedTetrahedraRenderer::render(
   // 1. Eye coordinates of all points.
   const Id np = this->Mesh.numberOfPoints();
   std::vector<Vec3>& eye = this->Scratch->eye;
-  eye.resize(static_cast<std::size_t>(np));
   // The scalars as doubles, for the projection pass (one load each, not a
   // dispatch on the value type).
   std::vector<double>& scal = this->Scratch->scalars;
-  scal.resize(static_cast<std::size_t>(np));
   monitor.report(0.0, "projected tetrahedra: transform");
+  // Steps 2 and 3 of the last frame may be reused (ProjectedTetrahedraOptions::
+  // reuseProjection) when everything they depend on is the same bit for bit:
+  // the eye points and scalars are compared here with those of the last
+  // frame as they are overwritten.
+  FrameScratch& scratch = *this->Scratch.p;
+  const bool wasValid = scratch.projectionValid && eye.size() == static_cast<std::size_t>(np);
+  scratch.projectionValid = false;
+  std::atomic<bool> pointsChanged{ !wasValid };
+  eye.resize(static_cast<std::size_t>(np));
+  scal.resize(static_cast<std::size_t>(np));
   tbb::parallel_for(tbb::blocked_range<Id>(0, np, 8192), [&](const tbb::blocked_range<Id>& r) {
+    bool changed = false;
     for (Id i = r.begin(); i != r.end(); ++i)
     {
       Vec3 p = this->Mesh.points[i];
@@ -192,8 +240,15 @@ void ProjectedTetrahedraRenderer::render(
         p = { M[0] * p[0] + M[1] * p[1] + M[2] * p[2] + M[3], M[4] * p[0] + M[5] * p[1] + M[6] * p[2] + M[7],
           M[8] * p[0] + M[9] * p[1] + M[10] * p[2] + M[11] };
       }
-      eye[i] = rays.toEye(p);
-      scal[i] = this->Mesh.scalars[i];
+      const Vec3 e = rays.toEye(p);
+      const double sc = this->Mesh.scalars[i];
+      changed = changed || std::memcmp(&e, &eye[i], sizeof e) != 0 || std::memcmp(&sc, &scal[i], sizeof sc) != 0;
+      eye[i] = e;
+      scal[i] = sc;
+    }
+    if (changed)
+    {
+      pointsChanged.store(true, std::memory_order_relaxed);
     }
   });
   // The orientation in eye space: the model matrix may mirror.
@@ -216,277 +271,316 @@ void ProjectedTetrahedraRenderer::render(
   monitor.checkAbort();
   monitor.report(0.05, "projected tetrahedra: project");
   const double farDepth = rays.farDepth();
-  struct Box
-  {
-    std::int32_t x0, x1, y0, y1;
-  };
-  std::vector<Box> boxes(static_cast<std::size_t>(n));
-  std::vector<std::uint8_t> info(static_cast<std::size_t>(n)); // 0..4 class, 8 clipped, 16 culled, 32 degenerate, 64 transparent
-  struct DtfCounts
-  {
-    Id crossed = 0, pieces = 0, facets = 0, triangles = 0;
-    SplitResult split;
-  };
-  tbb::combinable<DtfCounts> dtfCounts;
-  const bool c1On = dtf && this->Options.c1Threshold >= 0.0;
-  std::vector<float> colorErrors(c1On ? static_cast<std::size_t>(n) : 0, 0.0f);
-  const bool c1Apply = c1On && this->Options.dtfRendering == DtfRendering::VertexColors && !dtf->surfacesOnly();
-  std::vector<double> c1Where(c1Apply ? static_cast<std::size_t>(n) : 0, std::numeric_limits<double>::quiet_NaN());
   // Without a DTF the pass also writes every drawn tet's record for the
   // tiles (TetRecord).
   // Within ProjectedTetrahedraOptions::maxTetRecordBytes only; else the
   // store is released.
   const bool useRecords = !dtf && this->Options.tetRecords &&
     static_cast<double>(n) * sizeof(TetRecord) <= static_cast<double>(this->Options.maxTetRecordBytes);
-  std::vector<TetRecord>& recordStore = this->Scratch->records;
-  if (useRecords && recordStore.size() < static_cast<std::size_t>(n))
-  {
-    recordStore.resize(static_cast<std::size_t>(n));
-  }
-  else if (!useRecords && !recordStore.empty())
-  {
-    std::vector<TetRecord>().swap(recordStore);
-  }
+  std::vector<TetRecord>& recordStore = scratch.records;
+  const int ts = std::max(4, this->Options.tileSize);
+  const int tilesX = (W + ts - 1) / ts, tilesY = (H + ts - 1) / ts;
+  const int numTiles = tilesX * tilesY;
+  std::vector<std::int64_t>& offsets = scratch.offsets;
+  std::vector<std::int32_t>& lists = scratch.lists;
+  const bool c1On = dtf && this->Options.c1Threshold >= 0.0;
+  const bool c1Apply = c1On && this->Options.dtfRendering == DtfRendering::VertexColors && !dtf->surfacesOnly();
+  std::vector<double> c1Where(c1Apply ? static_cast<std::size_t>(n) : 0, std::numeric_limits<double>::quiet_NaN());
+  // Steps 2 and 3 hold from the last frame when nothing they depend on
+  // changed (their records, boxes and tile lists are kept).
+  const bool reuse = this->Options.reuseProjection && !dtf && wasValid &&
+    !pointsChanged.load(std::memory_order_relaxed) && n == static_cast<Id>(scratch.order.size()) &&
+    (n == 0 || std::memcmp(order, scratch.order.data(), static_cast<std::size_t>(n) * sizeof(Id)) == 0) &&
+    scratch.key.same(s.camera, W, H, handed, this->Options, tf) &&
+    (!useRecords || recordStore.size() >= static_cast<std::size_t>(n));
   TetRecord* records = useRecords ? recordStore.data() : nullptr;
-  this->Stats.tetRecordBytes = useRecords ? static_cast<std::size_t>(n) * sizeof(TetRecord) : 0;
-  tbb::parallel_for(tbb::blocked_range<Id>(0, n, 2048), [&](const tbb::blocked_range<Id>& r) {
-    for (Id k = r.begin(); k != r.end(); ++k)
+  if (reuse)
+  {
+    const ProjectedTetrahedraStats& ps = scratch.projectionStats;
+    this->Stats.tetsDegenerate = ps.tetsDegenerate;
+    this->Stats.tetsTransparent = ps.tetsTransparent;
+    this->Stats.tetsNearClipped = ps.tetsNearClipped;
+    this->Stats.tetsCulled = ps.tetsCulled;
+    this->Stats.classCounts = ps.classCounts;
+    this->Stats.tetsDrawn = ps.tetsDrawn;
+    this->Stats.tetRecordBytes = ps.tetRecordBytes;
+    this->Stats.projectionReused = true;
+    scratch.projectionValid = true;
+  }
+  else
+  {
+    std::vector<Box>& boxes = scratch.boxes;
+    boxes.resize(static_cast<std::size_t>(n));
+    std::vector<std::uint8_t>& info = scratch.info; // 0..4 class, 8 clipped, 16 culled, 32 degenerate, 64 transparent
+    info.resize(static_cast<std::size_t>(n));
+    struct DtfCounts
     {
-      // The order is a permutation: the tets, their points and scalars are
-      // read at random. Prefetched: the tet 16 positions on, the points of
-      // the tet 8 on (its corners are in the cache by then).
-      if (k + 16 < r.end())
+      Id crossed = 0, pieces = 0, facets = 0, triangles = 0;
+      SplitResult split;
+    };
+    tbb::combinable<DtfCounts> dtfCounts;
+    std::vector<float> colorErrors(c1On ? static_cast<std::size_t>(n) : 0, 0.0f);
+    if (useRecords && recordStore.size() < static_cast<std::size_t>(n))
+    {
+      recordStore.resize(static_cast<std::size_t>(n));
+    }
+    else if (!useRecords && !recordStore.empty())
+    {
+      std::vector<TetRecord>().swap(recordStore);
+    }
+    records = useRecords ? recordStore.data() : nullptr;
+    this->Stats.tetRecordBytes = useRecords ? static_cast<std::size_t>(n) * sizeof(TetRecord) : 0;
+    tbb::parallel_for(tbb::blocked_range<Id>(0, n, 2048), [&](const tbb::blocked_range<Id>& r) {
+      for (Id k = r.begin(); k != r.end(); ++k)
       {
-        __builtin_prefetch(this->Mesh.tets[order[k + 16]]);
-        __builtin_prefetch(&this->Orientation[order[k + 16]]);
-      }
-      if (k + 8 < r.end())
-      {
-        const Id* w = this->Mesh.tets[order[k + 8]];
-        for (int c = 0; c < 4; ++c)
+        // The order is a permutation: the tets, their points and scalars are
+        // read at random. Prefetched: the tet 16 positions on, the points of
+        // the tet 8 on (its corners are in the cache by then).
+        if (k + 16 < r.end())
         {
-          __builtin_prefetch(&eye[w[c]]);
-          __builtin_prefetch(&scal[w[c]]);
+          __builtin_prefetch(this->Mesh.tets[order[k + 16]]);
+          __builtin_prefetch(&this->Orientation[order[k + 16]]);
         }
-      }
-      const Id t = order[k];
-      const int o = this->Orientation[t];
-      if (o == 0)
-      {
-        info[k] = 32;
-        if (useRecords)
-          records[k].count = 0;
-        continue;
-      }
-      const Id* v = this->Mesh.tets[t];
-      {
-        double lo = scal[v[0]], hi = lo;
-        for (int c = 1; c < 4; ++c)
+        if (k + 8 < r.end())
         {
-          const double sc = scal[v[c]];
-          lo = std::min(lo, sc);
-          hi = std::max(hi, sc);
+          const Id* w = this->Mesh.tets[order[k + 8]];
+          for (int c = 0; c < 4; ++c)
+          {
+            __builtin_prefetch(&eye[w[c]]);
+            __builtin_prefetch(&scal[w[c]]);
+          }
         }
-        if (dtf ? !dtfVisible(*dtf, lo, hi) : !(tf.maxOpacityOver(lo, hi) > 0.0))
+        const Id t = order[k];
+        const int o = this->Orientation[t];
+        if (o == 0)
         {
-          info[k] = 64;
+          info[k] = 32;
           if (useRecords)
             records[k].count = 0;
           continue;
         }
-        if (dtf)
+        const Id* v = this->Mesh.tets[t];
         {
-          DtfCounts& dc = dtfCounts.local();
-          const double sc[4] = { scal[v[0]], scal[v[1]], scal[v[2]], scal[v[3]] };
-          if (c1On)
+          double lo = scal[v[0]], hi = lo;
+          for (int c = 1; c < 4; ++c)
           {
-            colorErrors[k] = static_cast<float>(dtf->colorError(sc, c1Apply ? &c1Where[k] : nullptr));
+            const double sc = scal[v[c]];
+            lo = std::min(lo, sc);
+            hi = std::max(hi, sc);
           }
-          const std::vector<double>& DX = dtf->values();
-          const int c0 = static_cast<int>(std::upper_bound(DX.begin(), DX.end(), lo) - DX.begin());
-          const int c1 = static_cast<int>(std::upper_bound(DX.begin(), DX.end(), hi) - DX.begin());
-          if (hi > lo && c1 > c0)
+          if (dtf ? !dtfVisible(*dtf, lo, hi) : !(tf.maxOpacityOver(lo, hi) > 0.0))
           {
-            ++dc.crossed;
-            splitTetrahedron(sc, DX.data() + c0, c1 - c0, dc.split);
-            dc.pieces += static_cast<Id>(dc.split.pieces.size());
-            dc.facets += static_cast<Id>(dc.split.facets.size());
-            for (const auto& f : dc.split.facets)
+            info[k] = 64;
+            if (useRecords)
+              records[k].count = 0;
+            continue;
+          }
+          if (dtf)
+          {
+            DtfCounts& dc = dtfCounts.local();
+            const double sc[4] = { scal[v[0]], scal[v[1]], scal[v[2]], scal[v[3]] };
+            if (c1On)
             {
-              dc.triangles += f.count - 2;
+              colorErrors[k] = static_cast<float>(dtf->colorError(sc, c1Apply ? &c1Where[k] : nullptr));
+            }
+            const std::vector<double>& DX = dtf->values();
+            const int c0 = static_cast<int>(std::upper_bound(DX.begin(), DX.end(), lo) - DX.begin());
+            const int c1 = static_cast<int>(std::upper_bound(DX.begin(), DX.end(), hi) - DX.begin());
+            if (hi > lo && c1 > c0)
+            {
+              ++dc.crossed;
+              splitTetrahedron(sc, DX.data() + c0, c1 - c0, dc.split);
+              dc.pieces += static_cast<Id>(dc.split.pieces.size());
+              dc.facets += static_cast<Id>(dc.split.facets.size());
+              for (const auto& f : dc.split.facets)
+              {
+                dc.triangles += f.count - 2;
+              }
             }
           }
         }
-      }
-      const Vec3 E[4] = { eye[v[0]], eye[v[1]], eye[v[2]], eye[v[3]] };
-      int fs[4];
-      FacePlane planes[4];
-      for (int f = 0; f < 4; ++f)
-      {
-        planes[f] = canonicalPlane(E, f, o * handed);
-        fs[f] = faceSign(planes[f].n, planes[f].a, rays.parallel());
-      }
-      Footprint fp;
-      if (!computeFootprint(E, fs, rays, farDepth, fp))
-      {
-        info[k] = 16 | (fp.clipped ? 8 : 0);
+        const Vec3 E[4] = { eye[v[0]], eye[v[1]], eye[v[2]], eye[v[3]] };
+        int fs[4];
+        FacePlane planes[4];
+        for (int f = 0; f < 4; ++f)
+        {
+          planes[f] = canonicalPlane(E, f, o * handed);
+          fs[f] = faceSign(planes[f].n, planes[f].a, rays.parallel());
+        }
+        Footprint fp;
+        if (!computeFootprint(E, fs, rays, farDepth, fp))
+        {
+          info[k] = 16 | (fp.clipped ? 8 : 0);
+          if (useRecords)
+            records[k].count = 0;
+          continue;
+        }
+        boxes[k] = Box{ fp.x0, fp.x1, fp.y0, fp.y1 };
+        info[k] = static_cast<std::uint8_t>(fp.clipped ? 8 : static_cast<int>(fp.cls));
         if (useRecords)
-          records[k].count = 0;
-        continue;
-      }
-      boxes[k] = Box{ fp.x0, fp.x1, fp.y0, fp.y1 };
-      info[k] = static_cast<std::uint8_t>(fp.clipped ? 8 : static_cast<int>(fp.cls));
-      if (useRecords)
-      {
-        // What renderTile computes of the tet, once (the same arithmetic).
-        TetRecord& R = records[k];
-        R.count = 0;
-        if (!fp.clipped && fp.count <= 4)
         {
-          TetPlanes& tp = R.tp;
-          double smin = HUGE_VAL, smax = -HUGE_VAL;
-          for (int f = 0; f < 4; ++f)
+          // What renderTile computes of the tet, once (the same arithmetic).
+          TetRecord& R = records[k];
+          R.count = 0;
+          if (!fp.clipped && fp.count <= 4)
           {
-            const FacePlane& fpl = planes[f];
-            tp.nx[f] = fpl.n[0];
-            tp.ny[f] = fpl.n[1];
-            tp.nz[f] = fpl.n[2];
-            tp.h[f] = fpl.h;
-            const double Hf = fpl.h - dot(fpl.n, E[f]);
-            const double invH = Hf > 0.0 ? 1.0 / Hf : 0.0;
-            tp.tie[f] = fpl.tieInside;
-            const double sv = scal[v[f]];
-            tp.ws[f] = sv * invH;
-            smin = std::min(smin, sv);
-            smax = std::max(smax, sv);
+            TetPlanes& tp = R.tp;
+            double smin = HUGE_VAL, smax = -HUGE_VAL;
+            for (int f = 0; f < 4; ++f)
+            {
+              const FacePlane& fpl = planes[f];
+              tp.nx[f] = fpl.n[0];
+              tp.ny[f] = fpl.n[1];
+              tp.nz[f] = fpl.n[2];
+              tp.h[f] = fpl.h;
+              const double Hf = fpl.h - dot(fpl.n, E[f]);
+              const double invH = Hf > 0.0 ? 1.0 / Hf : 0.0;
+              tp.tie[f] = fpl.tieInside;
+              const double sv = scal[v[f]];
+              tp.ws[f] = sv * invH;
+              smin = std::min(smin, sv);
+              smax = std::max(smax, sv);
+            }
+            tp.smin = smin;
+            tp.smax = smax;
+            for (int c = 0; c < fp.count; ++c)
+              R.poly[c] = fp.poly[c];
+            R.x0 = fp.x0;
+            R.x1 = fp.x1;
+            R.y0 = fp.y0;
+            R.y1 = fp.y1;
+            R.pieceLo = tf.pieceOf(smin);
+            R.pieceHi = tf.pieceOf(smax);
+            R.count = fp.count;
           }
-          tp.smin = smin;
-          tp.smax = smax;
-          for (int c = 0; c < fp.count; ++c)
-            R.poly[c] = fp.poly[c];
-          R.x0 = fp.x0;
-          R.x1 = fp.x1;
-          R.y0 = fp.y0;
-          R.y1 = fp.y1;
-          R.pieceLo = tf.pieceOf(smin);
-          R.pieceHi = tf.pieceOf(smax);
-          R.count = fp.count;
         }
       }
-    }
-  });
-
-  if (dtf)
-  {
-    dtfCounts.combine_each([&](const DtfCounts& c) {
-      this->Stats.tetsCrossed += c.crossed;
-      this->Stats.splitPieces += c.pieces;
-      this->Stats.isosurfaceFacets += c.facets;
-      this->Stats.isosurfaceTriangles += c.triangles;
     });
-  }
-  if (c1On)
-  {
-    // C1 breakpoints: the tets whose colour error exceeds the threshold,
-    // largest first, within the budget (culled tets do not count).
-    std::vector<Id> q;
-    for (Id k = 0; k < n; ++k)
+
+    if (dtf)
     {
-      if (!(info[k] & (16 | 32 | 64)))
-      {
-        this->Stats.c1MaxError = std::max(this->Stats.c1MaxError, static_cast<double>(colorErrors[k]));
-        if (colorErrors[k] > this->Options.c1Threshold)
-        {
-          q.push_back(k);
-        }
-      }
-    }
-    this->Stats.c1Candidates = static_cast<Id>(q.size());
-    const Id budget = this->Options.c1Budget;
-    this->Stats.c1Split = budget < 0 ? this->Stats.c1Candidates : std::min(budget, this->Stats.c1Candidates);
-    if (c1Apply)
-    {
-      // Split the largest errors first (ties: the order position), the rest
-      // keep the vertex-interpolated colour.
-      std::sort(q.begin(), q.end(), [&](Id a, Id b) {
-        return colorErrors[a] != colorErrors[b] ? colorErrors[a] > colorErrors[b] : a < b;
+      dtfCounts.combine_each([&](const DtfCounts& c) {
+        this->Stats.tetsCrossed += c.crossed;
+        this->Stats.splitPieces += c.pieces;
+        this->Stats.isosurfaceFacets += c.facets;
+        this->Stats.isosurfaceTriangles += c.triangles;
       });
-      for (std::size_t r = static_cast<std::size_t>(this->Stats.c1Split); r < q.size(); ++r)
-      {
-        c1Where[q[r]] = std::numeric_limits<double>::quiet_NaN();
-      }
+    }
+    if (c1On)
+    {
+      // C1 breakpoints: the tets whose colour error exceeds the threshold,
+      // largest first, within the budget (culled tets do not count).
+      std::vector<Id> q;
       for (Id k = 0; k < n; ++k)
       {
-        if (!(colorErrors[k] > this->Options.c1Threshold) || (info[k] & (16 | 32 | 64)))
+        if (!(info[k] & (16 | 32 | 64)))
         {
-          c1Where[k] = std::numeric_limits<double>::quiet_NaN();
+          this->Stats.c1MaxError = std::max(this->Stats.c1MaxError, static_cast<double>(colorErrors[k]));
+          if (colorErrors[k] > this->Options.c1Threshold)
+          {
+            q.push_back(k);
+          }
+        }
+      }
+      this->Stats.c1Candidates = static_cast<Id>(q.size());
+      const Id budget = this->Options.c1Budget;
+      this->Stats.c1Split = budget < 0 ? this->Stats.c1Candidates : std::min(budget, this->Stats.c1Candidates);
+      if (c1Apply)
+      {
+        // Split the largest errors first (ties: the order position), the rest
+        // keep the vertex-interpolated colour.
+        std::sort(q.begin(), q.end(), [&](Id a, Id b) {
+          return colorErrors[a] != colorErrors[b] ? colorErrors[a] > colorErrors[b] : a < b;
+        });
+        for (std::size_t r = static_cast<std::size_t>(this->Stats.c1Split); r < q.size(); ++r)
+        {
+          c1Where[q[r]] = std::numeric_limits<double>::quiet_NaN();
+        }
+        for (Id k = 0; k < n; ++k)
+        {
+          if (!(colorErrors[k] > this->Options.c1Threshold) || (info[k] & (16 | 32 | 64)))
+          {
+            c1Where[k] = std::numeric_limits<double>::quiet_NaN();
+          }
         }
       }
     }
-  }
 
-  // 3. Binning into tiles, front to back (the order is back to front).
-  const int ts = std::max(4, this->Options.tileSize);
-  const int tilesX = (W + ts - 1) / ts, tilesY = (H + ts - 1) / ts;
-  const int numTiles = tilesX * tilesY;
-  std::vector<std::int64_t> offsets(static_cast<std::size_t>(numTiles) + 1, 0);
-  for (Id k = 0; k < n; ++k)
-  {
-    const std::uint8_t f = info[k];
-    if (f & 32)
+    // 3. Binning into tiles, front to back (the order is back to front).
+    offsets.assign(static_cast<std::size_t>(numTiles) + 1, 0);
+    for (Id k = 0; k < n; ++k)
     {
-      ++this->Stats.tetsDegenerate;
-      continue;
-    }
-    if (f & 64)
-    {
-      ++this->Stats.tetsTransparent;
-      continue;
-    }
-    if (f & 8)
-    {
-      ++this->Stats.tetsNearClipped;
-    }
-    if (f & 16)
-    {
-      ++this->Stats.tetsCulled;
-      continue;
-    }
-    if (!(f & 8))
-    {
-      ++this->Stats.classCounts[f & 7];
-    }
-    ++this->Stats.tetsDrawn;
-    const Box& b = boxes[k];
-    for (int ty = b.y0 / ts; ty <= b.y1 / ts; ++ty)
-    {
-      for (int tx = b.x0 / ts; tx <= b.x1 / ts; ++tx)
+      const std::uint8_t f = info[k];
+      if (f & 32)
       {
-        ++offsets[static_cast<std::size_t>(ty) * tilesX + tx + 1];
-      }
-    }
-  }
-  for (int k = 0; k < numTiles; ++k)
-  {
-    offsets[k + 1] += offsets[k];
-  }
-  std::vector<std::int32_t> lists(static_cast<std::size_t>(offsets[numTiles]));
-  {
-    std::vector<std::int64_t> fill(offsets.begin(), offsets.end() - 1);
-    for (Id k = n - 1; k >= 0; --k)
-    {
-      if (info[k] & (16 | 32 | 64))
-      {
+        ++this->Stats.tetsDegenerate;
         continue;
       }
+      if (f & 64)
+      {
+        ++this->Stats.tetsTransparent;
+        continue;
+      }
+      if (f & 8)
+      {
+        ++this->Stats.tetsNearClipped;
+      }
+      if (f & 16)
+      {
+        ++this->Stats.tetsCulled;
+        continue;
+      }
+      if (!(f & 8))
+      {
+        ++this->Stats.classCounts[f & 7];
+      }
+      ++this->Stats.tetsDrawn;
       const Box& b = boxes[k];
       for (int ty = b.y0 / ts; ty <= b.y1 / ts; ++ty)
       {
         for (int tx = b.x0 / ts; tx <= b.x1 / ts; ++tx)
         {
-          lists[fill[static_cast<std::size_t>(ty) * tilesX + tx]++] = static_cast<std::int32_t>(k);
+          ++offsets[static_cast<std::size_t>(ty) * tilesX + tx + 1];
         }
       }
+    }
+    for (int k = 0; k < numTiles; ++k)
+    {
+      offsets[k + 1] += offsets[k];
+    }
+    lists.resize(static_cast<std::size_t>(offsets[numTiles]));
+    {
+      std::vector<std::int64_t> fill(offsets.begin(), offsets.end() - 1);
+      for (Id k = n - 1; k >= 0; --k)
+      {
+        if (info[k] & (16 | 32 | 64))
+        {
+          continue;
+        }
+        const Box& b = boxes[k];
+        for (int ty = b.y0 / ts; ty <= b.y1 / ts; ++ty)
+        {
+          for (int tx = b.x0 / ts; tx <= b.x1 / ts; ++tx)
+          {
+            lists[fill[static_cast<std::size_t>(ty) * tilesX + tx]++] = static_cast<std::int32_t>(k);
+          }
+        }
+      }
+    }
+    if (!dtf)
+    {
+      // What the next frame may reuse.
+      scratch.key.camera = s.camera;
+      scratch.key.width = W;
+      scratch.key.height = H;
+      scratch.key.handed = handed;
+      scratch.key.tileSize = this->Options.tileSize;
+      scratch.key.tetRecords = this->Options.tetRecords;
+      scratch.key.maxTetRecordBytes = this->Options.maxTetRecordBytes;
+      scratch.key.tf = tf;
+      scratch.order.assign(order, order + n);
+      scratch.projectionStats = this->Stats;
+      scratch.projectionValid = true;
     }
   }
 

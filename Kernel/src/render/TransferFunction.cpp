@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <string>
 
 namespace tetviz
@@ -226,6 +227,15 @@ double TransferFunction::opacity(double s) const
   const std::size_t i = segmentOf(o, s);
   const double w = (s - o[i].x) / (o[i + 1].x - o[i].x);
   return o[i].a + w * (o[i + 1].a - o[i].a);
+}
+
+bool TransferFunction::sameTable(const TransferFunction& o) const
+{
+  auto same = [](const std::vector<double>& a, const std::vector<double>& b) {
+    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
+  };
+  return this->Compiled && o.Compiled && same(this->X, o.X) && same(this->PieceVal, o.PieceVal) &&
+    same(this->PieceX0, o.PieceX0) && same(this->PieceInvW, o.PieceInvW);
 }
 
 double TransferFunction::maxOpacity() const

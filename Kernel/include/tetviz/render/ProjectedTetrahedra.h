@@ -150,6 +150,12 @@ struct ProjectedTetrahedraOptions
   /// appended. The same composites in the same sequence as the general
   /// insertion; off: every segment goes the general way (for tests).
   bool kBufferFastPath = true;
+  /// Without a DTF, a frame whose projection pass and binning would compute
+  /// exactly what the last frame's did (the same eye points and scalars bit
+  /// for bit, the same order, camera, image size, transfer-function table and
+  /// the options above they depend on) reuses them: the same image; off:
+  /// every frame projects again (for tests and comparisons).
+  bool reuseProjection = true;
 };
 
 /// The lanes' instruction set render() uses with `requested` (as
@@ -172,6 +178,7 @@ struct ProjectedTetrahedraStats
   Id pixelsWithViolations = 0;
   Id terminatedFragments = 0; // skipped by early ray termination
   std::size_t tetRecordBytes = 0; // the per-tet set-up records of this frame (0: the tiles set the tets up)
+  bool projectionReused = false; // the projection pass and binning of the last frame held (reuseProjection)
   // Discontinuous transfer functions / isosurfaces (settings.dtf):
   Id tetsCrossed = 0;        // drawn tets crossed by a discontinuity (split on the fly in Split mode)
   Id splitPieces = 0;        // pieces of the crossed tets (each counted once per frame)

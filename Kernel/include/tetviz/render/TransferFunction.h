@@ -192,6 +192,11 @@ public:
     return m;
   }
 
+  /// True when both are compiled with the same merged table (breakpoints and
+  /// pieces, bit for bit): pieceOf, evalPiece, pieceLine and maxOpacityOver
+  /// then give the same numbers.
+  bool sameTable(const TransferFunction& o) const;
+
   /// Largest opacity value of the function (0 when empty).
   double maxOpacity() const;
   /// Smallest and largest abscissa of all nodes (requires compile()).
