@@ -545,7 +545,7 @@ int main(int argc, char** argv)
         frame(camera, b, az, el, zoom);
         std::vector<double> times;
         std::vector<unsigned char> rgb;
-        double firstFrame = 0.0, resampleSeconds = 0.0, liftingWait = -1.0, cpuSeconds = -1.0;
+        double firstFrame = 0.0, resampleSeconds = 0.0, liftingWait = -1.0, cpuSeconds = -1.0, cpuSecondsMin = -1.0;
         // TetViz's default sort lifts in the background after the first
         // frame (MPVO meanwhile): the timed frames start once it is done, so
         // that they do not share the cores with it (and use its result).
@@ -590,7 +590,10 @@ int main(int argc, char** argv)
           }
           std::sort(cpu.begin(), cpu.end());
           if (!cpu.empty())
+          {
             cpuSeconds = cpu[cpu.size() / 2];
+            cpuSecondsMin = cpu.front();
+          }
           rgb = rgbOf(img);
         }
         else
@@ -665,6 +668,8 @@ int main(int argc, char** argv)
           jv["background_lifting_wait_seconds"] = liftingWait;
         if (cpuSeconds >= 0.0)
           jv["cpu_seconds_median"] = cpuSeconds;
+        if (cpuSecondsMin >= 0.0)
+          jv["cpu_seconds_min"] = cpuSecondsMin;
         if (auto* tm = tvProjectedTetrahedraMapper::SafeDownCast(lastMapper))
         {
           jv["sort_of_timed_frames"] = tm->GetLastSortMethodName();
@@ -715,7 +720,8 @@ int main(int argc, char** argv)
           jv.value("sort_of_timed_frames", std::string("?")).c_str(), jv.value("order_repair_of_timed_frames", -1),
           jv.value("fragments", -1LL));
         if (jv.contains("cpu_seconds_median"))
-          std::printf(", %.3f CPU s/frame", jv["cpu_seconds_median"].get<double>());
+          std::printf(", %.3f CPU s/frame (min %.3f)", jv["cpu_seconds_median"].get<double>(),
+            jv.value("cpu_seconds_min", -1.0));
         if (jv.contains("last_sort_seconds"))
           std::printf("; last frame: sort %.3f s, kernel %.3f s", jv["last_sort_seconds"].get<double>(),
             jv["last_kernel_seconds"].get<double>());

@@ -24,6 +24,7 @@
 #define TETVIZ_SIMD_DISPATCH 1
 #define TETVIZ_TARGET_AVX512 __attribute__((target("avx512f,avx512vl,avx512dq,avx512bw,avx2,fma")))
 #define TETVIZ_TARGET_AVX2 __attribute__((target("avx2,fma")))
+#include <immintrin.h>
 #endif
 
 namespace tetviz
@@ -47,25 +48,31 @@ struct LaneTypes
 #define TETVIZ_LANE_TARGET
 #define TETVIZ_LANE_N 4
 #define TETVIZ_LANE_NS base
+#define TETVIZ_LANE_ISA 0
 #include "ProjectedTetrahedraLanesBody.h"
 #undef TETVIZ_LANE_TARGET
 #undef TETVIZ_LANE_N
 #undef TETVIZ_LANE_NS
+#undef TETVIZ_LANE_ISA
 #ifdef TETVIZ_SIMD_DISPATCH
 #define TETVIZ_LANE_TARGET TETVIZ_TARGET_AVX2
 #define TETVIZ_LANE_N 4
 #define TETVIZ_LANE_NS avx2
+#define TETVIZ_LANE_ISA 1
 #include "ProjectedTetrahedraLanesBody.h"
 #undef TETVIZ_LANE_TARGET
 #undef TETVIZ_LANE_N
 #undef TETVIZ_LANE_NS
+#undef TETVIZ_LANE_ISA
 #define TETVIZ_LANE_TARGET TETVIZ_TARGET_AVX512
 #define TETVIZ_LANE_N 8
 #define TETVIZ_LANE_NS avx512
+#define TETVIZ_LANE_ISA 2
 #include "ProjectedTetrahedraLanesBody.h"
 #undef TETVIZ_LANE_TARGET
 #undef TETVIZ_LANE_N
 #undef TETVIZ_LANE_NS
+#undef TETVIZ_LANE_ISA
 #endif
 
 /// 2: AVX-512 (F, VL, DQ, BW), 1: AVX2 + FMA, 0: baseline; the environment

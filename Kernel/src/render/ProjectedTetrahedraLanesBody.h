@@ -28,13 +28,88 @@ TETVIZ_LANE_TARGET inline V maskToLane(const M& m)
   std::memcpy(&v, &m, sizeof v);
   return v;
 }
+// The horizontal operations of a group (any lane set, smallest and largest
+// lane, lane sum) in one instruction or a short tree with AVX-512 and AVX2
+// (the compiler scalarizes the lane loops: a lane extraction each); the
+// same values (the min/max of non-NaN lanes; +-0 compare equal where used).
 template <int K, class M>
 TETVIZ_LANE_TARGET inline bool anyLane(const M& m)
 {
+#if TETVIZ_LANE_ISA == 2
+  __m512i v;
+  std::memcpy(&v, &m, sizeof v);
+  return _mm512_test_epi64_mask(v, v) != 0;
+#elif TETVIZ_LANE_ISA == 1
+  __m256i v;
+  std::memcpy(&v, &m, sizeof v);
+  return !_mm256_testz_si256(v, v);
+#else
   long long r = 0;
   for (int l = 0; l < K; ++l)
     r |= m[l];
   return r != 0;
+#endif
+}
+template <class V>
+TETVIZ_LANE_TARGET inline double minLane(const V& x)
+{
+#if TETVIZ_LANE_ISA == 2
+  __m256d a, b; // the two halves (memcpy: GCC 12 warns in the extract intrinsics)
+  std::memcpy(&a, &x, sizeof a);
+  std::memcpy(&b, reinterpret_cast<const char*>(&x) + sizeof a, sizeof b);
+  const __m256d q = _mm256_min_pd(a, b);
+  const __m128d h = _mm_min_pd(_mm256_castpd256_pd128(q), _mm256_extractf128_pd(q, 1));
+  return _mm_cvtsd_f64(_mm_min_sd(h, _mm_unpackhi_pd(h, h)));
+#elif TETVIZ_LANE_ISA == 1
+  __m256d v;
+  std::memcpy(&v, &x, sizeof v);
+  __m128d h = _mm_min_pd(_mm256_castpd256_pd128(v), _mm256_extractf128_pd(v, 1));
+  return _mm_cvtsd_f64(_mm_min_sd(h, _mm_unpackhi_pd(h, h)));
+#else
+  double r = x[0];
+  for (int l = 1; l < N; ++l)
+    r = x[l] < r ? x[l] : r;
+  return r;
+#endif
+}
+template <class V>
+TETVIZ_LANE_TARGET inline double maxLane(const V& x)
+{
+#if TETVIZ_LANE_ISA == 2
+  __m256d a, b;
+  std::memcpy(&a, &x, sizeof a);
+  std::memcpy(&b, reinterpret_cast<const char*>(&x) + sizeof a, sizeof b);
+  const __m256d q = _mm256_max_pd(a, b);
+  const __m128d h = _mm_max_pd(_mm256_castpd256_pd128(q), _mm256_extractf128_pd(q, 1));
+  return _mm_cvtsd_f64(_mm_max_sd(h, _mm_unpackhi_pd(h, h)));
+#elif TETVIZ_LANE_ISA == 1
+  __m256d v;
+  std::memcpy(&v, &x, sizeof v);
+  __m128d h = _mm_max_pd(_mm256_castpd256_pd128(v), _mm256_extractf128_pd(v, 1));
+  return _mm_cvtsd_f64(_mm_max_sd(h, _mm_unpackhi_pd(h, h)));
+#else
+  double r = x[0];
+  for (int l = 1; l < N; ++l)
+    r = x[l] > r ? x[l] : r;
+  return r;
+#endif
+}
+template <class M>
+TETVIZ_LANE_TARGET inline long long sumLane(const M& m)
+{
+#if TETVIZ_LANE_ISA == 2
+  __m256i a, b;
+  std::memcpy(&a, &m, sizeof a);
+  std::memcpy(&b, reinterpret_cast<const char*>(&m) + sizeof a, sizeof b);
+  const __m256i q = _mm256_add_epi64(a, b);
+  const __m128i h = _mm_add_epi64(_mm256_castsi256_si128(q), _mm256_extracti128_si256(q, 1));
+  return _mm_cvtsi128_si64(h) + _mm_extract_epi64(h, 1);
+#else
+  long long r = 0;
+  for (int l = 0; l < N; ++l)
+    r += m[l];
+  return r;
+#endif
 }
 
 /// The segments of the batch's m pixels (m a multiple of kLanes): per
@@ -115,12 +190,7 @@ TETVIZ_LANE_TARGET void lanePieces(PixelBatch& b, int m, const PieceLines& pl, d
     if (pa < pb)
     {
       const Lane4 gl = ok ? lo : inf, gh = ok ? hi : -inf;
-      double mn = gl[0], mx = gh[0];
-      for (int l = 1; l < kLanes; ++l)
-      {
-        mn = gl[l] < mn ? gl[l] : mn;
-        mx = gh[l] > mx ? gh[l] : mx;
-      }
+      const double mn = minLane(gl), mx = maxLane(gh);
       while (pa < pb && !(mn < tab.piece(pa)[11]))
         ++pa; // piece pa ends at or before the smallest scalar
       while (pb > pa && !(mx > tab.piece(pb)[10]))
@@ -189,8 +259,7 @@ TETVIZ_LANE_TARGET void lanePieces(PixelBatch& b, int m, const PieceLines& pl, d
       storeLane<Lane4>(b.rgb[c] + q, C[c]);
     }
     storeLane<Lane4>(b.T + q, T);
-    for (int l = 0; l < kLanes; ++l)
-      pieces += count[l];
+    pieces += sumLane(count);
   }
 }
 
