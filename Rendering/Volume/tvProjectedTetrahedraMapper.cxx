@@ -106,6 +106,8 @@ void tvProjectedTetrahedraMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "OrderRepair: " << this->OrderRepair << "\n";
   os << indent << "SkipOrderRepairWhenExact: " << this->SkipOrderRepairWhenExact << "\n";
   os << indent << "LastOrderRepair: " << this->LastOrderRepair << "\n";
+  os << indent << "ReuseProjection: " << this->ReuseProjection << "\n";
+  os << indent << "LastProjectionReused: " << this->LastProjectionReused << "\n";
   os << indent << "TerminationTransmittance: " << this->TerminationTransmittance << "\n";
   os << indent << "IntermixIntersectingGeometry: " << this->IntermixIntersectingGeometry << "\n";
   os << indent << "TetrahedralizeNonTetCells: " << this->TetrahedralizeNonTetCells << "\n";
@@ -324,6 +326,7 @@ bool tvProjectedTetrahedraMapper::RenderFrame(
                                                                : tetviz::DtfRendering::Split;
     in.renderer.options().c1Threshold = this->C1Threshold;
     in.renderer.options().c1Budget = this->C1Budget;
+    in.renderer.options().reuseProjection = this->ReuseProjection != 0;
 
     tetviz::Monitor monitor;
     monitor.progress = [this](double f, const char*) { this->UpdateProgress(f); };
@@ -336,6 +339,7 @@ bool tvProjectedTetrahedraMapper::RenderFrame(
     this->LastRenderTime = renderTimer.seconds();
     const tetviz::ProjectedTetrahedraStats& st = in.renderer.lastStats();
     this->LastNumberOfFragments = st.fragments;
+    this->LastProjectionReused = st.projectionReused ? 1 : 0;
     this->LastNumberOfOrderViolations = st.orderViolations;
     this->LastNumberOfPixelsWithViolations = st.pixelsWithViolations;
     this->LastNumberOfTetrahedraDrawn = st.tetsDrawn;

@@ -115,6 +115,20 @@ public:
   ///@}
 
   ///@{
+  /// Reuse the last frame's projection pass and tile binning when nothing they
+  /// depend on changed (the same eye points and scalars bit for bit, order,
+  /// camera, size, transfer-function table and options; no DTF): a redraw of
+  /// the same view. The image is the same bytes either way. Default on; off
+  /// makes every frame project, as a moving camera does (the render bench's
+  /// comparison with vtkProjectedTetrahedraMapper, which projects every frame).
+  /// GetLastProjectionReused(): whether the last frame reused them.
+  vtkSetMacro(ReuseProjection, vtkTypeBool);
+  vtkGetMacro(ReuseProjection, vtkTypeBool);
+  vtkBooleanMacro(ReuseProjection, vtkTypeBool);
+  vtkGetMacro(LastProjectionReused, vtkTypeBool);
+  ///@}
+
+  ///@{
   /// Early ray termination below this transmittance (error below it).
   /// Default 1e-6.
   vtkSetClampMacro(TerminationTransmittance, double, 0.0, 1.0);
@@ -276,6 +290,8 @@ protected:
   int OrderRepair = 4;
   vtkTypeBool SkipOrderRepairWhenExact = 1;
   int LastOrderRepair = 0;
+  vtkTypeBool ReuseProjection = 1;
+  vtkTypeBool LastProjectionReused = 0;
   double TerminationTransmittance = 1e-6;
   vtkTypeBool IntermixIntersectingGeometry = 1;
   vtkTypeBool TetrahedralizeNonTetCells = 1;

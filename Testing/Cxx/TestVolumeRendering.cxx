@@ -13,6 +13,7 @@
 #include "tvTestMeshes.h"
 #include "tvTestMessages.h"
 
+#include "tvPowerDiagramSort.h"
 #include "tvProjectedTetrahedraMapper.h"
 #include "tvReferenceVolumeRenderer.h"
 #include "tvTetrahedralize.h"
@@ -333,6 +334,51 @@ TEST(VolumeRendering, SameBytesWithOneAndTwoThreads)
   ASSERT_TRUE(fa && fb);
   ASSERT_EQ(fa->GetNumberOfValues(), fb->GetNumberOfValues());
   EXPECT_EQ(std::memcmp(fa->GetPointer(0), fb->GetPointer(0), sizeof(float) * fa->GetNumberOfValues()), 0);
+}
+
+TEST(VolumeRendering, RedrawOfTheSameViewReusesTheProjection)
+{
+  // ReuseProjection (default on): the second frame of the same view reuses
+  // the projection pass and gives the same bytes; off, or after the camera
+  // moved, the frame projects again.
+  Scene s = analyticScene();
+  vtkNew<tvProjectedTetrahedraMapper> m;
+  // MPVO without the background lifting: the same order every frame (the
+  // default sort switches to the power order once its lifting is done, a new
+  // order that projects again)
+  vtkNew<tvPowerDiagramSort> sort;
+  sort->SetMethod(tvPowerDiagramSort::MPVO);
+  sort->BackgroundLiftingOff();
+  m->SetVisibilitySort(sort);
+  m->SetInputData(s.grid);
+  vtkNew<vtkVolume> vol;
+  vol->SetMapper(m);
+  vol->SetProperty(s.property);
+  EXPECT_EQ(m->GetReuseProjection(), 1);
+  auto bytesOf = [](vtkImageData* img) {
+    auto* f = vtkFloatArray::SafeDownCast(img->GetPointData()->GetArray("RGBA"));
+    return f ? std::vector<float>(f->GetPointer(0), f->GetPointer(0) + f->GetNumberOfValues()) : std::vector<float>();
+  };
+  vtkNew<vtkImageData> a, b, c, d;
+  ASSERT_EQ(m->RenderToImage(s.camera, vol, 200, 160, a), 1);
+  EXPECT_EQ(m->GetLastProjectionReused(), 0);
+  ASSERT_EQ(m->RenderToImage(s.camera, vol, 200, 160, b), 1);
+  EXPECT_EQ(m->GetLastProjectionReused(), 1);
+  m->ReuseProjectionOff();
+  ASSERT_EQ(m->RenderToImage(s.camera, vol, 200, 160, c), 1);
+  EXPECT_EQ(m->GetLastProjectionReused(), 0);
+  const std::vector<float> fa = bytesOf(a), fb = bytesOf(b), fc = bytesOf(c);
+  ASSERT_FALSE(fa.empty());
+  EXPECT_EQ(fa.size(), fb.size());
+  EXPECT_TRUE(std::memcmp(fa.data(), fb.data(), sizeof(float) * fa.size()) == 0);
+  EXPECT_TRUE(fc.size() == fa.size() && std::memcmp(fa.data(), fc.data(), sizeof(float) * fa.size()) == 0);
+  m->ReuseProjectionOn();
+  s.camera->Azimuth(5.0);
+  ASSERT_EQ(m->RenderToImage(s.camera, vol, 200, 160, d), 1);
+  EXPECT_EQ(m->GetLastProjectionReused(), 0);
+  const std::vector<float> fd = bytesOf(d);
+  ASSERT_EQ(fd.size(), fa.size());
+  EXPECT_FALSE(std::memcmp(fa.data(), fd.data(), sizeof(float) * fa.size()) == 0);
 }
 
 TEST(VolumeRendering, CameraInsideTheMesh)

@@ -201,6 +201,9 @@ double renderTetViz(vtkUnstructuredGrid* g, vtkVolumeProperty* p, vtkCamera* cam
   sort->SetMethod(tvPowerDiagramSort::MPVO);
   sort->BackgroundLiftingOff();
   m->SetVisibilitySort(sort);
+  // every timed frame projects (as with a moving camera, and as VTK's mapper
+  // does), not the last frame's projection of the same view reused
+  m->ReuseProjectionOff();
   m->SetInputData(g);
   vtkNew<vtkVolume> vol;
   vol->SetMapper(m);

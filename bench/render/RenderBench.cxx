@@ -343,6 +343,11 @@ int main(int argc, char** argv)
                                  "vtk-pt-power, resample-fixedpoint, raycast-preint, raycast-linear, raycast-partial, zsweep, zsweep-linear")
     ->delimiter(',');
   bool reuseReference = false;
+  bool reuseProjection = false;
+  app.add_flag("--reuse-projection", reuseProjection,
+    "let TetViz's mapper reuse the last frame's projection pass in the timed frames (tvProjectedTetrahedraMapper::"
+    "ReuseProjection, its default: a redraw of the same view); without it every timed frame projects, as with a moving "
+    "camera and as vtkProjectedTetrahedraMapper does");
   app.add_flag("--reuse-reference", reuseReference,
     "keep the reference images and figures already in --out (same data, size and camera) instead of rendering them again");
   app.add_option("--azimuth", az);
@@ -569,6 +574,7 @@ int main(int argc, char** argv)
           // The kernel alone, through RenderToImage.
           vtkNew<tvProjectedTetrahedraMapper> m;
           lastMapper = m.Get();
+          m->SetReuseProjection(reuseProjection);
           m->SetInputData(d.grid);
           vtkNew<vtkVolume> vol;
           vol->SetMapper(m);
@@ -607,6 +613,8 @@ int main(int argc, char** argv)
           win->AddRenderer(ren);
           auto mapper = v.make();
           lastMapper = mapper;
+          if (auto* tm = tvProjectedTetrahedraMapper::SafeDownCast(mapper))
+            tm->SetReuseProjection(reuseProjection);
           if (v.resample)
           {
             // Resample To Image at 128^3, timed apart (done once per data).
@@ -677,6 +685,7 @@ int main(int argc, char** argv)
           jv["fragments"] = tm->GetLastNumberOfFragments();
           jv["last_sort_seconds"] = tm->GetLastSortTime();
           jv["last_kernel_seconds"] = tm->GetLastRenderTime();
+          jv["projection_reused_in_timed_frames"] = tm->GetLastProjectionReused() != 0;
         }
         if (v.resample)
           jv["resample_seconds"] = resampleSeconds;
