@@ -343,6 +343,11 @@ int main(int argc, char** argv)
                                  "vtk-pt-power, resample-fixedpoint, raycast-preint, raycast-linear, raycast-partial, zsweep, zsweep-linear")
     ->delimiter(',');
   bool reuseReference = false;
+  bool reuseProjection = false;
+  app.add_flag("--reuse-projection", reuseProjection,
+    "let TetViz's mapper reuse the last frame's projection pass in the timed frames (tvProjectedTetrahedraMapper::"
+    "ReuseProjection, its default: a redraw of the same view); without it every timed frame projects, as with a moving "
+    "camera and as vtkProjectedTetrahedraMapper does");
   app.add_flag("--reuse-reference", reuseReference,
     "keep the reference images and figures already in --out (same data, size and camera) instead of rendering them again");
   app.add_option("--azimuth", az);
@@ -545,7 +550,7 @@ int main(int argc, char** argv)
         frame(camera, b, az, el, zoom);
         std::vector<double> times;
         std::vector<unsigned char> rgb;
-        double firstFrame = 0.0, resampleSeconds = 0.0, liftingWait = -1.0, cpuSeconds = -1.0;
+        double firstFrame = 0.0, resampleSeconds = 0.0, liftingWait = -1.0, cpuSeconds = -1.0, cpuSecondsMin = -1.0;
         // TetViz's default sort lifts in the background after the first
         // frame (MPVO meanwhile): the timed frames start once it is done, so
         // that they do not share the cores with it (and use its result).
@@ -569,6 +574,7 @@ int main(int argc, char** argv)
           // The kernel alone, through RenderToImage.
           vtkNew<tvProjectedTetrahedraMapper> m;
           lastMapper = m.Get();
+          m->SetReuseProjection(reuseProjection);
           m->SetInputData(d.grid);
           vtkNew<vtkVolume> vol;
           vol->SetMapper(m);
@@ -590,7 +596,10 @@ int main(int argc, char** argv)
           }
           std::sort(cpu.begin(), cpu.end());
           if (!cpu.empty())
+          {
             cpuSeconds = cpu[cpu.size() / 2];
+            cpuSecondsMin = cpu.front();
+          }
           rgb = rgbOf(img);
         }
         else
@@ -604,6 +613,8 @@ int main(int argc, char** argv)
           win->AddRenderer(ren);
           auto mapper = v.make();
           lastMapper = mapper;
+          if (auto* tm = tvProjectedTetrahedraMapper::SafeDownCast(mapper))
+            tm->SetReuseProjection(reuseProjection);
           if (v.resample)
           {
             // Resample To Image at 128^3, timed apart (done once per data).
@@ -665,6 +676,8 @@ int main(int argc, char** argv)
           jv["background_lifting_wait_seconds"] = liftingWait;
         if (cpuSeconds >= 0.0)
           jv["cpu_seconds_median"] = cpuSeconds;
+        if (cpuSecondsMin >= 0.0)
+          jv["cpu_seconds_min"] = cpuSecondsMin;
         if (auto* tm = tvProjectedTetrahedraMapper::SafeDownCast(lastMapper))
         {
           jv["sort_of_timed_frames"] = tm->GetLastSortMethodName();
@@ -672,6 +685,7 @@ int main(int argc, char** argv)
           jv["fragments"] = tm->GetLastNumberOfFragments();
           jv["last_sort_seconds"] = tm->GetLastSortTime();
           jv["last_kernel_seconds"] = tm->GetLastRenderTime();
+          jv["projection_reused_in_timed_frames"] = tm->GetLastProjectionReused() != 0;
         }
         if (v.resample)
           jv["resample_seconds"] = resampleSeconds;
@@ -715,7 +729,8 @@ int main(int argc, char** argv)
           jv.value("sort_of_timed_frames", std::string("?")).c_str(), jv.value("order_repair_of_timed_frames", -1),
           jv.value("fragments", -1LL));
         if (jv.contains("cpu_seconds_median"))
-          std::printf(", %.3f CPU s/frame", jv["cpu_seconds_median"].get<double>());
+          std::printf(", %.3f CPU s/frame (min %.3f)", jv["cpu_seconds_median"].get<double>(),
+            jv.value("cpu_seconds_min", -1.0));
         if (jv.contains("last_sort_seconds"))
           std::printf("; last frame: sort %.3f s, kernel %.3f s", jv["last_sort_seconds"].get<double>(),
             jv["last_kernel_seconds"].get<double>());
