@@ -124,7 +124,9 @@ int main(int argc, char** argv)
   CLI::App app{ "lifting on meshes that are not grid splits (issue 15 part 3)" };
   std::vector<std::string> names{ "bluntfin-vtk", "post-vtk", "bluntfin6", "post6", "torus" };
   double timeLimit = 10.0, torusVolume = 2e-4;
-  bool patch = true;
+  bool patch = true, verbose = false;
+  int clpLog = 0;
+  int globalLP = 0;
   long long patchAfter = -1, seeds = -1, lpRows = -1, maxSweeps = 0;
   std::string json;
   app.add_option("--data", names, "bluntfin-vtk, post-vtk, bluntfin6, post6, torus")->delimiter(',');
@@ -135,6 +137,9 @@ int main(int argc, char** argv)
   app.add_option("--patch-seeds", seeds, "seeds of the local proof at most (default: the option's)");
   app.add_option("--lp-rows", lpRows, "maxLPRows (default: the option's)");
   app.add_option("--max-sweeps", maxSweeps, "relaxation sweeps at most (0: the option's)");
+  app.add_option("--global-lp", globalLP, "the whole LP first: 1 barrier, 2 barrier without crossover, 3 dual, 4 primal, 5 Clp's choice");
+  app.add_flag("--verbose", verbose, "the lifting's messages on stderr");
+  app.add_option("--clp-log", clpLog, "Clp's log level");
   app.add_option("--json", json, "write the rows as JSON");
   CLI11_PARSE(app, argc, argv);
 
@@ -159,6 +164,8 @@ int main(int argc, char** argv)
     tetviz::LiftingOptions o;
     o.timeLimit = timeLimit;
     o.patchProof = patch;
+    o.globalLP = globalLP;
+    o.lpLogLevel = clpLog;
     if (patchAfter >= 0)
       o.patchAfterSweeps = patchAfter;
     if (lpRows >= 0)
@@ -167,7 +174,13 @@ int main(int argc, char** argv)
       o.maxSweeps = maxSweeps;
     if (seeds >= 0)
       o.patchMaxSeeds = static_cast<int>(seeds);
-    const tetviz::LiftingResult L = tetviz::computeLifting(m.view(), o);
+    tetviz::Monitor mon;
+    if (verbose)
+      mon.log = [](tetviz::LogLevel l, const std::string& s) {
+        if (l != tetviz::LogLevel::Debug)
+          std::fprintf(stderr, "  %s\n", s.c_str());
+      };
+    const tetviz::LiftingResult L = tetviz::computeLifting(m.view(), o, mon);
     const tetviz::LiftingStats& S = L.stats;
     std::string decision = tetviz::projectivityName(L.projectivity);
     if (L.projectivity == tetviz::Projectivity::Projective && L.certified)

@@ -178,6 +178,65 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
   // leaves the fewest face rows below `accept`.
   chooseStart(mesh, P, opt, deadline, total, dVar, S, m);
 
+  bool decided = false; // by the global LP's exact certificate
+  std::string why0;
+  if (opt.globalLP > 0 && S.startViolations > 0)
+  {
+    m.report(0.08, "lifting: global LP");
+    const GlobalLPResult g = globalLP(P, opt.globalLP, opt.globalLPBox, deadline, total, opt.lpLogLevel, m);
+    S.globalLPStatus = g.status;
+    S.globalLPClpStatus = g.clpStatus;
+    S.globalLPIterations = g.iterations;
+    S.globalLPMargin = g.objective;
+    S.secondsGlobalLP = g.seconds;
+    if (!g.d.empty())
+      S.globalLPViolations = static_cast<Id>(violatedRows(rows, g.d, accept, nullptr).size());
+    m.message(LogLevel::Info, "global LP: status " + std::to_string(g.status) + ", Clp " + std::to_string(g.clpStatus) +
+      ", t* " + std::to_string(g.objective) + ", " + std::to_string(g.iterations) + " iterations, " +
+      std::to_string(g.seconds) + " s (setup " + std::to_string(g.setupSeconds) + "), " +
+      std::to_string(S.globalLPViolations) + " rows violated, box multipliers " + std::to_string(g.pqSum) + " " + g.why);
+    if (g.status == 0 && S.globalLPViolations >= 0 && S.globalLPViolations < S.startViolations)
+    {
+      dVar = g.d;
+      S.startSource = 4;
+      S.startViolations = S.globalLPViolations;
+    }
+    else if (g.status == 1)
+    {
+      std::vector<Id> all(static_cast<size_t>(nFace));
+      std::vector<double> unit(static_cast<size_t>(nFace));
+      for (Id i = 0; i < nFace; ++i)
+      {
+        all[i] = i;
+        double len = 0;
+        for (int k = 0; k < 5; ++k)
+          len += rows[i].c[k] * rows[i].c[k];
+        unit[i] = std::max(0.0, g.y[i]) * std::sqrt(len);
+      }
+      std::vector<Id> cert;
+      std::vector<double> mult;
+      std::string fail;
+      S.farkasExact = confirmFarkas(mesh, P, all, unit, opt.maxExactCertificateRows, 300, cert, mult, fail);
+      m.message(LogLevel::Info, std::string("global LP multipliers: ") + (S.farkasExact ? "exact" : fail));
+      if (S.farkasExact)
+      {
+        S.certificateRows = static_cast<Id>(cert.size());
+        for (const Id i : cert)
+        {
+          R.certificateFaces.push_back(P.faceOf[i].first);
+          R.certificateFaces.push_back(P.faceOf[i].second);
+        }
+        R.certificateMultipliers = mult;
+        decided = true;
+        why0 = "not projective: the global LP (every face row) has margin " + std::to_string(g.objective) +
+          " <= 0; exact certificate: " + std::to_string(cert.size()) +
+          " rows combine to zero with positive multipliers";
+      }
+      else
+        why0 = "global LP margin " + std::to_string(g.objective) + " <= 0 but " + fail;
+    }
+  }
+
   Projectivity local = Projectivity::Unknown, global = Projectivity::Unknown;
   std::vector<double> dLocal;
   bool haveLocal = false;
@@ -221,7 +280,12 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
       std::to_string(pr.certificate.size()) + " rows combine to zero with positive multipliers";
     return true;
   };
-  for (;;)
+  if (decided)
+  {
+    local = global = Projectivity::NotProjective;
+    why = why0;
+  }
+  while (!decided)
   {
     // 1. Local repair: relaxation; a first try of the local proof after
     // patchAfterSweeps sweeps, a second one when the relaxation stops.
@@ -412,6 +476,7 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
         << (S.startSource == 1 ? " from the given start heights"
              : S.startSource == 2 ? " from the grid's index heights"
              : S.startSource == 3 ? " from the smooth-basis heights"
+             : S.startSource == 4 ? " from the global LP's heights"
                                   : "")
         << " (" << S.relaxSweeps
         << " relaxation sweeps";
@@ -439,6 +504,8 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
             : S.startSource == 2 ? std::string("the grid's index heights")
             : S.startSource == 3 ? "the smooth-basis heights (" + std::to_string(S.basis.functions) + " functions, " +
                 std::to_string(S.basis.rounds) + " LP rounds, " + std::to_string(S.basis.lpRows) + " LP rows)"
+            : S.startSource == 4 ? "the global LP's heights (margin " + std::to_string(S.globalLPMargin) + ", " +
+                std::to_string(S.secondsGlobalLP) + " s)"
             : S.startPerturbation > 0 ? std::string("the index-perturbed paraboloid")
                                       : std::string("the paraboloid"));
     if (S.startHeightsViolations >= 0 && S.startSource != 1)
@@ -447,6 +514,8 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
       msg << " (grid index heights: " << S.gridHeightsViolations << ")";
     if (S.basisViolations >= 0 && S.startSource != 3)
       msg << " (smooth-basis heights: " << S.basisViolations << ")";
+    if (S.globalLPStatus == 2)
+      msg << " (global LP undecided after " << S.secondsGlobalLP << " s, Clp status " << S.globalLPClpStatus << ")";
   }
   R.message = msg.str();
   m.report(1.0, "lifting");

@@ -171,6 +171,31 @@ struct CGResult
 CGResult constraintGeneration(const std::vector<Prepared::Row>& allRows, const std::vector<double>& base, double margin,
   double accept, int maxRounds, double deadline, const Timer& clock, int logLevel, const Monitor& m);
 
+// PowerLiftingGlobal.cpp
+
+struct GlobalLPResult
+{
+  int status = 2;          // 0 a lifting (t* > 0), 1 none (t* <= 0, multipliers in y), 2 undecided
+  int clpStatus = -1;
+  std::vector<double> d;   // corrections of the paraboloid from the duals (status 0, 1)
+  Id violated = -1;        // face rows below 0 for d
+  std::vector<double> y;   // multipliers on the face rows (as normalised in Prepared)
+  double objective = 0;    // t*
+  double margin = 0;
+  double pqSum = 0;        // the box multipliers (0 for a Gordan certificate)
+  Id iterations = 0;
+  double setupSeconds = 0;
+  double seconds = 0;
+  std::string why;
+};
+
+/// The whole LP of the face rows at once (max margin in a box of half-width
+/// `box` around the paraboloid), solved as its dual by Clp; method 1 barrier
+/// with crossover, 2 barrier without, 3 dual simplex, 4 primal simplex,
+/// else Clp's choice. See the file.
+GlobalLPResult globalLP(const Prepared& P, int method, double box, double deadline, const Timer& clock, int logLevel,
+  const Monitor& m);
+
 // PowerLiftingPatch.cpp
 
 struct PatchOptions

@@ -25,6 +25,18 @@
 //     index-space heights of the split and the smooth-basis heights of
 //     LiftingBasis.h (a max-min LP with a few dozen unknowns), which leave
 //     40 rows of Blunt Fin to repair where the paraboloid leaves 66k.
+//  2a. Global LP (LiftingOptions::globalLP, off by default): every face row
+//     at once in one Clp model, no relaxation first: max t s.t. every row
+//     >= t, heights in a box around the paraboloid, given to Clp as its dual
+//     (one row per height, one column per face row) and solved by the
+//     barrier. t* > 0: its heights are the start (stats.startSource 4) of
+//     the repair and of the exact check; t* = 0: its multipliers are Gordan
+//     multipliers, confirmed exactly as in step 4 (NotProjective only then).
+//     Measured on VTK's split of Blunt Fin (41K heights, 443K rows): 1.8e11
+//     flops per Cholesky factorisation, about 25 s per barrier iteration on
+//     this machine, ~40 iterations needed; the dual simplex was far from
+//     done after 60 s: not within 10 s (docs/ARCHITECTURE.md). Small meshes
+//     (a few thousand heights) are decided in about a second.
 //  3. Local repair: relaxation for linear inequalities (Agmon, Motzkin and
 //     Schoenberg, over-relaxed Gauss-Seidel sweeps over the violated rows),
 //     one row per internal face "bend >= margin"; it ends in finitely many
@@ -155,6 +167,17 @@ struct LiftingOptions
   /// are still violated (Clp needs about one pivot per row, and on the badly
   /// scaled rows of large meshes it is unreliable); else Unknown.
   Id maxLPRows = 60000;
+  /// The whole LP at once (step 2a): every face row in one Clp model (its
+  /// dual), before the relaxation, when the start leaves rows violated.
+  /// 0 off; 1 barrier with crossover, 2 barrier without crossover (the
+  /// crossover met dual infeasibilities of 1e15 on a stretched grid and did
+  /// not finish), 3 dual simplex, 4 primal simplex, 5 Clp's choice. Clp's
+  /// time limit is checked between its iterations only (a barrier iteration
+  /// on 40K heights takes ~25 s); Monitor abort before and after Clp.
+  int globalLP = 0;
+  /// Half-width of the box around the paraboloid (scaled coordinates) in
+  /// which the global LP maximises the margin (> 3).
+  double globalLPBox = 10.0;
   /// Constraint-generation rounds (LP solves) at most.
   int maxRounds = 200;
   /// Non-convex meshes: rounds of boundary constraints at most.
@@ -216,6 +239,12 @@ struct LiftingStats
   double secondsDelaunayTest = 0;
   double secondsRelax = 0;
   double secondsLP = 0;
+  int globalLPStatus = -1;   // step 2a: -1 not tried, 0 lifting, 1 no lifting (multipliers), 2 undecided
+  int globalLPClpStatus = -1;
+  Id globalLPIterations = 0;
+  Id globalLPViolations = -1;// face rows below acceptMargin for its heights
+  double globalLPMargin = 0; // its optimum t*
+  double secondsGlobalLP = 0;
   double secondsCheck = 0;   // row evaluation between rounds
   double secondsBoundary = 0;// regular triangulations and boundary searches
   double secondsCertify = 0;
