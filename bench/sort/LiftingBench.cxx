@@ -11,7 +11,8 @@
 //   post6         the same for NASA Post
 //   torus         a TetGen mesh of a torus (radius-edge 1.5, max volume --torus-volume)
 // Each row: tetviz::computeLifting with --time-limit (default 10 s), its
-// decision, the step that decided, seconds per step.
+// decision, the step that decided, seconds per step. --global-lp N adds the
+// whole LP at once (LiftingOptions::globalLP, step 2a) before the relaxation.
 #include "tvDatasetReader.h"
 #include "tvTetrahedralize.h"
 
@@ -198,7 +199,10 @@ int main(int argc, char** argv)
       { "secondsCertify", S.secondsCertify }, { "relaxSweeps", S.relaxSweeps }, { "startViolations", S.startViolations },
       { "patchSeeds", S.patchSeeds }, { "patchLPs", S.patchLPs }, { "patchLiftable", S.patchLiftable },
       { "patchExactFailures", S.patchExactFailures }, { "patchRing", S.patchRing }, { "patchRows", S.patchRows },
-      { "certificateRows", S.certificateRows }, { "message", L.message } });
+      { "certificateRows", S.certificateRows }, { "globalLPStatus", S.globalLPStatus },
+      { "globalLPClpStatus", S.globalLPClpStatus }, { "globalLPMargin", S.globalLPMargin },
+      { "globalLPIterations", S.globalLPIterations }, { "secondsGlobalLP", S.secondsGlobalLP },
+      { "message", L.message } });
   }
   if (!json.empty())
     std::ofstream(json) << rows.dump(2) << "\n";

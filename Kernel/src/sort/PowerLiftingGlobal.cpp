@@ -19,6 +19,7 @@
 //    (confirmFarkas) like the ray of the constraint-generation LP.
 #include "PowerLiftingInternal.h"
 
+#include <ClpEventHandler.hpp>
 #include <ClpInterior.hpp>
 #include <ClpSimplex.hpp>
 #include <ClpSolve.hpp>
@@ -31,6 +32,30 @@ namespace tetviz
 {
 namespace lifting
 {
+namespace
+{
+/// Stops Clp's simplex at the end of an iteration when the monitor asks to
+/// abort (the barrier does not call it; the abort is checked after it).
+class AbortHandler : public ClpEventHandler
+{
+public:
+  AbortHandler(const Monitor& m)
+    : mon(&m)
+  {
+  }
+  AbortHandler(const AbortHandler& o) = default;
+  ClpEventHandler* clone() const override { return new AbortHandler(*this); }
+  int event(Event e) override
+  {
+    if (e == endOfIteration && mon->abort && mon->abort())
+      return 5; // stopped
+    return -1;
+  }
+
+private:
+  const Monitor* mon;
+};
+} // namespace
 
 GlobalLPResult globalLP(const Prepared& P, int method, double box, double deadline, const Timer& clock, int logLevel,
   const Monitor& m)
@@ -119,6 +144,8 @@ GlobalLPResult globalLP(const Prepared& P, int method, double box, double deadli
     }
     model.setMaximumSeconds(left);
   }
+  AbortHandler handler(m);
+  model.passInEventHandler(&handler);
   R.setupSeconds = t.seconds();
   ClpSolve so;
   switch (method)
@@ -140,6 +167,7 @@ GlobalLPResult globalLP(const Prepared& P, int method, double box, double deadli
       break;
   }
   model.initialSolve(so);
+  m.checkAbort();
   R.iterations = model.numberIterations();
   R.clpStatus = model.status();
   R.seconds = t.seconds();
