@@ -128,6 +128,7 @@ int main(int argc, char** argv)
   bool patch = true, verbose = false;
   int clpLog = 0;
   int globalLP = 0;
+  double margin = -1, omega = -1;
   long long patchAfter = -1, seeds = -1, lpRows = -1, maxSweeps = 0;
   std::string json;
   app.add_option("--data", names, "bluntfin-vtk, post-vtk, bluntfin6, post6, torus")->delimiter(',');
@@ -139,6 +140,8 @@ int main(int argc, char** argv)
   app.add_option("--lp-rows", lpRows, "maxLPRows (default: the option's)");
   app.add_option("--max-sweeps", maxSweeps, "relaxation sweeps at most (0: the option's)");
   app.add_option("--global-lp", globalLP, "the whole LP first: 1 barrier, 2 barrier without crossover, 3 dual, 4 primal, 5 Clp's choice");
+  app.add_option("--margin", margin, "LiftingOptions::margin (default: the option's)");
+  app.add_option("--omega", omega, "LiftingOptions::relaxOmega (default: the option's)");
   app.add_flag("--verbose", verbose, "the lifting's messages on stderr");
   app.add_option("--clp-log", clpLog, "Clp's log level");
   app.add_option("--json", json, "write the rows as JSON");
@@ -167,6 +170,10 @@ int main(int argc, char** argv)
     o.patchProof = patch;
     o.globalLP = globalLP;
     o.lpLogLevel = clpLog;
+    if (margin > 0)
+      o.margin = margin;
+    if (omega > 0)
+      o.relaxOmega = omega;
     if (patchAfter >= 0)
       o.patchAfterSweeps = patchAfter;
     if (lpRows >= 0)
