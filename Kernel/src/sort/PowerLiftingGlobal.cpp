@@ -20,10 +20,8 @@
 #include "PowerLiftingInternal.h"
 
 #include <ClpEventHandler.hpp>
-#include <ClpInterior.hpp>
 #include <ClpSimplex.hpp>
 #include <ClpSolve.hpp>
-#include <CoinPackedMatrix.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -191,13 +189,10 @@ GlobalLPResult globalLP(const Prepared& P, int method, double box, double deadli
   R.d = badM <= badP ? dm : dp;
   R.violated = std::min(badM, badP);
   R.margin = R.objective;
-  double ysum = 0, pq = 0;
-  for (Id i = 0; i < nr; ++i)
-    ysum += yv[i];
+  double pq = 0;
   for (Id j = nr; j < nCols; ++j)
     pq += yv[j];
   R.y.assign(yv, yv + nr);
-  (void)ysum;
   R.pqSum = pq;
   // t* is the margin of the best lifting in the box (O(1) on well-shaped
   // meshes); a value this small is taken for 0, and the exact checks decide.

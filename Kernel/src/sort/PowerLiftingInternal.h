@@ -6,6 +6,7 @@
 //                                grid index heights, the smooth-basis heights of LiftingBasis.h)
 //   PowerLiftingRelax.cpp        local repair by relaxation; the scan of violated rows
 //   PowerLiftingLP.cpp           the LP (Clp): constraint generation, checked Farkas ray
+//   PowerLiftingGlobal.cpp       the whole LP at once (Clp, its dual; LiftingOptions::globalLP)
 //   PowerLiftingPatch.cpp        local proofs of non-projectivity: patches around violated rows,
 //                                Gordan multipliers by Clp, made exact (CGAL's Exact_rational)
 //   PowerLiftingBoundary.cpp     convexity of the domain; non-convex meshes: boundary rows from the
