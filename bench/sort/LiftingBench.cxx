@@ -11,7 +11,8 @@
 //   post6         the same for NASA Post
 //   torus         a TetGen mesh of a torus (radius-edge 1.5, max volume --torus-volume)
 // Each row: tetviz::computeLifting with --time-limit (default 10 s), its
-// decision, the step that decided, seconds per step.
+// decision, the step that decided, seconds per step. --global-lp N adds the
+// whole LP at once (LiftingOptions::globalLP, step 2a) before the relaxation.
 #include "tvDatasetReader.h"
 #include "tvTetrahedralize.h"
 
@@ -124,7 +125,10 @@ int main(int argc, char** argv)
   CLI::App app{ "lifting on meshes that are not grid splits (issue 15 part 3)" };
   std::vector<std::string> names{ "bluntfin-vtk", "post-vtk", "bluntfin6", "post6", "torus" };
   double timeLimit = 10.0, torusVolume = 2e-4;
-  bool patch = true;
+  bool patch = true, verbose = false;
+  int clpLog = 0;
+  int globalLP = 0;
+  double margin = -1, omega = -1;
   long long patchAfter = -1, seeds = -1, lpRows = -1, maxSweeps = 0;
   std::string json;
   app.add_option("--data", names, "bluntfin-vtk, post-vtk, bluntfin6, post6, torus")->delimiter(',');
@@ -135,6 +139,11 @@ int main(int argc, char** argv)
   app.add_option("--patch-seeds", seeds, "seeds of the local proof at most (default: the option's)");
   app.add_option("--lp-rows", lpRows, "maxLPRows (default: the option's)");
   app.add_option("--max-sweeps", maxSweeps, "relaxation sweeps at most (0: the option's)");
+  app.add_option("--global-lp", globalLP, "the whole LP first: 1 barrier, 2 barrier without crossover, 3 dual, 4 primal, 5 Clp's choice");
+  app.add_option("--margin", margin, "LiftingOptions::margin (default: the option's)");
+  app.add_option("--omega", omega, "LiftingOptions::relaxOmega (default: the option's)");
+  app.add_flag("--verbose", verbose, "the lifting's messages on stderr");
+  app.add_option("--clp-log", clpLog, "Clp's log level");
   app.add_option("--json", json, "write the rows as JSON");
   CLI11_PARSE(app, argc, argv);
 
@@ -159,6 +168,12 @@ int main(int argc, char** argv)
     tetviz::LiftingOptions o;
     o.timeLimit = timeLimit;
     o.patchProof = patch;
+    o.globalLP = globalLP;
+    o.lpLogLevel = clpLog;
+    if (margin > 0)
+      o.margin = margin;
+    if (omega > 0)
+      o.relaxOmega = omega;
     if (patchAfter >= 0)
       o.patchAfterSweeps = patchAfter;
     if (lpRows >= 0)
@@ -167,7 +182,13 @@ int main(int argc, char** argv)
       o.maxSweeps = maxSweeps;
     if (seeds >= 0)
       o.patchMaxSeeds = static_cast<int>(seeds);
-    const tetviz::LiftingResult L = tetviz::computeLifting(m.view(), o);
+    tetviz::Monitor mon;
+    if (verbose)
+      mon.log = [](tetviz::LogLevel l, const std::string& s) {
+        if (l != tetviz::LogLevel::Debug)
+          std::fprintf(stderr, "  %s\n", s.c_str());
+      };
+    const tetviz::LiftingResult L = tetviz::computeLifting(m.view(), o, mon);
     const tetviz::LiftingStats& S = L.stats;
     std::string decision = tetviz::projectivityName(L.projectivity);
     if (L.projectivity == tetviz::Projectivity::Projective && L.certified)
@@ -185,7 +206,10 @@ int main(int argc, char** argv)
       { "secondsCertify", S.secondsCertify }, { "relaxSweeps", S.relaxSweeps }, { "startViolations", S.startViolations },
       { "patchSeeds", S.patchSeeds }, { "patchLPs", S.patchLPs }, { "patchLiftable", S.patchLiftable },
       { "patchExactFailures", S.patchExactFailures }, { "patchRing", S.patchRing }, { "patchRows", S.patchRows },
-      { "certificateRows", S.certificateRows }, { "message", L.message } });
+      { "certificateRows", S.certificateRows }, { "globalLPStatus", S.globalLPStatus },
+      { "globalLPClpStatus", S.globalLPClpStatus }, { "globalLPMargin", S.globalLPMargin },
+      { "globalLPIterations", S.globalLPIterations }, { "secondsGlobalLP", S.secondsGlobalLP },
+      { "message", L.message } });
   }
   if (!json.empty())
     std::ofstream(json) << rows.dump(2) << "\n";

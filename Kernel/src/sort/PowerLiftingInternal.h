@@ -6,6 +6,7 @@
 //                                grid index heights, the smooth-basis heights of LiftingBasis.h)
 //   PowerLiftingRelax.cpp        local repair by relaxation; the scan of violated rows
 //   PowerLiftingLP.cpp           the LP (Clp): constraint generation, checked Farkas ray
+//   PowerLiftingGlobal.cpp       the whole LP at once (Clp, its dual; LiftingOptions::globalLP)
 //   PowerLiftingPatch.cpp        local proofs of non-projectivity: patches around violated rows,
 //                                Gordan multipliers by Clp, made exact (CGAL's Exact_rational)
 //   PowerLiftingBoundary.cpp     convexity of the domain; non-convex meshes: boundary rows from the
@@ -170,6 +171,31 @@ struct CGResult
 /// generation on an L1-minimal-correction LP (Clp); see the file.
 CGResult constraintGeneration(const std::vector<Prepared::Row>& allRows, const std::vector<double>& base, double margin,
   double accept, int maxRounds, double deadline, const Timer& clock, int logLevel, const Monitor& m);
+
+// PowerLiftingGlobal.cpp
+
+struct GlobalLPResult
+{
+  int status = 2;          // 0 a lifting (t* > 0), 1 none (t* <= 0, multipliers in y), 2 undecided
+  int clpStatus = -1;
+  std::vector<double> d;   // corrections of the paraboloid from the duals (status 0, 1)
+  Id violated = -1;        // face rows below 0 for d
+  std::vector<double> y;   // multipliers on the face rows (as normalised in Prepared)
+  double objective = 0;    // t*
+  double margin = 0;
+  double pqSum = 0;        // the box multipliers (0 for a Gordan certificate)
+  Id iterations = 0;
+  double setupSeconds = 0;
+  double seconds = 0;
+  std::string why;
+};
+
+/// The whole LP of the face rows at once (max margin in a box of half-width
+/// `box` around the paraboloid), solved as its dual by Clp; method 1 barrier
+/// with crossover, 2 barrier without, 3 dual simplex, 4 primal simplex,
+/// else Clp's choice. See the file.
+GlobalLPResult globalLP(const Prepared& P, int method, double box, double deadline, const Timer& clock, int logLevel,
+  const Monitor& m);
 
 // PowerLiftingPatch.cpp
 
