@@ -9,6 +9,7 @@
 #include "tetviz/mesh/Geometry.h"
 #include "tetviz/mesh/GridSplit.h"
 #include "tetviz/mesh/MeshView.h"
+#include "tetviz/render/VolumeRendering.h"
 
 #include <functional>
 #include <queue>
@@ -125,5 +126,26 @@ inline TetMesh delaunayMesh(int n, unsigned seed)
 }
 
 inline void pixelRay(const PixelRays& r, int i, int j, Vec3& o, Vec3& d) { r.ray(i + 0.5, j + 0.5, o, d); }
+
+/// The render tests' view of the unit box (from (2.6,-1.4,1.9), 35 degrees)
+/// at width x height, with the colour nodes the box tests share (blue, green,
+/// orange at -1, 0.4, 1.6) and no opacity node yet.
+inline VolumeRenderSettings boxViewSettings(int width, int height)
+{
+  VolumeRenderSettings s;
+  s.camera.position = { 2.6, -1.4, 1.9 };
+  s.camera.focalPoint = { 0.5, 0.5, 0.5 };
+  s.camera.viewUp = { 0, 0, 1 };
+  s.camera.viewAngle = 35;
+  s.camera.nearClip = 0.1;
+  s.camera.farClip = 20;
+  s.width = width;
+  s.height = height;
+  TransferFunction& tf = s.transferFunction;
+  tf.addColor(-1.0, 0.1, 0.2, 1.0);
+  tf.addColor(0.4, 0.1, 1.0, 0.3);
+  tf.addColor(1.6, 1.0, 0.4, 0.0);
+  return s;
+}
 
 } // namespace tvtest

@@ -79,22 +79,7 @@ GlobalLPResult globalLP(const Prepared& P, int method, double box, double deadli
     const Prepared::Row& r = rows[i];
     int vs[5];
     double cs[5];
-    int k = 0;
-    for (int j = 0; j < 5; ++j)
-    {
-      int found = -1;
-      for (int q = 0; q < k; ++q)
-        if (vs[q] == r.v[j])
-          found = q;
-      if (found >= 0)
-        cs[found] += r.c[j];
-      else
-      {
-        vs[k] = r.v[j];
-        cs[k] = r.c[j];
-        ++k;
-      }
-    }
+    const int k = r.merged(vs, cs);
     // column entries sorted by row index
     for (int a = 1; a < k; ++a)
       for (int b = a; b > 0 && vs[b - 1] > vs[b]; --b)

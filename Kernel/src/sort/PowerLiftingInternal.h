@@ -67,6 +67,28 @@ struct Prepared
     int v[5];      // variables: the vertex (e / u) first, then the 4 of the tet
     double c[5];
     double par;    // the row's value for the paraboloid |x'|^2 (computed locally)
+    /// The row's distinct variables (a vertex may stand twice when merged
+    /// points meet) with their coefficients summed: vs, cs; returns how many.
+    int merged(int vs[5], double cs[5]) const
+    {
+      int k = 0;
+      for (int j = 0; j < 5; ++j)
+      {
+        int found = -1;
+        for (int q = 0; q < k; ++q)
+          if (vs[q] == v[j])
+            found = q;
+        if (found >= 0)
+          cs[found] += c[j];
+        else
+        {
+          vs[k] = v[j];
+          cs[k] = c[j];
+          ++k;
+        }
+      }
+      return k;
+    }
   };
   std::vector<Row> faceRows;
   std::vector<std::pair<Id, int>> faceOf; // row -> (tet s, local face f); e is the opposite vertex in nbr tet

@@ -66,22 +66,7 @@ struct LP
       starts[i] = static_cast<CoinBigIndex>(cols.size());
       int vs[5];
       double cs[5];
-      int k = 0;
-      for (int j = 0; j < 5; ++j)
-      {
-        int found = -1;
-        for (int q = 0; q < k; ++q)
-          if (vs[q] == rows[i].v[j])
-            found = q;
-        if (found >= 0)
-          cs[found] += rows[i].c[j];
-        else
-        {
-          vs[k] = rows[i].v[j];
-          cs[k] = rows[i].c[j];
-          ++k;
-        }
-      }
+      const int k = rows[i].merged(vs, cs);
       double mx = 0.0;
       for (int q = 0; q < k; ++q)
       {

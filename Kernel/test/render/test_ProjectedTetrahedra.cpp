@@ -67,20 +67,9 @@ VolumeImage renderRef(const TetMesh& m, const VolumeRenderSettings& s)
 /// kinds, opacity nodes between colour nodes.
 VolumeRenderSettings richSettings()
 {
-  VolumeRenderSettings s;
-  s.camera.position = { 2.6, -1.4, 1.9 };
-  s.camera.focalPoint = { 0.5, 0.5, 0.5 };
-  s.camera.viewUp = { 0, 0, 1 };
-  s.camera.viewAngle = 35;
-  s.camera.nearClip = 0.1;
-  s.camera.farClip = 20;
-  s.width = 64;
-  s.height = 56;
+  VolumeRenderSettings s = tvtest::boxViewSettings(64, 56);
   TransferFunction& tf = s.transferFunction;
   tf.setOpacityModel(OpacityModel::Attenuation); // written for tau = a / u
-  tf.addColor(-1.0, 0.1, 0.2, 1.0);
-  tf.addColor(0.4, 0.1, 1.0, 0.3);
-  tf.addColor(1.6, 1.0, 0.4, 0.0);
   tf.addOpacity(-1.0, 0.0);
   tf.addOpacity(0.0, 2.5);
   tf.addOpacity(0.2, 0.3);

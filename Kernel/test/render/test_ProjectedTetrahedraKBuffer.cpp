@@ -23,21 +23,10 @@ double field(double x, double y, double z) { return std::sin(2.5 * x) * std::cos
 
 VolumeRenderSettings settings(bool parallel)
 {
-  VolumeRenderSettings s;
-  s.camera.position = { 2.6, -1.4, 1.9 };
-  s.camera.focalPoint = { 0.5, 0.5, 0.5 };
-  s.camera.viewUp = { 0, 0, 1 };
-  s.camera.viewAngle = 35;
-  s.camera.nearClip = 0.1;
-  s.camera.farClip = 20;
+  VolumeRenderSettings s = tvtest::boxViewSettings(97, 83);
   s.camera.parallelProjection = parallel;
   s.camera.parallelScale = 0.9;
-  s.width = 97;
-  s.height = 83;
   TransferFunction& tf = s.transferFunction;
-  tf.addColor(-1.0, 0.1, 0.2, 1.0);
-  tf.addColor(0.4, 0.1, 1.0, 0.3);
-  tf.addColor(1.6, 1.0, 0.4, 0.0);
   tf.addOpacity(-1.0, 0.0);
   tf.addOpacity(0.0, 0.9);
   tf.addOpacity(0.2, 0.3);
