@@ -178,6 +178,18 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
   // leaves the fewest face rows below `accept`.
   chooseStart(mesh, P, opt, deadline, total, dVar, S, m);
 
+  // An exact certificate of non-projectivity: its rows as (tet, local face)
+  // pairs and their multipliers.
+  auto setCertificate = [&](const std::vector<Id>& cert, const std::vector<double>& mult) {
+    S.certificateRows = static_cast<Id>(cert.size());
+    R.certificateFaces.clear();
+    for (const Id i : cert)
+    {
+      R.certificateFaces.push_back(P.faceOf[i].first);
+      R.certificateFaces.push_back(P.faceOf[i].second);
+    }
+    R.certificateMultipliers = mult;
+  };
   bool decided = false; // by the global LP's exact certificate
   std::string why0;
   if (opt.globalLP > 0 && S.startViolations > 0)
@@ -208,10 +220,7 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
       for (Id i = 0; i < nFace; ++i)
       {
         all[i] = i;
-        double len = 0;
-        for (int k = 0; k < 5; ++k)
-          len += rows[i].c[k] * rows[i].c[k];
-        unit[i] = std::max(0.0, g.y[i]) * std::sqrt(len);
+        unit[i] = std::max(0.0, g.y[i]) * std::sqrt(rows[i].norm2());
       }
       std::vector<Id> cert;
       std::vector<double> mult;
@@ -220,13 +229,7 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
       m.message(LogLevel::Info, std::string("global LP multipliers: ") + (S.farkasExact ? "exact" : fail));
       if (S.farkasExact)
       {
-        S.certificateRows = static_cast<Id>(cert.size());
-        for (const Id i : cert)
-        {
-          R.certificateFaces.push_back(P.faceOf[i].first);
-          R.certificateFaces.push_back(P.faceOf[i].second);
-        }
-        R.certificateMultipliers = mult;
+        setCertificate(cert, mult);
         decided = true;
         why0 = "not projective: the global LP (every face row) has margin " + std::to_string(g.objective) +
           " <= 0; exact certificate: " + std::to_string(cert.size()) +
@@ -266,13 +269,7 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
     S.patchRing = pr.ring;
     S.patchTets = pr.patchTets;
     S.patchRows = pr.patchRows;
-    S.certificateRows = static_cast<Id>(pr.certificate.size());
-    for (const Id i : pr.certificate)
-    {
-      R.certificateFaces.push_back(P.faceOf[i].first);
-      R.certificateFaces.push_back(P.faceOf[i].second);
-    }
-    R.certificateMultipliers = pr.multipliers;
+    setCertificate(pr.certificate, pr.multipliers);
     local = global = Projectivity::NotProjective;
     why = "not projective: a patch of " + std::to_string(pr.patchRows) + " face rows (" +
       std::to_string(pr.patchTets) + " tets, " + std::to_string(pr.ring) +
@@ -350,16 +347,7 @@ LiftingResult computeLifting(const MeshView& mesh, const LiftingOptions& opt, co
           confirmFarkas(mesh, P, lr.rayRows, lr.rayUnit, opt.maxExactCertificateRows, 300, cert, mult, fail);
         S.farkasExact = exact;
         if (exact)
-        {
-          S.certificateRows = static_cast<Id>(cert.size());
-          R.certificateFaces.clear();
-          for (const Id i : cert)
-          {
-            R.certificateFaces.push_back(P.faceOf[i].first);
-            R.certificateFaces.push_back(P.faceOf[i].second);
-          }
-          R.certificateMultipliers = mult;
-        }
+          setCertificate(cert, mult);
         if (!boundaryPhase && exact)
         {
           local = global = Projectivity::NotProjective;

@@ -67,6 +67,14 @@ struct Prepared
     int v[5];      // variables: the vertex (e / u) first, then the 4 of the tet
     double c[5];
     double par;    // the row's value for the paraboloid |x'|^2 (computed locally)
+    /// The squared length of the coefficient vector.
+    double norm2() const
+    {
+      double q = 0;
+      for (int k = 0; k < 5; ++k)
+        q += c[k] * c[k];
+      return q;
+    }
     /// The row's distinct variables (a vertex may stand twice when merged
     /// points meet) with their coefficients summed: vs, cs; returns how many.
     int merged(int vs[5], double cs[5]) const

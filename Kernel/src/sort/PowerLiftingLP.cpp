@@ -266,12 +266,8 @@ CGResult constraintGeneration(const std::vector<Prepared::Row>& allRows, const s
         // scale cancels in y^T A = 0), times |c_i| on the unit row.
         for (size_t i = 0; i < ray.size() && i < lpIds.size(); ++i)
         {
-          const Prepared::Row& r = lpRows[i];
-          double len = 0;
-          for (int k = 0; k < 5; ++k)
-            len += r.c[k] * r.c[k];
           R.rayRows.push_back(lpIds[i]);
-          R.rayUnit.push_back(std::max(ray[i], 0.0) * lp.rowScale[i] * std::sqrt(len));
+          R.rayUnit.push_back(std::max(ray[i], 0.0) * lp.rowScale[i] * std::sqrt(lpRows[i].norm2()));
         }
       }
       else

@@ -108,10 +108,7 @@ bool exactCertificate(const MeshView& mesh, const Prepared& P, const std::vector
     // Clp's multiplier is on the unit-length double row; the exact row is
     // that row times |c| |D| / c_e (c_e = 1 / norm of the row).
     const Prepared::Row& r = P.faceRows[S[i]];
-    double len = 0;
-    for (int k = 0; k < 5; ++k)
-      len += r.c[k] * r.c[k];
-    len = std::sqrt(len);
+    const double len = std::sqrt(r.norm2());
     guess[i] = yApprox[i] * r.c[0] / (len * CGAL::to_double(absD));
     if (!(guess[i] > 0) || !std::isfinite(guess[i]))
       return false;
@@ -257,10 +254,7 @@ int farkasLP(const Prepared& P, const std::vector<Id>& rowsIn, std::vector<doubl
   for (int i = 0; i < n; ++i)
   {
     const Prepared::Row& r = P.faceRows[rowsIn[i]];
-    double len = 0;
-    for (int k = 0; k < 5; ++k)
-      len += r.c[k] * r.c[k];
-    len = std::sqrt(len);
+    const double len = std::sqrt(r.norm2());
     starts.push_back(static_cast<CoinBigIndex>(rowIdx.size()));
     for (int k = 0; k < 5; ++k)
     {
@@ -425,9 +419,7 @@ PatchResult patchProof(const MeshView& mesh, const Prepared& P, const std::vecto
     }
   }
   auto usable = [&](Id i) {
-    double len = 0;
-    for (int k = 0; k < 5; ++k)
-      len += rows[i].c[k] * rows[i].c[k];
+    const double len = rows[i].norm2();
     return len > 0 && std::isfinite(len);
   };
 

@@ -52,9 +52,7 @@ RelaxResult relaxSweeps(const std::vector<Prepared::Row>& rows, std::vector<doub
   tbb::parallel_for(tbb::blocked_range<Id>(0, nr, 4096), [&](const tbb::blocked_range<Id>& r) {
     for (Id i = r.begin(); i != r.end(); ++i)
     {
-      double q = 0;
-      for (int k = 0; k < 5; ++k)
-        q += rows[i].c[k] * rows[i].c[k];
+      const double q = rows[i].norm2();
       inv[i] = q > 0 ? omega / q : 0.0;
     }
   });
