@@ -107,6 +107,7 @@ void tvProjectedTetrahedraMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "SkipOrderRepairWhenExact: " << this->SkipOrderRepairWhenExact << "\n";
   os << indent << "LastOrderRepair: " << this->LastOrderRepair << "\n";
   os << indent << "ReuseProjection: " << this->ReuseProjection << "\n";
+  os << indent << "OptimisticOrderRepair: " << this->OptimisticOrderRepair << "\n";
   os << indent << "LastProjectionReused: " << this->LastProjectionReused << "\n";
   os << indent << "TerminationTransmittance: " << this->TerminationTransmittance << "\n";
   os << indent << "IntermixIntersectingGeometry: " << this->IntermixIntersectingGeometry << "\n";
@@ -327,6 +328,7 @@ bool tvProjectedTetrahedraMapper::RenderFrame(
     in.renderer.options().c1Threshold = this->C1Threshold;
     in.renderer.options().c1Budget = this->C1Budget;
     in.renderer.options().reuseProjection = this->ReuseProjection != 0;
+    in.renderer.options().optimisticKBuffer = this->OptimisticOrderRepair != 0;
 
     tetviz::Monitor monitor;
     monitor.progress = [this](double f, const char*) { this->UpdateProgress(f); };
@@ -341,6 +343,7 @@ bool tvProjectedTetrahedraMapper::RenderFrame(
     this->LastNumberOfFragments = st.fragments;
     this->LastProjectionReused = st.projectionReused ? 1 : 0;
     this->LastNumberOfOrderViolations = st.orderViolations;
+    this->LastNumberOfOrderRepairTiles = st.kBufferTiles;
     this->LastNumberOfPixelsWithViolations = st.pixelsWithViolations;
     this->LastNumberOfTetrahedraDrawn = st.tetsDrawn;
     this->LastNumberOfTetrahedraClipped = st.tetsNearClipped;

@@ -129,6 +129,20 @@ public:
   ///@}
 
   ///@{
+  /// With a k-buffer (OrderRepair > 0, no DTF), draw each image tile first
+  /// without it, checking that each pixel's segments arrive in strictly
+  /// increasing depth, and draw a tile again with the k-buffer only where one
+  /// does not: the same image, bit for bit, at the cost of the direct
+  /// composite where the sort's order holds. Default on; off: every tile
+  /// through the k-buffer (for comparisons). GetLastNumberOfOrderRepairTiles():
+  /// the tiles the last frame drew again.
+  vtkSetMacro(OptimisticOrderRepair, vtkTypeBool);
+  vtkGetMacro(OptimisticOrderRepair, vtkTypeBool);
+  vtkBooleanMacro(OptimisticOrderRepair, vtkTypeBool);
+  vtkGetMacro(LastNumberOfOrderRepairTiles, vtkIdType);
+  ///@}
+
+  ///@{
   /// Early ray termination below this transmittance (error below it).
   /// Default 1e-6.
   vtkSetClampMacro(TerminationTransmittance, double, 0.0, 1.0);
@@ -291,6 +305,8 @@ protected:
   vtkTypeBool SkipOrderRepairWhenExact = 1;
   int LastOrderRepair = 0;
   vtkTypeBool ReuseProjection = 1;
+  vtkTypeBool OptimisticOrderRepair = 1;
+  vtkIdType LastNumberOfOrderRepairTiles = 0;
   vtkTypeBool LastProjectionReused = 0;
   double TerminationTransmittance = 1e-6;
   vtkTypeBool IntermixIntersectingGeometry = 1;

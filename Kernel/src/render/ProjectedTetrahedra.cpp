@@ -597,6 +597,7 @@ void ProjectedTetrahedraRenderer::render(
   job.records = records;
   job.isa = projectedTetrahedraInstructionSet(this->Options.instructionSet);
   job.fastKBuffer = this->Options.kBufferFastPath;
+  job.optimisticKBuffer = this->Options.optimisticKBuffer;
   // The pieces of the transfer function(s), for the lanes.
   PieceTable table;
   std::vector<PieceTable> blockTables;
@@ -689,6 +690,7 @@ void ProjectedTetrahedraRenderer::render(
     this->Stats.fragments += c.fragments;
     this->Stats.pieces += c.pieces;
     this->Stats.orderRepairs += c.repairs;
+    this->Stats.kBufferTiles += c.kBufferTiles;
     this->Stats.orderViolations += c.violations;
     this->Stats.pixelsWithViolations += c.violationPixels;
     this->Stats.terminatedFragments += c.terminated;

@@ -256,6 +256,7 @@ struct TileCounters
 {
   Id fragments = 0, pieces = 0, repairs = 0, violations = 0, violationPixels = 0, terminated = 0;
   Id surfaces = 0, localViolations = 0;
+  Id kBufferTiles = 0; // optimistic tiles rendered again with the k-buffer
 };
 
 /// Per-thread scratch of the on-the-fly split.
@@ -387,6 +388,15 @@ struct TileState
   std::vector<PixelState> px;
   std::vector<Pending> pend;
   bool fastKBuffer = true; // submit()'s common case (ProjectedTetrahedraOptions::kBufferFastPath)
+  /// The k-buffer depth of this pass over the tile: the job's K, or 0 in the
+  /// optimistic pass (ProjectedTetrahedraOptions::optimisticKBuffer), which
+  /// composites at once and sets `outOfOrder` when a pixel's segment does not
+  /// enter strictly behind the one before it (PixelState::newest: the entry
+  /// depth of the pixel's last segment), the case where the k-buffer could
+  /// composite in another sequence.
+  int K = 0;
+  bool optimistic = false;
+  bool outOfOrder = false;
   void reset(int pixels, int k)
   {
     PixelState z;
@@ -435,6 +445,11 @@ void submitSlow(TileState& st, int p, const Pending& e, int K, TileCounters& c);
 {
   if (K <= 0)
   {
+    if (st.optimistic)
+    {
+      st.outOfOrder |= !(e.t0 > st.px[p].newest);
+      st.px[p].newest = e.t0;
+    }
     flushOne(st, p, e, c);
     return;
   }
@@ -520,6 +535,7 @@ struct TileJob
   const TetRecord* records = nullptr;
   int isa = 0; // the lanes' instruction set (projectedTetrahedraInstructionSet)
   bool fastKBuffer = true; // ProjectedTetrahedraOptions::kBufferFastPath
+  bool optimisticKBuffer = true; // ProjectedTetrahedraOptions::optimisticKBuffer
 
   /// Depth where the ray of pixel (i, j) ends: the far plane, or the opaque
   /// geometry drawn before when nearer (image width W).

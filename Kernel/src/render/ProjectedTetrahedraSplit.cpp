@@ -437,7 +437,7 @@ void renderCrossedTet(const TileJob& J, TileState& st, TileCounters& cnt, SplitS
     st.px[p].Tall *= pe.T;
     ++st.px[p].count;
     ++cnt.fragments;
-    submit(st, p, pe, J.K, cnt);
+    submit(st, p, pe, st.K, cnt);
   });
 }
 

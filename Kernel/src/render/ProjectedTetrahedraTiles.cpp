@@ -26,7 +26,8 @@ void drawTet(const TileJob& J, TileState& st, TileCounters& cnt, int X0, int Y0,
 {
   const PixelRays& rays = J.rays;
   const double zNear = rays.nearDepth();
-  const int K = J.K;
+  const int K = st.K;
+  const bool optimistic = st.optimistic;
   PixelBatch& b = st.batch;
   // The tile's arrays as plain pointers (the batch's stores cannot move
   // them: loaded once, not per pixel).
@@ -59,6 +60,7 @@ void drawTet(const TileJob& J, TileState& st, TileCounters& cnt, int X0, int Y0,
     {
       // No k-buffer: composite at once (flushOne; Tall = T here).
       Id fragments = 0, terminated = 0, violations = 0, violationPixels = 0;
+      bool outOfOrder = false;
       for (int q = 0; q < m; ++q)
       {
         if (b.ok[q] == 0.0)
@@ -69,6 +71,12 @@ void drawTet(const TileJob& J, TileState& st, TileCounters& cnt, int X0, int Y0,
         ++fragments;
         PixelState& P = px[b.p[q]];
         const double t0 = b.tin[q], last = P.last;
+        if (optimistic)
+        {
+          // (submit()'s check, ProjectedTetrahedraInternal.h)
+          outOfOrder |= !(t0 > P.newest);
+          P.newest = t0;
+        }
         if (t0 < last - 1e-9 * std::fabs(last))
         {
           ++violations;
@@ -91,6 +99,7 @@ void drawTet(const TileJob& J, TileState& st, TileCounters& cnt, int X0, int Y0,
       cnt.terminated += terminated;
       cnt.violations += violations;
       cnt.violationPixels += violationPixels;
+      st.outOfOrder |= outOfOrder;
       m = 0;
       return;
     }
@@ -192,43 +201,20 @@ void submitSlow(TileState& st, int p, const Pending& e, int K, TileCounters& c)
   st.px[p].newest = at(m).t0;
 }
 
-/// Renders one tile: walks its list front to back; exact segment per
-/// covered pixel centre; k-buffer; writes the tile's pixels.
+/// Draws the tile's list of tets front to back into st (st.K, st.optimistic
+/// set by renderTile); the optimistic pass stops at the first tet after a
+/// segment out of order.
 template <bool Parallel>
-void renderTile(const TileJob& J, int tile, TileState& st, TileCounters& cnt)
+void drawList(const TileJob& J, int tile, TileState& st, TileCounters& cnt, int X0, int Y0, int X1, int Y1, int tw)
 {
   const PixelRays& rays = J.rays;
-  const int W = rays.width(), H = rays.height();
-  const int tx = tile % J.tilesX, ty = tile / J.tilesX;
-  const int X0 = tx * J.ts, Y0 = ty * J.ts;
-  const int X1 = std::min(W, X0 + J.ts) - 1, Y1 = std::min(H, Y0 + J.ts) - 1;
-  const int tw = X1 - X0 + 1, th = Y1 - Y0 + 1;
-  const int K = J.K;
-  st.reset(tw * th, K);
-  st.fastKBuffer = J.fastKBuffer;
-  // Per pixel of the tile: the ray's length per unit depth and its far end;
-  // per column the image-plane X.
-  st.dirLen.resize(static_cast<std::size_t>(tw) * th);
-  st.tFar.resize(static_cast<std::size_t>(tw) * th);
-  st.X.resize(static_cast<std::size_t>(tw));
-  for (int i = X0; i <= X1; ++i)
-  {
-    st.X[i - X0] = rays.planeX(i + 0.5);
-  }
-  for (int j = Y0; j <= Y1; ++j)
-  {
-    const double Y = rays.planeY(j + 0.5);
-    for (int i = X0; i <= X1; ++i)
-    {
-      const double X = st.X[i - X0];
-      const int p = (j - Y0) * tw + (i - X0);
-      st.dirLen[p] = Parallel ? 1.0 : std::sqrt(X * X + Y * Y + 1.0);
-      st.tFar[p] = J.farDepthAt(i, j, W);
-    }
-  }
   const std::int64_t e0 = J.offsets[tile], e1 = J.offsets[tile + 1];
   for (std::int64_t e = e0; e < e1; ++e)
   {
+    if (st.outOfOrder)
+    {
+      return; // the optimistic pass gives up (renderTile draws the tile again)
+    }
     const Id k = J.lists[e];
     if (J.records)
     {
@@ -347,15 +333,86 @@ void renderTile(const TileJob& J, int tile, TileState& st, TileCounters& cnt)
     pl.hi = pieceHi;
     drawTet<Parallel>(J, st, cnt, X0, Y0, X1, Y1, tw, fp, tp, pl, gouraud, vc, invH);
   }
+}
+
+/// Renders one tile: walks its list front to back; exact segment per
+/// covered pixel centre; k-buffer; writes the tile's pixels.
+template <bool Parallel>
+void renderTile(const TileJob& J, int tile, TileState& st, TileCounters& cnt)
+{
+  const PixelRays& rays = J.rays;
+  const int W = rays.width(), H = rays.height();
+  const int tx = tile % J.tilesX, ty = tile / J.tilesX;
+  const int X0 = tx * J.ts, Y0 = ty * J.ts;
+  const int X1 = std::min(W, X0 + J.ts) - 1, Y1 = std::min(H, Y0 + J.ts) - 1;
+  const int tw = X1 - X0 + 1, th = Y1 - Y0 + 1;
+  const int K = J.K;
+  st.reset(tw * th, K);
+  st.fastKBuffer = J.fastKBuffer;
+  st.outOfOrder = false;
+  // Per pixel of the tile: the ray's length per unit depth and its far end;
+  // per column the image-plane X.
+  st.dirLen.resize(static_cast<std::size_t>(tw) * th);
+  st.tFar.resize(static_cast<std::size_t>(tw) * th);
+  st.X.resize(static_cast<std::size_t>(tw));
+  for (int i = X0; i <= X1; ++i)
+  {
+    st.X[i - X0] = rays.planeX(i + 0.5);
+  }
+  for (int j = Y0; j <= Y1; ++j)
+  {
+    const double Y = rays.planeY(j + 0.5);
+    for (int i = X0; i <= X1; ++i)
+    {
+      const double X = st.X[i - X0];
+      const int p = (j - Y0) * tw + (i - X0);
+      st.dirLen[p] = Parallel ? 1.0 : std::sqrt(X * X + Y * Y + 1.0);
+      st.tFar[p] = J.farDepthAt(i, j, W);
+    }
+  }
+  // Optimistic (ProjectedTetrahedraOptions::optimisticKBuffer): first
+  // without the k-buffer. When every pixel's segments arrive in strictly
+  // increasing entry depth, the k-buffer would have composited them in that
+  // same sequence (it only delays them), so the pixels are the k-buffer's bit
+  // for bit; at the first segment that does not, the tile is drawn again with
+  // the k-buffer from scratch (its counters too). Not with a DTF: surfaces
+  // and split pieces meet at equal depths.
+  if (K > 0 && J.optimisticKBuffer && !J.dtf)
+  {
+    const TileCounters before = cnt;
+    st.K = 0;
+    st.optimistic = true;
+    drawList<Parallel>(J, tile, st, cnt, X0, Y0, X1, Y1, tw);
+    st.optimistic = false;
+    st.K = K;
+    if (!st.outOfOrder)
+    {
+      st.K = 0; // composited already: nothing pending
+    }
+    else
+    {
+      cnt = before;
+      ++cnt.kBufferTiles;
+      st.reset(tw * th, K);
+      st.outOfOrder = false;
+      drawList<Parallel>(J, tile, st, cnt, X0, Y0, X1, Y1, tw);
+    }
+  }
+  else
+  {
+    st.K = K;
+    st.optimistic = false;
+    drawList<Parallel>(J, tile, st, cnt, X0, Y0, X1, Y1, tw);
+  }
   // Flush the k-buffers and write the tile.
   for (int j = Y0; j <= Y1; ++j)
   {
     for (int i = X0; i <= X1; ++i)
     {
       const int p = (j - Y0) * tw + (i - X0);
-      if (K > 0)
+      if (st.K > 0)
       {
-        flushAll(st, p, K, cnt);
+        flushAll(st, p, st.K, cnt);
       }
       const std::size_t pix = static_cast<std::size_t>(j) * W + i;
       float* out = J.img.rgba.data() + 4 * pix;

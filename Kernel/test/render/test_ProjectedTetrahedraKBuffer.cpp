@@ -3,7 +3,9 @@
 // an MPVO-sorted frame) gives the same bytes, counts and violation mask as
 // the general insertion, for exact, approximate and locally shuffled orders;
 // with an order that is exact along every ray, the k-buffer gives the bytes
-// of the unbuffered composite (what the power-sorted frames use).
+// of the unbuffered composite (what the power-sorted frames use); the
+// optimistic tiles (drawn without the k-buffer, again with it at a segment
+// out of order) give the k-buffer's bytes.
 #include "tetviz/render/ProjectedTetrahedra.h"
 
 #include "VolumeTestUtil.h"
@@ -44,12 +46,15 @@ struct Frame
   ProjectedTetrahedraStats stats;
 };
 
-Frame render(const TetMesh& m, const VolumeRenderSettings& s, const std::vector<Id>& order, int repair, bool fast)
+Frame render(const TetMesh& m, const VolumeRenderSettings& s, const std::vector<Id>& order, int repair, bool fast,
+  bool optimistic = true, int tileSize = 32)
 {
   ProjectedTetrahedraRenderer pt;
   pt.setMesh(m.view());
   pt.options().orderRepair = repair;
   pt.options().kBufferFastPath = fast;
+  pt.options().optimisticKBuffer = optimistic;
+  pt.options().tileSize = tileSize;
   Frame f;
   f.img = pt.render(s, order.data(), static_cast<Id>(order.size()));
   f.violations = pt.violationMask();
@@ -138,6 +143,66 @@ TEST(ProjectedTetrahedraKBuffer, ExactOrderGivesTheUnbufferedBytes)
       EXPECT_EQ(buffered.stats.orderRepairs, 0);
       EXPECT_TRUE(sameBytes(buffered.img, none.img)) << "parallel " << parallel << " repair " << repair;
       EXPECT_EQ(buffered.violations, none.violations);
+    }
+  }
+}
+
+// Optimistic tiles (ProjectedTetrahedraOptions::optimisticKBuffer) against
+// the k-buffer alone: the same bytes, counts and mask for every order and
+// depth; with the exact order no tile is drawn twice, with the wrong ones
+// some are and (small tiles) others are not, so both ends of the check run
+// in one frame.
+TEST(ProjectedTetrahedraKBuffer, OptimisticTilesChangeNoByte)
+{
+  const TetMesh m = box();
+  for (bool parallel : { false, true })
+  {
+    const VolumeRenderSettings s = settings(parallel);
+    const std::vector<Id> mpvo = tvtest::mpvoOrder(m.view(), s.camera);
+    const std::vector<Id> centroid = centroidDepthOrder(m.view(), s.camera);
+    std::vector<Id> shuffled = mpvo;
+    std::mt19937 rng(11);
+    for (std::size_t k = 0; k + 4 <= shuffled.size(); k += 40)
+    {
+      std::shuffle(shuffled.begin() + static_cast<std::ptrdiff_t>(k),
+        shuffled.begin() + static_cast<std::ptrdiff_t>(k + 4), rng);
+    }
+    const std::vector<Id>* orders[3] = { &mpvo, &centroid, &shuffled };
+    const int tile = 8, tiles = ((97 + tile - 1) / tile) * ((83 + tile - 1) / tile);
+    for (int o = 0; o < 3; ++o)
+    {
+      Id redrawn = 0;
+      for (int repair : { 1, 2, 4, 7 })
+      {
+        const Frame a = render(m, s, *orders[o], repair, true, true, tile);
+        const Frame b = render(m, s, *orders[o], repair, true, false, tile);
+        ASSERT_GT(a.stats.fragments, 5000);
+        EXPECT_TRUE(sameBytes(a.img, b.img)) << "parallel " << parallel << " order " << o << " repair " << repair;
+        EXPECT_EQ(a.violations, b.violations);
+        EXPECT_EQ(a.stats.fragments, b.stats.fragments);
+        EXPECT_EQ(a.stats.pieces, b.stats.pieces);
+        EXPECT_EQ(a.stats.orderRepairs, b.stats.orderRepairs);
+        EXPECT_EQ(a.stats.orderViolations, b.stats.orderViolations);
+        EXPECT_EQ(a.stats.pixelsWithViolations, b.stats.pixelsWithViolations);
+        EXPECT_EQ(a.stats.terminatedFragments, b.stats.terminatedFragments);
+        EXPECT_EQ(b.stats.kBufferTiles, 0);
+        EXPECT_LT(a.stats.kBufferTiles, tiles);
+        if (o == 0)
+        {
+          EXPECT_EQ(a.stats.kBufferTiles, 0) << "the exact order draws every tile once";
+        }
+        else
+        {
+          // A tile is drawn again exactly when the k-buffer has something to
+          // repair in it: none repaired, none drawn again.
+          EXPECT_EQ(a.stats.kBufferTiles > 0, a.stats.orderRepairs > 0);
+        }
+        redrawn += a.stats.kBufferTiles;
+      }
+      if (o == 2)
+      {
+        EXPECT_GT(redrawn, 0) << "the shuffled order";
+      }
     }
   }
 }

@@ -150,6 +150,14 @@ struct ProjectedTetrahedraOptions
   /// appended. The same composites in the same sequence as the general
   /// insertion; off: every segment goes the general way (for tests).
   bool kBufferFastPath = true;
+  /// With orderRepair > 0 and no DTF, each tile is first drawn without the
+  /// k-buffer (every segment composited at once), checking that each pixel's
+  /// segments arrive in strictly increasing entry depth; the k-buffer would
+  /// then composite them in the same sequence, so the tile is the same bit for
+  /// bit. A tile where a segment does not is drawn again with the k-buffer
+  /// (ProjectedTetrahedraStats::kBufferTiles counts them). Off: every tile
+  /// goes through the k-buffer (for tests and comparisons).
+  bool optimisticKBuffer = true;
   /// Without a DTF, a frame whose projection pass and binning would compute
   /// exactly what the last frame's did (the same eye points and scalars bit
   /// for bit, the same order, camera, image size, transfer-function table and
@@ -174,6 +182,7 @@ struct ProjectedTetrahedraStats
   Id fragments = 0;       // (pixel, tet) segments of positive length composited
   Id pieces = 0;          // transfer-function pieces integrated
   Id orderRepairs = 0;    // segments the k-buffer put back in depth order
+  Id kBufferTiles = 0;    // tiles drawn again with the k-buffer (optimisticKBuffer: a segment out of order)
   Id orderViolations = 0; // segments composited out of depth order
   Id pixelsWithViolations = 0;
   Id terminatedFragments = 0; // skipped by early ray termination
