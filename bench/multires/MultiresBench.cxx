@@ -650,6 +650,7 @@ int main(int argc, char** argv)
     { "tetviz_sort_seconds", fullFig.sortSeconds }, { "tetviz_fragments", fullFig.fragments },
     { "vtk_pt_seconds", fullVtk } });
   double ratioAt1 = NAN, ratioAt1Vtk = NAN;
+  double tvAt0 = NAN, vtAt0 = NAN, tvAt1 = NAN, vtAt1 = NAN; // (0%,0%): the thesis's full-accuracy row
   for (double mu : rows)
   {
     ex->FocusOff();
@@ -676,8 +677,15 @@ int main(int argc, char** argv)
     const double vt = noVtk ? 0.0 : renderVtk(level, property, camera, size, repeat);
     const vtkIdType tri = triangles(level, iso);
     const double rate = e.seconds > 0 ? level->GetNumberOfCells() / e.seconds : 0.0;
+    if (mu == 0.0)
+    {
+      tvAt0 = tv;
+      vtAt0 = noVtk ? NAN : vt;
+    }
     if (mu == 1.0)
     {
+      tvAt1 = tv;
+      vtAt1 = noVtk ? NAN : vt;
       ratioAt1 = tv / fullTv;
       ratioAt1Vtk = noVtk ? NAN : vt / fullVtk;
     }
@@ -773,6 +781,10 @@ int main(int argc, char** argv)
     std::printf("rendering time at (1%%,1%%): tvProjectedTetrahedraMapper %.3fx the full mesh's, "
                 "vtkProjectedTetrahedraMapper %.3fx (target <= 0.4x)\n",
       ratioAt1, ratioAt1Vtk);
+  if (tvAt0 == tvAt0 && tvAt1 == tvAt1)
+    std::printf("rendering time at (1%%,1%%) against the (0%%,0%%) level (Table 5.4's full-accuracy row, the model's "
+                "full resolution): tvProjectedTetrahedraMapper %.3fx, vtkProjectedTetrahedraMapper %.3fx\n",
+      tvAt1 / tvAt0, vtAt1 / vtAt0);
   if (!jsonFile.empty())
   {
     std::ofstream o(jsonFile);
