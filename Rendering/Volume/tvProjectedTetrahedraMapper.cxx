@@ -341,6 +341,7 @@ bool tvProjectedTetrahedraMapper::RenderFrame(
     this->LastRenderTime = renderTimer.seconds();
     const tetviz::ProjectedTetrahedraStats& st = in.renderer.lastStats();
     this->LastNumberOfFragments = st.fragments;
+    this->LastNumberOfTerminatedFragments = st.terminatedFragments;
     this->LastProjectionReused = st.projectionReused ? 1 : 0;
     this->LastNumberOfOrderViolations = st.orderViolations;
     this->LastNumberOfOrderRepairTiles = st.kBufferTiles;

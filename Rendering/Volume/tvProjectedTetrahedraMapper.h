@@ -267,11 +267,13 @@ public:
 
   ///@{
   /// Figures of the last frame: seconds for sorting and for rendering,
-  /// fragments (pixel x tetrahedron segments) composited, order violations
+  /// fragments (pixel x tetrahedron segments) composited, those skipped by
+  /// early ray termination (TerminationTransmittance), order violations
   /// and the pixels they touched, tetrahedra drawn and clipped by the near plane.
   vtkGetMacro(LastSortTime, double);
   vtkGetMacro(LastRenderTime, double);
   vtkGetMacro(LastNumberOfFragments, vtkIdType);
+  vtkGetMacro(LastNumberOfTerminatedFragments, vtkIdType);
   vtkGetMacro(LastNumberOfOrderViolations, vtkIdType);
   vtkGetMacro(LastNumberOfPixelsWithViolations, vtkIdType);
   vtkGetMacro(LastNumberOfTetrahedraDrawn, vtkIdType);
@@ -307,6 +309,7 @@ protected:
   vtkTypeBool ReuseProjection = 1;
   vtkTypeBool OptimisticOrderRepair = 1;
   vtkIdType LastNumberOfOrderRepairTiles = 0;
+  vtkIdType LastNumberOfTerminatedFragments = 0;
   vtkTypeBool LastProjectionReused = 0;
   double TerminationTransmittance = 1e-6;
   vtkTypeBool IntermixIntersectingGeometry = 1;

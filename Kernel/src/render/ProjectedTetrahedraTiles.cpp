@@ -61,6 +61,7 @@ void drawTet(const TileJob& J, TileState& st, TileCounters& cnt, int X0, int Y0,
       // No k-buffer: composite at once (flushOne; Tall = T here).
       Id fragments = 0, terminated = 0, violations = 0, violationPixels = 0;
       bool outOfOrder = false;
+      const bool checkOrder = optimistic; // a local: not reloaded after each store to the pixels
       for (int q = 0; q < m; ++q)
       {
         if (b.ok[q] == 0.0)
@@ -71,7 +72,7 @@ void drawTet(const TileJob& J, TileState& st, TileCounters& cnt, int X0, int Y0,
         ++fragments;
         PixelState& P = px[b.p[q]];
         const double t0 = b.tin[q], last = P.last;
-        if (optimistic)
+        if (checkOrder)
         {
           // (submit()'s check, ProjectedTetrahedraInternal.h)
           outOfOrder |= !(t0 > P.newest);
