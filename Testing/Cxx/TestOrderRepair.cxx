@@ -32,26 +32,11 @@
 
 namespace
 {
-/// A 12^3 grid split into 6 tets per cube, its points graded (x -> x^3,
-/// y -> y^2: cells from tiny to large), scalar sin/cos.
+/// The analytic dataset on a 12^3 grid (6 tets per cube), its points graded
+/// (x -> x^3, y -> y^2: cells from tiny to large).
 vtkSmartPointer<vtkUnstructuredGrid> gradedMesh()
 {
-  vtkNew<vtkImageData> img;
-  const int n = 12;
-  img->SetDimensions(n, n, n);
-  img->SetSpacing(1.0 / (n - 1), 1.0 / (n - 1), 1.0 / (n - 1));
-  vtkNew<vtkDoubleArray> f;
-  f->SetName("f");
-  f->SetNumberOfValues(n * n * n);
-  for (int k = 0; k < n; ++k)
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i)
-      {
-        const double x = double(i) / (n - 1), y = double(j) / (n - 1), z = double(k) / (n - 1);
-        f->SetValue(i + n * (j + n * k), std::sin(3 * x) * std::cos(2 * y) + z * z);
-      }
-  img->GetPointData()->SetScalars(f);
-  vtkSmartPointer<vtkUnstructuredGrid> g = tvtest::tetrahedralize(img, 6);
+  vtkSmartPointer<vtkUnstructuredGrid> g = tvtest::analyticGrid(12);
   vtkPoints* p = g->GetPoints();
   for (vtkIdType v = 0; v < p->GetNumberOfPoints(); ++v)
   {

@@ -190,31 +190,11 @@ Diff renderBoth(const std::string& name, const Scene& s, int size, tvProjectedTe
   return d;
 }
 
-/// The embedded analytic dataset: a 24^3 box, f = sin(3x) cos(2y) + z^2,
-/// tetrahedralized (6 per hexahedron).
-vtkSmartPointer<vtkUnstructuredGrid> analyticGrid(int n = 24)
-{
-  vtkNew<vtkImageData> img;
-  img->SetDimensions(n, n, n);
-  img->SetSpacing(1.0 / (n - 1), 1.0 / (n - 1), 1.0 / (n - 1));
-  vtkNew<vtkDoubleArray> f;
-  f->SetName("f");
-  f->SetNumberOfTuples(static_cast<vtkIdType>(n) * n * n);
-  for (int k = 0; k < n; ++k)
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i)
-      {
-        const double x = double(i) / (n - 1), y = double(j) / (n - 1), z = double(k) / (n - 1);
-        f->SetValue(i + n * (j + n * k), std::sin(3 * x) * std::cos(2 * y) + z * z);
-      }
-  img->GetPointData()->SetScalars(f);
-  return tvtest::tetrahedralize(img, 6);
-}
 
 Scene analyticScene()
 {
   Scene s;
-  s.grid = analyticGrid();
+  s.grid = tvtest::analyticGrid();
   double range[2];
   s.grid->GetPointData()->GetScalars()->GetRange(range);
   s.property = makeProperty(range, 0.15, { { 0.0, 0.0 }, { 0.2, 0.6 }, { 0.35, 0.05 }, { 0.6, 0.9 }, { 0.75, 0.1 }, { 1.0, 1.0 } });

@@ -9,9 +9,14 @@
 #include "tvTetrahedralize.h"
 
 #include <vtkDataSet.h>
+#include <vtkDoubleArray.h>
+#include <vtkImageData.h>
 #include <vtkNew.h>
+#include <vtkPointData.h>
 #include <vtkSmartPointer.h>
 #include <vtkUnstructuredGrid.h>
+
+#include <cmath>
 
 namespace tvtest
 {
@@ -47,5 +52,25 @@ inline vtkSmartPointer<vtkUnstructuredGrid> tetMesh(const std::string& file, int
 {
   auto ds = readDataset(file, function);
   return ds ? tetrahedralize(ds, perHex) : nullptr;
+}
+/// The embedded analytic dataset: a 24^3 box, f = sin(3x) cos(2y) + z^2,
+/// tetrahedralized (6 per hexahedron).
+inline vtkSmartPointer<vtkUnstructuredGrid> analyticGrid(int n = 24)
+{
+  vtkNew<vtkImageData> img;
+  img->SetDimensions(n, n, n);
+  img->SetSpacing(1.0 / (n - 1), 1.0 / (n - 1), 1.0 / (n - 1));
+  vtkNew<vtkDoubleArray> f;
+  f->SetName("f");
+  f->SetNumberOfTuples(static_cast<vtkIdType>(n) * n * n);
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i)
+      {
+        const double x = double(i) / (n - 1), y = double(j) / (n - 1), z = double(k) / (n - 1);
+        f->SetValue(i + n * (j + n * k), std::sin(3 * x) * std::cos(2 * y) + z * z);
+      }
+  img->GetPointData()->SetScalars(f);
+  return tetrahedralize(img, 6);
 }
 } // namespace tvtest

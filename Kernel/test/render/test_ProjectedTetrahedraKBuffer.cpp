@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstring>
 #include <random>
+#include <string>
 
 using namespace tetviz;
 
@@ -74,6 +75,41 @@ TetMesh box()
   const int n[3] = { 6, 5, 5 };
   return tvtest::boxMesh(lo, hi, n, field);
 }
+
+/// The orders the tests draw with: exact MPVO, the centroid order, and the
+/// MPVO order with windows of `window` tets shuffled every `step` tets.
+struct Orders
+{
+  std::vector<Id> list[3];
+};
+
+Orders testOrders(const TetMesh& m, const VolumeRenderSettings& s, unsigned seed, std::size_t window, std::size_t step)
+{
+  Orders o;
+  o.list[0] = tvtest::mpvoOrder(m.view(), s.camera);
+  o.list[1] = centroidDepthOrder(m.view(), s.camera);
+  o.list[2] = o.list[0];
+  std::mt19937 rng(seed);
+  std::vector<Id>& sh = o.list[2];
+  for (std::size_t k = 0; k + window <= sh.size(); k += step)
+  {
+    std::shuffle(sh.begin() + static_cast<std::ptrdiff_t>(k), sh.begin() + static_cast<std::ptrdiff_t>(k + window), rng);
+  }
+  return o;
+}
+
+/// Two frames that must be the same: bytes, mask and counts.
+void expectSameFrames(const Frame& a, const Frame& b, const std::string& what)
+{
+  EXPECT_TRUE(sameBytes(a.img, b.img)) << what;
+  EXPECT_EQ(a.violations, b.violations) << what;
+  EXPECT_EQ(a.stats.fragments, b.stats.fragments) << what;
+  EXPECT_EQ(a.stats.pieces, b.stats.pieces) << what;
+  EXPECT_EQ(a.stats.orderRepairs, b.stats.orderRepairs) << what;
+  EXPECT_EQ(a.stats.orderViolations, b.stats.orderViolations) << what;
+  EXPECT_EQ(a.stats.pixelsWithViolations, b.stats.pixelsWithViolations) << what;
+  EXPECT_EQ(a.stats.terminatedFragments, b.stats.terminatedFragments) << what;
+}
 } // namespace
 
 // The short path and the general insertion: the same composites in the same
@@ -86,31 +122,17 @@ TEST(ProjectedTetrahedraKBuffer, FastPathChangesNoByte)
   for (bool parallel : { false, true })
   {
     const VolumeRenderSettings s = settings(parallel);
-    const std::vector<Id> mpvo = tvtest::mpvoOrder(m.view(), s.camera);
-    const std::vector<Id> centroid = centroidDepthOrder(m.view(), s.camera);
-    std::vector<Id> shuffled = mpvo;
-    std::mt19937 rng(7);
-    for (std::size_t k = 0; k + 6 <= shuffled.size(); k += 6)
-    {
-      std::shuffle(shuffled.begin() + static_cast<std::ptrdiff_t>(k),
-        shuffled.begin() + static_cast<std::ptrdiff_t>(k + 6), rng);
-    }
-    const std::vector<Id>* orders[3] = { &mpvo, &centroid, &shuffled };
+    const Orders orders = testOrders(m, s, 7, 6, 6);
     Id repairsSeen = 0, violationsSeen = 0;
     for (int o = 0; o < 3; ++o)
     {
       for (int repair : { 1, 2, 4, 7 })
       {
-        const Frame a = render(m, s, *orders[o], repair, true);
-        const Frame b = render(m, s, *orders[o], repair, false);
+        const Frame a = render(m, s, orders.list[o], repair, true);
+        const Frame b = render(m, s, orders.list[o], repair, false);
         ASSERT_GT(a.stats.fragments, 5000);
-        EXPECT_TRUE(sameBytes(a.img, b.img)) << "parallel " << parallel << " order " << o << " repair " << repair;
-        EXPECT_EQ(a.violations, b.violations);
-        EXPECT_EQ(a.stats.fragments, b.stats.fragments);
-        EXPECT_EQ(a.stats.orderRepairs, b.stats.orderRepairs);
-        EXPECT_EQ(a.stats.orderViolations, b.stats.orderViolations);
-        EXPECT_EQ(a.stats.pixelsWithViolations, b.stats.pixelsWithViolations);
-        EXPECT_EQ(a.stats.terminatedFragments, b.stats.terminatedFragments);
+        expectSameFrames(a, b,
+          "parallel " + std::to_string(parallel) + " order " + std::to_string(o) + " repair " + std::to_string(repair));
         if (o > 0)
         {
           repairsSeen += a.stats.orderRepairs;
@@ -158,33 +180,18 @@ TEST(ProjectedTetrahedraKBuffer, OptimisticTilesChangeNoByte)
   for (bool parallel : { false, true })
   {
     const VolumeRenderSettings s = settings(parallel);
-    const std::vector<Id> mpvo = tvtest::mpvoOrder(m.view(), s.camera);
-    const std::vector<Id> centroid = centroidDepthOrder(m.view(), s.camera);
-    std::vector<Id> shuffled = mpvo;
-    std::mt19937 rng(11);
-    for (std::size_t k = 0; k + 4 <= shuffled.size(); k += 40)
-    {
-      std::shuffle(shuffled.begin() + static_cast<std::ptrdiff_t>(k),
-        shuffled.begin() + static_cast<std::ptrdiff_t>(k + 4), rng);
-    }
-    const std::vector<Id>* orders[3] = { &mpvo, &centroid, &shuffled };
+    const Orders orders = testOrders(m, s, 11, 4, 40);
     const int tile = 8, tiles = ((97 + tile - 1) / tile) * ((83 + tile - 1) / tile);
     for (int o = 0; o < 3; ++o)
     {
       Id redrawn = 0;
       for (int repair : { 1, 2, 4, 7 })
       {
-        const Frame a = render(m, s, *orders[o], repair, true, true, tile);
-        const Frame b = render(m, s, *orders[o], repair, true, false, tile);
+        const Frame a = render(m, s, orders.list[o], repair, true, true, tile);
+        const Frame b = render(m, s, orders.list[o], repair, true, false, tile);
         ASSERT_GT(a.stats.fragments, 5000);
-        EXPECT_TRUE(sameBytes(a.img, b.img)) << "parallel " << parallel << " order " << o << " repair " << repair;
-        EXPECT_EQ(a.violations, b.violations);
-        EXPECT_EQ(a.stats.fragments, b.stats.fragments);
-        EXPECT_EQ(a.stats.pieces, b.stats.pieces);
-        EXPECT_EQ(a.stats.orderRepairs, b.stats.orderRepairs);
-        EXPECT_EQ(a.stats.orderViolations, b.stats.orderViolations);
-        EXPECT_EQ(a.stats.pixelsWithViolations, b.stats.pixelsWithViolations);
-        EXPECT_EQ(a.stats.terminatedFragments, b.stats.terminatedFragments);
+        expectSameFrames(a, b,
+          "parallel " + std::to_string(parallel) + " order " + std::to_string(o) + " repair " + std::to_string(repair));
         EXPECT_EQ(b.stats.kBufferTiles, 0);
         EXPECT_LT(a.stats.kBufferTiles, tiles);
         if (o == 0)
