@@ -430,6 +430,16 @@ struct TileState
   st.px[p].last = std::max(last, e.t1);
 }
 
+/// The optimistic pass's order check (TileState::optimistic): records a
+/// segment entering the pixel at t0 and says whether it does not enter
+/// strictly behind the pixel's last one (PixelState::newest).
+[[gnu::always_inline]] inline bool enteredOutOfOrder(PixelState& px, double t0)
+{
+  const bool out = !(t0 > px.newest);
+  px.newest = t0;
+  return out;
+}
+
 /// The pixel's k-buffer is a ring of K entries sorted by entry depth from
 /// its head; segments normally arrive in depth order and are appended.
 /// `newest[p]` is the entry depth of the ring's last entry (the largest; -inf
@@ -447,8 +457,7 @@ void submitSlow(TileState& st, int p, const Pending& e, int K, TileCounters& c);
   {
     if (st.optimistic)
     {
-      st.outOfOrder |= !(e.t0 > st.px[p].newest);
-      st.px[p].newest = e.t0;
+      st.outOfOrder |= enteredOutOfOrder(st.px[p], e.t0);
     }
     flushOne(st, p, e, c);
     return;

@@ -27,7 +27,6 @@ void drawTet(const TileJob& J, TileState& st, TileCounters& cnt, int X0, int Y0,
   const PixelRays& rays = J.rays;
   const double zNear = rays.nearDepth();
   const int K = st.K;
-  const bool optimistic = st.optimistic;
   PixelBatch& b = st.batch;
   // The tile's arrays as plain pointers (the batch's stores cannot move
   // them: loaded once, not per pixel).
@@ -61,7 +60,7 @@ void drawTet(const TileJob& J, TileState& st, TileCounters& cnt, int X0, int Y0,
       // No k-buffer: composite at once (flushOne; Tall = T here).
       Id fragments = 0, terminated = 0, violations = 0, violationPixels = 0;
       bool outOfOrder = false;
-      const bool checkOrder = optimistic; // a local: not reloaded after each store to the pixels
+      const bool checkOrder = st.optimistic; // a local: not reloaded after each store to the pixels
       for (int q = 0; q < m; ++q)
       {
         if (b.ok[q] == 0.0)
@@ -74,9 +73,7 @@ void drawTet(const TileJob& J, TileState& st, TileCounters& cnt, int X0, int Y0,
         const double t0 = b.tin[q], last = P.last;
         if (checkOrder)
         {
-          // (submit()'s check, ProjectedTetrahedraInternal.h)
-          outOfOrder |= !(t0 > P.newest);
-          P.newest = t0;
+          outOfOrder |= enteredOutOfOrder(P, t0);
         }
         if (t0 < last - 1e-9 * std::fabs(last))
         {
@@ -378,31 +375,19 @@ void renderTile(const TileJob& J, int tile, TileState& st, TileCounters& cnt)
   // for bit; at the first segment that does not, the tile is drawn again with
   // the k-buffer from scratch (its counters too). Not with a DTF: surfaces
   // and split pieces meet at equal depths.
-  if (K > 0 && J.optimisticKBuffer && !J.dtf)
+  const bool optimistic = K > 0 && J.optimisticKBuffer && !J.dtf;
+  const TileCounters before = cnt;
+  st.K = optimistic ? 0 : K;
+  st.optimistic = optimistic;
+  drawList<Parallel>(J, tile, st, cnt, X0, Y0, X1, Y1, tw);
+  st.optimistic = false;
+  if (st.outOfOrder) // (only the optimistic pass sets it)
   {
-    const TileCounters before = cnt;
-    st.K = 0;
-    st.optimistic = true;
-    drawList<Parallel>(J, tile, st, cnt, X0, Y0, X1, Y1, tw);
-    st.optimistic = false;
+    cnt = before;
+    ++cnt.kBufferTiles;
+    st.reset(tw * th, K);
+    st.outOfOrder = false;
     st.K = K;
-    if (!st.outOfOrder)
-    {
-      st.K = 0; // composited already: nothing pending
-    }
-    else
-    {
-      cnt = before;
-      ++cnt.kBufferTiles;
-      st.reset(tw * th, K);
-      st.outOfOrder = false;
-      drawList<Parallel>(J, tile, st, cnt, X0, Y0, X1, Y1, tw);
-    }
-  }
-  else
-  {
-    st.K = K;
-    st.optimistic = false;
     drawList<Parallel>(J, tile, st, cnt, X0, Y0, X1, Y1, tw);
   }
   // Flush the k-buffers and write the tile.
