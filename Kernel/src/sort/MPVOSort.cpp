@@ -40,10 +40,12 @@ void MPVOSort::setMesh(const MeshView& mesh, const FaceAdjacency* adjacency, con
     for (int c = 0; c < 3; ++c)
       this->Points[3 * i + c] = p[c];
   }
-  this->FaceCells.clear();
+  this->NumberOfFaces = 0;
   this->FacePlane.clear();
   this->FacePoints.clear();
   this->CellFace.assign(static_cast<size_t>(4 * nt), -1);
+  this->CellNbr.assign(static_cast<size_t>(4 * nt), -1);
+  this->CellFirst.assign(static_cast<size_t>(nt), 0);
   this->BoundaryCells.clear();
   this->Centroids.clear();
   for (Id t = 0; t < nt; ++t)
@@ -65,12 +67,12 @@ void MPVOSort::setMesh(const MeshView& mesh, const FaceAdjacency* adjacency, con
       Vec3 n = cross(sub(b, a), sub(c, a));
       if (dot(n, sub(p, a)) > 0)
         n = scale(n, -1.0); // point from t into u
-      const Id id = static_cast<Id>(this->FaceCells.size() / 2);
-      this->FaceCells.push_back(t);
-      this->FaceCells.push_back(u);
+      const Id id = this->NumberOfFaces++;
       this->FacePlane.insert(this->FacePlane.end(), { n[0], n[1], n[2], dot(n, a) });
       this->FacePoints.insert(this->FacePoints.end(), { v[kTetFace[f][0]], v[kTetFace[f][1]], v[kTetFace[f][2]], v[f] });
       this->CellFace[4 * t + f] = id;
+      this->CellNbr[4 * t + f] = u;
+      this->CellFirst[t] = static_cast<unsigned char>(this->CellFirst[t] | (1u << f));
       // The neighbour's face index.
       const Id* w = mesh.tets[u];
       for (int g = 0; g < 4; ++g)
@@ -86,6 +88,7 @@ void MPVOSort::setMesh(const MeshView& mesh, const FaceAdjacency* adjacency, con
         if (same)
         {
           this->CellFace[4 * u + g] = id;
+          this->CellNbr[4 * u + g] = t;
           break;
         }
       }
@@ -102,7 +105,7 @@ void MPVOSort::setMesh(const MeshView& mesh, const FaceAdjacency* adjacency, con
 void MPVOSort::sort(const View& view, SortDirection direction, Id* order, Stats* stats)
 {
   const Id nt = this->NumberOfCells;
-  const Id nf = static_cast<Id>(this->FaceCells.size() / 2);
+  const Id nf = this->NumberOfFaces;
   this->Side.resize(static_cast<size_t>(nf));
   const Vec3 d = normalized(view.direction);
   auto pt = [&](Id i) { return Vec3{ this->Points[3 * i], this->Points[3 * i + 1], this->Points[3 * i + 2] }; };
@@ -142,6 +145,27 @@ void MPVOSort::sort(const View& view, SortDirection direction, Id* order, Stats*
     },
     std::plus<Id>());
 
+  // Per cell, the faces whose neighbour is behind it: the eye on the cell's
+  // side of the face (first cell and side > 0, or second cell and side < 0).
+  this->Behind.resize(static_cast<size_t>(nt));
+  tbb::parallel_for(tbb::blocked_range<Id>(0, nt, 8192), [&](const tbb::blocked_range<Id>& r) {
+    for (Id c = r.begin(); c != r.end(); ++c)
+    {
+      unsigned mask = 0;
+      const unsigned first = this->CellFirst[c];
+      for (int f = 0; f < 4; ++f)
+      {
+        const Id face = this->CellFace[4 * c + f];
+        if (face < 0)
+          continue;
+        const signed char side = this->Side[face];
+        if (side != 0 && ((first >> f) & 1u) == (side > 0 ? 1u : 0u))
+          mask |= 1u << f;
+      }
+      this->Behind[c] = static_cast<unsigned char>(mask);
+    }
+  });
+
   // Roots: boundary cells, farthest centroid first.
   const Id nb = static_cast<Id>(this->BoundaryCells.size());
   this->RootOrder.resize(static_cast<size_t>(nb));
@@ -179,23 +203,15 @@ void MPVOSort::sort(const View& view, SortDirection direction, Id* order, Stats*
     {
       auto& top = this->Stack.back();
       const Id c = top.first;
+      const unsigned mask = this->Behind[c];
       bool descended = false;
       while (top.second < 4)
       {
         const int f = top.second++;
-        const Id face = this->CellFace[4 * c + f];
-        if (face < 0)
-          continue;
-        const Id first = this->FaceCells[2 * face], second = this->FaceCells[2 * face + 1];
-        const signed char side = this->Side[face];
         // The neighbour is behind c when the eye is on c's side.
-        Id behind = -1;
-        if (c == first && side > 0)
-          behind = second;
-        else if (c == second && side < 0)
-          behind = first;
-        if (behind < 0)
+        if (!((mask >> f) & 1u))
           continue;
+        const Id behind = this->CellNbr[4 * c + f];
         const unsigned char col = this->Color[behind];
         if (col == 1)
         {

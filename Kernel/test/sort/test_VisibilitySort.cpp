@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numeric>
 #include <random>
 
@@ -552,4 +553,125 @@ TEST(Lifting, StructuredHeightsLiftAffineGrids)
     opt.startHeights.pop_back();
     EXPECT_THROW(computeLifting(v, opt), Error);
   }
+}
+
+namespace
+{
+/// MPVO as Williams (1992) defines it, written out from the mesh in the
+/// plainest way (no precomputed face planes, sides or neighbour masks):
+/// the cell across face f of c is behind c when the eye is on c's side of
+/// the face; depth-first visits, behind cells first, faces in the order
+/// 0..3, post-order back to front; roots the cells with a boundary face by
+/// decreasing centroid distance (ties by id), then every cell by id; a back
+/// edge is ignored. `backEdges` counts those.
+std::vector<Id> textbookMPVO(const TetMesh& m, const FaceAdjacency& adj, const View& view, Id& backEdges)
+{
+  const MeshView v = m.view();
+  const Id nt = v.numberOfTets();
+  auto behindOf = [&](Id c, int f) -> Id {
+    const Id u = adj.neighbor(c, f);
+    if (u < 0)
+      return -1;
+    const Id* t = v.tets[c];
+    const Vec3 a = v.point(t[kTetFace[f][0]]), b = v.point(t[kTetFace[f][1]]), d = v.point(t[kTetFace[f][2]]);
+    const Vec3 n = cross(sub(b, a), sub(d, a));
+    const double cellSide = dot(n, sub(v.point(t[f]), a));
+    const double eyeSide = view.parallel ? -dot(n, view.direction) : dot(n, sub(view.eye, a));
+    return (cellSide > 0) == (eyeSide > 0) ? u : -1;
+  };
+  std::vector<std::pair<double, Id>> roots;
+  for (Id c = 0; c < nt; ++c)
+  {
+    bool boundary = false;
+    for (int f = 0; f < 4; ++f)
+      boundary = boundary || adj.neighbor(c, f) < 0;
+    if (!boundary)
+      continue;
+    Vec3 ctr{ 0, 0, 0 };
+    for (int k = 0; k < 4; ++k)
+      ctr = add(ctr, scale(v.point(v.tets[c][k]), 0.25));
+    const double key = view.parallel ? dot(ctr, scale(view.direction, 1.0 / norm(view.direction))) : dot(sub(ctr, view.eye), sub(ctr, view.eye));
+    roots.push_back({ -key, c });
+  }
+  std::sort(roots.begin(), roots.end());
+  std::vector<int> colour(static_cast<size_t>(nt), 0);
+  std::vector<Id> order;
+  backEdges = 0;
+  std::function<void(Id)> visit = [&](Id c) {
+    colour[c] = 1;
+    for (int f = 0; f < 4; ++f)
+    {
+      const Id u = behindOf(c, f);
+      if (u < 0)
+        continue;
+      if (colour[u] == 1)
+        ++backEdges;
+      else if (colour[u] == 0)
+        visit(u);
+    }
+    colour[c] = 2;
+    order.push_back(c);
+  };
+  for (const auto& r : roots)
+    if (!colour[r.second])
+      visit(r.second);
+  for (Id c = 0; c < nt; ++c)
+    if (!colour[c])
+      visit(c);
+  return order;
+}
+} // namespace
+
+TEST(VisibilitySort, MPVOIsTheTextbookDepthFirstOrder)
+{
+  // A non-convex mesh (an L-shaped Kuhn grid, tets shuffled so that ids do
+  // not follow the geometry) and the cyclic prisms (back edges): the order,
+  // both directions, and the cycles counted, against textbookMPVO().
+  TetMesh full = kuhnGrid(7);
+  std::vector<Id> keep;
+  const MeshView fv = full.view();
+  for (Id t = 0; t < full.numberOfTets(); ++t)
+  {
+    Vec3 c{ 0, 0, 0 };
+    for (int k = 0; k < 4; ++k)
+      c = add(c, scale(fv.point(fv.tets[t][k]), 0.25));
+    if (!(c[0] > 3.5 && c[1] > 3.5))
+      keep.push_back(t);
+  }
+  std::mt19937 rng(17);
+  std::shuffle(keep.begin(), keep.end(), rng);
+  TetMesh lshape;
+  lshape.points = full.points;
+  for (Id t : keep)
+    lshape.addTet(fv.tets[t][0], fv.tets[t][1], fv.tets[t][2], fv.tets[t][3]);
+  Id cyclesSeen = 0;
+  const TetMesh prisms = cyclicPrisms(0.4, 0.3);
+  for (const TetMesh* m : std::vector<const TetMesh*>{ &lshape, &prisms })
+  {
+    const MeshView v = m->view();
+    const FaceAdjacency adj = buildFaceAdjacency(v.tets, v.numberOfPoints());
+    MPVOSort mpvo;
+    mpvo.setMesh(v, &adj);
+    std::vector<View> views = randomViews(*m, 40, 23);
+    for (int i = -2; i <= 2; ++i) // eyes near the prisms' axis: cyclic views
+      for (int j = -2; j <= 2; ++j)
+        views.push_back(View::perspective({ 0.05 * i + 0.013, 0.05 * j + 0.007, 2.1 + 0.3 * i }));
+    int k = 0;
+    for (const View& view : views)
+    {
+      Id backEdges = 0;
+      const std::vector<Id> expected = textbookMPVO(*m, adj, view, backEdges);
+      std::vector<Id> order;
+      MPVOSort::Stats st;
+      mpvo.sort(view, SortDirection::BackToFront, order, &st);
+      ASSERT_EQ(order, expected) << "view " << k;
+      EXPECT_EQ(st.cyclesBroken, backEdges) << "view " << k;
+      cyclesSeen += backEdges;
+      mpvo.sort(view, SortDirection::FrontToBack, order);
+      std::reverse(order.begin(), order.end());
+      EXPECT_EQ(order, expected) << "view " << k;
+      ++k;
+    }
+  }
+  EXPECT_GT(cyclesSeen, 0); // the prisms' cycle was met from some view
 }

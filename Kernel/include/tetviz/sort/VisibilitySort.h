@@ -124,17 +124,24 @@ public:
 
 private:
   Id NumberOfCells = 0;
-  // Internal faces: cells (first, second), plane n.x = off with n pointing
-  // from first into second (double), and the face's points for exact ties.
-  std::vector<Id> FaceCells;       // 2 per face
+  // Internal faces (numbered in the order of their first cell, the one of
+  // smaller id): plane n.x = off with n pointing from the first cell into
+  // the second (double), and the face's points for exact ties.
+  Id NumberOfFaces = 0;
   std::vector<double> FacePlane;   // 4 per face
   std::vector<Id> FacePoints;      // 3 per face
   std::vector<double> Points;      // copy of the coordinates (3 per point)
   std::vector<Id> CellFace;        // 4 per cell: internal face id or -1
+  std::vector<Id> CellNbr;         // 4 per cell: the cell across face f, or -1
+  std::vector<unsigned char> CellFirst; // per cell: bit f set when it is face f's first cell
   std::vector<Id> BoundaryCells;   // cells with a boundary face
   std::vector<double> Centroids;   // 3 per boundary cell
   // Workspace.
   std::vector<signed char> Side;   // per face: +1 eye on the first cell's side, -1 second, 0 on the plane
+  // Per cell: bit f set when the cell across face f is behind it (from
+  // Side), so that the depth-first visit reads one cell's line and its
+  // neighbours' colours, not every face's cells and side.
+  std::vector<unsigned char> Behind;
   std::vector<unsigned char> Color;
   std::vector<std::pair<Id, int>> Stack;
   std::vector<std::pair<double, Id>> RootOrder;
