@@ -69,6 +69,7 @@ struct __attribute__((visibility("hidden"))) FrameScratch
   std::vector<std::uint8_t> info;
   std::vector<std::int64_t> offsets;
   std::vector<std::int32_t> lists;
+  std::vector<std::int64_t> binCursor; // binning: per chunk of the order and tile
   bool projectionValid = false;
   ProjectionKey key;
   std::vector<Id> order;
@@ -506,67 +507,107 @@ void ProjectedTetrahedraRenderer::render(
       }
     }
 
-    // 3. Binning into tiles, front to back (the order is back to front).
-    offsets.assign(static_cast<std::size_t>(numTiles) + 1, 0);
-    for (Id k = 0; k < n; ++k)
+    // 3. Binning into tiles, front to back (the order is back to front), in
+    // chunks of the order in parallel: each chunk counts its tets per tile;
+    // a chunk's part of a tile's list follows those of the chunks after it
+    // (the fill goes from the back of the order to its front), and each
+    // chunk fills its parts from its last tet to its first. The same lists,
+    // entry for entry, as one pass from k = n - 1 down to 0.
+    struct ChunkCounts
     {
-      const std::uint8_t f = info[k];
-      if (f & 32)
-      {
-        ++this->Stats.tetsDegenerate;
-        continue;
-      }
-      if (f & 64)
-      {
-        ++this->Stats.tetsTransparent;
-        continue;
-      }
-      if (f & 8)
-      {
-        ++this->Stats.tetsNearClipped;
-      }
-      if (f & 16)
-      {
-        ++this->Stats.tetsCulled;
-        continue;
-      }
-      if (!(f & 8))
-      {
-        ++this->Stats.classCounts[f & 7];
-      }
-      ++this->Stats.tetsDrawn;
-      const Box& b = boxes[k];
+      Id degenerate = 0, transparent = 0, nearClipped = 0, culled = 0, drawn = 0;
+      std::array<Id, 5> classes{};
+    };
+    const Id minChunk = 16384;
+    const Id maxCells = Id(1) << 20; // chunks x tiles counters at most
+    const Id nChunks = n == 0 ? 0
+                              : std::max<Id>(1, std::min<Id>({ 64, (n + minChunk - 1) / minChunk,
+                                                  std::max<Id>(1, maxCells / numTiles) }));
+    const Id chunk = nChunks ? (n + nChunks - 1) / nChunks : 0;
+    std::vector<std::int64_t>& cursor = scratch.binCursor; // per chunk and tile
+    cursor.assign(static_cast<std::size_t>(nChunks * numTiles), 0);
+    std::vector<ChunkCounts> chunkCounts(static_cast<std::size_t>(nChunks));
+    auto forEachTile = [&](const Box& b, auto&& f) {
       for (int ty = b.y0 / ts; ty <= b.y1 / ts; ++ty)
       {
         for (int tx = b.x0 / ts; tx <= b.x1 / ts; ++tx)
         {
-          ++offsets[static_cast<std::size_t>(ty) * tilesX + tx + 1];
+          f(static_cast<std::size_t>(ty) * tilesX + tx);
         }
       }
-    }
-    for (int k = 0; k < numTiles; ++k)
+    };
+    tbb::parallel_for(Id(0), nChunks, [&](Id c) {
+      ChunkCounts& cc = chunkCounts[static_cast<std::size_t>(c)];
+      std::int64_t* count = cursor.data() + static_cast<std::size_t>(c * numTiles);
+      for (Id k = c * chunk, e = std::min(n, (c + 1) * chunk); k < e; ++k)
+      {
+        const std::uint8_t f = info[k];
+        if (f & 32)
+        {
+          ++cc.degenerate;
+          continue;
+        }
+        if (f & 64)
+        {
+          ++cc.transparent;
+          continue;
+        }
+        if (f & 8)
+        {
+          ++cc.nearClipped;
+        }
+        if (f & 16)
+        {
+          ++cc.culled;
+          continue;
+        }
+        if (!(f & 8))
+        {
+          ++cc.classes[f & 7];
+        }
+        ++cc.drawn;
+        forEachTile(boxes[k], [&](std::size_t tile) { ++count[tile]; });
+      }
+    });
+    for (const ChunkCounts& cc : chunkCounts)
     {
-      offsets[k + 1] += offsets[k];
+      this->Stats.tetsDegenerate += cc.degenerate;
+      this->Stats.tetsTransparent += cc.transparent;
+      this->Stats.tetsNearClipped += cc.nearClipped;
+      this->Stats.tetsCulled += cc.culled;
+      this->Stats.tetsDrawn += cc.drawn;
+      for (int k = 0; k < 5; ++k)
+      {
+        this->Stats.classCounts[k] += cc.classes[k];
+      }
+    }
+    // Per tile: its list's start, and each chunk's start in it (the last
+    // chunk first); the counters become the chunks' fill cursors.
+    offsets.assign(static_cast<std::size_t>(numTiles) + 1, 0);
+    for (int tile = 0; tile < numTiles; ++tile)
+    {
+      std::int64_t at = offsets[tile];
+      for (Id c = nChunks - 1; c >= 0; --c)
+      {
+        std::int64_t& q = cursor[static_cast<std::size_t>(c * numTiles + tile)];
+        const std::int64_t m = q;
+        q = at;
+        at += m;
+      }
+      offsets[tile + 1] = at;
     }
     lists.resize(static_cast<std::size_t>(offsets[numTiles]));
-    {
-      std::vector<std::int64_t> fill(offsets.begin(), offsets.end() - 1);
-      for (Id k = n - 1; k >= 0; --k)
+    tbb::parallel_for(Id(0), nChunks, [&](Id c) {
+      std::int64_t* fill = cursor.data() + static_cast<std::size_t>(c * numTiles);
+      for (Id k = std::min(n, (c + 1) * chunk) - 1; k >= c * chunk; --k)
       {
         if (info[k] & (16 | 32 | 64))
         {
           continue;
         }
-        const Box& b = boxes[k];
-        for (int ty = b.y0 / ts; ty <= b.y1 / ts; ++ty)
-        {
-          for (int tx = b.x0 / ts; tx <= b.x1 / ts; ++tx)
-          {
-            lists[fill[static_cast<std::size_t>(ty) * tilesX + tx]++] = static_cast<std::int32_t>(k);
-          }
-        }
+        forEachTile(boxes[k], [&](std::size_t tile) { lists[fill[tile]++] = static_cast<std::int32_t>(k); });
       }
-    }
+    });
     if (!dtf)
     {
       // What the next frame may reuse.
