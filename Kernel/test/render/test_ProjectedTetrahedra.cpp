@@ -549,6 +549,43 @@ TEST(ProjectedTetrahedra, SameBytesWithOneAndTwoThreads)
   EXPECT_EQ(sa.orderViolations, sb.orderViolations);
 }
 
+TEST(ProjectedTetrahedra, BinningInChunksKeepsEveryTileFrontToBack)
+{
+  // 82,944 tets: the binning splits the order into several chunks (at least
+  // 16,384 tets each) counted and filled in parallel. With the exact order
+  // and no k-buffer every pixel's segments must arrive front to back (no
+  // violation: a tile list out of order would show), every covered pixel
+  // must get its segments (the reference's count), and the image must be
+  // the reference's; small tiles, so that tets span several.
+  const double lo[3] = { 0, 0, 0 }, hi[3] = { 1, 1, 1 };
+  const int n[3] = { 24, 24, 24 };
+  const TetMesh m = tvtest::boxMesh(lo, hi, n, field);
+  ASSERT_GT(m.numberOfTets(), 4 * 16384);
+  VolumeRenderSettings s = richSettings();
+  const VolumeImage ref = renderRef(m, s);
+  const std::vector<Id> exact = tvtest::mpvoOrder(m.view(), s.camera);
+  for (int tile : { 32, 8 })
+  {
+    ProjectedTetrahedraRenderer pt;
+    pt.setMesh(m.view());
+    pt.options().orderRepair = 0;
+    pt.options().tileSize = tile;
+    const VolumeImage img = pt.render(s, exact.data(), static_cast<Id>(exact.size()));
+    const ProjectedTetrahedraStats& st = pt.lastStats();
+    EXPECT_EQ(st.orderViolations, 0) << "tiles of " << tile;
+    EXPECT_EQ(st.tetsDrawn + st.tetsCulled + st.tetsTransparent + st.tetsDegenerate, m.numberOfTets());
+    std::size_t same = 0;
+    for (std::size_t k = 0; k < img.segments.size(); ++k)
+      same += img.segments[k] == ref.segments[k];
+    EXPECT_GT(same, img.segments.size() * 95 / 100) << "tiles of " << tile;
+    expectClose(img, ref, 1.0 / 255, 1.0 / 255);
+    // The same check sees a list out of order: the order reversed.
+    std::vector<Id> reversed(exact.rbegin(), exact.rend());
+    pt.render(s, reversed.data(), static_cast<Id>(reversed.size()));
+    EXPECT_GT(pt.lastStats().orderViolations, pt.lastStats().fragments / 2);
+  }
+}
+
 TEST(ProjectedTetrahedra, ModelMatrixEqualsTransformedPoints)
 {
   const double lo[3] = { 0, 0, 0 }, hi[3] = { 1, 1, 1 };
