@@ -45,7 +45,6 @@ void MPVOSort::setMesh(const MeshView& mesh, const FaceAdjacency* adjacency, con
   this->FacePoints.clear();
   this->CellFace.assign(static_cast<size_t>(4 * nt), -1);
   this->CellNbr.assign(static_cast<size_t>(4 * nt), -1);
-  this->CellFirst.assign(static_cast<size_t>(nt), 0);
   this->BoundaryCells.clear();
   this->Centroids.clear();
   for (Id t = 0; t < nt; ++t)
@@ -72,7 +71,6 @@ void MPVOSort::setMesh(const MeshView& mesh, const FaceAdjacency* adjacency, con
       this->FacePoints.insert(this->FacePoints.end(), { v[kTetFace[f][0]], v[kTetFace[f][1]], v[kTetFace[f][2]], v[f] });
       this->CellFace[4 * t + f] = id;
       this->CellNbr[4 * t + f] = u;
-      this->CellFirst[t] = static_cast<unsigned char>(this->CellFirst[t] | (1u << f));
       // The neighbour's face index.
       const Id* w = mesh.tets[u];
       for (int g = 0; g < 4; ++g)
@@ -146,20 +144,21 @@ void MPVOSort::sort(const View& view, SortDirection direction, Id* order, Stats*
     std::plus<Id>());
 
   // Per cell, the faces whose neighbour is behind it: the eye on the cell's
-  // side of the face (first cell and side > 0, or second cell and side < 0).
+  // side of the face (first cell and side > 0, or second cell and side < 0;
+  // a face's first cell is the one of smaller id, setMesh).
   this->Behind.resize(static_cast<size_t>(nt));
   tbb::parallel_for(tbb::blocked_range<Id>(0, nt, 8192), [&](const tbb::blocked_range<Id>& r) {
     for (Id c = r.begin(); c != r.end(); ++c)
     {
       unsigned mask = 0;
-      const unsigned first = this->CellFirst[c];
       for (int f = 0; f < 4; ++f)
       {
         const Id face = this->CellFace[4 * c + f];
         if (face < 0)
           continue;
         const signed char side = this->Side[face];
-        if (side != 0 && ((first >> f) & 1u) == (side > 0 ? 1u : 0u))
+        const bool first = this->CellNbr[4 * c + f] > c;
+        if (side != 0 && first == (side > 0))
           mask |= 1u << f;
       }
       this->Behind[c] = static_cast<unsigned char>(mask);

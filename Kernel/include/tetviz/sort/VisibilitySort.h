@@ -133,7 +133,6 @@ private:
   std::vector<double> Points;      // copy of the coordinates (3 per point)
   std::vector<Id> CellFace;        // 4 per cell: internal face id or -1
   std::vector<Id> CellNbr;         // 4 per cell: the cell across face f, or -1
-  std::vector<unsigned char> CellFirst; // per cell: bit f set when it is face f's first cell
   std::vector<Id> BoundaryCells;   // cells with a boundary face
   std::vector<double> Centroids;   // 3 per boundary cell
   // Workspace.
