@@ -114,7 +114,9 @@ void tvProjectedTetrahedraMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "TetrahedralizeNonTetCells: " << this->TetrahedralizeNonTetCells << "\n";
   os << indent << "AutoClippingRange: " << this->AutoClippingRange << "\n";
   os << indent << "LastSortTime: " << this->LastSortTime << "\n";
-  os << indent << "LastRenderTime: " << this->LastRenderTime << "\n";
+  os << indent << "LastRenderTime: " << this->LastRenderTime << " (set-up " << this->LastSetupTime << ", projection "
+     << this->LastProjectionTime << ", binning " << this->LastBinningTime << ", tiles " << this->LastTileTime
+     << ")\n";
   os << indent << "LastNumberOfFragments: " << this->LastNumberOfFragments << "\n";
   os << indent << "LastNumberOfOrderViolations: " << this->LastNumberOfOrderViolations << "\n";
   os << indent << "LastSortMethod: " << this->GetLastSortMethodName() << "\n";
@@ -340,6 +342,10 @@ bool tvProjectedTetrahedraMapper::RenderFrame(
     in.renderer.render(s, in.order.data(), static_cast<tetviz::Id>(in.order.size()), in.image, monitor);
     this->LastRenderTime = renderTimer.seconds();
     const tetviz::ProjectedTetrahedraStats& st = in.renderer.lastStats();
+    this->LastSetupTime = st.setupSeconds;
+    this->LastProjectionTime = st.projectionSeconds;
+    this->LastBinningTime = st.binningSeconds;
+    this->LastTileTime = st.tileSeconds;
     this->LastNumberOfFragments = st.fragments;
     this->LastNumberOfTerminatedFragments = st.terminatedFragments;
     this->LastProjectionReused = st.projectionReused ? 1 : 0;

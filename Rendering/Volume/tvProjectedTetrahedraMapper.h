@@ -272,6 +272,14 @@ public:
   /// and the pixels they touched, tetrahedra drawn and clipped by the near plane.
   vtkGetMacro(LastSortTime, double);
   vtkGetMacro(LastRenderTime, double);
+  /// LastRenderTime by the renderer's steps (they add up to it but for the
+  /// call's own overhead): set-up (transfer function, eye points), the
+  /// projection pass and the binning into tiles (both 0 when the last
+  /// frame's were reused, ReuseProjection), and the tiles.
+  vtkGetMacro(LastSetupTime, double);
+  vtkGetMacro(LastProjectionTime, double);
+  vtkGetMacro(LastBinningTime, double);
+  vtkGetMacro(LastTileTime, double);
   vtkGetMacro(LastNumberOfFragments, vtkIdType);
   vtkGetMacro(LastNumberOfTerminatedFragments, vtkIdType);
   vtkGetMacro(LastNumberOfOrderViolations, vtkIdType);
@@ -318,6 +326,10 @@ protected:
 
   double LastSortTime = 0.0;
   double LastRenderTime = 0.0;
+  double LastSetupTime = 0.0;
+  double LastProjectionTime = 0.0;
+  double LastBinningTime = 0.0;
+  double LastTileTime = 0.0;
   vtkIdType LastNumberOfFragments = 0;
   vtkIdType LastNumberOfOrderViolations = 0;
   vtkIdType LastNumberOfPixelsWithViolations = 0;

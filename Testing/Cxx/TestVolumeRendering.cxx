@@ -344,9 +344,19 @@ TEST(VolumeRendering, RedrawOfTheSameViewReusesTheProjection)
   EXPECT_EQ(m->GetLastProjectionReused(), 0);
   ASSERT_EQ(m->RenderToImage(s.camera, vol, 200, 160, b), 1);
   EXPECT_EQ(m->GetLastProjectionReused(), 1);
+  // The kernel's steps of the reused frame: no projection, no binning; the
+  // four within the kernel's time (LastRenderTime also holds the call).
+  EXPECT_EQ(m->GetLastProjectionTime(), 0.0);
+  EXPECT_EQ(m->GetLastBinningTime(), 0.0);
+  EXPECT_GT(m->GetLastTileTime(), 0.0);
+  EXPECT_LE(m->GetLastSetupTime() + m->GetLastTileTime(), m->GetLastRenderTime());
   m->ReuseProjectionOff();
   ASSERT_EQ(m->RenderToImage(s.camera, vol, 200, 160, c), 1);
   EXPECT_EQ(m->GetLastProjectionReused(), 0);
+  EXPECT_GT(m->GetLastProjectionTime(), 0.0);
+  EXPECT_GT(m->GetLastBinningTime(), 0.0);
+  EXPECT_LE(m->GetLastSetupTime() + m->GetLastProjectionTime() + m->GetLastBinningTime() + m->GetLastTileTime(),
+    m->GetLastRenderTime());
   const std::vector<float> fa = bytesOf(a), fb = bytesOf(b), fc = bytesOf(c);
   ASSERT_FALSE(fa.empty());
   EXPECT_EQ(fa.size(), fb.size());

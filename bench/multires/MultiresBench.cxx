@@ -191,6 +191,7 @@ struct TetVizFrame
 {
   long long fragments = 0; // pixel fragments of the last frame (the per-pixel work)
   double sortSeconds = 0;  // of the last frame
+  double tileSeconds = 0;  // of the last frame: the renderer's tiles (per-fragment work)
 };
 
 double renderTetViz(vtkUnstructuredGrid* g, vtkVolumeProperty* p, vtkCamera* cam, int size, int repeat,
@@ -224,6 +225,7 @@ double renderTetViz(vtkUnstructuredGrid* g, vtkVolumeProperty* p, vtkCamera* cam
   {
     figures->fragments = m->GetLastNumberOfFragments();
     figures->sortSeconds = m->GetLastSortTime();
+    figures->tileSeconds = m->GetLastTileTime();
   }
   return median(t);
 }
@@ -639,16 +641,21 @@ int main(int argc, char** argv)
   vtkNew<tvMultiresExtract> exStream;
   exStream->SetInputConnection(whole->GetOutputPort());
 
-  std::printf("\n%-12s %9s %9s %10s %11s %8s %8s %11s %11s %8s %12s %11s %11s\n", "row", "vertices", "tets",
-    "triangles", "TetViz s", "ratio", "sort s", "fragments", "VTK PT s", "ratio", "extract s", "M tets/s", "error %");
-  std::printf("%-12s %9lld %9lld %10lld %11.3f %8s %8.3f %11lld %11.3f %8s %12s %11s %11s\n", "full",
+  // ns/frag: the last frame's tiles (scan conversion, segments, pieces,
+  // composite) per fragment, wall time on all threads.
+  auto nsPerFragment = [](const TetVizFrame& f) { return f.fragments > 0 ? 1e9 * f.tileSeconds / f.fragments : 0.0; };
+  std::printf("\n%-12s %9s %9s %10s %11s %8s %8s %11s %8s %8s %11s %8s %12s %11s %11s\n", "row", "vertices", "tets",
+    "triangles", "TetViz s", "ratio", "sort s", "fragments", "tiles s", "ns/frag", "VTK PT s", "ratio", "extract s",
+    "M tets/s", "error %");
+  std::printf("%-12s %9lld %9lld %10lld %11.3f %8s %8.3f %11lld %8.3f %8.2f %11.3f %8s %12s %11s %11s\n", "full",
     (long long)full->GetNumberOfPoints(), (long long)full->GetNumberOfCells(), (long long)fullTri, fullTv, "1",
-    fullFig.sortSeconds, fullFig.fragments, fullVtk, "1", "-", "-", "0");
+    fullFig.sortSeconds, fullFig.fragments, fullFig.tileSeconds, nsPerFragment(fullFig), fullVtk, "1", "-", "-", "0");
   json jr = json::array();
   jr.push_back({ { "row", "full" }, { "vertices", full->GetNumberOfPoints() }, { "tets", full->GetNumberOfCells() },
     { "triangles", fullTri }, { "tetviz_seconds", fullTv }, { "tetviz_first_frame_seconds", fullFirst },
     { "tetviz_sort_seconds", fullFig.sortSeconds }, { "tetviz_fragments", fullFig.fragments },
-    { "vtk_pt_seconds", fullVtk } });
+    { "tetviz_tile_seconds", fullFig.tileSeconds }, { "vtk_pt_seconds", fullVtk } });
+  long long fragmentsAt1 = -1;
   double ratioAt1 = NAN, ratioAt1Vtk = NAN;
   double tvAt0 = NAN, vtAt0 = NAN, tvAt1 = NAN, vtAt1 = NAN; // (0%,0%): the thesis's full-accuracy row
   for (double mu : rows)
@@ -687,15 +694,18 @@ int main(int argc, char** argv)
       tvAt1 = tv;
       vtAt1 = noVtk ? NAN : vt;
       ratioAt1 = tv / fullTv;
+      fragmentsAt1 = fig.fragments;
       ratioAt1Vtk = noVtk ? NAN : vt / fullVtk;
     }
-    std::printf("%-12s %9lld %9lld %10lld %11.3f %8.3f %8.3f %11lld %11.3f %8.3f %12.5f %11.2f %11.3f\n", label,
-      (long long)level->GetNumberOfPoints(), (long long)level->GetNumberOfCells(), (long long)tri, tv, tv / fullTv,
-      fig.sortSeconds, fig.fragments, vt, noVtk ? 0.0 : vt / fullVtk, e.seconds, rate / 1e6, 100 * acc.maxError);
+    std::printf("%-12s %9lld %9lld %10lld %11.3f %8.3f %8.3f %11lld %8.3f %8.2f %11.3f %8.3f %12.5f %11.2f %11.3f\n",
+      label, (long long)level->GetNumberOfPoints(), (long long)level->GetNumberOfCells(), (long long)tri, tv,
+      tv / fullTv, fig.sortSeconds, fig.fragments, fig.tileSeconds, nsPerFragment(fig), vt,
+      noVtk ? 0.0 : vt / fullVtk, e.seconds, rate / 1e6, 100 * acc.maxError);
     jr.push_back({ { "row", label }, { "accuracy", mu }, { "vertices", level->GetNumberOfPoints() },
       { "tets", level->GetNumberOfCells() }, { "triangles", tri }, { "tetviz_seconds", tv },
       { "tetviz_first_frame_seconds", first }, { "tetviz_ratio", tv / fullTv },
-      { "tetviz_sort_seconds", fig.sortSeconds }, { "tetviz_fragments", fig.fragments }, { "vtk_pt_seconds", vt },
+      { "tetviz_sort_seconds", fig.sortSeconds }, { "tetviz_fragments", fig.fragments },
+      { "tetviz_tile_seconds", fig.tileSeconds }, { "vtk_pt_seconds", vt },
       { "vtk_pt_ratio", noVtk ? 0.0 : vt / fullVtk }, { "extract_seconds", e.seconds }, { "tets_per_second", rate },
       { "measured_error", acc.maxError }, { "measured_warping", acc.maxWarping } });
   }
@@ -781,6 +791,10 @@ int main(int argc, char** argv)
     std::printf("rendering time at (1%%,1%%): tvProjectedTetrahedraMapper %.3fx the full mesh's, "
                 "vtkProjectedTetrahedraMapper %.3fx (target <= 0.4x)\n",
       ratioAt1, ratioAt1Vtk);
+  if (!std::isnan(ratioAt1) && fragmentsAt1 > 0 && fullFig.fragments > 0)
+    std::printf("fragments at (1%%,1%%): %.3fx the full mesh's (TetViz's frame is mostly its tiles, whose cost is "
+                "per fragment: see the ns/frag column)\n",
+      static_cast<double>(fragmentsAt1) / fullFig.fragments);
   if (tvAt0 == tvAt0 && tvAt1 == tvAt1)
     std::printf("rendering time at (1%%,1%%) against the (0%%,0%%) level (Table 5.4's full-accuracy row, the model's "
                 "full resolution): tvProjectedTetrahedraMapper %.3fx, vtkProjectedTetrahedraMapper %.3fx\n",

@@ -685,6 +685,9 @@ int main(int argc, char** argv)
           jv["fragments"] = tm->GetLastNumberOfFragments();
           jv["last_sort_seconds"] = tm->GetLastSortTime();
           jv["last_kernel_seconds"] = tm->GetLastRenderTime();
+          jv["last_kernel_steps_seconds"] = { { "setup", tm->GetLastSetupTime() },
+            { "projection", tm->GetLastProjectionTime() }, { "binning", tm->GetLastBinningTime() },
+            { "tiles", tm->GetLastTileTime() } };
           jv["projection_reused_in_timed_frames"] = tm->GetLastProjectionReused() != 0;
         }
         if (v.resample)
@@ -732,8 +735,14 @@ int main(int argc, char** argv)
           std::printf(", %.3f CPU s/frame (min %.3f)", jv["cpu_seconds_median"].get<double>(),
             jv.value("cpu_seconds_min", -1.0));
         if (jv.contains("last_sort_seconds"))
-          std::printf("; last frame: sort %.3f s, kernel %.3f s", jv["last_sort_seconds"].get<double>(),
-            jv["last_kernel_seconds"].get<double>());
+        {
+          const auto& k = jv["last_kernel_steps_seconds"];
+          std::printf("; last frame: sort %.3f s, kernel %.3f s = set-up %.3f + projection %.3f + binning %.3f + "
+                      "tiles %.3f",
+            jv["last_sort_seconds"].get<double>(), jv["last_kernel_seconds"].get<double>(),
+            k["setup"].get<double>(), k["projection"].get<double>(), k["binning"].get<double>(),
+            k["tiles"].get<double>());
+        }
         std::printf(")\n");
       }
       std::fflush(stdout);

@@ -269,6 +269,8 @@ void ProjectedTetrahedraRenderer::render(
   const int handed = -mirror;
 
   // 2. Footprints (bounding pixel ranges) of every tet in the order.
+  const double tProjection = timer.seconds();
+  double tBinning = tProjection; // (the reused frame has neither step)
   monitor.checkAbort();
   monitor.report(0.05, "projected tetrahedra: project");
   const double farDepth = rays.farDepth();
@@ -507,6 +509,7 @@ void ProjectedTetrahedraRenderer::render(
       }
     }
 
+    tBinning = timer.seconds();
     // 3. Binning into tiles, front to back (the order is back to front), in
     // chunks of the order in parallel: each chunk counts its tets per tile;
     // a chunk's part of a tile's list follows those of the chunks after it
@@ -626,6 +629,7 @@ void ProjectedTetrahedraRenderer::render(
   }
 
   // 4. Tiles in parallel.
+  const double tTiles = this->Stats.projectionReused ? tProjection : timer.seconds();
   TileJob job{ rays, this->Mesh, this->Orientation, eye, tf, order, lists, offsets, s.opaqueDepth,
     this->Violations, img, handed, std::min(std::max(this->Options.orderRepair, 0), 64),
     this->Options.terminationTransmittance, invUnit, farDepth, ts, tilesX };
@@ -740,6 +744,10 @@ void ProjectedTetrahedraRenderer::render(
   });
   monitor.report(1.0, "projected tetrahedra: composite");
   this->Stats.seconds = timer.seconds();
+  this->Stats.setupSeconds = tProjection;
+  this->Stats.projectionSeconds = tBinning - tProjection;
+  this->Stats.binningSeconds = tTiles - tBinning;
+  this->Stats.tileSeconds = this->Stats.seconds - tTiles;
 }
 
 std::vector<Id> centroidDepthOrder(const MeshView& mesh, const Camera& camera)

@@ -209,3 +209,47 @@ TEST(ProjectedTetrahedraReuse, AnyChangeProjectsAgain)
     EXPECT_FALSE(pt.lastStats().projectionReused);
   }
 }
+
+// The frame's time by step (ProjectedTetrahedraStats::setupSeconds ...
+// tileSeconds): the four add up to the frame's seconds, each is a measured
+// interval (>= 0), and a frame that reuses the projection pass and the
+// binning reports exactly 0 for both (they did not run) while a frame that
+// projects does not.
+TEST(ProjectedTetrahedraReuse, StepTimesAddUpAndReusedStepsAreZero)
+{
+  const double lo[3] = { 0, 0, 0 }, hi[3] = { 1, 1, 1 };
+  const int n[3] = { 6, 5, 5 };
+  const TetMesh m = tvtest::boxMesh(lo, hi, n, field);
+  const VolumeRenderSettings s = settings();
+  const std::vector<Id> order = tvtest::mpvoOrder(m.view(), s.camera);
+  ProjectedTetrahedraRenderer pt;
+  pt.setMesh(m.view());
+  VolumeImage img;
+  for (int frame = 0; frame < 3; ++frame)
+  {
+    pt.options().reuseProjection = frame != 2;
+    pt.render(s, order.data(), static_cast<Id>(order.size()), img);
+    const ProjectedTetrahedraStats& st = pt.lastStats();
+    ASSERT_GT(st.fragments, 1000);
+    EXPECT_EQ(st.projectionReused, frame == 1) << "frame " << frame;
+    const double parts[4] = { st.setupSeconds, st.projectionSeconds, st.binningSeconds, st.tileSeconds };
+    double sum = 0.0;
+    for (double p : parts)
+    {
+      EXPECT_GE(p, 0.0) << "frame " << frame;
+      sum += p;
+    }
+    EXPECT_NEAR(sum, st.seconds, 1e-12 + 1e-12 * st.seconds) << "frame " << frame;
+    EXPECT_GT(st.tileSeconds, 0.0) << "frame " << frame;
+    if (st.projectionReused)
+    {
+      EXPECT_EQ(st.projectionSeconds, 0.0);
+      EXPECT_EQ(st.binningSeconds, 0.0);
+    }
+    else
+    {
+      EXPECT_GT(st.projectionSeconds, 0.0) << "frame " << frame;
+      EXPECT_GT(st.binningSeconds, 0.0) << "frame " << frame;
+    }
+  }
+}

@@ -199,6 +199,11 @@ struct ProjectedTetrahedraStats
   Id c1Split = 0;            // of these, within the budget (split at their worst breakpoint in VertexColors mode)
   double c1MaxError = 0.0;   // largest Q(sigma) of the frame
   double seconds = 0.0;
+  // Where the frame's time went (wall seconds; they add up to `seconds`):
+  double setupSeconds = 0.0;      // transfer function, eye points, scalars (step 1)
+  double projectionSeconds = 0.0; // projection pass: classes, footprints, records (step 2; 0 when reused)
+  double binningSeconds = 0.0;    // tile lists (step 3; 0 when reused)
+  double tileSeconds = 0.0;       // the tiles: scan conversion, segments, pieces, composite (step 4)
 };
 
 namespace projected
