@@ -133,7 +133,8 @@ endif()
 # historical model next to the full mesh, rendered by the same mappers.
 if(TARGET TetViz::FiltersMultires AND TARGET TetViz::RenderingVolume AND TARGET TetViz::FiltersSort
    AND TARGET TetViz::FiltersContour)
-  add_executable(tetviz_bench_multires multires/MultiresBench.cxx multires/ExtractRate.cxx)
+  add_executable(tetviz_bench_multires multires/MultiresBench.cxx multires/ExtractRate.cxx
+    multires/LevelRendering.cxx)
   target_link_libraries(tetviz_bench_multires PRIVATE TetViz::FiltersMultires TetViz::RenderingVolume
     TetViz::FiltersSort TetViz::FiltersContour TetViz::FiltersMesh TetViz::IO TetViz::Kernel
     VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingVolume VTK::RenderingVolumeOpenGL2 VTK::IOXML

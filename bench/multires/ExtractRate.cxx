@@ -1,5 +1,6 @@
 // The extraction rate of tvMultiresExtract (ExtractRate.h).
 #include "ExtractRate.h"
+#include "LevelRendering.h"
 
 #include "tvMultiresExtract.h"
 
@@ -7,7 +8,6 @@
 #include <vtkUnstructuredGrid.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <ctime>
 
@@ -20,12 +20,6 @@ double clockSeconds(clockid_t id)
   timespec t;
   ::clock_gettime(id, &t);
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-
-double median(std::vector<double> v)
-{
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0 : (v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]));
 }
 } // namespace
 

@@ -40,14 +40,13 @@
 // extracts to the same level as the .vtu model; a prefix loads as a valid
 // coarser model (fewer tets at 0 % than the whole).
 #include "ExtractRate.h"
+#include "LevelRendering.h"
 #include "tvDatasetReader.h"
 #include "tvIntervalTreeContour.h"
 #include "tvMultiresBuild.h"
 #include "tvMultiresExtract.h"
 #include "tvMultiresModelReader.h"
 #include "tvMultiresModelWriter.h"
-#include "tvPowerDiagramSort.h"
-#include "tvProjectedTetrahedraMapper.h"
 #include "tvTetrahedralize.h"
 
 #include "tetviz/Core.h"
@@ -56,22 +55,14 @@
 
 #include <vtkCamera.h>
 #include <vtkCellData.h>
-#include <vtkCellCenterDepthSort.h>
-#include <vtkColorTransferFunction.h>
 #include <vtkDataArray.h>
-#include <vtkImageData.h>
 #include <vtkNew.h>
-#include <vtkPiecewiseFunction.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
-#include <vtkProjectedTetrahedraMapper.h>
-#include <vtkRenderWindow.h>
-#include <vtkRenderer.h>
 #include <vtkSmartPointer.h>
 #include <vtkStructuredGrid.h>
 #include <vtkUnstructuredGrid.h>
 #include <vtkVersion.h>
-#include <vtkVolume.h>
 #include <vtkVolumeProperty.h>
 #include <vtkXMLUnstructuredGridWriter.h>
 
@@ -80,7 +71,6 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -93,17 +83,9 @@ namespace
 {
 using json = nlohmann::ordered_json;
 using tetviz::Id;
-
-double now()
-{
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
-double median(std::vector<double> v)
-{
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0 : (v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]));
-}
+using multiresbench::median;
+using multiresbench::now;
+using multiresbench::TetVizFrame;
 
 bool exists(const std::string& f)
 {
@@ -147,117 +129,6 @@ long long writeVtu(vtkUnstructuredGrid* g, const std::string& file, bool compact
   }
   w->Write();
   return fileSize(file);
-}
-
-/// The bench's transfer function: colour ramp and opacity peaks over the range.
-vtkSmartPointer<vtkVolumeProperty> makeProperty(const double r[2], double diag)
-{
-  vtkNew<vtkColorTransferFunction> c;
-  vtkNew<vtkPiecewiseFunction> o;
-  const double w = r[1] - r[0];
-  const double nodes[][5] = { { 0.0, 0.05, 0.2, 0.9, 0.0 }, { 0.2, 0.2, 0.9, 0.6, 0.3 }, { 0.3, 0.3, 0.9, 0.5, 0.05 },
-    { 0.55, 1.0, 0.95, 0.8, 0.6 }, { 1.0, 0.9, 0.15, 0.05, 0.9 } };
-  for (const auto& n : nodes)
-  {
-    c->AddRGBPoint(r[0] + n[0] * w, n[1], n[2], n[3]);
-    o->AddPoint(r[0] + n[0] * w, n[4]);
-  }
-  auto p = vtkSmartPointer<vtkVolumeProperty>::New();
-  p->SetColor(c);
-  p->SetScalarOpacity(o);
-  p->SetScalarOpacityUnitDistance(diag / 40);
-  p->SetInterpolationTypeToLinear();
-  return p;
-}
-
-void frameCamera(vtkCamera* cam, const double b[6])
-{
-  const double c[3] = { 0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]) };
-  const double r =
-    0.5 * std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) + (b[5] - b[4]) * (b[5] - b[4]));
-  cam->SetFocalPoint(c);
-  cam->SetPosition(c[0], c[1], c[2] + r / std::sin(0.5 * cam->GetViewAngle() * M_PI / 180.0));
-  cam->SetViewUp(0, 1, 0);
-  cam->Azimuth(30);
-  cam->Elevation(20);
-  cam->OrthogonalizeViewUp();
-  cam->Zoom(1.2);
-}
-
-/// Seconds of one tvProjectedTetrahedraMapper frame (MPVO, no background
-/// lifting): the first (its sort structure built) and the median of `repeat`
-/// more. `first` may be null.
-struct TetVizFrame
-{
-  long long fragments = 0; // pixel fragments of the last frame (the per-pixel work)
-  double sortSeconds = 0;  // of the last frame
-  double tileSeconds = 0;  // of the last frame: the renderer's tiles (per-fragment work)
-};
-
-double renderTetViz(vtkUnstructuredGrid* g, vtkVolumeProperty* p, vtkCamera* cam, int size, int repeat,
-  double* first, TetVizFrame* figures = nullptr)
-{
-  vtkNew<tvProjectedTetrahedraMapper> m;
-  vtkNew<tvPowerDiagramSort> sort;
-  sort->SetMethod(tvPowerDiagramSort::MPVO);
-  sort->BackgroundLiftingOff();
-  m->SetVisibilitySort(sort);
-  // every timed frame projects (as with a moving camera, and as VTK's mapper
-  // does), not the last frame's projection of the same view reused
-  m->ReuseProjectionOff();
-  m->SetInputData(g);
-  vtkNew<vtkVolume> vol;
-  vol->SetMapper(m);
-  vol->SetProperty(p);
-  vtkNew<vtkImageData> img;
-  double t0 = now();
-  m->RenderToImage(cam, vol, size, size, img);
-  if (first)
-    *first = now() - t0;
-  std::vector<double> t;
-  for (int k = 0; k < repeat; ++k)
-  {
-    t0 = now();
-    m->RenderToImage(cam, vol, size, size, img);
-    t.push_back(now() - t0);
-  }
-  if (figures)
-  {
-    figures->fragments = m->GetLastNumberOfFragments();
-    figures->sortSeconds = m->GetLastSortTime();
-    figures->tileSeconds = m->GetLastTileTime();
-  }
-  return median(t);
-}
-
-/// Median seconds of vtkProjectedTetrahedraMapper frames in an offscreen window.
-double renderVtk(vtkUnstructuredGrid* g, vtkVolumeProperty* p, vtkCamera* cam, int size, int repeat)
-{
-  vtkNew<vtkRenderWindow> win;
-  win->SetSize(size, size);
-  win->SetMultiSamples(0);
-  win->OffScreenRenderingOn();
-  vtkNew<vtkRenderer> ren;
-  win->AddRenderer(ren);
-  vtkNew<vtkProjectedTetrahedraMapper> m;
-  vtkNew<vtkCellCenterDepthSort> sort;
-  m->SetVisibilitySort(sort);
-  m->SetInputData(g);
-  vtkNew<vtkVolume> vol;
-  vol->SetMapper(m);
-  vol->SetProperty(p);
-  ren->AddVolume(vol);
-  ren->GetActiveCamera()->DeepCopy(cam);
-  ren->ResetCameraClippingRange();
-  win->Render(); // builds the mapper's structures
-  std::vector<double> t;
-  for (int k = 0; k < repeat; ++k)
-  {
-    const double t0 = now();
-    win->Render();
-    t.push_back(now() - t0);
-  }
-  return median(t);
 }
 
 vtkIdType triangles(vtkUnstructuredGrid* g, double iso)
@@ -482,9 +353,9 @@ int main(int argc, char** argv)
   full->GetBounds(b);
   const double diag =
     std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) + (b[5] - b[4]) * (b[5] - b[4]));
-  auto property = makeProperty(range, diag);
+  auto property = multiresbench::makeProperty(range, diag);
   vtkNew<vtkCamera> camera;
-  frameCamera(camera, b);
+  multiresbench::frameCamera(camera, b);
 
   // The data, for the accuracy measured at every datum.
   const Id n = ds->GetNumberOfPoints();
@@ -629,8 +500,8 @@ int main(int argc, char** argv)
   // The full-resolution rows: the peers of every ratio.
   double fullFirst = 0;
   TetVizFrame fullFig;
-  const double fullTv = renderTetViz(full, property, camera, size, repeat, &fullFirst, &fullFig);
-  const double fullVtk = noVtk ? 0.0 : renderVtk(full, property, camera, size, repeat);
+  const double fullTv = multiresbench::renderTetViz(full, property, camera, size, repeat, &fullFirst, &fullFig);
+  const double fullVtk = noVtk ? 0.0 : multiresbench::renderVtk(full, property, camera, size, repeat);
   const vtkIdType fullTri = triangles(full, iso);
 
   vtkNew<tvMultiresExtract> ex;
@@ -641,15 +512,12 @@ int main(int argc, char** argv)
   vtkNew<tvMultiresExtract> exStream;
   exStream->SetInputConnection(whole->GetOutputPort());
 
-  // ns/frag: the last frame's tiles (scan conversion, segments, pieces,
-  // composite) per fragment, wall time on all threads.
-  auto nsPerFragment = [](const TetVizFrame& f) { return f.fragments > 0 ? 1e9 * f.tileSeconds / f.fragments : 0.0; };
   std::printf("\n%-12s %9s %9s %10s %11s %8s %8s %11s %8s %8s %11s %8s %12s %11s %11s\n", "row", "vertices", "tets",
     "triangles", "TetViz s", "ratio", "sort s", "fragments", "tiles s", "ns/frag", "VTK PT s", "ratio", "extract s",
     "M tets/s", "error %");
   std::printf("%-12s %9lld %9lld %10lld %11.3f %8s %8.3f %11lld %8.3f %8.2f %11.3f %8s %12s %11s %11s\n", "full",
     (long long)full->GetNumberOfPoints(), (long long)full->GetNumberOfCells(), (long long)fullTri, fullTv, "1",
-    fullFig.sortSeconds, fullFig.fragments, fullFig.tileSeconds, nsPerFragment(fullFig), fullVtk, "1", "-", "-", "0");
+    fullFig.sortSeconds, fullFig.fragments, fullFig.tileSeconds, fullFig.nsPerFragment(), fullVtk, "1", "-", "-", "0");
   json jr = json::array();
   jr.push_back({ { "row", "full" }, { "vertices", full->GetNumberOfPoints() }, { "tets", full->GetNumberOfCells() },
     { "triangles", fullTri }, { "tetviz_seconds", fullTv }, { "tetviz_first_frame_seconds", fullFirst },
@@ -680,8 +548,8 @@ int main(int argc, char** argv)
       std::string(label) + ": the level has far more tets than the full mesh");
     double first = 0;
     TetVizFrame fig;
-    const double tv = renderTetViz(level, property, camera, size, repeat, &first, &fig);
-    const double vt = noVtk ? 0.0 : renderVtk(level, property, camera, size, repeat);
+    const double tv = multiresbench::renderTetViz(level, property, camera, size, repeat, &first, &fig);
+    const double vt = noVtk ? 0.0 : multiresbench::renderVtk(level, property, camera, size, repeat);
     const vtkIdType tri = triangles(level, iso);
     const double rate = e.seconds > 0 ? level->GetNumberOfCells() / e.seconds : 0.0;
     if (mu == 0.0)
@@ -699,7 +567,7 @@ int main(int argc, char** argv)
     }
     std::printf("%-12s %9lld %9lld %10lld %11.3f %8.3f %8.3f %11lld %8.3f %8.2f %11.3f %8.3f %12.5f %11.2f %11.3f\n",
       label, (long long)level->GetNumberOfPoints(), (long long)level->GetNumberOfCells(), (long long)tri, tv,
-      tv / fullTv, fig.sortSeconds, fig.fragments, fig.tileSeconds, nsPerFragment(fig), vt,
+      tv / fullTv, fig.sortSeconds, fig.fragments, fig.tileSeconds, fig.nsPerFragment(), vt,
       noVtk ? 0.0 : vt / fullVtk, e.seconds, rate / 1e6, 100 * acc.maxError);
     jr.push_back({ { "row", label }, { "accuracy", mu }, { "vertices", level->GetNumberOfPoints() },
       { "tets", level->GetNumberOfCells() }, { "triangles", tri }, { "tetviz_seconds", tv },
@@ -770,7 +638,7 @@ int main(int argc, char** argv)
       vtkNew<vtkUnstructuredGrid> level;
       level->ShallowCopy(e->GetOutput());
       double first = 0;
-      renderTetViz(level, property, camera, size, 0, &first);
+      multiresbench::renderTetViz(level, property, camera, size, 0, &first);
       return now() - s0;
     };
     vtkIdType tetsCut = 0, tetsWhole = 0;
