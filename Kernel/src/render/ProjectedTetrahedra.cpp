@@ -270,7 +270,7 @@ void ProjectedTetrahedraRenderer::render(
 
   // 2. Footprints (bounding pixel ranges) of every tet in the order.
   const double tProjection = timer.seconds();
-  double tBinning = tProjection; // (the reused frame has neither step)
+  double tBinning = tProjection, tTiles = tProjection; // (a reused frame runs neither step 2 nor 3)
   monitor.checkAbort();
   monitor.report(0.05, "projected tetrahedra: project");
   const double farDepth = rays.farDepth();
@@ -626,10 +626,10 @@ void ProjectedTetrahedraRenderer::render(
       scratch.projectionStats = this->Stats;
       scratch.projectionValid = true;
     }
+    tTiles = timer.seconds();
   }
 
   // 4. Tiles in parallel.
-  const double tTiles = this->Stats.projectionReused ? tProjection : timer.seconds();
   TileJob job{ rays, this->Mesh, this->Orientation, eye, tf, order, lists, offsets, s.opaqueDepth,
     this->Violations, img, handed, std::min(std::max(this->Options.orderRepair, 0), 64),
     this->Options.terminationTransmittance, invUnit, farDepth, ts, tilesX };
