@@ -158,7 +158,8 @@ fi
 mapfile -t reports < <(grep -lE 'ERROR: |runtime error:|^SUMMARY: ' "$LOGS"/* 2>/dev/null || true)
 for f in "$LOGS"/*; do
   [ -e "$f" ] || continue
-  if ! printf '%s\n' "${reports[@]}" | grep -qxF "$f"; then echo "sanitize.sh: note, $f (not a report):"; cat "$f"; fi
+  # a here-string, not a pipe: under pipefail an early grep -q exit can fail printf (SIGPIPE)
+  if ! grep -qxF "$f" <<< "$(printf '%s\n' "${reports[@]}")"; then echo "sanitize.sh: note, $f (not a report):"; cat "$f"; fi
 done
 if [ "${#reports[@]}" -gt 0 ]; then
   echo "sanitize.sh: ${#reports[@]} sanitizer report(s) in $LOGS:" >&2

@@ -62,7 +62,13 @@ fi
 export LD_LIBRARY_PATH="$TBB_LIB${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
 echo "tsan: oneTBB instrumented with TSan from $TBB_LIB"
 cd "$BUILD"
-ldd bin/tetviz_kernel_tests | grep -q "$TBB_LIB/libtbb.so.12" || { echo "tsan: the tests do not load $TBB_LIB/libtbb.so.12" >&2; exit 1; }
+# ldd's output is taken whole before it is searched: under pipefail,
+# "ldd | grep -q" fails whenever grep exits at the first match while ldd is
+# still writing (SIGPIPE; 57 of 500 such checks failed on a loaded machine,
+# and one failed a CI run).
+DEPS="$(ldd bin/tetviz_kernel_tests)"
+grep -qF "$TBB_LIB/libtbb.so.12" <<< "$DEPS" || {
+  echo "tsan: the tests do not load $TBB_LIB/libtbb.so.12; ldd says: $(grep libtbb <<< "$DEPS" || echo 'no libtbb')" >&2; exit 1; }
 export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$ROOT/scripts/sanitizers/tsan.supp"
 # The real-data tables of refinement/decimation (minutes each even without a
 # sanitizer) are left out unless TETVIZ_TSAN_FULL=1.
