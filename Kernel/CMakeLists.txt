@@ -44,9 +44,14 @@ endif()
 # multiply-adds (the AVX2/AVX-512 clones have fma); for the vectorizer, sqrt
 # without errno, and no rounding-mode or trap assumptions (CGAL's
 # -frounding-math is not needed here): none of them changes a value.
+# Clang at -O1 (the sanitizer trees) does not vectorize, and says so for each
+# "omp simd" loop (-Wpass-failed): not a defect there, so not printed.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  set_source_files_properties(src/mesh/GeometryBatch.cpp
-    PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno;-fno-rounding-math;-fno-trapping-math")
+  set(_tv_batch_options "-ffp-contract=off;-fno-math-errno;-fno-rounding-math;-fno-trapping-math")
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    list(APPEND _tv_batch_options "-Wno-pass-failed")
+  endif()
+  set_source_files_properties(src/mesh/GeometryBatch.cpp PROPERTIES COMPILE_OPTIONS "${_tv_batch_options}")
 endif()
 # Solid angles (Geometry.cpp, the vertex gradients' weights): glibc's vector
 # atan2 (libmvec, AVX2 lanes, chosen at run time) where it links, 13x the

@@ -61,6 +61,8 @@ endif()
 # unstructured-grid volume mappers, each image measured against the reference.
 if(TARGET TetViz::RenderingVolume)
   add_executable(tetviz_bench_render render/RenderBench.cxx)
+  # tvTestCamera.h: the camera framing and volume property the rendering tests share
+  target_include_directories(tetviz_bench_render PRIVATE "${CMAKE_SOURCE_DIR}/Testing/Cxx")
   target_link_libraries(tetviz_bench_render PRIVATE TetViz::RenderingVolume TetViz::FiltersMesh TetViz::IO
     VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingVolume VTK::RenderingVolumeOpenGL2 VTK::IOImage
     VTK::IOXML VTK::FiltersCore VTK::FiltersGeneral CLI11::CLI11 nlohmann_json::nlohmann_json)
@@ -89,6 +91,8 @@ endif()
 # Isosurfaces inside the volume and DTFs (issue 6): the thesis's Table 4.1.
 if(TARGET TetViz::RenderingVolume)
   add_executable(tetviz_bench_split split/SplitBench.cxx)
+  # tvTestCamera.h: the camera framing and volume property the rendering tests share
+  target_include_directories(tetviz_bench_split PRIVATE "${CMAKE_SOURCE_DIR}/Testing/Cxx")
   target_link_libraries(tetviz_bench_split PRIVATE TetViz::RenderingVolume TetViz::FiltersMesh TetViz::IO
     VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingVolume VTK::RenderingVolumeOpenGL2 VTK::IOImage
     VTK::IOXML CLI11::CLI11 nlohmann_json::nlohmann_json)
@@ -135,6 +139,8 @@ if(TARGET TetViz::FiltersMultires AND TARGET TetViz::RenderingVolume AND TARGET 
    AND TARGET TetViz::FiltersContour)
   add_executable(tetviz_bench_multires multires/MultiresBench.cxx multires/ExtractRate.cxx
     multires/LevelRendering.cxx)
+  # tvTestCamera.h: the camera framing and volume property the rendering tests share
+  target_include_directories(tetviz_bench_multires PRIVATE "${CMAKE_SOURCE_DIR}/Testing/Cxx")
   target_link_libraries(tetviz_bench_multires PRIVATE TetViz::FiltersMultires TetViz::RenderingVolume
     TetViz::FiltersSort TetViz::FiltersContour TetViz::FiltersMesh TetViz::IO TetViz::Kernel
     VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingVolume VTK::RenderingVolumeOpenGL2 VTK::IOXML

@@ -11,6 +11,9 @@
 #include "tetviz/mesh/MeshView.h"
 #include "tetviz/render/VolumeRendering.h"
 
+#include <algorithm>
+#include <cmath>
+#include <cstring>
 #include <functional>
 #include <queue>
 #include <random>
@@ -148,4 +151,101 @@ inline VolumeRenderSettings boxViewSettings(int width, int height)
   return s;
 }
 
+/// The unit tetrahedron (0,0,0), (1,0,0), (0,1,0), (0,0,1), scalar s = z.
+inline TetMesh unitTet()
+{
+  TetMesh m;
+  m.addPoint(0, 0, 0);
+  m.addPoint(1, 0, 0);
+  m.addPoint(0, 1, 0);
+  m.addPoint(0, 0, 1);
+  m.addTet(0, 1, 2, 3);
+  m.scalars = { 0, 0, 0, 1 }; // s = z
+  return m;
+}
+
+/// Orthographic camera looking down -z at the unit square.
+inline Camera topCamera()
+{
+  Camera c;
+  c.parallelProjection = true;
+  c.position = { 0.5, 0.5, 5.0 };
+  c.focalPoint = { 0.5, 0.5, 0.0 };
+  c.viewUp = { 0, 1, 0 };
+  c.parallelScale = 0.6;
+  c.nearClip = 0.1;
+  c.farClip = 10.0;
+  return c;
+}
+
+/// The smooth test field of the renderer tests.
+inline double field(double x, double y, double z) { return std::sin(2.5 * x) * std::cos(1.7 * y) + 0.8 * z * z; }
+
+/// Bit-identical images: the same float RGBA bytes and segment counts.
+inline bool sameBytes(const VolumeImage& a, const VolumeImage& b)
+{
+  return a.rgba.size() == b.rgba.size() &&
+    std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)) == 0 && a.segments == b.segments;
+}
+
+/// The analytic slab of the renderer tests: [0,1]^2 x [0,0.2] as 5 x 5 x 2
+/// cubes of constant scalar, seen in perspective, colour (0.2, 0.6, 1) and
+/// extinction 1.5 (written for tau = a / u): along a ray through the top and
+/// bottom faces, T = exp(-1.5 L) and the colour is (0.2, 0.6, 1) (1 - T).
+inline TetMesh slabMesh()
+{
+  const double lo[3] = { 0, 0, 0 }, hi[3] = { 1, 1, 0.2 };
+  const int n[3] = { 5, 5, 2 };
+  return boxMesh(lo, hi, n, [](double, double, double) { return 0.5; });
+}
+
+inline VolumeRenderSettings slabSettings()
+{
+  VolumeRenderSettings s;
+  s.camera.position = { 0.3, -0.4, 1.7 };
+  s.camera.focalPoint = { 0.5, 0.5, 0.1 };
+  s.camera.viewUp = { 0, 0, 1 };
+  s.camera.viewAngle = 40;
+  s.camera.nearClip = 0.05;
+  s.camera.farClip = 10;
+  s.width = 64;
+  s.height = 48;
+  s.transferFunction.setOpacityModel(OpacityModel::Attenuation);
+  s.transferFunction.addColor(0.0, 0.2, 0.6, 1.0);
+  s.transferFunction.addOpacity(0.0, 1.5);
+  return s;
+}
+
+/// The largest difference, over the four channels of every pixel whose ray
+/// crosses the slab's top and bottom faces (1e-6 inside their edges), from
+/// the closed form; `checked` = the number of those pixels.
+inline double slabMaxError(const VolumeImage& img, const VolumeRenderSettings& s, int& checked)
+{
+  const PixelRays rays(s.camera, s.width, s.height);
+  const double rgb[3] = { 0.2, 0.6, 1.0 };
+  double err = 0.0;
+  checked = 0;
+  for (int j = 0; j < s.height; ++j)
+    for (int i = 0; i < s.width; ++i)
+    {
+      Vec3 o, d;
+      pixelRay(rays, i, j, o, d);
+      const double tTop = (0.2 - o[2]) / d[2], tBot = (0.0 - o[2]) / d[2];
+      const Vec3 a = add(o, scale(d, tTop)), b = add(o, scale(d, tBot));
+      const double m0 = 1e-6;
+      if (!(a[0] > m0 && a[0] < 1 - m0 && a[1] > m0 && a[1] < 1 - m0 && b[0] > m0 && b[0] < 1 - m0 && b[1] > m0 &&
+            b[1] < 1 - m0))
+        continue;
+      ++checked;
+      const double T = std::exp(-1.5 * (tBot - tTop) * norm(d));
+      const float* p = img.pixel(i, j);
+      for (int c = 0; c < 3; ++c)
+        err = std::max(err, std::fabs(p[c] - rgb[c] * (1 - T)));
+      err = std::max(err, std::fabs(p[3] - (1 - T)));
+    }
+  return err;
+}
+
 } // namespace tvtest
+
+

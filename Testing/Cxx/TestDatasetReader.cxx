@@ -20,6 +20,7 @@
 #include <vtkStructuredPoints.h>
 #include <vtkUnstructuredGrid.h>
 
+#include <array>
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
@@ -31,6 +32,16 @@
 namespace
 {
 using Messages = tvtest::Messages;
+
+/// The point dimensions of an image or structured grid, comparable in one EXPECT_EQ.
+using Dims = std::array<int, 3>;
+template <class Grid>
+Dims dimsOf(Grid* g)
+{
+  Dims d{};
+  g->GetDimensions(d.data());
+  return d;
+}
 
 struct ReadResult
 {
@@ -129,11 +140,7 @@ TEST(DatasetReader, BuckyRawIsA32CubeOfBytes)
   ASSERT_TRUE(r.messages->Errors.empty()) << r.messages->all();
   auto* img = vtkImageData::SafeDownCast(r.output);
   ASSERT_NE(img, nullptr);
-  int dims[3];
-  img->GetDimensions(dims);
-  EXPECT_EQ(dims[0], 32);
-  EXPECT_EQ(dims[1], 32);
-  EXPECT_EQ(dims[2], 32);
+  EXPECT_EQ(dimsOf(img), (Dims{ 32, 32, 32 }));
   vtkDataArray* s = img->GetPointData()->GetScalars();
   ASSERT_NE(s, nullptr);
   EXPECT_EQ(s->GetDataType(), VTK_UNSIGNED_CHAR);
@@ -170,11 +177,7 @@ TEST(DatasetReader, NeghipSLC)
   ASSERT_TRUE(r.messages->Errors.empty()) << r.messages->all();
   auto* img = vtkImageData::SafeDownCast(r.output);
   ASSERT_NE(img, nullptr);
-  int dims[3];
-  img->GetDimensions(dims);
-  EXPECT_EQ(dims[0], 66);
-  EXPECT_EQ(dims[1], 66);
-  EXPECT_EQ(dims[2], 66);
+  EXPECT_EQ(dimsOf(img), (Dims{ 66, 66, 66 }));
   ASSERT_NE(img->GetPointData()->GetScalars(), nullptr);
   EXPECT_EQ(img->GetPointData()->GetScalars()->GetDataType(), VTK_UNSIGNED_CHAR);
 }
@@ -186,11 +189,7 @@ TEST(DatasetReader, HydrogenXML)
   ASSERT_TRUE(r.messages->Errors.empty()) << r.messages->all();
   auto* img = vtkImageData::SafeDownCast(r.output);
   ASSERT_NE(img, nullptr);
-  int dims[3];
-  img->GetDimensions(dims);
-  EXPECT_EQ(dims[0], 64);
-  EXPECT_EQ(dims[1], 64);
-  EXPECT_EQ(dims[2], 64);
+  EXPECT_EQ(dimsOf(img), (Dims{ 64, 64, 64 }));
   vtkDataArray* s = img->GetPointData()->GetScalars();
   ASSERT_NE(s, nullptr);
   EXPECT_EQ(s->GetDataType(), VTK_FLOAT);
@@ -221,11 +220,7 @@ TEST(DatasetReader, BluntFinPLOT3DDensity)
   EXPECT_TRUE(r.messages->Warnings.empty()) << r.messages->all();
   auto* sg = vtkStructuredGrid::SafeDownCast(r.output);
   ASSERT_NE(sg, nullptr);
-  int dims[3];
-  sg->GetDimensions(dims);
-  EXPECT_EQ(dims[0], 40);
-  EXPECT_EQ(dims[1], 32);
-  EXPECT_EQ(dims[2], 32);
+  EXPECT_EQ(dimsOf(sg), (Dims{ 40, 32, 32 }));
   EXPECT_EQ(sg->GetNumberOfPoints(), 40960);
   EXPECT_EQ(sg->GetNumberOfCells(), 37479);
   vtkDataArray* s = sg->GetPointData()->GetScalars();
@@ -242,11 +237,7 @@ TEST(DatasetReader, PostPLOT3DVelocityMagnitudeWithIBlank)
   ASSERT_TRUE(r.messages->Errors.empty()) << r.messages->all();
   auto* sg = vtkStructuredGrid::SafeDownCast(r.output);
   ASSERT_NE(sg, nullptr);
-  int dims[3];
-  sg->GetDimensions(dims);
-  EXPECT_EQ(dims[0], 38);
-  EXPECT_EQ(dims[1], 76);
-  EXPECT_EQ(dims[2], 38);
+  EXPECT_EQ(dimsOf(sg), (Dims{ 38, 76, 38 }));
   EXPECT_EQ(sg->GetNumberOfPoints(), 109744);
   EXPECT_EQ(sg->GetNumberOfCells(), 102675);
   vtkDataArray* s = sg->GetPointData()->GetScalars();
@@ -344,11 +335,7 @@ TEST(DatasetReader, RawWithExplicitDimensionsTypeAndByteOrder)
   ASSERT_TRUE(r.messages->Errors.empty()) << r.messages->all();
   auto* img = vtkImageData::SafeDownCast(r.output);
   ASSERT_NE(img, nullptr);
-  int dims[3];
-  img->GetDimensions(dims);
-  EXPECT_EQ(dims[0], nx);
-  EXPECT_EQ(dims[1], ny);
-  EXPECT_EQ(dims[2], nz);
+  EXPECT_EQ(dimsOf(img), (Dims{ nx, ny, nz }));
   vtkDataArray* s = img->GetPointData()->GetScalars();
   ASSERT_NE(s, nullptr);
   EXPECT_EQ(s->GetDataType(), VTK_UNSIGNED_SHORT);

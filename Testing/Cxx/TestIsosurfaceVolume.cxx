@@ -8,6 +8,7 @@
 // (facet behind / in front of its tetrahedron, the DTF at the vertices of a
 // tetrahedron crossed by a jump) is measured, printed and asserted worse.
 // Plus tvDiscontinuousTransferFunction's evaluation and its VTK round trip.
+#include "tvTestCamera.h"
 #include "tvTestData.h"
 #include "tvTestImages.h"
 #include "tvTestMeshes.h"
@@ -51,15 +52,7 @@ void frameCamera(vtkCamera* cam, vtkDataSet* ds, double azimuth, double elevatio
 {
   double b[6];
   ds->GetBounds(b);
-  const double c[3] = { 0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]) };
-  const double r = 0.5 * diagonalOf(ds);
-  cam->SetFocalPoint(c);
-  cam->SetPosition(c[0], c[1], c[2] + r / std::sin(0.5 * cam->GetViewAngle() * M_PI / 180.0));
-  cam->SetViewUp(0, 1, 0);
-  cam->Azimuth(azimuth);
-  cam->Elevation(elevation);
-  cam->OrthogonalizeViewUp();
-  cam->Zoom(zoom);
+  tvtest::frameBounds(cam, b, azimuth, elevation, zoom, 0.5 * diagonalOf(ds));
 }
 
 /// A volume property with low-opacity colour ramps over the range.

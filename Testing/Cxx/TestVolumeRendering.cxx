@@ -8,6 +8,7 @@
 // image drawn in a render window equals the offscreen image composited over
 // the opaque geometry, clipped by its depth buffer; plus a regression image
 // compared with vtkImageDifference).
+#include "tvTestCamera.h"
 #include "tvTestData.h"
 #include "tvTestImages.h"
 #include "tvTestMeshes.h"
@@ -71,16 +72,9 @@ bool warned(const Messages& m, const std::string& what)
 /// bounding sphere filling the view scaled by `zoom`.
 void frame(vtkCamera* cam, const double b[6], double azimuth, double elevation, double zoom = 1.0)
 {
-  const double c[3] = { 0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]) };
   const double r =
     0.5 * std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) + (b[5] - b[4]) * (b[5] - b[4]));
-  cam->SetFocalPoint(c);
-  cam->SetPosition(c[0], c[1], c[2] + r / std::sin(0.5 * cam->GetViewAngle() * M_PI / 180.0));
-  cam->SetViewUp(0, 1, 0);
-  cam->Azimuth(azimuth);
-  cam->Elevation(elevation);
-  cam->OrthogonalizeViewUp();
-  cam->Zoom(zoom);
+  tvtest::frameBounds(cam, b, azimuth, elevation, zoom, r);
   cam->SetParallelScale(r / zoom);
   cam->SetClippingRange(0.01 * r, 100 * r);
 }
@@ -90,7 +84,6 @@ void frame(vtkCamera* cam, const double b[6], double azimuth, double elevation, 
 vtkSmartPointer<vtkVolumeProperty> makeProperty(const double range[2], double unitDistance,
   const std::vector<std::pair<double, double>>& opacity)
 {
-  auto p = vtkSmartPointer<vtkVolumeProperty>::New();
   vtkNew<vtkColorTransferFunction> c;
   const double lo = range[0], w = range[1] - range[0];
   c->AddRGBPoint(lo, 0.05, 0.2, 0.9);
@@ -100,11 +93,7 @@ vtkSmartPointer<vtkVolumeProperty> makeProperty(const double range[2], double un
   vtkNew<vtkPiecewiseFunction> o;
   for (const auto& n : opacity)
     o->AddPoint(lo + n.first * w, n.second);
-  p->SetColor(c);
-  p->SetScalarOpacity(o);
-  p->SetScalarOpacityUnitDistance(unitDistance);
-  p->SetInterpolationTypeToLinear();
-  return p;
+  return tvtest::linearProperty(c, o, unitDistance);
 }
 
 double diagonal(vtkDataSet* ds) { return tvtest::diagonalOf(ds); }

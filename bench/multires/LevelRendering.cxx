@@ -3,6 +3,7 @@
 
 #include "tvPowerDiagramSort.h"
 #include "tvProjectedTetrahedraMapper.h"
+#include "tvTestCamera.h"
 
 #include <vtkCamera.h>
 #include <vtkCellCenterDepthSort.h>
@@ -46,26 +47,12 @@ vtkSmartPointer<vtkVolumeProperty> makeProperty(const double r[2], double diag)
     c->AddRGBPoint(r[0] + n[0] * w, n[1], n[2], n[3]);
     o->AddPoint(r[0] + n[0] * w, n[4]);
   }
-  auto p = vtkSmartPointer<vtkVolumeProperty>::New();
-  p->SetColor(c);
-  p->SetScalarOpacity(o);
-  p->SetScalarOpacityUnitDistance(diag / 40);
-  p->SetInterpolationTypeToLinear();
-  return p;
+  return tvtest::linearProperty(c, o, diag / 40);
 }
 
 void frameCamera(vtkCamera* cam, const double b[6])
 {
-  const double c[3] = { 0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]) };
-  const double r =
-    0.5 * std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) + (b[5] - b[4]) * (b[5] - b[4]));
-  cam->SetFocalPoint(c);
-  cam->SetPosition(c[0], c[1], c[2] + r / std::sin(0.5 * cam->GetViewAngle() * M_PI / 180.0));
-  cam->SetViewUp(0, 1, 0);
-  cam->Azimuth(30);
-  cam->Elevation(20);
-  cam->OrthogonalizeViewUp();
-  cam->Zoom(1.2);
+  tvtest::frameBounds(cam, b, 30, 20, 1.2);
 }
 
 double renderTetViz(vtkUnstructuredGrid* g, vtkVolumeProperty* p, vtkCamera* cam, int size, int repeat,

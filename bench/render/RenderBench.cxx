@@ -63,6 +63,7 @@
 #include "tvDatasetReader.h"
 #include "tvProjectedTetrahedraMapper.h"
 #include "tvReferenceVolumeRenderer.h"
+#include "tvTestCamera.h"
 #include "tvTetrahedralize.h"
 
 #if __has_include("tvPowerDiagramSort.h")
@@ -207,26 +208,12 @@ vtkSmartPointer<vtkVolumeProperty> makeProperty(vtkUnstructuredGrid* g)
     base->GetColor(x, rgb);
     c->AddRGBPoint(x, rgb[0], rgb[1], rgb[2]); // the same function, a node more
   }
-  auto p = vtkSmartPointer<vtkVolumeProperty>::New();
-  p->SetColor(c);
-  p->SetScalarOpacity(o);
-  p->SetScalarOpacityUnitDistance(diag / 40);
-  p->SetInterpolationTypeToLinear();
-  return p;
+  return tvtest::linearProperty(c, o, diag / 40);
 }
 
 void frame(vtkCamera* cam, const double b[6], double az, double el, double zoom)
 {
-  const double c[3] = { 0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]) };
-  const double r =
-    0.5 * std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) + (b[5] - b[4]) * (b[5] - b[4]));
-  cam->SetFocalPoint(c);
-  cam->SetPosition(c[0], c[1], c[2] + r / std::sin(0.5 * cam->GetViewAngle() * M_PI / 180.0));
-  cam->SetViewUp(0, 1, 0);
-  cam->Azimuth(az);
-  cam->Elevation(el);
-  cam->OrthogonalizeViewUp();
-  cam->Zoom(zoom);
+  tvtest::frameBounds(cam, b, az, el, zoom);
 }
 
 /// 8-bit RGB of an image: the window's, or a renderer image's premultiplied colour.

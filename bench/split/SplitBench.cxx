@@ -33,6 +33,7 @@
 #include "tvDiscontinuousTransferFunction.h"
 #include "tvProjectedTetrahedraMapper.h"
 #include "tvReferenceVolumeRenderer.h"
+#include "tvTestCamera.h"
 #include "tvTetrahedralize.h"
 
 #include <vtkCamera.h>
@@ -271,16 +272,7 @@ int main(int argc, char** argv)
   property->SetScalarOpacity(opacity);
   property->SetScalarOpacityUnitDistance(diag / 25);
   vtkNew<vtkCamera> camera;
-  {
-    const double c[3] = { 0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]) };
-    camera->SetFocalPoint(c);
-    camera->SetPosition(c[0], c[1], c[2] + 0.5 * diag / std::sin(0.5 * camera->GetViewAngle() * M_PI / 180.0));
-    camera->SetViewUp(0, 1, 0);
-    camera->Azimuth(20);
-    camera->Elevation(35);
-    camera->OrthogonalizeViewUp();
-    camera->Zoom(1.2);
-  }
+  tvtest::frameBounds(camera, b, 20, 35, 1.2);
   Bench bench{ grid, camera, property, size, std::max(1, repeat), !noReference };
 
   json j;

@@ -160,22 +160,7 @@ void MarchingTetrahedra::Scratch::assemble(const MarchingTetrahedra& mt, double 
         }
         if (normals)
         {
-          const double* ga = grad + 3 * a;
-          const double* gb = grad + 3 * b;
-          double nrm[3];
-          for (int c = 0; c < 3; ++c)
-          {
-            nrm[c] = (1.0 - t) * ga[c] + t * gb[c];
-          }
-          const double len = std::sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
-          for (int c = 0; c < 3; ++c)
-          {
-            const double o = len > 0 ? nrm[c] / len : 0.0;
-            if (blk.normals)
-              blk.normals[3 * vid + c] = o;
-            else
-              blk.normalsFloat[3 * vid + c] = static_cast<float>(o);
-          }
+          writeGradientNormal(blk, vid, grad + 3 * a, grad + 3 * b, t);
         }
       };
       auto finishChunk = [&](Id c) {

@@ -547,22 +547,7 @@ void DirectRun::output(const S* s, int stride, int comp, std::int32_t j, Isosurf
       if (sources)
         blk.sources[v] = IsoVertexSource{ a, b, t };
       if (normals)
-      {
-        const double* ga = grad + 3 * (gIndex ? gIndex[a] : a);
-        const double* gb = grad + 3 * (gIndex ? gIndex[b] : b);
-        double nrm[3];
-        for (int c = 0; c < 3; ++c)
-          nrm[c] = (1.0 - t) * ga[c] + t * gb[c];
-        const double len = std::sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
-        for (int c = 0; c < 3; ++c)
-        {
-          const double o = len > 0 ? nrm[c] / len : 0.0;
-          if (blk.normals)
-            blk.normals[3 * v + c] = o;
-          else
-            blk.normalsFloat[3 * v + c] = static_cast<float>(o);
-        }
-      }
+        writeGradientNormal(blk, v, grad + 3 * (gIndex ? gIndex[a] : a), grad + 3 * (gIndex ? gIndex[b] : b), t);
     };
     forChunks(nChunks, [&](Id c) {
       DirectChunk& co = chunks[c];

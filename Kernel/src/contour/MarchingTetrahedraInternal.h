@@ -232,6 +232,27 @@ void forChunks(Id n, F&& f)
 /// normals), summed in triangle order. MarchingTetrahedraNormals.cpp.
 void triangleAverageNormals(const IsosurfaceBlock& blk, Id nTri, Id nV);
 
+/// NormalMode::Gradients for vertex v of a block (both extraction paths):
+/// the gradients ga, gb of the edge's ends interpolated at t and normalized
+/// (0 where they cancel), into blk.normals or blk.normalsFloat.
+inline void writeGradientNormal(const IsosurfaceBlock& blk, Id v, const double* ga, const double* gb, double t)
+{
+  double nrm[3];
+  for (int c = 0; c < 3; ++c)
+  {
+    nrm[c] = (1.0 - t) * ga[c] + t * gb[c];
+  }
+  const double len = std::sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
+  for (int c = 0; c < 3; ++c)
+  {
+    const double o = len > 0 ? nrm[c] / len : 0.0;
+    if (blk.normals)
+      blk.normals[3 * v + c] = o;
+    else
+      blk.normalsFloat[3 * v + c] = static_cast<float>(o);
+  }
+}
+
 /// Adds the counters of one chunk to the totals (both extraction paths).
 inline void addStats(MarchingTetrahedraStats& s, const MarchingTetrahedraStats& t)
 {

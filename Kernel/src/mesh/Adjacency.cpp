@@ -168,16 +168,20 @@ VertexStars buildVertexStars(const TetsView& tets, Id numberOfPoints, const Moni
   VertexStars s;
   s.offsets.assign(static_cast<size_t>(numberOfPoints + 1), 0);
   const Id nt = tets.count;
+  // a tet with a repeated vertex is listed once in that vertex's star: at
+  // the vertex's first place in the tet
+  auto firstPlace = [](const Id* v, int k) {
+    for (int j = 0; j < k; ++j)
+      if (v[j] == v[k])
+        return false;
+    return true;
+  };
   for (Id t = 0; t < nt; ++t)
   {
     const Id* v = tets[t];
     for (int k = 0; k < 4; ++k)
     {
-      // a tet with a repeated vertex is listed once in that vertex's star
-      bool seen = false;
-      for (int j = 0; j < k; ++j)
-        seen = seen || v[j] == v[k];
-      if (!seen)
+      if (firstPlace(v, k))
         ++s.offsets[v[k] + 1];
     }
   }
@@ -194,10 +198,7 @@ VertexStars buildVertexStars(const TetsView& tets, Id numberOfPoints, const Moni
     const Id* v = tets[t];
     for (int k = 0; k < 4; ++k)
     {
-      bool seen = false;
-      for (int j = 0; j < k; ++j)
-        seen = seen || v[j] == v[k];
-      if (!seen)
+      if (firstPlace(v, k))
         s.tets[fill[v[k]]++] = t;
     }
   }

@@ -133,8 +133,8 @@ TETVIZ_LANE_TARGET void laneSegments(PixelBatch& b, int m, const TetPlanes& tp, 
       const Lane4 den = Parallel ? Lane4{} + tp.nz[f] : tp.nx[f] * X + (tp.ny[f] * Y + tp.nz[f]);
       const Lane4 num = Parallel ? (-tp.nx[f]) * X + (tp.h[f] - tp.ny[f] * Y) : Lane4{} + tp.h[f];
       const Lane4 r = num / den;
-      tout = (den > 0.0) & (r < tout) ? r : tout;
-      tin = (den < 0.0) & (r > tin) ? r : tin;
+      tout = ((den > 0.0) & (r < tout)) ? r : tout;
+      tin = ((den < 0.0) & (r > tin)) ? r : tin;
       const Mask4 onPlane = tp.tie[f] ? (num < 0.0) : (num <= 0.0);
       miss |= (den == 0.0) & onPlane;
       A += tp.ws[f] * num;
@@ -211,7 +211,7 @@ TETVIZ_LANE_TARGET void lanePieces(PixelBatch& b, int m, const PieceLines& pl, d
       {
         sa = lo > xa ? lo : zero + xa;
         sb = hi < xb ? hi : zero + xb;
-        const Lane4 inside = flat ? ((lo >= xa) & (lo < xb) ? one : zero) : zero;
+        const Lane4 inside = flat ? (((lo >= xa) & (lo < xb)) ? one : zero) : zero;
         frac = flat ? inside : (sb > sa ? (sb - sa) * invRange : zero);
       }
       const Lane4 sf = asc ? sa : sb, sk = asc ? sb : sa; // front and back ends

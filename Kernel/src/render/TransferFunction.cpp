@@ -33,6 +33,32 @@ std::size_t segmentOf(const std::vector<N>& v, double s)
   i = i == 0 ? 0 : i - 1;
   return std::min(i, v.size() - 2);
 }
+
+/// The piecewise-linear function of the sorted nodes o at s (opacity, or
+/// extinction per unit length): 0 for no node; outside the nodes, the end
+/// value when clamped, else 0.
+double nodesAt(const std::vector<TransferFunction::OpacityNode>& o, double s, bool clamp)
+{
+  if (o.empty())
+  {
+    return 0.0;
+  }
+  if (s < o.front().x || s > o.back().x)
+  {
+    if (!clamp)
+    {
+      return 0.0;
+    }
+    return s < o.front().x ? o.front().a : o.back().a;
+  }
+  if (o.size() == 1)
+  {
+    return o[0].a;
+  }
+  const std::size_t i = segmentOf(o, s);
+  const double w = (s - o[i].x) / (o[i + 1].x - o[i].x);
+  return o[i].a + w * (o[i + 1].a - o[i].a);
+}
 } // namespace
 
 double accumulatedExtinction(double a)
@@ -123,22 +149,7 @@ double TransferFunction::extinction(double s) const
 
 double TransferFunction::extinctionNodes(double s) const
 {
-  const auto& o = this->Ext;
-  if (s < o.front().x || s > o.back().x)
-  {
-    if (!this->ClampOpacity)
-    {
-      return 0.0;
-    }
-    return s < o.front().x ? o.front().a : o.back().a;
-  }
-  if (o.size() == 1)
-  {
-    return o[0].a;
-  }
-  const std::size_t i = segmentOf(o, s);
-  const double w = (s - o[i].x) / (o[i + 1].x - o[i].x);
-  return o[i].a + w * (o[i + 1].a - o[i].a);
+  return nodesAt(this->Ext, s, this->ClampOpacity);
 }
 
 void TransferFunction::addColor(double x, double r, double g, double b)
@@ -207,26 +218,7 @@ std::array<double, 3> TransferFunction::color(double s) const
 
 double TransferFunction::opacity(double s) const
 {
-  const auto& o = this->Opacities;
-  if (o.empty())
-  {
-    return 0.0;
-  }
-  if (s < o.front().x || s > o.back().x)
-  {
-    if (!this->ClampOpacity)
-    {
-      return 0.0;
-    }
-    return s < o.front().x ? o.front().a : o.back().a;
-  }
-  if (o.size() == 1)
-  {
-    return o[0].a;
-  }
-  const std::size_t i = segmentOf(o, s);
-  const double w = (s - o[i].x) / (o[i + 1].x - o[i].x);
-  return o[i].a + w * (o[i + 1].a - o[i].a);
+  return nodesAt(this->Opacities, s, this->ClampOpacity);
 }
 
 bool TransferFunction::sameTable(const TransferFunction& o) const

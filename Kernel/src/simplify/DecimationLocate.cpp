@@ -23,6 +23,7 @@ namespace decimation
 {
 namespace
 {
+/// Closed containment of q in the positive tet t, by exact orientation.
 inline bool insideTet(const std::vector<Vec3>& P, const Tet& t, const Vec3& q)
 {
   const Vec3 &a = P[t[0]], &b = P[t[1]], &c = P[t[2]], &d = P[t[3]];

@@ -73,13 +73,6 @@ bool numericallyFlat(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d)
   return !(det > kFlatTet * l2 * std::sqrt(l2));
 }
 
-/// Closed containment of q in the positive tet t, by exact orientation.
-inline bool insideTet(const std::vector<Vec3>& P, const Tet& t, const Vec3& q)
-{
-  const Vec3 &a = P[t[0]], &b = P[t[1]], &c = P[t[2]], &d = P[t[3]];
-  return orientationExact(q, b, c, d) >= 0 && orientationExact(a, q, c, d) >= 0 &&
-    orientationExact(a, b, q, d) >= 0 && orientationExact(a, b, c, q) >= 0;
-}
 } // namespace
 
 Vec3 closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, double bary[3])

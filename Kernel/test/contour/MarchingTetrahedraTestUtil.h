@@ -19,6 +19,8 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <numeric>
+#include <random>
 #include <set>
 #include <utility>
 #include <vector>
@@ -71,6 +73,44 @@ inline MtCase kuhnGrid(Id n, double lo, double hi, const std::function<double(do
         s.mesh.scalars.push_back(f(x, y, z));
       }
   s.finish();
+  return s;
+}
+
+// Irregular geometry and numbering: an n^3 lattice of points jittered by up
+// to 0.25, with shuffled point ids (perm: lattice index -> point id), split 6
+// tets per cube, the tets shuffled and each one's vertices permuted at random
+// (half of them inverted); integer-valued scalars g(i, j, k) of the lattice
+// index. finish() is left to the caller (which may add cells first).
+inline MtCase jitteredShuffledGrid(
+  Id n, std::mt19937& rng, const std::function<double(Id, Id, Id)>& g, std::vector<Id>& perm)
+{
+  perm.resize(static_cast<std::size_t>(n * n * n));
+  std::iota(perm.begin(), perm.end(), Id(0));
+  std::shuffle(perm.begin(), perm.end(), rng);
+  std::uniform_real_distribution<double> jitter(-0.25, 0.25);
+  MtCase s;
+  s.mesh.points.resize(3 * perm.size());
+  s.mesh.scalars.resize(perm.size());
+  for (Id k = 0; k < n; ++k)
+    for (Id j = 0; j < n; ++j)
+      for (Id i = 0; i < n; ++i)
+      {
+        const Id p = perm[i + n * (j + n * k)];
+        s.mesh.points[3 * p] = i + jitter(rng);
+        s.mesh.points[3 * p + 1] = j + jitter(rng);
+        s.mesh.points[3 * p + 2] = k + jitter(rng);
+        s.mesh.scalars[p] = g(i, j, k);
+      }
+  const std::vector<Id> grid = splitStructuredGrid({ n, n, n }, HexSplit::Six);
+  std::vector<Id> order(grid.size() / 4);
+  std::iota(order.begin(), order.end(), Id(0));
+  std::shuffle(order.begin(), order.end(), rng);
+  for (Id t : order)
+  {
+    std::array<Id, 4> v = { perm[grid[4 * t]], perm[grid[4 * t + 1]], perm[grid[4 * t + 2]], perm[grid[4 * t + 3]] };
+    std::shuffle(v.begin(), v.end(), rng);
+    s.mesh.addTet(v[0], v[1], v[2], v[3]);
+  }
   return s;
 }
 

@@ -199,33 +199,10 @@ TEST(MarchingTetrahedraDirect, JitteredShuffledMixedOrientationIntegerData)
 {
   const Id n = 8;
   std::mt19937 rng(99);
-  std::vector<Id> perm(static_cast<std::size_t>(n * n * n));
-  std::iota(perm.begin(), perm.end(), Id(0));
-  std::shuffle(perm.begin(), perm.end(), rng);
-  std::uniform_real_distribution<double> jitter(-0.25, 0.25);
-  MtCase s;
-  s.mesh.points.resize(3 * perm.size());
-  s.mesh.scalars.resize(perm.size());
-  for (Id k = 0; k < n; ++k)
-    for (Id j = 0; j < n; ++j)
-      for (Id i = 0; i < n; ++i)
-      {
-        const Id p = perm[i + n * (j + n * k)];
-        s.mesh.points[3 * p] = i + jitter(rng);
-        s.mesh.points[3 * p + 1] = j + jitter(rng);
-        s.mesh.points[3 * p + 2] = k + jitter(rng);
-        s.mesh.scalars[p] = static_cast<double>((2 * i - 7) * (2 * i - 7) + (2 * j - 7) * (2 * j - 7) + (k % 3));
-      }
-  const std::vector<Id> grid = splitStructuredGrid({ n, n, n }, HexSplit::Six);
-  std::vector<Id> order(grid.size() / 4);
-  std::iota(order.begin(), order.end(), Id(0));
-  std::shuffle(order.begin(), order.end(), rng);
-  for (Id t : order)
-  {
-    std::array<Id, 4> v = { perm[grid[4 * t]], perm[grid[4 * t + 1]], perm[grid[4 * t + 2]], perm[grid[4 * t + 3]] };
-    std::shuffle(v.begin(), v.end(), rng);
-    s.mesh.addTet(v[0], v[1], v[2], v[3]);
-  }
+  std::vector<Id> perm;
+  MtCase s = jitteredShuffledGrid(n, rng, [](Id i, Id j, Id k) {
+    return static_cast<double>((2 * i - 7) * (2 * i - 7) + (2 * j - 7) * (2 * j - 7) + (k % 3));
+  }, perm);
   // a flat tet (coplanar corners) and a tet with a repeated vertex
   s.mesh.addPoint(s.mesh.points[3 * perm[0]], s.mesh.points[3 * perm[0] + 1], s.mesh.points[3 * perm[0] + 2]);
   s.mesh.scalars.push_back(3.0);

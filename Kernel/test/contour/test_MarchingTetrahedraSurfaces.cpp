@@ -167,33 +167,10 @@ TEST(MarchingTetrahedra, JitteredShuffledGrid)
   // integer data, isovalues equal to data values.
   const Id n = 10;
   std::mt19937 rng(2024);
-  std::vector<Id> perm(static_cast<std::size_t>(n * n * n));
-  std::iota(perm.begin(), perm.end(), Id(0));
-  std::shuffle(perm.begin(), perm.end(), rng);
-  std::uniform_real_distribution<double> jitter(-0.25, 0.25);
-  MtCase s;
-  s.mesh.points.resize(3 * perm.size());
-  s.mesh.scalars.resize(perm.size());
-  for (Id k = 0; k < n; ++k)
-    for (Id j = 0; j < n; ++j)
-      for (Id i = 0; i < n; ++i)
-      {
-        const Id p = perm[i + n * (j + n * k)];
-        s.mesh.points[3 * p] = i + jitter(rng);
-        s.mesh.points[3 * p + 1] = j + jitter(rng);
-        s.mesh.points[3 * p + 2] = k + jitter(rng);
-        s.mesh.scalars[p] = static_cast<double>((2 * i - 9) * (2 * i - 9) + (2 * j - 9) * (2 * j - 9) + (2 * k - 9) * (2 * k - 9));
-      }
-  const std::vector<Id> grid = splitStructuredGrid({ n, n, n }, HexSplit::Six);
-  std::vector<Id> order(grid.size() / 4);
-  std::iota(order.begin(), order.end(), Id(0));
-  std::shuffle(order.begin(), order.end(), rng);
-  for (Id t : order)
-  {
-    std::array<Id, 4> v = { perm[grid[4 * t]], perm[grid[4 * t + 1]], perm[grid[4 * t + 2]], perm[grid[4 * t + 3]] };
-    std::shuffle(v.begin(), v.end(), rng);
-    s.mesh.addTet(v[0], v[1], v[2], v[3]);
-  }
+  std::vector<Id> perm;
+  MtCase s = jitteredShuffledGrid(n, rng, [](Id i, Id j, Id k) {
+    return static_cast<double>((2 * i - 9) * (2 * i - 9) + (2 * j - 9) * (2 * j - 9) + (2 * k - 9) * (2 * k - 9));
+  }, perm);
   s.finish();
   std::set<double> data(s.mesh.scalars.begin(), s.mesh.scalars.end());
   std::vector<double> values;

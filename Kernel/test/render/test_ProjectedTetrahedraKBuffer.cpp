@@ -22,7 +22,8 @@ using namespace tetviz;
 
 namespace
 {
-double field(double x, double y, double z) { return std::sin(2.5 * x) * std::cos(1.7 * y) + 0.8 * z * z; }
+using tvtest::field;
+using tvtest::sameBytes;
 
 VolumeRenderSettings settings(bool parallel)
 {
@@ -61,12 +62,6 @@ Frame render(const TetMesh& m, const VolumeRenderSettings& s, const std::vector<
   f.violations = pt.violationMask();
   f.stats = pt.lastStats();
   return f;
-}
-
-bool sameBytes(const VolumeImage& a, const VolumeImage& b)
-{
-  return a.rgba.size() == b.rgba.size() &&
-    std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)) == 0 && a.segments == b.segments;
 }
 
 TetMesh box()

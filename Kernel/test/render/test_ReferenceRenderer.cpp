@@ -16,31 +16,8 @@ using namespace tetviz;
 
 namespace
 {
-TetMesh unitTet()
-{
-  TetMesh m;
-  m.addPoint(0, 0, 0);
-  m.addPoint(1, 0, 0);
-  m.addPoint(0, 1, 0);
-  m.addPoint(0, 0, 1);
-  m.addTet(0, 1, 2, 3);
-  m.scalars = { 0, 0, 0, 1 }; // s = z
-  return m;
-}
-
-/// Orthographic camera looking down -z at the unit square.
-Camera topCamera()
-{
-  Camera c;
-  c.parallelProjection = true;
-  c.position = { 0.5, 0.5, 5.0 };
-  c.focalPoint = { 0.5, 0.5, 0.0 };
-  c.viewUp = { 0, 1, 0 };
-  c.parallelScale = 0.6;
-  c.nearClip = 0.1;
-  c.farClip = 10.0;
-  return c;
-}
+using tvtest::unitTet;
+using tvtest::topCamera;
 } // namespace
 
 TEST(ReferenceRenderer, SingleTetrahedronClosedForm)
@@ -87,47 +64,14 @@ TEST(ReferenceRenderer, SingleTetrahedronClosedForm)
 
 TEST(ReferenceRenderer, SlabOfConstantExtinctionInPerspective)
 {
-  // Slab [0,1]^2 x [0, 0.2], 5 x 5 x 2 cubes, constant scalar: along any ray
-  // through the top and bottom faces T = exp(-tau * 0.2 / |cos|).
-  const double lo[3] = { 0, 0, 0 }, hi[3] = { 1, 1, 0.2 };
-  const int n[3] = { 5, 5, 2 };
-  TetMesh m = tvtest::boxMesh(lo, hi, n, [](double, double, double) { return 0.5; });
+  // along any ray through the top and bottom faces T = exp(-tau * 0.2 / |cos|)
+  const TetMesh m = tvtest::slabMesh();
   ReferenceRenderer r;
   r.setMesh(m.view());
-  VolumeRenderSettings s;
-  s.camera.position = { 0.3, -0.4, 1.7 };
-  s.camera.focalPoint = { 0.5, 0.5, 0.1 };
-  s.camera.viewUp = { 0, 0, 1 };
-  s.camera.viewAngle = 40;
-  s.camera.nearClip = 0.05;
-  s.camera.farClip = 10;
-  s.width = 64;
-  s.height = 48;
-  s.transferFunction.setOpacityModel(OpacityModel::Attenuation); // written for tau = a / u
-  s.transferFunction.addColor(0.0, 0.2, 0.6, 1.0);
-  s.transferFunction.addOpacity(0.0, 1.5);
+  const VolumeRenderSettings s = tvtest::slabSettings();
   const VolumeImage img = r.render(s);
-  const PixelRays rays(s.camera, s.width, s.height);
   int checked = 0;
-  for (int j = 0; j < s.height; ++j)
-    for (int i = 0; i < s.width; ++i)
-    {
-      Vec3 o, d;
-      tvtest::pixelRay(rays, i, j, o, d);
-      const double tTop = (0.2 - o[2]) / d[2], tBot = (0.0 - o[2]) / d[2];
-      const Vec3 a = add(o, scale(d, tTop)), b = add(o, scale(d, tBot));
-      const double m0 = 1e-6;
-      if (!(a[0] > m0 && a[0] < 1 - m0 && a[1] > m0 && a[1] < 1 - m0 && b[0] > m0 && b[0] < 1 - m0 && b[1] > m0 &&
-            b[1] < 1 - m0))
-        continue;
-      ++checked;
-      const double L = (tBot - tTop) * norm(d);
-      const double T = std::exp(-1.5 * L);
-      const float* p = img.pixel(i, j);
-      EXPECT_NEAR(p[3], 1 - T, 2e-6);
-      EXPECT_NEAR(p[2], 1 - T, 2e-6);
-      EXPECT_NEAR(p[0], 0.2 * (1 - T), 2e-6);
-    }
+  EXPECT_LT(tvtest::slabMaxError(img, s, checked), 2e-6);
   EXPECT_GT(checked, 300);
   EXPECT_GT(r.lastStats().maxSegmentsPerPixel, 2);
 }
