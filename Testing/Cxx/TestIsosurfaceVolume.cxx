@@ -52,7 +52,7 @@ void frameCamera(vtkCamera* cam, vtkDataSet* ds, double azimuth, double elevatio
 {
   double b[6];
   ds->GetBounds(b);
-  tvtest::frameBounds(cam, b, azimuth, elevation, zoom, 0.5 * diagonalOf(ds));
+  tvtest::frameBounds(cam, b, azimuth, elevation, zoom); // the bounding sphere: half the diagonal
 }
 
 /// A volume property with low-opacity colour ramps over the range.

@@ -72,8 +72,7 @@ bool warned(const Messages& m, const std::string& what)
 /// bounding sphere filling the view scaled by `zoom`.
 void frame(vtkCamera* cam, const double b[6], double azimuth, double elevation, double zoom = 1.0)
 {
-  const double r =
-    0.5 * std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) + (b[5] - b[4]) * (b[5] - b[4]));
+  const double r = tvtest::boundsRadius(b);
   tvtest::frameBounds(cam, b, azimuth, elevation, zoom, r);
   cam->SetParallelScale(r / zoom);
   cam->SetClippingRange(0.01 * r, 100 * r);

@@ -80,10 +80,12 @@ inline MtCase kuhnGrid(Id n, double lo, double hi, const std::function<double(do
 // to 0.25, with shuffled point ids (perm: lattice index -> point id), split 6
 // tets per cube, the tets shuffled and each one's vertices permuted at random
 // (half of them inverted); integer-valued scalars g(i, j, k) of the lattice
-// index. finish() is left to the caller (which may add cells first).
+// index. finish() is left to the caller (which may add cells first);
+// permOut, when given, receives perm.
 inline MtCase jitteredShuffledGrid(
-  Id n, std::mt19937& rng, const std::function<double(Id, Id, Id)>& g, std::vector<Id>& perm)
+  Id n, std::mt19937& rng, const std::function<double(Id, Id, Id)>& g, std::vector<Id>* permOut = nullptr)
 {
+  std::vector<Id> perm;
   perm.resize(static_cast<std::size_t>(n * n * n));
   std::iota(perm.begin(), perm.end(), Id(0));
   std::shuffle(perm.begin(), perm.end(), rng);
@@ -111,6 +113,8 @@ inline MtCase jitteredShuffledGrid(
     std::shuffle(v.begin(), v.end(), rng);
     s.mesh.addTet(v[0], v[1], v[2], v[3]);
   }
+  if (permOut)
+    *permOut = std::move(perm);
   return s;
 }
 

@@ -202,7 +202,7 @@ TEST(MarchingTetrahedraDirect, JitteredShuffledMixedOrientationIntegerData)
   std::vector<Id> perm;
   MtCase s = jitteredShuffledGrid(n, rng, [](Id i, Id j, Id k) {
     return static_cast<double>((2 * i - 7) * (2 * i - 7) + (2 * j - 7) * (2 * j - 7) + (k % 3));
-  }, perm);
+  }, &perm);
   // a flat tet (coplanar corners) and a tet with a repeated vertex
   s.mesh.addPoint(s.mesh.points[3 * perm[0]], s.mesh.points[3 * perm[0] + 1], s.mesh.points[3 * perm[0] + 2]);
   s.mesh.scalars.push_back(3.0);

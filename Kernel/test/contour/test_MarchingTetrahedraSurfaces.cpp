@@ -167,10 +167,9 @@ TEST(MarchingTetrahedra, JitteredShuffledGrid)
   // integer data, isovalues equal to data values.
   const Id n = 10;
   std::mt19937 rng(2024);
-  std::vector<Id> perm;
   MtCase s = jitteredShuffledGrid(n, rng, [](Id i, Id j, Id k) {
     return static_cast<double>((2 * i - 9) * (2 * i - 9) + (2 * j - 9) * (2 * j - 9) + (2 * k - 9) * (2 * k - 9));
-  }, perm);
+  });
   s.finish();
   std::set<double> data(s.mesh.scalars.begin(), s.mesh.scalars.end());
   std::vector<double> values;
