@@ -1,5 +1,7 @@
 #include "tetviz/mesh/Adjacency.h"
 
+#include "tetviz/mesh/LargeBuffer.h"
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -71,7 +73,11 @@ FaceAdjacency buildFaceAdjacency(const TetsView& tets, Id numberOfPoints, const 
   const std::uint64_t mask = capacity - 1;
   constexpr std::uint64_t kEmpty = ~std::uint64_t(0);
   constexpr std::uint64_t kRefMask = (std::uint64_t(1) << 40) - 1;
-  std::vector<std::uint64_t> slot(capacity, kEmpty);
+  // (LargeBuffer: its first touch, the fill, on huge pages where the system
+  // has them; a table of 8M slots is 64 MB.)
+  LargeBuffer<std::uint64_t> slot;
+  slot.reserve(static_cast<std::size_t>(capacity));
+  std::fill(slot.data(), slot.data() + capacity, kEmpty);
 
   ProgressTicker ticker(m, "face adjacency", nt);
   Id internal = 0;

@@ -6,6 +6,8 @@
 // other ProjectedTetrahedra*.cpp files: ProjectedTetrahedraInternal.h.
 #include "ProjectedTetrahedraInternal.h"
 
+#include "tetviz/mesh/LargeBuffer.h"
+
 #include <tbb/blocked_range.h>
 #include <tbb/combinable.h>
 #include <tbb/enumerable_thread_specific.h>
@@ -55,9 +57,16 @@ struct ProjectionKey
   }
 };
 
+/// The projection pass's records, one per order position, in storage that
+/// is not value-initialized (LargeBuffer: huge pages where the system has
+/// them): the pass writes the record of every tet it bins (the only ones the
+/// tiles read), so a first frame neither clears up to maxTetRecordBytes
+/// serially nor touches the pages of tets it does not draw.
+using RecordStore = LargeBuffer<TetRecord>;
+
 struct __attribute__((visibility("hidden"))) FrameScratch
 {
-  std::vector<TetRecord> records;
+  RecordStore records;
   std::vector<Vec3> eye;
   std::vector<double> scalars;
   std::vector<std::uint8_t> seen;
@@ -274,13 +283,15 @@ void ProjectedTetrahedraRenderer::render(
   monitor.checkAbort();
   monitor.report(0.05, "projected tetrahedra: project");
   const double farDepth = rays.farDepth();
-  // Without a DTF the pass also writes every drawn tet's record for the
-  // tiles (TetRecord).
+  // Without a DTF the pass also writes every binned tet's record for the
+  // tiles (TetRecord; count 0: the tile sets the tet up itself); the records
+  // of the tets it does not bin (degenerate, transparent, culled) are
+  // neither written nor read.
   // Within ProjectedTetrahedraOptions::maxTetRecordBytes only; else the
   // store is released.
   const bool useRecords = !dtf && this->Options.tetRecords &&
     static_cast<double>(n) * sizeof(TetRecord) <= static_cast<double>(this->Options.maxTetRecordBytes);
-  std::vector<TetRecord>& recordStore = scratch.records;
+  RecordStore& recordStore = scratch.records;
   const int ts = std::max(4, this->Options.tileSize);
   const int tilesX = (W + ts - 1) / ts, tilesY = (H + ts - 1) / ts;
   const int numTiles = tilesX * tilesY;
@@ -323,14 +334,10 @@ void ProjectedTetrahedraRenderer::render(
     };
     tbb::combinable<DtfCounts> dtfCounts;
     std::vector<float> colorErrors(c1On ? static_cast<std::size_t>(n) : 0, 0.0f);
-    if (useRecords && recordStore.size() < static_cast<std::size_t>(n))
-    {
-      recordStore.resize(static_cast<std::size_t>(n));
-    }
-    else if (!useRecords && !recordStore.empty())
-    {
-      std::vector<TetRecord>().swap(recordStore);
-    }
+    if (useRecords)
+      recordStore.reserve(static_cast<std::size_t>(n));
+    else
+      recordStore = RecordStore();
     records = useRecords ? recordStore.data() : nullptr;
     this->Stats.tetRecordBytes = useRecords ? static_cast<std::size_t>(n) * sizeof(TetRecord) : 0;
     tbb::parallel_for(tbb::blocked_range<Id>(0, n, 2048), [&](const tbb::blocked_range<Id>& r) {
@@ -358,8 +365,6 @@ void ProjectedTetrahedraRenderer::render(
         if (o == 0)
         {
           info[k] = 32;
-          if (useRecords)
-            records[k].count = 0;
           continue;
         }
         const Id* v = this->Mesh.tets[t];
@@ -374,8 +379,6 @@ void ProjectedTetrahedraRenderer::render(
           if (dtf ? !dtfVisible(*dtf, lo, hi) : !(tf.maxOpacityOver(lo, hi) > 0.0))
           {
             info[k] = 64;
-            if (useRecords)
-              records[k].count = 0;
             continue;
           }
           if (dtf)
@@ -414,8 +417,6 @@ void ProjectedTetrahedraRenderer::render(
         if (!computeFootprint(E, fs, rays, farDepth, fp))
         {
           info[k] = 16 | (fp.clipped ? 8 : 0);
-          if (useRecords)
-            records[k].count = 0;
           continue;
         }
         boxes[k] = Box{ fp.x0, fp.x1, fp.y0, fp.y1 };

@@ -4,12 +4,14 @@
 // of the power sort for meshes that do not lift. See VisibilitySort.h.
 #include "VisibilitySortInternal.h"
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <vector>
 
 namespace tetviz
 {
@@ -33,70 +35,111 @@ void MPVOSort::setMesh(const MeshView& mesh, const FaceAdjacency* adjacency, con
     throw Error("MPVO: adjacency of " + std::to_string(adjacency->numberOfTets()) + " tets for " +
       std::to_string(nt) + " tets");
   this->NumberOfCells = nt;
-  this->Points.resize(static_cast<size_t>(3 * mesh.numberOfPoints()));
-  for (Id i = 0; i < mesh.numberOfPoints(); ++i)
-  {
-    const Vec3 p = mesh.points[i];
-    for (int c = 0; c < 3; ++c)
-      this->Points[3 * i + c] = p[c];
-  }
-  this->NumberOfFaces = 0;
-  this->FacePlane.clear();
-  this->FacePoints.clear();
-  this->CellFace.assign(static_cast<size_t>(4 * nt), -1);
-  this->CellNbr.assign(static_cast<size_t>(4 * nt), -1);
+  const Id np = mesh.numberOfPoints();
+  this->Points.resize(static_cast<size_t>(3 * np));
+  tbb::parallel_for(tbb::blocked_range<Id>(0, np, 16384), [&](const tbb::blocked_range<Id>& r) {
+    for (Id i = r.begin(); i != r.end(); ++i)
+    {
+      const Vec3 p = mesh.points[i];
+      for (int c = 0; c < 3; ++c)
+        this->Points[3 * i + c] = p[c];
+    }
+  });
+  // Two passes over fixed chunks of cells, in parallel: each chunk counts
+  // its internal faces (those whose neighbour comes later), a prefix sum
+  // gives each chunk its first face id, and the second pass fills the faces
+  // at their ids: the numbering of a serial pass over the cells (face ids in
+  // cell and face order), written straight into storage of the final size.
+  // A face's entries of the later cell are written by the earlier cell's
+  // chunk only (after the -1 fill, a pass of its own).
+  constexpr Id kChunk = 8192;
+  const Id nChunks = (nt + kChunk - 1) / kChunk;
+  std::vector<Id> firstFace(static_cast<size_t>(nChunks) + 1, 0);
+  std::vector<unsigned char> onBoundary(static_cast<size_t>(nt), 0);
+  tbb::parallel_for(Id(0), nChunks, [&](Id c) {
+    Id count = 0;
+    for (Id t = c * kChunk, e = std::min(nt, t + kChunk); t < e; ++t)
+    {
+      for (int f = 0; f < 4; ++f)
+      {
+        const Id u = adjacency->neighbor(t, f);
+        count += u >= t; // (u == t: a face of a tet with a repeated corner, as the serial pass had it)
+        onBoundary[static_cast<size_t>(t)] |= u < 0;
+      }
+    }
+    firstFace[static_cast<size_t>(c) + 1] = count;
+  });
+  for (Id c = 0; c < nChunks; ++c)
+    firstFace[static_cast<size_t>(c) + 1] += firstFace[static_cast<size_t>(c)];
+  this->NumberOfFaces = firstFace[static_cast<size_t>(nChunks)];
+  this->FacePlane.reserve(static_cast<size_t>(4 * this->NumberOfFaces));
+  this->FacePoints.reserve(static_cast<size_t>(4 * this->NumberOfFaces));
+  this->CellFace.reserve(static_cast<size_t>(4 * nt));
+  this->CellNbr.reserve(static_cast<size_t>(4 * nt));
+  tbb::parallel_for(tbb::blocked_range<Id>(0, 4 * nt, 65536), [&](const tbb::blocked_range<Id>& r) {
+    std::fill(this->CellFace.data() + r.begin(), this->CellFace.data() + r.end(), Id(-1));
+    std::fill(this->CellNbr.data() + r.begin(), this->CellNbr.data() + r.end(), Id(-1));
+  });
+  tbb::parallel_for(Id(0), nChunks, [&](Id c) {
+    Id id = firstFace[static_cast<size_t>(c)];
+    for (Id t = c * kChunk, e = std::min(nt, t + kChunk); t < e; ++t)
+    {
+      const Id* v = mesh.tets[t];
+      for (int f = 0; f < 4; ++f)
+      {
+        const Id u = adjacency->neighbor(t, f);
+        if (u < t)
+          continue; // boundary (u < 0), or the face is the earlier cell's
+        const Vec3 a = mesh.points[v[kTetFace[f][0]]], b = mesh.points[v[kTetFace[f][1]]],
+                   cc = mesh.points[v[kTetFace[f][2]]], p = mesh.points[v[f]];
+        Vec3 n = cross(sub(b, a), sub(cc, a));
+        if (dot(n, sub(p, a)) > 0)
+          n = scale(n, -1.0); // point from t into u
+        double* plane = this->FacePlane.data() + 4 * id;
+        plane[0] = n[0];
+        plane[1] = n[1];
+        plane[2] = n[2];
+        plane[3] = dot(n, a);
+        Id* fp = this->FacePoints.data() + 4 * id;
+        fp[0] = v[kTetFace[f][0]];
+        fp[1] = v[kTetFace[f][1]];
+        fp[2] = v[kTetFace[f][2]];
+        fp[3] = v[f];
+        this->CellFace[4 * t + f] = id;
+        this->CellNbr[4 * t + f] = u;
+        // The neighbour's face index.
+        const Id* w = mesh.tets[u];
+        for (int g = 0; g < 4; ++g)
+        {
+          if (adjacency->neighbor(u, g) != t)
+            continue;
+          bool same = true;
+          for (int k = 0; k < 3 && same; ++k)
+          {
+            const Id q = w[kTetFace[g][k]];
+            same = q == v[kTetFace[f][0]] || q == v[kTetFace[f][1]] || q == v[kTetFace[f][2]];
+          }
+          if (same)
+          {
+            this->CellFace[4 * u + g] = id;
+            this->CellNbr[4 * u + g] = t;
+            break;
+          }
+        }
+        ++id;
+      }
+    }
+  });
   this->BoundaryCells.clear();
   this->Centroids.clear();
   for (Id t = 0; t < nt; ++t)
   {
+    if (!onBoundary[static_cast<size_t>(t)])
+      continue;
     const Id* v = mesh.tets[t];
-    bool boundary = false;
-    for (int f = 0; f < 4; ++f)
-    {
-      const Id u = adjacency->neighbor(t, f);
-      if (u < 0)
-      {
-        boundary = true;
-        continue;
-      }
-      if (u < t)
-        continue;
-      const Vec3 a = mesh.points[v[kTetFace[f][0]]], b = mesh.points[v[kTetFace[f][1]]],
-                 c = mesh.points[v[kTetFace[f][2]]], p = mesh.points[v[f]];
-      Vec3 n = cross(sub(b, a), sub(c, a));
-      if (dot(n, sub(p, a)) > 0)
-        n = scale(n, -1.0); // point from t into u
-      const Id id = this->NumberOfFaces++;
-      this->FacePlane.insert(this->FacePlane.end(), { n[0], n[1], n[2], dot(n, a) });
-      this->FacePoints.insert(this->FacePoints.end(), { v[kTetFace[f][0]], v[kTetFace[f][1]], v[kTetFace[f][2]], v[f] });
-      this->CellFace[4 * t + f] = id;
-      this->CellNbr[4 * t + f] = u;
-      // The neighbour's face index.
-      const Id* w = mesh.tets[u];
-      for (int g = 0; g < 4; ++g)
-      {
-        if (adjacency->neighbor(u, g) != t)
-          continue;
-        bool same = true;
-        for (int k = 0; k < 3 && same; ++k)
-        {
-          const Id q = w[kTetFace[g][k]];
-          same = q == v[kTetFace[f][0]] || q == v[kTetFace[f][1]] || q == v[kTetFace[f][2]];
-        }
-        if (same)
-        {
-          this->CellFace[4 * u + g] = id;
-          this->CellNbr[4 * u + g] = t;
-          break;
-        }
-      }
-    }
-    if (boundary)
-    {
-      this->BoundaryCells.push_back(t);
-      for (int c = 0; c < 3; ++c)
-        this->Centroids.push_back(0.25 * (mesh.points[v[0]][c] + mesh.points[v[1]][c] + mesh.points[v[2]][c] + mesh.points[v[3]][c]));
-    }
+    this->BoundaryCells.push_back(t);
+    for (int c = 0; c < 3; ++c)
+      this->Centroids.push_back(0.25 * (mesh.points[v[0]][c] + mesh.points[v[1]][c] + mesh.points[v[2]][c] + mesh.points[v[3]][c]));
   }
 }
 

@@ -14,7 +14,10 @@
 #include <cmath>
 #include <functional>
 #include <numeric>
+#include <memory>
 #include <random>
+
+#include <tbb/global_control.h>
 
 using namespace tetviz;
 using tvtest::delaunayMesh;
@@ -674,4 +677,48 @@ TEST(VisibilitySort, MPVOIsTheTextbookDepthFirstOrder)
     }
   }
   EXPECT_GT(cyclesSeen, 0); // the prisms' cycle was met from some view
+}
+
+TEST(VisibilitySort, MPVOOfAMeshOfManyChunksIsTheTextbookOrderOnAnyThreadCount)
+{
+  // setMesh numbers the faces in parallel over chunks of 8192 cells: a
+  // shuffled Kuhn grid of 16,464 tets spans three chunks. Its order (both
+  // directions) is the textbook one, with one thread and with all of them.
+  TetMesh grid = kuhnGrid(14);
+  std::mt19937 rng(29);
+  std::vector<std::array<Id, 4>> tets;
+  const MeshView gv = grid.view();
+  for (Id t = 0; t < grid.numberOfTets(); ++t)
+    tets.push_back({ gv.tets[t][0], gv.tets[t][1], gv.tets[t][2], gv.tets[t][3] });
+  std::shuffle(tets.begin(), tets.end(), rng);
+  TetMesh m;
+  m.points = grid.points;
+  for (const auto& t : tets)
+    m.addTet(t[0], t[1], t[2], t[3]);
+  const MeshView v = m.view();
+  ASSERT_GT(v.numberOfTets(), 2 * 8192);
+  const FaceAdjacency adj = buildFaceAdjacency(v.tets, v.numberOfPoints());
+  const std::vector<View> views = randomViews(m, 6, 31);
+  std::vector<std::vector<Id>> orders[2];
+  for (int threads : { 1, 0 })
+  {
+    std::unique_ptr<tbb::global_control> one;
+    if (threads == 1)
+      one = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, 1);
+    MPVOSort mpvo;
+    mpvo.setMesh(v, &adj);
+    for (const View& view : views)
+    {
+      std::vector<Id> order;
+      mpvo.sort(view, SortDirection::BackToFront, order);
+      orders[threads == 1 ? 0 : 1].push_back(order);
+    }
+  }
+  for (std::size_t k = 0; k < views.size(); ++k)
+  {
+    Id backEdges = 0;
+    const std::vector<Id> expected = textbookMPVO(m, adj, views[k], backEdges);
+    EXPECT_EQ(orders[0][k], expected) << "view " << k << ", one thread";
+    EXPECT_EQ(orders[1][k], expected) << "view " << k << ", all threads";
+  }
 }

@@ -23,6 +23,7 @@
 
 #include "tetviz/mesh/Adjacency.h"
 #include "tetviz/mesh/Geometry.h"
+#include "tetviz/mesh/LargeBuffer.h"
 #include "tetviz/mesh/MeshView.h"
 
 #include <cstdint>
@@ -128,11 +129,12 @@ private:
   // smaller id): plane n.x = off with n pointing from the first cell into
   // the second (double), and the face's points for exact ties.
   Id NumberOfFaces = 0;
-  std::vector<double> FacePlane;   // 4 per face
-  std::vector<Id> FacePoints;      // 3 per face
+  // (LargeBuffer: filled in parallel, on huge pages where the system has them)
+  LargeBuffer<double> FacePlane;   // 4 per face
+  LargeBuffer<Id> FacePoints;      // 4 per face: the three corners, then the first cell's fourth
   std::vector<double> Points;      // copy of the coordinates (3 per point)
-  std::vector<Id> CellFace;        // 4 per cell: internal face id or -1
-  std::vector<Id> CellNbr;         // 4 per cell: the cell across face f, or -1
+  LargeBuffer<Id> CellFace;        // 4 per cell: internal face id or -1
+  LargeBuffer<Id> CellNbr;         // 4 per cell: the cell across face f, or -1
   std::vector<Id> BoundaryCells;   // cells with a boundary face
   std::vector<double> Centroids;   // 3 per boundary cell
   // Workspace.
