@@ -435,7 +435,7 @@ void setupRender(CLI::App& app)
   app.add_option("--tets-per-hex", o->tetsPerHex, "5 or 6 tetrahedra per hexahedron")->check(CLI::IsMember({ 5, 6 }));
   app.add_option("--order-repair", o->orderRepair, "per-pixel k-buffer depth repairing the sort (0-64, default 4; not used when the power sort proves its order exact)")
     ->check(CLI::Range(0, 64));
-  app.add_option("--sort", o->sort, "visibility sort: default (power diagram when built, else centroid) or centroid");
+  app.add_option("--sort", o->sort, "visibility sort: default (tvPowerDiagramSort when built, else VTK's centroid sort: the power sort when the input has stored spheres, e.g. from 'tetviz sort --save', MPVO otherwise, since one frame does not wait for a lifting) or centroid (vtkCellCenterDepthSort)");
   app.add_option("--tolerance", o->tolerance, "reference quadrature tolerance (default 1e-6)");
   app.add_option("--opacity-model", o->opacityModel,
        "accumulated (default: the opacity accumulated over one unit distance, as vtkVolumeProperty documents it) "

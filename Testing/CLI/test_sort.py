@@ -81,6 +81,16 @@ elif CASE == "sort-save":
         r = by_method(k)["auto"]
         check(r["lifting"]["stored_spheres"], f"stored spheres not used: {r['lifting']}")
         check(r["used"] == "power" and r["check"]["violations"] == 0, f"stored-sphere order: {r}")
+        # tetviz render draws one frame: the power sort from stored spheres,
+        # MPVO at once without them (no lifting for a single frame).
+        for mesh, method in ((out, "power"), (c60, "MPVO")):
+            png = os.path.join(d, "frame.png")
+            code, so, err = run("render", mesh, "-o", png, "--size", "64x64", "--json")
+            check(code == 0, f"render {mesh}: exit {code}, '{err.strip()}'")
+            pt = json.loads(so)["projected_tetrahedra"]
+            check(pt["sort_method"] == method, f"render {mesh}: sorted by {pt['sort_method']}, not {method}")
+            if method == "power":
+                check(pt["order_violations"] == 0, f"render {mesh}: {pt['order_violations']} order violations")
 elif CASE == "sort-errors":
     c60 = os.path.join(EMBEDDED, "c60.vti")
     code, _, err = run("sort", "/nonexistent/mesh.vtu", "--eye", "1,2,3")
