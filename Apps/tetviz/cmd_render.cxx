@@ -18,13 +18,8 @@
 #include "tvDiscontinuousTransferFunction.h"
 #include "tvProjectedTetrahedraMapper.h"
 #include "tvReferenceVolumeRenderer.h"
-#if __has_include("tvPowerDiagramSort.h")
-#include "tvPowerDiagramSort.h"
-#define TVRENDER_HAVE_POWER_SORT 1
-#endif
 
 #include <vtkCamera.h>
-#include <vtkCellData.h>
 #include <vtkCellCenterDepthSort.h>
 #include <vtkColorTransferFunction.h>
 #include <vtkDataArray.h>
@@ -265,20 +260,10 @@ void runRender(const RenderOptions& o)
     vtkNew<tvProjectedTetrahedraMapper> mapper;
     mapper->SetInputData(grid);
     configure(mapper);
-#ifdef TVRENDER_HAVE_POWER_SORT
-    // One frame: the default sort's first frame is MPVO's order whenever the
-    // input has no stored spheres (the lifting runs in the background for
-    // the frames after it), so MPVO at once, without a lifting thread that
-    // would only take a core from this frame; stored spheres: the power sort.
-    if (auto* sort = tvPowerDiagramSort::SafeDownCast(mapper->GetVisibilitySort()))
-    {
-      if (!grid->GetCellData()->GetArray(sort->GetSphereArrayName()))
-      {
-        sort->SetMethodToMPVO();
-        sort->BackgroundLiftingOff();
-      }
-    }
-#endif
+    // One frame: the default sort's first frame is MPVO's order anyway
+    // unless the input has stored spheres (the background lifting serves
+    // the frames after it).
+    tvrender::sortWithoutLifting(mapper, grid);
     vtkNew<vtkVolume> volume;
     volume->SetMapper(mapper);
     volume->SetProperty(property);

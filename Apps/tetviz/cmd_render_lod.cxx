@@ -105,6 +105,21 @@ vtkSmartPointer<vtkUnstructuredGrid> readModel(const tvcli::ReadOptions& read)
   return model;
 }
 
+void sortWithoutLifting(tvProjectedTetrahedraMapper* mapper, vtkDataSet* input)
+{
+#ifdef TVRENDER_HAVE_POWER_SORT
+  auto* sort = tvPowerDiagramSort::SafeDownCast(mapper->GetVisibilitySort());
+  if (sort && !(input && input->GetCellData()->GetArray(sort->GetSphereArrayName())))
+  {
+    sort->SetMethodToMPVO();
+    sort->BackgroundLiftingOff();
+  }
+#else
+  (void)mapper;
+  (void)input;
+#endif
+}
+
 tvcli::json renderLod(const LodOptions& o, const LodRender& r, std::ostringstream& text)
 {
   if (!(o.budget > 0))
@@ -118,16 +133,9 @@ tvcli::json renderLod(const LodOptions& o, const LodRender& r, std::ostringstrea
   lod->SetInitialNumberOfTets(static_cast<vtkIdType>(o.initialTets));
   vtkNew<tvProjectedTetrahedraMapper> mapper;
   r.configure(mapper);
-#ifdef TVRENDER_HAVE_POWER_SORT
-  // The default sort: MPVO at once, without the background lifting (each
-  // level is a new mesh: a lifting started for it would be stopped by the
-  // next one); a plain render's first frame is MPVO's order too.
-  if (auto* sort = tvPowerDiagramSort::SafeDownCast(mapper->GetVisibilitySort()))
-  {
-    sort->SetMethodToMPVO();
-    sort->BackgroundLiftingOff();
-  }
-#endif
+  // Each level is a new mesh: a lifting started for it would be stopped by
+  // the next one.
+  sortWithoutLifting(mapper, nullptr);
   vtkNew<vtkVolume> volume;
   volume->SetMapper(mapper);
   volume->SetProperty(r.property);

@@ -13,6 +13,7 @@
 
 class tvProjectedTetrahedraMapper;
 class vtkCamera;
+class vtkDataSet;
 class vtkImageData;
 class vtkUnstructuredGrid;
 class vtkVolumeProperty;
@@ -47,6 +48,13 @@ struct LodRender
   std::function<void(tvProjectedTetrahedraMapper*)> configure;
   std::function<void(vtkImageData*, const std::string&)> writePng;
 };
+
+/// For a mapper whose frame is drawn at once (a single frame, or each level
+/// of a turntable: a new mesh each time), the default sort
+/// (tvPowerDiagramSort, when built) sorts by MPVO without starting a
+/// background lifting, which would only take a core from the frame; unless
+/// `input` is given and has stored spheres (then the power sort uses them).
+void sortWithoutLifting(tvProjectedTetrahedraMapper* mapper, vtkDataSet* input);
 
 /// Renders the turntable (moving frames within the budget, then the still
 /// frame at full resolution, written to `out`); returns its JSON figures and

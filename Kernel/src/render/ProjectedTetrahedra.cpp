@@ -337,7 +337,7 @@ void ProjectedTetrahedraRenderer::render(
     if (useRecords)
       recordStore.reserve(static_cast<std::size_t>(n));
     else
-      recordStore = RecordStore();
+      recordStore.release();
     records = useRecords ? recordStore.data() : nullptr;
     this->Stats.tetRecordBytes = useRecords ? static_cast<std::size_t>(n) * sizeof(TetRecord) : 0;
     tbb::parallel_for(tbb::blocked_range<Id>(0, n, 2048), [&](const tbb::blocked_range<Id>& r) {

@@ -682,8 +682,8 @@ TEST(VisibilitySort, MPVOIsTheTextbookDepthFirstOrder)
 TEST(VisibilitySort, MPVOOfAMeshOfManyChunksIsTheTextbookOrderOnAnyThreadCount)
 {
   // setMesh numbers the faces in parallel over chunks of 8192 cells: a
-  // shuffled Kuhn grid of 16,464 tets spans three chunks. Its order (both
-  // directions) is the textbook one, with one thread and with all of them.
+  // shuffled Kuhn grid of 16,464 tets spans three chunks. Its back-to-front
+  // order is the textbook one, with one thread and with all of them.
   TetMesh grid = kuhnGrid(14);
   std::mt19937 rng(29);
   std::vector<std::array<Id, 4>> tets;
@@ -699,11 +699,11 @@ TEST(VisibilitySort, MPVOOfAMeshOfManyChunksIsTheTextbookOrderOnAnyThreadCount)
   ASSERT_GT(v.numberOfTets(), 2 * 8192);
   const FaceAdjacency adj = buildFaceAdjacency(v.tets, v.numberOfPoints());
   const std::vector<View> views = randomViews(m, 6, 31);
-  std::vector<std::vector<Id>> orders[2];
-  for (int threads : { 1, 0 })
+  std::vector<std::vector<Id>> orders[2]; // [0]: one thread, [1]: all of them
+  for (int all = 0; all < 2; ++all)
   {
     std::unique_ptr<tbb::global_control> one;
-    if (threads == 1)
+    if (!all)
       one = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, 1);
     MPVOSort mpvo;
     mpvo.setMesh(v, &adj);
@@ -711,7 +711,7 @@ TEST(VisibilitySort, MPVOOfAMeshOfManyChunksIsTheTextbookOrderOnAnyThreadCount)
     {
       std::vector<Id> order;
       mpvo.sort(view, SortDirection::BackToFront, order);
-      orders[threads == 1 ? 0 : 1].push_back(order);
+      orders[all].push_back(order);
     }
   }
   for (std::size_t k = 0; k < views.size(); ++k)
